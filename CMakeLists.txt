@@ -1,0 +1,103 @@
+cmake_minimum_required(VERSION 3.10)
+project(reflection_classifier)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+set(CATKIN_DEPS
+  roscpp nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
+  visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater diagnostic_msgs
+  dynamic_reconfigure pcl_conversions rosbag message_generation)
+find_package(catkin REQUIRED COMPONENTS ${CATKIN_DEPS})
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(PCL REQUIRED COMPONENTS common sample_consensus registration)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(Threads REQUIRED)
+
+add_message_files(FILES
+  ClassifiedScan.msg ReflectiveSurface.msg ReflectiveSurfaceArray.msg ClassifiedScanArray.msg)
+generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
+generate_dynamic_reconfigure_options(cfg/PreFilter.cfg)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES reflection_classifier_scip reflection_classifier_core reflection_classifier_nodelets
+  CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs std_msgs message_runtime
+  DEPENDS EIGEN3)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
+
+# SCIP 2.0 codec, transport, emulator world and physics: ROS-free.
+add_library(reflection_classifier_scip
+  src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/world.cpp
+  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp)
+target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
+
+# The algorithms: ROS-free (Eigen, PCL, OpenCV).
+add_library(reflection_classifier_core
+  src/core/labels.cpp src/core/prefilter.cpp)
+target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
+
+# Thin nodelets: parameters, topics, tf, diagnostics.
+add_library(reflection_classifier_nodelets
+  src/nodelets/conversions.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp)
+target_link_libraries(reflection_classifier_nodelets
+  reflection_classifier_core reflection_classifier_scip ${catkin_LIBRARIES})
+add_dependencies(reflection_classifier_nodelets
+  ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
+
+foreach(node scip_emulator urg_driver prefilter)
+  add_executable(${node} src/tools/${node}_node.cpp)
+  target_link_libraries(${node} ${catkin_LIBRARIES})
+endforeach()
+
+install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_nodelets
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS scip_emulator urg_driver prefilter
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(bench_scip_decode bench/bench_scip_decode.cpp)
+  target_link_libraries(bench_scip_decode reflection_classifier_scip benchmark::benchmark)
+  add_executable(bench_prefilter bench/bench_prefilter.cpp)
+  target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_scip
+    benchmark::benchmark)
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  catkin_add_gtest(test_scip_codec test/unit/test_scip_codec.cpp)
+  target_link_libraries(test_scip_codec reflection_classifier_scip)
+  catkin_add_gtest(test_world test/unit/test_world.cpp)
+  target_link_libraries(test_world reflection_classifier_scip)
+  catkin_add_gtest(test_scanner_model test/unit/test_scanner_model.cpp
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(test_scanner_model reflection_classifier_scip)
+  catkin_add_gtest(test_emulator test/unit/test_emulator.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(test_emulator reflection_classifier_scip)
+  catkin_add_gtest(test_prefilter test/unit/test_prefilter.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(test_prefilter reflection_classifier_core reflection_classifier_scip)
+  catkin_add_gtest(test_conversions test/unit/test_conversions.cpp)
+  target_link_libraries(test_conversions reflection_classifier_nodelets)
+  add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
+
+  add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
+  target_link_libraries(test_driver_emulator ${catkin_LIBRARIES})
+  add_dependencies(test_driver_emulator ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_prefilter_chain test/ros/prefilter_chain.test test/ros/test_prefilter_chain.cpp)
+  target_link_libraries(test_prefilter_chain ${catkin_LIBRARIES})
+  add_dependencies(test_prefilter_chain ${PROJECT_NAME}_generate_messages_cpp)
+endif()

@@ -1,0 +1,89 @@
+// A SCIP 2.0 server that answers like a UTM-30LX-EW, serving scans of a ScannerModel in
+// (scaled) real time, with fault injection for tests. ROS-free; the nodelet publishes the truth.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+
+#include "reflection_classifier/scip/scanner_model.h"
+#include "reflection_classifier/scip/tcp.h"
+
+namespace reflection_classifier {
+namespace scip {
+
+struct FaultInjection {
+  int drop_after_scans = 0;     // close the connection after this many scans (0 = never)
+  int corrupt_every_lines = 0;  // break the checksum of every K-th data line (0 = never)
+  int garbage_every_scans = 0;  // send garbage instead of every G-th scan (0 = never)
+  int reply_delay_ms = 0;       // delay before every reply
+};
+
+struct EmulatorOptions {
+  std::string host = "127.0.0.1";
+  int port = 10940;
+  double rate = 1.0;  // simulation seconds per wall second
+  uint32_t clock_offset_ms = 0;
+  std::string serial = "H0000001";
+  FaultInjection faults;
+};
+
+struct EmulatorStatistics {
+  uint64_t sessions = 0;
+  uint64_t scans_served = 0;
+  uint64_t commands = 0;
+  uint64_t rejected_commands = 0;
+};
+
+class ScipEmulator {
+ public:
+  // Called from the session thread for every scan sent; the scan holds only the served steps.
+  using ScanObserver = std::function<void(const SimulatedScan&, const DataRequest&)>;
+
+  ScipEmulator(std::shared_ptr<const ScannerModel> model, EmulatorOptions options);
+  ~ScipEmulator();
+
+  bool start(std::string& error);
+  void stop();
+  void setObserver(ScanObserver observer);
+  void setFaults(const FaultInjection& faults);
+
+  double simTime() const;
+  uint32_t sensorClockMs() const;
+  int port() const { return listener_.port(); }
+  EmulatorStatistics statistics() const;
+
+  // The reply to one command line (without its LF) when not streaming; exposed for tests.
+  std::string reply(const std::string& line);
+
+ private:
+  struct Session;
+  void acceptLoop();
+  void serve(TcpConnection& connection);
+  std::string handle(const std::string& line, Session& session);
+  std::string scanReply(const DataRequest& request, int remaining, uint64_t index);
+  void applyFaults(std::string& bytes, int every, Session& session) const;
+
+  std::shared_ptr<const ScannerModel> model_;
+  EmulatorOptions options_;
+  TcpListener listener_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  std::chrono::steady_clock::time_point start_;
+  mutable std::mutex mutex_;  // guards observer_, options_.faults, stats_
+  ScanObserver observer_;
+  EmulatorStatistics stats_;
+  bool laser_on_ = false;
+  bool time_adjust_ = false;
+};
+
+// Cuts a full scan to the request's steps; cluster > 1 keeps the step whose first echo is nearest.
+void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_step,
+                 SimulatedScan& served);
+
+}  // namespace scip
+}  // namespace reflection_classifier

@@ -1,0 +1,105 @@
+// The UTM-30LX-EW as the emulator shows it: ray tracing a World with the material physics of
+// DESIGN.md section 7, multi-echo, mixed pixels, noise, and the truth label of every return.
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "reflection_classifier/geometry.h"
+#include "reflection_classifier/scip/protocol.h"
+#include "reflection_classifier/scip/world.h"
+
+namespace reflection_classifier {
+namespace scip {
+
+// Device constants reported by PP.
+struct ScannerSpec {
+  int min_step = 0;      // AMIN
+  int max_step = 1080;   // AMAX
+  int front_step = 540;  // AFRT
+  int resolution = 1440;
+  int min_range_mm = 23;
+  int max_range_mm = 60000;
+  int rpm = 2400;
+  double scanPeriod() const { return 60.0 / rpm; }
+  double stepAngle(int step) const { return (step - front_step) * 2.0 * M_PI / resolution; }
+};
+
+// Distance codes below min_range_mm are errors; the UTM reports "no object" as 1.
+constexpr uint32_t kNoObjectCode = 1;
+
+struct SimulatedScan {
+  uint64_t index = 0;
+  double time = 0.0;  // simulation seconds
+  Pose2D base_pose;   // base_link in map
+  Pose2D sensor_pose;
+  EchoRecord record;            // what goes over the wire, all steps
+  std::vector<uint8_t> labels;  // truth per return, beam-major like record.distance_mm
+};
+
+class ScannerModel {
+ public:
+  ScannerModel(World world, uint32_t seed, ScannerSpec spec = ScannerSpec());
+
+  // Scan number `index` at the trajectory pose of its time. Deterministic in (seed, index).
+  void scan(uint64_t index, SimulatedScan& out) const;
+  // A scan from an explicit sensor pose, with its own noise seed.
+  void scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed, SimulatedScan& out) const;
+
+  Pose2D basePoseAt(double time) const;
+  Pose2D sensorPoseOf(const Pose2D& base_pose) const;
+  const World& world() const { return world_; }
+  const ScannerSpec& spec() const { return spec_; }
+
+ private:
+  struct Hit;
+  // A trajectory piece: a straight drive or a turn in place.
+  struct Piece {
+    Eigen::Vector2d from;
+    Eigen::Vector2d to;
+    double yaw_from;
+    double yaw_to;
+    double duration;
+  };
+  static std::vector<Piece> buildPieces(const Trajectory& trajectory);
+  struct Candidate {
+    double range;
+    double intensity;
+    uint8_t label;
+  };
+  bool firstHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, int skip,
+                Hit& hit) const;
+  void trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double path,
+             double energy, uint8_t inherited, int skip, int depth, std::mt19937& rng,
+             std::vector<Candidate>& out) const;
+  double diffuseIntensity(double reflectance, double exponent, double cos_theta,
+                          double range) const;
+
+  World world_;
+  uint32_t seed_;
+  ScannerSpec spec_;
+  std::vector<Piece> pieces_;
+  std::vector<double> leg_start_time_;
+  double cycle_time_ = 0.0;
+};
+
+// Odometry with drift: integrates the true motion increments with scale and heading errors.
+class OdometryModel {
+ public:
+  explicit OdometryModel(uint32_t seed, double translation_noise = 0.02,
+                         double rotation_noise = 0.02);
+  // Feed consecutive true poses; returns the odometry pose (starts at the first true pose).
+  Pose2D update(const Pose2D& truth);
+
+ private:
+  std::mt19937 rng_;
+  double translation_noise_;
+  double rotation_noise_;
+  bool initialised_ = false;
+  Pose2D last_truth_;
+  Pose2D odom_;
+};
+
+}  // namespace scip
+}  // namespace reflection_classifier

@@ -1,0 +1,80 @@
+// Emulator worlds (DESIGN.md section 6): straight segments with materials, the laser mount and a
+// trajectory. Loading validates every key and value and names file and line on error.
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace reflection_classifier {
+namespace scip {
+
+enum class MaterialKind { kDiffuse, kMetal, kMirror, kTransparent };
+
+// How a surface answers a laser pulse (DESIGN.md section 7). Intensities follow
+// I = I_ref * reflectance * cos^n(theta) / s^2.
+struct Material {
+  MaterialKind kind = MaterialKind::kDiffuse;
+  double reflectance = 1.0;     // k of the direct (diffuse or specular) return
+  double phong_exponent = 2.0;  // n
+  // Metal, mirror, glass: share of energy passed on along the reflected or transmitted ray.
+  double pass_on = 0.0;
+  // Chance of the weak surface return that precedes a reflected or transmitted path.
+  double surface_return_probability = 0.0;
+  // Metal and glass: reflectance of that weak return. Mirror: its mean ratio to the reflected
+  // return (glass front over a metal back returns about as much as the path it reflects).
+  double surface_return_factor = 0.0;
+  // Transparent: beyond this angle of incidence (degrees) the surface reflects like a mirror.
+  double grazing_angle_deg = 90.0;
+};
+
+const std::map<std::string, Material>& builtinMaterials();
+const char* materialKindName(MaterialKind kind);
+
+struct Segment {
+  Eigen::Vector2d from;
+  Eigen::Vector2d to;
+  std::string material_name;
+  Material material;
+};
+
+struct Waypoint {
+  Eigen::Vector2d position;
+  bool has_yaw = false;
+  double yaw = 0.0;
+};
+
+struct Trajectory {
+  double speed = 0.4;  // m/s
+  bool loop = false;   // after the last waypoint drive back to the first and repeat
+  std::vector<Waypoint> waypoints;
+};
+
+struct SensorMount {
+  double x = 0.0;
+  double y = 0.0;
+  double yaw = 0.0;
+};
+
+struct World {
+  std::string name;
+  std::string source;  // file it was loaded from
+  std::vector<Segment> segments;
+  SensorMount sensor;
+  Trajectory trajectory;
+  uint32_t seed = 1;
+};
+
+class WorldError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws WorldError "FILE:LINE: reason" on unknown keys, bad values or unknown materials.
+World loadWorld(const std::string& path);
+World parseWorld(const std::string& yaml_text, const std::string& source_name);
+
+}  // namespace scip
+}  // namespace reflection_classifier

@@ -1,0 +1,14 @@
+<library path="lib/libreflection_classifier_nodelets">
+  <class name="reflection_classifier/ScipEmulator" type="reflection_classifier::ScipEmulatorNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>SCIP 2.0 server ray-tracing a world with material physics; publishes ground truth.</description>
+  </class>
+  <class name="reflection_classifier/UrgDriver" type="reflection_classifier::UrgDriverNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>SCIP 2.0 driver for the Hokuyo UTM-30LX-EW: multi-echo distance and intensity.</description>
+  </class>
+  <class name="reflection_classifier/PreFilter" type="reflection_classifier::PreFilterNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Mirror Detector: per-scan reflective surface detection from the echoes.</description>
+  </class>
+</library>

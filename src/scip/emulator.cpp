@@ -1,0 +1,307 @@
+#include "reflection_classifier/scip/emulator.h"
+
+#include <cmath>
+#include <cstdio>
+
+#include "reflection_classifier/scip/codec.h"
+
+namespace reflection_classifier {
+namespace scip {
+
+struct ScipEmulator::Session {
+  bool streaming = false;
+  DataRequest request;
+  uint64_t next_index = 0;  // next scan index eligible for sending
+  int sent_in_request = 0;
+  int scans_in_session = 0;
+  uint64_t data_lines = 0;
+};
+
+void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_step,
+                 SimulatedScan& served) {
+  served.index = full.index;
+  served.time = full.time;
+  served.base_pose = full.base_pose;
+  served.sensor_pose = full.sensor_pose;
+  EchoRecord& out = served.record;
+  out.clear();
+  out.timestamp_ms = full.record.timestamp_ms;
+  served.labels.clear();
+  const EchoRecord& in = full.record;
+  for (int first = request.start; first <= request.end; first += request.cluster) {
+    const int last = std::min(first + request.cluster - 1, request.end);
+    int chosen = first;
+    for (int step = first; step <= last; ++step) {
+      const uint32_t d = in.distance_mm[in.offsets[step - min_step]];
+      const uint32_t best = in.distance_mm[in.offsets[chosen - min_step]];
+      if (d >= 23 && (best < 23 || d < best)) chosen = step;
+    }
+    out.offsets.push_back(static_cast<uint32_t>(out.distance_mm.size()));
+    const size_t begin = in.offsets[chosen - min_step];
+    const size_t end = in.offsets[chosen - min_step + 1];
+    const size_t echoes = request.multiEcho() ? end - begin : 1;
+    for (size_t k = begin; k < begin + echoes; ++k) {
+      out.distance_mm.push_back(in.distance_mm[k]);
+      out.intensity.push_back(in.intensity[k]);
+      served.labels.push_back(full.labels[k]);
+    }
+  }
+  out.offsets.push_back(static_cast<uint32_t>(out.distance_mm.size()));
+}
+
+ScipEmulator::ScipEmulator(std::shared_ptr<const ScannerModel> model, EmulatorOptions options)
+    : model_(std::move(model)), options_(std::move(options)) {
+  start_ = std::chrono::steady_clock::now();
+}
+
+ScipEmulator::~ScipEmulator() { stop(); }
+
+bool ScipEmulator::start(std::string& error) {
+  if (!listener_.listen(options_.host, options_.port, error)) return false;
+  start_ = std::chrono::steady_clock::now();
+  running_ = true;
+  thread_ = std::thread([this] { acceptLoop(); });
+  return true;
+}
+
+void ScipEmulator::stop() {
+  running_ = false;
+  if (thread_.joinable()) thread_.join();
+  listener_.close();
+}
+
+void ScipEmulator::setObserver(ScanObserver observer) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  observer_ = std::move(observer);
+}
+
+void ScipEmulator::setFaults(const FaultInjection& faults) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  options_.faults = faults;
+}
+
+EmulatorStatistics ScipEmulator::statistics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+double ScipEmulator::simTime() const {
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start_;
+  return elapsed.count() * options_.rate;
+}
+
+uint32_t ScipEmulator::sensorClockMs() const {
+  return (static_cast<uint32_t>(simTime() * 1000.0) + options_.clock_offset_ms) & 0xFFFFFF;
+}
+
+void ScipEmulator::acceptLoop() {
+  while (running_) {
+    std::unique_ptr<TcpConnection> connection = listener_.accept(100);
+    if (!connection) continue;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.sessions;
+    }
+    serve(*connection);
+    // A new client finds the device as after power-up.
+    laser_on_ = false;
+    time_adjust_ = false;
+  }
+}
+
+std::string ScipEmulator::scanReply(const DataRequest& request, int remaining, uint64_t index) {
+  SimulatedScan full;
+  model_->scan(index, full);
+  full.record.timestamp_ms =
+      (static_cast<uint32_t>(std::llround(full.time * 1000.0)) + options_.clock_offset_ms) &
+      0xFFFFFF;
+  SimulatedScan served;
+  selectSteps(full, request, model_->spec().min_step, served);
+  const char* status = request.continuous() ? status::kStreaming : status::kOk;
+  std::string bytes = formatDataReply(request, remaining, status, served.record);
+  ScanObserver observer;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    observer = observer_;
+    ++stats_.scans_served;
+  }
+  if (observer) observer(served, request);
+  return bytes;
+}
+
+void ScipEmulator::applyFaults(std::string& bytes, int every, Session& session) const {
+  if (every <= 0) return;
+  // Data lines follow echo, status and time stamp lines; each ends with its checksum.
+  size_t pos = 0;
+  int line = 0;
+  while (pos < bytes.size()) {
+    const size_t lf = bytes.find('\n', pos);
+    if (lf == std::string::npos) break;
+    if (line >= 3 && lf > pos + 1) {
+      if (++session.data_lines % static_cast<uint64_t>(every) == 0) bytes[lf - 1] ^= 0x01;
+    }
+    pos = lf + 1;
+    ++line;
+  }
+}
+
+std::string ScipEmulator::reply(const std::string& line) {
+  Session session;
+  return handle(line, session);
+}
+
+std::string ScipEmulator::handle(const std::string& line, Session& session) {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.commands;
+  }
+  const auto reject = [&](const char* code) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++stats_.rejected_commands;
+    return formatStatusReply(line, code);
+  };
+  if (line == "SCIP2.0") return formatStatusReply(line, status::kOk);
+  const Command command = splitCommand(line);
+  if (command.tag_too_long) return reject(status::kStringTooLong);
+  if (command.tag_invalid) return reject(status::kStringInvalid);
+  const ScannerSpec& spec = model_->spec();
+
+  if (command.name == "VV" || command.name == "PP" || command.name == "II") {
+    if (!command.arguments.empty()) return reject(status::kUndefinedCommand);
+    std::vector<std::string> body;
+    if (command.name == "VV") {
+      body = {formatParameterLine("VEND", "Hokuyo Automatic Co.,Ltd."),
+              formatParameterLine("PROD", "SOKUIKI Sensor TOP-URG UTM-30LX-EW"),
+              formatParameterLine("FIRM", "1.1.0(reflection_classifier emulator)"),
+              formatParameterLine("PROT", "SCIP 2.0"),
+              formatParameterLine("SERI", options_.serial)};
+    } else if (command.name == "PP") {
+      body = {formatParameterLine("MODL", "UTM-30LX-EW"),
+              formatParameterLine("DMIN", std::to_string(spec.min_range_mm)),
+              formatParameterLine("DMAX", std::to_string(spec.max_range_mm)),
+              formatParameterLine("ARES", std::to_string(spec.resolution)),
+              formatParameterLine("AMIN", std::to_string(spec.min_step)),
+              formatParameterLine("AMAX", std::to_string(spec.max_step)),
+              formatParameterLine("AFRT", std::to_string(spec.front_step)),
+              formatParameterLine("SCAN", std::to_string(spec.rpm))};
+    } else {
+      char clock[16];
+      std::snprintf(clock, sizeof(clock), "%06X", sensorClockMs());
+      body = {formatParameterLine("MODL", "UTM-30LX-EW"),
+              formatParameterLine("LASR", laser_on_ ? "ON" : "OFF"),
+              formatParameterLine("SCSP", "Initial(" + std::to_string(spec.rpm) + "[rpm])"),
+              formatParameterLine("MESM", "Measuring by Normal Mode"),
+              formatParameterLine("SBPS", "Ethernet 100 [Mbps]"),
+              formatParameterLine("TIME", clock),
+              formatParameterLine("STAT", "Sensor works well.")};
+    }
+    return formatStatusReply(line, status::kOk, body);
+  }
+  if (command.name == "BM") {
+    if (laser_on_) return reject(status::kLaserAlreadyOn);
+    laser_on_ = true;
+    return formatStatusReply(line, status::kOk);
+  }
+  if (command.name == "QT") {
+    session.streaming = false;
+    laser_on_ = false;
+    return formatStatusReply(line, status::kOk);
+  }
+  if (command.name == "RS") {
+    session.streaming = false;
+    laser_on_ = false;
+    time_adjust_ = false;
+    return formatStatusReply(line, status::kOk);
+  }
+  if (command.name == "TM") {
+    if (command.arguments == "0") {
+      if (time_adjust_) return reject(status::kTimeAlreadyAdjusting);
+      time_adjust_ = true;
+      return formatStatusReply(line, status::kOk);
+    }
+    if (command.arguments == "1") {
+      if (!time_adjust_) return reject(status::kTimeRequestOutsideAdjust);
+      return formatStatusReply(line, status::kOk, {withChecksum(encode(sensorClockMs(), 4))});
+    }
+    if (command.arguments == "2") {
+      if (!time_adjust_) return reject(status::kTimeNotAdjusting);
+      time_adjust_ = false;
+      return formatStatusReply(line, status::kOk);
+    }
+    return reject(status::kTimeInvalidCode);
+  }
+  if (isDataCommand(command.name)) {
+    DataRequest request;
+    std::string code;
+    if (!parseDataRequest(command, spec.max_step, request, code)) return reject(code.c_str());
+    if (!request.continuous()) {
+      if (!laser_on_) return reject(status::kLaserOff);
+      const uint64_t index = static_cast<uint64_t>(simTime() / spec.scanPeriod());
+      return scanReply(request, -1, index);
+    }
+    laser_on_ = true;
+    session.streaming = true;
+    session.request = request;
+    session.sent_in_request = 0;
+    session.next_index = static_cast<uint64_t>(simTime() / spec.scanPeriod()) + 1;
+    return formatStatusReply(line, status::kOk);
+  }
+  return reject(status::kUndefinedCommand);
+}
+
+void ScipEmulator::serve(TcpConnection& connection) {
+  Session session;
+  const double period = model_->spec().scanPeriod();
+  std::string line;
+  std::string error;
+  while (running_ && connection.isOpen()) {
+    int timeout_ms = 100;
+    if (session.streaming) {
+      // Scan k is complete at simulation time (k + 1) * period.
+      const double due = (session.next_index + 1) * period;
+      timeout_ms = std::max(0, static_cast<int>((due - simTime()) / options_.rate * 1000.0));
+      timeout_ms = std::min(timeout_ms, 100);
+    }
+    if (connection.readLine(line, timeout_ms, error)) {
+      FaultInjection faults;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        faults = options_.faults;
+      }
+      std::string bytes = handle(line, session);
+      if (faults.reply_delay_ms > 0)
+        std::this_thread::sleep_for(std::chrono::milliseconds(faults.reply_delay_ms));
+      if (!connection.send(bytes, error)) return;
+      continue;
+    }
+    if (error.find("timed out") == std::string::npos) return;  // closed or failed
+    if (!session.streaming || simTime() < (session.next_index + 1) * period) continue;
+
+    const uint64_t index = session.next_index;
+    session.next_index += 1 + session.request.interval;
+    const DataRequest& request = session.request;
+    ++session.sent_in_request;
+    const int remaining = request.count == 0 ? 0 : request.count - session.sent_in_request;
+    std::string bytes = scanReply(request, remaining, index);
+    FaultInjection faults;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      faults = options_.faults;
+    }
+    ++session.scans_in_session;
+    if (faults.garbage_every_scans > 0 && session.scans_in_session % faults.garbage_every_scans == 0)
+      bytes = "\x01\x7f#garbage that is no SCIP reply\n\n";
+    applyFaults(bytes, faults.corrupt_every_lines, session);
+    if (faults.reply_delay_ms > 0)
+      std::this_thread::sleep_for(std::chrono::milliseconds(faults.reply_delay_ms));
+    if (!connection.send(bytes, error)) return;
+    if (request.count > 0 && remaining <= 0) session.streaming = false;
+    if (faults.drop_after_scans > 0 && session.scans_in_session >= faults.drop_after_scans) {
+      connection.close();
+      return;
+    }
+  }
+}
+
+}  // namespace scip
+}  // namespace reflection_classifier
