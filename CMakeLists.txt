@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 set(CATKIN_DEPS
-  roscpp nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
+  roscpp roslib nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
   visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater diagnostic_msgs
   dynamic_reconfigure pcl_conversions rosbag message_generation)
 find_package(catkin REQUIRED COMPONENTS ${CATKIN_DEPS})
@@ -35,7 +35,7 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 # SCIP 2.0 codec, transport, emulator world and physics: ROS-free.
 add_library(reflection_classifier_scip
   src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/world.cpp
-  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp)
+  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp src/scip/device.cpp)
 target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
 
 # The algorithms: ROS-free (Eigen, PCL, OpenCV).
@@ -53,8 +53,13 @@ target_link_libraries(reflection_classifier_nodelets
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-foreach(node scip_emulator urg_driver prefilter)
-  add_executable(${node} src/tools/${node}_node.cpp)
+foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter)
+  string(REPLACE ":" ";" parts ${pair})
+  list(GET parts 0 node)
+  list(GET parts 1 type)
+  add_executable(${node} src/tools/nodelet_node.cpp)
+  target_compile_definitions(${node} PRIVATE NODE_NAME="${node}"
+    NODELET_TYPE="reflection_classifier/${type}")
   target_link_libraries(${node} ${catkin_LIBRARIES})
 endforeach()
 
@@ -70,6 +75,7 @@ install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
+  add_definitions(-DWORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
   add_executable(bench_scip_decode bench/bench_scip_decode.cpp)
   target_link_libraries(bench_scip_decode reflection_classifier_scip benchmark::benchmark)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
@@ -79,23 +85,23 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
-  catkin_add_gtest(test_scip_codec test/unit/test_scip_codec.cpp)
-  target_link_libraries(test_scip_codec reflection_classifier_scip)
-  catkin_add_gtest(test_world test/unit/test_world.cpp)
-  target_link_libraries(test_world reflection_classifier_scip)
-  catkin_add_gtest(test_scanner_model test/unit/test_scanner_model.cpp
-    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  target_link_libraries(test_scanner_model reflection_classifier_scip)
-  catkin_add_gtest(test_emulator test/unit/test_emulator.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  target_link_libraries(test_emulator reflection_classifier_scip)
-  catkin_add_gtest(test_prefilter test/unit/test_prefilter.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  target_link_libraries(test_prefilter reflection_classifier_core reflection_classifier_scip)
-  catkin_add_gtest(test_conversions test/unit/test_conversions.cpp)
-  target_link_libraries(test_conversions reflection_classifier_nodelets)
+  add_definitions(-DWORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+  # Unit tests: plain gtest on the core, no roscore. Each links gtest_main.
+  function(rc_unit_test name)
+    catkin_add_gtest(${name} test/unit/${name}.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${name} ${ARGN} gtest_main)
+  endfunction()
+  rc_unit_test(test_scip_codec reflection_classifier_scip)
+  rc_unit_test(test_world reflection_classifier_scip)
+  rc_unit_test(test_scanner_model reflection_classifier_scip)
+  rc_unit_test(test_emulator reflection_classifier_scip)
+  rc_unit_test(test_prefilter reflection_classifier_core reflection_classifier_scip)
+  rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
-  target_link_libraries(test_driver_emulator ${catkin_LIBRARIES})
+  target_link_libraries(test_driver_emulator reflection_classifier_scip ${catkin_LIBRARIES})
+  add_rostest(test/ros/driver_emulator_node.test DEPENDENCIES test_driver_emulator)
   add_dependencies(test_driver_emulator ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_prefilter_chain test/ros/prefilter_chain.test test/ros/test_prefilter_chain.cpp)
   target_link_libraries(test_prefilter_chain ${catkin_LIBRARIES})

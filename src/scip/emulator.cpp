@@ -164,7 +164,7 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
   const Command command = splitCommand(line);
   if (command.tag_too_long) return reject(status::kStringTooLong);
   if (command.tag_invalid) return reject(status::kStringInvalid);
-  const ScannerSpec& spec = model_->spec();
+  const DeviceParameters& spec = model_->spec();
 
   if (command.name == "VV" || command.name == "PP" || command.name == "II") {
     if (!command.arguments.empty()) return reject(status::kUndefinedCommand);

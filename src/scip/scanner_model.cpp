@@ -72,7 +72,7 @@ struct ScannerModel::Hit {
   double cos_theta;
 };
 
-ScannerModel::ScannerModel(World world, uint32_t seed, ScannerSpec spec)
+ScannerModel::ScannerModel(World world, uint32_t seed, DeviceParameters spec)
     : world_(std::move(world)), seed_(seed), spec_(spec) {
   pieces_ = buildPieces(world_.trajectory);
   double time = 0.0;

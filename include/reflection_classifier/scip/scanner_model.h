@@ -7,27 +7,12 @@
 #include <vector>
 
 #include "reflection_classifier/geometry.h"
+#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/scip/protocol.h"
 #include "reflection_classifier/scip/world.h"
 
 namespace reflection_classifier {
 namespace scip {
-
-// Device constants reported by PP.
-struct ScannerSpec {
-  int min_step = 0;      // AMIN
-  int max_step = 1080;   // AMAX
-  int front_step = 540;  // AFRT
-  int resolution = 1440;
-  int min_range_mm = 23;
-  int max_range_mm = 60000;
-  int rpm = 2400;
-  double scanPeriod() const { return 60.0 / rpm; }
-  double stepAngle(int step) const { return (step - front_step) * 2.0 * M_PI / resolution; }
-};
-
-// Distance codes below min_range_mm are errors; the UTM reports "no object" as 1.
-constexpr uint32_t kNoObjectCode = 1;
 
 struct SimulatedScan {
   uint64_t index = 0;
@@ -40,7 +25,7 @@ struct SimulatedScan {
 
 class ScannerModel {
  public:
-  ScannerModel(World world, uint32_t seed, ScannerSpec spec = ScannerSpec());
+  ScannerModel(World world, uint32_t seed, DeviceParameters spec = DeviceParameters());
 
   // Scan number `index` at the trajectory pose of its time. Deterministic in (seed, index).
   void scan(uint64_t index, SimulatedScan& out) const;
@@ -50,7 +35,7 @@ class ScannerModel {
   Pose2D basePoseAt(double time) const;
   Pose2D sensorPoseOf(const Pose2D& base_pose) const;
   const World& world() const { return world_; }
-  const ScannerSpec& spec() const { return spec_; }
+  const DeviceParameters& spec() const { return spec_; }
 
  private:
   struct Hit;
@@ -78,7 +63,7 @@ class ScannerModel {
 
   World world_;
   uint32_t seed_;
-  ScannerSpec spec_;
+  DeviceParameters spec_;
   std::vector<Piece> pieces_;
   std::vector<double> leg_start_time_;
   double cycle_time_ = 0.0;

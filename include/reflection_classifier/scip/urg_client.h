@@ -9,26 +9,12 @@
 #include <memory>
 #include <string>
 
+#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/scip/protocol.h"
 #include "reflection_classifier/scip/tcp.h"
 
 namespace reflection_classifier {
 namespace scip {
-
-// What PP reports, with the UTM-30LX-EW's values as defaults.
-struct DeviceParameters {
-  std::string model = "UTM-30LX-EW";
-  int min_range_mm = 23;
-  int max_range_mm = 60000;
-  int resolution = 1440;
-  int min_step = 0;
-  int max_step = 1080;
-  int front_step = 540;
-  int rpm = 2400;
-
-  double stepAngle(int step) const { return (step - front_step) * 2.0 * M_PI / resolution; }
-  double scanPeriod() const { return 60.0 / rpm; }
-};
 
 // Fills `parameters` from a PP key/value map; false with `error` on a missing or bad value.
 bool toDeviceParameters(const std::map<std::string, std::string>& pp, DeviceParameters& parameters,

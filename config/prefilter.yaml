@@ -1,0 +1,27 @@
+# PreFilter (Mirror Detector) parameters. Every key is also a dynamic_reconfigure parameter
+# (cfg/PreFilter.cfg), so it can be tuned live with rqt_reconfigure. Defaults: Koch et al. 2016.
+
+# Frame in which the sensor pose of each scan is looked up (ClassifiedScan.fixed_frame).
+fixed_frame: map
+# Last minus first echo of a beam (m) above which the first echo marks a reflective surface.
+# Range 0.005 .. 5.0.
+echo_difference: 0.05
+# A return with no neighbour within this distance (m; grows with beam distance and range) is
+# NOISE. Range 0.005 .. 1.0.
+sparse_threshold: 0.05
+# Beams searched on each side for such a neighbour. Range 1 .. 10.
+sparse_window: 3
+# RANSAC line inlier distance (m). Range 0.005 .. 1.0.
+ransac_threshold: 0.04
+# RANSAC iterations per line. Range 1 .. 100000.
+ransac_iterations: 100
+# Candidate points needed to attempt a line fit. Range 2 .. 10000.
+ransac_min_points: 20
+# Inliers a surface segment needs to count. Range 2 .. 10000.
+min_surface_points: 40
+# Half width (m) of the band around a surface inside which a return is "on" it. Range 0.005 .. 1.0.
+surface_band: 0.05
+# Gap along a fitted line (m) that splits it into two surfaces. Range 0.01 .. 10.0.
+segment_gap: 0.25
+# Surfaces fitted per scan at most. Range 0 .. 100.
+max_surfaces: 8

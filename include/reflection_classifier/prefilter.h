@@ -1,0 +1,86 @@
+// The Mirror Detector's per-scan stage (Koch et al. 2016, section 3): isolated returns, echo
+// differences, RANSAC surfaces and in-front / on / behind labels. ROS-free; PCL stays in the .cpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/scan.h"
+
+namespace reflection_classifier {
+
+struct PreFilterOptions {
+  double echo_difference = 0.05;  // m: last minus first echo that marks a reflective surface
+  double sparse_threshold = 0.05;  // m: a return without a neighbour this close is NOISE
+  int sparse_window = 3;           // beams on each side searched for a neighbour
+  double ransac_threshold = 0.04;  // m: inlier distance of the line model
+  int ransac_iterations = 100;
+  int ransac_min_points = 20;      // candidates needed to attempt a fit
+  int min_surface_points = 40;     // inliers a surface segment needs
+  double surface_band = 0.05;      // m: epsilon band around the surface line ("on")
+  double segment_gap = 0.25;       // m: a gap this wide along a line splits it in two
+  int max_surfaces = 8;
+};
+
+// Fills `error` and returns false for values outside their documented ranges.
+bool validate(const PreFilterOptions& options, std::string& error);
+
+// A straight surface in the sensor frame: points p with normal.dot(p) == offset between the
+// end points, `start` at the smaller beam angle.
+struct SurfaceLine {
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
+  double offset = 0.0;
+  int inliers = 0;
+  // Final labels for returns on and behind it; REFLECTIVE/AFFECTED when the type is unknown.
+  uint8_t on_label = kReflective;
+  uint8_t behind_label = kAffected;
+};
+
+struct PreFilterResult {
+  std::vector<uint8_t> labels;  // one per return of the scan
+  std::vector<SurfaceLine> surfaces;
+  size_t candidates = 0;  // first echoes with an echo difference
+  size_t noise = 0;
+};
+
+// Step 1: Cartesian point of every return (NaN for unmeasured ones).
+void computePoints(const EchoScan& scan, std::vector<Eigen::Vector2f>& points);
+// Step 2: NaN returns and returns without a near neighbour become NOISE, others VALID.
+size_t markIsolated(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
+                    const PreFilterOptions& options, std::vector<uint8_t>& labels);
+// Step 3: indices of first echoes whose last echo lies more than echo_difference behind.
+void findCandidates(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                    const PreFilterOptions& options, std::vector<uint32_t>& candidates);
+// Step 4: RANSAC lines through the candidates, refined and split at gaps.
+std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
+                                     const std::vector<uint32_t>& candidates,
+                                     const PreFilterOptions& options);
+// Step 5: every measured return inside a surface's sector relabelled in front / on / behind.
+// A return already labelled by a nearer surface keeps the stronger verdict.
+void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& surfaces,
+                          double band, std::vector<uint8_t>& labels);
+
+class PreFilter {
+ public:
+  explicit PreFilter(const PreFilterOptions& options = PreFilterOptions()) : options_(options) {}
+  void setOptions(const PreFilterOptions& options) { options_ = options; }
+  const PreFilterOptions& options() const { return options_; }
+
+  // Surfaces whose material is known (from the post-filter), in this scan's sensor frame.
+  void setKnownSurfaces(std::vector<SurfaceLine> surfaces) { known_ = std::move(surfaces); }
+
+  // Labels every return of `scan`. The scan must be consistent (see EchoScan).
+  void process(const EchoScan& scan, PreFilterResult& result);
+
+ private:
+  PreFilterOptions options_;
+  std::vector<SurfaceLine> known_;
+  std::vector<Eigen::Vector2f> points_;
+  std::vector<uint32_t> candidates_;
+};
+
+}  // namespace reflection_classifier

@@ -1,0 +1,35 @@
+// The only place where messages meet the ROS-free types (SCIP records, EchoScan, Pose2D).
+#pragma once
+
+#include <geometry_msgs/Pose.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+
+#include <string>
+
+#include "reflection_classifier/geometry.h"
+#include "reflection_classifier/scan.h"
+#include "reflection_classifier/scip/protocol.h"
+#include "reflection_classifier/scip/urg_client.h"
+
+namespace reflection_classifier {
+
+// Fills angles, limits, timing and ranges (m) of `out` from a SCIP record. "No object"
+// (code 1) becomes +inf, every other error code NaN. The header is left to the caller.
+void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameters& device,
+                     const scip::DataRequest& request, sensor_msgs::MultiEchoLaserScan& out);
+
+enum class EchoSelection { kFirst, kLast, kMostIntense };
+// One return per beam of a multi-echo scan; beams without echoes become +inf.
+void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
+                 sensor_msgs::LaserScan& out);
+
+// Flattens a message for the core. Returns false, naming the cause, when ranges and
+// intensities disagree in beam count or in echoes per beam, or the angles are unusable.
+bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
+                       std::string& error);
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose);
+Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
+
+}  // namespace reflection_classifier

@@ -1,0 +1,37 @@
+# Shared by scripts/demo.sh and scripts/test.sh: Debian packages, workspace, build.
+# Debian's ROS 1 lives in /usr; a pyenv or venv Python first on PATH lacks catkin_pkg and rospy.
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+WS=${RC_WORKSPACE:-$REPO/.ws}
+
+PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-message-generation
+  ros-message-runtime libnodeletlib-dev libnodeletlib-tools libtf2-ros-dev libtf2-geometry-msgs-dev
+  libtf2-eigen-dev libpcl-dev libpcl-conversions-dev libpcl-msgs-dev libopencv-dev liburdfdom-dev
+  python3-rostest libdiagnostic-updater-dev python3-dynamic-reconfigure
+  libdynamic-reconfigure-config-init-mutex-dev librosbag-dev python3-rosbag libbenchmark-dev
+  libgtest-dev googletest libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
+  libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash"
+
+install_packages() {
+  local missing=""
+  for p in $PACKAGES; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+  done
+  if [ -n "$missing" ]; then
+    echo "== installing:$missing"
+    local sudo=""
+    [ "$(id -u)" -ne 0 ] && sudo=sudo
+    $sudo apt-get update
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y --no-install-recommends $missing
+  fi
+}
+
+build_workspace() {
+  mkdir -p "$WS/src"
+  ln -sfn "$REPO" "$WS/src/reflection_classifier"
+  echo "== building in $WS"
+  (cd "$WS" && catkin_make -DCMAKE_BUILD_TYPE=Release -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+     -j"$(nproc)" "$@")
+  # shellcheck disable=SC1091
+  source "$WS/devel/setup.bash"
+}

@@ -1,0 +1,125 @@
+#include "reflection_classifier/ros/conversions.h"
+
+#include <cmath>
+#include <limits>
+
+namespace reflection_classifier {
+
+void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameters& device,
+                     const scip::DataRequest& request, sensor_msgs::MultiEchoLaserScan& out) {
+  const double step = 2.0 * M_PI / device.resolution;
+  // A cluster of steps is reported at its centre.
+  out.angle_min = device.stepAngle(request.start) + 0.5 * (request.cluster - 1) * step;
+  out.angle_increment = request.cluster * step;
+  out.angle_max = out.angle_min + out.angle_increment * (record.steps() > 0 ? record.steps() - 1 : 0);
+  out.time_increment = request.cluster * device.scanPeriod() / device.resolution;
+  out.scan_time = device.scanPeriod() * (request.interval + 1);
+  out.range_min = device.min_range_mm / 1000.0;
+  out.range_max = device.max_range_mm / 1000.0;
+
+  const size_t steps = record.steps();
+  const bool with_intensity = !record.intensity.empty();
+  out.ranges.resize(steps);
+  out.intensities.resize(with_intensity ? steps : 0);
+  for (size_t i = 0; i < steps; ++i) {
+    const uint32_t begin = record.offsets[i];
+    const uint32_t end = record.offsets[i + 1];
+    std::vector<float>& ranges = out.ranges[i].echoes;
+    ranges.resize(end - begin);
+    for (uint32_t k = begin; k < end; ++k) {
+      ranges[k - begin] = scip::rangeOf(record.distance_mm[k], device);
+    }
+    if (with_intensity) {
+      std::vector<float>& intensities = out.intensities[i].echoes;
+      intensities.assign(record.intensity.begin() + begin, record.intensity.begin() + end);
+    }
+  }
+}
+
+void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
+                 sensor_msgs::LaserScan& out) {
+  out.header = in.header;
+  out.angle_min = in.angle_min;
+  out.angle_max = in.angle_max;
+  out.angle_increment = in.angle_increment;
+  out.time_increment = in.time_increment;
+  out.scan_time = in.scan_time;
+  out.range_min = in.range_min;
+  out.range_max = in.range_max;
+  const size_t beams = in.ranges.size();
+  const bool with_intensity = in.intensities.size() == beams;
+  out.ranges.assign(beams, std::numeric_limits<float>::infinity());
+  out.intensities.assign(with_intensity ? beams : 0, 0.0f);
+  for (size_t i = 0; i < beams; ++i) {
+    const std::vector<float>& echoes = in.ranges[i].echoes;
+    if (echoes.empty()) continue;
+    const bool echo_intensities = with_intensity && in.intensities[i].echoes.size() == echoes.size();
+    size_t chosen = 0;
+    if (selection == EchoSelection::kLast) {
+      chosen = echoes.size() - 1;
+    } else if (selection == EchoSelection::kMostIntense && echo_intensities) {
+      const std::vector<float>& intensities = in.intensities[i].echoes;
+      for (size_t k = 1; k < echoes.size(); ++k) {
+        if (intensities[k] > intensities[chosen]) chosen = k;
+      }
+    }
+    out.ranges[i] = echoes[chosen];
+    if (echo_intensities) out.intensities[i] = in.intensities[i].echoes[chosen];
+  }
+}
+
+bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
+                       std::string& error) {
+  out.clear();
+  if (!std::isfinite(in.angle_min) || !std::isfinite(in.angle_increment) ||
+      (in.angle_increment == 0.0f && in.ranges.size() > 1)) {
+    error = "angle_min or angle_increment is not a usable number";
+    return false;
+  }
+  const size_t beams = in.ranges.size();
+  const bool with_intensity = !in.intensities.empty();
+  if (with_intensity && in.intensities.size() != beams) {
+    error = "ranges has " + std::to_string(beams) + " beams but intensities " +
+            std::to_string(in.intensities.size());
+    return false;
+  }
+  out.angle_min = in.angle_min;
+  out.angle_increment = in.angle_increment;
+  out.range_min = std::isfinite(in.range_min) ? in.range_min : 0.0;
+  out.range_max = in.range_max > 0 ? in.range_max : std::numeric_limits<double>::infinity();
+  out.offsets.reserve(beams + 1);
+  for (size_t i = 0; i < beams; ++i) {
+    out.offsets.push_back(static_cast<uint32_t>(out.ranges.size()));
+    const std::vector<float>& echoes = in.ranges[i].echoes;
+    if (with_intensity) {
+      const std::vector<float>& intensities = in.intensities[i].echoes;
+      if (intensities.size() != echoes.size()) {
+        error = "beam " + std::to_string(i) + " has " + std::to_string(echoes.size()) +
+                " ranges but " + std::to_string(intensities.size()) + " intensities";
+        out.clear();
+        return false;
+      }
+      out.intensities.insert(out.intensities.end(), intensities.begin(), intensities.end());
+    }
+    out.ranges.insert(out.ranges.end(), echoes.begin(), echoes.end());
+  }
+  out.offsets.push_back(static_cast<uint32_t>(out.ranges.size()));
+  return true;
+}
+
+geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
+  geometry_msgs::Pose msg;
+  msg.position.x = pose.x;
+  msg.position.y = pose.y;
+  msg.orientation.z = std::sin(pose.yaw / 2.0);
+  msg.orientation.w = std::cos(pose.yaw / 2.0);
+  return msg;
+}
+
+Pose2D fromPoseMsg(const geometry_msgs::Pose& pose) {
+  const auto& q = pose.orientation;
+  const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+  return {pose.position.x, pose.position.y, yaw};
+}
+
+}  // namespace reflection_classifier

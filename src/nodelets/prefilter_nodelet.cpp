@@ -1,0 +1,315 @@
+// PreFilter: translates MultiEchoLaserScan to the core's EchoScan, runs the Mirror Detector and
+// publishes labels, the mapping scan, a labelled cloud and surface markers.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <dynamic_reconfigure/server.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <sensor_msgs/point_cloud2_iterator.h>
+#include <tf2/utils.h>
+#include <tf2_geometry_msgs/tf2_geometry_msgs.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <chrono>
+#include <mutex>
+
+#include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/PreFilterConfig.h"
+#include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/topics.h"
+
+namespace reflection_classifier {
+
+namespace {
+
+PreFilterOptions toOptions(const PreFilterConfig& c) {
+  PreFilterOptions o;
+  o.echo_difference = c.echo_difference;
+  o.sparse_threshold = c.sparse_threshold;
+  o.sparse_window = c.sparse_window;
+  o.ransac_threshold = c.ransac_threshold;
+  o.ransac_iterations = c.ransac_iterations;
+  o.ransac_min_points = c.ransac_min_points;
+  o.min_surface_points = c.min_surface_points;
+  o.surface_band = c.surface_band;
+  o.segment_gap = c.segment_gap;
+  o.max_surfaces = c.max_surfaces;
+  return o;
+}
+
+// Labels that keep their return in the mapping scan: real objects and the surfaces themselves.
+bool keepForMapping(uint8_t label) {
+  return label == kValid || label == kReflective || label == kMirror || label == kTransparent ||
+         label == kTransparentAffected;
+}
+
+}  // namespace
+
+class PreFilterNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    fixed_frame_ = pnh.param<std::string>("fixed_frame", "map");
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+
+    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PreFilterConfig>>(config_mutex_, pnh);
+    reconfigure_->setCallback([this](PreFilterConfig& config, uint32_t) {
+      const PreFilterOptions options = toOptions(config);
+      std::string error;
+      std::lock_guard<std::mutex> lock(filter_mutex_);
+      if (!validate(options, error)) {
+        NODELET_ERROR("PreFilter: rejected parameters: %s; keeping the previous ones", error.c_str());
+        return;
+      }
+      filter_.setOptions(options);
+    });
+
+    const ros::SubscriberStatusCallback connection = [this](const ros::SingleSubscriberPublisher&) {
+      updateSubscription();
+    };
+    classified_pub_ = nh.advertise<ClassifiedScan>(topics::kPreFilterClassified, 10, connection, connection);
+    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kPreFilterScan, 10, connection, connection);
+    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>(topics::kPreFilterCloud, 5, connection, connection);
+    markers_pub_ =
+        nh.advertise<visualization_msgs::MarkerArray>(topics::kPreFilterMarkers, 5, connection, connection);
+    surfaces_sub_ = nh.subscribe(topics::kPostFilterSurfaces, 1, &PreFilterNodelet::onSurfaces, this);
+
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+    diagnostics_->setHardwareID("none");
+    diagnostics_->add("Processing", this, &PreFilterNodelet::processingStatus);
+    rate_diagnostic_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
+        topics::kEchoes, *diagnostics_,
+        diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10));
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+      diagnostics_->update();
+    });
+  }
+
+  // Subscribes to the scanner only while someone listens to an output.
+  void updateSubscription() {
+    std::lock_guard<std::mutex> lock(connect_mutex_);
+    const bool wanted = classified_pub_.getNumSubscribers() + scan_pub_.getNumSubscribers() +
+                            cloud_pub_.getNumSubscribers() + markers_pub_.getNumSubscribers() > 0;
+    if (wanted && !echoes_sub_) {
+      echoes_sub_ = getNodeHandle().subscribe(topics::kEchoes, 10, &PreFilterNodelet::onScan, this);
+    } else if (!wanted && echoes_sub_) {
+      echoes_sub_.shutdown();
+    }
+  }
+
+  void onSurfaces(const ReflectiveSurfaceArray::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(filter_mutex_);
+    known_surfaces_ = msg;
+  }
+
+  // Typed surfaces of the post-filter, moved into the scan's frame at its stamp.
+  std::vector<SurfaceLine> knownSurfacesIn(const std::string& frame, const ros::Time& stamp) {
+    std::vector<SurfaceLine> lines;
+    if (!known_surfaces_ || known_surfaces_->surfaces.empty()) return lines;
+    geometry_msgs::TransformStamped transform;
+    try {
+      transform = tf_buffer_->lookupTransform(frame, known_surfaces_->header.frame_id, stamp);
+    } catch (const tf2::TransformException& e) {
+      ++known_without_pose_;
+      NODELET_WARN_THROTTLE(5.0, "PreFilter: known surfaces not used for scan at %.3f in '%s': %s",
+                            stamp.toSec(), frame.c_str(), e.what());
+      return lines;
+    }
+    for (const ReflectiveSurface& s : known_surfaces_->surfaces) {
+      if (s.material == ReflectiveSurface::UNKNOWN) continue;
+      geometry_msgs::Point a, b;
+      tf2::doTransform(s.start, a, transform);
+      tf2::doTransform(s.end, b, transform);
+      SurfaceLine line;
+      line.start = {a.x, a.y};
+      line.end = {b.x, b.y};
+      const Eigen::Vector2d direction = (line.end - line.start).normalized();
+      line.normal = {-direction.y(), direction.x()};
+      if (line.normal.dot(line.start) < 0) line.normal = -line.normal;
+      line.offset = line.normal.dot(line.start);
+      const bool transparent = s.material == ReflectiveSurface::GLASS;
+      line.on_label = transparent ? kTransparent : kMirror;
+      line.behind_label = transparent ? kTransparentAffected : kMirrorAffected;
+      lines.push_back(line);
+    }
+    return lines;
+  }
+
+  void onScan(const sensor_msgs::MultiEchoLaserScan::ConstPtr& msg) {
+    rate_diagnostic_->tick();
+    const auto started = std::chrono::steady_clock::now();
+    std::string error;
+    if (!fromMultiEchoScan(*msg, scan_, error)) {
+      std::lock_guard<std::mutex> lock(stats_mutex_);
+      ++rejected_;
+      last_rejection_ = error;
+      NODELET_WARN_THROTTLE(1.0, "PreFilter: dropped scan on '%s' frame '%s' stamp %.3f: %s",
+                            echoes_sub_.getTopic().c_str(), msg->header.frame_id.c_str(),
+                            msg->header.stamp.toSec(), error.c_str());
+      return;
+    }
+    auto classified = boost::make_shared<ClassifiedScan>();
+    {
+      std::lock_guard<std::mutex> lock(filter_mutex_);
+      filter_.setKnownSurfaces(knownSurfacesIn(msg->header.frame_id, msg->header.stamp));
+      filter_.process(scan_, result_);
+      classified->labels = result_.labels;
+    }
+    classified->header = msg->header;
+    classified->scan = *msg;
+    try {
+      const geometry_msgs::TransformStamped pose =
+          tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
+      classified->fixed_frame = fixed_frame_;
+      classified->sensor_pose.position.x = pose.transform.translation.x;
+      classified->sensor_pose.position.y = pose.transform.translation.y;
+      classified->sensor_pose.position.z = pose.transform.translation.z;
+      classified->sensor_pose.orientation = pose.transform.rotation;
+    } catch (const tf2::TransformException&) {
+      classified->sensor_pose.orientation.w = 1.0;  // no pose known: fixed_frame stays ""
+    }
+    classified_pub_.publish(boost::shared_ptr<const ClassifiedScan>(classified));
+    if (scan_pub_.getNumSubscribers() > 0) publishMappingScan(*msg, classified->labels);
+    if (cloud_pub_.getNumSubscribers() > 0) publishCloud(*msg, classified->labels);
+    if (markers_pub_.getNumSubscribers() > 0) publishMarkers(msg->header);
+
+    const double elapsed =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    ++processed_;
+    processing_ms_ = 0.95 * processing_ms_ + 0.05 * elapsed;
+    size_t reflective = 0;
+    for (uint8_t label : classified->labels) reflective += label != kValid && label != kNoise;
+    returns_ += classified->labels.size();
+    reflective_returns_ += reflective;
+  }
+
+  void publishMappingScan(const sensor_msgs::MultiEchoLaserScan& msg, const std::vector<uint8_t>& labels) {
+    auto out = boost::make_shared<sensor_msgs::LaserScan>();
+    toLaserScan(msg, EchoSelection::kFirst, *out);
+    for (size_t i = 0; i < scan_.beams(); ++i) {
+      float best = std::numeric_limits<float>::infinity();
+      float intensity = 0.0f;
+      for (uint32_t k = scan_.offsets[i]; k < scan_.offsets[i + 1]; ++k) {
+        if (scan_.measured(k) && keepForMapping(labels[k]) && scan_.ranges[k] < best) {
+          best = scan_.ranges[k];
+          intensity = scan_.hasIntensities() ? scan_.intensities[k] : 0.0f;
+        }
+      }
+      out->ranges[i] = best;
+      if (!out->intensities.empty()) out->intensities[i] = intensity;
+    }
+    scan_pub_.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(out));
+  }
+
+  void publishCloud(const sensor_msgs::MultiEchoLaserScan& msg, const std::vector<uint8_t>& labels) {
+    auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
+    cloud->header = msg.header;
+    sensor_msgs::PointCloud2Modifier modifier(*cloud);
+    modifier.setPointCloud2Fields(6, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
+                                  sensor_msgs::PointField::FLOAT32, "z", 1,
+                                  sensor_msgs::PointField::FLOAT32, "intensity", 1,
+                                  sensor_msgs::PointField::FLOAT32, "label", 1,
+                                  sensor_msgs::PointField::UINT8, "echo", 1,
+                                  sensor_msgs::PointField::UINT8);
+    size_t count = 0;
+    for (size_t k = 0; k < scan_.returns(); ++k) count += scan_.measured(k);
+    modifier.resize(count);
+    sensor_msgs::PointCloud2Iterator<float> x(*cloud, "x"), y(*cloud, "y"), z(*cloud, "z"),
+        intensity(*cloud, "intensity");
+    sensor_msgs::PointCloud2Iterator<uint8_t> label(*cloud, "label"), echo(*cloud, "echo");
+    for (size_t i = 0; i < scan_.beams(); ++i) {
+      const double a = scan_.angle(i);
+      for (uint32_t k = scan_.offsets[i]; k < scan_.offsets[i + 1]; ++k) {
+        if (!scan_.measured(k)) continue;
+        *x = scan_.ranges[k] * std::cos(a);
+        *y = scan_.ranges[k] * std::sin(a);
+        *z = 0.0f;
+        *intensity = scan_.hasIntensities() ? scan_.intensities[k] : 0.0f;
+        *label = labels[k];
+        *echo = static_cast<uint8_t>(k - scan_.offsets[i]);
+        ++x, ++y, ++z, ++intensity, ++label, ++echo;
+      }
+    }
+    cloud_pub_.publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(cloud));
+  }
+
+  void publishMarkers(const std_msgs::Header& header) {
+    auto markers = boost::make_shared<visualization_msgs::MarkerArray>();
+    visualization_msgs::Marker lines;
+    lines.header = header;
+    lines.ns = "prefilter_surfaces";
+    lines.type = visualization_msgs::Marker::LINE_LIST;
+    lines.action = visualization_msgs::Marker::ADD;
+    lines.pose.orientation.w = 1.0;
+    lines.scale.x = 0.04;
+    lines.color.r = 1.0;
+    lines.color.g = 0.6;
+    lines.color.a = 1.0;
+    lines.lifetime = ros::Duration(0.5);
+    for (const SurfaceLine& s : result_.surfaces) {
+      geometry_msgs::Point a, b;
+      a.x = s.start.x();
+      a.y = s.start.y();
+      b.x = s.end.x();
+      b.y = s.end.y();
+      lines.points.push_back(a);
+      lines.points.push_back(b);
+    }
+    if (lines.points.empty()) lines.action = visualization_msgs::Marker::DELETE;
+    markers->markers.push_back(lines);
+    markers_pub_.publish(boost::shared_ptr<const visualization_msgs::MarkerArray>(markers));
+  }
+
+  void processingStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    status.summary(rejected_ > 0 ? diagnostic_msgs::DiagnosticStatus::WARN
+                                 : diagnostic_msgs::DiagnosticStatus::OK,
+                   rejected_ > 0 ? "rejected scans: " + last_rejection_ : "ok");
+    status.add("Scans processed", processed_);
+    status.add("Scans rejected", rejected_);
+    status.add("Last rejection", last_rejection_);
+    status.add("Processing time (ms, smoothed)", processing_ms_);
+    status.add("Reflective share", returns_ > 0 ? static_cast<double>(reflective_returns_) / returns_ : 0.0);
+    status.add("Known surfaces without pose", known_without_pose_);
+  }
+
+  std::mutex connect_mutex_;
+  boost::recursive_mutex config_mutex_;
+  std::mutex filter_mutex_;  // guards filter_, result_, known_surfaces_
+  std::mutex stats_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PreFilterConfig>> reconfigure_;
+  PreFilter filter_;
+  PreFilterResult result_;
+  EchoScan scan_;
+  ReflectiveSurfaceArray::ConstPtr known_surfaces_;
+  std::string fixed_frame_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Subscriber echoes_sub_, surfaces_sub_;
+  ros::Publisher classified_pub_, scan_pub_, cloud_pub_, markers_pub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> rate_diagnostic_;
+  double min_rate_ = 1.0;
+  double max_rate_ = 100.0;
+  ros::WallTimer diagnostics_timer_;
+  uint64_t processed_ = 0, rejected_ = 0, known_without_pose_ = 0;
+  uint64_t returns_ = 0, reflective_returns_ = 0;
+  double processing_ms_ = 0.0;
+  std::string last_rejection_;
+};
+
+}  // namespace reflection_classifier
+
+PLUGINLIB_EXPORT_CLASS(reflection_classifier::PreFilterNodelet, nodelet::Nodelet)

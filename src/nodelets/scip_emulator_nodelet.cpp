@@ -1,0 +1,208 @@
+// ScipEmulator: the SCIP 2.0 server of src/scip with the ground truth on ROS topics and tf.
+#include <geometry_msgs/PoseStamped.h>
+#include <geometry_msgs/TransformStamped.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/package.h>
+#include <ros/ros.h>
+#include <tf2_ros/static_transform_broadcaster.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include <memory>
+#include <mutex>
+
+#include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scip/emulator.h"
+
+namespace reflection_classifier {
+
+namespace {
+
+geometry_msgs::TransformStamped toTransform(const Pose2D& pose, const ros::Time& stamp,
+                                            const std::string& parent, const std::string& child) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  const geometry_msgs::Pose p = toPoseMsg(pose);
+  t.transform.translation.x = p.position.x;
+  t.transform.translation.y = p.position.y;
+  t.transform.rotation = p.orientation;
+  return t;
+}
+
+std_msgs::ColorRGBA materialColour(scip::MaterialKind kind) {
+  std_msgs::ColorRGBA c;
+  c.a = 1.0;
+  switch (kind) {
+    case scip::MaterialKind::kDiffuse:
+      c.r = c.g = c.b = 0.6;
+      break;
+    case scip::MaterialKind::kMetal:
+      c.r = 0.8, c.g = 0.8, c.b = 1.0;
+      break;
+    case scip::MaterialKind::kMirror:
+      c.b = 1.0;
+      break;
+    case scip::MaterialKind::kTransparent:
+      c.g = c.b = 1.0;
+      break;
+  }
+  return c;
+}
+
+}  // namespace
+
+class ScipEmulatorNodelet : public nodelet::Nodelet {
+ public:
+  ~ScipEmulatorNodelet() override {
+    if (emulator_) emulator_->stop();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    const std::string world_path = pnh.param<std::string>(
+        "world", ros::package::getPath("reflection_classifier") + "/worlds/experiment1.yaml");
+    scip::World world;
+    try {
+      world = scip::loadWorld(world_path);
+    } catch (const scip::WorldError& e) {
+      NODELET_FATAL("ScipEmulator: bad world file: %s", e.what());
+      return;
+    }
+    const int seed = pnh.param("seed", static_cast<int>(world.seed));
+    scip::EmulatorOptions options;
+    options.host = pnh.param<std::string>("host", "127.0.0.1");
+    options.port = pnh.param("port", 10940);
+    options.rate = pnh.param("rate", 1.0);
+    options.clock_offset_ms = static_cast<uint32_t>(pnh.param("clock_offset_ms", 0));
+    options.faults.drop_after_scans = pnh.param("drop_after_scans", 0);
+    options.faults.corrupt_every_lines = pnh.param("corrupt_every_lines", 0);
+    options.faults.garbage_every_scans = pnh.param("garbage_every_scans", 0);
+    options.faults.reply_delay_ms = pnh.param("reply_delay_ms", 0);
+    if (options.rate <= 0.0 || options.port < 0 || options.port > 65535) {
+      NODELET_FATAL("ScipEmulator: rate must be > 0 and port in [0, 65535] (rate %.3f, port %d)",
+                    options.rate, options.port);
+      return;
+    }
+    map_frame_ = pnh.param<std::string>("map_frame", "map");
+    odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
+    base_frame_ = pnh.param<std::string>("base_frame", "base_link");
+    laser_frame_ = pnh.param<std::string>("frame_id", "laser");
+    publish_truth_tf_ = pnh.param("publish_truth_tf", false);
+    publish_odom_tf_ = pnh.param("publish_odom_tf", true);
+    odometry_ = std::make_unique<scip::OdometryModel>(
+        seed + 1, pnh.param("odom_translation_noise", 0.02), pnh.param("odom_rotation_noise", 0.02));
+
+    model_ = std::make_shared<scip::ScannerModel>(world, static_cast<uint32_t>(seed));
+    device_ = model_->spec();
+
+    pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>(topics::kTruthPose, 10);
+    truth_pub_ = nh.advertise<ClassifiedScan>(topics::kTruthClassified, 10);
+    world_pub_ = nh.advertise<visualization_msgs::MarkerArray>(topics::kTruthWorld, 1, true);
+    publishWorld(world);
+    if (pnh.param("publish_sensor_tf", true)) {
+      static_broadcaster_.sendTransform(toTransform(
+          {world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(), base_frame_,
+          laser_frame_));
+    }
+
+    emulator_ = std::make_unique<scip::ScipEmulator>(model_, options);
+    emulator_->setObserver(
+        [this](const scip::SimulatedScan& scan, const scip::DataRequest& request) {
+          publishTruth(scan, request);
+        });
+    ros_start_ = ros::Time::now();
+    std::string error;
+    if (!emulator_->start(error)) {
+      NODELET_FATAL("ScipEmulator: cannot serve on %s:%d: %s", options.host.c_str(), options.port,
+                    error.c_str());
+      emulator_.reset();
+      return;
+    }
+    rate_ = options.rate;
+    NODELET_INFO("ScipEmulator: world '%s' (%zu segments) on %s:%d, seed %d, rate %.2f",
+                 world.name.c_str(), world.segments.size(), options.host.c_str(),
+                 emulator_->port(), seed, options.rate);
+    pose_timer_ = nh.createWallTimer(ros::WallDuration(0.02), &ScipEmulatorNodelet::onPoseTimer, this);
+  }
+
+  ros::Time stampOf(double sim_time) const { return ros_start_ + ros::Duration(sim_time / rate_); }
+
+  void onPoseTimer(const ros::WallTimerEvent&) {
+    const double sim_time = emulator_->simTime();
+    const ros::Time stamp = stampOf(sim_time);
+    const Pose2D truth = model_->basePoseAt(sim_time);
+    geometry_msgs::PoseStamped pose;
+    pose.header.stamp = stamp;
+    pose.header.frame_id = map_frame_;
+    pose.pose = toPoseMsg(truth);
+    pose_pub_.publish(pose);
+    const Pose2D odom = odometry_->update(truth);
+    if (publish_odom_tf_)
+      broadcaster_.sendTransform(toTransform(odom, stamp, odom_frame_, base_frame_));
+    // base_link has one parent: the truth enters as map->odom = truth * odom^-1.
+    if (publish_truth_tf_)
+      broadcaster_.sendTransform(
+          toTransform(truth.compose(odom.inverse()), stamp, map_frame_, odom_frame_));
+  }
+
+  void publishTruth(const scip::SimulatedScan& scan, const scip::DataRequest& request) {
+    if (truth_pub_.getNumSubscribers() == 0) return;
+    auto msg = boost::make_shared<ClassifiedScan>();
+    msg->header.stamp = stampOf(scan.time);
+    msg->header.frame_id = laser_frame_;
+    msg->scan.header = msg->header;
+    toMultiEchoScan(scan.record, device_, request, msg->scan);
+    msg->labels = scan.labels;
+    msg->fixed_frame = map_frame_;
+    msg->sensor_pose = toPoseMsg(scan.sensor_pose);
+    truth_pub_.publish(boost::shared_ptr<const ClassifiedScan>(msg));
+  }
+
+  void publishWorld(const scip::World& world) {
+    visualization_msgs::MarkerArray markers;
+    int id = 0;
+    for (const scip::Segment& segment : world.segments) {
+      visualization_msgs::Marker m;
+      m.header.frame_id = map_frame_;
+      m.ns = "world";
+      m.id = id++;
+      m.type = visualization_msgs::Marker::LINE_LIST;
+      m.scale.x = 0.03;
+      m.pose.orientation.w = 1.0;
+      m.color = materialColour(segment.material.kind);
+      geometry_msgs::Point a, b;
+      a.x = segment.from.x();
+      a.y = segment.from.y();
+      b.x = segment.to.x();
+      b.y = segment.to.y();
+      m.points = {a, b};
+      markers.markers.push_back(m);
+    }
+    world_pub_.publish(markers);
+  }
+
+  std::shared_ptr<scip::ScannerModel> model_;
+  std::unique_ptr<scip::ScipEmulator> emulator_;
+  std::unique_ptr<scip::OdometryModel> odometry_;
+  scip::DeviceParameters device_;
+  ros::Publisher pose_pub_, truth_pub_, world_pub_;
+  ros::WallTimer pose_timer_;
+  tf2_ros::TransformBroadcaster broadcaster_;
+  tf2_ros::StaticTransformBroadcaster static_broadcaster_;
+  std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
+  bool publish_truth_tf_ = false;
+  bool publish_odom_tf_ = true;
+  ros::Time ros_start_;
+  double rate_ = 1.0;
+};
+
+}  // namespace reflection_classifier
+
+PLUGINLIB_EXPORT_CLASS(reflection_classifier::ScipEmulatorNodelet, nodelet::Nodelet)

@@ -1,0 +1,343 @@
+// UrgDriver: a UTM-30LX-EW over SCIP 2.0 / TCP. All device I/O runs on the nodelet's own thread,
+// never on the manager's callback threads; the thread reconnects with back-off.
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scip/urg_client.h"
+
+namespace reflection_classifier {
+
+struct UrgDriverOptions {
+  std::string ip_address = "192.168.0.10";
+  int ip_port = 10940;
+  std::string frame_id = "laser";
+  double angle_min = -3.0 * M_PI / 4.0;
+  double angle_max = 3.0 * M_PI / 4.0;
+  int cluster = 1;
+  int skip = 0;
+  bool publish_intensity = true;
+  bool publish_multiecho = true;
+  double time_offset = 0.0;
+  bool calibrate_time = false;
+  bool synchronize_time = false;
+  double connect_timeout = 1.0;
+  double read_timeout = 1.0;
+  int max_consecutive_errors = 10;
+  double diagnostics_tolerance = 0.05;
+};
+
+// Reads and checks the options; false with `error` naming the parameter.
+bool loadUrgDriverOptions(const ros::NodeHandle& pnh, UrgDriverOptions& o, std::string& error) {
+  pnh.param("ip_address", o.ip_address, o.ip_address);
+  pnh.param("ip_port", o.ip_port, o.ip_port);
+  pnh.param("frame_id", o.frame_id, o.frame_id);
+  pnh.param("angle_min", o.angle_min, o.angle_min);
+  pnh.param("angle_max", o.angle_max, o.angle_max);
+  pnh.param("cluster", o.cluster, o.cluster);
+  pnh.param("skip", o.skip, o.skip);
+  pnh.param("publish_intensity", o.publish_intensity, o.publish_intensity);
+  pnh.param("publish_multiecho", o.publish_multiecho, o.publish_multiecho);
+  pnh.param("time_offset", o.time_offset, o.time_offset);
+  pnh.param("calibrate_time", o.calibrate_time, o.calibrate_time);
+  pnh.param("synchronize_time", o.synchronize_time, o.synchronize_time);
+  pnh.param("connect_timeout", o.connect_timeout, o.connect_timeout);
+  pnh.param("read_timeout", o.read_timeout, o.read_timeout);
+  pnh.param("max_consecutive_errors", o.max_consecutive_errors, o.max_consecutive_errors);
+  pnh.param("diagnostics_tolerance", o.diagnostics_tolerance, o.diagnostics_tolerance);
+  if (o.ip_port < 1 || o.ip_port > 65535) error = "ip_port must be in [1, 65535]";
+  if (o.cluster < 1 || o.cluster > 99) error = "cluster must be in [1, 99]";
+  if (o.skip < 0 || o.skip > 9) error = "skip must be in [0, 9]";
+  if (!(o.angle_min < o.angle_max)) error = "angle_min must be smaller than angle_max";
+  if (!(o.connect_timeout > 0) || !(o.read_timeout > 0)) error = "time-outs must be > 0";
+  if (o.max_consecutive_errors < 1) error = "max_consecutive_errors must be >= 1";
+  return error.empty();
+}
+
+class UrgDriverNodelet : public nodelet::Nodelet {
+ public:
+  ~UrgDriverNodelet() override {
+    running_ = false;
+    if (thread_.joinable()) thread_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::string error;
+    if (!loadUrgDriverOptions(pnh, options_, error)) {
+      NODELET_FATAL("UrgDriver: bad parameter: %s", error.c_str());
+      return;
+    }
+    if (options_.publish_multiecho) {
+      echoes_pub_ = nh.advertise<sensor_msgs::MultiEchoLaserScan>(topics::kEchoes, 10);
+      first_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kFirst, 10);
+      last_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kLast, 10);
+      most_intense_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kMostIntense, 10);
+    } else {
+      scan_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kSingleScan, 10);
+    }
+
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+    diagnostics_->setHardwareID("UTM-30LX-EW " + options_.ip_address);
+    diagnostics_->add("Connection", this, &UrgDriverNodelet::connectionStatus);
+    diagnostics_->add("Device", this, &UrgDriverNodelet::deviceStatus);
+    diagnostics_->add("Scan errors", this, &UrgDriverNodelet::errorStatus);
+    expected_rate_ = 40.0 / (options_.skip + 1);
+    rate_diagnostic_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
+        options_.publish_multiecho ? topics::kEchoes : topics::kSingleScan, *diagnostics_,
+        diagnostic_updater::FrequencyStatusParam(&expected_rate_, &expected_rate_,
+                                                 options_.diagnostics_tolerance, 10));
+    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
+      diagnostics_->update();
+    });
+    running_ = true;
+    thread_ = std::thread([this] { run(); });
+  }
+
+  void run() {
+    double backoff = 0.1;
+    while (running_ && ros::ok()) {
+      if (session()) backoff = 0.1;
+      if (!running_) break;
+      // Back off, but never so long that a restarted device waits for us.
+      ros::WallDuration(backoff).sleep();
+      backoff = std::min(backoff * 2.0, 0.8);
+    }
+  }
+
+  // One connection: initialise, stream, return when it fails. True if scans were received.
+  bool session() {
+    scip::UrgClient client;
+    client.read_timeout_ms = static_cast<int>(options_.read_timeout * 1000);
+    std::string error;
+    if (!client.connect(options_.ip_address, options_.ip_port,
+                        static_cast<int>(options_.connect_timeout * 1000), error)) {
+      setConnection(false, error);
+      NODELET_WARN_THROTTLE(10.0, "UrgDriver: %s", error.c_str());
+      return false;
+    }
+    std::map<std::string, std::string> vv, pp, ii;
+    scip::DeviceParameters device;
+    std::string ignored;
+    client.command("QT", ignored);  // a previous session may have left the device streaming
+    if (!client.query("VV", vv, error) || !client.query("PP", pp, error) ||
+        !toDeviceParameters(pp, device, error) || !client.query("II", ii, error)) {
+      setConnection(false, "initialisation failed: " + error);
+      NODELET_ERROR_THROTTLE(5.0, "UrgDriver: initialisation of %s:%d failed: %s",
+                             options_.ip_address.c_str(), options_.ip_port, error.c_str());
+      return false;
+    }
+    double clock_offset_ms = 0.0;
+    if (options_.calibrate_time) {
+      double round_trip_ms = 0.0;
+      if (!client.measureClockOffset(10, clock_offset_ms, round_trip_ms, error)) {
+        NODELET_WARN("UrgDriver: time calibration failed (%s), using receive time", error.c_str());
+      } else {
+        NODELET_INFO("UrgDriver: sensor clock offset %.1f ms (best round trip %.2f ms)",
+                     clock_offset_ms, round_trip_ms);
+      }
+    }
+    clock_epoch_ = scip::UrgClient::Clock::now();
+    clock_epoch_ros_ = ros::Time::now();
+
+    scip::DataRequest request;
+    request.name = options_.publish_multiecho ? (options_.publish_intensity ? "NE" : "ND")
+                                              : (options_.publish_intensity ? "ME" : "MD");
+    const double step = 2.0 * M_PI / device.resolution;
+    request.start = std::max(device.min_step,
+                             static_cast<int>(std::ceil(options_.angle_min / step - 1e-9)) + device.front_step);
+    request.end = std::min(device.max_step,
+                           static_cast<int>(std::floor(options_.angle_max / step + 1e-9)) + device.front_step);
+    request.cluster = options_.cluster;
+    request.interval = options_.skip;
+    request.count = 0;
+    if (request.end < request.start) {
+      setConnection(false, "angle_min/angle_max select no step of this device");
+      NODELET_ERROR_THROTTLE(10.0, "UrgDriver: angle_min/angle_max select no step");
+      return false;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      device_info_ = {{"VV", vv}, {"PP", pp}, {"II", ii}};
+      device_ = device;
+    }
+    if (!client.startStreaming(request, error)) {
+      setConnection(false, "cannot start streaming: " + error);
+      return false;
+    }
+    setConnection(true, "streaming " + scip::formatDataCommand(request));
+    NODELET_INFO("UrgDriver: %s at %s:%d streaming %s", device.model.c_str(),
+                 options_.ip_address.c_str(), options_.ip_port,
+                 scip::formatDataCommand(request).c_str());
+
+    scip::SensorClockFilter clock_filter;
+    scip::EchoRecord record;
+    int consecutive_errors = 0;
+    bool received_any = false;
+    while (running_ && ros::ok()) {
+      scip::UrgClient::Clock::time_point received;
+      bool fatal = false;
+      if (!client.readScan(record, received, fatal, error)) {
+        if (fatal) {
+          setConnection(false, error);
+          NODELET_WARN("UrgDriver: connection lost: %s; reconnecting", error.c_str());
+          countReconnect();
+          return received_any;
+        }
+        countError(error);
+        NODELET_WARN_THROTTLE(1.0, "UrgDriver: dropped a scan from %s:%d: %s",
+                              options_.ip_address.c_str(), options_.ip_port, error.c_str());
+        if (++consecutive_errors >= options_.max_consecutive_errors) {
+          NODELET_ERROR("UrgDriver: %d consecutive bad scans, re-initialising the device",
+                        consecutive_errors);
+          client.command("RS", ignored);
+          countReconnect();
+          return received_any;
+        }
+        continue;
+      }
+      consecutive_errors = 0;
+      received_any = true;
+      const ros::Time receive_time =
+          clock_epoch_ros_ + ros::Duration(std::chrono::duration<double>(received - clock_epoch_).count());
+      publish(record, device, request, stampOf(record, receive_time, device, clock_offset_ms,
+                                               clock_filter));
+    }
+    client.command("QT", ignored);
+    return received_any;
+  }
+
+  ros::Time stampOf(const scip::EchoRecord& record, const ros::Time& receive_time,
+                    const scip::DeviceParameters& device, double clock_offset_ms,
+                    scip::SensorClockFilter& filter) {
+    double stamp;
+    if (options_.synchronize_time) {
+      stamp = filter.update(record.timestamp_ms, receive_time.toSec());
+    } else if (options_.calibrate_time) {
+      // The sensor clock, shifted by the measured offset; its 24-bit wrap is resolved
+      // against the host clock, which stays within a wrap period of it.
+      const double host_ms = std::chrono::duration<double, std::milli>(
+                                 scip::UrgClient::Clock::now() - clock_epoch_).count();
+      const double expected = std::fmod(host_ms + clock_offset_ms, 16777216.0);
+      double diff = record.timestamp_ms - expected;
+      diff = std::remainder(diff, 16777216.0);
+      stamp = (clock_epoch_ros_ + ros::Duration((host_ms + diff) / 1000.0)).toSec();
+    } else {
+      // The scan is complete one period after it began; REP-117 stamps its first beam.
+      stamp = receive_time.toSec() - device.scanPeriod();
+    }
+    return ros::Time(stamp + options_.time_offset);
+  }
+
+  void publish(const scip::EchoRecord& record, const scip::DeviceParameters& device,
+               const scip::DataRequest& request, const ros::Time& stamp) {
+    auto echoes = boost::make_shared<sensor_msgs::MultiEchoLaserScan>();
+    echoes->header.stamp = stamp;
+    echoes->header.frame_id = options_.frame_id;
+    toMultiEchoScan(record, device, request, *echoes);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++scans_published_;
+    }
+    rate_diagnostic_->tick();
+    if (!options_.publish_multiecho) {
+      auto scan = boost::make_shared<sensor_msgs::LaserScan>();
+      toLaserScan(*echoes, EchoSelection::kFirst, *scan);
+      scan_pub_.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(scan));
+      return;
+    }
+    const auto publishSelection = [&](ros::Publisher& pub, EchoSelection selection) {
+      if (pub.getNumSubscribers() == 0) return;
+      auto scan = boost::make_shared<sensor_msgs::LaserScan>();
+      toLaserScan(*echoes, selection, *scan);
+      pub.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(scan));
+    };
+    publishSelection(first_pub_, EchoSelection::kFirst);
+    publishSelection(last_pub_, EchoSelection::kLast);
+    publishSelection(most_intense_pub_, EchoSelection::kMostIntense);
+    echoes_pub_.publish(boost::shared_ptr<const sensor_msgs::MultiEchoLaserScan>(echoes));
+  }
+
+  void setConnection(bool connected, const std::string& message) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    connected_ = connected;
+    connection_message_ = message;
+  }
+  void countError(const std::string& error) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++scan_errors_;
+    last_error_ = error;
+  }
+  void countReconnect() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++reconnects_;
+  }
+
+  void connectionStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status.summary(connected_ ? diagnostic_msgs::DiagnosticStatus::OK
+                              : diagnostic_msgs::DiagnosticStatus::ERROR,
+                   connected_ ? "streaming" : "not connected");
+    status.add("Address", options_.ip_address + ":" + std::to_string(options_.ip_port));
+    status.add("State", connection_message_);
+    status.add("Reconnects", reconnects_);
+  }
+  void deviceStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    status.summary(device_info_.empty() ? diagnostic_msgs::DiagnosticStatus::WARN
+                                        : diagnostic_msgs::DiagnosticStatus::OK,
+                   device_info_.empty() ? "no device information yet" : device_.model);
+    for (const auto& command : device_info_) {
+      for (const auto& value : command.second) status.add(command.first + " " + value.first, value.second);
+    }
+  }
+  void errorStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const uint64_t total = scans_published_ + scan_errors_;
+    const double share = total > 0 ? static_cast<double>(scan_errors_) / total : 0.0;
+    status.summary(share > 0.1 ? diagnostic_msgs::DiagnosticStatus::WARN
+                               : diagnostic_msgs::DiagnosticStatus::OK,
+                   scan_errors_ == 0 ? "no errors" : "dropped scans with errors");
+    status.add("Scans published", scans_published_);
+    status.add("Scans dropped", scan_errors_);
+    status.add("Last error", last_error_);
+  }
+
+  UrgDriverOptions options_;
+  ros::Publisher echoes_pub_, first_pub_, last_pub_, most_intense_pub_, scan_pub_;
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  std::unique_ptr<diagnostic_updater::HeaderlessTopicDiagnostic> rate_diagnostic_;
+  double expected_rate_ = 40.0;
+  ros::WallTimer diagnostics_timer_;
+  std::thread thread_;
+  std::atomic<bool> running_{false};
+  scip::UrgClient::Clock::time_point clock_epoch_;
+  ros::Time clock_epoch_ros_;
+
+  std::mutex mutex_;  // guards the diagnostics state below
+  bool connected_ = false;
+  std::string connection_message_ = "starting";
+  std::map<std::string, std::map<std::string, std::string>> device_info_;
+  scip::DeviceParameters device_;
+  uint64_t scans_published_ = 0;
+  uint64_t scan_errors_ = 0;
+  uint64_t reconnects_ = 0;
+  std::string last_error_;
+};
+
+}  // namespace reflection_classifier
+
+PLUGINLIB_EXPORT_CLASS(reflection_classifier::UrgDriverNodelet, nodelet::Nodelet)

@@ -1,0 +1,150 @@
+// The emulator as a SCIP 2.0 device, talked to by the driver's client over loopback TCP.
+#include <gtest/gtest.h>
+
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/scip/codec.h"
+#include "reflection_classifier/scip/emulator.h"
+#include "reflection_classifier/scip/urg_client.h"
+
+namespace rc = reflection_classifier::scip;
+
+namespace {
+
+std::shared_ptr<rc::ScannerModel> model() {
+  return std::make_shared<rc::ScannerModel>(
+      rc::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
+}
+
+rc::EmulatorOptions ephemeral() {
+  rc::EmulatorOptions options;
+  options.port = 0;  // any free port
+  return options;
+}
+
+rc::DataRequest fullNE() {
+  rc::DataRequest request;
+  request.name = "NE";
+  return request;
+}
+
+}  // namespace
+
+TEST(Emulator, RepliesLikeAUtm30lxEw) {
+  rc::ScipEmulator emulator(model(), ephemeral());
+  EXPECT_EQ(emulator.reply("XX"), "XX\n0E" + std::string(1, rc::checksum("0E")) + "\n\n");
+  EXPECT_EQ(emulator.reply("BM"), "BM\n00P\n\n");
+  EXPECT_EQ(emulator.reply("BM").substr(0, 6), "BM\n02R");  // already on
+  EXPECT_EQ(emulator.reply("GD0000109001").substr(0, 15), "GD0000109001\n04");
+  EXPECT_EQ(emulator.reply("GD0500010001").substr(0, 15), "GD0500010001\n05");
+  EXPECT_EQ(emulator.reply("MD00001080"), "MD00001080\n0C" + std::string(1, rc::checksum("0C")) + "\n\n");
+  EXPECT_EQ(emulator.reply("TM1").substr(0, 6), "TM1\n04");
+  EXPECT_EQ(emulator.reply("TM0"), "TM0\n00P\n\n");
+  EXPECT_EQ(emulator.reply("TM0").substr(0, 6), "TM0\n02");
+  EXPECT_EQ(emulator.reply("TM2"), "TM2\n00P\n\n");
+  EXPECT_EQ(emulator.reply("QT"), "QT\n00P\n\n");
+  EXPECT_EQ(emulator.reply("GD0000108001").substr(0, 15), "GD0000108001\n10");  // laser off
+  EXPECT_EQ(emulator.reply("VV;01234567890123456789").substr(0, 27).find("0G"), 24u);
+
+  rc::Reply reply;
+  std::string error;
+  std::map<std::string, std::string> pp;
+  const std::string block = emulator.reply("PP");
+  ASSERT_TRUE(rc::splitReply(block, reply, error)) << error;
+  ASSERT_TRUE(rc::parseParameters(reply, pp, error)) << error;
+  EXPECT_EQ(pp["MODL"], "UTM-30LX-EW");
+  EXPECT_EQ(pp["DMIN"], "23");
+  EXPECT_EQ(pp["DMAX"], "60000");
+  EXPECT_EQ(pp["ARES"], "1440");
+  EXPECT_EQ(pp["AMIN"], "0");
+  EXPECT_EQ(pp["AMAX"], "1080");
+  EXPECT_EQ(pp["AFRT"], "540");
+  EXPECT_EQ(pp["SCAN"], "2400");
+}
+
+TEST(Emulator, StreamsMultiEchoScansAtFortyHertz) {
+  rc::ScipEmulator emulator(model(), ephemeral());
+  std::string error;
+  ASSERT_TRUE(emulator.start(error)) << error;
+  rc::UrgClient client;
+  ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
+  std::map<std::string, std::string> pp;
+  ASSERT_TRUE(client.query("PP", pp, error)) << error;
+  rc::DeviceParameters device;
+  ASSERT_TRUE(rc::toDeviceParameters(pp, device, error)) << error;
+  EXPECT_EQ(device.max_step, 1080);
+  ASSERT_TRUE(client.startStreaming(fullNE(), error)) << error;
+
+  rc::EchoRecord record;
+  std::vector<uint32_t> stamps;
+  size_t multi = 0;
+  const auto begin = rc::UrgClient::Clock::now();
+  for (int i = 0; i < 40; ++i) {
+    rc::UrgClient::Clock::time_point received;
+    bool fatal = false;
+    ASSERT_TRUE(client.readScan(record, received, fatal, error)) << error;
+    ASSERT_EQ(record.steps(), 1081u);
+    stamps.push_back(record.timestamp_ms);
+    for (size_t s = 0; s < record.steps(); ++s) multi += record.offsets[s + 1] - record.offsets[s] > 1;
+  }
+  const double seconds =
+      std::chrono::duration<double>(rc::UrgClient::Clock::now() - begin).count();
+  for (size_t i = 1; i < stamps.size(); ++i) EXPECT_EQ(stamps[i] - stamps[i - 1], 25u) << i;
+  EXPECT_NEAR(39 / seconds, 40.0, 4.0);
+  EXPECT_GT(multi, 40u);  // glass and mirror give second echoes
+  EXPECT_EQ(emulator.statistics().scans_served, 40u + 0u);
+}
+
+TEST(Emulator, FaultsAreSeenByTheClient) {
+  rc::EmulatorOptions options = ephemeral();
+  options.faults.corrupt_every_lines = 200;
+  options.faults.drop_after_scans = 12;
+  rc::ScipEmulator emulator(model(), options);
+  std::string error;
+  ASSERT_TRUE(emulator.start(error)) << error;
+  rc::UrgClient client;
+  ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
+  ASSERT_TRUE(client.startStreaming(fullNE(), error)) << error;
+  int good = 0, bad = 0;
+  bool fatal = false;
+  rc::EchoRecord record;
+  while (!fatal) {
+    rc::UrgClient::Clock::time_point received;
+    if (client.readScan(record, received, fatal, error)) {
+      ++good;
+    } else if (!fatal) {
+      ++bad;
+      EXPECT_NE(error.find("checksum"), std::string::npos) << error;
+    }
+  }
+  EXPECT_EQ(good + bad, 12);
+  EXPECT_GE(bad, 3);  // about 300 data lines per scan: every 200th is broken
+  EXPECT_NE(error.find("closed"), std::string::npos) << error;
+}
+
+TEST(Emulator, ServedTruthMatchesTheWire) {
+  rc::ScipEmulator emulator(model(), ephemeral());
+  std::vector<rc::SimulatedScan> served;
+  std::mutex mutex;
+  emulator.setObserver([&](const rc::SimulatedScan& scan, const rc::DataRequest&) {
+    std::lock_guard<std::mutex> lock(mutex);
+    served.push_back(scan);
+  });
+  std::string error;
+  ASSERT_TRUE(emulator.start(error)) << error;
+  rc::UrgClient client;
+  ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
+  rc::DataRequest request = fullNE();
+  request.start = 100;
+  request.end = 900;
+  request.cluster = 2;
+  ASSERT_TRUE(client.startStreaming(request, error)) << error;
+  rc::EchoRecord record;
+  rc::UrgClient::Clock::time_point received;
+  bool fatal;
+  ASSERT_TRUE(client.readScan(record, received, fatal, error)) << error;
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_EQ(served.size(), 1u);
+  EXPECT_EQ(record.steps(), 401u);
+  EXPECT_EQ(served[0].record.distance_mm, record.distance_mm);
+  EXPECT_EQ(served[0].labels.size(), record.distance_mm.size());
+}

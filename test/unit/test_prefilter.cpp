@@ -1,0 +1,259 @@
+// The Mirror Detector on synthetic scans (emulator physics with truth) and on hand-made ones.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/scip/scanner_model.h"
+
+namespace rc = reflection_classifier;
+namespace scip = reflection_classifier::scip;
+
+namespace {
+
+struct TruthScan {
+  rc::EchoScan scan;
+  std::vector<uint8_t> truth;
+};
+
+TruthScan simulate(const scip::ScannerModel& model, const rc::Pose2D& sensor, uint64_t seed) {
+  scip::SimulatedScan simulated;
+  model.scanFrom(sensor, seed, simulated);
+  TruthScan out;
+  scip::DataRequest full;
+  full.name = "HE";
+  scip::toEchoScan(simulated.record, model.spec(), full, out.scan);
+  out.truth = simulated.labels;
+  return out;
+}
+
+scip::ScannerModel worldModel(const std::string& segments) {
+  return scip::ScannerModel(
+      scip::parseWorld("segments:\n" + segments + "trajectory: {waypoints: [[0, 0]]}\n", "t.yaml"), 2);
+}
+
+scip::ScannerModel fileModel(const std::string& name) {
+  return scip::ScannerModel(scip::loadWorld(std::string(WORLDS_DIR) + "/" + name), 3);
+}
+
+bool truthReflective(uint8_t t) { return rc::isSurfaceLabel(t) || rc::isAffectedLabel(t); }
+bool predictedReflective(uint8_t p) { return p == rc::kReflective || p == rc::kAffected; }
+
+// Share of returns with truth label `truth` that got label `expected`.
+double share(const TruthScan& s, const rc::PreFilterResult& r, uint8_t truth, uint8_t expected) {
+  size_t n = 0, hit = 0;
+  for (size_t k = 0; k < s.truth.size(); ++k) {
+    if (s.truth[k] != truth || !s.scan.measured(k)) continue;
+    ++n;
+    hit += r.labels[k] == expected;
+  }
+  EXPECT_GT(n, 0u) << "no return with truth label " << rc::labelName(truth);
+  return n ? static_cast<double>(hit) / n : 0.0;
+}
+
+const char* kRoom =
+    "  - {from: [-1, -3], to: [6, -3], material: wall}\n"
+    "  - {from: [6, -3], to: [6, 3], material: wall}\n"
+    "  - {from: [6, 3], to: [-1, 3], material: wall}\n"
+    "  - {from: [-1, 3], to: [-1, -3], material: wall}\n";
+
+}  // namespace
+
+TEST(PreFilter, MirrorAtAnAngle) {
+  // A mirror 2.5 m ahead, turned 30 degrees, a box between sensor and mirror.
+  const scip::ScannerModel model = worldModel(
+      std::string(kRoom) +
+      "  - {from: [2.8, -1.2], to: [2.2, 1.2], material: mirror}\n"
+      "  - {from: [1.2, -0.1], to: [1.4, -0.1], material: paper}\n"
+      "  - {from: [1.4, -0.1], to: [1.4, 0.1], material: paper}\n"
+      "  - {from: [1.4, 0.1], to: [1.2, 0.1], material: paper}\n"
+      "  - {from: [1.2, 0.1], to: [1.2, -0.1], material: paper}\n");
+  const TruthScan s = simulate(model, {0.0, 0.0, 0.0}, 1);
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  filter.process(s.scan, result);
+  ASSERT_EQ(result.labels.size(), s.scan.returns());
+  ASSERT_EQ(result.surfaces.size(), 1u);
+  const rc::SurfaceLine& surface = result.surfaces[0];
+  // The fitted line is the mirror's: its normal is 14 degrees off the x axis, 2.45 m out.
+  const double expected_angle = std::atan2(0.6, 2.4);
+  EXPECT_NEAR(std::atan2(surface.normal.y(), surface.normal.x()), expected_angle, 0.03);
+  EXPECT_NEAR(surface.offset, 2.5 * std::cos(expected_angle), 0.03);
+  EXPECT_GE(share(s, result, rc::kMirrorAffected, rc::kAffected), 0.97);
+  EXPECT_GE(share(s, result, rc::kMirror, rc::kReflective), 0.9);
+  // The box in front of the mirror and the walls stay VALID.
+  EXPECT_GE(share(s, result, rc::kValid, rc::kValid), 0.99);
+}
+
+TEST(PreFilter, TwoMirrorsOnOneWallAreTwoSurfaces) {
+  const scip::ScannerModel model = worldModel(
+      "  - {from: [2, -4], to: [2, -2.5], material: wall}\n"
+      "  - {from: [2, -2.5], to: [2, -1.3], material: mirror}\n"
+      "  - {from: [2, -1.3], to: [2, 0.3], material: wall}\n"
+      "  - {from: [2, 0.3], to: [2, 1.5], material: mirror}\n"
+      "  - {from: [2, 1.5], to: [2, 4], material: wall}\n"
+      "  - {from: [-3, -4], to: [-3, 4], material: wall}\n"
+      "  - {from: [-3, 4], to: [2, 4], material: wall}\n"
+      "  - {from: [-3, -4], to: [2, -4], material: wall}\n");
+  const TruthScan s = simulate(model, {0.0, -0.5, 0.0}, 4);
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  filter.process(s.scan, result);
+  ASSERT_EQ(result.surfaces.size(), 2u);
+  for (const rc::SurfaceLine& surface : result.surfaces) {
+    EXPECT_NEAR(surface.normal.x(), 1.0, 0.01);
+    EXPECT_NEAR(surface.offset, 2.0, 0.02);
+    const double length = (surface.end - surface.start).norm();
+    EXPECT_GT(length, 0.8);
+    EXPECT_LT(length, 1.25);
+  }
+  EXPECT_GE(share(s, result, rc::kMirrorAffected, rc::kAffected), 0.97);
+}
+
+TEST(PreFilter, GlassWithBackgroundIsAffected) {
+  const scip::ScannerModel model = fileModel("drive_by.yaml");
+  const TruthScan s = simulate(model, {5.6, 1.0, -M_PI / 2}, 7);
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  filter.process(s.scan, result);
+  ASSERT_GE(result.surfaces.size(), 1u);
+  EXPECT_NEAR(result.surfaces[0].offset, 1.0, 0.03);
+  EXPECT_GE(share(s, result, rc::kTransparentAffected, rc::kAffected), 0.95);
+  EXPECT_GE(share(s, result, rc::kTransparent, rc::kReflective), 0.9);
+}
+
+TEST(PreFilter, NothingReflectiveStaysValid) {
+  const scip::ScannerModel model = worldModel(
+      std::string(kRoom) +
+      "  - {from: [2, -0.5], to: [2.5, -0.5], material: paper}\n"
+      "  - {from: [2.5, -0.5], to: [2.5, 0.5], material: paper}\n");
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    const TruthScan s = simulate(model, {0.5, 0.3, 0.2}, seed);
+    rc::PreFilter filter;
+    rc::PreFilterResult result;
+    filter.process(s.scan, result);
+    EXPECT_TRUE(result.surfaces.empty());
+    size_t valid = 0, measured = 0;
+    for (size_t k = 0; k < s.truth.size(); ++k) {
+      if (!s.scan.measured(k)) continue;
+      ++measured;
+      EXPECT_FALSE(predictedReflective(result.labels[k])) << k;
+      valid += result.labels[k] == rc::kValid;
+    }
+    EXPECT_GE(static_cast<double>(valid) / measured, 0.99);
+  }
+}
+
+TEST(PreFilter, NaNInfAndOutOfRangeReturns) {
+  rc::EchoScan scan;
+  scan.angle_min = -1.0;
+  scan.angle_increment = 0.01;
+  scan.range_min = 0.023;
+  scan.range_max = 30.0;
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  for (int i = 0; i < 50; ++i) {
+    scan.offsets.push_back(scan.ranges.size());
+    scan.ranges.push_back(2.0f);
+    if (i == 10) scan.ranges.push_back(nan);
+    if (i == 20) scan.ranges.push_back(inf);
+    if (i == 30) scan.ranges.push_back(-inf);
+    if (i == 40) scan.ranges.push_back(100.0f);
+    if (i == 45) scan.ranges.push_back(0.001f);
+  }
+  scan.offsets.push_back(scan.ranges.size());
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  filter.process(scan, result);
+  ASSERT_EQ(result.labels.size(), scan.ranges.size());
+  for (size_t i = 0; i < scan.beams(); ++i) {
+    const uint32_t first = scan.offsets[i];
+    EXPECT_EQ(result.labels[first], rc::kValid) << "beam " << i;
+    if (scan.offsets[i + 1] - first == 2) {
+      const uint8_t expected = std::isnan(scan.ranges[first + 1]) ? rc::kNoise : rc::kValid;
+      EXPECT_EQ(result.labels[first + 1], expected) << "beam " << i;
+    }
+  }
+  EXPECT_TRUE(result.surfaces.empty());
+
+  rc::EchoScan empty;
+  filter.process(empty, result);
+  EXPECT_TRUE(result.labels.empty());
+  rc::EchoScan lone;
+  lone.offsets = {0, 1};
+  lone.ranges = {1.0f};
+  filter.process(lone, result);
+  ASSERT_EQ(result.labels.size(), 1u);
+  EXPECT_EQ(result.labels[0], rc::kNoise);  // a single return has no neighbour
+}
+
+TEST(PreFilter, DeterministicLabels) {
+  const scip::ScannerModel model = fileModel("experiment1.yaml");
+  const TruthScan s = simulate(model, {4.5, 3.0, M_PI / 2}, 9);
+  rc::PreFilter a, b;
+  rc::PreFilterResult ra, rb;
+  a.process(s.scan, ra);
+  b.process(s.scan, rb);
+  a.process(s.scan, rb);
+  EXPECT_EQ(ra.labels, rb.labels);
+  ASSERT_EQ(ra.surfaces.size(), rb.surfaces.size());
+  ASSERT_GE(ra.surfaces.size(), 1u);
+  EXPECT_EQ(ra.surfaces[0].start, rb.surfaces[0].start);
+}
+
+TEST(PreFilter, KnownSurfacesGiveFinalLabels) {
+  const scip::ScannerModel model = fileModel("drive_by_mirror.yaml");
+  const TruthScan s = simulate(model, {5.6, 1.0, -M_PI / 2}, 2);
+  rc::SurfaceLine known;  // the mirror, as the post-filter would send it, in the sensor frame
+  known.start = {1.0, 0.6};
+  known.end = {1.0, -0.6};
+  known.normal = {1.0, 0.0};
+  known.offset = 1.0;
+  known.on_label = rc::kMirror;
+  known.behind_label = rc::kMirrorAffected;
+  rc::PreFilter filter;
+  filter.setKnownSurfaces({known});
+  rc::PreFilterResult result;
+  filter.process(s.scan, result);
+  EXPECT_GE(share(s, result, rc::kMirrorAffected, rc::kMirrorAffected), 0.97);
+  EXPECT_GE(share(s, result, rc::kMirror, rc::kMirror), 0.9);
+}
+
+TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
+  for (const char* world : {"experiment1.yaml", "museum.yaml", "drive_by_aluminium.yaml"}) {
+    const scip::ScannerModel model = fileModel(world);
+    size_t tp = 0, fp = 0, fn = 0, recall_tp = 0;
+    for (uint64_t index = 0; index < 4000; index += 40) {
+      scip::SimulatedScan simulated;
+      model.scan(index, simulated);
+      TruthScan s;
+      scip::DataRequest full;
+      full.name = "HE";
+      scip::toEchoScan(simulated.record, model.spec(), full, s.scan);
+      s.truth = simulated.labels;
+      rc::PreFilter filter;
+      rc::PreFilterResult result;
+      filter.process(s.scan, result);
+      size_t on_surface = 0;
+      for (uint8_t t : s.truth) on_surface += rc::isSurfaceLabel(t);
+      for (size_t k = 0; k < s.truth.size(); ++k) {
+        if (!s.scan.measured(k)) continue;
+        const bool truth = truthReflective(s.truth[k]);
+        const bool predicted = predictedReflective(result.labels[k]);
+        tp += truth && predicted;
+        fp += !truth && predicted;
+        // Recall counts scans that saw a surface with at least 40 returns on it.
+        if (on_surface >= 40 && truth) {
+          fn += !predicted;
+          recall_tp += predicted;
+        }
+      }
+    }
+    const double precision = static_cast<double>(tp) / std::max<size_t>(1, tp + fp);
+    const double recall = static_cast<double>(recall_tp) / std::max<size_t>(1, recall_tp + fn);
+    std::printf("%s: precision %.4f recall %.4f (%zu true positives)\n", world, precision, recall, tp);
+    EXPECT_GE(precision, 0.95) << world;
+    EXPECT_GE(recall, 0.90) << world;
+  }
+}
