@@ -83,7 +83,7 @@ void BM_Step4Ransac(benchmark::State& state) {
   rc::markIsolated(benchScan(), points, {}, labels);
   std::vector<uint32_t> candidates;
   rc::findCandidates(benchScan(), labels, {}, candidates);
-  for (auto _ : state) benchmark::DoNotOptimize(rc::fitSurfaces(points, candidates, {}));
+  for (auto _ : state) benchmark::DoNotOptimize(rc::fitSurfaces(benchScan(), points, candidates, {}));
 }
 
 void BM_Step5Label(benchmark::State& state) {
@@ -93,7 +93,7 @@ void BM_Step5Label(benchmark::State& state) {
   rc::markIsolated(benchScan(), points, {}, labels);
   std::vector<uint32_t> candidates;
   rc::findCandidates(benchScan(), labels, {}, candidates);
-  const auto surfaces = rc::fitSurfaces(points, candidates, {});
+  const auto surfaces = rc::fitSurfaces(benchScan(), points, candidates, {});
   for (auto _ : state) {
     std::vector<uint8_t> copy = labels;
     rc::labelAgainstSurfaces(benchScan(), surfaces, 0.05, copy);

@@ -23,5 +23,8 @@ min_surface_points: 40
 surface_band: 0.05
 # Gap along a fitted line (m) that splits it into two surfaces. Range 0.01 .. 10.0.
 segment_gap: 0.25
+# Half width (rad) of the strong single-echo region a mirror shows around normal incidence; a
+# gap in the candidates there does not split a surface. Range 0 .. 1.5.
+specular_lobe: 0.09
 # Surfaces fitted per scan at most. Range 0 .. 100.
 max_surfaces: 8

@@ -17,10 +17,11 @@ struct PreFilterOptions {
   int sparse_window = 3;           // beams on each side searched for a neighbour
   double ransac_threshold = 0.04;  // m: inlier distance of the line model
   int ransac_iterations = 100;
-  int ransac_min_points = 20;      // candidates needed to attempt a fit
-  int min_surface_points = 40;     // inliers a surface segment needs
+  int ransac_min_points = 20;      // candidate inliers a line needs (the paper's "points to fit")
+  int min_surface_points = 40;     // returns on a segment (any echo count) it needs to count
   double surface_band = 0.05;      // m: epsilon band around the surface line ("on")
   double segment_gap = 0.25;       // m: a gap this wide along a line splits it in two
+  double specular_lobe = 0.09;     // rad: half width of the single-echo region of a mirror
   int max_surfaces = 8;
 };
 
@@ -34,7 +35,8 @@ struct SurfaceLine {
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
   Eigen::Vector2d normal = Eigen::Vector2d::UnitX();
   double offset = 0.0;
-  int inliers = 0;
+  int inliers = 0;  // candidates (multi-echo first returns) on it
+  int support = 0;  // all returns on it, single-echo ones included
   // Final labels for returns on and behind it; REFLECTIVE/AFFECTED when the type is unknown.
   uint8_t on_label = kReflective;
   uint8_t behind_label = kAffected;
@@ -55,10 +57,13 @@ size_t markIsolated(const EchoScan& scan, const std::vector<Eigen::Vector2f>& po
 // Step 3: indices of first echoes whose last echo lies more than echo_difference behind.
 void findCandidates(const EchoScan& scan, const std::vector<uint8_t>& labels,
                     const PreFilterOptions& options, std::vector<uint32_t>& candidates);
-// Step 4: RANSAC lines through the candidates, refined and split at gaps.
-std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
+// Step 4: RANSAC lines through the candidates, refined, split at gaps, and kept when enough
+// returns of the scan lie on them.
+std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
                                      const std::vector<uint32_t>& candidates,
                                      const PreFilterOptions& options);
+// Beams [begin, end] whose direction passes between the surface's end points.
+bool sectorOf(const EchoScan& scan, const SurfaceLine& surface, int64_t& begin, int64_t& end);
 // Step 5: every measured return inside a surface's sector relabelled in front / on / behind.
 // A return already labelled by a nearer surface keeps the stronger verdict.
 void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& surfaces,

@@ -68,6 +68,7 @@ bool validate(const PreFilterOptions& o, std::string& error) {
   check(o.min_surface_points >= 2, "min_surface_points must be >= 2");
   check(o.surface_band > 0 && o.surface_band <= 1, "surface_band must be in (0, 1] m");
   check(o.segment_gap > 0, "segment_gap must be > 0");
+  check(o.specular_lobe >= 0 && o.specular_lobe < M_PI / 2, "specular_lobe must be in [0, pi/2)");
   check(o.max_surfaces >= 0 && o.max_surfaces <= 100, "max_surfaces must be in [0, 100]");
   return error.empty();
 }
@@ -142,7 +143,50 @@ void findCandidates(const EchoScan& scan, const std::vector<uint8_t>& labels,
   }
 }
 
-std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
+bool sectorOf(const EchoScan& scan, const SurfaceLine& surface, int64_t& begin, int64_t& end) {
+  if (scan.beams() == 0 || scan.angle_increment == 0.0) return false;
+  const double half_beam = 0.5 * std::abs(scan.angle_increment);
+  double lo = std::atan2(surface.start.y(), surface.start.x());
+  double hi = std::atan2(surface.end.y(), surface.end.x());
+  if (lo > hi) std::swap(lo, hi);
+  double first = (lo - half_beam - scan.angle_min) / scan.angle_increment;
+  double last = (hi + half_beam - scan.angle_min) / scan.angle_increment;
+  if (first > last) std::swap(first, last);
+  begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
+  end = std::min<int64_t>(static_cast<int64_t>(scan.beams()) - 1,
+                          static_cast<int64_t>(std::floor(last)));
+  return begin <= end;
+}
+
+namespace {
+
+// Range along beam `i` at which it crosses the surface line; NaN when it never does.
+double crossingRange(const EchoScan& scan, const SurfaceLine& surface, size_t i) {
+  const double a = scan.angle(i);
+  const double facing = surface.normal.x() * std::cos(a) + surface.normal.y() * std::sin(a);
+  return facing > 1e-6 ? surface.offset / facing : std::numeric_limits<double>::quiet_NaN();
+}
+
+// Beams of the sector that reach the surface: they end on it or pass it.
+int countSupport(const EchoScan& scan, const SurfaceLine& surface, double band) {
+  int64_t begin, end;
+  if (!sectorOf(scan, surface, begin, end)) return 0;
+  int support = 0;
+  for (int64_t i = begin; i <= end; ++i) {
+    const double crossing = crossingRange(scan, surface, i);
+    for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+      if (scan.measured(k) && scan.ranges[k] >= crossing - band) {
+        ++support;
+        break;
+      }
+    }
+  }
+  return support;
+}
+
+}  // namespace
+
+std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
                                      const std::vector<uint32_t>& candidates,
                                      const PreFilterOptions& options) {
   std::vector<SurfaceLine> surfaces;
@@ -185,11 +229,45 @@ std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
     remaining.swap(rest);
     std::sort(along.begin(), along.end());
 
-    // Split at gaps: two mirrors on one wall are two surfaces.
+    // Split at gaps: two mirrors on one wall are two surfaces. A gap splits when it is wider
+    // than segment_gap and solid: more of its beams end on the line, as on a wall, than pass
+    // it, as through glass drop-outs. A specular surface seen near normal
+    // incidence returns one strong echo there and no candidates: a gap around the foot of the
+    // perpendicular, narrower than the specular lobe, is bridged.
+    SurfaceLine line;
+    line.normal = fit.normal;
+    line.offset = fit.offset;
+    const double foot = fit.direction.dot(fit.normal * fit.offset - fit.centroid);
+    const auto beamOf = [&](int cloud_index) {
+      const uint32_t k = candidates[cloud_index];
+      return static_cast<size_t>(std::upper_bound(scan.offsets.begin(), scan.offsets.end(), k) -
+                                 scan.offsets.begin() - 1);
+    };
+    const auto splits = [&](size_t i) {
+      if (along[i].first - along[i - 1].first <= options.segment_gap) return false;
+      size_t a = beamOf(along[i - 1].second), b = beamOf(along[i].second);
+      if (a > b) std::swap(a, b);
+      if (foot > along[i - 1].first && foot < along[i].first &&
+          (b - a) * std::abs(scan.angle_increment) <= 2.0 * options.specular_lobe)
+        return false;
+      // Beams ending in front of the line (an occluder) say nothing about the surface.
+      size_t solid = 0, passing = 0;
+      for (size_t beam = a + 1; beam < b; ++beam) {
+        const double crossing = crossingRange(scan, line, beam);
+        float last = -1.0f;
+        for (uint32_t k = scan.offsets[beam]; k < scan.offsets[beam + 1]; ++k) {
+          if (scan.measured(k)) last = std::max(last, scan.ranges[k]);
+        }
+        if (last < 0) continue;
+        solid += std::abs(last - crossing) <= options.surface_band;
+        passing += last > crossing + options.surface_band;
+      }
+      return solid > passing;
+    };
     size_t begin = 0;
     for (size_t i = 1; i <= along.size(); ++i) {
-      if (i < along.size() && along[i].first - along[i - 1].first <= options.segment_gap) continue;
-      if (static_cast<int>(i - begin) >= options.min_surface_points) {
+      if (i < along.size() && !splits(i)) continue;
+      if (static_cast<int>(i - begin) >= options.ransac_min_points) {
         std::vector<uint32_t> piece;
         for (size_t j = begin; j < i; ++j) piece.push_back(candidates[along[j].second]);
         const LineFit local = fitLine(points, piece);
@@ -208,7 +286,8 @@ std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
         if (std::atan2(surface.start.y(), surface.start.x()) >
             std::atan2(surface.end.y(), surface.end.x()))
           std::swap(surface.start, surface.end);
-        surfaces.push_back(surface);
+        surface.support = countSupport(scan, surface, options.surface_band);
+        if (surface.support >= options.min_surface_points) surfaces.push_back(surface);
       }
       begin = i;
     }
@@ -218,23 +297,12 @@ std::vector<SurfaceLine> fitSurfaces(const std::vector<Eigen::Vector2f>& points,
 
 void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& surfaces,
                           double band, std::vector<uint8_t>& labels) {
-  if (scan.beams() == 0 || scan.angle_increment == 0.0) return;
-  const double half_beam = 0.5 * std::abs(scan.angle_increment);
   for (const SurfaceLine& surface : surfaces) {
-    double lo = std::atan2(surface.start.y(), surface.start.x());
-    double hi = std::atan2(surface.end.y(), surface.end.x());
-    if (lo > hi) std::swap(lo, hi);
-    double first = (lo - half_beam - scan.angle_min) / scan.angle_increment;
-    double last = (hi + half_beam - scan.angle_min) / scan.angle_increment;
-    if (first > last) std::swap(first, last);
-    const int64_t begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
-    const int64_t end =
-        std::min<int64_t>(static_cast<int64_t>(scan.beams()) - 1, static_cast<int64_t>(std::floor(last)));
+    int64_t begin, end;
+    if (!sectorOf(scan, surface, begin, end)) continue;
     for (int64_t i = begin; i <= end; ++i) {
-      const double a = scan.angle(i);
-      const double facing = surface.normal.x() * std::cos(a) + surface.normal.y() * std::sin(a);
-      if (facing <= 1e-6) continue;  // the beam runs parallel to or away from the surface
-      const double crossing = surface.offset / facing;
+      const double crossing = crossingRange(scan, surface, i);
+      if (std::isnan(crossing)) continue;  // the beam runs parallel to or away from the surface
       for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
         if (!scan.measured(k)) continue;
         const double r = scan.ranges[k];
@@ -257,7 +325,7 @@ void PreFilter::process(const EchoScan& scan, PreFilterResult& result) {
   result.noise = markIsolated(scan, points_, options_, result.labels);
   findCandidates(scan, result.labels, options_, candidates_);
   result.candidates = candidates_.size();
-  result.surfaces = fitSurfaces(points_, candidates_, options_);
+  result.surfaces = fitSurfaces(scan, points_, candidates_, options_);
   labelAgainstSurfaces(scan, result.surfaces, options_.surface_band, result.labels);
   labelAgainstSurfaces(scan, known_, options_.surface_band, result.labels);
 }

@@ -41,6 +41,7 @@ PreFilterOptions toOptions(const PreFilterConfig& c) {
   o.min_surface_points = c.min_surface_points;
   o.surface_band = c.surface_band;
   o.segment_gap = c.segment_gap;
+  o.specular_lobe = c.specular_lobe;
   o.max_surfaces = c.max_surfaces;
   return o;
 }

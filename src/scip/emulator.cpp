@@ -27,6 +27,7 @@ void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_
   out.clear();
   out.timestamp_ms = full.record.timestamp_ms;
   served.labels.clear();
+  served.surfaces.clear();
   const EchoRecord& in = full.record;
   for (int first = request.start; first <= request.end; first += request.cluster) {
     const int last = std::min(first + request.cluster - 1, request.end);
@@ -44,6 +45,7 @@ void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_
       out.distance_mm.push_back(in.distance_mm[k]);
       out.intensity.push_back(in.intensity[k]);
       served.labels.push_back(full.labels[k]);
+      served.surfaces.push_back(full.surfaces[k]);
     }
   }
   out.offsets.push_back(static_cast<uint32_t>(out.distance_mm.size()));

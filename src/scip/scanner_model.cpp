@@ -137,20 +137,23 @@ bool ScannerModel::firstHit(const Eigen::Vector2d& origin, const Eigen::Vector2d
 }
 
 void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
-                         double path, double energy, uint8_t inherited, int skip, int depth,
-                         std::mt19937& rng, std::vector<Candidate>& out) const {
+                         double path, double energy, uint8_t inherited, int responsible,
+                         int skip, int depth, std::mt19937& rng,
+                         std::vector<Candidate>& out) const {
   Hit hit;
   if (depth > kMaxBounces || !firstHit(origin, direction, skip, hit)) return;
   const double s = path + hit.t;
   if (s * 1000.0 > spec_.max_range_mm) return;
   const Material& m = world_.segments[hit.segment].material;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // The first reflective surface along the beam is the one its later returns are blamed on.
+  const int surface = responsible >= 0 || m.kind == MaterialKind::kDiffuse ? responsible : hit.segment;
 
   const auto reflect = [&](uint8_t surface_label, bool erratic_surface) {
     const Eigen::Vector2d mirrored = direction - 2.0 * direction.dot(hit.normal) * hit.normal;
     std::vector<Candidate> behind;
-    trace(hit.point, mirrored, s, energy * m.pass_on, kMirrorAffected, hit.segment, depth + 1,
-          rng, behind);
+    trace(hit.point, mirrored, s, energy * m.pass_on, kMirrorAffected, surface, hit.segment,
+          depth + 1, rng, behind);
     if (uniform(rng) < m.surface_return_probability) {
       double intensity;
       if (m.kind == MaterialKind::kMirror && !behind.empty()) {
@@ -162,7 +165,7 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
       } else {
         intensity = energy * diffuseIntensity(m.surface_return_factor, 1.0, hit.cos_theta, s);
       }
-      out.push_back({s, intensity, surface_label});
+      out.push_back({s, intensity, surface_label, surface});
     }
     out.insert(out.end(), behind.begin(), behind.end());
   };
@@ -170,7 +173,7 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
   switch (m.kind) {
     case MaterialKind::kDiffuse:
       out.push_back({s, energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s),
-                     inherited});
+                     inherited, surface});
       return;
     case MaterialKind::kMetal:
     case MaterialKind::kMirror: {
@@ -178,7 +181,7 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
       const double specular =
           energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s);
       if (specular >= kSpecularThreshold) {
-        out.push_back({s, specular, surface_label});
+        out.push_back({s, specular, surface_label, surface});
         return;
       }
       reflect(surface_label, false);
@@ -194,10 +197,11 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
       if (uniform(rng) < m.surface_return_probability) {
         out.push_back({s, energy * diffuseIntensity(m.reflectance, 0.0, 1.0, s) *
                               (0.2 + 1.6 * uniform(rng)),
-                       surface_label});
+                       surface_label, surface});
       }
       const uint8_t through = inherited == kMirrorAffected ? uint8_t{kMirrorAffected} : uint8_t{kTransparentAffected};
-      trace(hit.point, direction, s, energy * m.pass_on, through, hit.segment, depth + 1, rng, out);
+      trace(hit.point, direction, s, energy * m.pass_on, through, surface, hit.segment, depth + 1,
+            rng, out);
       return;
     }
   }
@@ -222,6 +226,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
   EchoRecord& record = out.record;
   record.clear();
   out.labels.clear();
+  out.surfaces.clear();
   record.timestamp_ms = 0;
   const Eigen::Vector2d origin = sensor_pose.translation();
   std::vector<Candidate> candidates;
@@ -230,7 +235,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
     const double angle = sensor_pose.yaw + spec_.stepAngle(step);
     const Eigen::Vector2d direction(std::cos(angle), std::sin(angle));
     candidates.clear();
-    trace(origin, direction, 0.0, 1.0, kValid, -1, 0, rng, candidates);
+    trace(origin, direction, 0.0, 1.0, kValid, -1, -1, 0, rng, candidates);
     std::stable_sort(candidates.begin(), candidates.end(),
                      [](const Candidate& a, const Candidate& b) { return a.range < b.range; });
 
@@ -265,6 +270,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
           record.distance_mm[k] = static_cast<uint32_t>(std::lround(range * 1000.0));
           record.intensity[k] = static_cast<uint32_t>(intensity);
           out.labels[k] = c.label;
+          out.surfaces[k] = c.surface;
         }
         continue;
       }
@@ -274,6 +280,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
       record.distance_mm.push_back(static_cast<uint32_t>(mm));
       record.intensity.push_back(static_cast<uint32_t>(intensity));
       out.labels.push_back(c.label);
+      out.surfaces.push_back(c.surface);
       last_range = range;
       ++echoes;
     }
@@ -281,6 +288,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
       record.distance_mm.push_back(kNoObjectCode);
       record.intensity.push_back(0);
       out.labels.push_back(kValid);
+      out.surfaces.push_back(-1);
     }
   }
   record.offsets.push_back(static_cast<uint32_t>(record.distance_mm.size()));

@@ -21,6 +21,9 @@ struct SimulatedScan {
   Pose2D sensor_pose;
   EchoRecord record;            // what goes over the wire, all steps
   std::vector<uint8_t> labels;  // truth per return, beam-major like record.distance_mm
+  // Per return: index of the reflective segment it lies on or behind (the first one along the
+  // beam), -1 for ordinary returns. For evaluations in tests and tools.
+  std::vector<int> surfaces;
 };
 
 class ScannerModel {
@@ -52,12 +55,13 @@ class ScannerModel {
     double range;
     double intensity;
     uint8_t label;
+    int surface;
   };
   bool firstHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, int skip,
                 Hit& hit) const;
   void trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, double path,
-             double energy, uint8_t inherited, int skip, int depth, std::mt19937& rng,
-             std::vector<Candidate>& out) const;
+             double energy, uint8_t inherited, int responsible, int skip, int depth,
+             std::mt19937& rng, std::vector<Candidate>& out) const;
   double diffuseIntensity(double reflectance, double exponent, double cos_theta,
                           double range) const;
 
