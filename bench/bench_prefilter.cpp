@@ -1,6 +1,7 @@
 // One 1081-beam multi-echo scan through the PreFilter, whole stage and step by step.
-// The scan is the emulator's view of the experiment1 room (glass pane and mirror in sight),
-// with a third echo added to every beam so that each beam carries 3 returns.
+// "Typical": the emulator's view of the experiment1 room with the glass pane and the mirror in
+// sight (1 to 3 echoes per beam as the physics gives them). "Worst": every beam with three
+// echoes far apart, so every beam is a candidate.
 #include <benchmark/benchmark.h>
 
 #include "reflection_classifier/prefilter.h"
@@ -11,33 +12,41 @@ namespace scip = reflection_classifier::scip;
 
 namespace {
 
-const rc::EchoScan& benchScan() {
-  static const rc::EchoScan scan = [] {
-    const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
-    scip::SimulatedScan simulated;
-    model.scanFrom({3.8, 2.0, -M_PI / 2 + 0.4}, 0, simulated);
-    scip::EchoRecord& r = simulated.record;
+rc::EchoScan emulatedScan(bool three_echoes_everywhere) {
+  const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
+  scip::SimulatedScan simulated;
+  model.scanFrom({3.8, 2.0, -M_PI / 2 + 0.4}, 0, simulated);
+  scip::EchoRecord record = simulated.record;
+  if (three_echoes_everywhere) {
     scip::EchoRecord padded;
-    for (size_t s = 0; s < r.steps(); ++s) {
+    for (size_t s = 0; s < record.steps(); ++s) {
       padded.offsets.push_back(padded.distance_mm.size());
-      for (int e = 0; e < 3; ++e) {
-        const uint32_t k = std::min(r.offsets[s] + e, r.offsets[s + 1] - 1);
-        padded.distance_mm.push_back(r.distance_mm[k] + (k - r.offsets[s] < static_cast<uint32_t>(e) ? 400 * e : 0));
-        padded.intensity.push_back(r.intensity[k]);
+      const uint32_t first = record.distance_mm[record.offsets[s]];
+      for (uint32_t e = 0; e < 3; ++e) {
+        padded.distance_mm.push_back(first > 23 ? first + 500 * e : first);
+        padded.intensity.push_back(record.intensity[record.offsets[s]]);
       }
     }
     padded.offsets.push_back(padded.distance_mm.size());
-    rc::EchoScan out;
-    scip::DataRequest full;
-    full.name = "HE";
-    scip::toEchoScan(padded, model.spec(), full, out);
-    return out;
-  }();
+    record = padded;
+  }
+  rc::EchoScan out;
+  scip::DataRequest full;
+  full.name = "HE";
+  scip::toEchoScan(record, model.spec(), full, out);
+  return out;
+}
+
+const rc::EchoScan& typicalScan() {
+  static const rc::EchoScan scan = emulatedScan(false);
+  return scan;
+}
+const rc::EchoScan& worstScan() {
+  static const rc::EchoScan scan = emulatedScan(true);
   return scan;
 }
 
-void BM_PreFilterWholeStage(benchmark::State& state) {
-  const rc::EchoScan& scan = benchScan();
+void wholeStage(benchmark::State& state, const rc::EchoScan& scan) {
   rc::PreFilter filter;
   rc::PreFilterResult result;
   for (auto _ : state) {
@@ -49,61 +58,72 @@ void BM_PreFilterWholeStage(benchmark::State& state) {
   state.counters["candidates"] = result.candidates;
 }
 
+void BM_WholeStageTypical(benchmark::State& state) { wholeStage(state, typicalScan()); }
+void BM_WholeStageWorst(benchmark::State& state) { wholeStage(state, worstScan()); }
+
+// The steps on the typical scan, each with the output of the steps before it.
+struct Steps {
+  rc::BeamDirections directions;
+  std::vector<Eigen::Vector2f> points;
+  std::vector<uint8_t> labels;
+  std::vector<uint32_t> candidates;
+  std::vector<rc::SurfaceLine> surfaces;
+  Steps() {
+    const rc::EchoScan& scan = typicalScan();
+    directions.update(scan);
+    rc::computePoints(scan, directions, points);
+    rc::markIsolated(scan, points, {}, labels);
+    rc::findCandidates(scan, labels, {}, candidates);
+    surfaces = rc::fitSurfaces(scan, directions, points, candidates, {});
+  }
+};
+const Steps& steps() {
+  static const Steps s;
+  return s;
+}
+
 void BM_Step1Points(benchmark::State& state) {
   std::vector<Eigen::Vector2f> points;
   for (auto _ : state) {
-    rc::computePoints(benchScan(), points);
+    rc::computePoints(typicalScan(), steps().directions, points);
     benchmark::DoNotOptimize(points.data());
   }
 }
 
 void BM_Step2Isolated(benchmark::State& state) {
-  std::vector<Eigen::Vector2f> points;
-  rc::computePoints(benchScan(), points);
   std::vector<uint8_t> labels;
-  for (auto _ : state) benchmark::DoNotOptimize(rc::markIsolated(benchScan(), points, {}, labels));
+  for (auto _ : state) benchmark::DoNotOptimize(rc::markIsolated(typicalScan(), steps().points, {}, labels));
 }
 
 void BM_Step3Candidates(benchmark::State& state) {
-  std::vector<Eigen::Vector2f> points;
-  rc::computePoints(benchScan(), points);
-  std::vector<uint8_t> labels;
-  rc::markIsolated(benchScan(), points, {}, labels);
   std::vector<uint32_t> candidates;
   for (auto _ : state) {
-    rc::findCandidates(benchScan(), labels, {}, candidates);
+    rc::findCandidates(typicalScan(), steps().labels, {}, candidates);
     benchmark::DoNotOptimize(candidates.data());
   }
 }
 
 void BM_Step4Ransac(benchmark::State& state) {
-  std::vector<Eigen::Vector2f> points;
-  rc::computePoints(benchScan(), points);
-  std::vector<uint8_t> labels;
-  rc::markIsolated(benchScan(), points, {}, labels);
-  std::vector<uint32_t> candidates;
-  rc::findCandidates(benchScan(), labels, {}, candidates);
-  for (auto _ : state) benchmark::DoNotOptimize(rc::fitSurfaces(benchScan(), points, candidates, {}));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(
+        rc::fitSurfaces(typicalScan(), steps().directions, steps().points, steps().candidates, {}));
+  state.counters["candidates"] = steps().candidates.size();
 }
 
 void BM_Step5Label(benchmark::State& state) {
-  std::vector<Eigen::Vector2f> points;
-  rc::computePoints(benchScan(), points);
   std::vector<uint8_t> labels;
-  rc::markIsolated(benchScan(), points, {}, labels);
-  std::vector<uint32_t> candidates;
-  rc::findCandidates(benchScan(), labels, {}, candidates);
-  const auto surfaces = rc::fitSurfaces(benchScan(), points, candidates, {});
   for (auto _ : state) {
-    std::vector<uint8_t> copy = labels;
-    rc::labelAgainstSurfaces(benchScan(), surfaces, 0.05, copy);
-    benchmark::DoNotOptimize(copy.data());
+    labels = steps().labels;
+    rc::labelAgainstSurfaces(typicalScan(), steps().directions, steps().surfaces, 0.05, labels);
+    benchmark::DoNotOptimize(labels.data());
   }
+  state.counters["surfaces"] = steps().surfaces.size();
 }
 
 }  // namespace
 
-BENCHMARK(BM_PreFilterWholeStage);
+BENCHMARK(BM_WholeStageTypical);
+BENCHMARK(BM_WholeStageWorst);
 BENCHMARK(BM_Step1Points);
 BENCHMARK(BM_Step2Isolated);
 BENCHMARK(BM_Step3Candidates);

@@ -49,8 +49,21 @@ struct PreFilterResult {
   size_t noise = 0;
 };
 
+// Unit direction of every beam, recomputed only when the scan geometry changes.
+class BeamDirections {
+ public:
+  void update(const EchoScan& scan);
+  const Eigen::Vector2d& operator[](size_t beam) const { return directions_[beam]; }
+
+ private:
+  double angle_min_ = 0.0;
+  double angle_increment_ = 0.0;
+  std::vector<Eigen::Vector2d> directions_;
+};
+
 // Step 1: Cartesian point of every return (NaN for unmeasured ones).
-void computePoints(const EchoScan& scan, std::vector<Eigen::Vector2f>& points);
+void computePoints(const EchoScan& scan, const BeamDirections& directions,
+                   std::vector<Eigen::Vector2f>& points);
 // Step 2: NaN returns and returns without a near neighbour become NOISE, others VALID.
 size_t markIsolated(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
                     const PreFilterOptions& options, std::vector<uint8_t>& labels);
@@ -59,15 +72,17 @@ void findCandidates(const EchoScan& scan, const std::vector<uint8_t>& labels,
                     const PreFilterOptions& options, std::vector<uint32_t>& candidates);
 // Step 4: RANSAC lines through the candidates, refined, split at gaps, and kept when enough
 // returns of the scan lie on them.
-std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
+std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const BeamDirections& directions,
+                                     const std::vector<Eigen::Vector2f>& points,
                                      const std::vector<uint32_t>& candidates,
                                      const PreFilterOptions& options);
 // Beams [begin, end] whose direction passes between the surface's end points.
 bool sectorOf(const EchoScan& scan, const SurfaceLine& surface, int64_t& begin, int64_t& end);
 // Step 5: every measured return inside a surface's sector relabelled in front / on / behind.
 // A return already labelled by a nearer surface keeps the stronger verdict.
-void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& surfaces,
-                          double band, std::vector<uint8_t>& labels);
+void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions,
+                          const std::vector<SurfaceLine>& surfaces, double band,
+                          std::vector<uint8_t>& labels);
 
 class PreFilter {
  public:
@@ -84,6 +99,7 @@ class PreFilter {
  private:
   PreFilterOptions options_;
   std::vector<SurfaceLine> known_;
+  BeamDirections directions_;
   std::vector<Eigen::Vector2f> points_;
   std::vector<uint32_t> candidates_;
 };

@@ -73,11 +73,24 @@ bool validate(const PreFilterOptions& o, std::string& error) {
   return error.empty();
 }
 
-void computePoints(const EchoScan& scan, std::vector<Eigen::Vector2f>& points) {
-  points.resize(scan.returns());
+void BeamDirections::update(const EchoScan& scan) {
+  if (directions_.size() == scan.beams() && angle_min_ == scan.angle_min &&
+      angle_increment_ == scan.angle_increment)
+    return;
+  angle_min_ = scan.angle_min;
+  angle_increment_ = scan.angle_increment;
+  directions_.resize(scan.beams());
   for (size_t i = 0; i < scan.beams(); ++i) {
     const double a = scan.angle(i);
-    const float c = static_cast<float>(std::cos(a)), s = static_cast<float>(std::sin(a));
+    directions_[i] = {std::cos(a), std::sin(a)};
+  }
+}
+
+void computePoints(const EchoScan& scan, const BeamDirections& directions,
+                   std::vector<Eigen::Vector2f>& points) {
+  points.resize(scan.returns());
+  for (size_t i = 0; i < scan.beams(); ++i) {
+    const float c = static_cast<float>(directions[i].x()), s = static_cast<float>(directions[i].y());
     for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
       points[k] = scan.measured(k) ? Eigen::Vector2f(scan.ranges[k] * c, scan.ranges[k] * s)
                                    : Eigen::Vector2f(kNaN, kNaN);
@@ -161,19 +174,19 @@ bool sectorOf(const EchoScan& scan, const SurfaceLine& surface, int64_t& begin, 
 namespace {
 
 // Range along beam `i` at which it crosses the surface line; NaN when it never does.
-double crossingRange(const EchoScan& scan, const SurfaceLine& surface, size_t i) {
-  const double a = scan.angle(i);
-  const double facing = surface.normal.x() * std::cos(a) + surface.normal.y() * std::sin(a);
+double crossingRange(const BeamDirections& directions, const SurfaceLine& surface, size_t i) {
+  const double facing = surface.normal.dot(directions[i]);
   return facing > 1e-6 ? surface.offset / facing : std::numeric_limits<double>::quiet_NaN();
 }
 
 // Beams of the sector that reach the surface: they end on it or pass it.
-int countSupport(const EchoScan& scan, const SurfaceLine& surface, double band) {
+int countSupport(const EchoScan& scan, const BeamDirections& directions,
+                 const SurfaceLine& surface, double band) {
   int64_t begin, end;
   if (!sectorOf(scan, surface, begin, end)) return 0;
   int support = 0;
   for (int64_t i = begin; i <= end; ++i) {
-    const double crossing = crossingRange(scan, surface, i);
+    const double crossing = crossingRange(directions, surface, i);
     for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
       if (scan.measured(k) && scan.ranges[k] >= crossing - band) {
         ++support;
@@ -186,7 +199,8 @@ int countSupport(const EchoScan& scan, const SurfaceLine& surface, double band) 
 
 }  // namespace
 
-std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
+std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const BeamDirections& directions,
+                                     const std::vector<Eigen::Vector2f>& points,
                                      const std::vector<uint32_t>& candidates,
                                      const PreFilterOptions& options) {
   std::vector<SurfaceLine> surfaces;
@@ -253,7 +267,7 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eig
       // Beams ending in front of the line (an occluder) say nothing about the surface.
       size_t solid = 0, passing = 0;
       for (size_t beam = a + 1; beam < b; ++beam) {
-        const double crossing = crossingRange(scan, line, beam);
+        const double crossing = crossingRange(directions, line, beam);
         float last = -1.0f;
         for (uint32_t k = scan.offsets[beam]; k < scan.offsets[beam + 1]; ++k) {
           if (scan.measured(k)) last = std::max(last, scan.ranges[k]);
@@ -286,7 +300,7 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eig
         if (std::atan2(surface.start.y(), surface.start.x()) >
             std::atan2(surface.end.y(), surface.end.x()))
           std::swap(surface.start, surface.end);
-        surface.support = countSupport(scan, surface, options.surface_band);
+        surface.support = countSupport(scan, directions, surface, options.surface_band);
         if (surface.support >= options.min_surface_points) surfaces.push_back(surface);
       }
       begin = i;
@@ -295,13 +309,14 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const std::vector<Eig
   return surfaces;
 }
 
-void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& surfaces,
-                          double band, std::vector<uint8_t>& labels) {
+void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions,
+                          const std::vector<SurfaceLine>& surfaces, double band,
+                          std::vector<uint8_t>& labels) {
   for (const SurfaceLine& surface : surfaces) {
     int64_t begin, end;
     if (!sectorOf(scan, surface, begin, end)) continue;
     for (int64_t i = begin; i <= end; ++i) {
-      const double crossing = crossingRange(scan, surface, i);
+      const double crossing = crossingRange(directions, surface, i);
       if (std::isnan(crossing)) continue;  // the beam runs parallel to or away from the surface
       for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
         if (!scan.measured(k)) continue;
@@ -321,13 +336,14 @@ void labelAgainstSurfaces(const EchoScan& scan, const std::vector<SurfaceLine>& 
 }
 
 void PreFilter::process(const EchoScan& scan, PreFilterResult& result) {
-  computePoints(scan, points_);
+  directions_.update(scan);
+  computePoints(scan, directions_, points_);
   result.noise = markIsolated(scan, points_, options_, result.labels);
   findCandidates(scan, result.labels, options_, candidates_);
   result.candidates = candidates_.size();
-  result.surfaces = fitSurfaces(scan, points_, candidates_, options_);
-  labelAgainstSurfaces(scan, result.surfaces, options_.surface_band, result.labels);
-  labelAgainstSurfaces(scan, known_, options_.surface_band, result.labels);
+  result.surfaces = fitSurfaces(scan, directions_, points_, candidates_, options_);
+  labelAgainstSurfaces(scan, directions_, result.surfaces, options_.surface_band, result.labels);
+  labelAgainstSurfaces(scan, directions_, known_, options_.surface_band, result.labels);
 }
 
 }  // namespace reflection_classifier

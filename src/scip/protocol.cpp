@@ -222,24 +222,62 @@ bool splitReply(std::string_view block, Reply& reply, std::string& error) {
   return true;
 }
 
+namespace {
+
+// Three SCIP characters to an 18-bit value; false when one lies outside the alphabet.
+inline bool decode3(const char* p, uint32_t& value) {
+  const uint32_t a = static_cast<unsigned char>(p[0]) - 0x30u;
+  const uint32_t b = static_cast<unsigned char>(p[1]) - 0x30u;
+  const uint32_t c = static_cast<unsigned char>(p[2]) - 0x30u;
+  value = (a << 12) | (b << 6) | c;
+  return (a | b | c) <= 0x3F;
+}
+
+}  // namespace
+
 bool parseDataReply(std::string_view block, const DataRequest& request, EchoRecord& record,
                     std::string& status, std::string& error) {
   record.clear();
-  Reply reply;
-  if (!splitReply(block, reply, error)) return false;
-  status = reply.status;
+  if (block.size() < 2 || block.substr(block.size() - 2) != "\n\n") {
+    error = "reply does not end with an empty line";
+    return false;
+  }
+  // Echo, status and time stamp lines, then data lines up to the closing empty line. The
+  // scan is decoded line by line, in one pass, without copying the payload.
+  const char* p = block.data();
+  const char* const block_end = block.data() + block.size() - 1;  // the closing LF
+  const auto nextLine = [&](std::string_view& line) {
+    if (p >= block_end) return false;
+    const char* lf = static_cast<const char*>(std::memchr(p, '\n', block_end - p + 1));
+    line = std::string_view(p, lf - p);
+    p = lf + 1;
+    return true;
+  };
+  std::string_view echo, status_line, stamp_line;
+  if (!nextLine(echo) || !nextLine(status_line)) {
+    error = "reply has no status line";
+    return false;
+  }
+  if (status_line.size() != 3) {
+    error = "status line has " + std::to_string(status_line.size()) + " characters, expected 3";
+    return false;
+  }
+  if (checksum(status_line.substr(0, 2)) != status_line[2]) {
+    error = "status line checksum mismatch";
+    return false;
+  }
+  status = std::string(status_line.substr(0, 2));
 
   // The echo of a continuous data reply carries the remaining scan count instead of the
   // requested one; everything else must match byte for byte.
   const std::string expected = formatDataCommand(request, request.continuous() ? 0 : -1);
-  bool echo_ok = reply.echo.size() == expected.size();
+  bool echo_ok = echo.size() == expected.size();
   for (size_t i = 0; echo_ok && i < expected.size(); ++i) {
     const bool count_digit = request.continuous() && (i == 11 || i == 12);
-    if (count_digit ? (reply.echo[i] < '0' || reply.echo[i] > '9') : reply.echo[i] != expected[i])
-      echo_ok = false;
+    if (count_digit ? (echo[i] < '0' || echo[i] > '9') : echo[i] != expected[i]) echo_ok = false;
   }
   if (!echo_ok) {
-    error = "echo '" + reply.echo + "' does not match command '" + expected + "'";
+    error = "echo '" + std::string(echo) + "' does not match command '" + expected + "'";
     return false;
   }
   if (!isKnownStatus(status)) {
@@ -251,71 +289,103 @@ bool parseDataReply(std::string_view block, const DataRequest& request, EchoReco
     error = status == status::kOk ? "acknowledgement without data" : "device status " + status;
     return false;
   }
-  if (reply.body.empty() || reply.body[0].size() != 5) {
+  if (!nextLine(stamp_line) || stamp_line.size() != 5) {
     error = "time stamp line missing or not 5 characters";
     return false;
   }
-  if (checksum(reply.body[0].substr(0, 4)) != reply.body[0][4] ||
-      !decode(reply.body[0].data(), 4, record.timestamp_ms)) {
+  if (checksum(stamp_line.substr(0, 4)) != stamp_line[4] ||
+      !decode(stamp_line.data(), 4, record.timestamp_ms)) {
     error = "time stamp line checksum mismatch";
     return false;
   }
 
-  thread_local std::string payload;
-  payload.clear();
-  for (size_t i = 1; i < reply.body.size(); ++i) {
-    const std::string_view line = reply.body[i];
-    if (line.size() < 2) {
-      error = "data " + describeLine(i + 2) + " is too short";
-      return false;
-    }
-    if (line.size() > kDataBlockSize + 1) {
-      error = "data " + describeLine(i + 2) + " is longer than 65 characters";
-      return false;
-    }
-    const std::string_view data = line.substr(0, line.size() - 1);
-    if (checksum(data) != line.back()) {
-      error = "data " + describeLine(i + 2) + " checksum mismatch";
-      return false;
-    }
-    payload.append(data);
-  }
-
   const int steps = request.steps();
   const bool with_intensity = request.withIntensity();
+  const bool multi_echo = request.multiEcho();
   const size_t width = with_intensity ? 6 : 3;
   record.offsets.reserve(steps + 1);
   record.distance_mm.reserve(steps * 2);
   if (with_intensity) record.intensity.reserve(steps * 2);
-  const char* p = payload.data();
-  const char* const end = p + payload.size();
-  for (int step = 0; step < steps; ++step) {
-    record.offsets.push_back(static_cast<uint32_t>(record.distance_mm.size()));
-    bool first = true;
-    while (first || (p < end && *p == '&' && request.multiEcho())) {
-      if (!first) ++p;
-      first = false;
-      if (static_cast<size_t>(end - p) < width) {
-        error = "data ends at step " + std::to_string(step) + " of " + std::to_string(steps) +
-                " requested steps";
-        return false;
+
+  // A value may straddle two data lines: `carry` holds its first characters.
+  char carry[8];
+  size_t carried = 0;
+  int step = 0;
+  bool step_open = false;  // the current step may still receive '&' echoes
+  size_t line_number = 3;
+  std::string_view line;
+  const auto takeValue = [&](const char* v) -> bool {
+    uint32_t distance = 0, intensity = 0;
+    if (!decode3(v, distance) || (with_intensity && !decode3(v + 3, intensity))) {
+      error = "invalid character in data at step " + std::to_string(step);
+      return false;
+    }
+    record.distance_mm.push_back(distance);
+    if (with_intensity) record.intensity.push_back(intensity);
+    return true;
+  };
+  bool expect_echo = false;  // an '&' was read: the next value belongs to the open step
+  while (nextLine(line)) {
+    ++line_number;
+    if (line.size() < 2) {
+      error = "data line " + std::to_string(line_number) + " is too short";
+      return false;
+    }
+    if (line.size() > kDataBlockSize + 1) {
+      error = "data line " + std::to_string(line_number) + " is longer than 65 characters";
+      return false;
+    }
+    const std::string_view data = line.substr(0, line.size() - 1);
+    if (checksum(data) != line.back()) {
+      error = "data line " + std::to_string(line_number) + " checksum mismatch";
+      return false;
+    }
+    const char* q = data.data();
+    const char* const end = q + data.size();
+    while (q < end) {
+      if (carried == 0 && *q == '&') {
+        if (!multi_echo || !step_open) {
+          error = "unexpected '&' at step " + std::to_string(step);
+          return false;
+        }
+        expect_echo = true;
+        ++q;
+        continue;
       }
-      uint32_t distance = 0;
-      uint32_t intensity = 0;
-      if (!decode(p, 3, distance) || (with_intensity && !decode(p + 3, 3, intensity))) {
-        error = "invalid character in data at step " + std::to_string(step);
-        return false;
+      if (!expect_echo) {
+        if (carried == 0) {
+          if (step == steps) {
+            error = "data holds more values than the " + std::to_string(steps) + " requested steps";
+            return false;
+          }
+          record.offsets.push_back(static_cast<uint32_t>(record.distance_mm.size()));
+          ++step;
+          step_open = multi_echo;
+        }
       }
-      record.distance_mm.push_back(distance);
-      if (with_intensity) record.intensity.push_back(intensity);
-      p += width;
+      // Complete a value, possibly from a carried prefix.
+      const size_t available = static_cast<size_t>(end - q);
+      if (carried > 0 || available < width) {
+        const size_t take = std::min(width - carried, available);
+        std::memcpy(carry + carried, q, take);
+        carried += take;
+        q += take;
+        if (carried < width) break;
+        if (!takeValue(carry)) return false;
+        carried = 0;
+      } else {
+        if (!takeValue(q)) return false;
+        q += width;
+      }
+      expect_echo = false;
     }
   }
-  record.offsets.push_back(static_cast<uint32_t>(record.distance_mm.size()));
-  if (p != end) {
-    error = "data holds more values than the " + std::to_string(steps) + " requested steps";
+  if (carried > 0 || expect_echo || step < steps) {
+    error = "data ends at step " + std::to_string(step) + " of " + std::to_string(steps) +
+            " requested steps";
     return false;
   }
+  record.offsets.push_back(static_cast<uint32_t>(record.distance_mm.size()));
   return true;
 }
 
