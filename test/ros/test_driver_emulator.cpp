@@ -160,7 +160,7 @@ TEST_F(DriverTest, ReconnectsWithinTwoSecondsAfterRestart) {
 TEST_F(DriverTest, CorruptedLinesAreCountedWhilePublishingGoesOn) {
   ASSERT_TRUE(waitFor(5, 10.0));
   scip::FaultInjection faults;
-  faults.corrupt_every_lines = 1000;  // about one scan in three
+  faults.corrupt_every_lines = 200;  // about 100 data lines per scan here: one scan in two
   emulator_->setFaults(faults);
   size_t before;
   {
@@ -176,8 +176,8 @@ TEST_F(DriverTest, CorruptedLinesAreCountedWhilePublishingGoesOn) {
   const double published_rate = (after - before) / 3.0;
   std::printf("rate with corrupted lines %.1f Hz, dropped reported %d\n", published_rate,
               dropped_reported_.load());
-  EXPECT_GT(published_rate, 15.0);
-  EXPECT_LT(published_rate, 35.0);
+  EXPECT_GT(published_rate, 10.0);
+  EXPECT_LT(published_rate, 32.0);
   EXPECT_GT(dropped_reported_.load(), 10);
 }
 
