@@ -63,11 +63,15 @@ foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter
   target_link_libraries(${node} ${catkin_LIBRARIES})
 endforeach()
 
+add_executable(demo_monitor src/tools/demo_monitor.cpp)
+target_link_libraries(demo_monitor reflection_classifier_nodelets ${OpenCV_LIBS} ${catkin_LIBRARIES})
+add_dependencies(demo_monitor ${PROJECT_NAME}_generate_messages_cpp)
+
 install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS scip_emulator urg_driver prefilter
+install(TARGETS scip_emulator urg_driver prefilter demo_monitor
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -98,6 +102,8 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_prefilter reflection_classifier_core reflection_classifier_scip)
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
+  rc_unit_test(test_real_recording reflection_classifier_nodelets ${catkin_LIBRARIES})
+  target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
   target_link_libraries(test_driver_emulator reflection_classifier_scip ${catkin_LIBRARIES})

@@ -1,0 +1,24 @@
+<launch>
+  <!-- The emulator with a chosen world instead of the scanner, through the same chain. -->
+  <!-- world: name of a file in worlds/ (experiment1, drive_by, drive_by_mirror, museum, ...). -->
+  <arg name="world" default="museum"/>
+  <!-- rate: simulation time scale, 1 = real time. -->
+  <arg name="rate" default="1.0"/>
+  <!-- seed: noise seed of the emulator; -1 takes the world's own. -->
+  <arg name="seed" default="-1"/>
+  <!-- port: TCP port the emulator serves SCIP 2.0 on (127.0.0.1 only). -->
+  <arg name="port" default="10940"/>
+
+  <include file="$(find reflection_classifier)/launch/chain.launch">
+    <arg name="ip_address" value="127.0.0.1"/>
+    <arg name="ip_port" value="$(arg port)"/>
+  </include>
+  <node pkg="nodelet" type="nodelet" name="scip_emulator"
+        args="load reflection_classifier/ScipEmulator reflection_classifier_manager" output="screen">
+    <param name="world" value="$(find reflection_classifier)/worlds/$(arg world).yaml"/>
+    <param name="rate" value="$(arg rate)"/>
+    <param name="seed" value="$(arg seed)" if="$(eval seed >= 0)"/>
+    <param name="port" value="$(arg port)"/>
+    <param name="publish_truth_tf" value="true"/>
+  </node>
+</launch>

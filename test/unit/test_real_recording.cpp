@@ -1,0 +1,65 @@
+// The real UTM-30LX-EW recording in ../shared/data through the conversions and the PreFilter:
+// message layout, echo counts and intensities as documented, every scan labelled, no rejection.
+#include <gtest/gtest.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+
+#include <chrono>
+#include <fstream>
+
+#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/ros/conversions.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+std::string bagPath() { return std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag"; }
+
+}  // namespace
+
+TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
+  if (!std::ifstream(bagPath()).good()) GTEST_SKIP() << "no shared data at " << bagPath();
+  rosbag::Bag bag(bagPath(), rosbag::bagmode::Read);
+  rosbag::View view(bag, rosbag::TopicQuery("horizontal_laser_2d"));
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  rc::EchoScan scan;
+  size_t scans = 0, rejected = 0, surfaces = 0;
+  size_t echo_histogram[4] = {0, 0, 0, 0};
+  size_t label_counts[rc::kLabelCount] = {};
+  double seconds = 0.0;
+  ros::Time first, last;
+  for (const rosbag::MessageInstance& m : view) {
+    const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
+    ASSERT_TRUE(msg);
+    std::string error;
+    if (!rc::fromMultiEchoScan(*msg, scan, error)) {
+      ++rejected;
+      continue;
+    }
+    if (scans == 0) first = msg->header.stamp;
+    last = msg->header.stamp;
+    ++scans;
+    for (const auto& beam : msg->ranges) ++echo_histogram[std::min<size_t>(beam.echoes.size(), 3)];
+    const auto start = std::chrono::steady_clock::now();
+    filter.process(scan, result);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ASSERT_EQ(result.labels.size(), scan.returns());
+    for (uint8_t label : result.labels) ++label_counts[label];
+    surfaces += result.surfaces.size();
+  }
+  const double recorded_rate = (scans - 1) / (last - first).toSec();
+  std::printf("real recording: %zu scans at %.1f Hz recorded; beams with 1/2/3 echoes %zu/%zu/%zu; "
+              "PreFilter %.1f us per scan (%.0f Hz possible); %zu surfaces in all\n",
+              scans, recorded_rate, echo_histogram[1], echo_histogram[2], echo_histogram[3],
+              1e6 * seconds / scans, scans / seconds, surfaces);
+  for (int l = 0; l < rc::kLabelCount; ++l) std::printf("  %s: %zu\n", rc::labelName(l), label_counts[l]);
+  EXPECT_EQ(scans, 222u);
+  EXPECT_EQ(rejected, 0u);
+  EXPECT_EQ(echo_histogram[1], 222556u);
+  EXPECT_EQ(echo_histogram[2], 16797u);
+  EXPECT_EQ(echo_histogram[3], 185u);
+  EXPECT_GT(label_counts[rc::kValid], label_counts[rc::kNoise] * 10);
+}
