@@ -15,7 +15,7 @@ set(CATKIN_DEPS
 find_package(catkin REQUIRED COMPONENTS ${CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
-find_package(PCL REQUIRED COMPONENTS common sample_consensus registration)
+find_package(PCL REQUIRED COMPONENTS common sample_consensus registration kdtree search)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
 
@@ -40,7 +40,7 @@ target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
 
 # The algorithms: ROS-free (Eigen, PCL, OpenCV).
 add_library(reflection_classifier_core
-  src/core/labels.cpp src/core/prefilter.cpp)
+  src/core/labels.cpp src/core/prefilter.cpp src/core/history.cpp src/core/postfilter.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
 

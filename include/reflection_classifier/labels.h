@@ -27,6 +27,17 @@ constexpr bool isAffectedLabel(uint8_t label) {
   return label == kAffected || label == kMirrorAffected || label == kTransparentAffected;
 }
 
+// Which verdict wins when several surfaces judge one return: behind beats on beats in front,
+// a typed surface beats an untyped one, and behind a mirror (a phantom) beats behind glass.
+constexpr int verdictRank(uint8_t label) {
+  return label == kMirrorAffected        ? 6
+         : label == kTransparentAffected ? 5
+         : label == kAffected            ? 4
+         : label == kMirror || label == kTransparent ? 3
+         : label == kReflective          ? 2
+                                         : 0;
+}
+
 const char* labelName(uint8_t label);
 
 }  // namespace reflection_classifier

@@ -17,12 +17,6 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-// Verdict strength: behind beats on beats in front; a typed surface beats an untyped one.
-int rank(uint8_t label) {
-  if (isAffectedLabel(label)) return 4 + (label != kAffected);
-  if (isSurfaceLabel(label)) return 2 + (label != kReflective);
-  return 0;
-}
 
 struct LineFit {
   Eigen::Vector2d centroid;
@@ -329,7 +323,7 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
         } else {
           verdict = surface.behind_label;
         }
-        if (labels[k] == kNoise || rank(verdict) > rank(labels[k])) labels[k] = verdict;
+        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k])) labels[k] = verdict;
       }
     }
   }

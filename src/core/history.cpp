@@ -1,0 +1,98 @@
+#include "reflection_classifier/history.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reflection_classifier {
+
+std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                                                 const Pose2D& pose, int64_t stamp_ns) {
+  auto stored = std::make_shared<StoredScan>();
+  if (scan.returns() > 65535) return nullptr;
+  stored->stamp_ns = stamp_ns;
+  stored->sensor_pose = pose;
+  stored->angle_min = static_cast<float>(scan.angle_min);
+  stored->angle_increment = static_cast<float>(scan.angle_increment);
+  stored->echoes.resize(scan.beams());
+  stored->offsets.assign(scan.offsets.begin(), scan.offsets.end());
+  stored->range_mm.resize(scan.returns());
+  stored->intensity.resize(scan.returns());
+  for (size_t i = 0; i < scan.beams(); ++i)
+    stored->echoes[i] = static_cast<uint8_t>(std::min<uint32_t>(255, scan.offsets[i + 1] - scan.offsets[i]));
+  for (size_t k = 0; k < scan.returns(); ++k) {
+    const float r = scan.ranges[k];
+    if (scan.measured(k) && r < 65.0f) {
+      stored->range_mm[k] = static_cast<uint16_t>(std::max(2.0f, std::round(r * 1000.0f)));
+    } else {
+      stored->range_mm[k] = std::isnan(r) ? kError : kNoObject;
+    }
+    const float intensity = scan.hasIntensities() ? scan.intensities[k] : 0.0f;
+    stored->intensity[k] = static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f));
+  }
+  stored->prefilter_labels = labels;
+  stored->labels = labels;
+  return stored;
+}
+
+Eigen::Vector2d StoredScan::point(size_t beam, size_t k) const {
+  const double a = angle(beam);
+  const double r = range(k);
+  return sensor_pose.apply({r * std::cos(a), r * std::sin(a)});
+}
+
+EchoScan StoredScan::toEchoScan() const {
+  EchoScan scan;
+  scan.angle_min = angle_min;
+  scan.angle_increment = angle_increment;
+  scan.range_min = 0.002;
+  scan.offsets.assign(offsets.begin(), offsets.end());
+  scan.ranges.resize(returns());
+  scan.intensities.assign(intensity.begin(), intensity.end());
+  for (size_t k = 0; k < returns(); ++k) {
+    scan.ranges[k] = range_mm[k] == kNoObject  ? std::numeric_limits<float>::infinity()
+                     : range_mm[k] == kError ? std::numeric_limits<float>::quiet_NaN()
+                                             : static_cast<float>(range(k));
+  }
+  return scan;
+}
+
+size_t StoredScan::bytes() const {
+  return sizeof(StoredScan) + echoes.capacity() + offsets.capacity() * sizeof(uint16_t) +
+         range_mm.capacity() * sizeof(uint16_t) + intensity.capacity() * sizeof(uint16_t) +
+         prefilter_labels.capacity() + labels.capacity();
+}
+
+void ScanHistory::setOptions(const HistoryOptions& options) {
+  options_ = options;
+  enforceBounds();
+}
+
+bool ScanHistory::add(std::shared_ptr<StoredScan> scan) {
+  if (!scans_.empty()) {
+    const Pose2D& last = scans_.back()->sensor_pose;
+    const Pose2D& now = scan->sensor_pose;
+    const bool moved = std::hypot(now.x - last.x, now.y - last.y) >= options_.keyframe_distance;
+    const bool turned = std::abs(normalizeAngle(now.yaw - last.yaw)) >= options_.keyframe_angle;
+    if (!moved && !turned) return false;
+  }
+  bytes_ += scan->bytes();
+  scans_.push_back(std::move(scan));
+  enforceBounds();
+  return true;
+}
+
+void ScanHistory::enforceBounds() {
+  while (!scans_.empty() && (scans_.size() > options_.max_scans || bytes_ > options_.memory_budget)) {
+    bytes_ -= scans_.front()->bytes();
+    scans_.pop_front();
+    ++evicted_;
+  }
+}
+
+void ScanHistory::clear() {
+  scans_.clear();
+  bytes_ = 0;
+}
+
+}  // namespace reflection_classifier
