@@ -18,6 +18,7 @@ enum class Material : uint8_t { kUnknown = 0, kMirror = 1, kGlass = 2, kMetal = 
 const char* materialName(Material material);
 
 struct PostFilterOptions {
+  double echo_difference = 0.05;   // m: a first echo this far before the last is a candidate
   double cell_size = 0.02;         // m: pooled candidates are thinned to one per cell
   double ransac_threshold = 0.04;  // m
   int ransac_iterations = 200;
@@ -38,7 +39,7 @@ struct PostFilterOptions {
   double icp_max_rms = 0.05;         // m of a good fit
   double reflection_fit_specular = 0.5;  // share of good fits that makes a surface specular
   double glass_factor = 1.2;       // I2/I1 above which a non-specular surface is glass
-  double metal_factor = 0.8;       // I2/I1 below which a specular surface is metal
+  double metal_factor = 0.88;      // I2/I1 below which a specular surface is metal
   double metal_phong_exponent = 500.0;  // n above which a surface without reflections is metal
 };
 

@@ -264,6 +264,80 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
   return merged;
 }
 
+// The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
+// behind it.
+void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                     const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                     std::vector<Eigen::Vector2d>& behind) {
+  behind.clear();
+  for (const auto& scan : scans) {
+    const Pose2D to_sensor = scan->sensor_pose.inverse();
+    const Eigen::Vector2d sa = to_sensor.apply(a), sb = to_sensor.apply(b);
+    double lo = std::atan2(sa.y(), sa.x()), hi = std::atan2(sb.y(), sb.x());
+    if (lo > hi) std::swap(lo, hi);
+    if (hi - lo > M_PI || scan->angle_increment == 0.0f) continue;
+    double first = (lo - scan->angle_min) / scan->angle_increment;
+    double last = (hi - scan->angle_min) / scan->angle_increment;
+    if (first > last) std::swap(first, last);
+    const int64_t begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
+    const int64_t end = std::min<int64_t>(static_cast<int64_t>(scan->beams()) - 1,
+                                          static_cast<int64_t>(std::floor(last)));
+    const Eigen::Vector2d along = (sb - sa).normalized();
+    Eigen::Vector2d normal(-along.y(), along.x());
+    double offset = normal.dot(sa);
+    if (offset < 0) normal = -normal, offset = -offset;
+    for (int64_t i = begin; i <= end; ++i) {
+      const double angle = scan->angle(i);
+      const double facing = normal.x() * std::cos(angle) + normal.y() * std::sin(angle);
+      if (facing < 1e-3) continue;
+      const double crossing = offset / facing;
+      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
+        if (!scan->measured(k)) continue;
+        const double r = scan->range(k);
+        if (r > crossing + band) behind.push_back(scan->point(i, k));
+      }
+    }
+  }
+}
+
+// A specular surface goes on where no candidate showed it (metal far from what it reflects
+// gives no weak first echo): grow it along its line while the returns behind the next piece,
+// mirrored across the line, land on real returns, i.e. are reflections too.
+void extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
+                    const pcl::KdTreeFLANN<pcl::PointXYZ>& real, GlobalSurface& surface) {
+  constexpr double kStep = 0.05;
+  constexpr double kMaxExtension = 2.0;
+  constexpr double kBehindMargin = 0.3;
+  std::vector<Eigen::Vector2d> behind;
+  std::vector<int> index(1);
+  std::vector<float> distance(1);
+  for (int side = 0; side < 2; ++side) {
+    for (double grown = 0.0; grown < kMaxExtension; grown += kStep) {
+      const Eigen::Vector2d outward = side == 0 ? -surface.direction() : surface.direction();
+      Eigen::Vector2d& end = side == 0 ? surface.start : surface.end;
+      crossingReturns(scans, end, end + kStep * outward, band, behind);
+      // Only returns well behind the line: range noise puts wall returns just behind it, and
+      // those mirror onto the wall itself. Returns on the line say nothing here: metal's weak
+      // diffuse ones lie there as well.
+      const Eigen::Vector2d normal = surface.normal();
+      behind.erase(std::remove_if(behind.begin(), behind.end(),
+                                  [&](const Eigen::Vector2d& p) {
+                                    return std::abs(normal.dot(p - surface.start)) < kBehindMargin;
+                                  }),
+                   behind.end());
+      if (behind.size() < 10) break;
+      size_t reflections = 0;
+      for (const Eigen::Vector2d& p : behind) {
+        const Eigen::Vector2d q = surface.reflect(p);
+        reflections += real.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), 0.0f), 1, index, distance) == 1 &&
+                       distance[0] <= 0.01f;
+      }
+      if (reflections < 0.7 * behind.size()) break;
+      end += kStep * outward;
+    }
+  }
+}
+
 MaterialEvidence summarise(const Evidence& e, double reflection_fit, int tested) {
   MaterialEvidence m;
   m.observations = e.observations;
@@ -323,6 +397,7 @@ bool validate(const PostFilterOptions& o, std::string& error) {
     if (!ok && error.empty()) error = what;
   };
   check(o.cell_size > 0 && o.cell_size <= 1, "cell_size must be in (0, 1] m");
+  check(o.echo_difference > 0, "echo_difference must be > 0");
   check(o.ransac_threshold > 0 && o.ransac_threshold <= 1, "ransac_threshold must be in (0, 1] m");
   check(o.ransac_iterations >= 1, "ransac_iterations must be >= 1");
   check(o.min_surface_cells >= 2, "min_surface_cells must be >= 2");
@@ -391,13 +466,23 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   ClassificationRun run;
 
   // 1. Global surfaces from the pooled candidates of every stored scan.
+  // Pooled: the returns the pre-filter put on a surface, and every first echo with a later
+  // one more than echo_difference behind, also where one scan had too few for a surface.
   std::vector<Eigen::Vector2d> candidates;
   for (const auto& scan : scans) {
     for (size_t i = 0; i < scan->beams(); ++i) {
+      int first = -1, last = -1;
       for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
-        if (scan->measured(k) && isSurfaceLabel(scan->prefilter_labels[k]))
+        if (!scan->measured(k) || scan->prefilter_labels[k] == kNoise) continue;
+        if (isSurfaceLabel(scan->prefilter_labels[k])) {
           candidates.push_back(scan->point(i, k));
+          continue;
+        }
+        if (first < 0) first = static_cast<int>(k);
+        last = static_cast<int>(k);
       }
+      if (first >= 0 && scan->range(last) - scan->range(first) > o.echo_difference)
+        candidates.push_back(scan->point(i, first));
     }
   }
   run.surfaces = mergeSurfaces(previous, findSurfaces(thin(candidates, o.cell_size), o), o);
@@ -478,6 +563,8 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     }
     surface.evidence = summarise(evidence[s], tested > 0 ? static_cast<double>(good) / tested : 0.0, tested);
     decideMaterial(o, surface);
+    if (!target->empty() && (surface.material == Material::kMirror || surface.material == Material::kMetal))
+      extendSpecular(scans, o.surface_band, *tree, surface);
   }
 
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.
