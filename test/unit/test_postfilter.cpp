@@ -1,0 +1,198 @@
+// The Reflection Classifier over emulator histories: every surface's material, phantoms
+// removed, objects behind glass kept, valid returns untouched; history bounds; pass-by trigger.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "emulated_history.h"
+#include "reflection_classifier/postfilter.h"
+
+namespace rc = reflection_classifier;
+using rc::testing::EmulatedHistory;
+using rc::testing::recordHistory;
+
+namespace {
+
+rc::Material expectedMaterial(const rc::scip::Segment& segment) {
+  switch (segment.material.kind) {
+    case rc::scip::MaterialKind::kMirror:
+      return rc::Material::kMirror;
+    case rc::scip::MaterialKind::kMetal:
+      return rc::Material::kMetal;
+    case rc::scip::MaterialKind::kTransparent:
+      return rc::Material::kGlass;
+    case rc::scip::MaterialKind::kDiffuse:
+      break;
+  }
+  return rc::Material::kUnknown;
+}
+
+// The found surface lying on a world segment: same direction, midpoint on it.
+const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surfaces,
+                                   const rc::scip::Segment& segment) {
+  const Eigen::Vector2d d = (segment.to - segment.from).normalized();
+  const Eigen::Vector2d n(-d.y(), d.x());
+  const rc::GlobalSurface* best = nullptr;
+  double best_overlap = 0.0;
+  for (const rc::GlobalSurface& s : surfaces) {
+    if (std::abs(s.direction().x() * d.y() - s.direction().y() * d.x()) > 0.05) continue;
+    if (std::abs(n.dot(0.5 * (s.start + s.end) - segment.from)) > 0.05) continue;
+    const double a = d.dot(s.start - segment.from), b = d.dot(s.end - segment.from);
+    const double overlap = std::min(std::max(a, b), (segment.to - segment.from).norm()) - std::max(std::min(a, b), 0.0);
+    if (overlap > best_overlap) best_overlap = overlap, best = &s;
+  }
+  return best;
+}
+
+bool removedForMapping(uint8_t label) {
+  return label == rc::kNoise || label == rc::kAffected || label == rc::kMirrorAffected;
+}
+
+struct Shares {
+  double phantoms_valid, behind_glass_kept, valid_removed;
+};
+
+Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
+  size_t phantoms = 0, phantoms_valid = 0, behind = 0, behind_kept = 0, valid = 0, valid_removed = 0;
+  for (size_t i = 0; i < h.scans.size(); ++i) {
+    for (size_t k = 0; k < h.truth[i].size(); ++k) {
+      if (!h.scans[i]->measured(k)) continue;
+      const uint8_t t = h.truth[i][k], l = run.labels[i][k];
+      if (t == rc::kMirrorAffected) ++phantoms, phantoms_valid += l == rc::kValid;
+      if (t == rc::kTransparentAffected) ++behind, behind_kept += !removedForMapping(l);
+      if (t == rc::kValid) ++valid, valid_removed += removedForMapping(l);
+    }
+  }
+  const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / b : 0.0; };
+  return {share(phantoms_valid, phantoms), behind ? share(behind_kept, behind) : 1.0, share(valid_removed, valid)};
+}
+
+void expectWorldClassified(const EmulatedHistory& h, const char* name) {
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  for (const rc::scip::Segment& segment : h.world.segments) {
+    const rc::Material expected = expectedMaterial(segment);
+    if (expected == rc::Material::kUnknown) continue;
+    const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
+    ASSERT_NE(found, nullptr) << name << ": no surface on the " << segment.material_name << " from ("
+                              << segment.from.transpose() << ") to (" << segment.to.transpose() << ")";
+    EXPECT_EQ(found->material, expected)
+        << name << ": " << segment.material_name << " at (" << segment.from.transpose() << ") classified "
+        << rc::materialName(found->material) << " (f " << found->evidence.intensity_factor << ", fit "
+        << found->evidence.reflection_fit << ")";
+    EXPECT_GT(found->confidence, 0.5) << name << " " << segment.material_name;
+  }
+  const Shares shares = evaluate(h, run);
+  std::printf("%s: %zu scans, %zu surfaces, run %.3f s; phantoms left VALID %.4f, behind glass kept %.4f, "
+              "VALID removed %.4f\n",
+              name, h.scans.size(), run.surfaces.size(), run.seconds, shares.phantoms_valid,
+              shares.behind_glass_kept, shares.valid_removed);
+  EXPECT_LE(shares.phantoms_valid, 0.005) << name;
+  EXPECT_GE(shares.behind_glass_kept, 0.95) << name;
+  EXPECT_LE(shares.valid_removed, 0.01) << name;
+}
+
+}  // namespace
+
+TEST(PostFilter, Experiment1) { expectWorldClassified(recordHistory("experiment1.yaml", 2000), "experiment1"); }
+TEST(PostFilter, DriveByGlass) { expectWorldClassified(recordHistory("drive_by.yaml", 1400), "drive_by"); }
+TEST(PostFilter, DriveByGlassNearBackground) {
+  expectWorldClassified(recordHistory("drive_by_glass_05.yaml", 1400), "drive_by_glass_05");
+}
+TEST(PostFilter, DriveByMirror) { expectWorldClassified(recordHistory("drive_by_mirror.yaml", 1400), "drive_by_mirror"); }
+TEST(PostFilter, DriveByAluminiumPanel) {
+  expectWorldClassified(recordHistory("drive_by_aluminium.yaml", 1400), "drive_by_aluminium");
+}
+TEST(PostFilter, DriveByPlastic) { expectWorldClassified(recordHistory("drive_by_plastic.yaml", 1400), "drive_by_plastic"); }
+TEST(PostFilter, Museum) { expectWorldClassified(recordHistory("museum.yaml", 8000), "museum"); }
+
+TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
+  const rc::scip::World world = rc::scip::parseWorld(
+      "segments:\n"
+      "  - {from: [0, 0], to: [3, 0], material: wall}\n"
+      "  - {from: [3, 0], to: [4.2, 0], material: mirror}\n"
+      "  - {from: [4.2, 0], to: [6, 0], material: wall}\n"
+      "  - {from: [6, 0], to: [7.2, 0], material: glass}\n"
+      "  - {from: [7.2, 0], to: [10, 0], material: wall}\n"
+      "  - {from: [6, 0], to: [6, -1.1], material: wall}\n"
+      "  - {from: [6, -1.1], to: [7.2, -1.1], material: paper}\n"
+      "  - {from: [7.2, -1.1], to: [7.2, 0], material: wall}\n"
+      "  - {from: [0, 0], to: [0, 3], material: wall}\n"
+      "  - {from: [10, 0], to: [10, 3], material: wall}\n"
+      "  - {from: [0, 3], to: [10, 3], material: wall}\n"
+      "trajectory: {speed: 0.4, waypoints: [[1, 1.2], [9, 1.2]]}\n",
+      "same_wall.yaml");
+  expectWorldClassified(recordHistory(world, 1100), "mirror and glass on one wall");
+}
+
+TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
+  const EmulatedHistory h = recordHistory("experiment1.yaml", 2000);
+  const rc::PostFilterOptions options;
+  const std::vector<std::shared_ptr<const rc::StoredScan>> first_half(h.scans.begin(), h.scans.begin() + h.scans.size() / 2);
+  const rc::ClassificationRun first = rc::classify(first_half, {}, options);
+  const rc::ClassificationRun second = rc::classify(h.scans, first.surfaces, options);
+  ASSERT_GE(first.surfaces.size(), 1u);
+  for (const rc::GlobalSurface& s : first.surfaces) {
+    const auto same = std::find_if(second.surfaces.begin(), second.surfaces.end(),
+                                   [&](const rc::GlobalSurface& t) { return t.id == s.id; });
+    ASSERT_NE(same, second.surfaces.end());
+    EXPECT_LT((same->start - s.start).norm() + (same->end - s.end).norm(), 0.3);
+  }
+  // A scan after the run is labelled with the known surfaces straight away.
+  std::vector<uint8_t> labels;
+  const size_t last = h.scans.size() - 1;
+  rc::labelAgainstGlobalSurfaces(*h.scans[last], second.surfaces, options, labels);
+  EXPECT_EQ(labels, second.labels[last]);
+}
+
+TEST(PostFilter, RecoveredReflectionsLieWhereTheObjectIs) {
+  const EmulatedHistory h = recordHistory("drive_by_mirror.yaml", 1400);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  ASSERT_GT(run.recovered.size(), 100u);
+  // Phantoms behind the mirror (y < 0) map back into the corridor (0 < y < 3).
+  size_t inside = 0;
+  for (const Eigen::Vector2d& p : run.recovered) inside += p.y() > -0.05 && p.y() < 3.05;
+  EXPECT_GE(static_cast<double>(inside) / run.recovered.size(), 0.98);
+}
+
+TEST(ScanHistory, StaysWithinItsMemoryBudget) {
+  rc::HistoryOptions options;
+  options.memory_budget = 2u << 20;
+  options.keyframe_distance = 0.0;
+  options.keyframe_angle = 0.0;
+  const EmulatedHistory h = recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
+  rc::ScanHistory history(options);
+  for (const auto& scan : h.scans) {
+    history.add(std::make_shared<rc::StoredScan>(*scan));
+    EXPECT_LE(history.bytes(), options.memory_budget);
+  }
+  std::printf("history: %zu scans in %zu bytes (%.0f bytes per scan), %lu evicted\n", history.size(),
+              history.bytes(), static_cast<double>(history.bytes()) / history.size(),
+              static_cast<unsigned long>(history.evicted()));
+  EXPECT_GT(history.evicted(), 0u);
+  EXPECT_LT(history.bytes() / history.size(), 12000u);
+}
+
+TEST(ScanHistory, KeyframesByMotion) {
+  rc::ScanHistory history;  // 5 cm, 0.05 rad
+  rc::EchoScan scan;
+  scan.offsets = {0, 1};
+  scan.ranges = {1.0f};
+  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0, 0, 0}, 0)));
+  EXPECT_FALSE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.02, 0, 0.01}, 1)));
+  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0}, 2)));
+  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0.06}, 3)));
+  EXPECT_EQ(history.size(), 3u);
+}
+
+TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
+  const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
+  rc::PassByTrigger trigger;
+  int fired_at = -1;
+  for (size_t i = 0; i < h.scans.size(); ++i) {
+    if (trigger.update(*h.scans[i]) && fired_at < 0) fired_at = static_cast<int>(i);
+  }
+  ASSERT_GE(fired_at, 0) << "the pass-by trigger never fired";
+  const double x = h.scans[fired_at]->sensor_pose.x;
+  std::printf("pass-by trigger fired at x = %.2f m (sample at 5.0 .. 6.2 m)\n", x);
+  EXPECT_GT(x, 6.2);  // only once the sample is behind the robot
+}
