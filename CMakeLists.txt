@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 set(CATKIN_DEPS
-  roscpp roslib nodelet pluginlib std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
+  roscpp roslib nodelet pluginlib message_filters std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
   visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater diagnostic_msgs
   dynamic_reconfigure pcl_conversions rosbag message_generation)
 find_package(catkin REQUIRED COMPONENTS ${CATKIN_DEPS})
@@ -47,13 +47,14 @@ target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
   src/nodelets/conversions.cpp src/nodelets/scip_emulator_nodelet.cpp
-  src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp)
+  src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
+  src/nodelets/postfilter_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
   reflection_classifier_core reflection_classifier_scip ${catkin_LIBRARIES})
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter)
+foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter postfilter:PostFilter)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node)
   list(GET parts 1 type)
@@ -71,7 +72,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS scip_emulator urg_driver prefilter demo_monitor
+install(TARGETS scip_emulator urg_driver prefilter postfilter demo_monitor
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -113,4 +114,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_prefilter_chain test/ros/prefilter_chain.test test/ros/test_prefilter_chain.cpp)
   target_link_libraries(test_prefilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_prefilter_chain ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_postfilter_chain test/ros/postfilter_chain.test test/ros/test_postfilter_chain.cpp)
+  target_link_libraries(test_postfilter_chain ${catkin_LIBRARIES})
+  add_dependencies(test_postfilter_chain ${PROJECT_NAME}_generate_messages_cpp)
 endif()

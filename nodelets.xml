@@ -11,4 +11,8 @@
          base_class_type="nodelet::Nodelet">
     <description>Mirror Detector: per-scan reflective surface detection from the echoes.</description>
   </class>
+  <class name="reflection_classifier/PostFilter" type="reflection_classifier::PostFilterNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Reflection Classifier: surfaces and materials over the scan history.</description>
+  </class>
 </library>

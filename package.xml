@@ -18,6 +18,7 @@
   <depend>roscpp</depend>
   <depend>roslib</depend>
   <depend>nodelet</depend>
+  <depend>message_filters</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>

@@ -95,6 +95,12 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
                            const std::vector<GlobalSurface>& previous,
                            const PostFilterOptions& options);
 
+// Points of the history whose label is one of `labels`, thinned to one per `cell`, for the
+// layer clouds.
+std::vector<Eigen::Vector2d> layerPoints(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                                         const std::vector<std::vector<uint8_t>>& labels,
+                                         const std::vector<uint8_t>& wanted, double cell);
+
 // The pass-by trigger: fires when reflective returns were seen over a wide enough range of
 // viewing directions and the robot has since moved on (none seen for a while, far enough).
 struct PassByOptions {

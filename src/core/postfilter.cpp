@@ -584,6 +584,22 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   return run;
 }
 
+std::vector<Eigen::Vector2d> layerPoints(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                                         const std::vector<std::vector<uint8_t>>& labels,
+                                         const std::vector<uint8_t>& wanted, double cell) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
+    for (size_t b = 0; b < scans[i]->beams(); ++b) {
+      for (uint32_t k = scans[i]->offsets[b]; k < scans[i]->offsets[b + 1]; ++k) {
+        if (!scans[i]->measured(k)) continue;
+        if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
+          points.push_back(scans[i]->point(b, k));
+      }
+    }
+  }
+  return thin(points, cell);
+}
+
 bool PassByTrigger::update(const StoredScan& scan) {
   const Eigen::Vector2d position = scan.sensor_pose.translation();
   if (candidates_ > 0) travelled_ += (position - last_position_).norm();

@@ -1,0 +1,29 @@
+# PostFilter (Reflection Classifier) parameters. Defaults: Koch et al. 2016 where the paper
+# gives them (15 cm corners, 5 cm band, 20 degree angle threshold).
+
+# Frame the history, the surfaces and the layer clouds live in; poses come from tf.
+fixed_frame: map
+# How far (s) tf may lag behind a scan stamp before the scan is dropped and counted.
+tf_tolerance: 0.5
+# Keyframes: a scan enters the history when the sensor moved this far (m) ...
+keyframe_distance: 0.05
+# ... or turned this much (rad) since the last stored scan.
+keyframe_angle: 0.05
+# Bounds of the history: scans at most, and memory (MiB); the oldest scans go first.
+max_scans: 10000
+memory_budget_mb: 256
+# Start a run by itself when candidates were seen from a wide range of directions and the
+# robot has moved on (the pass-by trigger). Runs also start on service/topic postfilter/trigger.
+pass_by_trigger: true
+# A first echo this far (m) before the last one of its beam is a surface candidate. > 0.
+echo_difference: 0.05
+# RANSAC inlier distance (m) of the global line fit over the pooled candidates. (0, 1].
+ransac_threshold: 0.04
+# 2 cm cells of pooled candidates a global surface needs. >= 2.
+min_surface_cells: 15
+# Returns within this distance (m) of a surface's ends are not put "on" it (adjoining walls).
+corner_margin: 0.15
+# Half width (m) of the band around a surface inside which a return is "on" it. (0, 1].
+surface_band: 0.05
+# Beams closer than this (rad) to the surface plane see it as a mirror, also glass. [0, pi/2).
+angle_threshold: 0.349

@@ -1,0 +1,98 @@
+// The whole chain on drive_by_mirror: the pass-by trigger finds the mirror, its phantoms are
+// relabelled, the trigger service starts another run, every output is published.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+
+#include <atomic>
+#include <mutex>
+
+#include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/labels.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+class PostFilterChain : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    surfaces_sub_ = nh_.subscribe<rc::ReflectiveSurfaceArray>(
+        "postfilter/surfaces", 5, [this](const rc::ReflectiveSurfaceArray::ConstPtr& msg) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          surfaces_ = msg;
+          ++surface_messages_;
+        });
+    classified_sub_ = nh_.subscribe<rc::ClassifiedScan>(
+        "postfilter/classified", 50, [this](const rc::ClassifiedScan::ConstPtr& msg) {
+          ++classified_;
+          for (uint8_t l : msg->labels) mirror_affected_ += l == rc::kMirrorAffected;
+        });
+    history_sub_ = nh_.subscribe<rc::ClassifiedScanArray>(
+        "postfilter/history", 1, [this](const rc::ClassifiedScanArray::ConstPtr& msg) {
+          history_scans_ = static_cast<int>(msg->scans.size());
+        });
+    layer_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>(
+        "postfilter/mirror_affected", 1, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {
+          layer_points_ = static_cast<int>(msg->width * msg->height);
+        });
+  }
+
+  ros::NodeHandle nh_;
+  ros::Subscriber surfaces_sub_, classified_sub_, history_sub_, layer_sub_;
+  std::mutex mutex_;
+  rc::ReflectiveSurfaceArray::ConstPtr surfaces_;
+  std::atomic<int> surface_messages_{0}, classified_{0}, history_scans_{0}, layer_points_{0};
+  std::atomic<long> mirror_affected_{0};
+};
+
+TEST_F(PostFilterChain, PassByFindsTheMirror) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::WallTime::now() < deadline && surface_messages_ == 0) ros::WallDuration(0.1).sleep();
+  ASSERT_GT(surface_messages_.load(), 0) << "no classification run within 60 s";
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ASSERT_TRUE(surfaces_);
+    bool found = false;
+    for (const auto& s : surfaces_->surfaces) {
+      std::printf("surface %u (%.2f, %.2f)-(%.2f, %.2f) material %u confidence %.2f f %.2f fit %.2f\n", s.id,
+                  s.start.x, s.start.y, s.end.x, s.end.y, s.material, s.confidence, s.intensity_factor,
+                  s.reflection_fit);
+      const double mid_x = 0.5 * (s.start.x + s.end.x);
+      if (std::abs(s.start.y) < 0.05 && std::abs(s.end.y) < 0.05 && mid_x > 5.0 && mid_x < 6.2 &&
+          s.material == rc::ReflectiveSurface::MIRROR && s.confidence > 0.5)
+        found = true;
+    }
+    EXPECT_TRUE(found) << "no MIRROR surface on the sample (5.0 .. 6.2, 0)";
+  }
+  ros::ServiceClient trigger = nh_.serviceClient<std_srvs::Trigger>("postfilter/trigger");
+  ASSERT_TRUE(trigger.waitForExistence(ros::Duration(5.0)));
+  const int before = surface_messages_;
+  std_srvs::Trigger call;
+  ASSERT_TRUE(trigger.call(call));
+  EXPECT_TRUE(call.response.success) << call.response.message;
+  const ros::WallTime again = ros::WallTime::now() + ros::WallDuration(20.0);
+  while (ros::WallTime::now() < again && surface_messages_ == before) ros::WallDuration(0.1).sleep();
+  EXPECT_GT(surface_messages_.load(), before);
+  EXPECT_GT(classified_.load(), 100);
+  EXPECT_GT(layer_points_.load(), 50);
+  EXPECT_GT(history_scans_.load(), 20);
+  std::printf("classified %d scans, %ld MIRROR_AFFECTED returns, history %d scans, %d phantom layer points\n",
+              classified_.load(), mirror_affected_.load(), history_scans_.load(), layer_points_.load());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_postfilter_chain");
+  ros::NodeHandle nh;
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  return result;
+}
