@@ -86,6 +86,9 @@ if(benchmark_FOUND)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
   target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_scip
     benchmark::benchmark)
+  add_executable(bench_postfilter bench/bench_postfilter.cpp)
+  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_scip
+    benchmark::benchmark)
 endif()
 
 if(CATKIN_ENABLE_TESTING)

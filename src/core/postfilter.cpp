@@ -14,6 +14,7 @@
 #include <unordered_map>
 
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/prefilter.h"
 
 namespace reflection_classifier {
 
@@ -83,9 +84,21 @@ struct Evidence {
 };
 
 // Labels one scan against the surfaces; with `evidence` also collects the material evidence.
+// Beam directions of the scan; scans of one sensor share them, so they are computed once.
+const BeamDirections& directionsOf(const StoredScan& scan) {
+  thread_local BeamDirections directions;
+  EchoScan geometry;
+  geometry.angle_min = scan.angle_min;
+  geometry.angle_increment = scan.angle_increment;
+  geometry.offsets.resize(scan.beams() + 1);
+  directions.update(geometry);
+  return directions;
+}
+
 void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<GlobalSurface>& surfaces,
                const PostFilterOptions& o, std::vector<uint8_t>& labels, std::vector<Evidence>* evidence) {
   labels = scan.prefilter_labels;
+  const BeamDirections& directions = directionsOf(scan);
   const Pose2D to_sensor = scan.sensor_pose.inverse();
   const double min_facing = std::sin(o.angle_threshold);
   for (size_t s = 0; s < surfaces.size(); ++s) {
@@ -117,8 +130,7 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
     bool observed = false;
     std::vector<Eigen::Vector2d> behind_points;
     for (int64_t i = begin; i <= end; ++i) {
-      const double angle = scan.angle(i);
-      const Eigen::Vector2d d(std::cos(angle), std::sin(angle));
+      const Eigen::Vector2d& d = directions[i];
       const double facing = normal.dot(d);
       if (facing < 1e-3) continue;
       const double crossing = offset / facing;
@@ -151,7 +163,7 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
           }
         } else if (!on) {
           strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
-          behind_points.push_back(scan.point(i, k));
+          behind_points.push_back(scan.sensor_pose.apply(r * d));
         }
       }
       // I2 is the strongest return behind the surface: behind a glass pane the next echo may
@@ -286,15 +298,15 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
     Eigen::Vector2d normal(-along.y(), along.x());
     double offset = normal.dot(sa);
     if (offset < 0) normal = -normal, offset = -offset;
+    const BeamDirections& directions = directionsOf(*scan);
     for (int64_t i = begin; i <= end; ++i) {
-      const double angle = scan->angle(i);
-      const double facing = normal.x() * std::cos(angle) + normal.y() * std::sin(angle);
+      const double facing = normal.dot(directions[i]);
       if (facing < 1e-3) continue;
       const double crossing = offset / facing;
       for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
         if (!scan->measured(k)) continue;
         const double r = scan->range(k);
-        if (r > crossing + band) behind.push_back(scan->point(i, k));
+        if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * directions[i]));
       }
     }
   }
@@ -496,11 +508,17 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered
   //    with ICP against the real returns of the history.
+  // The target needs coverage, not every scan: at most kTargetScans, evenly spread.
+  constexpr size_t kTargetScans = 1000;
   std::vector<Eigen::Vector2d> real;
-  for (size_t i = 0; i < scans.size(); ++i) {
-    for (size_t b = 0; b < scans[i]->beams(); ++b) {
-      for (uint32_t k = scans[i]->offsets[b]; k < scans[i]->offsets[b + 1]; ++k) {
-        if (scans[i]->measured(k) && run.labels[i][k] == kValid) real.push_back(scans[i]->point(b, k));
+  const size_t target_stride = std::max<size_t>(1, scans.size() / kTargetScans);
+  for (size_t i = 0; i < scans.size(); i += target_stride) {
+    const StoredScan& scan = *scans[i];
+    const BeamDirections& directions = directionsOf(scan);
+    for (size_t b = 0; b < scan.beams(); ++b) {
+      for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k) {
+        if (scan.measured(k) && run.labels[i][k] == kValid)
+          real.push_back(scan.sensor_pose.apply(scan.range(k) * directions[b]));
       }
     }
   }

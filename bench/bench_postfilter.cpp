@@ -1,0 +1,55 @@
+// One classification run over 10 000 stored scans of the museum world (keyframing off, so
+// every scan of 2.7 laps is kept), and the relabelling of one new scan with known surfaces.
+#include <benchmark/benchmark.h>
+
+#include "../test/unit/emulated_history.h"
+#include "reflection_classifier/postfilter.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+const rc::testing::EmulatedHistory& museum() {
+  static const rc::testing::EmulatedHistory h = [] {
+    rc::HistoryOptions options;
+    options.keyframe_distance = 0.0;
+    options.keyframe_angle = 0.0;
+    return rc::testing::recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 10000, 1,
+                                      options);
+  }();
+  return h;
+}
+
+void BM_ClassificationRun10000Scans(benchmark::State& state) {
+  const auto& h = museum();
+  rc::ClassificationRun run;
+  for (auto _ : state) {
+    run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+    benchmark::DoNotOptimize(run.labels.data());
+  }
+  size_t bytes = 0;
+  for (const auto& scan : h.scans) bytes += scan->bytes();
+  state.counters["scans"] = h.scans.size();
+  state.counters["surfaces"] = run.surfaces.size();
+  state.counters["bytes_per_scan"] = static_cast<double>(bytes) / h.scans.size();
+}
+
+void BM_LabelNewScanWithKnownSurfaces(benchmark::State& state) {
+  const auto& h = museum();
+  static const rc::ClassificationRun run = rc::classify(
+      std::vector<std::shared_ptr<const rc::StoredScan>>(h.scans.begin(), h.scans.begin() + 2000), {},
+      rc::PostFilterOptions());
+  std::vector<uint8_t> labels;
+  size_t i = 0;
+  for (auto _ : state) {
+    rc::labelAgainstGlobalSurfaces(*h.scans[i++ % h.scans.size()], run.surfaces, rc::PostFilterOptions(), labels);
+    benchmark::DoNotOptimize(labels.data());
+  }
+  state.counters["surfaces"] = run.surfaces.size();
+}
+
+}  // namespace
+
+BENCHMARK(BM_ClassificationRun10000Scans)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_LabelNewScanWithKnownSurfaces)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();
