@@ -11,7 +11,7 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 set(CATKIN_DEPS
   roscpp roslib nodelet pluginlib message_filters std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
   visualization_msgs tf2 tf2_ros tf2_geometry_msgs diagnostic_updater diagnostic_msgs
-  dynamic_reconfigure pcl_conversions rosbag message_generation)
+  dynamic_reconfigure pcl_conversions rosbag tf2_msgs message_generation)
 find_package(catkin REQUIRED COMPONENTS ${CATKIN_DEPS})
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
@@ -64,6 +64,12 @@ foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter
   target_link_libraries(${node} ${catkin_LIBRARIES})
 endforeach()
 
+foreach(tool classify_bag emulate_bag)
+  add_executable(${tool} src/tools/${tool}.cpp)
+  target_link_libraries(${tool} reflection_classifier_nodelets yaml-cpp ${catkin_LIBRARIES})
+  add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
+endforeach()
+
 add_executable(demo_monitor src/tools/demo_monitor.cpp)
 target_link_libraries(demo_monitor reflection_classifier_nodelets ${OpenCV_LIBS} ${catkin_LIBRARIES})
 add_dependencies(demo_monitor ${PROJECT_NAME}_generate_messages_cpp)
@@ -72,7 +78,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS scip_emulator urg_driver prefilter postfilter demo_monitor
+install(TARGETS scip_emulator urg_driver prefilter postfilter demo_monitor classify_bag emulate_bag
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -107,6 +113,10 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_postfilter reflection_classifier_core reflection_classifier_scip)
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
+  rc_unit_test(test_classify_bag ${catkin_LIBRARIES})
+  add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
+  target_compile_definitions(test_classify_bag PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_real_recording reflection_classifier_nodelets ${catkin_LIBRARIES})
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 

@@ -107,6 +107,22 @@ bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
   return true;
 }
 
+ReflectiveSurface toSurfaceMsg(const GlobalSurface& s) {
+  ReflectiveSurface msg;
+  msg.id = s.id;
+  msg.start.x = s.start.x();
+  msg.start.y = s.start.y();
+  msg.end.x = s.end.x();
+  msg.end.y = s.end.y();
+  msg.material = static_cast<uint8_t>(s.material);
+  msg.confidence = static_cast<float>(s.confidence);
+  msg.intensity_factor = static_cast<float>(s.evidence.intensity_factor);
+  msg.phong_exponent = static_cast<float>(s.evidence.phong_exponent);
+  msg.reflection_fit = static_cast<float>(s.evidence.reflection_fit);
+  msg.observations = static_cast<uint32_t>(s.evidence.observations);
+  return msg;
+}
+
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
   geometry_msgs::Pose msg;
   msg.position.x = pose.x;

@@ -30,8 +30,6 @@ namespace reflection_classifier {
 
 namespace {
 
-uint8_t toMsgMaterial(Material m) { return static_cast<uint8_t>(m); }
-
 sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points, const std_msgs::Header& header) {
   auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
   cloud->header = header;
@@ -218,18 +216,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     surfaces->header = header;
     auto markers = boost::make_shared<visualization_msgs::MarkerArray>();
     for (const GlobalSurface& s : run.surfaces) {
-      ReflectiveSurface msg;
-      msg.id = s.id;
-      msg.start.x = s.start.x();
-      msg.start.y = s.start.y();
-      msg.end.x = s.end.x();
-      msg.end.y = s.end.y();
-      msg.material = toMsgMaterial(s.material);
-      msg.confidence = s.confidence;
-      msg.intensity_factor = s.evidence.intensity_factor;
-      msg.phong_exponent = s.evidence.phong_exponent;
-      msg.reflection_fit = s.evidence.reflection_fit;
-      msg.observations = s.evidence.observations;
+      const ReflectiveSurface msg = toSurfaceMsg(s);
       surfaces->surfaces.push_back(msg);
 
       visualization_msgs::Marker line;

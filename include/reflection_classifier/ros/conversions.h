@@ -7,7 +7,9 @@
 
 #include <string>
 
+#include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/geometry.h"
+#include "reflection_classifier/postfilter.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/scip/protocol.h"
 #include "reflection_classifier/scip/urg_client.h"
@@ -28,6 +30,8 @@ void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection select
 // intensities disagree in beam count or in echoes per beam, or the angles are unusable.
 bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
                        std::string& error);
+
+ReflectiveSurface toSurfaceMsg(const GlobalSurface& surface);
 
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose);
 Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);

@@ -1,0 +1,111 @@
+// Records an emulator run straight into a bag, without a roscore: MultiEchoLaserScan on
+// /echoes, tf (odom->base_link with drift, map->odom truth), tf_static (base_link->laser) and
+// the truth on /ground_truth/classified. Deterministic for world and seed.
+//
+//   emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]
+#include <geometry_msgs/TransformStamped.h>
+#include <rosbag/bag.h>
+#include <tf2_msgs/TFMessage.h>
+
+#include <cstdio>
+#include <cstring>
+#include <string>
+
+#include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/scip/scanner_model.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+geometry_msgs::TransformStamped transform(const rc::Pose2D& pose, const ros::Time& stamp, const char* parent,
+                                          const char* child) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  const geometry_msgs::Pose p = rc::toPoseMsg(pose);
+  t.transform.translation.x = p.position.x;
+  t.transform.translation.y = p.position.y;
+  t.transform.rotation = p.orientation;
+  return t;
+}
+
+int usage() {
+  std::fprintf(stderr, "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) return usage();
+  int scans = 1000;
+  long seed = -1;
+  bool with_tf = true;
+  for (int i = 3; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--scans") && i + 1 < argc) {
+      scans = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) {
+      seed = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--no-tf")) {
+      with_tf = false;
+    } else {
+      return usage();
+    }
+  }
+  rc::scip::World world;
+  try {
+    world = rc::scip::loadWorld(argv[1]);
+  } catch (const rc::scip::WorldError& e) {
+    std::fprintf(stderr, "emulate_bag: %s\n", e.what());
+    return 1;
+  }
+  const rc::scip::ScannerModel model(world, seed >= 0 ? static_cast<uint32_t>(seed) : world.seed);
+  rc::scip::OdometryModel odometry(world.seed + 1);
+  rosbag::Bag bag;
+  try {
+    bag.open(argv[2], rosbag::bagmode::Write);
+  } catch (const rosbag::BagException& e) {
+    std::fprintf(stderr, "emulate_bag: cannot write %s: %s\n", argv[2], e.what());
+    return 1;
+  }
+  rc::scip::DataRequest request;
+  request.name = "NE";
+  const ros::Time start(1000.0);
+  const ros::Time static_stamp = start;
+  if (with_tf) {
+    tf2_msgs::TFMessage statics;
+    statics.transforms.push_back(
+        transform({world.sensor.x, world.sensor.y, world.sensor.yaw}, static_stamp, "base_link", "laser"));
+    bag.write("/tf_static", static_stamp, statics);
+  }
+  for (int i = 0; i < scans; ++i) {
+    rc::scip::SimulatedScan simulated;
+    model.scan(static_cast<uint64_t>(i), simulated);
+    const ros::Time stamp = start + ros::Duration(simulated.time);
+    rc::ClassifiedScan truth;
+    truth.header.stamp = stamp;
+    truth.header.frame_id = "laser";
+    truth.scan.header = truth.header;
+    rc::toMultiEchoScan(simulated.record, model.spec(), request, truth.scan);
+    truth.labels = simulated.labels;
+    truth.fixed_frame = "map";
+    truth.sensor_pose = rc::toPoseMsg(simulated.sensor_pose);
+    bag.write("/echoes", stamp, truth.scan);
+    bag.write("/ground_truth/classified", stamp, truth);
+    if (with_tf) {
+      const rc::Pose2D odom = odometry.update(simulated.base_pose);
+      tf2_msgs::TFMessage tf;
+      tf.transforms.push_back(transform(odom, stamp, "odom", "base_link"));
+      tf.transforms.push_back(transform(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
+      bag.write("/tf", stamp, tf);
+    }
+    if ((i + 1) % 200 == 0 || i + 1 == scans)
+      std::fprintf(stderr, "\remulate_bag: %d/%d scans", i + 1, scans);
+  }
+  std::fprintf(stderr, "\n");
+  bag.close();
+  return 0;
+}
