@@ -40,9 +40,10 @@ target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
 
 # The algorithms: ROS-free (Eigen, PCL, OpenCV).
 add_library(reflection_classifier_core
-  src/core/labels.cpp src/core/prefilter.cpp src/core/history.cpp src/core/postfilter.cpp)
+  src/core/labels.cpp src/core/prefilter.cpp src/core/history.cpp src/core/postfilter.cpp src/core/tsd_grid.cpp
+  src/core/tsd_mapper.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
+target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
@@ -111,6 +112,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_emulator reflection_classifier_scip)
   rc_unit_test(test_prefilter reflection_classifier_core reflection_classifier_scip)
   rc_unit_test(test_postfilter reflection_classifier_core reflection_classifier_scip)
+  rc_unit_test(test_tsd_grid reflection_classifier_core reflection_classifier_scip)
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_classify_bag ${catkin_LIBRARIES})

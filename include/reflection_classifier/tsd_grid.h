@@ -1,0 +1,113 @@
+// A 2D truncated signed distance grid (TSD-SLAM style): square partitions allocated when first
+// touched, per cell a truncated signed distance and a weight, scans integrated along their beams,
+// ray casting of the model, and registration of a scan directly against the field.
+// ROS-free (Eigen; OpenCV only in the .cpp for the image and map files).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "reflection_classifier/geometry.h"
+
+namespace reflection_classifier {
+
+struct TsdOptions {
+  double cell_size = 0.025;    // m
+  int truncation_cells = 4;    // band half width in cells
+  float max_weight = 20.0f;    // running average weight cap
+  double max_range = 30.0;     // m: returns beyond are not integrated
+  double free_range = 10.0;    // m cleared along beams without a return
+};
+
+// Beams of one scan in its sensor frame: direction angle and range (+inf: no return).
+struct RangeScan {
+  std::vector<float> angles;
+  std::vector<float> ranges;
+};
+
+struct TsdCell {
+  float distance = 1.0f;  // truncated signed distance, in units of the truncation band
+  float weight = 0.0f;
+};
+
+class TsdGrid {
+ public:
+  static constexpr int kPartitionSize = 64;  // cells per side of a partition
+
+  explicit TsdGrid(const TsdOptions& options = TsdOptions()) : options_(options) {}
+  const TsdOptions& options() const { return options_; }
+
+  // Integrates a scan taken at `sensor_pose` (map frame).
+  void integrate(const RangeScan& scan, const Pose2D& sensor_pose);
+  // Signed distance (m) at a point, bilinear; false where any of the 4 cells is unobserved.
+  bool distanceAt(const Eigen::Vector2d& p, double& distance, Eigen::Vector2d* gradient = nullptr) const;
+  // Model ranges: zero crossing per beam, interpolated; +inf where none within max_range.
+  RangeScan rayCast(const Pose2D& sensor_pose, const std::vector<float>& angles,
+                    std::vector<Eigen::Vector2d>* normals = nullptr) const;
+
+  const TsdCell* cell(int64_t x, int64_t y) const;
+  size_t partitions() const { return partitions_.size(); }
+  size_t bytes() const;
+  // Observed extent in cells: [min_x, max_x) x [min_y, max_y); false when empty.
+  bool bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& max_y) const;
+  void clear() { partitions_.clear(); }
+
+  // Binary save and load of the grid itself, so that a run can be resumed.
+  bool save(const std::string& path) const;
+  bool load(const std::string& path, std::string& error);
+
+ private:
+  struct Partition {
+    TsdCell cells[kPartitionSize * kPartitionSize];
+  };
+  TsdCell& touch(int64_t x, int64_t y);
+  void update(int64_t x, int64_t y, float distance);
+  static uint64_t key(int64_t px, int64_t py) {
+    return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
+  }
+
+  TsdOptions options_;
+  std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;
+};
+
+struct RegistrationOptions {
+  int iterations = 15;         // Gauss-Newton iterations per level
+  double huber = 0.05;         // m: residuals beyond are down-weighted
+  double max_jump = 0.3;       // m of correction beyond which the result is rejected
+  double max_turn = 0.35;      // rad
+  double min_inlier_share = 0.3;  // share of points with a valid field value
+  double max_rms = 0.05;       // m of a good fit
+};
+
+struct RegistrationResult {
+  Pose2D pose;
+  bool accepted = false;
+  double rms = 0.0;
+  double inlier_share = 0.0;
+  int iterations = 0;
+};
+
+// Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
+// every 4th, 2nd and every point.
+RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, const Pose2D& prediction,
+                                const RegistrationOptions& options = RegistrationOptions());
+
+// Map export: occupancy (-1 unknown, 0 free, 100 occupied) row-major from the origin cell.
+struct OccupancyMap {
+  double resolution = 0.0;
+  double origin_x = 0.0, origin_y = 0.0;
+  int width = 0, height = 0;
+  std::vector<int8_t> cells;
+};
+OccupancyMap toOccupancy(const TsdGrid& grid);
+// map_server files: PREFIX.pgm and PREFIX.yaml (occupied 0, free 254, unknown 205); PREFIX.png
+// as a picture. False with `error` when a file cannot be written.
+bool saveMapFiles(const OccupancyMap& map, const std::string& prefix, std::string& error);
+// Reads map_server files back (trinary interpretation).
+bool loadMapFiles(const std::string& yaml_path, OccupancyMap& map, std::string& error);
+
+}  // namespace reflection_classifier

@@ -1,0 +1,47 @@
+// Scan-to-map SLAM on the TSD grid: prediction (odometry when given, else constant velocity),
+// registration against the field, rejection of poor or implausible fits, integration when the
+// pose moved or turned past thresholds. ROS-free.
+#pragma once
+
+#include <optional>
+
+#include "reflection_classifier/tsd_grid.h"
+
+namespace reflection_classifier {
+
+struct TsdMapperOptions {
+  TsdOptions grid;
+  RegistrationOptions registration;
+  double integrate_distance = 0.05;  // m moved since the last integrated scan
+  double integrate_angle = 0.05;     // rad turned since then
+};
+
+struct MapperUpdate {
+  Pose2D pose;
+  bool registered = false;  // false: the pose is the prediction (first scan or rejected fit)
+  bool integrated = false;
+  RegistrationResult registration;
+};
+
+class TsdMapperCore {
+ public:
+  explicit TsdMapperCore(const TsdMapperOptions& options = TsdMapperOptions())
+      : options_(options), grid_(options.grid) {}
+
+  // One scan (sensor frame). `odometry_delta`: sensor motion since the previous scan, if known.
+  MapperUpdate addScan(const RangeScan& scan, const std::optional<Pose2D>& odometry_delta = std::nullopt);
+  void reset(const Pose2D& pose = Pose2D());
+  const TsdGrid& grid() const { return grid_; }
+  TsdGrid& grid() { return grid_; }
+  const Pose2D& pose() const { return pose_; }
+
+ private:
+  TsdMapperOptions options_;
+  TsdGrid grid_;
+  Pose2D pose_;
+  Pose2D velocity_;  // last motion, in the previous sensor frame
+  Pose2D last_integrated_;
+  bool started_ = false;
+};
+
+}  // namespace reflection_classifier

@@ -1,0 +1,335 @@
+#include "reflection_classifier/tsd_grid.h"
+
+#include <yaml-cpp/yaml.h>
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <limits>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace reflection_classifier {
+
+namespace {
+
+int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+constexpr char kMagic[4] = {'T', 'S', 'D', '1'};
+
+}  // namespace
+
+TsdCell& TsdGrid::touch(int64_t x, int64_t y) {
+  const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
+  std::unique_ptr<Partition>& partition = partitions_[key(px, py)];
+  if (!partition) partition = std::make_unique<Partition>();
+  return partition->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
+}
+
+const TsdCell* TsdGrid::cell(int64_t x, int64_t y) const {
+  const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
+  const auto it = partitions_.find(key(px, py));
+  if (it == partitions_.end()) return nullptr;
+  return &it->second->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
+}
+
+void TsdGrid::update(int64_t x, int64_t y, float distance) {
+  TsdCell& c = touch(x, y);
+  c.distance = (c.distance * c.weight + distance) / (c.weight + 1.0f);
+  c.weight = std::min(c.weight + 1.0f, options_.max_weight);
+}
+
+void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
+  const double cell = options_.cell_size;
+  const double band = options_.truncation_cells * cell;
+  const double step = 0.7 * cell;  // shorter than a cell, so no cell along the beam is skipped
+  const Eigen::Vector2d origin = sensor_pose.translation();
+  const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
+  for (size_t i = 0; i < beams; ++i) {
+    const float r = scan.ranges[i];
+    const bool hit = std::isfinite(r) && r > 0.0f && r <= options_.max_range;
+    if (!hit && !(std::isinf(r) && r > 0)) continue;  // NaN and errors carry no information
+    const double a = sensor_pose.yaw + scan.angles[i];
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    const double end = hit ? r + band : options_.free_range;
+    int64_t last_x = std::numeric_limits<int64_t>::min(), last_y = last_x;
+    for (double t = 0.0; t <= end; t += step) {
+      const Eigen::Vector2d p = origin + t * d;
+      const int64_t x = static_cast<int64_t>(std::floor(p.x() / cell));
+      const int64_t y = static_cast<int64_t>(std::floor(p.y() / cell));
+      if (x == last_x && y == last_y) continue;
+      last_x = x, last_y = y;
+      // The signed distance of the cell centre along the beam.
+      const Eigen::Vector2d centre((x + 0.5) * cell, (y + 0.5) * cell);
+      const double sdf = hit ? r - d.dot(centre - origin) : options_.free_range;
+      if (sdf < -band) break;
+      update(x, y, static_cast<float>(std::min(sdf, band) / band));
+    }
+  }
+}
+
+bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance, Eigen::Vector2d* gradient) const {
+  const double size = options_.cell_size;
+  const double fx = p.x() / size - 0.5, fy = p.y() / size - 0.5;
+  const int64_t x0 = static_cast<int64_t>(std::floor(fx)), y0 = static_cast<int64_t>(std::floor(fy));
+  const double a = fx - x0, b = fy - y0;
+  const TsdCell* c00 = cell(x0, y0);
+  const TsdCell* c10 = cell(x0 + 1, y0);
+  const TsdCell* c01 = cell(x0, y0 + 1);
+  const TsdCell* c11 = cell(x0 + 1, y0 + 1);
+  if (!c00 || !c10 || !c01 || !c11 || c00->weight <= 0 || c10->weight <= 0 || c01->weight <= 0 ||
+      c11->weight <= 0)
+    return false;
+  const double band = options_.truncation_cells * size;
+  const double d00 = c00->distance, d10 = c10->distance, d01 = c01->distance, d11 = c11->distance;
+  distance = band * ((1 - a) * (1 - b) * d00 + a * (1 - b) * d10 + (1 - a) * b * d01 + a * b * d11);
+  if (gradient) {
+    gradient->x() = band * ((d10 - d00) * (1 - b) + (d11 - d01) * b) / size;
+    gradient->y() = band * ((d01 - d00) * (1 - a) + (d11 - d10) * a) / size;
+  }
+  return true;
+}
+
+RangeScan TsdGrid::rayCast(const Pose2D& sensor_pose, const std::vector<float>& angles,
+                           std::vector<Eigen::Vector2d>* normals) const {
+  RangeScan out;
+  out.angles = angles;
+  out.ranges.assign(angles.size(), std::numeric_limits<float>::infinity());
+  if (normals) normals->assign(angles.size(), Eigen::Vector2d::Zero());
+  const double step = 0.5 * options_.cell_size;
+  const Eigen::Vector2d origin = sensor_pose.translation();
+  for (size_t i = 0; i < angles.size(); ++i) {
+    const double a = sensor_pose.yaw + angles[i];
+    const Eigen::Vector2d d(std::cos(a), std::sin(a));
+    double previous = std::numeric_limits<double>::quiet_NaN();
+    for (double t = 0.0; t <= options_.max_range; t += step) {
+      double value;
+      if (!distanceAt(origin + t * d, value)) {
+        previous = std::numeric_limits<double>::quiet_NaN();
+        continue;
+      }
+      if (previous > 0.0 && value <= 0.0) {
+        const double crossing = t - step + step * previous / (previous - value);
+        out.ranges[i] = static_cast<float>(crossing);
+        if (normals) {
+          double ignored;
+          Eigen::Vector2d g;
+          if (distanceAt(origin + crossing * d, ignored, &g) && g.norm() > 1e-9) (*normals)[i] = -g.normalized();
+        }
+        break;
+      }
+      previous = value;
+    }
+  }
+  return out;
+}
+
+size_t TsdGrid::bytes() const { return partitions_.size() * (sizeof(Partition) + 32); }
+
+bool TsdGrid::bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& max_y) const {
+  if (partitions_.empty()) return false;
+  min_x = min_y = std::numeric_limits<int64_t>::max();
+  max_x = max_y = std::numeric_limits<int64_t>::min();
+  for (const auto& entry : partitions_) {
+    const int64_t px = static_cast<int32_t>(entry.first >> 32);
+    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    min_x = std::min(min_x, px * kPartitionSize);
+    min_y = std::min(min_y, py * kPartitionSize);
+    max_x = std::max(max_x, (px + 1) * kPartitionSize);
+    max_y = std::max(max_y, (py + 1) * kPartitionSize);
+  }
+  return true;
+}
+
+bool TsdGrid::save(const std::string& path) const {
+  std::ofstream file(path, std::ios::binary);
+  file.write(kMagic, 4);
+  const double cell = options_.cell_size;
+  const int32_t truncation = options_.truncation_cells;
+  const uint64_t count = partitions_.size();
+  file.write(reinterpret_cast<const char*>(&cell), sizeof(cell));
+  file.write(reinterpret_cast<const char*>(&truncation), sizeof(truncation));
+  file.write(reinterpret_cast<const char*>(&count), sizeof(count));
+  for (const auto& entry : partitions_) {
+    file.write(reinterpret_cast<const char*>(&entry.first), sizeof(entry.first));
+    file.write(reinterpret_cast<const char*>(entry.second->cells), sizeof(Partition::cells));
+  }
+  return static_cast<bool>(file);
+}
+
+bool TsdGrid::load(const std::string& path, std::string& error) {
+  std::ifstream file(path, std::ios::binary);
+  char magic[4];
+  double cell = 0;
+  int32_t truncation = 0;
+  uint64_t count = 0;
+  if (!file.read(magic, 4) || std::memcmp(magic, kMagic, 4) != 0) {
+    error = path + ": not a TSD grid file";
+    return false;
+  }
+  file.read(reinterpret_cast<char*>(&cell), sizeof(cell));
+  file.read(reinterpret_cast<char*>(&truncation), sizeof(truncation));
+  file.read(reinterpret_cast<char*>(&count), sizeof(count));
+  if (!file || std::abs(cell - options_.cell_size) > 1e-9 || truncation != options_.truncation_cells) {
+    error = path + ": cell size or truncation differ from this grid's";
+    return false;
+  }
+  std::unordered_map<uint64_t, std::unique_ptr<Partition>> loaded;
+  for (uint64_t i = 0; i < count; ++i) {
+    uint64_t k;
+    auto partition = std::make_unique<Partition>();
+    if (!file.read(reinterpret_cast<char*>(&k), sizeof(k)) ||
+        !file.read(reinterpret_cast<char*>(partition->cells), sizeof(Partition::cells))) {
+      error = path + ": truncated";
+      return false;
+    }
+    loaded[k] = std::move(partition);
+  }
+  partitions_ = std::move(loaded);
+  return true;
+}
+
+RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, const Pose2D& prediction,
+                                const RegistrationOptions& o) {
+  std::vector<Eigen::Vector2d> points;
+  for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
+    const float r = scan.ranges[i];
+    if (std::isfinite(r) && r > 0.05f && r <= grid.options().max_range)
+      points.emplace_back(r * std::cos(scan.angles[i]), r * std::sin(scan.angles[i]));
+  }
+  RegistrationResult result;
+  result.pose = prediction;
+  if (points.size() < 10) return result;
+  Eigen::Vector3d xi(prediction.x, prediction.y, prediction.yaw);
+  const double band = grid.options().truncation_cells * grid.options().cell_size;
+  size_t valid = 0;
+  double sq = 0.0;
+  for (int stride : {4, 2, 1}) {
+    for (int iteration = 0; iteration < o.iterations; ++iteration) {
+      Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      const double c = std::cos(xi.z()), s = std::sin(xi.z());
+      valid = 0;
+      sq = 0.0;
+      for (size_t i = 0; i < points.size(); i += stride) {
+        const Eigen::Vector2d& p = points[i];
+        const Eigen::Vector2d q(xi.x() + c * p.x() - s * p.y(), xi.y() + s * p.x() + c * p.y());
+        double d;
+        Eigen::Vector2d grad;
+        if (!grid.distanceAt(q, d, &grad) || std::abs(d) >= 0.95 * band) continue;
+        ++valid;
+        sq += d * d;
+        const Eigen::Vector3d j(grad.x(), grad.y(), grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y()));
+        const double w = std::abs(d) <= o.huber ? 1.0 : o.huber / std::abs(d);
+        h += w * j * j.transpose();
+        g += w * j * d;
+      }
+      ++result.iterations;
+      if (valid < 10) break;
+      const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
+      xi += delta;
+      if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
+    }
+  }
+  const size_t considered = points.size();
+  result.pose = {xi.x(), xi.y(), normalizeAngle(xi.z())};
+  result.inlier_share = static_cast<double>(valid) / considered;
+  result.rms = valid ? std::sqrt(sq / valid) : std::numeric_limits<double>::infinity();
+  const double jump = std::hypot(result.pose.x - prediction.x, result.pose.y - prediction.y);
+  const double turn = std::abs(normalizeAngle(result.pose.yaw - prediction.yaw));
+  result.accepted = result.inlier_share >= o.min_inlier_share && result.rms <= o.max_rms && jump <= o.max_jump &&
+                    turn <= o.max_turn;
+  return result;
+}
+
+OccupancyMap toOccupancy(const TsdGrid& grid) {
+  OccupancyMap map;
+  int64_t min_x, min_y, max_x, max_y;
+  map.resolution = grid.options().cell_size;
+  if (!grid.bounds(min_x, min_y, max_x, max_y)) return map;
+  map.origin_x = min_x * map.resolution;
+  map.origin_y = min_y * map.resolution;
+  map.width = static_cast<int>(max_x - min_x);
+  map.height = static_cast<int>(max_y - min_y);
+  map.cells.assign(static_cast<size_t>(map.width) * map.height, -1);
+  const float half_cell = static_cast<float>(0.5 / grid.options().truncation_cells) * 1.5f;
+  for (int64_t y = min_y; y < max_y; ++y) {
+    for (int64_t x = min_x; x < max_x; ++x) {
+      const TsdCell* c = grid.cell(x, y);
+      if (!c || c->weight <= 0) continue;
+      int8_t value = -1;
+      if (std::abs(c->distance) <= half_cell) {
+        value = 100;  // the zero crossing lies in this cell
+      } else if (c->distance > 0) {
+        value = 0;
+      }
+      map.cells[(y - min_y) * map.width + (x - min_x)] = value;
+    }
+  }
+  return map;
+}
+
+bool saveMapFiles(const OccupancyMap& map, const std::string& prefix, std::string& error) {
+  if (map.width == 0 || map.height == 0) {
+    error = "the map is empty";
+    return false;
+  }
+  cv::Mat image(map.height, map.width, CV_8UC1);
+  for (int y = 0; y < map.height; ++y) {
+    for (int x = 0; x < map.width; ++x) {
+      const int8_t v = map.cells[y * map.width + x];
+      // map_server images have the largest y in the first row.
+      image.at<uint8_t>(map.height - 1 - y, x) = v == 100 ? 0 : v == 0 ? 254 : 205;
+    }
+  }
+  const std::string name = prefix.substr(prefix.find_last_of('/') + 1);
+  if (!cv::imwrite(prefix + ".pgm", image) || !cv::imwrite(prefix + ".png", image)) {
+    error = "cannot write " + prefix + ".pgm";
+    return false;
+  }
+  std::ofstream yaml(prefix + ".yaml");
+  yaml << "image: " << name << ".pgm\nresolution: " << map.resolution << "\norigin: [" << map.origin_x << ", "
+       << map.origin_y << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  if (!yaml) {
+    error = "cannot write " + prefix + ".yaml";
+    return false;
+  }
+  return true;
+}
+
+bool loadMapFiles(const std::string& yaml_path, OccupancyMap& map, std::string& error) {
+  try {
+    const YAML::Node root = YAML::LoadFile(yaml_path);
+    std::string image_path = root["image"].as<std::string>();
+    if (image_path.empty() || image_path[0] != '/')
+      image_path = yaml_path.substr(0, yaml_path.find_last_of('/') + 1) + image_path;
+    map.resolution = root["resolution"].as<double>();
+    map.origin_x = root["origin"][0].as<double>();
+    map.origin_y = root["origin"][1].as<double>();
+    const bool negate = root["negate"].as<int>() != 0;
+    const double occupied = root["occupied_thresh"].as<double>(), free = root["free_thresh"].as<double>();
+    const cv::Mat image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
+    if (image.empty()) {
+      error = "cannot read " + image_path;
+      return false;
+    }
+    map.width = image.cols;
+    map.height = image.rows;
+    map.cells.assign(static_cast<size_t>(map.width) * map.height, -1);
+    for (int y = 0; y < map.height; ++y) {
+      for (int x = 0; x < map.width; ++x) {
+        const double v = image.at<uint8_t>(map.height - 1 - y, x);
+        const double p = negate ? v / 255.0 : (255.0 - v) / 255.0;
+        map.cells[y * map.width + x] = p > occupied ? 100 : p < free ? 0 : -1;
+      }
+    }
+  } catch (const YAML::Exception& e) {
+    error = yaml_path + ": " + e.what();
+    return false;
+  }
+  return true;
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,43 @@
+#include "reflection_classifier/tsd_mapper.h"
+
+#include <cmath>
+
+namespace reflection_classifier {
+
+void TsdMapperCore::reset(const Pose2D& pose) {
+  grid_.clear();
+  pose_ = pose;
+  velocity_ = Pose2D();
+  started_ = false;
+}
+
+MapperUpdate TsdMapperCore::addScan(const RangeScan& scan, const std::optional<Pose2D>& odometry_delta) {
+  MapperUpdate update;
+  if (!started_) {
+    started_ = true;
+    grid_.integrate(scan, pose_);
+    last_integrated_ = pose_;
+    update.pose = pose_;
+    update.integrated = true;
+    return update;
+  }
+  const Pose2D delta = odometry_delta ? *odometry_delta : velocity_;
+  const Pose2D prediction = pose_.compose(delta);
+  update.registration = registerScan(grid_, scan, prediction, options_.registration);
+  update.registered = update.registration.accepted;
+  const Pose2D pose = update.registered ? update.registration.pose : prediction;
+  velocity_ = pose_.inverse().compose(pose);
+  pose_ = pose;
+  update.pose = pose;
+  // A rejected fit keeps the prediction and leaves the map alone.
+  const bool moved = std::hypot(pose.x - last_integrated_.x, pose.y - last_integrated_.y) >= options_.integrate_distance;
+  const bool turned = std::abs(normalizeAngle(pose.yaw - last_integrated_.yaw)) >= options_.integrate_angle;
+  if (update.registered && (moved || turned)) {
+    grid_.integrate(scan, pose);
+    last_integrated_ = pose;
+    update.integrated = true;
+  }
+  return update;
+}
+
+}  // namespace reflection_classifier
