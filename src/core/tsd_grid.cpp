@@ -42,6 +42,7 @@ void TsdGrid::update(int64_t x, int64_t y, float distance) {
 }
 
 void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
+  constexpr double kNearFreeSpace = 1.0;  // m before a return updated on every integration
   const double cell = options_.cell_size;
   const double band = options_.truncation_cells * cell;
   const double step = 0.7 * cell;  // shorter than a cell, so no cell along the beam is skipped
@@ -54,8 +55,10 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
     const double a = sensor_pose.yaw + scan.angles[i];
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
     const double end = hit ? r + band : options_.free_range;
+    const bool full_beam = (i + integrations_) % std::max(1, options_.free_space_stride) == 0;
+    const double begin = full_beam || !hit ? 0.0 : std::max(0.0, r - kNearFreeSpace);
     int64_t last_x = std::numeric_limits<int64_t>::min(), last_y = last_x;
-    for (double t = 0.0; t <= end; t += step) {
+    for (double t = begin; t <= end; t += step) {
       const Eigen::Vector2d p = origin + t * d;
       const int64_t x = static_cast<int64_t>(std::floor(p.x() / cell));
       const int64_t y = static_cast<int64_t>(std::floor(p.y() / cell));
@@ -68,6 +71,7 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
       update(x, y, static_cast<float>(std::min(sdf, band) / band));
     }
   }
+  ++integrations_;
 }
 
 bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance, Eigen::Vector2d* gradient) const {
@@ -254,18 +258,30 @@ OccupancyMap toOccupancy(const TsdGrid& grid) {
   map.width = static_cast<int>(max_x - min_x);
   map.height = static_cast<int>(max_y - min_y);
   map.cells.assign(static_cast<size_t>(map.width) * map.height, -1);
-  const float half_cell = static_cast<float>(0.5 / grid.options().truncation_cells) * 1.5f;
+  // Free where observed in front of a surface; occupied where the field changes sign between
+  // two neighbouring cells (the one nearer the zero crossing); unknown elsewhere.
+  const auto at = [&](int64_t x, int64_t y) -> int8_t& { return map.cells[(y - min_y) * map.width + (x - min_x)]; };
+  for (int64_t y = min_y; y < max_y; ++y) {
+    for (int64_t x = min_x; x < max_x; ++x) {
+      const TsdCell* c = grid.cell(x, y);
+      if (c && c->weight > 0 && c->distance > 0) at(x, y) = 0;
+    }
+  }
   for (int64_t y = min_y; y < max_y; ++y) {
     for (int64_t x = min_x; x < max_x; ++x) {
       const TsdCell* c = grid.cell(x, y);
       if (!c || c->weight <= 0) continue;
-      int8_t value = -1;
-      if (std::abs(c->distance) <= half_cell) {
-        value = 100;  // the zero crossing lies in this cell
-      } else if (c->distance > 0) {
-        value = 0;
+      for (const auto& offset : {std::pair<int, int>{1, 0}, std::pair<int, int>{0, 1}}) {
+        const int64_t nx = x + offset.first, ny = y + offset.second;
+        if (nx >= max_x || ny >= max_y) continue;
+        const TsdCell* n = grid.cell(nx, ny);
+        if (!n || n->weight <= 0 || (c->distance > 0) == (n->distance > 0)) continue;
+        if (std::abs(c->distance) <= std::abs(n->distance)) {
+          at(x, y) = 100;
+        } else {
+          at(nx, ny) = 100;
+        }
       }
-      map.cells[(y - min_y) * map.width + (x - min_x)] = value;
     }
   }
   return map;

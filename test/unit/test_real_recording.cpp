@@ -10,6 +10,7 @@
 
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
 
@@ -62,4 +63,51 @@ TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
   EXPECT_EQ(echo_histogram[2], 16797u);
   EXPECT_EQ(echo_histogram[3], 185u);
   EXPECT_GT(label_counts[rc::kValid], label_counts[rc::kNoise] * 10);
+}
+
+TEST(RealRecording, TsdMapperWithoutOdometry) {
+  if (!std::ifstream(bagPath()).good()) GTEST_SKIP() << "no shared data at " << bagPath();
+  rosbag::Bag bag(bagPath(), rosbag::bagmode::Read);
+  rc::TsdMapperCore mapper;
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  rc::EchoScan scan;
+  size_t scans = 0, registered = 0;
+  double largest_step = 0.0, seconds = 0.0;
+  rc::Pose2D previous;
+  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
+    const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
+    std::string error;
+    ASSERT_TRUE(rc::fromMultiEchoScan(*msg, scan, error)) << error;
+    filter.process(scan, result);
+    rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
+    for (size_t i = 0; i < scan.beams(); ++i) {
+      float best = std::numeric_limits<float>::infinity();
+      for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+        const uint8_t l = result.labels[k];
+        if (scan.measured(k) && scan.ranges[k] < 59.9f && (l == rc::kValid || rc::isSurfaceLabel(l)))
+          best = std::min(best, scan.ranges[k]);
+      }
+      ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+      ranges.ranges.push_back(best);
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const rc::MapperUpdate update = mapper.addScan(ranges);
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    registered += update.registered;
+    if (scans > 0) largest_step = std::max(largest_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
+    previous = update.pose;
+    ++scans;
+  }
+  const rc::OccupancyMap map = rc::toOccupancy(mapper.grid());
+  const std::string prefix = ::testing::TempDir() + "/deutsches_museum_map";
+  std::string error;
+  ASSERT_TRUE(rc::saveMapFiles(map, prefix, error)) << error;
+  std::printf("real recording mapper: %zu scans, %zu registered, largest step %.4f m, %.2f ms per scan, "
+              "%zu partitions (%.0f KiB), map %s.png (%dx%d)\n",
+              scans, registered, largest_step, 1e3 * seconds / scans, mapper.grid().partitions(),
+              mapper.grid().bytes() / 1024.0, prefix.c_str(), map.width, map.height);
+  EXPECT_EQ(scans, 222u);
+  EXPECT_GE(registered, 215u);
+  EXPECT_LT(largest_step, 0.10);
 }
