@@ -93,6 +93,9 @@ if(benchmark_FOUND)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
   target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_scip
     benchmark::benchmark)
+  add_executable(bench_tsd bench/bench_tsd.cpp)
+  target_link_libraries(bench_tsd reflection_classifier_core benchmark::benchmark ${catkin_LIBRARIES})
+  target_compile_definitions(bench_tsd PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
   target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_scip
     benchmark::benchmark)

@@ -58,7 +58,11 @@ class TsdGrid {
   size_t bytes() const;
   // Observed extent in cells: [min_x, max_x) x [min_y, max_y); false when empty.
   bool bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& max_y) const;
-  void clear() { partitions_.clear(); }
+  void clear() {
+    partitions_.clear();
+    cached_partition_ = nullptr;
+    cached_key_ = ~0ull;
+  }
 
   // Binary save and load of the grid itself, so that a run can be resumed.
   bool save(const std::string& path) const;
@@ -74,9 +78,15 @@ class TsdGrid {
     return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
   }
 
+  Partition* find(int64_t px, int64_t py) const;
+
   TsdOptions options_;
   std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;
   uint64_t integrations_ = 0;
+  // The partition looked up last: beams and interpolation stay in one partition most of the
+  // time. Makes concurrent reads of one grid unsafe; each thread uses its own grid.
+  mutable uint64_t cached_key_ = ~0ull;
+  mutable Partition* cached_partition_ = nullptr;
 };
 
 struct RegistrationOptions {

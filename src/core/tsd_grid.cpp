@@ -21,18 +21,34 @@ constexpr char kMagic[4] = {'T', 'S', 'D', '1'};
 
 }  // namespace
 
+TsdGrid::Partition* TsdGrid::find(int64_t px, int64_t py) const {
+  const uint64_t k = key(px, py);
+  if (k == cached_key_) return cached_partition_;
+  const auto it = partitions_.find(k);
+  Partition* partition = it == partitions_.end() ? nullptr : it->second.get();
+  if (partition) {
+    cached_key_ = k;
+    cached_partition_ = partition;
+  }
+  return partition;
+}
+
 TsdCell& TsdGrid::touch(int64_t x, int64_t y) {
   const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
-  std::unique_ptr<Partition>& partition = partitions_[key(px, py)];
-  if (!partition) partition = std::make_unique<Partition>();
+  Partition* partition = find(px, py);
+  if (!partition) {
+    std::unique_ptr<Partition>& slot = partitions_[key(px, py)];
+    slot = std::make_unique<Partition>();
+    partition = slot.get();
+  }
   return partition->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
 }
 
 const TsdCell* TsdGrid::cell(int64_t x, int64_t y) const {
   const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
-  const auto it = partitions_.find(key(px, py));
-  if (it == partitions_.end()) return nullptr;
-  return &it->second->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
+  const Partition* partition = find(px, py);
+  if (!partition) return nullptr;
+  return &partition->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
 }
 
 void TsdGrid::update(int64_t x, int64_t y, float distance) {
@@ -45,7 +61,6 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
   constexpr double kNearFreeSpace = 1.0;  // m before a return updated on every integration
   const double cell = options_.cell_size;
   const double band = options_.truncation_cells * cell;
-  const double step = 0.7 * cell;  // shorter than a cell, so no cell along the beam is skipped
   const Eigen::Vector2d origin = sensor_pose.translation();
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
   for (size_t i = 0; i < beams; ++i) {
@@ -57,18 +72,31 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
     const double end = hit ? r + band : options_.free_range;
     const bool full_beam = (i + integrations_) % std::max(1, options_.free_space_stride) == 0;
     const double begin = full_beam || !hit ? 0.0 : std::max(0.0, r - kNearFreeSpace);
-    int64_t last_x = std::numeric_limits<int64_t>::min(), last_y = last_x;
-    for (double t = begin; t <= end; t += step) {
-      const Eigen::Vector2d p = origin + t * d;
-      const int64_t x = static_cast<int64_t>(std::floor(p.x() / cell));
-      const int64_t y = static_cast<int64_t>(std::floor(p.y() / cell));
-      if (x == last_x && y == last_y) continue;
-      last_x = x, last_y = y;
+    // Every cell the beam passes, once, in order (Amanatides and Woo's traversal).
+    const Eigen::Vector2d start = origin + begin * d;
+    int64_t x = static_cast<int64_t>(std::floor(start.x() / cell));
+    int64_t y = static_cast<int64_t>(std::floor(start.y() / cell));
+    const int step_x = d.x() >= 0 ? 1 : -1, step_y = d.y() >= 0 ? 1 : -1;
+    const double inf = std::numeric_limits<double>::infinity();
+    const double delta_x = d.x() != 0 ? cell / std::abs(d.x()) : inf;
+    const double delta_y = d.y() != 0 ? cell / std::abs(d.y()) : inf;
+    double next_x = d.x() != 0 ? begin + ((x + (step_x > 0)) * cell - start.x()) / d.x() : inf;
+    double next_y = d.y() != 0 ? begin + ((y + (step_y > 0)) * cell - start.y()) / d.y() : inf;
+    for (double t = begin; t <= end;) {
       // The signed distance of the cell centre along the beam.
       const Eigen::Vector2d centre((x + 0.5) * cell, (y + 0.5) * cell);
       const double sdf = hit ? r - d.dot(centre - origin) : options_.free_range;
       if (sdf < -band) break;
       update(x, y, static_cast<float>(std::min(sdf, band) / band));
+      if (next_x < next_y) {
+        t = next_x;
+        next_x += delta_x;
+        x += step_x;
+      } else {
+        t = next_y;
+        next_y += delta_y;
+        y += step_y;
+      }
     }
   }
   ++integrations_;
@@ -192,6 +220,8 @@ bool TsdGrid::load(const std::string& path, std::string& error) {
     loaded[k] = std::move(partition);
   }
   partitions_ = std::move(loaded);
+  cached_partition_ = nullptr;
+  cached_key_ = ~0ull;
   return true;
 }
 

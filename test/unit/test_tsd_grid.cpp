@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/scip/scanner_model.h"
@@ -54,15 +55,31 @@ TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
   const rc::TsdGrid grid = roomGrid(model);
   const double cell = grid.options().cell_size;
   int checked = 0;
-  for (double x = 0.3; x < 5.8; x += 0.1) {
-    for (const Eigen::Vector2d p : {Eigen::Vector2d(x, 0.0), Eigen::Vector2d(x, 4.0)}) {
+  // Where the field crosses zero along the wall normal, against where the wall is. The last
+  // 0.3 m before each corner are left out: there the distance measured along oblique beams
+  // bends the field (2.7 cm off at 0.2 m from a corner, measured).
+  const auto crossing = [&](const Eigen::Vector2d& wall, const Eigen::Vector2d& inward) {
+    double previous = 0.0;
+    for (double t = 3.0 * cell; t >= -3.0 * cell; t -= 0.1 * cell) {
       double d;
-      ASSERT_TRUE(grid.distanceAt(p, d)) << p.transpose();
-      EXPECT_LT(std::abs(d), cell) << "at " << p.transpose();
-      ++checked;
+      if (!grid.distanceAt(wall + t * inward, d)) return std::numeric_limits<double>::infinity();
+      if (t < 3.0 * cell && previous > 0.0 && d <= 0.0) return t + 0.1 * cell * d / (d - previous);
+      previous = d;
     }
+    return std::numeric_limits<double>::infinity();
+  };
+  for (double x = 0.3; x < 5.75; x += 0.1) {
+    const double bottom = crossing({x, 0.0}, {0.0, 1.0}), top = crossing({x, 4.0}, {0.0, -1.0});
+    EXPECT_LT(std::abs(bottom), cell) << "bottom wall at x = " << x;
+    EXPECT_LT(std::abs(top), cell) << "top wall at x = " << x;
+    checked += 2;
   }
-  EXPECT_GT(checked, 100);
+  for (double y = 0.3; y < 3.75; y += 0.1) {
+    EXPECT_LT(std::abs(crossing({0.0, y}, {1.0, 0.0})), cell) << "left wall at y = " << y;
+    EXPECT_LT(std::abs(crossing({6.0, y}, {-1.0, 0.0})), cell) << "right wall at y = " << y;
+    checked += 2;
+  }
+  EXPECT_GT(checked, 150);
   double inside;
   ASSERT_TRUE(grid.distanceAt({1.5, 2.5}, inside));
   EXPECT_GT(inside, 0.0);  // free space in front of the walls
