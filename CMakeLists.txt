@@ -49,13 +49,13 @@ target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS}
 add_library(reflection_classifier_nodelets
   src/nodelets/conversions.cpp src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
-  src/nodelets/postfilter_nodelet.cpp)
+  src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
   reflection_classifier_core reflection_classifier_scip ${catkin_LIBRARIES})
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
-foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter postfilter:PostFilter)
+foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter postfilter:PostFilter tsd_mapper:TsdMapper)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node)
   list(GET parts 1 type)
@@ -79,7 +79,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS scip_emulator urg_driver prefilter postfilter demo_monitor classify_bag emulate_bag
+install(TARGETS scip_emulator urg_driver prefilter postfilter tsd_mapper demo_monitor classify_bag emulate_bag
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

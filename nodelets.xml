@@ -15,4 +15,8 @@
          base_class_type="nodelet::Nodelet">
     <description>Reflection Classifier: surfaces and materials over the scan history.</description>
   </class>
+  <class name="reflection_classifier/TsdMapper" type="reflection_classifier::TsdMapperNodelet"
+         base_class_type="nodelet::Nodelet">
+    <description>Truncated signed distance grid mapper with registration against the field.</description>
+  </class>
 </library>

@@ -9,6 +9,7 @@
 #include <memory>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
 #include "reflection_classifier/geometry.h"
@@ -43,6 +44,13 @@ class TsdGrid {
   static constexpr int kPartitionSize = 64;  // cells per side of a partition
 
   explicit TsdGrid(const TsdOptions& options = TsdOptions()) : options_(options) {}
+  TsdGrid(const TsdGrid&) = delete;
+  TsdGrid& operator=(const TsdGrid&) = delete;
+  // Moves keep the partitions (owned by pointer) and drop the lookup cache.
+  TsdGrid(TsdGrid&& other) noexcept
+      : options_(other.options_), partitions_(std::move(other.partitions_)), integrations_(other.integrations_) {
+    other.forgetCache();
+  }
   const TsdOptions& options() const { return options_; }
 
   // Integrates a scan taken at `sensor_pose` (map frame).
@@ -60,8 +68,15 @@ class TsdGrid {
   bool bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& max_y) const;
   void clear() {
     partitions_.clear();
-    cached_partition_ = nullptr;
-    cached_key_ = ~0ull;
+    forgetCache();
+  }
+  // Exchanges the contents of two grids (used to swap a rebuilt map in).
+  void swap(TsdGrid& other) {
+    std::swap(options_, other.options_);
+    partitions_.swap(other.partitions_);
+    std::swap(integrations_, other.integrations_);
+    forgetCache();
+    other.forgetCache();
   }
 
   // Binary save and load of the grid itself, so that a run can be resumed.
@@ -79,6 +94,10 @@ class TsdGrid {
   }
 
   Partition* find(int64_t px, int64_t py) const;
+  void forgetCache() const {
+    cached_partition_ = nullptr;
+    cached_key_ = ~0ull;
+  }
 
   TsdOptions options_;
   std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;

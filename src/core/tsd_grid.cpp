@@ -220,8 +220,7 @@ bool TsdGrid::load(const std::string& path, std::string& error) {
     loaded[k] = std::move(partition);
   }
   partitions_ = std::move(loaded);
-  cached_partition_ = nullptr;
-  cached_key_ = ~0ull;
+  forgetCache();
   return true;
 }
 

@@ -1,0 +1,266 @@
+// TsdMapper: the TSD grid mapper of src/core on LaserScan input, with odometry from tf when it
+// exists, the map and pose out, map->odom (or map->sensor) tf, and the refined map rebuilt in
+// the background from the post-filter's history.
+#include <geometry_msgs/PoseStamped.h>
+#include <nav_msgs/GetMap.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <atomic>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/tsd_mapper.h"
+
+namespace reflection_classifier {
+
+namespace {
+
+// Returns that enter the refined map: real objects, the surfaces, objects behind glass.
+bool keptInRefinedMap(uint8_t label) {
+  return label == kValid || isSurfaceLabel(label) || label == kTransparentAffected;
+}
+
+Pose2D toPose2D(const geometry_msgs::TransformStamped& t) {
+  geometry_msgs::Pose pose;
+  pose.position.x = t.transform.translation.x;
+  pose.position.y = t.transform.translation.y;
+  pose.orientation = t.transform.rotation;
+  return fromPoseMsg(pose);
+}
+
+}  // namespace
+
+class TsdMapperNodelet : public nodelet::Nodelet {
+ public:
+  ~TsdMapperNodelet() override {
+    if (rebuild_.joinable()) rebuild_.join();
+  }
+
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getNodeHandle();
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    options_.grid.cell_size = pnh.param("cell_size", options_.grid.cell_size);
+    options_.grid.truncation_cells = pnh.param("truncation_cells", options_.grid.truncation_cells);
+    options_.grid.max_range = pnh.param("max_range", options_.grid.max_range);
+    options_.grid.free_range = pnh.param("free_range", options_.grid.free_range);
+    options_.integrate_distance = pnh.param("integrate_distance", options_.integrate_distance);
+    options_.integrate_angle = pnh.param("integrate_angle", options_.integrate_angle);
+    options_.registration.max_jump = pnh.param("max_jump", options_.registration.max_jump);
+    options_.registration.max_rms = pnh.param("max_rms", options_.registration.max_rms);
+    map_frame_ = pnh.param<std::string>("map_frame", "map");
+    odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
+    save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
+    refine_ = pnh.param("refine_from_history", true);
+    if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) || options_.grid.truncation_cells < 1 ||
+        !(options_.grid.max_range > 0)) {
+      NODELET_FATAL("TsdMapper: cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0");
+      return;
+    }
+    mapper_ = std::make_unique<TsdMapperCore>(options_);
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+    broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
+
+    map_pub_ = nh.advertise<nav_msgs::OccupancyGrid>("map", 1, true);
+    metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
+    tsd_pub_ = nh.advertise<sensor_msgs::Image>("tsd", 1);
+    pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>("pose", 10);
+    scan_sub_ = nh.subscribe("scan", 10, &TsdMapperNodelet::onScan, this);
+    if (refine_) history_sub_ = nh.subscribe("postfilter/history", 1, &TsdMapperNodelet::onHistory, this);
+    map_srv_ = nh.advertiseService("static_map", &TsdMapperNodelet::onGetMap, this);
+    save_srv_ = nh.advertiseService("save_map", &TsdMapperNodelet::onSave, this);
+    reset_srv_ = nh.advertiseService("reset", &TsdMapperNodelet::onReset, this);
+    map_timer_ = nh.createWallTimer(ros::WallDuration(pnh.param("map_period", 1.0)),
+                                    [this](const ros::WallTimerEvent&) { publishMap(); });
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    if (!std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
+        (!msg->intensities.empty() && msg->intensities.size() != msg->ranges.size())) {
+      ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "TsdMapper: dropped scan at %.3f in '%s': bad angles or lengths",
+                            msg->header.stamp.toSec(), msg->header.frame_id.c_str());
+      return;
+    }
+    RangeScan scan;
+    scan.ranges = msg->ranges;
+    scan.angles.resize(msg->ranges.size());
+    for (size_t i = 0; i < scan.angles.size(); ++i) scan.angles[i] = msg->angle_min + i * msg->angle_increment;
+    // Odometry, when tf has it: the sensor's motion in the odometry frame since the last scan.
+    std::optional<Pose2D> delta;
+    std::optional<Pose2D> odom_sensor;
+    try {
+      odom_sensor = toPose2D(tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp));
+      if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
+    } catch (const tf2::TransformException&) {
+      odom_sensor.reset();
+    }
+    last_odom_ = odom_sensor;
+    MapperUpdate update;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      update = mapper_->addScan(scan, delta);
+      sensor_frame_ = msg->header.frame_id;
+    }
+    if (!update.registered) ++unregistered_;
+    geometry_msgs::PoseStamped pose;
+    pose.header.stamp = msg->header.stamp;
+    pose.header.frame_id = map_frame_;
+    pose.pose = toPoseMsg(update.pose);
+    pose_pub_.publish(pose);
+    geometry_msgs::TransformStamped t;
+    t.header.stamp = msg->header.stamp;
+    t.header.frame_id = map_frame_;
+    // With odometry the mapper corrects it (map->odom); without, it places the sensor.
+    const Pose2D correction = odom_sensor ? update.pose.compose(odom_sensor->inverse()) : update.pose;
+    t.child_frame_id = odom_sensor ? odom_frame_ : msg->header.frame_id;
+    const geometry_msgs::Pose p = toPoseMsg(correction);
+    t.transform.translation.x = p.position.x;
+    t.transform.translation.y = p.position.y;
+    t.transform.rotation = p.orientation;
+    broadcaster_->sendTransform(t);
+  }
+
+  // The refined map: the grid rebuilt from the history's poses and labels, in the background,
+  // then swapped in.
+  void onHistory(const ClassifiedScanArray::ConstPtr& msg) {
+    if (rebuilding_.exchange(true)) return;
+    if (rebuild_.joinable()) rebuild_.join();
+    rebuild_ = std::thread([this, msg] {
+      TsdGrid grid(options_.grid);
+      for (const ClassifiedScan& classified : msg->scans) {
+        EchoScan scan;
+        std::string error;
+        if (!fromMultiEchoScan(classified.scan, scan, error) || classified.labels.size() != scan.returns()) continue;
+        RangeScan ranges;
+        for (size_t i = 0; i < scan.beams(); ++i) {
+          float best = std::numeric_limits<float>::infinity();
+          for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+            if (scan.measured(k) && keptInRefinedMap(classified.labels[k])) best = std::min(best, scan.ranges[k]);
+          }
+          ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+          ranges.ranges.push_back(best);
+        }
+        grid.integrate(ranges, fromPoseMsg(classified.sensor_pose));
+      }
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        mapper_->grid().swap(grid);
+      }
+      NODELET_INFO("TsdMapper: map refined from %zu history scans", msg->scans.size());
+      rebuilding_ = false;
+    });
+  }
+
+  nav_msgs::OccupancyGrid currentMap() {
+    OccupancyMap map;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      map = toOccupancy(mapper_->grid());
+    }
+    nav_msgs::OccupancyGrid grid;
+    grid.header.stamp = ros::Time::now();
+    grid.header.frame_id = map_frame_;
+    grid.info.map_load_time = grid.header.stamp;
+    grid.info.resolution = static_cast<float>(map.resolution);
+    grid.info.width = map.width;
+    grid.info.height = map.height;
+    grid.info.origin.position.x = map.origin_x;
+    grid.info.origin.position.y = map.origin_y;
+    grid.info.origin.orientation.w = 1.0;
+    grid.data = map.cells;
+    return grid;
+  }
+
+  void publishMap() {
+    if (!mapper_) return;
+    const nav_msgs::OccupancyGrid grid = currentMap();
+    if (grid.data.empty()) return;
+    map_pub_.publish(grid);
+    metadata_pub_.publish(grid.info);
+    if (tsd_pub_.getNumSubscribers() == 0) return;
+    sensor_msgs::Image image;
+    image.header = grid.header;
+    image.width = grid.info.width;
+    image.height = grid.info.height;
+    image.encoding = "mono8";
+    image.step = image.width;
+    image.data.assign(static_cast<size_t>(image.width) * image.height, 0);
+    std::lock_guard<std::mutex> lock(mutex_);
+    const TsdGrid& tsd = mapper_->grid();
+    const int64_t x0 = static_cast<int64_t>(std::lround(grid.info.origin.position.x / grid.info.resolution));
+    const int64_t y0 = static_cast<int64_t>(std::lround(grid.info.origin.position.y / grid.info.resolution));
+    for (uint32_t y = 0; y < image.height; ++y) {
+      for (uint32_t x = 0; x < image.width; ++x) {
+        const TsdCell* c = tsd.cell(x0 + x, y0 + y);
+        // Unobserved black, the band from dark (behind) to bright (in front).
+        if (c && c->weight > 0) image.data[(image.height - 1 - y) * image.step + x] = static_cast<uint8_t>(127.5 + 127 * c->distance);
+      }
+    }
+    tsd_pub_.publish(image);
+  }
+
+  bool onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& response) {
+    response.map = currentMap();
+    return true;
+  }
+
+  bool onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    OccupancyMap map;
+    bool grid_saved;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      map = toOccupancy(mapper_->grid());
+      grid_saved = mapper_->grid().save(save_prefix_ + ".tsd");
+    }
+    std::string error;
+    response.success = saveMapFiles(map, save_prefix_, error) && grid_saved;
+    response.message = response.success ? "saved " + save_prefix_ + ".pgm/.yaml/.png/.tsd"
+                                        : (error.empty() ? "cannot write " + save_prefix_ + ".tsd" : error);
+    return true;
+  }
+
+  bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mapper_->reset();
+    last_odom_.reset();
+    response.success = true;
+    response.message = "map cleared";
+    return true;
+  }
+
+  TsdMapperOptions options_;
+  std::unique_ptr<TsdMapperCore> mapper_;
+  std::mutex mutex_;  // guards mapper_ and sensor_frame_
+  std::optional<Pose2D> last_odom_;
+  std::string map_frame_, odom_frame_, save_prefix_, sensor_frame_;
+  bool refine_ = true;
+  std::atomic<bool> rebuilding_{false};
+  std::thread rebuild_;
+  std::atomic<uint64_t> rejected_{0}, unregistered_{0};
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unique_ptr<tf2_ros::TransformBroadcaster> broadcaster_;
+  ros::Publisher map_pub_, metadata_pub_, tsd_pub_, pose_pub_;
+  ros::Subscriber scan_sub_, history_sub_;
+  ros::ServiceServer map_srv_, save_srv_, reset_srv_;
+  ros::WallTimer map_timer_;
+};
+
+}  // namespace reflection_classifier
+
+PLUGINLIB_EXPORT_CLASS(reflection_classifier::TsdMapperNodelet, nodelet::Nodelet)
