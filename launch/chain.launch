@@ -1,13 +1,17 @@
 <launch>
-  <!-- The filter chain behind a scanner: UrgDriver and PreFilter in one nodelet manager.
-       Included by robot.launch and demo.launch; not meant to be started on its own. -->
-  <!-- manager: name of the nodelet manager to load into (started here). -->
+  <!-- The whole chain behind a scanner, in one nodelet manager: UrgDriver -> PreFilter ->
+       PostFilter, and TsdMapper on the pre-filter's mapping scan (it provides map->odom, or
+       map->laser without odometry, for the PostFilter). Included by robot.launch and
+       demo.launch; not meant to be started on its own. -->
+  <!-- manager: name of the nodelet manager to start and load into. -->
   <arg name="manager" default="reflection_classifier_manager"/>
   <!-- ip_address / ip_port: the scanner (or the emulator) to connect to. -->
   <arg name="ip_address" default="192.168.0.10"/>
   <arg name="ip_port" default="10940"/>
   <!-- frame_id: frame of the laser scans. -->
   <arg name="frame_id" default="laser"/>
+  <!-- map_prefix: where the mapper's save_map service writes PREFIX.pgm/.yaml/.png/.tsd. -->
+  <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="urg_driver"
@@ -19,5 +23,14 @@
   <node pkg="nodelet" type="nodelet" name="prefilter"
         args="load reflection_classifier/PreFilter $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/prefilter.yaml"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="postfilter"
+        args="load reflection_classifier/PostFilter $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find reflection_classifier)/config/postfilter.yaml"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="tsd_mapper"
+        args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">
+    <remap from="scan" to="prefilter/scan"/>
+    <param name="save_prefix" value="$(arg map_prefix)"/>
   </node>
 </launch>

@@ -8,10 +8,13 @@
   <arg name="seed" default="-1"/>
   <!-- port: TCP port the emulator serves SCIP 2.0 on (127.0.0.1 only). -->
   <arg name="port" default="10940"/>
+  <!-- map_prefix: where the mapper's save_map service writes the map files. -->
+  <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
 
   <include file="$(find reflection_classifier)/launch/chain.launch">
     <arg name="ip_address" value="127.0.0.1"/>
     <arg name="ip_port" value="$(arg port)"/>
+    <arg name="map_prefix" value="$(arg map_prefix)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="scip_emulator"
         args="load reflection_classifier/ScipEmulator reflection_classifier_manager" output="screen">
@@ -19,6 +22,7 @@
     <param name="rate" value="$(arg rate)"/>
     <param name="seed" value="$(arg seed)" if="$(eval seed >= 0)"/>
     <param name="port" value="$(arg port)"/>
-    <param name="publish_truth_tf" value="true"/>
+    <!-- The mapper estimates map->odom; the truth goes to ground_truth/* only. -->
+    <param name="publish_truth_tf" value="false"/>
   </node>
 </launch>

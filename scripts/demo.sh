@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs the demo headless: the emulator serving a world
-# (default museum) to the driver and the pre-filter, with a live summary once a second and
+# (default museum, 120 s) through driver, pre-filter, post-filter and mapper, with a live summary once a second and
 # the classified layers written to demo_output/. Usage: scripts/demo.sh [world] [seconds]
 set -eo pipefail
 source "$(dirname "$0")/common.sh"
 WORLD=${1:-museum}
-SECONDS_TO_RUN=${2:-30}
+SECONDS_TO_RUN=${2:-120}
 install_packages
 build_workspace
 export ROS_HOME="$WS/ros_home" ROS_IP=127.0.0.1 ROS_MASTER_URI=http://127.0.0.1:11411
@@ -14,7 +14,8 @@ roscore -p 11411 >"$WS/demo_roscore.log" 2>&1 &
 CORE=$!
 trap 'kill $LAUNCH $CORE 2>/dev/null; wait 2>/dev/null' EXIT
 for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
-roslaunch reflection_classifier demo.launch world:="$WORLD" port:=10945 >"$WS/demo_launch.log" 2>&1 &
+roslaunch reflection_classifier demo.launch world:="$WORLD" port:=10945 \
+  map_prefix:="$REPO/demo_output/map" >"$WS/demo_launch.log" 2>&1 &
 LAUNCH=$!
 echo "== world '$WORLD' for $SECONDS_TO_RUN s (launch log: $WS/demo_launch.log)"
 "$WS/devel/lib/reflection_classifier/demo_monitor" _duration:="$SECONDS_TO_RUN" _output_dir:="$REPO/demo_output"

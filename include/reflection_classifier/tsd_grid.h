@@ -23,8 +23,8 @@ struct TsdOptions {
   double max_range = 30.0;     // m: returns beyond are not integrated
   double free_range = 10.0;    // m cleared along beams without a return
   // With a stride k > 1 each integration clears the whole beam for every k-th beam (rotating)
-  // and only the last metre before the return for the others: faster (1.33 ms instead of 1.85
-  // ms per scan on the real recording at k = 4), but the field near corners is less exact.
+  // and only the last metre before the return for the others: faster, but the field near
+  // corners is less exact (the wall test fails at k = 2).
   int free_space_stride = 1;
 };
 

@@ -12,7 +12,10 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <std_srvs/Trigger.h>
+
 #include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
 
@@ -183,6 +186,50 @@ int main(int argc, char** argv) {
     if (elapsed >= duration) break;
   }
   const bool written = monitor.write(output);
+
+  // A last classification run, the refined map, the surfaces report.
+  std::mutex surfaces_mutex;
+  reflection_classifier::ReflectiveSurfaceArray::ConstPtr surfaces;
+  ros::Subscriber surfaces_sub = nh.subscribe<reflection_classifier::ReflectiveSurfaceArray>(
+      "postfilter/surfaces", 1, [&](const reflection_classifier::ReflectiveSurfaceArray::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(surfaces_mutex);
+        surfaces = msg;
+      });
+  ros::WallDuration(0.5).sleep();
+  std_srvs::Trigger trigger;
+  const ros::Time asked = ros::Time::now();
+  if (ros::service::call("postfilter/trigger", trigger)) {
+    std::printf("post-filter: %s\n", trigger.response.message.c_str());
+    for (int i = 0; i < 100; ++i) {
+      {
+        std::lock_guard<std::mutex> lock(surfaces_mutex);
+        if (surfaces && surfaces->header.stamp >= asked) break;
+      }
+      ros::WallDuration(0.1).sleep();
+    }
+  }
+  {
+    std::lock_guard<std::mutex> lock(surfaces_mutex);
+    if (surfaces) {
+      static const char* const kMaterials[] = {"UNKNOWN", "MIRROR", "GLASS", "METAL"};
+      std::ofstream report(output + "/surfaces.yaml");
+      report << "surfaces:\n";
+      for (const auto& s : surfaces->surfaces) {
+        const char* material = kMaterials[s.material < 4 ? s.material : 0];
+        std::printf("  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)  I2/I1 %.2f  reflection fit %.2f\n", s.id,
+                    material, 100 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y, s.intensity_factor,
+                    s.reflection_fit);
+        report << "  - {id: " << s.id << ", material: " << material << ", confidence: " << s.confidence
+               << ", start: [" << s.start.x << ", " << s.start.y << "], end: [" << s.end.x << ", " << s.end.y
+               << "], intensity_factor: " << s.intensity_factor << ", phong_exponent: " << s.phong_exponent
+               << ", reflection_fit: " << s.reflection_fit << ", observations: " << s.observations << "}\n";
+      }
+      std::printf("wrote %s/surfaces.yaml\n", output.c_str());
+    }
+  }
+  ros::WallDuration(3.0).sleep();  // the mapper rebuilds the refined map from the history
+  std_srvs::Trigger save;
+  if (ros::service::call("save_map", save)) std::printf("mapper: %s\n", save.response.message.c_str());
   spinner.stop();
   if (!written) {
     std::fprintf(stderr, "demo_monitor: no classified scans arrived, nothing written to %s\n", output.c_str());
