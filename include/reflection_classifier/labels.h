@@ -38,6 +38,12 @@ constexpr int verdictRank(uint8_t label) {
                                          : 0;
 }
 
+// Returns a map is built from: real objects, the reflective surfaces themselves and objects
+// seen through glass; not noise, not what lies behind an unknown or specular surface.
+constexpr bool keptForMapping(uint8_t label) {
+  return label == kValid || isSurfaceLabel(label) || label == kTransparentAffected;
+}
+
 const char* labelName(uint8_t label);
 
 }  // namespace reflection_classifier

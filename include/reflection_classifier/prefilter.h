@@ -84,6 +84,12 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
                           const std::vector<SurfaceLine>& surfaces, double band,
                           std::vector<uint8_t>& labels);
 
+// Per beam the nearest measured return kept for mapping (keptForMapping): the scan a mapper
+// is given. NaN where the beam measured only returns that are not kept (a reflection says
+// nothing about the free space along the straight beam beyond the surface), +inf where it
+// measured nothing.
+void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels, std::vector<float>& ranges);
+
 class PreFilter {
  public:
   explicit PreFilter(const PreFilterOptions& options = PreFilterOptions()) : options_(options) {}

@@ -329,6 +329,22 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
   }
 }
 
+void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels, std::vector<float>& ranges) {
+  ranges.assign(scan.beams(), std::numeric_limits<float>::infinity());
+  for (size_t i = 0; i < scan.beams(); ++i) {
+    bool dropped = false;
+    for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+      if (!scan.measured(k)) continue;
+      if (keptForMapping(labels[k])) {
+        ranges[i] = std::min(ranges[i], scan.ranges[k]);
+      } else {
+        dropped = true;
+      }
+    }
+    if (dropped && std::isinf(ranges[i])) ranges[i] = std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
 void PreFilter::process(const EchoScan& scan, PreFilterResult& result) {
   directions_.update(scan);
   computePoints(scan, directions_, points_);

@@ -46,12 +46,6 @@ PreFilterOptions toOptions(const PreFilterConfig& c) {
   return o;
 }
 
-// Labels that keep their return in the mapping scan: real objects and the surfaces themselves.
-bool keepForMapping(uint8_t label) {
-  return label == kValid || label == kReflective || label == kMirror || label == kTransparent ||
-         label == kTransparentAffected;
-}
-
 }  // namespace
 
 class PreFilterNodelet : public nodelet::Nodelet {
@@ -199,17 +193,13 @@ class PreFilterNodelet : public nodelet::Nodelet {
   void publishMappingScan(const sensor_msgs::MultiEchoLaserScan& msg, const std::vector<uint8_t>& labels) {
     auto out = boost::make_shared<sensor_msgs::LaserScan>();
     toLaserScan(msg, EchoSelection::kFirst, *out);
-    for (size_t i = 0; i < scan_.beams(); ++i) {
-      float best = std::numeric_limits<float>::infinity();
-      float intensity = 0.0f;
+    mappingRanges(scan_, labels, out->ranges);
+    // The intensity of the chosen return, where the scan has intensities.
+    for (size_t i = 0; i < scan_.beams() && !out->intensities.empty(); ++i) {
+      out->intensities[i] = 0.0f;
       for (uint32_t k = scan_.offsets[i]; k < scan_.offsets[i + 1]; ++k) {
-        if (scan_.measured(k) && keepForMapping(labels[k]) && scan_.ranges[k] < best) {
-          best = scan_.ranges[k];
-          intensity = scan_.hasIntensities() ? scan_.intensities[k] : 0.0f;
-        }
+        if (scan_.hasIntensities() && scan_.ranges[k] == out->ranges[i]) out->intensities[i] = scan_.intensities[k];
       }
-      out->ranges[i] = best;
-      if (!out->intensities.empty()) out->intensities[i] = intensity;
     }
     scan_pub_.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(out));
   }

@@ -21,17 +21,13 @@
 
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
 
 namespace {
-
-// Returns that enter the refined map: real objects, the surfaces, objects behind glass.
-bool keptInRefinedMap(uint8_t label) {
-  return label == kValid || isSurfaceLabel(label) || label == kTransparentAffected;
-}
 
 Pose2D toPose2D(const geometry_msgs::TransformStamped& t) {
   geometry_msgs::Pose pose;
@@ -147,14 +143,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
         std::string error;
         if (!fromMultiEchoScan(classified.scan, scan, error) || classified.labels.size() != scan.returns()) continue;
         RangeScan ranges;
-        for (size_t i = 0; i < scan.beams(); ++i) {
-          float best = std::numeric_limits<float>::infinity();
-          for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-            if (scan.measured(k) && keptInRefinedMap(classified.labels[k])) best = std::min(best, scan.ranges[k]);
-          }
-          ranges.angles.push_back(static_cast<float>(scan.angle(i)));
-          ranges.ranges.push_back(best);
-        }
+        mappingRanges(scan, classified.labels, ranges.ranges);
+        for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
         grid.integrate(ranges, fromPoseMsg(classified.sensor_pose));
       }
       {

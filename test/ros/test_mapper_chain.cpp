@@ -1,6 +1,8 @@
 // The mapper in the chain: its sensor pose against the emulator's truth, the map, the services.
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
+
+#include "rostest_main.h"
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
@@ -84,13 +86,4 @@ TEST(MapperChain, PoseFollowsTheTruth) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_mapper_chain");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
-}
+int main(int argc, char** argv) { return runRosTests(argc, argv, "test_mapper_chain"); }

@@ -1,6 +1,8 @@
 // The whole chain on drive_by_mirror: the pass-by trigger finds the mirror, its phantoms are
 // relabelled, the trigger service starts another run, every output is published.
 #include <gtest/gtest.h>
+
+#include "rostest_main.h"
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
@@ -86,13 +88,4 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_postfilter_chain");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
-}
+int main(int argc, char** argv) { return runRosTests(argc, argv, "test_postfilter_chain"); }

@@ -1,6 +1,8 @@
 // The chain emulator -> driver -> pre-filter against the emulator's truth, and typed labels
 // from a hand-made postfilter/surfaces message.
 #include <gtest/gtest.h>
+
+#include "rostest_main.h"
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -144,13 +146,4 @@ TEST_F(ChainTest, HandMadeSurfacesGiveTypedLabels) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_prefilter_chain");
-  ros::NodeHandle nh;
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
-}
+int main(int argc, char** argv) { return runRosTests(argc, argv, "test_prefilter_chain"); }

@@ -81,15 +81,10 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
     ASSERT_TRUE(rc::fromMultiEchoScan(*msg, scan, error)) << error;
     filter.process(scan, result);
     rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
-    for (size_t i = 0; i < scan.beams(); ++i) {
-      float best = std::numeric_limits<float>::infinity();
-      for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-        const uint8_t l = result.labels[k];
-        if (scan.measured(k) && scan.ranges[k] < 59.9f && (l == rc::kValid || rc::isSurfaceLabel(l)))
-          best = std::min(best, scan.ranges[k]);
-      }
-      ranges.angles.push_back(static_cast<float>(scan.angle(i)));
-      ranges.ranges.push_back(best);
+    rc::mappingRanges(scan, result.labels, ranges.ranges);
+    for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+    for (float& r : ranges.ranges) {
+      if (r >= 59.9f) r = std::numeric_limits<float>::infinity();  // 60.0 marks saturation here
     }
     const auto start = std::chrono::steady_clock::now();
     const rc::MapperUpdate update = mapper.addScan(ranges);

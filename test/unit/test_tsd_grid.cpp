@@ -165,16 +165,9 @@ TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
     rc::EchoScan scan;
     scip::toEchoScan(s.record, model.spec(), full, scan);
     prefilter.process(scan, labels);
-    rc::RangeScan ranges;
-    for (size_t i = 0; i < scan.beams(); ++i) {
-      float best = std::numeric_limits<float>::infinity();
-      for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-        const uint8_t l = labels.labels[k];
-        if (scan.measured(k) && (l == rc::kValid || rc::isSurfaceLabel(l))) best = std::min(best, scan.ranges[k]);
-      }
-      ranges.angles.push_back(static_cast<float>(scan.angle(i)));
-      ranges.ranges.push_back(best);
-    }
+    rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
+    rc::mappingRanges(scan, labels.labels, ranges.ranges);
+    for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
     if (index == 0) {
       first = s.sensor_pose;
       mapper.reset(first);  // the map frame starts at the first truth pose, for comparison
