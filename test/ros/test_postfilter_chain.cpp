@@ -73,8 +73,13 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
   ros::ServiceClient trigger = nh_.serviceClient<std_srvs::Trigger>("postfilter/trigger");
   ASSERT_TRUE(trigger.waitForExistence(ros::Duration(5.0)));
   const int before = surface_messages_;
+  // The pass-by run may still be publishing: the service refuses while a run is in progress.
   std_srvs::Trigger call;
-  ASSERT_TRUE(trigger.call(call));
+  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(10.0);
+  do {
+    ASSERT_TRUE(trigger.call(call));
+    if (!call.response.success) ros::WallDuration(0.2).sleep();
+  } while (!call.response.success && ros::WallTime::now() < give_up);
   EXPECT_TRUE(call.response.success) << call.response.message;
   const ros::WallTime again = ros::WallTime::now() + ros::WallDuration(20.0);
   while (ros::WallTime::now() < again && surface_messages_ == before) ros::WallDuration(0.1).sleep();

@@ -6,6 +6,7 @@
 
 #include "emulated_history.h"
 #include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/tsd_grid.h"
 
 namespace rc = reflection_classifier;
 using rc::testing::EmulatedHistory;
@@ -195,4 +196,40 @@ TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
   const double x = h.scans[fired_at]->sensor_pose.x;
   std::printf("pass-by trigger fired at x = %.2f m (sample at 5.0 .. 6.2 m)\n", x);
   EXPECT_GT(x, 6.2);  // only once the sample is behind the robot
+}
+
+TEST(RefinedMap, PhantomCellsBehindTheMirrorOnlyInTheRawMap) {
+  // The TSD map from raw first echoes against the one from the post-filter's labels, both
+  // with the emulator's poses, on the mirror drive-by: occupied cells behind the mirror line.
+  const EmulatedHistory h = recordHistory("drive_by_mirror.yaml", 1400);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  rc::TsdGrid raw, refined;
+  for (size_t i = 0; i < h.scans.size(); ++i) {
+    const rc::EchoScan scan = h.scans[i]->toEchoScan();
+    rc::RangeScan first, kept;
+    for (size_t b = 0; b < scan.beams(); ++b) {
+      first.angles.push_back(static_cast<float>(scan.angle(b)));
+      first.ranges.push_back(scan.ranges[scan.offsets[b]]);
+    }
+    kept.angles = first.angles;
+    rc::mappingRanges(scan, run.labels[i], kept.ranges);
+    raw.integrate(first, h.scans[i]->sensor_pose);
+    refined.integrate(kept, h.scans[i]->sensor_pose);
+  }
+  // Behind the mirror (5.0 .. 6.2, 0): the aisle there is 1.1 m deep, phantoms lie deeper.
+  const auto phantomCells = [](const rc::TsdGrid& grid) {
+    const rc::OccupancyMap map = rc::toOccupancy(grid);
+    size_t count = 0;
+    for (int y = 0; y < map.height; ++y) {
+      for (int x = 0; x < map.width; ++x) {
+        const double wx = map.origin_x + (x + 0.5) * map.resolution, wy = map.origin_y + (y + 0.5) * map.resolution;
+        if (wy < -0.2 && wx > 4.0 && wx < 7.2 && map.cells[y * map.width + x] == 100) ++count;
+      }
+    }
+    return count;
+  };
+  const size_t raw_phantoms = phantomCells(raw), refined_phantoms = phantomCells(refined);
+  std::printf("occupied cells behind the mirror: raw first echoes %zu, refined %zu\n", raw_phantoms, refined_phantoms);
+  EXPECT_GT(raw_phantoms, 50u);
+  EXPECT_EQ(refined_phantoms, 0u);
 }
