@@ -82,7 +82,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
 install(TARGETS scip_emulator urg_driver prefilter postfilter tsd_mapper demo_monitor classify_bag emulate_bag
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch worlds config DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch worlds config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 find_package(benchmark QUIET)

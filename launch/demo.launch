@@ -8,6 +8,8 @@
   <arg name="seed" default="-1"/>
   <!-- port: TCP port the emulator serves SCIP 2.0 on (127.0.0.1 only). -->
   <arg name="port" default="10940"/>
+  <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
+  <arg name="rviz" default="false"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
 
@@ -25,4 +27,6 @@
     <!-- The mapper estimates map->odom; the truth goes to ground_truth/* only. -->
     <param name="publish_truth_tf" value="false"/>
   </node>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find reflection_classifier)/rviz/reflection_classifier.rviz"/>
 </launch>
