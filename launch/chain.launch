@@ -12,6 +12,8 @@
   <arg name="frame_id" default="laser"/>
   <!-- map_prefix: where the mapper's save_map service writes PREFIX.pgm/.yaml/.png/.tsd. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
+  <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node pkg="nodelet" type="nodelet" name="urg_driver"
@@ -32,5 +34,6 @@
         args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">
     <remap from="scan" to="prefilter/scan"/>
     <param name="save_prefix" value="$(arg map_prefix)"/>
+    <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
   </node>
 </launch>

@@ -8,6 +8,9 @@
   <arg name="seed" default="-1"/>
   <!-- port: TCP port the emulator serves SCIP 2.0 on (127.0.0.1 only). -->
   <arg name="port" default="10940"/>
+  <!-- initial_pose: the world's first sensor pose [x, y, yaw], so that the mapper's map lines
+       up with the emulator's (and its ground_truth/world markers); museum's by default. -->
+  <arg name="initial_pose" default="[2.6, 2.0, 0.0]"/>
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
   <arg name="rviz" default="false"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
@@ -17,6 +20,7 @@
     <arg name="ip_address" value="127.0.0.1"/>
     <arg name="ip_port" value="$(arg port)"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>
+    <arg name="initial_pose" value="$(arg initial_pose)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="scip_emulator"
         args="load reflection_classifier/ScipEmulator reflection_classifier_manager" output="screen">

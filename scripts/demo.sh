@@ -14,7 +14,9 @@ roscore -p 11411 >"$WS/demo_roscore.log" 2>&1 &
 CORE=$!
 trap 'kill $LAUNCH $CORE 2>/dev/null; wait 2>/dev/null' EXIT
 for _ in $(seq 50); do rosparam list >/dev/null 2>&1 && break; sleep 0.2; done
-roslaunch reflection_classifier demo.launch world:="$WORLD" port:=10945 \
+# The world's first sensor pose, so that the mapper's map lines up with the emulator's.
+INITIAL=$("$WS/devel/lib/reflection_classifier/emulate_bag" --initial-pose "$REPO/worlds/$WORLD.yaml")
+roslaunch reflection_classifier demo.launch world:="$WORLD" port:=10945 initial_pose:="$INITIAL" \
   map_prefix:="$REPO/demo_output/map" >"$WS/demo_launch.log" 2>&1 &
 LAUNCH=$!
 echo "== world '$WORLD' for $SECONDS_TO_RUN s (launch log: $WS/demo_launch.log)"

@@ -145,7 +145,13 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
       int on_return = -1;
       int strongest_behind = -1;
       for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-        if (!scan.measured(k)) continue;
+        if (!scan.measured(k)) {
+          // No return through a specular surface: the beam went into the reflection and never
+          // came back; it says nothing about the space behind the surface.
+          if (scan.range_mm[k] == StoredScan::kNoObject && behind_here == kMirrorAffected)
+            labels[k] = kMirrorAffected;
+          continue;
+        }
         const double r = scan.range(k);
         if (r < crossing - o.surface_band) continue;
         const bool on = r <= crossing + o.surface_band;

@@ -334,7 +334,10 @@ void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels, std
   for (size_t i = 0; i < scan.beams(); ++i) {
     bool dropped = false;
     for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-      if (!scan.measured(k)) continue;
+      if (!scan.measured(k)) {
+        dropped |= !keptForMapping(labels[k]) && labels[k] != kNoise;  // e.g. no return from a mirror
+        continue;
+      }
       if (keptForMapping(labels[k])) {
         ranges[i] = std::min(ranges[i], scan.ranges[k]);
       } else {

@@ -66,7 +66,15 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       NODELET_FATAL("TsdMapper: cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0");
       return;
     }
+    std::vector<double> initial;
+    pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
+    if (initial.size() != 3) {
+      NODELET_FATAL("TsdMapper: initial_pose must be [x, y, yaw], it has %zu values", initial.size());
+      return;
+    }
+    initial_pose_ = {initial[0], initial[1], initial[2]};
     mapper_ = std::make_unique<TsdMapperCore>(options_);
+    mapper_->reset(initial_pose_);
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
@@ -226,7 +234,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
 
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     std::lock_guard<std::mutex> lock(mutex_);
-    mapper_->reset();
+    mapper_->reset(initial_pose_);
     last_odom_.reset();
     response.success = true;
     response.message = "map cleared";
@@ -235,6 +243,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
 
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
+  Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
   std::mutex mutex_;  // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
   std::string map_frame_, odom_frame_, save_prefix_, sensor_frame_;

@@ -3,6 +3,7 @@
 // the truth on /ground_truth/classified. Deterministic for world and seed.
 //
 //   emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]
+//   emulate_bag --initial-pose WORLD.yaml      prints the first sensor pose as [x, y, yaw]
 #include <geometry_msgs/TransformStamped.h>
 #include <rosbag/bag.h>
 #include <tf2_msgs/TFMessage.h>
@@ -33,13 +34,26 @@ geometry_msgs::TransformStamped transform(const rc::Pose2D& pose, const ros::Tim
 }
 
 int usage() {
-  std::fprintf(stderr, "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]\n");
+  std::fprintf(stderr,
+               "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]\n"
+               "       emulate_bag --initial-pose WORLD.yaml\n");
   return 2;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc == 3 && !std::strcmp(argv[1], "--initial-pose")) {
+    try {
+      const rc::scip::ScannerModel model(rc::scip::loadWorld(argv[2]), 0);
+      const rc::Pose2D pose = model.sensorPoseOf(model.basePoseAt(0.0));
+      std::printf("[%.4f, %.4f, %.6f]\n", pose.x, pose.y, pose.yaw);
+      return 0;
+    } catch (const rc::scip::WorldError& e) {
+      std::fprintf(stderr, "emulate_bag: %s\n", e.what());
+      return 1;
+    }
+  }
   if (argc < 3) return usage();
   int scans = 1000;
   long seed = -1;
