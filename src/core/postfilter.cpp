@@ -247,7 +247,25 @@ std::vector<GlobalSurface> findSurfaces(const std::vector<Eigen::Vector2d>& cell
   return found;
 }
 
-// Refines a known surface with a newly found one when they are the same; ids stay.
+// Extends `into` by `other` when both lie on one line and their extents overlap or nearly
+// touch; false when they are different surfaces.
+bool absorb(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o) {
+  const Eigen::Vector2d d = into.direction();
+  const Eigen::Vector2d od = other.direction();
+  if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
+  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance) return false;
+  const double a = d.dot(other.start - into.start), b = d.dot(other.end - into.start);
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  if (hi < -o.segment_gap || lo > into.length() + o.segment_gap) return false;
+  const Eigen::Vector2d origin = into.start;
+  const double length = into.length();
+  into.start = origin + std::min(0.0, lo) * d;
+  into.end = origin + std::max(length, hi) * d;
+  return true;
+}
+
+// Refines known surfaces with the newly found ones (ids stay), then joins known surfaces that
+// have grown into each other (the lower id stays).
 std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previous,
                                          const std::vector<GlobalSurface>& found,
                                          const PostFilterOptions& o) {
@@ -257,21 +275,7 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
   for (const GlobalSurface& f : found) {
     bool absorbed = false;
     for (GlobalSurface& m : merged) {
-      const Eigen::Vector2d md = m.direction();
-      if (std::abs(md.x() * f.direction().y() - md.y() * f.direction().x()) > std::sin(o.merge_angle))
-        continue;
-      const Eigen::Vector2d mid = 0.5 * (f.start + f.end);
-      if (std::abs(m.normal().dot(mid - m.start)) > o.merge_distance) continue;
-      // Same line: the same surface when the extents overlap or nearly touch.
-      const double f0 = md.dot(f.start - m.start), f1 = md.dot(f.end - m.start);
-      const double lo = std::min(f0, f1), hi = std::max(f0, f1);
-      if (hi < -o.segment_gap || lo > m.length() + o.segment_gap) continue;
-      const double new_lo = std::min(0.0, lo), new_hi = std::max(m.length(), hi);
-      const Eigen::Vector2d origin = m.start;
-      m.start = origin + new_lo * md;
-      m.end = origin + new_hi * md;
-      absorbed = true;
-      break;
+      if ((absorbed = absorb(m, f, o))) break;
     }
     if (!absorbed) {
       GlobalSurface added = f;
@@ -279,8 +283,19 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
       merged.push_back(added);
     }
   }
+  for (size_t i = 0; i < merged.size(); ++i) {
+    for (size_t j = i + 1; j < merged.size();) {
+      if (absorb(merged[i], merged[j], o)) {
+        merged[i].id = std::min(merged[i].id, merged[j].id);
+        merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(j));
+      } else {
+        ++j;
+      }
+    }
+  }
   return merged;
 }
+
 
 // The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
 // behind it.
