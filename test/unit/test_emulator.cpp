@@ -1,6 +1,8 @@
 // The emulator as a SCIP 2.0 device, talked to by the driver's client over loopback TCP.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/scip/codec.h"
 #include "reflection_classifier/scip/emulator.h"
@@ -147,4 +149,41 @@ TEST(Emulator, ServedTruthMatchesTheWire) {
   EXPECT_EQ(record.steps(), 401u);
   EXPECT_EQ(served[0].record.distance_mm, record.distance_mm);
   EXPECT_EQ(served[0].labels.size(), record.distance_mm.size());
+}
+
+TEST(SensorClock, FilterUnwrapsTheTwentyFourBitClock) {
+  rc::SensorClockFilter filter(50);
+  // Sensor clock near its wrap, host 1000 s; latency 2 ms, sometimes 10 ms more.
+  const uint32_t start = 0xFFFFFF - 500;
+  double last = 0.0;
+  for (int i = 0; i < 200; ++i) {
+    const uint32_t sensor = (start + 25u * i) & 0xFFFFFF;
+    const double host = 1000.0 + 0.025 * i + 0.002 + (i % 7 == 0 ? 0.010 : 0.0);
+    const double mapped = filter.update(sensor, host);
+    // No jump at the wrap (i = 20); the first scan came late, so the estimate drops once at i = 1.
+    if (i > 1) EXPECT_NEAR(mapped - last, 0.025, 1e-6) << i;
+    last = mapped;
+    if (i > 10) EXPECT_NEAR(mapped, 1000.0 + 0.025 * i + 0.002, 1e-6) << i;  // the least latency
+  }
+}
+
+TEST(SensorClock, TimeAdjustModeMeasuresTheOffset) {
+  rc::EmulatorOptions options = ephemeral();
+  options.clock_offset_ms = 0xFFFF00;  // wraps after 256 ms
+  rc::ScipEmulator emulator(model(), options);
+  std::string error;
+  ASSERT_TRUE(emulator.start(error)) << error;
+  rc::UrgClient client;
+  ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
+  double offset_ms = 0.0, round_trip_ms = 0.0;
+  const auto before = rc::UrgClient::Clock::now();
+  ASSERT_TRUE(client.measureClockOffset(10, offset_ms, round_trip_ms, error)) << error;
+  // The client's epoch is the moment it entered TM mode: the sensor clock then read the
+  // emulator's offset plus its running time.
+  const double running_ms = emulator.simTime() * 1000.0 -
+                            std::chrono::duration<double, std::milli>(rc::UrgClient::Clock::now() - before).count();
+  const double expected = std::fmod(options.clock_offset_ms + running_ms, 16777216.0);
+  std::printf("TM offset %.1f ms, expected about %.1f ms, best round trip %.3f ms\n", offset_ms, expected, round_trip_ms);
+  EXPECT_LT(round_trip_ms, 20.0);
+  EXPECT_NEAR(std::remainder(offset_ms - expected, 16777216.0), 0.0, 5.0);
 }
