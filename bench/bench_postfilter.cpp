@@ -14,8 +14,8 @@ const rc::testing::EmulatedHistory& museum() {
     rc::HistoryOptions options;
     options.keyframe_distance = 0.0;
     options.keyframe_angle = 0.0;
-    return rc::testing::recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 10000, 1,
-                                      options);
+    return rc::testing::recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"),
+                                      10000, 1, options);
   }();
   return h;
 }
@@ -37,12 +37,13 @@ void BM_ClassificationRun10000Scans(benchmark::State& state) {
 void BM_LabelNewScanWithKnownSurfaces(benchmark::State& state) {
   const auto& h = museum();
   static const rc::ClassificationRun run = rc::classify(
-      std::vector<std::shared_ptr<const rc::StoredScan>>(h.scans.begin(), h.scans.begin() + 2000), {},
-      rc::PostFilterOptions());
+      std::vector<std::shared_ptr<const rc::StoredScan>>(h.scans.begin(), h.scans.begin() + 2000),
+      {}, rc::PostFilterOptions());
   std::vector<uint8_t> labels;
   size_t i = 0;
   for (auto _ : state) {
-    rc::labelAgainstGlobalSurfaces(*h.scans[i++ % h.scans.size()], run.surfaces, rc::PostFilterOptions(), labels);
+    rc::labelAgainstGlobalSurfaces(*h.scans[i++ % h.scans.size()], run.surfaces,
+                                   rc::PostFilterOptions(), labels);
     benchmark::DoNotOptimize(labels.data());
   }
   state.counters["surfaces"] = run.surfaces.size();

@@ -92,7 +92,8 @@ void BM_Step1Points(benchmark::State& state) {
 
 void BM_Step2Isolated(benchmark::State& state) {
   std::vector<uint8_t> labels;
-  for (auto _ : state) benchmark::DoNotOptimize(rc::markIsolated(typicalScan(), steps().points, {}, labels));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(rc::markIsolated(typicalScan(), steps().points, {}, labels));
 }
 
 void BM_Step3Candidates(benchmark::State& state) {

@@ -16,10 +16,12 @@ namespace {
 const std::vector<rc::RangeScan>& recording() {
   static const std::vector<rc::RangeScan> scans = [] {
     std::vector<rc::RangeScan> out;
-    const std::string path = std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag";
+    const std::string path =
+        std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag";
     if (!std::ifstream(path).good()) return out;
     rosbag::Bag bag(path, rosbag::bagmode::Read);
-    for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
+    for (const rosbag::MessageInstance& m :
+         rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
       const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
       rc::RangeScan scan;
       for (size_t i = 0; i < msg->ranges.size(); ++i) {

@@ -19,7 +19,7 @@ struct StoredScan {
   Pose2D sensor_pose;  // in the fixed frame
   float angle_min = 0.0f;
   float angle_increment = 0.0f;
-  std::vector<uint8_t> echoes;  // returns per beam
+  std::vector<uint8_t> echoes;    // returns per beam
   std::vector<uint16_t> offsets;  // first return of each beam, beams + 1 (at most 65535 returns)
   std::vector<uint16_t> range_mm;
   std::vector<uint16_t> intensity;
@@ -30,13 +30,16 @@ struct StoredScan {
   static constexpr uint16_t kError = 1;
 
   // nullptr for a scan of more than 65535 returns.
-  static std::shared_ptr<StoredScan> fromScan(const EchoScan& scan, const std::vector<uint8_t>& labels,
+  static std::shared_ptr<StoredScan> fromScan(const EchoScan& scan,
+                                              const std::vector<uint8_t>& labels,
                                               const Pose2D& pose, int64_t stamp_ns);
   size_t beams() const { return echoes.size(); }
   size_t returns() const { return range_mm.size(); }
   bool measured(size_t k) const { return range_mm[k] > kError; }
   double range(size_t k) const { return range_mm[k] * 0.001; }
-  double angle(size_t beam) const { return angle_min + angle_increment * static_cast<double>(beam); }
+  double angle(size_t beam) const {
+    return angle_min + angle_increment * static_cast<double>(beam);
+  }
   // Return k as a point in the fixed frame.
   Eigen::Vector2d point(size_t beam, size_t k) const;
   // The scan back in the core's form (ranges +inf / NaN for the codes).

@@ -30,12 +30,12 @@ constexpr bool isAffectedLabel(uint8_t label) {
 // Which verdict wins when several surfaces judge one return: behind beats on beats in front,
 // a typed surface beats an untyped one, and behind a mirror (a phantom) beats behind glass.
 constexpr int verdictRank(uint8_t label) {
-  return label == kMirrorAffected        ? 6
-         : label == kTransparentAffected ? 5
-         : label == kAffected            ? 4
+  return label == kMirrorAffected                    ? 6
+         : label == kTransparentAffected             ? 5
+         : label == kAffected                        ? 4
          : label == kMirror || label == kTransparent ? 3
-         : label == kReflective          ? 2
-                                         : 0;
+         : label == kReflective                      ? 2
+                                                     : 0;
 }
 
 // Returns a map is built from: real objects, the reflective surfaces themselves and objects

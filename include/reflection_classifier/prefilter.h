@@ -12,16 +12,16 @@
 namespace reflection_classifier {
 
 struct PreFilterOptions {
-  double echo_difference = 0.05;  // m: last minus first echo that marks a reflective surface
+  double echo_difference = 0.05;   // m: last minus first echo that marks a reflective surface
   double sparse_threshold = 0.05;  // m: a return without a neighbour this close is NOISE
   int sparse_window = 3;           // beams on each side searched for a neighbour
   double ransac_threshold = 0.04;  // m: inlier distance of the line model
   int ransac_iterations = 100;
-  int ransac_min_points = 20;      // candidate inliers a line needs (the paper's "points to fit")
-  int min_surface_points = 40;     // returns on a segment (any echo count) it needs to count
-  double surface_band = 0.05;      // m: epsilon band around the surface line ("on")
-  double segment_gap = 0.25;       // m: a gap this wide along a line splits it in two
-  double specular_lobe = 0.09;     // rad: half width of the single-echo region of a mirror
+  int ransac_min_points = 20;   // candidate inliers a line needs (the paper's "points to fit")
+  int min_surface_points = 40;  // returns on a segment (any echo count) it needs to count
+  double surface_band = 0.05;   // m: epsilon band around the surface line ("on")
+  double segment_gap = 0.25;    // m: a gap this wide along a line splits it in two
+  double specular_lobe = 0.09;  // rad: half width of the single-echo region of a mirror
   int max_surfaces = 8;
 };
 
@@ -88,7 +88,8 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
 // is given. NaN where the beam measured only returns that are not kept, or where its
 // "no return" is labelled as gone into a mirror (a reflection says nothing about the free space
 // along the straight beam beyond the surface); +inf where it measured nothing.
-void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels, std::vector<float>& ranges);
+void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                   std::vector<float>& ranges);
 
 class PreFilter {
  public:

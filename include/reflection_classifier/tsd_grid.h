@@ -17,11 +17,11 @@
 namespace reflection_classifier {
 
 struct TsdOptions {
-  double cell_size = 0.025;    // m
-  int truncation_cells = 4;    // band half width in cells
-  float max_weight = 20.0f;    // running average weight cap
-  double max_range = 30.0;     // m: returns beyond are not integrated
-  double free_range = 10.0;    // m cleared along beams without a return
+  double cell_size = 0.025;  // m
+  int truncation_cells = 4;  // band half width in cells
+  float max_weight = 20.0f;  // running average weight cap
+  double max_range = 30.0;   // m: returns beyond are not integrated
+  double free_range = 10.0;  // m cleared along beams without a return
   // With a stride k > 1 each integration clears the whole beam for every k-th beam (rotating)
   // and only the last metre before the return for the others: faster, but the field near
   // corners is less exact (the wall test fails at k = 2).
@@ -48,7 +48,9 @@ class TsdGrid {
   TsdGrid& operator=(const TsdGrid&) = delete;
   // Moves keep the partitions (owned by pointer) and drop the lookup cache.
   TsdGrid(TsdGrid&& other) noexcept
-      : options_(other.options_), partitions_(std::move(other.partitions_)), integrations_(other.integrations_) {
+      : options_(other.options_),
+        partitions_(std::move(other.partitions_)),
+        integrations_(other.integrations_) {
     other.forgetCache();
   }
   const TsdOptions& options() const { return options_; }
@@ -56,7 +58,8 @@ class TsdGrid {
   // Integrates a scan taken at `sensor_pose` (map frame).
   void integrate(const RangeScan& scan, const Pose2D& sensor_pose);
   // Signed distance (m) at a point, bilinear; false where any of the 4 cells is unobserved.
-  bool distanceAt(const Eigen::Vector2d& p, double& distance, Eigen::Vector2d* gradient = nullptr) const;
+  bool distanceAt(const Eigen::Vector2d& p, double& distance,
+                  Eigen::Vector2d* gradient = nullptr) const;
   // Model ranges: zero crossing per beam, interpolated; +inf where none within max_range.
   RangeScan rayCast(const Pose2D& sensor_pose, const std::vector<float>& angles,
                     std::vector<Eigen::Vector2d>* normals = nullptr) const;
@@ -109,12 +112,12 @@ class TsdGrid {
 };
 
 struct RegistrationOptions {
-  int iterations = 15;         // Gauss-Newton iterations per level
-  double huber = 0.05;         // m: residuals beyond are down-weighted
-  double max_jump = 0.3;       // m of correction beyond which the result is rejected
-  double max_turn = 0.35;      // rad
+  int iterations = 15;            // Gauss-Newton iterations per level
+  double huber = 0.05;            // m: residuals beyond are down-weighted
+  double max_jump = 0.3;          // m of correction beyond which the result is rejected
+  double max_turn = 0.35;         // rad
   double min_inlier_share = 0.3;  // share of points with a valid field value
-  double max_rms = 0.05;       // m of a good fit
+  double max_rms = 0.05;          // m of a good fit
 };
 
 struct RegistrationResult {
@@ -127,7 +130,8 @@ struct RegistrationResult {
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
 // every 4th, 2nd and every point.
-RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, const Pose2D& prediction,
+RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
+                                const Pose2D& prediction,
                                 const RegistrationOptions& options = RegistrationOptions());
 
 // Map export: occupancy (-1 unknown, 0 free, 100 occupied) row-major from the origin cell.

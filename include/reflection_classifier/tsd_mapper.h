@@ -29,7 +29,8 @@ class TsdMapperCore {
       : options_(options), grid_(options.grid) {}
 
   // One scan (sensor frame). `odometry_delta`: sensor motion since the previous scan, if known.
-  MapperUpdate addScan(const RangeScan& scan, const std::optional<Pose2D>& odometry_delta = std::nullopt);
+  MapperUpdate addScan(const RangeScan& scan,
+                       const std::optional<Pose2D>& odometry_delta = std::nullopt);
   void reset(const Pose2D& pose = Pose2D());
   const TsdGrid& grid() const { return grid_; }
   TsdGrid& grid() { return grid_; }

@@ -6,7 +6,8 @@
 
 namespace reflection_classifier {
 
-std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan, const std::vector<uint8_t>& labels,
+std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
+                                                 const std::vector<uint8_t>& labels,
                                                  const Pose2D& pose, int64_t stamp_ns) {
   auto stored = std::make_shared<StoredScan>();
   if (scan.returns() > 65535) return nullptr;
@@ -19,7 +20,8 @@ std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan, const std
   stored->range_mm.resize(scan.returns());
   stored->intensity.resize(scan.returns());
   for (size_t i = 0; i < scan.beams(); ++i)
-    stored->echoes[i] = static_cast<uint8_t>(std::min<uint32_t>(255, scan.offsets[i + 1] - scan.offsets[i]));
+    stored->echoes[i] =
+        static_cast<uint8_t>(std::min<uint32_t>(255, scan.offsets[i + 1] - scan.offsets[i]));
   for (size_t k = 0; k < scan.returns(); ++k) {
     const float r = scan.ranges[k];
     if (scan.measured(k) && r < 65.0f) {
@@ -50,9 +52,9 @@ EchoScan StoredScan::toEchoScan() const {
   scan.ranges.resize(returns());
   scan.intensities.assign(intensity.begin(), intensity.end());
   for (size_t k = 0; k < returns(); ++k) {
-    scan.ranges[k] = range_mm[k] == kNoObject  ? std::numeric_limits<float>::infinity()
-                     : range_mm[k] == kError ? std::numeric_limits<float>::quiet_NaN()
-                                             : static_cast<float>(range(k));
+    scan.ranges[k] = range_mm[k] == kNoObject ? std::numeric_limits<float>::infinity()
+                     : range_mm[k] == kError  ? std::numeric_limits<float>::quiet_NaN()
+                                              : static_cast<float>(range(k));
   }
   return scan;
 }
@@ -83,7 +85,8 @@ bool ScanHistory::add(std::shared_ptr<StoredScan> scan) {
 }
 
 void ScanHistory::enforceBounds() {
-  while (!scans_.empty() && (scans_.size() > options_.max_scans || bytes_ > options_.memory_budget)) {
+  while (!scans_.empty() &&
+         (scans_.size() > options_.max_scans || bytes_ > options_.memory_budget)) {
     bytes_ -= scans_.front()->bytes();
     scans_.pop_front();
     ++evicted_;

@@ -61,7 +61,6 @@ Line fitLine(const std::vector<Eigen::Vector2d>& points, const std::vector<int>&
   return {centroid, solver.eigenvectors().col(1), solver.eigenvectors().col(0)};
 }
 
-
 std::pair<uint8_t, uint8_t> labelsOf(Material material) {
   switch (material) {
     case Material::kMirror:
@@ -77,8 +76,8 @@ std::pair<uint8_t, uint8_t> labelsOf(Material material) {
 
 // What one labelling pass learns about a surface.
 struct Evidence {
-  std::vector<double> log_cos, log_intensity;  // Phong samples
-  std::vector<double> factors;                 // per scan I2/I1
+  std::vector<double> log_cos, log_intensity;                           // Phong samples
+  std::vector<double> factors;                                          // per scan I2/I1
   std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind;  // scan, points behind
   int observations = 0;
 };
@@ -95,8 +94,9 @@ const BeamDirections& directionsOf(const StoredScan& scan) {
   return directions;
 }
 
-void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<GlobalSurface>& surfaces,
-               const PostFilterOptions& o, std::vector<uint8_t>& labels, std::vector<Evidence>* evidence) {
+void labelScan(const StoredScan& scan, size_t scan_index,
+               const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
+               std::vector<uint8_t>& labels, std::vector<Evidence>* evidence) {
   labels = scan.prefilter_labels;
   const BeamDirections& directions = directionsOf(scan);
   const Pose2D to_sensor = scan.sensor_pose.inverse();
@@ -137,7 +137,8 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
       // Within angle_threshold of the surface plane even glass reflects: what lies behind
       // is a reflection.
       const bool grazing = facing < min_facing;
-      const uint8_t behind_here = grazing && surface.material == Material::kGlass ? uint8_t{kMirrorAffected} : behind_label;
+      const uint8_t behind_here =
+          grazing && surface.material == Material::kGlass ? uint8_t{kMirrorAffected} : behind_label;
       const double u = along.dot(crossing * d - a);
       if (u < 0.0 || u > length) continue;
       // Near the ends the band may hold the adjoining wall: no "on" verdicts there.
@@ -157,7 +158,8 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
         const bool on = r <= crossing + o.surface_band;
         if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
         const uint8_t verdict = on ? on_label : behind_here;
-        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k])) labels[k] = verdict;
+        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k]))
+          labels[k] = verdict;
         if (!evidence) continue;
         if (on && on_return < 0) {
           on_return = static_cast<int>(k);
@@ -183,7 +185,8 @@ void labelScan(const StoredScan& scan, size_t scan_index, const std::vector<Glob
     if (!evidence) continue;
     Evidence& e = (*evidence)[s];
     e.observations += observed;
-    if (factor_beams >= o.min_factor_beams && sum_first > 0) e.factors.push_back(sum_second / sum_first);
+    if (factor_beams >= o.min_factor_beams && sum_first > 0)
+      e.factors.push_back(sum_second / sum_first);
     if (static_cast<int>(behind_points.size()) >= o.min_reflected_points)
       e.behind.emplace_back(scan_index, std::move(behind_points));
   }
@@ -253,7 +256,8 @@ bool absorb(GlobalSurface& into, const GlobalSurface& other, const PostFilterOpt
   const Eigen::Vector2d d = into.direction();
   const Eigen::Vector2d od = other.direction();
   if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
-  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance) return false;
+  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance)
+    return false;
   const double a = d.dot(other.start - into.start), b = d.dot(other.end - into.start);
   const double lo = std::min(a, b), hi = std::max(a, b);
   if (hi < -o.segment_gap || lo > into.length() + o.segment_gap) return false;
@@ -295,7 +299,6 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
   }
   return merged;
 }
-
 
 // The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
 // behind it.
@@ -362,8 +365,9 @@ void extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,
       size_t reflections = 0;
       for (const Eigen::Vector2d& p : behind) {
         const Eigen::Vector2d q = surface.reflect(p);
-        reflections += real.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), 0.0f), 1, index, distance) == 1 &&
-                       distance[0] <= 0.01f;
+        reflections +=
+            real.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), 0.0f), 1, index, distance) == 1 &&
+            distance[0] <= 0.01f;
       }
       if (reflections < 0.7 * behind.size()) break;
       end += kStep * outward;
@@ -437,7 +441,8 @@ bool validate(const PostFilterOptions& o, std::string& error) {
   check(o.segment_gap > 0, "segment_gap must be > 0");
   check(o.corner_margin >= 0, "corner_margin must be >= 0");
   check(o.surface_band > 0 && o.surface_band <= 1, "surface_band must be in (0, 1] m");
-  check(o.angle_threshold >= 0 && o.angle_threshold < M_PI / 2, "angle_threshold must be in [0, pi/2)");
+  check(o.angle_threshold >= 0 && o.angle_threshold < M_PI / 2,
+        "angle_threshold must be in [0, pi/2)");
   check(o.max_surfaces >= 0, "max_surfaces must be >= 0");
   check(o.max_icp_scans >= 0, "max_icp_scans must be >= 0");
   check(o.icp_max_rms > 0, "icp_max_rms must be > 0");
@@ -464,11 +469,13 @@ void decideMaterial(const PostFilterOptions& o, GlobalSurface& s) {
       // comes first and is the stronger one; a mirror's front returns about as much.
       if (has_factor && e.intensity_factor < o.metal_factor) {
         s.material = Material::kMetal;
-        s.confidence = 0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);
+        s.confidence =
+            0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);
       } else {
         s.material = Material::kMirror;
-        s.confidence = 0.5 + 0.25 * fit_margin +
-                       0.25 * (has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3) : 0.0);
+        s.confidence =
+            0.5 + 0.25 * fit_margin +
+            0.25 * (has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3) : 0.0);
       }
     } else {
       // Returns behind that are no reflections are real objects seen through the surface.
@@ -596,13 +603,16 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
             sq += distance[0];
           }
         }
-        const bool fits = inliers >= 0.6 * aligned.size() && std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
+        const bool fits = inliers >= 0.6 * aligned.size() &&
+                          std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
         good += fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
       }
     }
-    surface.evidence = summarise(evidence[s], tested > 0 ? static_cast<double>(good) / tested : 0.0, tested);
+    surface.evidence =
+        summarise(evidence[s], tested > 0 ? static_cast<double>(good) / tested : 0.0, tested);
     decideMaterial(o, surface);
-    if (!target->empty() && (surface.material == Material::kMirror || surface.material == Material::kMetal))
+    if (!target->empty() &&
+        (surface.material == Material::kMirror || surface.material == Material::kMetal))
       extendSpecular(scans, o.surface_band, *tree, surface);
   }
 
@@ -623,9 +633,10 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   return run;
 }
 
-std::vector<Eigen::Vector2d> layerPoints(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                                         const std::vector<std::vector<uint8_t>>& labels,
-                                         const std::vector<uint8_t>& wanted, double cell) {
+std::vector<Eigen::Vector2d> layerPoints(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans,
+    const std::vector<std::vector<uint8_t>>& labels, const std::vector<uint8_t>& wanted,
+    double cell) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
@@ -668,7 +679,8 @@ bool PassByTrigger::update(const StoredScan& scan) {
   }
   if (candidates_ == 0) return false;
   ++quiet_;
-  const bool due = candidates_ >= options_.min_candidates && view_max_ - view_min_ >= options_.min_view_span &&
+  const bool due = candidates_ >= options_.min_candidates &&
+                   view_max_ - view_min_ >= options_.min_view_span &&
                    quiet_ >= options_.quiet_scans && travelled_ >= options_.min_travel;
   if (due) reset();
   return due;

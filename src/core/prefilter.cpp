@@ -17,7 +17,6 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-
 struct LineFit {
   Eigen::Vector2d centroid;
   Eigen::Vector2d direction;
@@ -84,7 +83,8 @@ void computePoints(const EchoScan& scan, const BeamDirections& directions,
                    std::vector<Eigen::Vector2f>& points) {
   points.resize(scan.returns());
   for (size_t i = 0; i < scan.beams(); ++i) {
-    const float c = static_cast<float>(directions[i].x()), s = static_cast<float>(directions[i].y());
+    const float c = static_cast<float>(directions[i].x()),
+                s = static_cast<float>(directions[i].y());
     for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
       points[k] = scan.measured(k) ? Eigen::Vector2f(scan.ranges[k] * c, scan.ranges[k] * s)
                                    : Eigen::Vector2f(kNaN, kNaN);
@@ -174,8 +174,8 @@ double crossingRange(const BeamDirections& directions, const SurfaceLine& surfac
 }
 
 // Beams of the sector that reach the surface: they end on it or pass it.
-int countSupport(const EchoScan& scan, const BeamDirections& directions,
-                 const SurfaceLine& surface, double band) {
+int countSupport(const EchoScan& scan, const BeamDirections& directions, const SurfaceLine& surface,
+                 double band) {
   int64_t begin, end;
   if (!sectorOf(scan, surface, begin, end)) return 0;
   int support = 0;
@@ -323,19 +323,22 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
         } else {
           verdict = surface.behind_label;
         }
-        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k])) labels[k] = verdict;
+        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k]))
+          labels[k] = verdict;
       }
     }
   }
 }
 
-void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels, std::vector<float>& ranges) {
+void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                   std::vector<float>& ranges) {
   ranges.assign(scan.beams(), std::numeric_limits<float>::infinity());
   for (size_t i = 0; i < scan.beams(); ++i) {
     bool dropped = false;
     for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
       if (!scan.measured(k)) {
-        dropped |= !keptForMapping(labels[k]) && labels[k] != kNoise;  // e.g. no return from a mirror
+        dropped |=
+            !keptForMapping(labels[k]) && labels[k] != kNoise;  // e.g. no return from a mirror
         continue;
       }
       if (keptForMapping(labels[k])) {

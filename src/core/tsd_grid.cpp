@@ -102,10 +102,12 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
   ++integrations_;
 }
 
-bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance, Eigen::Vector2d* gradient) const {
+bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
+                         Eigen::Vector2d* gradient) const {
   const double size = options_.cell_size;
   const double fx = p.x() / size - 0.5, fy = p.y() / size - 0.5;
-  const int64_t x0 = static_cast<int64_t>(std::floor(fx)), y0 = static_cast<int64_t>(std::floor(fy));
+  const int64_t x0 = static_cast<int64_t>(std::floor(fx)),
+                y0 = static_cast<int64_t>(std::floor(fy));
   const double a = fx - x0, b = fy - y0;
   const TsdCell* c00 = cell(x0, y0);
   const TsdCell* c10 = cell(x0 + 1, y0);
@@ -148,7 +150,8 @@ RangeScan TsdGrid::rayCast(const Pose2D& sensor_pose, const std::vector<float>& 
         if (normals) {
           double ignored;
           Eigen::Vector2d g;
-          if (distanceAt(origin + crossing * d, ignored, &g) && g.norm() > 1e-9) (*normals)[i] = -g.normalized();
+          if (distanceAt(origin + crossing * d, ignored, &g) && g.norm() > 1e-9)
+            (*normals)[i] = -g.normalized();
         }
         break;
       }
@@ -204,7 +207,8 @@ bool TsdGrid::load(const std::string& path, std::string& error) {
   file.read(reinterpret_cast<char*>(&cell), sizeof(cell));
   file.read(reinterpret_cast<char*>(&truncation), sizeof(truncation));
   file.read(reinterpret_cast<char*>(&count), sizeof(count));
-  if (!file || std::abs(cell - options_.cell_size) > 1e-9 || truncation != options_.truncation_cells) {
+  if (!file || std::abs(cell - options_.cell_size) > 1e-9 ||
+      truncation != options_.truncation_cells) {
     error = path + ": cell size or truncation differ from this grid's";
     return false;
   }
@@ -224,8 +228,8 @@ bool TsdGrid::load(const std::string& path, std::string& error) {
   return true;
 }
 
-RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, const Pose2D& prediction,
-                                const RegistrationOptions& o) {
+RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
+                                const Pose2D& prediction, const RegistrationOptions& o) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
     const float r = scan.ranges[i];
@@ -254,7 +258,9 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, cons
         if (!grid.distanceAt(q, d, &grad) || std::abs(d) >= 0.95 * band) continue;
         ++valid;
         sq += d * d;
-        const Eigen::Vector3d j(grad.x(), grad.y(), grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y()));
+        const Eigen::Vector3d j(
+            grad.x(), grad.y(),
+            grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y()));
         const double w = std::abs(d) <= o.huber ? 1.0 : o.huber / std::abs(d);
         h += w * j * j.transpose();
         g += w * j * d;
@@ -272,8 +278,8 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan, cons
   result.rms = valid ? std::sqrt(sq / valid) : std::numeric_limits<double>::infinity();
   const double jump = std::hypot(result.pose.x - prediction.x, result.pose.y - prediction.y);
   const double turn = std::abs(normalizeAngle(result.pose.yaw - prediction.yaw));
-  result.accepted = result.inlier_share >= o.min_inlier_share && result.rms <= o.max_rms && jump <= o.max_jump &&
-                    turn <= o.max_turn;
+  result.accepted = result.inlier_share >= o.min_inlier_share && result.rms <= o.max_rms &&
+                    jump <= o.max_jump && turn <= o.max_turn;
   return result;
 }
 
@@ -289,7 +295,9 @@ OccupancyMap toOccupancy(const TsdGrid& grid) {
   map.cells.assign(static_cast<size_t>(map.width) * map.height, -1);
   // Free where observed in front of a surface; occupied where the field changes sign between
   // two neighbouring cells (the one nearer the zero crossing); unknown elsewhere.
-  const auto at = [&](int64_t x, int64_t y) -> int8_t& { return map.cells[(y - min_y) * map.width + (x - min_x)]; };
+  const auto at = [&](int64_t x, int64_t y) -> int8_t& {
+    return map.cells[(y - min_y) * map.width + (x - min_x)];
+  };
   for (int64_t y = min_y; y < max_y; ++y) {
     for (int64_t x = min_x; x < max_x; ++x) {
       const TsdCell* c = grid.cell(x, y);
@@ -335,8 +343,9 @@ bool saveMapFiles(const OccupancyMap& map, const std::string& prefix, std::strin
     return false;
   }
   std::ofstream yaml(prefix + ".yaml");
-  yaml << "image: " << name << ".pgm\nresolution: " << map.resolution << "\norigin: [" << map.origin_x << ", "
-       << map.origin_y << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
+  yaml << "image: " << name << ".pgm\nresolution: " << map.resolution << "\norigin: ["
+       << map.origin_x << ", " << map.origin_y
+       << ", 0.0]\nnegate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\n";
   if (!yaml) {
     error = "cannot write " + prefix + ".yaml";
     return false;
@@ -354,7 +363,8 @@ bool loadMapFiles(const std::string& yaml_path, OccupancyMap& map, std::string& 
     map.origin_x = root["origin"][0].as<double>();
     map.origin_y = root["origin"][1].as<double>();
     const bool negate = root["negate"].as<int>() != 0;
-    const double occupied = root["occupied_thresh"].as<double>(), free = root["free_thresh"].as<double>();
+    const double occupied = root["occupied_thresh"].as<double>(),
+                 free = root["free_thresh"].as<double>();
     const cv::Mat image = cv::imread(image_path, cv::IMREAD_GRAYSCALE);
     if (image.empty()) {
       error = "cannot read " + image_path;

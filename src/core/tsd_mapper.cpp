@@ -11,7 +11,8 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   started_ = false;
 }
 
-MapperUpdate TsdMapperCore::addScan(const RangeScan& scan, const std::optional<Pose2D>& odometry_delta) {
+MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
+                                    const std::optional<Pose2D>& odometry_delta) {
   MapperUpdate update;
   if (!started_) {
     started_ = true;
@@ -30,8 +31,10 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan, const std::optional<P
   pose_ = pose;
   update.pose = pose;
   // A rejected fit keeps the prediction and leaves the map alone.
-  const bool moved = std::hypot(pose.x - last_integrated_.x, pose.y - last_integrated_.y) >= options_.integrate_distance;
-  const bool turned = std::abs(normalizeAngle(pose.yaw - last_integrated_.yaw)) >= options_.integrate_angle;
+  const bool moved = std::hypot(pose.x - last_integrated_.x, pose.y - last_integrated_.y) >=
+                     options_.integrate_distance;
+  const bool turned =
+      std::abs(normalizeAngle(pose.yaw - last_integrated_.yaw)) >= options_.integrate_angle;
   if (update.registered && (moved || turned)) {
     grid_.integrate(scan, pose);
     last_integrated_ = pose;

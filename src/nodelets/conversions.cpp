@@ -11,7 +11,8 @@ void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameter
   // A cluster of steps is reported at its centre.
   out.angle_min = device.stepAngle(request.start) + 0.5 * (request.cluster - 1) * step;
   out.angle_increment = request.cluster * step;
-  out.angle_max = out.angle_min + out.angle_increment * (record.steps() > 0 ? record.steps() - 1 : 0);
+  out.angle_max =
+      out.angle_min + out.angle_increment * (record.steps() > 0 ? record.steps() - 1 : 0);
   out.time_increment = request.cluster * device.scanPeriod() / device.resolution;
   out.scan_time = device.scanPeriod() * (request.interval + 1);
   out.range_min = device.min_range_mm / 1000.0;
@@ -53,7 +54,8 @@ void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection select
   for (size_t i = 0; i < beams; ++i) {
     const std::vector<float>& echoes = in.ranges[i].echoes;
     if (echoes.empty()) continue;
-    const bool echo_intensities = with_intensity && in.intensities[i].echoes.size() == echoes.size();
+    const bool echo_intensities =
+        with_intensity && in.intensities[i].echoes.size() == echoes.size();
     size_t chosen = 0;
     if (selection == EchoSelection::kLast) {
       chosen = echoes.size() - 1;

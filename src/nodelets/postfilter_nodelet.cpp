@@ -3,7 +3,6 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <sensor_msgs/point_cloud2_iterator.h>
@@ -13,6 +12,7 @@
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
 #include <mutex>
@@ -30,7 +30,8 @@ namespace reflection_classifier {
 
 namespace {
 
-sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points, const std_msgs::Header& header) {
+sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points,
+                                    const std_msgs::Header& header) {
   auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
   cloud->header = header;
   sensor_msgs::PointCloud2Modifier modifier(*cloud);
@@ -50,10 +51,18 @@ std_msgs::ColorRGBA colourOf(Material m) {
   std_msgs::ColorRGBA c;
   c.a = 1.0;
   switch (m) {
-    case Material::kMirror: c.b = 1.0; break;
-    case Material::kGlass: c.g = c.b = 1.0; break;
-    case Material::kMetal: c.r = c.g = 0.7, c.b = 1.0; break;
-    case Material::kUnknown: c.r = 1.0, c.g = 0.6; break;
+    case Material::kMirror:
+      c.b = 1.0;
+      break;
+    case Material::kGlass:
+      c.g = c.b = 1.0;
+      break;
+    case Material::kMetal:
+      c.r = c.g = 0.7, c.b = 1.0;
+      break;
+    case Material::kUnknown:
+      c.r = 1.0, c.g = 0.6;
+      break;
   }
   return c;
 }
@@ -74,9 +83,11 @@ class PostFilterNodelet : public nodelet::Nodelet {
     HistoryOptions history;
     history.keyframe_distance = pnh.param("keyframe_distance", history.keyframe_distance);
     history.keyframe_angle = pnh.param("keyframe_angle", history.keyframe_angle);
-    history.max_scans = static_cast<size_t>(pnh.param("max_scans", static_cast<int>(history.max_scans)));
-    history.memory_budget =
-        static_cast<size_t>(pnh.param("memory_budget_mb", static_cast<double>(history.memory_budget >> 20)) * (1 << 20));
+    history.max_scans =
+        static_cast<size_t>(pnh.param("max_scans", static_cast<int>(history.max_scans)));
+    history.memory_budget = static_cast<size_t>(
+        pnh.param("memory_budget_mb", static_cast<double>(history.memory_budget >> 20)) *
+        (1 << 20));
     history_.setOptions(history);
     options_.corner_margin = pnh.param("corner_margin", options_.corner_margin);
     options_.surface_band = pnh.param("surface_band", options_.surface_band);
@@ -97,31 +108,36 @@ class PostFilterNodelet : public nodelet::Nodelet {
     history_pub_ = nh.advertise<ClassifiedScanArray>("postfilter/history", 1, true);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("postfilter/markers", 1, true);
     recovered_pub_ = nh.advertise<sensor_msgs::PointCloud2>("postfilter/recovered", 1, true);
-    for (const char* layer : {"valid", "mirror", "transparent", "mirror_affected", "transparent_affected"})
-      layer_pubs_.push_back(nh.advertise<sensor_msgs::PointCloud2>(std::string("postfilter/") + layer, 1, true));
+    for (const char* layer :
+         {"valid", "mirror", "transparent", "mirror_affected", "transparent_affected"})
+      layer_pubs_.push_back(
+          nh.advertise<sensor_msgs::PointCloud2>(std::string("postfilter/") + layer, 1, true));
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     scan_sub_.subscribe(nh, topics::kPreFilterClassified, 20);
-    tf_filter_ = std::make_unique<tf2_ros::MessageFilter<ClassifiedScan>>(scan_sub_, *tf_buffer_, fixed_frame_, 50, nh);
+    tf_filter_ = std::make_unique<tf2_ros::MessageFilter<ClassifiedScan>>(scan_sub_, *tf_buffer_,
+                                                                          fixed_frame_, 50, nh);
     tf_filter_->setTolerance(ros::Duration(tf_tolerance));
     tf_filter_->registerCallback(&PostFilterNodelet::onScan, this);
     tf_filter_->registerFailureCallback(
-        [this](const ClassifiedScan::ConstPtr& msg, tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
+        [this](const ClassifiedScan::ConstPtr& msg,
+               tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
           ++dropped_without_pose_;
-          NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f in '%s': no pose in '%s' (reason %d)",
-                                msg->header.stamp.toSec(), msg->header.frame_id.c_str(), fixed_frame_.c_str(),
-                                static_cast<int>(reason));
+          NODELET_WARN_THROTTLE(
+              5.0, "PostFilter: dropped scan at %.3f in '%s': no pose in '%s' (reason %d)",
+              msg->header.stamp.toSec(), msg->header.frame_id.c_str(), fixed_frame_.c_str(),
+              static_cast<int>(reason));
         });
-    trigger_srv_ = nh.advertiseService("postfilter/trigger", &PostFilterNodelet::onTriggerService, this);
-    trigger_sub_ = nh.subscribe<std_msgs::Empty>("postfilter/trigger", 1,
-                                                 [this](const std_msgs::Empty::ConstPtr&) { startRun("topic"); });
+    trigger_srv_ =
+        nh.advertiseService("postfilter/trigger", &PostFilterNodelet::onTriggerService, this);
+    trigger_sub_ = nh.subscribe<std_msgs::Empty>(
+        "postfilter/trigger", 1, [this](const std_msgs::Empty::ConstPtr&) { startRun("topic"); });
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     diagnostics_->setHardwareID("none");
     diagnostics_->add("History", this, &PostFilterNodelet::historyStatus);
-    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) {
-      diagnostics_->update();
-    });
+    diagnostics_timer_ = nh.createWallTimer(
+        ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
 
   void onScan(const ClassifiedScan::ConstPtr& msg) {
@@ -144,7 +160,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     pose.position.x = pose_tf.transform.translation.x;
     pose.position.y = pose_tf.transform.translation.y;
     pose.orientation = pose_tf.transform.rotation;
-    auto stored = StoredScan::fromScan(scan, msg->labels, fromPoseMsg(pose), static_cast<int64_t>(msg->header.stamp.toNSec()));
+    auto stored = StoredScan::fromScan(scan, msg->labels, fromPoseMsg(pose),
+                                       static_cast<int64_t>(msg->header.stamp.toNSec()));
     if (!stored) {
       ++rejected_;
       return;
@@ -167,7 +184,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
   bool onTriggerService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     response.success = startRun("service");
-    response.message = response.success ? "classification run started" : "a run is in progress or the history is empty";
+    response.message = response.success ? "classification run started"
+                                        : "a run is in progress or the history is empty";
     return true;
   }
 
@@ -195,7 +213,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  void publishRun(const std::vector<std::shared_ptr<const StoredScan>>& snapshot, const ClassificationRun& run) {
+  void publishRun(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
+                  const ClassificationRun& run) {
     std::string frame_id;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -238,15 +257,20 @@ class PostFilterNodelet : public nodelet::Nodelet {
       text.pose.position.z = 0.3;
       text.scale.z = 0.25;
       char label[96];
-      std::snprintf(label, sizeof(label), "%u %s %.0f%%", s.id, materialName(s.material), 100.0 * s.confidence);
+      std::snprintf(label, sizeof(label), "%u %s %.0f%%", s.id, materialName(s.material),
+                    100.0 * s.confidence);
       text.text = label;
       markers->markers.push_back(text);
     }
     surfaces_pub_.publish(boost::shared_ptr<const ReflectiveSurfaceArray>(surfaces));
     markers_pub_.publish(boost::shared_ptr<const visualization_msgs::MarkerArray>(markers));
-    recovered_pub_.publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(toCloud(run.recovered, header)));
-    const std::vector<std::vector<uint8_t>> layers = {
-        {kValid, kReflective}, {kMirror}, {kTransparent}, {kMirrorAffected}, {kTransparentAffected}};
+    recovered_pub_.publish(
+        boost::shared_ptr<const sensor_msgs::PointCloud2>(toCloud(run.recovered, header)));
+    const std::vector<std::vector<uint8_t>> layers = {{kValid, kReflective},
+                                                      {kMirror},
+                                                      {kTransparent},
+                                                      {kMirrorAffected},
+                                                      {kTransparentAffected}};
     for (size_t l = 0; l < layers.size(); ++l) {
       layer_pubs_[l].publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(
           toCloud(layerPoints(snapshot, run.labels, layers[l], 0.02), header)));
@@ -254,8 +278,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, run, header, frame_id);
   }
 
-  void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot, const ClassificationRun& run,
-                      const std_msgs::Header& header, const std::string& frame_id) {
+  void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
+                      const ClassificationRun& run, const std_msgs::Header& header,
+                      const std::string& frame_id) {
     auto history = boost::make_shared<ClassifiedScanArray>();
     history->header = header;
     history->scans.resize(snapshot.size());
@@ -268,12 +293,14 @@ class PostFilterNodelet : public nodelet::Nodelet {
       const EchoScan scan = stored.toEchoScan();
       out.scan.angle_min = scan.angle_min;
       out.scan.angle_increment = scan.angle_increment;
-      out.scan.angle_max = scan.angle_min + scan.angle_increment * (scan.beams() ? scan.beams() - 1 : 0);
+      out.scan.angle_max =
+          scan.angle_min + scan.angle_increment * (scan.beams() ? scan.beams() - 1 : 0);
       out.scan.range_max = 60.0f;
       out.scan.ranges.resize(scan.beams());
       out.scan.intensities.resize(scan.beams());
       for (size_t b = 0; b < scan.beams(); ++b) {
-        out.scan.ranges[b].echoes.assign(scan.ranges.begin() + scan.offsets[b], scan.ranges.begin() + scan.offsets[b + 1]);
+        out.scan.ranges[b].echoes.assign(scan.ranges.begin() + scan.offsets[b],
+                                         scan.ranges.begin() + scan.offsets[b + 1]);
         out.scan.intensities[b].echoes.assign(scan.intensities.begin() + scan.offsets[b],
                                               scan.intensities.begin() + scan.offsets[b + 1]);
       }

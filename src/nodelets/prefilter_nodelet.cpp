@@ -4,7 +4,6 @@
 #include <diagnostic_updater/publisher.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
@@ -15,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <chrono>
 #include <mutex>
@@ -58,13 +58,15 @@ class PreFilterNodelet : public nodelet::Nodelet {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
-    reconfigure_ = std::make_unique<dynamic_reconfigure::Server<PreFilterConfig>>(config_mutex_, pnh);
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<PreFilterConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](PreFilterConfig& config, uint32_t) {
       const PreFilterOptions options = toOptions(config);
       std::string error;
       std::lock_guard<std::mutex> lock(filter_mutex_);
       if (!validate(options, error)) {
-        NODELET_ERROR("PreFilter: rejected parameters: %s; keeping the previous ones", error.c_str());
+        NODELET_ERROR("PreFilter: rejected parameters: %s; keeping the previous ones",
+                      error.c_str());
         return;
       }
       filter_.setOptions(options);
@@ -73,12 +75,16 @@ class PreFilterNodelet : public nodelet::Nodelet {
     const ros::SubscriberStatusCallback connection = [this](const ros::SingleSubscriberPublisher&) {
       updateSubscription();
     };
-    classified_pub_ = nh.advertise<ClassifiedScan>(topics::kPreFilterClassified, 10, connection, connection);
-    scan_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kPreFilterScan, 10, connection, connection);
-    cloud_pub_ = nh.advertise<sensor_msgs::PointCloud2>(topics::kPreFilterCloud, 5, connection, connection);
-    markers_pub_ =
-        nh.advertise<visualization_msgs::MarkerArray>(topics::kPreFilterMarkers, 5, connection, connection);
-    surfaces_sub_ = nh.subscribe(topics::kPostFilterSurfaces, 1, &PreFilterNodelet::onSurfaces, this);
+    classified_pub_ =
+        nh.advertise<ClassifiedScan>(topics::kPreFilterClassified, 10, connection, connection);
+    scan_pub_ =
+        nh.advertise<sensor_msgs::LaserScan>(topics::kPreFilterScan, 10, connection, connection);
+    cloud_pub_ =
+        nh.advertise<sensor_msgs::PointCloud2>(topics::kPreFilterCloud, 5, connection, connection);
+    markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>(topics::kPreFilterMarkers, 5,
+                                                                 connection, connection);
+    surfaces_sub_ =
+        nh.subscribe(topics::kPostFilterSurfaces, 1, &PreFilterNodelet::onSurfaces, this);
 
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     diagnostics_->setHardwareID("none");
@@ -86,16 +92,16 @@ class PreFilterNodelet : public nodelet::Nodelet {
     rate_diagnostic_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
         topics::kEchoes, *diagnostics_,
         diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10));
-    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
-      diagnostics_->update();
-    });
+    diagnostics_timer_ = nh.createWallTimer(
+        ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
   }
 
   // Subscribes to the scanner only while someone listens to an output.
   void updateSubscription() {
     std::lock_guard<std::mutex> lock(connect_mutex_);
     const bool wanted = classified_pub_.getNumSubscribers() + scan_pub_.getNumSubscribers() +
-                            cloud_pub_.getNumSubscribers() + markers_pub_.getNumSubscribers() > 0;
+                            cloud_pub_.getNumSubscribers() + markers_pub_.getNumSubscribers() >
+                        0;
     if (wanted && !echoes_sub_) {
       echoes_sub_ = getNodeHandle().subscribe(topics::kEchoes, 10, &PreFilterNodelet::onScan, this);
     } else if (!wanted && echoes_sub_) {
@@ -180,7 +186,8 @@ class PreFilterNodelet : public nodelet::Nodelet {
     if (markers_pub_.getNumSubscribers() > 0) publishMarkers(msg->header);
 
     const double elapsed =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started).count();
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+            .count();
     std::lock_guard<std::mutex> lock(stats_mutex_);
     ++processed_;
     processing_ms_ = 0.95 * processing_ms_ + 0.05 * elapsed;
@@ -190,7 +197,8 @@ class PreFilterNodelet : public nodelet::Nodelet {
     reflective_returns_ += reflective;
   }
 
-  void publishMappingScan(const sensor_msgs::MultiEchoLaserScan& msg, const std::vector<uint8_t>& labels) {
+  void publishMappingScan(const sensor_msgs::MultiEchoLaserScan& msg,
+                          const std::vector<uint8_t>& labels) {
     auto out = boost::make_shared<sensor_msgs::LaserScan>();
     toLaserScan(msg, EchoSelection::kFirst, *out);
     mappingRanges(scan_, labels, out->ranges);
@@ -198,22 +206,22 @@ class PreFilterNodelet : public nodelet::Nodelet {
     for (size_t i = 0; i < scan_.beams() && !out->intensities.empty(); ++i) {
       out->intensities[i] = 0.0f;
       for (uint32_t k = scan_.offsets[i]; k < scan_.offsets[i + 1]; ++k) {
-        if (scan_.hasIntensities() && scan_.ranges[k] == out->ranges[i]) out->intensities[i] = scan_.intensities[k];
+        if (scan_.hasIntensities() && scan_.ranges[k] == out->ranges[i])
+          out->intensities[i] = scan_.intensities[k];
       }
     }
     scan_pub_.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(out));
   }
 
-  void publishCloud(const sensor_msgs::MultiEchoLaserScan& msg, const std::vector<uint8_t>& labels) {
+  void publishCloud(const sensor_msgs::MultiEchoLaserScan& msg,
+                    const std::vector<uint8_t>& labels) {
     auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
     cloud->header = msg.header;
     sensor_msgs::PointCloud2Modifier modifier(*cloud);
-    modifier.setPointCloud2Fields(6, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1,
-                                  sensor_msgs::PointField::FLOAT32, "z", 1,
-                                  sensor_msgs::PointField::FLOAT32, "intensity", 1,
-                                  sensor_msgs::PointField::FLOAT32, "label", 1,
-                                  sensor_msgs::PointField::UINT8, "echo", 1,
-                                  sensor_msgs::PointField::UINT8);
+    modifier.setPointCloud2Fields(
+        6, "x", 1, sensor_msgs::PointField::FLOAT32, "y", 1, sensor_msgs::PointField::FLOAT32, "z",
+        1, sensor_msgs::PointField::FLOAT32, "intensity", 1, sensor_msgs::PointField::FLOAT32,
+        "label", 1, sensor_msgs::PointField::UINT8, "echo", 1, sensor_msgs::PointField::UINT8);
     size_t count = 0;
     for (size_t k = 0; k < scan_.returns(); ++k) count += scan_.measured(k);
     modifier.resize(count);
@@ -272,7 +280,8 @@ class PreFilterNodelet : public nodelet::Nodelet {
     status.add("Scans rejected", rejected_);
     status.add("Last rejection", last_rejection_);
     status.add("Processing time (ms, smoothed)", processing_ms_);
-    status.add("Reflective share", returns_ > 0 ? static_cast<double>(reflective_returns_) / returns_ : 0.0);
+    status.add("Reflective share",
+               returns_ > 0 ? static_cast<double>(reflective_returns_) / returns_ : 0.0);
     status.add("Known surfaces without pose", known_without_pose_);
   }
 

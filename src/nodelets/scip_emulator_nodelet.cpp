@@ -2,12 +2,12 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/package.h>
 #include <ros/ros.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <memory>
 #include <mutex>
@@ -96,8 +96,9 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     laser_frame_ = pnh.param<std::string>("frame_id", "laser");
     publish_truth_tf_ = pnh.param("publish_truth_tf", false);
     publish_odom_tf_ = pnh.param("publish_odom_tf", true);
-    odometry_ = std::make_unique<scip::OdometryModel>(
-        seed + 1, pnh.param("odom_translation_noise", 0.02), pnh.param("odom_rotation_noise", 0.02));
+    odometry_ =
+        std::make_unique<scip::OdometryModel>(seed + 1, pnh.param("odom_translation_noise", 0.02),
+                                              pnh.param("odom_rotation_noise", 0.02));
 
     model_ = std::make_shared<scip::ScannerModel>(world, static_cast<uint32_t>(seed));
     device_ = model_->spec();
@@ -107,9 +108,9 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     world_pub_ = nh.advertise<visualization_msgs::MarkerArray>(topics::kTruthWorld, 1, true);
     publishWorld(world);
     if (pnh.param("publish_sensor_tf", true)) {
-      static_broadcaster_.sendTransform(toTransform(
-          {world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(), base_frame_,
-          laser_frame_));
+      static_broadcaster_.sendTransform(
+          toTransform({world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(),
+                      base_frame_, laser_frame_));
     }
 
     emulator_ = std::make_unique<scip::ScipEmulator>(model_, options);
@@ -127,9 +128,10 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     }
     rate_ = options.rate;
     NODELET_INFO("ScipEmulator: world '%s' (%zu segments) on %s:%d, seed %d, rate %.2f",
-                 world.name.c_str(), world.segments.size(), options.host.c_str(),
-                 emulator_->port(), seed, options.rate);
-    pose_timer_ = nh.createWallTimer(ros::WallDuration(0.02), &ScipEmulatorNodelet::onPoseTimer, this);
+                 world.name.c_str(), world.segments.size(), options.host.c_str(), emulator_->port(),
+                 seed, options.rate);
+    pose_timer_ =
+        nh.createWallTimer(ros::WallDuration(0.02), &ScipEmulatorNodelet::onPoseTimer, this);
   }
 
   ros::Time stampOf(double sim_time) const { return ros_start_ + ros::Duration(sim_time / rate_); }

@@ -5,7 +5,6 @@
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
 #include <sensor_msgs/LaserScan.h>
@@ -13,6 +12,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
 #include <mutex>
@@ -61,15 +61,17 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
-    if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) || options_.grid.truncation_cells < 1 ||
-        !(options_.grid.max_range > 0)) {
-      NODELET_FATAL("TsdMapper: cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0");
+    if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) ||
+        options_.grid.truncation_cells < 1 || !(options_.grid.max_range > 0)) {
+      NODELET_FATAL(
+          "TsdMapper: cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0");
       return;
     }
     std::vector<double> initial;
     pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
     if (initial.size() != 3) {
-      NODELET_FATAL("TsdMapper: initial_pose must be [x, y, yaw], it has %zu values", initial.size());
+      NODELET_FATAL("TsdMapper: initial_pose must be [x, y, yaw], it has %zu values",
+                    initial.size());
       return;
     }
     initial_pose_ = {initial[0], initial[1], initial[2]};
@@ -84,7 +86,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     tsd_pub_ = nh.advertise<sensor_msgs::Image>("tsd", 1);
     pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>("pose", 10);
     scan_sub_ = nh.subscribe("scan", 10, &TsdMapperNodelet::onScan, this);
-    if (refine_) history_sub_ = nh.subscribe("postfilter/history", 1, &TsdMapperNodelet::onHistory, this);
+    if (refine_)
+      history_sub_ = nh.subscribe("postfilter/history", 1, &TsdMapperNodelet::onHistory, this);
     map_srv_ = nh.advertiseService("static_map", &TsdMapperNodelet::onGetMap, this);
     save_srv_ = nh.advertiseService("save_map", &TsdMapperNodelet::onSave, this);
     reset_srv_ = nh.advertiseService("reset", &TsdMapperNodelet::onReset, this);
@@ -103,12 +106,14 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     RangeScan scan;
     scan.ranges = msg->ranges;
     scan.angles.resize(msg->ranges.size());
-    for (size_t i = 0; i < scan.angles.size(); ++i) scan.angles[i] = msg->angle_min + i * msg->angle_increment;
+    for (size_t i = 0; i < scan.angles.size(); ++i)
+      scan.angles[i] = msg->angle_min + i * msg->angle_increment;
     // Odometry, when tf has it: the sensor's motion in the odometry frame since the last scan.
     std::optional<Pose2D> delta;
     std::optional<Pose2D> odom_sensor;
     try {
-      odom_sensor = toPose2D(tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp));
+      odom_sensor = toPose2D(
+          tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp));
       if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
     } catch (const tf2::TransformException&) {
       odom_sensor.reset();
@@ -130,7 +135,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     t.header.stamp = msg->header.stamp;
     t.header.frame_id = map_frame_;
     // With odometry the mapper corrects it (map->odom); without, it places the sensor.
-    const Pose2D correction = odom_sensor ? update.pose.compose(odom_sensor->inverse()) : update.pose;
+    const Pose2D correction =
+        odom_sensor ? update.pose.compose(odom_sensor->inverse()) : update.pose;
     t.child_frame_id = odom_sensor ? odom_frame_ : msg->header.frame_id;
     const geometry_msgs::Pose p = toPoseMsg(correction);
     t.transform.translation.x = p.position.x;
@@ -149,10 +155,13 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       for (const ClassifiedScan& classified : msg->scans) {
         EchoScan scan;
         std::string error;
-        if (!fromMultiEchoScan(classified.scan, scan, error) || classified.labels.size() != scan.returns()) continue;
+        if (!fromMultiEchoScan(classified.scan, scan, error) ||
+            classified.labels.size() != scan.returns())
+          continue;
         RangeScan ranges;
         mappingRanges(scan, classified.labels, ranges.ranges);
-        for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+        for (size_t i = 0; i < scan.beams(); ++i)
+          ranges.angles.push_back(static_cast<float>(scan.angle(i)));
         grid.integrate(ranges, fromPoseMsg(classified.sensor_pose));
       }
       {
@@ -200,13 +209,17 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     image.data.assign(static_cast<size_t>(image.width) * image.height, 0);
     std::lock_guard<std::mutex> lock(mutex_);
     const TsdGrid& tsd = mapper_->grid();
-    const int64_t x0 = static_cast<int64_t>(std::lround(grid.info.origin.position.x / grid.info.resolution));
-    const int64_t y0 = static_cast<int64_t>(std::lround(grid.info.origin.position.y / grid.info.resolution));
+    const int64_t x0 =
+        static_cast<int64_t>(std::lround(grid.info.origin.position.x / grid.info.resolution));
+    const int64_t y0 =
+        static_cast<int64_t>(std::lround(grid.info.origin.position.y / grid.info.resolution));
     for (uint32_t y = 0; y < image.height; ++y) {
       for (uint32_t x = 0; x < image.width; ++x) {
         const TsdCell* c = tsd.cell(x0 + x, y0 + y);
         // Unobserved black, the band from dark (behind) to bright (in front).
-        if (c && c->weight > 0) image.data[(image.height - 1 - y) * image.step + x] = static_cast<uint8_t>(127.5 + 127 * c->distance);
+        if (c && c->weight > 0)
+          image.data[(image.height - 1 - y) * image.step + x] =
+              static_cast<uint8_t>(127.5 + 127 * c->distance);
       }
     }
     tsd_pub_.publish(image);
@@ -227,8 +240,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     }
     std::string error;
     response.success = saveMapFiles(map, save_prefix_, error) && grid_saved;
-    response.message = response.success ? "saved " + save_prefix_ + ".pgm/.yaml/.png/.tsd"
-                                        : (error.empty() ? "cannot write " + save_prefix_ + ".tsd" : error);
+    response.message = response.success
+                           ? "saved " + save_prefix_ + ".pgm/.yaml/.png/.tsd"
+                           : (error.empty() ? "cannot write " + save_prefix_ + ".tsd" : error);
     return true;
   }
 
@@ -244,7 +258,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
-  std::mutex mutex_;  // guards mapper_ and sensor_frame_
+  std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
   std::string map_frame_, odom_frame_, save_prefix_, sensor_frame_;
   bool refine_ = true;

@@ -3,10 +3,10 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
 #include <cmath>
@@ -100,9 +100,8 @@ class UrgDriverNodelet : public nodelet::Nodelet {
         options_.publish_multiecho ? topics::kEchoes : topics::kSingleScan, *diagnostics_,
         diagnostic_updater::FrequencyStatusParam(&expected_rate_, &expected_rate_,
                                                  options_.diagnostics_tolerance, 10));
-    diagnostics_timer_ = nh.createWallTimer(ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) {
-      diagnostics_->update();
-    });
+    diagnostics_timer_ = nh.createWallTimer(
+        ros::WallDuration(0.5), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     running_ = true;
     thread_ = std::thread([this] { run(); });
   }
@@ -157,10 +156,12 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     request.name = options_.publish_multiecho ? (options_.publish_intensity ? "NE" : "ND")
                                               : (options_.publish_intensity ? "ME" : "MD");
     const double step = 2.0 * M_PI / device.resolution;
-    request.start = std::max(device.min_step,
-                             static_cast<int>(std::ceil(options_.angle_min / step - 1e-9)) + device.front_step);
-    request.end = std::min(device.max_step,
-                           static_cast<int>(std::floor(options_.angle_max / step + 1e-9)) + device.front_step);
+    request.start =
+        std::max(device.min_step,
+                 static_cast<int>(std::ceil(options_.angle_min / step - 1e-9)) + device.front_step);
+    request.end =
+        std::min(device.max_step, static_cast<int>(std::floor(options_.angle_max / step + 1e-9)) +
+                                      device.front_step);
     request.cluster = options_.cluster;
     request.interval = options_.skip;
     request.count = 0;
@@ -212,9 +213,10 @@ class UrgDriverNodelet : public nodelet::Nodelet {
       consecutive_errors = 0;
       received_any = true;
       const ros::Time receive_time =
-          clock_epoch_ros_ + ros::Duration(std::chrono::duration<double>(received - clock_epoch_).count());
-      publish(record, device, request, stampOf(record, receive_time, device, clock_offset_ms,
-                                               clock_filter));
+          clock_epoch_ros_ +
+          ros::Duration(std::chrono::duration<double>(received - clock_epoch_).count());
+      publish(record, device, request,
+              stampOf(record, receive_time, device, clock_offset_ms, clock_filter));
     }
     client.command("QT", ignored);
     return received_any;
@@ -229,8 +231,9 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     } else if (options_.calibrate_time) {
       // The sensor clock, shifted by the measured offset; its 24-bit wrap is resolved
       // against the host clock, which stays within a wrap period of it.
-      const double host_ms = std::chrono::duration<double, std::milli>(
-                                 scip::UrgClient::Clock::now() - clock_epoch_).count();
+      const double host_ms =
+          std::chrono::duration<double, std::milli>(scip::UrgClient::Clock::now() - clock_epoch_)
+              .count();
       const double expected = std::fmod(host_ms + clock_offset_ms, 16777216.0);
       double diff = record.timestamp_ms - expected;
       diff = std::remainder(diff, 16777216.0);
@@ -301,7 +304,8 @@ class UrgDriverNodelet : public nodelet::Nodelet {
                                         : diagnostic_msgs::DiagnosticStatus::OK,
                    device_info_.empty() ? "no device information yet" : device_.model);
     for (const auto& command : device_info_) {
-      for (const auto& value : command.second) status.add(command.first + " " + value.first, value.second);
+      for (const auto& value : command.second)
+        status.add(command.first + " " + value.first, value.second);
     }
   }
   void errorStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {

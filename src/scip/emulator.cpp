@@ -291,7 +291,8 @@ void ScipEmulator::serve(TcpConnection& connection) {
       faults = options_.faults;
     }
     ++session.scans_in_session;
-    if (faults.garbage_every_scans > 0 && session.scans_in_session % faults.garbage_every_scans == 0)
+    if (faults.garbage_every_scans > 0 &&
+        session.scans_in_session % faults.garbage_every_scans == 0)
       bytes = "\x01\x7f#garbage that is no SCIP reply\n\n";
     applyFaults(bytes, faults.corrupt_every_lines, session);
     if (faults.reply_delay_ms > 0)

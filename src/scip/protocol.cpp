@@ -28,9 +28,9 @@ bool parseDigits(std::string_view text, int& value) {
 
 // Status codes the SCIP 2.0 specification defines for the commands we speak.
 bool isKnownStatus(std::string_view status) {
-  static const std::array<const char*, 21> kKnown = {
-      "00", "99", "01", "02", "03", "04", "05", "06", "07", "10", "98",
-      "0A", "0B", "0C", "0D", "0E", "0F", "0G", "0H", "0I", "0L"};
+  static const std::array<const char*, 21> kKnown = {"00", "99", "01", "02", "03", "04", "05",
+                                                     "06", "07", "10", "98", "0A", "0B", "0C",
+                                                     "0D", "0E", "0F", "0G", "0H", "0I", "0L"};
   for (const char* known : kKnown) {
     if (status == known) return true;
   }

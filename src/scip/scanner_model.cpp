@@ -46,7 +46,8 @@ std::vector<ScannerModel::Piece> ScannerModel::buildPieces(const Trajectory& tra
   const double initial_yaw = yaw;
   const auto turnTo = [&](const Eigen::Vector2d& at, double target) {
     const double delta = normalizeAngle(target - yaw);
-    if (std::abs(delta) > 1e-6) pieces.push_back({at, at, yaw, yaw + delta, std::abs(delta) / kTurnRate});
+    if (std::abs(delta) > 1e-6)
+      pieces.push_back({at, at, yaw, yaw + delta, std::abs(delta) / kTurnRate});
     yaw = normalizeAngle(target);
   };
   for (size_t k = 0; k + 1 < order.size(); ++k) {
@@ -137,9 +138,8 @@ bool ScannerModel::firstHit(const Eigen::Vector2d& origin, const Eigen::Vector2d
 }
 
 void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction,
-                         double path, double energy, uint8_t inherited, int responsible,
-                         int skip, int depth, std::mt19937& rng,
-                         std::vector<Candidate>& out) const {
+                         double path, double energy, uint8_t inherited, int responsible, int skip,
+                         int depth, std::mt19937& rng, std::vector<Candidate>& out) const {
   Hit hit;
   if (depth > kMaxBounces || !firstHit(origin, direction, skip, hit)) return;
   const double s = path + hit.t;
@@ -147,7 +147,8 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
   const Material& m = world_.segments[hit.segment].material;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // The first reflective surface along the beam is the one its later returns are blamed on.
-  const int surface = responsible >= 0 || m.kind == MaterialKind::kDiffuse ? responsible : hit.segment;
+  const int surface =
+      responsible >= 0 || m.kind == MaterialKind::kDiffuse ? responsible : hit.segment;
 
   const auto reflect = [&](uint8_t surface_label, bool erratic_surface) {
     const Eigen::Vector2d mirrored = direction - 2.0 * direction.dot(hit.normal) * hit.normal;
@@ -172,7 +173,8 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
 
   switch (m.kind) {
     case MaterialKind::kDiffuse:
-      out.push_back({s, energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s),
+      out.push_back({s,
+                     energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s),
                      inherited, surface});
       return;
     case MaterialKind::kMetal:
@@ -195,11 +197,12 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
         return;
       }
       if (uniform(rng) < m.surface_return_probability) {
-        out.push_back({s, energy * diffuseIntensity(m.reflectance, 0.0, 1.0, s) *
-                              (0.2 + 1.6 * uniform(rng)),
-                       surface_label, surface});
+        out.push_back(
+            {s, energy * diffuseIntensity(m.reflectance, 0.0, 1.0, s) * (0.2 + 1.6 * uniform(rng)),
+             surface_label, surface});
       }
-      const uint8_t through = inherited == kMirrorAffected ? uint8_t{kMirrorAffected} : uint8_t{kTransparentAffected};
+      const uint8_t through =
+          inherited == kMirrorAffected ? uint8_t{kMirrorAffected} : uint8_t{kTransparentAffected};
       trace(hit.point, direction, s, energy * m.pass_on, through, surface, hit.segment, depth + 1,
             rng, out);
       return;
@@ -217,7 +220,8 @@ void ScannerModel::scan(uint64_t index, SimulatedScan& out) const {
 
 void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
                             SimulatedScan& out) const {
-  std::seed_seq seq{seed_, static_cast<uint32_t>(noise_seed), static_cast<uint32_t>(noise_seed >> 32)};
+  std::seed_seq seq{seed_, static_cast<uint32_t>(noise_seed),
+                    static_cast<uint32_t>(noise_seed >> 32)};
   std::mt19937 rng(seq);
   std::normal_distribution<double> gauss(0.0, 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);

@@ -17,7 +17,9 @@ namespace scip {
 
 namespace {
 
-std::string systemError(const char* what) { return std::string(what) + ": " + std::strerror(errno); }
+std::string systemError(const char* what) {
+  return std::string(what) + ": " + std::strerror(errno);
+}
 
 bool waitFor(int fd, short events, int timeout_ms) {
   pollfd pfd{fd, events, 0};

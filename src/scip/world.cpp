@@ -84,8 +84,8 @@ Material parseMaterial(const Reader& reader, const YAML::Node& node, const std::
     } else if (kind == "transparent") {
       material.kind = MaterialKind::kTransparent;
     } else {
-      reader.fail(node["kind"], "kind must be diffuse, metal, mirror or transparent, not '" +
-                                    kind + "'");
+      reader.fail(node["kind"],
+                  "kind must be diffuse, metal, mirror or transparent, not '" + kind + "'");
     }
   }
   const auto set = [&](const char* key, double& field, double min, double max) {
@@ -139,7 +139,8 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
     throw WorldError(source_name + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);
   }
   if (!root.IsMap()) throw WorldError(source_name + ":1: a world must be a YAML mapping");
-  reader.requireMap(root, "world", {"name", "segments", "materials", "sensor", "trajectory", "seed"});
+  reader.requireMap(root, "world",
+                    {"name", "segments", "materials", "sensor", "trajectory", "seed"});
 
   World world;
   world.source = source_name;
@@ -193,14 +194,16 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
     if (!node.IsSequence() || (node.size() != 2 && node.size() != 3))
       reader.fail(node, "a waypoint is [x, y] or [x, y, yaw]");
     Waypoint waypoint;
-    waypoint.position = {reader.number(node[0], "waypoint x"), reader.number(node[1], "waypoint y")};
+    waypoint.position = {reader.number(node[0], "waypoint x"),
+                         reader.number(node[1], "waypoint y")};
     if (node.size() == 3) {
       waypoint.has_yaw = true;
       waypoint.yaw = reader.number(node[2], "waypoint yaw");
     }
     world.trajectory.waypoints.push_back(waypoint);
   }
-  if (root["seed"]) world.seed = static_cast<uint32_t>(reader.numberInRange(root["seed"], "seed", 0, 4294967295.0));
+  if (root["seed"])
+    world.seed = static_cast<uint32_t>(reader.numberInRange(root["seed"], "seed", 0, 4294967295.0));
   return world;
 }
 

@@ -47,14 +47,25 @@ Arguments parse(int argc, char** argv) {
       if (i + 1 >= argc) fail(arg + " needs a value", 2);
       return argv[++i];
     };
-    if (arg == "--echoes-topic") a.echoes_topic = value();
-    else if (arg == "--fixed-frame") a.fixed_frame = value();
-    else if (arg == "--params") a.params = value();
-    else if (arg == "--report") a.report = value();
-    else if (arg == "--map") a.map = value();
-    else if (arg == "-h" || arg == "--help") fail("usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F] [--params FILE.yaml] [--report FILE.yaml]", 0);
-    else if (!arg.empty() && arg[0] == '-') fail("unknown option " + arg, 2);
-    else positional.push_back(arg);
+    if (arg == "--echoes-topic")
+      a.echoes_topic = value();
+    else if (arg == "--fixed-frame")
+      a.fixed_frame = value();
+    else if (arg == "--params")
+      a.params = value();
+    else if (arg == "--report")
+      a.report = value();
+    else if (arg == "--map")
+      a.map = value();
+    else if (arg == "-h" || arg == "--help")
+      fail(
+          "usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F] [--params "
+          "FILE.yaml] [--report FILE.yaml]",
+          0);
+    else if (!arg.empty() && arg[0] == '-')
+      fail("unknown option " + arg, 2);
+    else
+      positional.push_back(arg);
   }
   if (positional.size() != 2) fail("usage: classify_bag IN.bag OUT.bag [options]", 2);
   a.in = positional[0];
@@ -71,26 +82,37 @@ void loadParams(const std::string& path, rc::PreFilterOptions& pre, rc::PostFilt
   } catch (const YAML::Exception& e) {
     fail(path + ": " + e.what());
   }
-  const std::map<std::string, double*> doubles = {
-      {"echo_difference", &pre.echo_difference}, {"sparse_threshold", &pre.sparse_threshold},
-      {"ransac_threshold", &pre.ransac_threshold}, {"surface_band", &pre.surface_band},
-      {"segment_gap", &pre.segment_gap}, {"specular_lobe", &pre.specular_lobe},
-      {"corner_margin", &post.corner_margin}, {"angle_threshold", &post.angle_threshold},
-      {"keyframe_distance", &history.keyframe_distance}, {"keyframe_angle", &history.keyframe_angle}};
-  const std::map<std::string, int*> ints = {
-      {"sparse_window", &pre.sparse_window}, {"ransac_iterations", &pre.ransac_iterations},
-      {"ransac_min_points", &pre.ransac_min_points}, {"min_surface_points", &pre.min_surface_points},
-      {"max_surfaces", &pre.max_surfaces}, {"min_surface_cells", &post.min_surface_cells}};
-  const std::set<std::string> ignored = {"fixed_frame", "tf_tolerance", "max_scans", "memory_budget_mb",
-                                         "pass_by_trigger"};
+  const std::map<std::string, double*> doubles = {{"echo_difference", &pre.echo_difference},
+                                                  {"sparse_threshold", &pre.sparse_threshold},
+                                                  {"ransac_threshold", &pre.ransac_threshold},
+                                                  {"surface_band", &pre.surface_band},
+                                                  {"segment_gap", &pre.segment_gap},
+                                                  {"specular_lobe", &pre.specular_lobe},
+                                                  {"corner_margin", &post.corner_margin},
+                                                  {"angle_threshold", &post.angle_threshold},
+                                                  {"keyframe_distance", &history.keyframe_distance},
+                                                  {"keyframe_angle", &history.keyframe_angle}};
+  const std::map<std::string, int*> ints = {{"sparse_window", &pre.sparse_window},
+                                            {"ransac_iterations", &pre.ransac_iterations},
+                                            {"ransac_min_points", &pre.ransac_min_points},
+                                            {"min_surface_points", &pre.min_surface_points},
+                                            {"max_surfaces", &pre.max_surfaces},
+                                            {"min_surface_cells", &post.min_surface_cells}};
+  const std::set<std::string> ignored = {"fixed_frame", "tf_tolerance", "max_scans",
+                                         "memory_budget_mb", "pass_by_trigger"};
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     try {
-      if (doubles.count(key)) *doubles.at(key) = entry.second.as<double>();
-      else if (ints.count(key)) *ints.at(key) = entry.second.as<int>();
-      else if (!ignored.count(key)) fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": unknown key '" + key + "'");
+      if (doubles.count(key))
+        *doubles.at(key) = entry.second.as<double>();
+      else if (ints.count(key))
+        *ints.at(key) = entry.second.as<int>();
+      else if (!ignored.count(key))
+        fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": unknown key '" + key +
+             "'");
     } catch (const YAML::Exception&) {
-      fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": bad value for '" + key + "'");
+      fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": bad value for '" + key +
+           "'");
     }
   }
   post.echo_difference = pre.echo_difference;
@@ -103,8 +125,8 @@ void progress(size_t done, size_t total) {
   if (!isatty(STDERR_FILENO) && done != total && done % 500 != 0) return;
   const int width = 30;
   const int filled = total ? static_cast<int>(width * done / total) : width;
-  std::fprintf(stderr, "\r[%.*s%*s] %3zu%% %zu/%zu scans", filled, "##############################", width - filled, "",
-               total ? 100 * done / total : 100, done, total);
+  std::fprintf(stderr, "\r[%.*s%*s] %3zu%% %zu/%zu scans", filled, "##############################",
+               width - filled, "", total ? 100 * done / total : 100, done, total);
   if (done == total) std::fprintf(stderr, "\n");
 }
 
@@ -113,7 +135,10 @@ void progress(size_t done, size_t total) {
 int main(int argc, char** argv) {
   const Arguments args = parse(argc, argv);
   if (!args.map.empty())
-    fail("--map needs the TSD mapper, which this version does not include yet; give the bag tf instead", 2);
+    fail(
+        "--map needs the TSD mapper, which this version does not include yet; give the bag tf "
+        "instead",
+        2);
   rc::PreFilterOptions pre;
   rc::PostFilterOptions post;
   rc::HistoryOptions history_options;
@@ -130,14 +155,16 @@ int main(int argc, char** argv) {
   if (total == 0) {
     std::string topics;
     rosbag::View all(in);
-    for (const rosbag::ConnectionInfo* c : all.getConnections()) topics += " " + c->topic + " (" + c->datatype + ")";
+    for (const rosbag::ConnectionInfo* c : all.getConnections())
+      topics += " " + c->topic + " (" + c->datatype + ")";
     fail("no messages on " + args.echoes_topic + " in " + args.in + "; topics:" + topics);
   }
 
   // All of tf first: poses are looked up at each scan's stamp.
   const ros::Duration span = scan_view.getEndTime() - scan_view.getBeginTime();
   tf2::BufferCore tf(span + ros::Duration(60.0));
-  rosbag::View tf_view(in, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static", "tf", "tf_static"}));
+  rosbag::View tf_view(
+      in, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static", "tf", "tf_static"}));
   for (const rosbag::MessageInstance& m : tf_view) {
     const auto msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;
@@ -189,8 +216,9 @@ int main(int argc, char** argv) {
     classified.sensor_pose.position.y = pose.transform.translation.y;
     classified.sensor_pose.orientation = pose.transform.rotation;
     out.write("/prefilter/classified", m.getTime(), classified);
-    auto stored = rc::StoredScan::fromScan(scan, result.labels, rc::fromPoseMsg(classified.sensor_pose),
-                                           static_cast<int64_t>(msg->header.stamp.toNSec()));
+    auto stored =
+        rc::StoredScan::fromScan(scan, result.labels, rc::fromPoseMsg(classified.sensor_pose),
+                                 static_cast<int64_t>(msg->header.stamp.toNSec()));
     if (!stored) {
       ++rejected;
       continue;
@@ -198,7 +226,8 @@ int main(int argc, char** argv) {
     history.add(stored);
     posed.emplace_back(classified, stored);
     if (pass_by.update(*stored)) {
-      surfaces = rc::classify({history.scans().begin(), history.scans().end()}, surfaces, post).surfaces;
+      surfaces =
+          rc::classify({history.scans().begin(), history.scans().end()}, surfaces, post).surfaces;
       ++runs;
     }
   }
@@ -215,31 +244,34 @@ int main(int argc, char** argv) {
   rc::ReflectiveSurfaceArray surfaces_msg;
   surfaces_msg.header.stamp = posed.back().first.header.stamp;
   surfaces_msg.header.frame_id = args.fixed_frame;
-  for (const rc::GlobalSurface& s : final_run.surfaces) surfaces_msg.surfaces.push_back(rc::toSurfaceMsg(s));
+  for (const rc::GlobalSurface& s : final_run.surfaces)
+    surfaces_msg.surfaces.push_back(rc::toSurfaceMsg(s));
   out.write("/postfilter/surfaces", surfaces_msg.header.stamp, surfaces_msg);
   out.close();
 
   YAML::Emitter report;
   report << YAML::BeginMap << YAML::Key << "input" << YAML::Value << args.in << YAML::Key << "scans"
          << YAML::Value << total << YAML::Key << "scans_with_pose" << YAML::Value << posed.size()
-         << YAML::Key << "scans_without_pose" << YAML::Value << without_pose << YAML::Key << "scans_rejected"
-         << YAML::Value << rejected << YAML::Key << "history_scans" << YAML::Value << history.size()
-         << YAML::Key << "classification_runs" << YAML::Value << runs << YAML::Key << "surfaces" << YAML::Value
-         << YAML::BeginSeq;
+         << YAML::Key << "scans_without_pose" << YAML::Value << without_pose << YAML::Key
+         << "scans_rejected" << YAML::Value << rejected << YAML::Key << "history_scans"
+         << YAML::Value << history.size() << YAML::Key << "classification_runs" << YAML::Value
+         << runs << YAML::Key << "surfaces" << YAML::Value << YAML::BeginSeq;
   for (const rc::GlobalSurface& s : final_run.surfaces) {
     const rc::MaterialEvidence& e = s.evidence;
-    report << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id << YAML::Key << "material" << YAML::Value
-           << rc::materialName(s.material) << YAML::Key << "confidence" << YAML::Value << s.confidence
-           << YAML::Key << "start" << YAML::Value << YAML::Flow << YAML::BeginSeq << s.start.x() << s.start.y()
-           << YAML::EndSeq << YAML::Key << "end" << YAML::Value << YAML::Flow << YAML::BeginSeq << s.end.x()
-           << s.end.y() << YAML::EndSeq << YAML::Key << "evidence" << YAML::Value << YAML::BeginMap
-           << YAML::Key << "phong_exponent" << YAML::Value << e.phong_exponent << YAML::Key << "phong_residual"
-           << YAML::Value << e.phong_residual << YAML::Key << "phong_samples" << YAML::Value << e.phong_samples
-           << YAML::Key << "intensity_factor" << YAML::Value << e.intensity_factor << YAML::Key
-           << "intensity_factor_spread" << YAML::Value << e.intensity_factor_spread << YAML::Key
-           << "factor_scans" << YAML::Value << e.factor_scans << YAML::Key << "reflection_fit" << YAML::Value
-           << e.reflection_fit << YAML::Key << "reflection_tested" << YAML::Value << e.reflection_tested
-           << YAML::Key << "observations" << YAML::Value << e.observations << YAML::EndMap << YAML::EndMap;
+    report << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id << YAML::Key << "material"
+           << YAML::Value << rc::materialName(s.material) << YAML::Key << "confidence"
+           << YAML::Value << s.confidence << YAML::Key << "start" << YAML::Value << YAML::Flow
+           << YAML::BeginSeq << s.start.x() << s.start.y() << YAML::EndSeq << YAML::Key << "end"
+           << YAML::Value << YAML::Flow << YAML::BeginSeq << s.end.x() << s.end.y() << YAML::EndSeq
+           << YAML::Key << "evidence" << YAML::Value << YAML::BeginMap << YAML::Key
+           << "phong_exponent" << YAML::Value << e.phong_exponent << YAML::Key << "phong_residual"
+           << YAML::Value << e.phong_residual << YAML::Key << "phong_samples" << YAML::Value
+           << e.phong_samples << YAML::Key << "intensity_factor" << YAML::Value
+           << e.intensity_factor << YAML::Key << "intensity_factor_spread" << YAML::Value
+           << e.intensity_factor_spread << YAML::Key << "factor_scans" << YAML::Value
+           << e.factor_scans << YAML::Key << "reflection_fit" << YAML::Value << e.reflection_fit
+           << YAML::Key << "reflection_tested" << YAML::Value << e.reflection_tested << YAML::Key
+           << "observations" << YAML::Value << e.observations << YAML::EndMap << YAML::EndMap;
   }
   report << YAML::EndSeq << YAML::EndMap;
   if (!args.report.empty()) {
@@ -247,10 +279,13 @@ int main(int argc, char** argv) {
     file << report.c_str() << "\n";
     if (!file) fail("cannot write " + args.report);
   }
-  std::fprintf(stderr, "classify_bag: %zu scans (%zu without pose, %zu rejected), %zu surfaces, %zu runs -> %s\n",
-               total, without_pose, rejected, final_run.surfaces.size(), runs, args.out.c_str());
+  std::fprintf(
+      stderr,
+      "classify_bag: %zu scans (%zu without pose, %zu rejected), %zu surfaces, %zu runs -> %s\n",
+      total, without_pose, rejected, final_run.surfaces.size(), runs, args.out.c_str());
   for (const rc::GlobalSurface& s : final_run.surfaces)
-    std::fprintf(stderr, "  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)\n", s.id, rc::materialName(s.material),
-                 100 * s.confidence, s.start.x(), s.start.y(), s.end.x(), s.end.y());
+    std::fprintf(stderr, "  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)\n", s.id,
+                 rc::materialName(s.material), 100 * s.confidence, s.start.x(), s.start.y(),
+                 s.end.x(), s.end.y());
   return 0;
 }

@@ -33,12 +33,20 @@ struct Statistics {
 // Colours of the layers, as in the rviz config (BGR).
 cv::Scalar labelColour(uint8_t label) {
   switch (label) {
-    case rc::kValid: return {150, 150, 150};
-    case rc::kNoise: return {60, 60, 60};
-    case rc::kReflective: case rc::kMirror: return {255, 0, 0};
-    case rc::kAffected: case rc::kMirrorAffected: return {0, 0, 255};
-    case rc::kTransparent: return {255, 255, 0};
-    case rc::kTransparentAffected: return {0, 200, 0};
+    case rc::kValid:
+      return {150, 150, 150};
+    case rc::kNoise:
+      return {60, 60, 60};
+    case rc::kReflective:
+    case rc::kMirror:
+      return {255, 0, 0};
+    case rc::kAffected:
+    case rc::kMirrorAffected:
+      return {0, 0, 255};
+    case rc::kTransparent:
+      return {255, 255, 0};
+    case rc::kTransparentAffected:
+      return {0, 200, 0};
   }
   return {255, 255, 255};
 }
@@ -109,13 +117,14 @@ class Monitor {
     size_t returns = 0;
     for (size_t l : stats_.labels) returns += l;
     const auto pct = [](double a, double b) { return b > 0 ? 100.0 * a / b : 0.0; };
-    std::printf("[%5.1f/%4.0f s] %5zu scans %5.1f Hz | beams with 1/2/3 echoes %5.1f/%4.1f/%4.2f %% | "
-                "reflective %4.1f %% affected %4.1f %% noise %4.1f %% | precision %.3f recall %.3f\n",
-                elapsed, duration, stats_.scans, elapsed > 0 ? stats_.scans / elapsed : 0.0,
-                pct(stats_.beams_by_echoes[1], beams), pct(stats_.beams_by_echoes[2], beams),
-                pct(stats_.beams_by_echoes[3], beams), pct(stats_.labels[rc::kReflective], returns),
-                pct(stats_.labels[rc::kAffected], returns), pct(stats_.labels[rc::kNoise], returns),
-                precision(), recall());
+    std::printf(
+        "[%5.1f/%4.0f s] %5zu scans %5.1f Hz | beams with 1/2/3 echoes %5.1f/%4.1f/%4.2f %% | "
+        "reflective %4.1f %% affected %4.1f %% noise %4.1f %% | precision %.3f recall %.3f\n",
+        elapsed, duration, stats_.scans, elapsed > 0 ? stats_.scans / elapsed : 0.0,
+        pct(stats_.beams_by_echoes[1], beams), pct(stats_.beams_by_echoes[2], beams),
+        pct(stats_.beams_by_echoes[3], beams), pct(stats_.labels[rc::kReflective], returns),
+        pct(stats_.labels[rc::kAffected], returns), pct(stats_.labels[rc::kNoise], returns),
+        precision(), recall());
     std::fflush(stdout);
   }
 
@@ -148,9 +157,12 @@ class Monitor {
     summary << "scans: " << stats_.scans << "\nscans_matched_to_truth: " << stats_.truth_matched
             << "\nprefilter_precision: " << precision() << "\nprefilter_recall: " << recall()
             << "\nlabels:\n";
-    for (int l = 0; l < rc::kLabelCount; ++l) summary << "  " << rc::labelName(l) << ": " << stats_.labels[l] << "\n";
-    std::printf("wrote %s (%dx%d, %.3f m per pixel: grey valid, blue on reflective surfaces, red behind "
-                "them) and %s/summary.yaml\n", path.c_str(), width, height, resolution_, dir.c_str());
+    for (int l = 0; l < rc::kLabelCount; ++l)
+      summary << "  " << rc::labelName(l) << ": " << stats_.labels[l] << "\n";
+    std::printf(
+        "wrote %s (%dx%d, %.3f m per pixel: grey valid, blue on reflective surfaces, red behind "
+        "them) and %s/summary.yaml\n",
+        path.c_str(), width, height, resolution_, dir.c_str());
     return true;
   }
 
@@ -191,7 +203,8 @@ int main(int argc, char** argv) {
   std::mutex surfaces_mutex;
   reflection_classifier::ReflectiveSurfaceArray::ConstPtr surfaces;
   ros::Subscriber surfaces_sub = nh.subscribe<reflection_classifier::ReflectiveSurfaceArray>(
-      "postfilter/surfaces", 1, [&](const reflection_classifier::ReflectiveSurfaceArray::ConstPtr& msg) {
+      "postfilter/surfaces", 1,
+      [&](const reflection_classifier::ReflectiveSurfaceArray::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(surfaces_mutex);
         surfaces = msg;
       });
@@ -216,23 +229,30 @@ int main(int argc, char** argv) {
       report << "surfaces:\n";
       for (const auto& s : surfaces->surfaces) {
         const char* material = kMaterials[s.material < 4 ? s.material : 0];
-        std::printf("  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)  I2/I1 %.2f  reflection fit %.2f\n", s.id,
-                    material, 100 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y, s.intensity_factor,
-                    s.reflection_fit);
-        report << "  - {id: " << s.id << ", material: " << material << ", confidence: " << s.confidence
-               << ", start: [" << s.start.x << ", " << s.start.y << "], end: [" << s.end.x << ", " << s.end.y
-               << "], intensity_factor: " << s.intensity_factor << ", phong_exponent: " << s.phong_exponent
-               << ", reflection_fit: " << s.reflection_fit << ", observations: " << s.observations << "}\n";
+        std::printf(
+            "  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)  I2/I1 %.2f  reflection fit "
+            "%.2f\n",
+            s.id, material, 100 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y,
+            s.intensity_factor, s.reflection_fit);
+        report << "  - {id: " << s.id << ", material: " << material
+               << ", confidence: " << s.confidence << ", start: [" << s.start.x << ", " << s.start.y
+               << "], end: [" << s.end.x << ", " << s.end.y
+               << "], intensity_factor: " << s.intensity_factor
+               << ", phong_exponent: " << s.phong_exponent
+               << ", reflection_fit: " << s.reflection_fit << ", observations: " << s.observations
+               << "}\n";
       }
       std::printf("wrote %s/surfaces.yaml\n", output.c_str());
     }
   }
   ros::WallDuration(3.0).sleep();  // the mapper rebuilds the refined map from the history
   std_srvs::Trigger save;
-  if (ros::service::call("save_map", save)) std::printf("mapper: %s\n", save.response.message.c_str());
+  if (ros::service::call("save_map", save))
+    std::printf("mapper: %s\n", save.response.message.c_str());
   spinner.stop();
   if (!written) {
-    std::fprintf(stderr, "demo_monitor: no classified scans arrived, nothing written to %s\n", output.c_str());
+    std::fprintf(stderr, "demo_monitor: no classified scans arrived, nothing written to %s\n",
+                 output.c_str());
     return 1;
   }
   return 0;

@@ -20,8 +20,8 @@ namespace rc = reflection_classifier;
 
 namespace {
 
-geometry_msgs::TransformStamped transform(const rc::Pose2D& pose, const ros::Time& stamp, const char* parent,
-                                          const char* child) {
+geometry_msgs::TransformStamped transform(const rc::Pose2D& pose, const ros::Time& stamp,
+                                          const char* parent, const char* child) {
   geometry_msgs::TransformStamped t;
   t.header.stamp = stamp;
   t.header.frame_id = parent;
@@ -91,8 +91,8 @@ int main(int argc, char** argv) {
   const ros::Time static_stamp = start;
   if (with_tf) {
     tf2_msgs::TFMessage statics;
-    statics.transforms.push_back(
-        transform({world.sensor.x, world.sensor.y, world.sensor.yaw}, static_stamp, "base_link", "laser"));
+    statics.transforms.push_back(transform({world.sensor.x, world.sensor.y, world.sensor.yaw},
+                                           static_stamp, "base_link", "laser"));
     bag.write("/tf_static", static_stamp, statics);
   }
   for (int i = 0; i < scans; ++i) {
@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
       const rc::Pose2D odom = odometry.update(simulated.base_pose);
       tf2_msgs::TFMessage tf;
       tf.transforms.push_back(transform(odom, stamp, "odom", "base_link"));
-      tf.transforms.push_back(transform(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
+      tf.transforms.push_back(
+          transform(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
       bag.write("/tf", stamp, tf);
     }
     if ((i + 1) % 200 == 0 || i + 1 == scans)

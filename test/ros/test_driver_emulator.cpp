@@ -50,7 +50,8 @@ class DriverTest : public ::testing::Test {
   void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
     for (const auto& status : msg->status) {
       for (const auto& kv : status.values) {
-        if (kv.key == "Scans dropped") dropped_reported_ = std::max(dropped_reported_.load(), std::stoi(kv.value));
+        if (kv.key == "Scans dropped")
+          dropped_reported_ = std::max(dropped_reported_.load(), std::stoi(kv.value));
       }
     }
   }

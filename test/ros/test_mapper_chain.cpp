@@ -2,11 +2,11 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 
-#include "rostest_main.h"
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
+#include "rostest_main.h"
 
 #include <cmath>
 #include <fstream>
@@ -21,7 +21,8 @@ namespace {
 
 rc::Pose2D fromMsg(const geometry_msgs::Pose& p) {
   const auto& q = p.orientation;
-  return {p.position.x, p.position.y, std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
+  return {p.position.x, p.position.y,
+          std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))};
 }
 
 TEST(MapperChain, PoseFollowsTheTruth) {
@@ -40,8 +41,8 @@ TEST(MapperChain, PoseFollowsTheTruth) {
         std::lock_guard<std::mutex> lock(mutex);
         estimates.emplace_back(msg->header.stamp, fromMsg(msg->pose));
       });
-  ros::Subscriber map_sub =
-      nh.subscribe<nav_msgs::OccupancyGrid>("map", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr&) { ++maps; });
+  ros::Subscriber map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
+      "map", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr&) { ++maps; });
   ros::WallDuration(12.0).sleep();
 
   std::lock_guard<std::mutex> lock(mutex);
@@ -49,7 +50,8 @@ TEST(MapperChain, PoseFollowsTheTruth) {
   // The truth of the sensor (mount 0.1 m ahead of base_link) at each estimate's stamp.
   const auto truthAt = [&](const ros::Time& stamp, rc::Pose2D& out) {
     const auto it = truth.lower_bound(static_cast<int64_t>(stamp.toNSec() / 1000000));
-    if (it == truth.end() || it->first - static_cast<int64_t>(stamp.toNSec() / 1000000) > 20) return false;
+    if (it == truth.end() || it->first - static_cast<int64_t>(stamp.toNSec() / 1000000) > 20)
+      return false;
     out = it->second.compose({0.1, 0.0, 0.0});
     return true;
   };
@@ -65,7 +67,8 @@ TEST(MapperChain, PoseFollowsTheTruth) {
     rc::Pose2D t;
     if (!truthAt(estimates[i].first, t)) continue;
     const rc::Pose2D expected = first_estimate.compose(first_truth.inverse().compose(t));
-    sq += std::pow(expected.x - estimates[i].second.x, 2) + std::pow(expected.y - estimates[i].second.y, 2);
+    sq += std::pow(expected.x - estimates[i].second.x, 2) +
+          std::pow(expected.y - estimates[i].second.y, 2);
     ++n;
   }
   ASSERT_GT(n, 200u);

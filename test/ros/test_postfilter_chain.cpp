@@ -2,10 +2,10 @@
 // relabelled, the trigger service starts another run, every output is published.
 #include <gtest/gtest.h>
 
-#include "rostest_main.h"
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
+#include "rostest_main.h"
 
 #include <atomic>
 #include <mutex>
@@ -60,9 +60,10 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
     ASSERT_TRUE(surfaces_);
     bool found = false;
     for (const auto& s : surfaces_->surfaces) {
-      std::printf("surface %u (%.2f, %.2f)-(%.2f, %.2f) material %u confidence %.2f f %.2f fit %.2f\n", s.id,
-                  s.start.x, s.start.y, s.end.x, s.end.y, s.material, s.confidence, s.intensity_factor,
-                  s.reflection_fit);
+      std::printf(
+          "surface %u (%.2f, %.2f)-(%.2f, %.2f) material %u confidence %.2f f %.2f fit %.2f\n",
+          s.id, s.start.x, s.start.y, s.end.x, s.end.y, s.material, s.confidence,
+          s.intensity_factor, s.reflection_fit);
       const double mid_x = 0.5 * (s.start.x + s.end.x);
       if (std::abs(s.start.y) < 0.05 && std::abs(s.end.y) < 0.05 && mid_x > 5.0 && mid_x < 6.2 &&
           s.material == rc::ReflectiveSurface::MIRROR && s.confidence > 0.5)
@@ -82,13 +83,16 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
   } while (!call.response.success && ros::WallTime::now() < give_up);
   EXPECT_TRUE(call.response.success) << call.response.message;
   const ros::WallTime again = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::WallTime::now() < again && surface_messages_ == before) ros::WallDuration(0.1).sleep();
+  while (ros::WallTime::now() < again && surface_messages_ == before)
+    ros::WallDuration(0.1).sleep();
   EXPECT_GT(surface_messages_.load(), before);
   EXPECT_GT(classified_.load(), 100);
   EXPECT_GT(layer_points_.load(), 50);
   EXPECT_GT(history_scans_.load(), 20);
-  std::printf("classified %d scans, %ld MIRROR_AFFECTED returns, history %d scans, %d phantom layer points\n",
-              classified_.load(), mirror_affected_.load(), history_scans_.load(), layer_points_.load());
+  std::printf(
+      "classified %d scans, %ld MIRROR_AFFECTED returns, history %d scans, %d phantom layer "
+      "points\n",
+      classified_.load(), mirror_affected_.load(), history_scans_.load(), layer_points_.load());
 }
 
 }  // namespace

@@ -2,10 +2,10 @@
 // from a hand-made postfilter/surfaces message.
 #include <gtest/gtest.h>
 
-#include "rostest_main.h"
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
+#include "rostest_main.h"
 
 #include <atomic>
 #include <map>
@@ -25,7 +25,8 @@ class ChainTest : public ::testing::Test {
     truth_sub_ = nh_.subscribe("ground_truth/classified", 200, &ChainTest::onTruth, this);
     classified_sub_ = nh_.subscribe("prefilter/classified", 200, &ChainTest::onClassified, this);
     scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
-        "prefilter/scan", 10, [this](const sensor_msgs::LaserScan::ConstPtr&) { ++mapping_scans_; });
+        "prefilter/scan", 10,
+        [this](const sensor_msgs::LaserScan::ConstPtr&) { ++mapping_scans_; });
     cloud_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>(
         "prefilter/cloud", 10, [this](const sensor_msgs::PointCloud2::ConstPtr&) { ++clouds_; });
   }
@@ -49,9 +50,7 @@ class ChainTest : public ::testing::Test {
     return nullptr;
   }
 
-  void collect(double seconds) {
-    ros::WallDuration(seconds).sleep();
-  }
+  void collect(double seconds) { ros::WallDuration(seconds).sleep(); }
 
   ros::NodeHandle nh_;
   ros::Subscriber truth_sub_, classified_sub_, scan_sub_, cloud_sub_;
@@ -89,7 +88,8 @@ TEST_F(ChainTest, LabelsMatchTheTruth) {
   const double precision = static_cast<double>(tp) / std::max<size_t>(1, tp + fp);
   const double recall = static_cast<double>(tp) / std::max<size_t>(1, tp + fn);
   std::printf("matched %zu of %zu scans; precision %.4f recall %.4f; %d mapping scans, %d clouds\n",
-              matched, classified_.size(), precision, recall, mapping_scans_.load(), clouds_.load());
+              matched, classified_.size(), precision, recall, mapping_scans_.load(),
+              clouds_.load());
   EXPECT_GT(matched, classified_.size() * 9 / 10);
   EXPECT_GE(precision, 0.95);
   // Recall here counts every surface of a scan in which one surface was seen with 40 points;

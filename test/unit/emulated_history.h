@@ -47,7 +47,8 @@ inline EmulatedHistory recordHistory(const scip::World& world, uint64_t count, u
   return out;
 }
 
-inline EmulatedHistory recordHistory(const std::string& world_file, uint64_t count, uint64_t step = 2) {
+inline EmulatedHistory recordHistory(const std::string& world_file, uint64_t count,
+                                     uint64_t step = 2) {
   return recordHistory(scip::loadWorld(std::string(WORLDS_DIR) + "/" + world_file), count, step);
 }
 

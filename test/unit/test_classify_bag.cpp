@@ -37,8 +37,8 @@ const std::string kTmp = ::testing::TempDir();
 
 std::string emulate(const std::string& world, int scans, const std::string& extra = "") {
   const std::string bag = kTmp + "/" + world + extra.substr(extra.empty() ? 0 : 2) + ".bag";
-  const Result r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/" + world + ".yaml " + bag + " --scans " +
-                       std::to_string(scans) + " " + extra);
+  const Result r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/" + world + ".yaml " + bag +
+                       " --scans " + std::to_string(scans) + " " + extra);
   EXPECT_EQ(r.status, 0) << r.output;
   return bag;
 }
@@ -47,7 +47,8 @@ std::string emulate(const std::string& world, int scans, const std::string& extr
 
 TEST(ClassifyBag, MirrorWorldEndToEnd) {
   const std::string in = emulate("drive_by_mirror", 1100);
-  const std::string out = kTmp + "/drive_by_mirror_out.bag", report = kTmp + "/drive_by_mirror.yaml";
+  const std::string out = kTmp + "/drive_by_mirror_out.bag",
+                    report = kTmp + "/drive_by_mirror.yaml";
   const Result r = run(kTools + "/classify_bag " + in + " " + out + " --report " + report);
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("100%"), std::string::npos) << "no progress shown: " << r.output;
@@ -78,7 +79,8 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
   EXPECT_EQ(pre, truth.size());
   EXPECT_EQ(post, truth.size());
   ASSERT_GT(phantoms, 1000u);
-  std::printf("classify_bag: %zu scans, phantoms left VALID %.4f\n", post, double(phantoms_valid) / phantoms);
+  std::printf("classify_bag: %zu scans, phantoms left VALID %.4f\n", post,
+              double(phantoms_valid) / phantoms);
   EXPECT_LE(double(phantoms_valid) / phantoms, 0.005);
 
   size_t mirrors = 0;

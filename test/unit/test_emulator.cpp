@@ -38,7 +38,8 @@ TEST(Emulator, RepliesLikeAUtm30lxEw) {
   EXPECT_EQ(emulator.reply("BM").substr(0, 6), "BM\n02R");  // already on
   EXPECT_EQ(emulator.reply("GD0000109001").substr(0, 15), "GD0000109001\n04");
   EXPECT_EQ(emulator.reply("GD0500010001").substr(0, 15), "GD0500010001\n05");
-  EXPECT_EQ(emulator.reply("MD00001080"), "MD00001080\n0C" + std::string(1, rc::checksum("0C")) + "\n\n");
+  EXPECT_EQ(emulator.reply("MD00001080"),
+            "MD00001080\n0C" + std::string(1, rc::checksum("0C")) + "\n\n");
   EXPECT_EQ(emulator.reply("TM1").substr(0, 6), "TM1\n04");
   EXPECT_EQ(emulator.reply("TM0"), "TM0\n00P\n\n");
   EXPECT_EQ(emulator.reply("TM0").substr(0, 6), "TM0\n02");
@@ -86,10 +87,10 @@ TEST(Emulator, StreamsMultiEchoScansAtFortyHertz) {
     ASSERT_TRUE(client.readScan(record, received, fatal, error)) << error;
     ASSERT_EQ(record.steps(), 1081u);
     stamps.push_back(record.timestamp_ms);
-    for (size_t s = 0; s < record.steps(); ++s) multi += record.offsets[s + 1] - record.offsets[s] > 1;
+    for (size_t s = 0; s < record.steps(); ++s)
+      multi += record.offsets[s + 1] - record.offsets[s] > 1;
   }
-  const double seconds =
-      std::chrono::duration<double>(rc::UrgClient::Clock::now() - begin).count();
+  const double seconds = std::chrono::duration<double>(rc::UrgClient::Clock::now() - begin).count();
   for (size_t i = 1; i < stamps.size(); ++i) EXPECT_EQ(stamps[i] - stamps[i - 1], 25u) << i;
   EXPECT_NEAR(39 / seconds, 40.0, 4.0);
   EXPECT_GT(multi, 40u);  // glass and mirror give second echoes
@@ -180,10 +181,12 @@ TEST(SensorClock, TimeAdjustModeMeasuresTheOffset) {
   ASSERT_TRUE(client.measureClockOffset(10, offset_ms, round_trip_ms, error)) << error;
   // The client's epoch is the moment it entered TM mode: the sensor clock then read the
   // emulator's offset plus its running time.
-  const double running_ms = emulator.simTime() * 1000.0 -
-                            std::chrono::duration<double, std::milli>(rc::UrgClient::Clock::now() - before).count();
+  const double running_ms =
+      emulator.simTime() * 1000.0 -
+      std::chrono::duration<double, std::milli>(rc::UrgClient::Clock::now() - before).count();
   const double expected = std::fmod(options.clock_offset_ms + running_ms, 16777216.0);
-  std::printf("TM offset %.1f ms, expected about %.1f ms, best round trip %.3f ms\n", offset_ms, expected, round_trip_ms);
+  std::printf("TM offset %.1f ms, expected about %.1f ms, best round trip %.3f ms\n", offset_ms,
+              expected, round_trip_ms);
   EXPECT_LT(round_trip_ms, 20.0);
   EXPECT_NEAR(std::remainder(offset_ms - expected, 16777216.0), 0.0, 5.0);
 }

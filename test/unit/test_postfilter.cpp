@@ -39,7 +39,8 @@ const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surface
     if (std::abs(s.direction().x() * d.y() - s.direction().y() * d.x()) > 0.05) continue;
     if (std::abs(n.dot(0.5 * (s.start + s.end) - segment.from)) > 0.05) continue;
     const double a = d.dot(s.start - segment.from), b = d.dot(s.end - segment.from);
-    const double overlap = std::min(std::max(a, b), (segment.to - segment.from).norm()) - std::max(std::min(a, b), 0.0);
+    const double overlap = std::min(std::max(a, b), (segment.to - segment.from).norm()) -
+                           std::max(std::min(a, b), 0.0);
     if (overlap > best_overlap) best_overlap = overlap, best = &s;
   }
   return best;
@@ -54,7 +55,8 @@ struct Shares {
 };
 
 Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
-  size_t phantoms = 0, phantoms_valid = 0, behind = 0, behind_kept = 0, valid = 0, valid_removed = 0;
+  size_t phantoms = 0, phantoms_valid = 0, behind = 0, behind_kept = 0, valid = 0,
+         valid_removed = 0;
   for (size_t i = 0; i < h.scans.size(); ++i) {
     for (size_t k = 0; k < h.truth[i].size(); ++k) {
       if (!h.scans[i]->measured(k)) continue;
@@ -65,7 +67,8 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
     }
   }
   const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / b : 0.0; };
-  return {share(phantoms_valid, phantoms), behind ? share(behind_kept, behind) : 1.0, share(valid_removed, valid)};
+  return {share(phantoms_valid, phantoms), behind ? share(behind_kept, behind) : 1.0,
+          share(valid_removed, valid)};
 }
 
 void expectWorldClassified(const EmulatedHistory& h, const char* name) {
@@ -74,19 +77,21 @@ void expectWorldClassified(const EmulatedHistory& h, const char* name) {
     const rc::Material expected = expectedMaterial(segment);
     if (expected == rc::Material::kUnknown) continue;
     const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
-    ASSERT_NE(found, nullptr) << name << ": no surface on the " << segment.material_name << " from ("
-                              << segment.from.transpose() << ") to (" << segment.to.transpose() << ")";
+    ASSERT_NE(found, nullptr) << name << ": no surface on the " << segment.material_name
+                              << " from (" << segment.from.transpose() << ") to ("
+                              << segment.to.transpose() << ")";
     EXPECT_EQ(found->material, expected)
-        << name << ": " << segment.material_name << " at (" << segment.from.transpose() << ") classified "
-        << rc::materialName(found->material) << " (f " << found->evidence.intensity_factor << ", fit "
-        << found->evidence.reflection_fit << ")";
+        << name << ": " << segment.material_name << " at (" << segment.from.transpose()
+        << ") classified " << rc::materialName(found->material) << " (f "
+        << found->evidence.intensity_factor << ", fit " << found->evidence.reflection_fit << ")";
     EXPECT_GT(found->confidence, 0.5) << name << " " << segment.material_name;
   }
   const Shares shares = evaluate(h, run);
-  std::printf("%s: %zu scans, %zu surfaces, run %.3f s; phantoms left VALID %.4f, behind glass kept %.4f, "
-              "VALID removed %.4f\n",
-              name, h.scans.size(), run.surfaces.size(), run.seconds, shares.phantoms_valid,
-              shares.behind_glass_kept, shares.valid_removed);
+  std::printf(
+      "%s: %zu scans, %zu surfaces, run %.3f s; phantoms left VALID %.4f, behind glass kept %.4f, "
+      "VALID removed %.4f\n",
+      name, h.scans.size(), run.surfaces.size(), run.seconds, shares.phantoms_valid,
+      shares.behind_glass_kept, shares.valid_removed);
   EXPECT_LE(shares.phantoms_valid, 0.005) << name;
   EXPECT_GE(shares.behind_glass_kept, 0.95) << name;
   EXPECT_LE(shares.valid_removed, 0.01) << name;
@@ -94,16 +99,24 @@ void expectWorldClassified(const EmulatedHistory& h, const char* name) {
 
 }  // namespace
 
-TEST(PostFilter, Experiment1) { expectWorldClassified(recordHistory("experiment1.yaml", 2000), "experiment1"); }
-TEST(PostFilter, DriveByGlass) { expectWorldClassified(recordHistory("drive_by.yaml", 1400), "drive_by"); }
+TEST(PostFilter, Experiment1) {
+  expectWorldClassified(recordHistory("experiment1.yaml", 2000), "experiment1");
+}
+TEST(PostFilter, DriveByGlass) {
+  expectWorldClassified(recordHistory("drive_by.yaml", 1400), "drive_by");
+}
 TEST(PostFilter, DriveByGlassNearBackground) {
   expectWorldClassified(recordHistory("drive_by_glass_05.yaml", 1400), "drive_by_glass_05");
 }
-TEST(PostFilter, DriveByMirror) { expectWorldClassified(recordHistory("drive_by_mirror.yaml", 1400), "drive_by_mirror"); }
+TEST(PostFilter, DriveByMirror) {
+  expectWorldClassified(recordHistory("drive_by_mirror.yaml", 1400), "drive_by_mirror");
+}
 TEST(PostFilter, DriveByAluminiumPanel) {
   expectWorldClassified(recordHistory("drive_by_aluminium.yaml", 1400), "drive_by_aluminium");
 }
-TEST(PostFilter, DriveByPlastic) { expectWorldClassified(recordHistory("drive_by_plastic.yaml", 1400), "drive_by_plastic"); }
+TEST(PostFilter, DriveByPlastic) {
+  expectWorldClassified(recordHistory("drive_by_plastic.yaml", 1400), "drive_by_plastic");
+}
 TEST(PostFilter, Museum) { expectWorldClassified(recordHistory("museum.yaml", 8000), "museum"); }
 
 TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
@@ -128,7 +141,8 @@ TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
 TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   const EmulatedHistory h = recordHistory("experiment1.yaml", 2000);
   const rc::PostFilterOptions options;
-  const std::vector<std::shared_ptr<const rc::StoredScan>> first_half(h.scans.begin(), h.scans.begin() + h.scans.size() / 2);
+  const std::vector<std::shared_ptr<const rc::StoredScan>> first_half(
+      h.scans.begin(), h.scans.begin() + h.scans.size() / 2);
   const rc::ClassificationRun first = rc::classify(first_half, {}, options);
   const rc::ClassificationRun second = rc::classify(h.scans, first.surfaces, options);
   ASSERT_GE(first.surfaces.size(), 1u);
@@ -160,14 +174,16 @@ TEST(ScanHistory, StaysWithinItsMemoryBudget) {
   options.memory_budget = 2u << 20;
   options.keyframe_distance = 0.0;
   options.keyframe_angle = 0.0;
-  const EmulatedHistory h = recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
+  const EmulatedHistory h = recordHistory(
+      rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
   rc::ScanHistory history(options);
   for (const auto& scan : h.scans) {
     history.add(std::make_shared<rc::StoredScan>(*scan));
     EXPECT_LE(history.bytes(), options.memory_budget);
   }
-  std::printf("history: %zu scans in %zu bytes (%.0f bytes per scan), %lu evicted\n", history.size(),
-              history.bytes(), static_cast<double>(history.bytes()) / history.size(),
+  std::printf("history: %zu scans in %zu bytes (%.0f bytes per scan), %lu evicted\n",
+              history.size(), history.bytes(),
+              static_cast<double>(history.bytes()) / history.size(),
               static_cast<unsigned long>(history.evicted()));
   EXPECT_GT(history.evicted(), 0u);
   EXPECT_LT(history.bytes() / history.size(), 12000u);
@@ -222,14 +238,16 @@ TEST(RefinedMap, PhantomCellsBehindTheMirrorOnlyInTheRawMap) {
     size_t count = 0;
     for (int y = 0; y < map.height; ++y) {
       for (int x = 0; x < map.width; ++x) {
-        const double wx = map.origin_x + (x + 0.5) * map.resolution, wy = map.origin_y + (y + 0.5) * map.resolution;
+        const double wx = map.origin_x + (x + 0.5) * map.resolution,
+                     wy = map.origin_y + (y + 0.5) * map.resolution;
         if (wy < -0.2 && wx > 4.0 && wx < 7.2 && map.cells[y * map.width + x] == 100) ++count;
       }
     }
     return count;
   };
   const size_t raw_phantoms = phantomCells(raw), refined_phantoms = phantomCells(refined);
-  std::printf("occupied cells behind the mirror: raw first echoes %zu, refined %zu\n", raw_phantoms, refined_phantoms);
+  std::printf("occupied cells behind the mirror: raw first echoes %zu, refined %zu\n", raw_phantoms,
+              refined_phantoms);
   EXPECT_GT(raw_phantoms, 50u);
   EXPECT_EQ(refined_phantoms, 0u);
 }

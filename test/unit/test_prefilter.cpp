@@ -31,7 +31,8 @@ TruthScan simulate(const scip::ScannerModel& model, const rc::Pose2D& sensor, ui
 
 scip::ScannerModel worldModel(const std::string& segments) {
   return scip::ScannerModel(
-      scip::parseWorld("segments:\n" + segments + "trajectory: {waypoints: [[0, 0]]}\n", "t.yaml"), 2);
+      scip::parseWorld("segments:\n" + segments + "trajectory: {waypoints: [[0, 0]]}\n", "t.yaml"),
+      2);
 }
 
 scip::ScannerModel fileModel(const std::string& name) {
@@ -74,13 +75,13 @@ const char* kRoom =
 
 TEST(PreFilter, MirrorAtAnAngle) {
   // A mirror 2.5 m ahead, turned 30 degrees, a box between sensor and mirror.
-  const scip::ScannerModel model = worldModel(
-      std::string(kRoom) +
-      "  - {from: [2.8, -1.2], to: [2.2, 1.2], material: mirror}\n"
-      "  - {from: [1.2, -0.1], to: [1.4, -0.1], material: paper}\n"
-      "  - {from: [1.4, -0.1], to: [1.4, 0.1], material: paper}\n"
-      "  - {from: [1.4, 0.1], to: [1.2, 0.1], material: paper}\n"
-      "  - {from: [1.2, 0.1], to: [1.2, -0.1], material: paper}\n");
+  const scip::ScannerModel model =
+      worldModel(std::string(kRoom) +
+                 "  - {from: [2.8, -1.2], to: [2.2, 1.2], material: mirror}\n"
+                 "  - {from: [1.2, -0.1], to: [1.4, -0.1], material: paper}\n"
+                 "  - {from: [1.4, -0.1], to: [1.4, 0.1], material: paper}\n"
+                 "  - {from: [1.4, 0.1], to: [1.2, 0.1], material: paper}\n"
+                 "  - {from: [1.2, 0.1], to: [1.2, -0.1], material: paper}\n");
   const TruthScan s = simulate(model, {0.0, 0.0, 0.0}, 1);
   rc::PreFilter filter;
   rc::PreFilterResult result;
@@ -136,10 +137,10 @@ TEST(PreFilter, GlassWithBackgroundIsAffected) {
 }
 
 TEST(PreFilter, NothingReflectiveStaysValid) {
-  const scip::ScannerModel model = worldModel(
-      std::string(kRoom) +
-      "  - {from: [2, -0.5], to: [2.5, -0.5], material: paper}\n"
-      "  - {from: [2.5, -0.5], to: [2.5, 0.5], material: paper}\n");
+  const scip::ScannerModel model =
+      worldModel(std::string(kRoom) +
+                 "  - {from: [2, -0.5], to: [2.5, -0.5], material: paper}\n"
+                 "  - {from: [2.5, -0.5], to: [2.5, 0.5], material: paper}\n");
   for (uint64_t seed = 0; seed < 5; ++seed) {
     const TruthScan s = simulate(model, {0.5, 0.3, 0.2}, seed);
     rc::PreFilter filter;
@@ -271,7 +272,8 @@ TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
     }
     const double precision = static_cast<double>(tp) / std::max<size_t>(1, tp + fp);
     const double recall = static_cast<double>(recall_tp) / std::max<size_t>(1, recall_tp + fn);
-    std::printf("%s: precision %.4f recall %.4f (%zu true positives)\n", world, precision, recall, tp);
+    std::printf("%s: precision %.4f recall %.4f (%zu true positives)\n", world, precision, recall,
+                tp);
     EXPECT_GE(precision, 0.95) << world;
     EXPECT_GE(recall, 0.90) << world;
   }

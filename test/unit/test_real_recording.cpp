@@ -16,7 +16,9 @@ namespace rc = reflection_classifier;
 
 namespace {
 
-std::string bagPath() { return std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag"; }
+std::string bagPath() {
+  return std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag";
+}
 
 }  // namespace
 
@@ -52,11 +54,13 @@ TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
     surfaces += result.surfaces.size();
   }
   const double recorded_rate = (scans - 1) / (last - first).toSec();
-  std::printf("real recording: %zu scans at %.1f Hz recorded; beams with 1/2/3 echoes %zu/%zu/%zu; "
-              "PreFilter %.1f us per scan (%.0f Hz possible); %zu surfaces in all\n",
-              scans, recorded_rate, echo_histogram[1], echo_histogram[2], echo_histogram[3],
-              1e6 * seconds / scans, scans / seconds, surfaces);
-  for (int l = 0; l < rc::kLabelCount; ++l) std::printf("  %s: %zu\n", rc::labelName(l), label_counts[l]);
+  std::printf(
+      "real recording: %zu scans at %.1f Hz recorded; beams with 1/2/3 echoes %zu/%zu/%zu; "
+      "PreFilter %.1f us per scan (%.0f Hz possible); %zu surfaces in all\n",
+      scans, recorded_rate, echo_histogram[1], echo_histogram[2], echo_histogram[3],
+      1e6 * seconds / scans, scans / seconds, surfaces);
+  for (int l = 0; l < rc::kLabelCount; ++l)
+    std::printf("  %s: %zu\n", rc::labelName(l), label_counts[l]);
   EXPECT_EQ(scans, 222u);
   EXPECT_EQ(rejected, 0u);
   EXPECT_EQ(echo_histogram[1], 222556u);
@@ -75,14 +79,16 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
   size_t scans = 0, registered = 0;
   double largest_step = 0.0, seconds = 0.0;
   rc::Pose2D previous;
-  for (const rosbag::MessageInstance& m : rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
+  for (const rosbag::MessageInstance& m :
+       rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
     const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
     std::string error;
     ASSERT_TRUE(rc::fromMultiEchoScan(*msg, scan, error)) << error;
     filter.process(scan, result);
     rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
     rc::mappingRanges(scan, result.labels, ranges.ranges);
-    for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+    for (size_t i = 0; i < scan.beams(); ++i)
+      ranges.angles.push_back(static_cast<float>(scan.angle(i)));
     for (float& r : ranges.ranges) {
       if (r >= 59.9f) r = std::numeric_limits<float>::infinity();  // 60.0 marks saturation here
     }
@@ -90,7 +96,9 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
     const rc::MapperUpdate update = mapper.addScan(ranges);
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     registered += update.registered;
-    if (scans > 0) largest_step = std::max(largest_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
+    if (scans > 0)
+      largest_step = std::max(largest_step,
+                              std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
     previous = update.pose;
     ++scans;
   }
@@ -98,10 +106,11 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
   const std::string prefix = ::testing::TempDir() + "/deutsches_museum_map";
   std::string error;
   ASSERT_TRUE(rc::saveMapFiles(map, prefix, error)) << error;
-  std::printf("real recording mapper: %zu scans, %zu registered, largest step %.4f m, %.2f ms per scan, "
-              "%zu partitions (%.0f KiB), map %s.png (%dx%d)\n",
-              scans, registered, largest_step, 1e3 * seconds / scans, mapper.grid().partitions(),
-              mapper.grid().bytes() / 1024.0, prefix.c_str(), map.width, map.height);
+  std::printf(
+      "real recording mapper: %zu scans, %zu registered, largest step %.4f m, %.2f ms per scan, "
+      "%zu partitions (%.0f KiB), map %s.png (%dx%d)\n",
+      scans, registered, largest_step, 1e3 * seconds / scans, mapper.grid().partitions(),
+      mapper.grid().bytes() / 1024.0, prefix.c_str(), map.width, map.height);
   EXPECT_EQ(scans, 222u);
   EXPECT_GE(registered, 215u);
   EXPECT_LT(largest_step, 0.10);

@@ -76,8 +76,8 @@ TEST(ScannerModel, PhongExponentOfPaperNearFive) {
 
 TEST(ScannerModel, PhongExponentOfAluminiumInTheThousands) {
   // Metal answers on its own only inside its specular lobe; elsewhere the beam is reflected.
-  const double n =
-      fitPhongExponent(wallWorld("aluminium"), reflection_classifier::kMirror, 20, 2.0 * M_PI / 180);
+  const double n = fitPhongExponent(wallWorld("aluminium"), reflection_classifier::kMirror, 20,
+                                    2.0 * M_PI / 180);
   EXPECT_GT(n, 1000.0);
   EXPECT_LT(n, 10000.0);
 }

@@ -28,7 +28,10 @@ TEST(ScipCodec, RoundTripOverTheWholeRange) {
     ASSERT_EQ(back, v) << v;
   }
   uint32_t ignored;
-  EXPECT_FALSE(rc::decode("\x2f" "00", 3, ignored));
+  EXPECT_FALSE(
+      rc::decode("\x2f"
+                 "00",
+                 3, ignored));
   EXPECT_FALSE(rc::decode("0p0", 3, ignored));
   EXPECT_EQ(rc::encode(1u << 20, 3), "ooo");  // clamped to the largest code
 }
@@ -95,7 +98,10 @@ TEST(ScipProtocol, MultiEchoReplyRoundTripByteExact) {
   record.intensity = {1234, 0, 1, 2};
   const std::string reply = rc::formatDataReply(request, 0, "99", record);
   // Echo, status, time stamp, then step 0 "1Dh0CB", step 1 "0CB000&1Dh001", step 2 "001002".
-  const std::string data = "1Dh0CB" "0CB000&1Dh001" "001002";
+  const std::string data =
+      "1Dh0CB"
+      "0CB000&1Dh001"
+      "001002";
   const std::string expected = "NE0000000201000\n99b\n" + rc::withChecksum(rc::encode(1234, 4)) +
                                "\n" + data + rc::checksum(data) + "\n\n";
   EXPECT_EQ(reply, expected);
@@ -140,7 +146,8 @@ class ScipRejection : public ::testing::Test {
 
 TEST_F(ScipRejection, WrongDataChecksum) {
   std::string bad = reply;
-  const size_t line_end = bad.find('\n', bad.find('\n', bad.find('\n', bad.find('\n') + 1) + 1) + 1);
+  const size_t line_end =
+      bad.find('\n', bad.find('\n', bad.find('\n', bad.find('\n') + 1) + 1) + 1);
   bad[line_end - 1] ^= 1;
   EXPECT_NE(parseError(bad).find("checksum"), std::string::npos);
 }

@@ -42,8 +42,9 @@ rc::RangeScan firstEchoes(const scip::ScannerModel& model, const rc::Pose2D& pos
 rc::TsdGrid roomGrid(const scip::ScannerModel& model) {
   rc::TsdGrid grid;
   int seed = 0;
-  for (const rc::Pose2D pose : {rc::Pose2D{1, 1, 0}, rc::Pose2D{5, 1, 1.6}, rc::Pose2D{5, 3, 3.1}, rc::Pose2D{1, 3, -1.6},
-                                rc::Pose2D{3, 0.7, 0.5}, rc::Pose2D{3, 3.3, -2.5}})
+  for (const rc::Pose2D pose :
+       {rc::Pose2D{1, 1, 0}, rc::Pose2D{5, 1, 1.6}, rc::Pose2D{5, 3, 3.1}, rc::Pose2D{1, 3, -1.6},
+        rc::Pose2D{3, 0.7, 0.5}, rc::Pose2D{3, 3.3, -2.5}})
     grid.integrate(firstEchoes(model, pose, seed++), pose);
   return grid;
 }
@@ -114,8 +115,8 @@ TEST(TsdGrid, RegistrationRecoversTenCentimetresAndFiveDegrees) {
   const rc::Pose2D start{truth.x + 0.1, truth.y - 0.05, truth.yaw + 5.0 * M_PI / 180.0};
   const rc::RegistrationResult r = rc::registerScan(grid, scan, start);
   std::printf("registration: error %.4f m, %.3f deg, rms %.4f, inliers %.2f, %d iterations\n",
-              std::hypot(r.pose.x - truth.x, r.pose.y - truth.y), (r.pose.yaw - truth.yaw) * 180 / M_PI, r.rms,
-              r.inlier_share, r.iterations);
+              std::hypot(r.pose.x - truth.x, r.pose.y - truth.y),
+              (r.pose.yaw - truth.yaw) * 180 / M_PI, r.rms, r.inlier_share, r.iterations);
   EXPECT_TRUE(r.accepted);
   EXPECT_LT(std::hypot(r.pose.x - truth.x, r.pose.y - truth.y), 0.01);
   EXPECT_LT(std::abs(r.pose.yaw - truth.yaw), 0.5 * M_PI / 180.0);
@@ -167,22 +168,28 @@ TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
     prefilter.process(scan, labels);
     rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
     rc::mappingRanges(scan, labels.labels, ranges.ranges);
-    for (size_t i = 0; i < scan.beams(); ++i) ranges.angles.push_back(static_cast<float>(scan.angle(i)));
+    for (size_t i = 0; i < scan.beams(); ++i)
+      ranges.angles.push_back(static_cast<float>(scan.angle(i)));
     if (index == 0) {
       first = s.sensor_pose;
       mapper.reset(first);  // the map frame starts at the first truth pose, for comparison
     }
     const rc::MapperUpdate update = mapper.addScan(ranges);
     registered += update.registered;
-    const double error = std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
+    const double error =
+        std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
     sq += error * error;
     ++n;
-    if (index > 0) max_step = std::max(max_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
+    if (index > 0)
+      max_step =
+          std::max(max_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
     previous = update.pose;
   }
   const double rms = std::sqrt(sq / n);
-  std::printf("mapper: %d scans, %d registered, trajectory RMS error %.4f m, largest step %.4f m, %zu partitions\n",
-              n, registered, rms, max_step, mapper.grid().partitions());
+  std::printf(
+      "mapper: %d scans, %d registered, trajectory RMS error %.4f m, largest step %.4f m, %zu "
+      "partitions\n",
+      n, registered, rms, max_step, mapper.grid().partitions());
   EXPECT_LE(rms, 0.03);
   EXPECT_LT(max_step, 0.1);
 }

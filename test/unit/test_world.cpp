@@ -54,12 +54,14 @@ TEST(World, MinimalWorldAndMaterialOverride) {
 TEST(World, ErrorsNameFileAndLine) {
   EXPECT_EQ(errorOf("name: x\nsegmets: []\n").rfind("test.yaml:2: unknown key 'segmets'", 0), 0u)
       << errorOf("name: x\nsegmets: []\n");
-  const std::string unknown_material =
-      errorOf("segments:\n  - {from: [0, 0], to: [4, 0], material: wood}\ntrajectory: {waypoints: [[1, 1]]}\n");
+  const std::string unknown_material = errorOf(
+      "segments:\n  - {from: [0, 0], to: [4, 0], material: wood}\ntrajectory: {waypoints: [[1, "
+      "1]]}\n");
   EXPECT_NE(unknown_material.find("test.yaml:2: unknown material 'wood'"), std::string::npos)
       << unknown_material;
-  const std::string bad_number =
-      errorOf("segments:\n  - {from: [0, x], to: [4, 0], material: wall}\ntrajectory: {waypoints: [[1, 1]]}\n");
+  const std::string bad_number = errorOf(
+      "segments:\n  - {from: [0, x], to: [4, 0], material: wall}\ntrajectory: {waypoints: [[1, "
+      "1]]}\n");
   EXPECT_NE(bad_number.find("test.yaml:2: from y must be a finite number"), std::string::npos)
       << bad_number;
   const std::string bad_speed = errorOf(std::string(kMinimal) + "seed: -3\n");
@@ -69,7 +71,8 @@ TEST(World, ErrorsNameFileAndLine) {
                     "trajectory: {waypoints: [[1, 1]]}\n")
                 .find("zero length"),
             std::string::npos);
-  EXPECT_NE(errorOf("segments:\n  - {from: [0, 0], to: [1, 1], material: wall}\n").find("trajectory"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf("segments:\n  - {from: [0, 0], to: [1, 1], material: wall}\n").find("trajectory"),
+      std::string::npos);
   EXPECT_THROW(rc::loadWorld("/nonexistent/world.yaml"), rc::WorldError);
 }

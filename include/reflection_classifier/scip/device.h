@@ -13,13 +13,13 @@ namespace scip {
 
 struct DeviceParameters {
   std::string model = "UTM-30LX-EW";
-  int min_range_mm = 23;   // DMIN
+  int min_range_mm = 23;     // DMIN
   int max_range_mm = 60000;  // DMAX
-  int resolution = 1440;   // ARES: steps per revolution
-  int min_step = 0;        // AMIN
-  int max_step = 1080;     // AMAX
-  int front_step = 540;    // AFRT
-  int rpm = 2400;          // SCAN
+  int resolution = 1440;     // ARES: steps per revolution
+  int min_step = 0;          // AMIN
+  int max_step = 1080;       // AMAX
+  int front_step = 540;      // AFRT
+  int rpm = 2400;            // SCAN
 
   double stepAngle(int step) const { return (step - front_step) * 2.0 * M_PI / resolution; }
   double scanPeriod() const { return 60.0 / rpm; }
