@@ -27,7 +27,13 @@ class DriverTest : public ::testing::Test {
     diag_sub_ = nh_.subscribe("diagnostics", 100, &DriverTest::onDiagnostics, this);
     first_sub_ = nh_.subscribe("first", 10, &DriverTest::onFirst, this);
   }
-  void TearDown() override { emulator_->stop(); }
+  // The emulator's observer and the subscriptions end before the members they use go.
+  void TearDown() override {
+    emulator_->stop();
+    sub_.shutdown();
+    diag_sub_.shutdown();
+    first_sub_.shutdown();
+  }
 
   void startEmulator() {
     scip::EmulatorOptions options;

@@ -8,6 +8,7 @@
 #include <std_srvs/Trigger.h>
 #include "rostest_main.h"
 
+#include <atomic>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -30,7 +31,7 @@ TEST(MapperChain, PoseFollowsTheTruth) {
   std::mutex mutex;
   std::map<int64_t, rc::Pose2D> truth;  // base_link in the emulator's map, by ms
   std::vector<std::pair<ros::Time, rc::Pose2D>> estimates;
-  int maps = 0;
+  std::atomic<int> maps{0};
   ros::Subscriber truth_sub = nh.subscribe<geometry_msgs::PoseStamped>(
       "ground_truth/pose", 200, [&](const geometry_msgs::PoseStamped::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -73,7 +74,7 @@ TEST(MapperChain, PoseFollowsTheTruth) {
   }
   ASSERT_GT(n, 200u);
   const double rms = std::sqrt(sq / n);
-  std::printf("mapper chain: %zu poses compared, RMS error %.4f m, %d maps\n", n, rms, maps);
+  std::printf("mapper chain: %zu poses compared, RMS error %.4f m, %d maps\n", n, rms, maps.load());
   EXPECT_LT(rms, 0.05);
   EXPECT_GT(maps, 3);
 

@@ -43,6 +43,14 @@ class PostFilterChain : public ::testing::Test {
         });
   }
 
+  // Subscriptions end before the members their callbacks use are destroyed.
+  void TearDown() override {
+    surfaces_sub_.shutdown();
+    classified_sub_.shutdown();
+    history_sub_.shutdown();
+    layer_sub_.shutdown();
+  }
+
   ros::NodeHandle nh_;
   ros::Subscriber surfaces_sub_, classified_sub_, history_sub_, layer_sub_;
   std::mutex mutex_;

@@ -31,6 +31,15 @@ class ChainTest : public ::testing::Test {
         "prefilter/cloud", 10, [this](const sensor_msgs::PointCloud2::ConstPtr&) { ++clouds_; });
   }
 
+  // Subscriptions end before the members their callbacks use are destroyed: shutdown() waits
+  // for a callback in progress.
+  void TearDown() override {
+    truth_sub_.shutdown();
+    classified_sub_.shutdown();
+    scan_sub_.shutdown();
+    cloud_sub_.shutdown();
+  }
+
   void onTruth(const rc::ClassifiedScan::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     truth_[msg->header.stamp.toNSec() / 5000000] = msg;  // 5 ms buckets
