@@ -82,6 +82,40 @@ struct Evidence {
   int observations = 0;
 };
 
+// A segment [start, end] of the fixed frame as one scan sees it: its line in the sensor frame
+// (normal away from the sensor) and the beams that may cross it. False when the sensor stands
+// on the line or the segment lies behind it.
+struct SegmentView {
+  Eigen::Vector2d a, along, normal;
+  double offset = 0.0;
+  int64_t begin = 0, end = -1;
+};
+
+bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
+                 SegmentView& view) {
+  const Pose2D to_sensor = scan.sensor_pose.inverse();
+  view.a = to_sensor.apply(start);
+  const Eigen::Vector2d b = to_sensor.apply(end);
+  view.along = (b - view.a).normalized();
+  view.normal = {-view.along.y(), view.along.x()};
+  view.offset = view.normal.dot(view.a);
+  if (view.offset < 0) {
+    view.normal = -view.normal;
+    view.offset = -view.offset;
+  }
+  if (view.offset < 1e-3 || scan.angle_increment == 0.0f) return false;
+  double lo = std::atan2(view.a.y(), view.a.x()), hi = std::atan2(b.y(), b.x());
+  if (lo > hi) std::swap(lo, hi);
+  if (hi - lo > M_PI) return false;
+  double first = (lo - scan.angle_min) / scan.angle_increment;
+  double last = (hi - scan.angle_min) / scan.angle_increment;
+  if (first > last) std::swap(first, last);
+  view.begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
+  view.end = std::min<int64_t>(static_cast<int64_t>(scan.beams()) - 1,
+                               static_cast<int64_t>(std::floor(last)));
+  return view.begin <= view.end;
+}
+
 // Labels one scan against the surfaces; with `evidence` also collects the material evidence.
 // Beam directions of the scan; scans of one sensor share them, so they are computed once.
 const BeamDirections& directionsOf(const StoredScan& scan) {
@@ -99,31 +133,17 @@ void labelScan(const StoredScan& scan, size_t scan_index,
                std::vector<uint8_t>& labels, std::vector<Evidence>* evidence) {
   labels = scan.prefilter_labels;
   const BeamDirections& directions = directionsOf(scan);
-  const Pose2D to_sensor = scan.sensor_pose.inverse();
   const double min_facing = std::sin(o.angle_threshold);
   for (size_t s = 0; s < surfaces.size(); ++s) {
     const GlobalSurface& surface = surfaces[s];
     const double length = surface.length();
-    const Eigen::Vector2d a = to_sensor.apply(surface.start);
-    const Eigen::Vector2d b = to_sensor.apply(surface.end);
-    const Eigen::Vector2d along = (b - a) / length;
-    Eigen::Vector2d normal(-along.y(), along.x());
-    double offset = normal.dot(a);
-    if (offset < 0) {
-      normal = -normal;
-      offset = -offset;
-    }
-    if (offset < 1e-3) continue;  // the sensor stands on the line
-    double lo = std::atan2(a.y(), a.x()), hi = std::atan2(b.y(), b.x());
-    if (lo > hi) std::swap(lo, hi);
-    if (hi - lo > M_PI) continue;  // the segment lies behind the sensor
-    const double inc = scan.angle_increment;
-    if (inc == 0.0f) continue;
-    double first = (lo - scan.angle_min) / inc, last = (hi - scan.angle_min) / inc;
-    if (first > last) std::swap(first, last);
-    const int64_t begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
-    const int64_t end = std::min<int64_t>(static_cast<int64_t>(scan.beams()) - 1,
-                                          static_cast<int64_t>(std::floor(last)));
+    SegmentView view;
+    if (!viewSegment(scan, surface.start, surface.end, view)) continue;
+    const Eigen::Vector2d& a = view.a;
+    const Eigen::Vector2d& along = view.along;
+    const Eigen::Vector2d& normal = view.normal;
+    const double offset = view.offset;
+    const int64_t begin = view.begin, end = view.end;
     const auto [on_label, behind_label] = labelsOf(surface.material);
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
@@ -307,21 +327,11 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
                      std::vector<Eigen::Vector2d>& behind) {
   behind.clear();
   for (const auto& scan : scans) {
-    const Pose2D to_sensor = scan->sensor_pose.inverse();
-    const Eigen::Vector2d sa = to_sensor.apply(a), sb = to_sensor.apply(b);
-    double lo = std::atan2(sa.y(), sa.x()), hi = std::atan2(sb.y(), sb.x());
-    if (lo > hi) std::swap(lo, hi);
-    if (hi - lo > M_PI || scan->angle_increment == 0.0f) continue;
-    double first = (lo - scan->angle_min) / scan->angle_increment;
-    double last = (hi - scan->angle_min) / scan->angle_increment;
-    if (first > last) std::swap(first, last);
-    const int64_t begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
-    const int64_t end = std::min<int64_t>(static_cast<int64_t>(scan->beams()) - 1,
-                                          static_cast<int64_t>(std::floor(last)));
-    const Eigen::Vector2d along = (sb - sa).normalized();
-    Eigen::Vector2d normal(-along.y(), along.x());
-    double offset = normal.dot(sa);
-    if (offset < 0) normal = -normal, offset = -offset;
+    SegmentView view;
+    if (!viewSegment(*scan, a, b, view)) continue;
+    const Eigen::Vector2d& normal = view.normal;
+    const double offset = view.offset;
+    const int64_t begin = view.begin, end = view.end;
     const BeamDirections& directions = directionsOf(*scan);
     for (int64_t i = begin; i <= end; ++i) {
       const double facing = normal.dot(directions[i]);
