@@ -134,6 +134,29 @@ geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
   return msg;
 }
 
+geometry_msgs::Pose toPoseMsg(const geometry_msgs::Transform& transform) {
+  geometry_msgs::Pose pose;
+  pose.position.x = transform.translation.x;
+  pose.position.y = transform.translation.y;
+  pose.position.z = transform.translation.z;
+  pose.orientation = transform.rotation;
+  return pose;
+}
+
+geometry_msgs::TransformStamped toTransformMsg(const Pose2D& pose, const ros::Time& stamp,
+                                               const std::string& parent,
+                                               const std::string& child) {
+  geometry_msgs::TransformStamped t;
+  t.header.stamp = stamp;
+  t.header.frame_id = parent;
+  t.child_frame_id = child;
+  const geometry_msgs::Pose p = toPoseMsg(pose);
+  t.transform.translation.x = p.position.x;
+  t.transform.translation.y = p.position.y;
+  t.transform.rotation = p.orientation;
+  return t;
+}
+
 Pose2D fromPoseMsg(const geometry_msgs::Pose& pose) {
   const auto& q = pose.orientation;
   const double yaw = std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));

@@ -156,10 +156,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
                             error.empty() ? "labels and returns differ in number" : error.c_str());
       return;
     }
-    geometry_msgs::Pose pose;
-    pose.position.x = pose_tf.transform.translation.x;
-    pose.position.y = pose_tf.transform.translation.y;
-    pose.orientation = pose_tf.transform.rotation;
+    const geometry_msgs::Pose pose = toPoseMsg(pose_tf.transform);
     auto stored = StoredScan::fromScan(scan, msg->labels, fromPoseMsg(pose),
                                        static_cast<int64_t>(msg->header.stamp.toNSec()));
     if (!stored) {

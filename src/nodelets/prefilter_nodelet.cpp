@@ -173,10 +173,7 @@ class PreFilterNodelet : public nodelet::Nodelet {
       const geometry_msgs::TransformStamped pose =
           tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
       classified->fixed_frame = fixed_frame_;
-      classified->sensor_pose.position.x = pose.transform.translation.x;
-      classified->sensor_pose.position.y = pose.transform.translation.y;
-      classified->sensor_pose.position.z = pose.transform.translation.z;
-      classified->sensor_pose.orientation = pose.transform.rotation;
+      classified->sensor_pose = toPoseMsg(pose.transform);
     } catch (const tf2::TransformException&) {
       classified->sensor_pose.orientation.w = 1.0;  // no pose known: fixed_frame stays ""
     }

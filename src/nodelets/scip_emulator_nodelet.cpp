@@ -21,19 +21,6 @@ namespace reflection_classifier {
 
 namespace {
 
-geometry_msgs::TransformStamped toTransform(const Pose2D& pose, const ros::Time& stamp,
-                                            const std::string& parent, const std::string& child) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  const geometry_msgs::Pose p = toPoseMsg(pose);
-  t.transform.translation.x = p.position.x;
-  t.transform.translation.y = p.position.y;
-  t.transform.rotation = p.orientation;
-  return t;
-}
-
 std_msgs::ColorRGBA materialColour(scip::MaterialKind kind) {
   std_msgs::ColorRGBA c;
   c.a = 1.0;
@@ -109,8 +96,8 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     publishWorld(world);
     if (pnh.param("publish_sensor_tf", true)) {
       static_broadcaster_.sendTransform(
-          toTransform({world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(),
-                      base_frame_, laser_frame_));
+          toTransformMsg({world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(),
+                         base_frame_, laser_frame_));
     }
 
     emulator_ = std::make_unique<scip::ScipEmulator>(model_, options);
@@ -147,11 +134,11 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     pose_pub_.publish(pose);
     const Pose2D odom = odometry_->update(truth);
     if (publish_odom_tf_)
-      broadcaster_.sendTransform(toTransform(odom, stamp, odom_frame_, base_frame_));
+      broadcaster_.sendTransform(toTransformMsg(odom, stamp, odom_frame_, base_frame_));
     // base_link has one parent: the truth enters as map->odom = truth * odom^-1.
     if (publish_truth_tf_)
       broadcaster_.sendTransform(
-          toTransform(truth.compose(odom.inverse()), stamp, map_frame_, odom_frame_));
+          toTransformMsg(truth.compose(odom.inverse()), stamp, map_frame_, odom_frame_));
   }
 
   void publishTruth(const scip::SimulatedScan& scan, const scip::DataRequest& request) {

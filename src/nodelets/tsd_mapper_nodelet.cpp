@@ -27,18 +27,6 @@
 
 namespace reflection_classifier {
 
-namespace {
-
-Pose2D toPose2D(const geometry_msgs::TransformStamped& t) {
-  geometry_msgs::Pose pose;
-  pose.position.x = t.transform.translation.x;
-  pose.position.y = t.transform.translation.y;
-  pose.orientation = t.transform.rotation;
-  return fromPoseMsg(pose);
-}
-
-}  // namespace
-
 class TsdMapperNodelet : public nodelet::Nodelet {
  public:
   ~TsdMapperNodelet() override {
@@ -112,8 +100,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     std::optional<Pose2D> delta;
     std::optional<Pose2D> odom_sensor;
     try {
-      odom_sensor = toPose2D(
-          tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp));
+      odom_sensor = fromPoseMsg(toPoseMsg(
+          tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp)
+              .transform));
       if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
     } catch (const tf2::TransformException&) {
       odom_sensor.reset();
@@ -131,17 +120,12 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     pose.header.frame_id = map_frame_;
     pose.pose = toPoseMsg(update.pose);
     pose_pub_.publish(pose);
-    geometry_msgs::TransformStamped t;
-    t.header.stamp = msg->header.stamp;
-    t.header.frame_id = map_frame_;
     // With odometry the mapper corrects it (map->odom); without, it places the sensor.
     const Pose2D correction =
         odom_sensor ? update.pose.compose(odom_sensor->inverse()) : update.pose;
-    t.child_frame_id = odom_sensor ? odom_frame_ : msg->header.frame_id;
-    const geometry_msgs::Pose p = toPoseMsg(correction);
-    t.transform.translation.x = p.position.x;
-    t.transform.translation.y = p.position.y;
-    t.transform.rotation = p.orientation;
+    const geometry_msgs::TransformStamped t =
+        toTransformMsg(correction, msg->header.stamp, map_frame_,
+                       odom_sensor ? odom_frame_ : msg->header.frame_id);
     broadcaster_->sendTransform(t);
   }
 

@@ -212,9 +212,7 @@ int main(int argc, char** argv) {
       continue;
     }
     classified.fixed_frame = args.fixed_frame;
-    classified.sensor_pose.position.x = pose.transform.translation.x;
-    classified.sensor_pose.position.y = pose.transform.translation.y;
-    classified.sensor_pose.orientation = pose.transform.rotation;
+    classified.sensor_pose = rc::toPoseMsg(pose.transform);
     out.write("/prefilter/classified", m.getTime(), classified);
     auto stored =
         rc::StoredScan::fromScan(scan, result.labels, rc::fromPoseMsg(classified.sensor_pose),

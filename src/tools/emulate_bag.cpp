@@ -20,19 +20,6 @@ namespace rc = reflection_classifier;
 
 namespace {
 
-geometry_msgs::TransformStamped transform(const rc::Pose2D& pose, const ros::Time& stamp,
-                                          const char* parent, const char* child) {
-  geometry_msgs::TransformStamped t;
-  t.header.stamp = stamp;
-  t.header.frame_id = parent;
-  t.child_frame_id = child;
-  const geometry_msgs::Pose p = rc::toPoseMsg(pose);
-  t.transform.translation.x = p.position.x;
-  t.transform.translation.y = p.position.y;
-  t.transform.rotation = p.orientation;
-  return t;
-}
-
 int usage() {
   std::fprintf(stderr,
                "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]\n"
@@ -91,8 +78,8 @@ int main(int argc, char** argv) {
   const ros::Time static_stamp = start;
   if (with_tf) {
     tf2_msgs::TFMessage statics;
-    statics.transforms.push_back(transform({world.sensor.x, world.sensor.y, world.sensor.yaw},
-                                           static_stamp, "base_link", "laser"));
+    statics.transforms.push_back(rc::toTransformMsg(
+        {world.sensor.x, world.sensor.y, world.sensor.yaw}, static_stamp, "base_link", "laser"));
     bag.write("/tf_static", static_stamp, statics);
   }
   for (int i = 0; i < scans; ++i) {
@@ -112,9 +99,9 @@ int main(int argc, char** argv) {
     if (with_tf) {
       const rc::Pose2D odom = odometry.update(simulated.base_pose);
       tf2_msgs::TFMessage tf;
-      tf.transforms.push_back(transform(odom, stamp, "odom", "base_link"));
+      tf.transforms.push_back(rc::toTransformMsg(odom, stamp, "odom", "base_link"));
       tf.transforms.push_back(
-          transform(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
+          rc::toTransformMsg(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
       bag.write("/tf", stamp, tf);
     }
     if ((i + 1) % 200 == 0 || i + 1 == scans)

@@ -107,3 +107,19 @@ TEST(Conversions, PoseRoundTrip) {
     EXPECT_NEAR(back.yaw, yaw, 1e-9);
   }
 }
+
+TEST(Conversions, TransformRoundTrip) {
+  const rc::Pose2D pose{1.5, -2.0, 2.5};
+  const geometry_msgs::TransformStamped t = rc::toTransformMsg(pose, ros::Time(3.0), "map", "odom");
+  EXPECT_EQ(t.header.frame_id, "map");
+  EXPECT_EQ(t.child_frame_id, "odom");
+  EXPECT_EQ(t.header.stamp, ros::Time(3.0));
+  geometry_msgs::Transform lifted = t.transform;
+  lifted.translation.z = 0.4;  // a laser mounted above the floor keeps its height as a pose
+  const geometry_msgs::Pose p = rc::toPoseMsg(lifted);
+  EXPECT_DOUBLE_EQ(p.position.z, 0.4);
+  const rc::Pose2D back = rc::fromPoseMsg(p);
+  EXPECT_NEAR(back.x, 1.5, 1e-12);
+  EXPECT_NEAR(back.y, -2.0, 1e-12);
+  EXPECT_NEAR(back.yaw, 2.5, 1e-9);
+}

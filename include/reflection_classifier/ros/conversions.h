@@ -2,6 +2,7 @@
 #pragma once
 
 #include <geometry_msgs/Pose.h>
+#include <geometry_msgs/TransformStamped.h>
 #include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
 
@@ -34,6 +35,10 @@ bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
 ReflectiveSurface toSurfaceMsg(const GlobalSurface& surface);
 
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose);
+// A tf transform as a pose (translation and rotation as they are).
+geometry_msgs::Pose toPoseMsg(const geometry_msgs::Transform& transform);
+geometry_msgs::TransformStamped toTransformMsg(const Pose2D& pose, const ros::Time& stamp,
+                                               const std::string& parent, const std::string& child);
 Pose2D fromPoseMsg(const geometry_msgs::Pose& pose);
 
 }  // namespace reflection_classifier
