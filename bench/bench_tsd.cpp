@@ -5,6 +5,8 @@
 #include <rosbag/view.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 
 #include "reflection_classifier/tsd_mapper.h"
@@ -45,6 +47,8 @@ void BM_RegisterAndIntegratePerScan(benchmark::State& state) {
   }
   rc::TsdMapperCore mapper;
   size_t i = 0;
+  // Per-scan times as well, for the median that hector_mapping's figure is.
+  std::vector<double> per_scan_ms;
   for (auto _ : state) {
     if (i == scans.size()) {
       state.PauseTiming();
@@ -52,8 +56,15 @@ void BM_RegisterAndIntegratePerScan(benchmark::State& state) {
       i = 0;
       state.ResumeTiming();
     }
+    const auto start = std::chrono::steady_clock::now();
     benchmark::DoNotOptimize(mapper.addScan(scans[i++]));
+    per_scan_ms.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+            .count());
   }
+  std::sort(per_scan_ms.begin(), per_scan_ms.end());
+  state.counters["median_ms"] = per_scan_ms[per_scan_ms.size() / 2];
+  state.counters["p95_ms"] = per_scan_ms[per_scan_ms.size() * 95 / 100];
   // Memory per square metre of observed cells.
   size_t observed = 0;
   int64_t min_x, min_y, max_x, max_y;

@@ -22,10 +22,6 @@ struct TsdOptions {
   float max_weight = 20.0f;  // running average weight cap
   double max_range = 30.0;   // m: returns beyond are not integrated
   double free_range = 10.0;  // m cleared along beams without a return
-  // With a stride k > 1 each integration clears the whole beam for every k-th beam (rotating)
-  // and only the last metre before the return for the others: faster, but the field near
-  // corners is less exact (the wall test fails at k = 2).
-  int free_space_stride = 1;
 };
 
 // Beams of one scan in its sensor frame: direction angle and range (+inf: no return).
@@ -48,9 +44,7 @@ class TsdGrid {
   TsdGrid& operator=(const TsdGrid&) = delete;
   // Moves keep the partitions (owned by pointer) and drop the lookup cache.
   TsdGrid(TsdGrid&& other) noexcept
-      : options_(other.options_),
-        partitions_(std::move(other.partitions_)),
-        integrations_(other.integrations_) {
+      : options_(other.options_), partitions_(std::move(other.partitions_)) {
     other.forgetCache();
   }
   const TsdOptions& options() const { return options_; }
@@ -77,7 +71,6 @@ class TsdGrid {
   void swap(TsdGrid& other) {
     std::swap(options_, other.options_);
     partitions_.swap(other.partitions_);
-    std::swap(integrations_, other.integrations_);
     forgetCache();
     other.forgetCache();
   }
@@ -91,7 +84,8 @@ class TsdGrid {
     TsdCell cells[kPartitionSize * kPartitionSize];
   };
   TsdCell& touch(int64_t x, int64_t y);
-  void update(int64_t x, int64_t y, float distance);
+  // Weighted running average with the weight cap.
+  void updateCell(TsdCell& cell, float distance) const;
   static uint64_t key(int64_t px, int64_t py) {
     return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
   }
@@ -104,7 +98,6 @@ class TsdGrid {
 
   TsdOptions options_;
   std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;
-  uint64_t integrations_ = 0;
   // The partition looked up last: beams and interpolation stay in one partition most of the
   // time. Makes concurrent reads of one grid unsafe; each thread uses its own grid.
   mutable uint64_t cached_key_ = ~0ull;

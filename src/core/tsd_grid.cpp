@@ -15,7 +15,15 @@ namespace reflection_classifier {
 
 namespace {
 
-int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+// Partition and in-partition coordinates of a cell: the partition size is a power of two, so an
+// arithmetic shift is the floor division, also for negative cells.
+constexpr int kPartitionShift = 6;
+static_assert(TsdGrid::kPartitionSize == 1 << kPartitionShift, "partition size is 2^shift");
+constexpr int64_t kLocalMask = TsdGrid::kPartitionSize - 1;
+inline int64_t partitionOf(int64_t cell) { return cell >> kPartitionShift; }
+inline int64_t localIndex(int64_t x, int64_t y) {
+  return ((y & kLocalMask) << kPartitionShift) | (x & kLocalMask);
+}
 
 constexpr char kMagic[4] = {'T', 'S', 'D', '1'};
 
@@ -34,25 +42,24 @@ TsdGrid::Partition* TsdGrid::find(int64_t px, int64_t py) const {
 }
 
 TsdCell& TsdGrid::touch(int64_t x, int64_t y) {
-  const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
+  const int64_t px = partitionOf(x), py = partitionOf(y);
   Partition* partition = find(px, py);
   if (!partition) {
     std::unique_ptr<Partition>& slot = partitions_[key(px, py)];
     slot = std::make_unique<Partition>();
     partition = slot.get();
+    cached_key_ = key(px, py);
+    cached_partition_ = partition;
   }
-  return partition->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
+  return partition->cells[localIndex(x, y)];
 }
 
 const TsdCell* TsdGrid::cell(int64_t x, int64_t y) const {
-  const int64_t px = floorDiv(x, kPartitionSize), py = floorDiv(y, kPartitionSize);
-  const Partition* partition = find(px, py);
-  if (!partition) return nullptr;
-  return &partition->cells[(y - py * kPartitionSize) * kPartitionSize + (x - px * kPartitionSize)];
+  const Partition* partition = find(partitionOf(x), partitionOf(y));
+  return partition ? &partition->cells[localIndex(x, y)] : nullptr;
 }
 
-void TsdGrid::update(int64_t x, int64_t y, float distance) {
-  TsdCell& c = touch(x, y);
+void TsdGrid::updateCell(TsdCell& c, float distance) const {
   c.distance = (c.distance * c.weight + distance) / (c.weight + 1.0f);
   c.weight = std::min(c.weight + 1.0f, options_.max_weight);
 }
@@ -63,6 +70,8 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
   const double band = options_.truncation_cells * cell;
   const Eigen::Vector2d origin = sensor_pose.translation();
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
+  const double spacing =
+      beams > 1 ? std::abs(scan.angles.back() - scan.angles.front()) / (beams - 1) : 0.0;
   for (size_t i = 0; i < beams; ++i) {
     const float r = scan.ranges[i];
     const bool hit = std::isfinite(r) && r > 0.0f && r <= options_.max_range;
@@ -70,8 +79,14 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
     const double a = sensor_pose.yaw + scan.angles[i];
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
     const double end = hit ? r + band : options_.free_range;
-    const bool full_beam = (i + integrations_) % std::max(1, options_.free_space_stride) == 0;
-    const double begin = full_beam || !hit ? 0.0 : std::max(0.0, r - kNearFreeSpace);
+    // Near the sensor the beams are denser than the cells: beam i (i = 2^k * odd) clears free
+    // space only from where beams 2^k apart are one cell apart, so each cell is crossed about
+    // once per scan. The last metre before a return is cleared by every beam.
+    const int level = i == 0 ? 62 : __builtin_ctzll(i);
+    const double sparse_begin =
+        level >= 62 || spacing <= 0 ? 0.0 : cell / (spacing * std::ldexp(1.0, level));
+    const double begin = hit ? std::min(sparse_begin, std::max(0.0, r - kNearFreeSpace))
+                             : std::min(sparse_begin, options_.free_range);
     // Every cell the beam passes, once, in order (Amanatides and Woo's traversal).
     const Eigen::Vector2d start = origin + begin * d;
     int64_t x = static_cast<int64_t>(std::floor(start.x() / cell));
@@ -82,12 +97,21 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
     const double delta_y = d.y() != 0 ? cell / std::abs(d.y()) : inf;
     double next_x = d.x() != 0 ? begin + ((x + (step_x > 0)) * cell - start.x()) / d.x() : inf;
     double next_y = d.y() != 0 ? begin + ((y + (step_y > 0)) * cell - start.y()) / d.y() : inf;
+    // The beam stays in one partition for up to 64 cells: look it up only when it leaves.
+    int64_t px = partitionOf(x) + 1, py = partitionOf(y);
+    TsdCell* cells = nullptr;
     for (double t = begin; t <= end;) {
       // The signed distance of the cell centre along the beam.
-      const Eigen::Vector2d centre((x + 0.5) * cell, (y + 0.5) * cell);
-      const double sdf = hit ? r - d.dot(centre - origin) : options_.free_range;
+      const double sdf = hit ? r - (d.x() * ((x + 0.5) * cell - origin.x()) +
+                                    d.y() * ((y + 0.5) * cell - origin.y()))
+                             : options_.free_range;
       if (sdf < -band) break;
-      update(x, y, static_cast<float>(std::min(sdf, band) / band));
+      if (partitionOf(x) != px || partitionOf(y) != py) {
+        px = partitionOf(x);
+        py = partitionOf(y);
+        cells = &touch(x, y) - localIndex(x, y);
+      }
+      updateCell(cells[localIndex(x, y)], static_cast<float>(std::min(sdf, band) / band));
       if (next_x < next_y) {
         t = next_x;
         next_x += delta_x;
@@ -99,7 +123,6 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
       }
     }
   }
-  ++integrations_;
 }
 
 bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
@@ -109,10 +132,21 @@ bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
   const int64_t x0 = static_cast<int64_t>(std::floor(fx)),
                 y0 = static_cast<int64_t>(std::floor(fy));
   const double a = fx - x0, b = fy - y0;
-  const TsdCell* c00 = cell(x0, y0);
-  const TsdCell* c10 = cell(x0 + 1, y0);
-  const TsdCell* c01 = cell(x0, y0 + 1);
-  const TsdCell* c11 = cell(x0 + 1, y0 + 1);
+  const TsdCell *c00, *c10, *c01, *c11;
+  if ((x0 & kLocalMask) != kLocalMask && (y0 & kLocalMask) != kLocalMask) {
+    // All four cells in one partition: one lookup.
+    const Partition* partition = find(partitionOf(x0), partitionOf(y0));
+    if (!partition) return false;
+    c00 = &partition->cells[localIndex(x0, y0)];
+    c10 = c00 + 1;
+    c01 = c00 + kPartitionSize;
+    c11 = c01 + 1;
+  } else {
+    c00 = cell(x0, y0);
+    c10 = cell(x0 + 1, y0);
+    c01 = cell(x0, y0 + 1);
+    c11 = cell(x0 + 1, y0 + 1);
+  }
   if (!c00 || !c10 || !c01 || !c11 || c00->weight <= 0 || c10->weight <= 0 || c01->weight <= 0 ||
       c11->weight <= 0)
     return false;
