@@ -82,7 +82,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
 install(TARGETS scip_emulator urg_driver prefilter postfilter tsd_mapper demo_monitor classify_bag emulate_bag
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY launch worlds config rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch worlds config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 find_package(benchmark QUIET)
@@ -103,6 +103,9 @@ endif()
 
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  # Every launch file parses and names only packages that exist and are declared.
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
   add_definitions(-DWORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
   # Unit tests: plain gtest on the core, no roscore. Each links gtest_main.
   function(rc_unit_test name)
@@ -137,4 +140,9 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_postfilter_chain test/ros/postfilter_chain.test test/ros/test_postfilter_chain.cpp)
   target_link_libraries(test_postfilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_postfilter_chain ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
+  target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
+  add_rostest_gtest(test_robot_launch test/ros/robot_launch.test test/ros/test_robot_launch.cpp)
+  target_link_libraries(test_robot_launch ${catkin_LIBRARIES})
+  add_dependencies(test_robot_launch ${PROJECT_NAME}_generate_messages_cpp)
 endif()

@@ -14,6 +14,7 @@
 
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>robot_state_publisher</exec_depend>
 
   <depend>roscpp</depend>
   <depend>roslib</depend>

@@ -1,8 +1,8 @@
 <launch>
   <!-- The whole chain behind a scanner, in one nodelet manager: UrgDriver -> PreFilter ->
        PostFilter, and TsdMapper on the pre-filter's mapping scan (it provides map->odom, or
-       map->laser without odometry, for the PostFilter). Included by robot.launch and
-       demo.launch; not meant to be started on its own. -->
+       map->base_link / map->laser without odometry, for the PostFilter). Included by
+       robot.launch, demo.launch and replay.launch; not meant to be started on its own. -->
   <!-- manager: name of the nodelet manager to start and load into. -->
   <arg name="manager" default="reflection_classifier_manager"/>
   <!-- ip_address / ip_port: the scanner (or the emulator) to connect to. -->
@@ -14,9 +14,14 @@
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
   <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
+  <!-- driver: start the UrgDriver; false when the echoes come from elsewhere (a bag). -->
+  <arg name="driver" default="true"/>
+  <!-- base_frame: the frame the laser is mounted on; without odometry the mapper publishes
+       map->base_frame when tf has base_frame->laser, else map->laser. -->
+  <arg name="base_frame" default="base_link"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
-  <node pkg="nodelet" type="nodelet" name="urg_driver"
+  <node if="$(arg driver)" pkg="nodelet" type="nodelet" name="urg_driver"
         args="load reflection_classifier/UrgDriver $(arg manager)" output="screen">
     <param name="ip_address" value="$(arg ip_address)"/>
     <param name="ip_port" value="$(arg ip_port)"/>
@@ -34,6 +39,7 @@
         args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">
     <remap from="scan" to="prefilter/scan"/>
     <param name="save_prefix" value="$(arg map_prefix)"/>
+    <param name="base_frame" value="$(arg base_frame)"/>
     <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
   </node>
 </launch>

@@ -10,7 +10,8 @@ PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-messa
   python3-rostest libdiagnostic-updater-dev python3-dynamic-reconfigure
   libdynamic-reconfigure-config-init-mutex-dev librosbag-dev python3-rosbag libbenchmark-dev
   libgtest-dev googletest libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
-  libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash"
+  libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash
+  ros-robot-state-publisher"
 
 install_packages() {
   local missing=""

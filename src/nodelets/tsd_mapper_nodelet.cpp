@@ -47,6 +47,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     options_.registration.max_rms = pnh.param("max_rms", options_.registration.max_rms);
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
+    base_frame_ = pnh.param<std::string>("base_frame", "base_link");
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
     if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) ||
@@ -108,6 +109,18 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       odom_sensor.reset();
     }
     last_odom_ = odom_sensor;
+    // Without odometry the map frame becomes the parent of the sensor's tree: base_frame when
+    // tf mounts the sensor on it (robot_state_publisher), else the sensor frame itself.
+    std::optional<Pose2D> base_sensor;
+    if (!odom_sensor && !base_frame_.empty() && base_frame_ != msg->header.frame_id) {
+      try {
+        base_sensor = fromPoseMsg(
+            toPoseMsg(tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0))
+                          .transform));
+      } catch (const tf2::TransformException&) {
+        base_sensor.reset();
+      }
+    }
     MapperUpdate update;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -120,13 +133,13 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     pose.header.frame_id = map_frame_;
     pose.pose = toPoseMsg(update.pose);
     pose_pub_.publish(pose);
-    // With odometry the mapper corrects it (map->odom); without, it places the sensor.
-    const Pose2D correction =
-        odom_sensor ? update.pose.compose(odom_sensor->inverse()) : update.pose;
-    const geometry_msgs::TransformStamped t =
-        toTransformMsg(correction, msg->header.stamp, map_frame_,
-                       odom_sensor ? odom_frame_ : msg->header.frame_id);
-    broadcaster_->sendTransform(t);
+    // With odometry the mapper corrects it (map->odom); without, it places the base or the
+    // sensor.
+    const std::optional<Pose2D>& below = odom_sensor ? odom_sensor : base_sensor;
+    const Pose2D correction = below ? update.pose.compose(below->inverse()) : update.pose;
+    const std::string& child =
+        odom_sensor ? odom_frame_ : (base_sensor ? base_frame_ : msg->header.frame_id);
+    broadcaster_->sendTransform(toTransformMsg(correction, msg->header.stamp, map_frame_, child));
   }
 
   // The refined map: the grid rebuilt from the history's poses and labels, in the background,
@@ -244,7 +257,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
   std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
-  std::string map_frame_, odom_frame_, save_prefix_, sensor_frame_;
+  std::string map_frame_, odom_frame_, base_frame_, save_prefix_, sensor_frame_;
   bool refine_ = true;
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;

@@ -1,0 +1,32 @@
+<launch>
+  <!-- A recorded bag through the chain on simulated time: rosbag play publishes /clock and the
+       multi-echo scans, the pre-filter, post-filter and mapper run as on the robot. -->
+  <!-- bag: absolute path of the bag to play. -->
+  <arg name="bag"/>
+  <!-- topic: the bag's sensor_msgs/MultiEchoLaserScan topic (horizontal_laser_2d in the
+       cartographer recordings, echoes in bags from emulate_bag or the UrgDriver). -->
+  <arg name="topic" default="echoes"/>
+  <!-- rate: playback speed factor, 1 = as recorded. -->
+  <arg name="rate" default="1.0"/>
+  <!-- start_delay: seconds before playback starts, so that every node is subscribed. -->
+  <arg name="start_delay" default="2.0"/>
+  <!-- base_frame: see chain.launch; the laser frame is the bag's. -->
+  <arg name="base_frame" default="base_link"/>
+  <!-- map_prefix: where the mapper's save_map service writes the map files. -->
+  <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
+  <arg name="rviz" default="false"/>
+
+  <param name="use_sim_time" value="true"/>
+  <node pkg="rosbag" type="play" name="player"
+        args="--clock --rate $(arg rate) --delay $(arg start_delay) $(arg bag)">
+    <remap from="$(arg topic)" to="echoes"/>
+  </node>
+  <include file="$(find reflection_classifier)/launch/chain.launch">
+    <arg name="driver" value="false"/>
+    <arg name="base_frame" value="$(arg base_frame)"/>
+    <arg name="map_prefix" value="$(arg map_prefix)"/>
+  </include>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find reflection_classifier)/rviz/reflection_classifier.rviz"/>
+</launch>
