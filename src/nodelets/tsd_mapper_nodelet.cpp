@@ -4,6 +4,7 @@
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/Image.h>
@@ -74,6 +75,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     metadata_pub_ = nh.advertise<nav_msgs::MapMetaData>("map_metadata", 1, true);
     tsd_pub_ = nh.advertise<sensor_msgs::Image>("tsd", 1);
     pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>("pose", 10);
+    trajectory_pub_ = nh.advertise<nav_msgs::Path>("trajectory", 1, true);
+    trajectory_.header.frame_id = map_frame_;
     scan_sub_ = nh.subscribe("scan", 10, &TsdMapperNodelet::onScan, this);
     if (refine_)
       history_sub_ = nh.subscribe("postfilter/history", 1, &TsdMapperNodelet::onHistory, this);
@@ -133,6 +136,17 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     pose.header.frame_id = map_frame_;
     pose.pose = toPoseMsg(update.pose);
     pose_pub_.publish(pose);
+    if (update.integrated) {
+      std::lock_guard<std::mutex> lock(trajectory_mutex_);
+      trajectory_.poses.push_back(pose);
+      // Thinned to every second pose when long, so that a run of hours stays a small message.
+      if (trajectory_.poses.size() > kMaxTrajectoryPoses) {
+        size_t kept = 0;
+        for (size_t i = 0; i < trajectory_.poses.size(); i += 2)
+          trajectory_.poses[kept++] = trajectory_.poses[i];
+        trajectory_.poses.resize(kept);
+      }
+    }
     // With odometry the mapper corrects it (map->odom); without, it places the base or the
     // sensor.
     const std::optional<Pose2D>& below = odom_sensor ? odom_sensor : base_sensor;
@@ -196,6 +210,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     if (grid.data.empty()) return;
     map_pub_.publish(grid);
     metadata_pub_.publish(grid.info);
+    {
+      std::lock_guard<std::mutex> lock(trajectory_mutex_);
+      trajectory_.header.stamp = grid.header.stamp;
+      trajectory_pub_.publish(trajectory_);
+    }
     if (tsd_pub_.getNumSubscribers() == 0) return;
     sensor_msgs::Image image;
     image.header = grid.header;
@@ -247,6 +266,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     mapper_->reset(initial_pose_);
     last_odom_.reset();
+    std::lock_guard<std::mutex> trajectory_lock(trajectory_mutex_);
+    trajectory_.poses.clear();
     response.success = true;
     response.message = "map cleared";
     return true;
@@ -257,6 +278,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
   std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
+  static constexpr size_t kMaxTrajectoryPoses = 20000;
+  std::mutex trajectory_mutex_;  // guards trajectory_
+  nav_msgs::Path trajectory_;    // the poses of the integrated scans
   std::string map_frame_, odom_frame_, base_frame_, save_prefix_, sensor_frame_;
   bool refine_ = true;
   std::atomic<bool> rebuilding_{false};
@@ -265,7 +289,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> broadcaster_;
-  ros::Publisher map_pub_, metadata_pub_, tsd_pub_, pose_pub_;
+  ros::Publisher map_pub_, metadata_pub_, tsd_pub_, pose_pub_, trajectory_pub_;
   ros::Subscriber scan_sub_, history_sub_;
   ros::ServiceServer map_srv_, save_srv_, reset_srv_;
   ros::WallTimer map_timer_;

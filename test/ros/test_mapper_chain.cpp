@@ -4,6 +4,7 @@
 
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Path.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 #include "rostest_main.h"
@@ -44,6 +45,12 @@ TEST(MapperChain, PoseFollowsTheTruth) {
       });
   ros::Subscriber map_sub = nh.subscribe<nav_msgs::OccupancyGrid>(
       "map", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr&) { ++maps; });
+  nav_msgs::Path::ConstPtr trajectory;
+  ros::Subscriber trajectory_sub =
+      nh.subscribe<nav_msgs::Path>("trajectory", 1, [&](const nav_msgs::Path::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        trajectory = msg;
+      });
   ros::WallDuration(12.0).sleep();
 
   std::lock_guard<std::mutex> lock(mutex);
@@ -77,6 +84,22 @@ TEST(MapperChain, PoseFollowsTheTruth) {
   std::printf("mapper chain: %zu poses compared, RMS error %.4f m, %d maps\n", n, rms, maps.load());
   EXPECT_LT(rms, 0.05);
   EXPECT_GT(maps, 3);
+  // The trajectory: the integrated poses, in order, each one also published on `pose`.
+  ASSERT_TRUE(trajectory);
+  EXPECT_EQ(trajectory->header.frame_id, "map");
+  EXPECT_GT(trajectory->poses.size(), 20u);
+  size_t found = 0, compared = 0;
+  for (const auto& p : trajectory->poses) {
+    if (p.header.stamp < estimates.front().first) continue;  // before this test subscribed
+    ++compared;
+    for (const auto& e : estimates)
+      if (e.first == p.header.stamp) {
+        found += std::hypot(e.second.x - p.pose.position.x, e.second.y - p.pose.position.y) < 1e-9;
+        break;
+      }
+  }
+  EXPECT_GT(compared, 20u);
+  EXPECT_EQ(found, compared);
 
   nav_msgs::GetMap get;
   ASSERT_TRUE(ros::service::call("static_map", get));
