@@ -35,7 +35,8 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 # SCIP 2.0 codec, transport, emulator world and physics: ROS-free.
 add_library(reflection_classifier_scip
   src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/world.cpp
-  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp src/scip/device.cpp)
+  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp src/scip/device.cpp
+  src/scip/world_truth.cpp)
 target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
 
 # The algorithms: ROS-free (Eigen, PCL, OpenCV).
@@ -143,6 +144,12 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
   target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
   add_rostest(test/ros/rviz_config.test)
+  add_rostest_gtest(test_regression_bag test/ros/regression_drive_by_mirror.test
+    test/ros/test_regression_bag.cpp)
+  target_link_libraries(test_regression_bag ${catkin_LIBRARIES})
+  add_dependencies(test_regression_bag ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest(test/ros/regression_drive_by.test DEPENDENCIES test_regression_bag)
+  add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)
   add_rostest_gtest(test_robot_launch test/ros/robot_launch.test test/ros/test_robot_launch.cpp)
   target_link_libraries(test_robot_launch ${catkin_LIBRARIES})
   add_dependencies(test_robot_launch ${PROJECT_NAME}_generate_messages_cpp)

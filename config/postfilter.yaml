@@ -3,8 +3,9 @@
 
 # Frame the history, the surfaces and the layer clouds live in; poses come from tf.
 fixed_frame: map
-# How far (s) tf may lag behind a scan stamp before the scan is dropped and counted.
-tf_tolerance: 0.5
+# Scans that wait for their pose in tf; when tf lags by more scans than this, the oldest
+# waiting scan is dropped and counted (50 scans: 1.25 s at 40 Hz).
+tf_queue_size: 50
 # Keyframes: a scan enters the history when the sensor moved this far (m) ...
 keyframe_distance: 0.05
 # ... or turned this much (rad) since the last stored scan.

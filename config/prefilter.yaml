@@ -3,6 +3,8 @@
 
 # Frame in which the sensor pose of each scan is looked up (ClassifiedScan.fixed_frame).
 fixed_frame: map
+# Odometry frame that bridges the post-filter's surfaces to a scan the mapper has not placed yet.
+odom_frame: odom
 # Last minus first echo of a beam (m) above which the first echo marks a reflective surface.
 # Range 0.005 .. 5.0.
 echo_difference: 0.05

@@ -12,6 +12,8 @@
   <arg name="start_delay" default="2.0"/>
   <!-- base_frame: see chain.launch; the laser frame is the bag's. -->
   <arg name="base_frame" default="base_link"/>
+  <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
+  <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
@@ -26,6 +28,7 @@
     <arg name="driver" value="false"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>
+    <arg name="initial_pose" value="$(arg initial_pose)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find reflection_classifier)/rviz/reflection_classifier.rviz"/>

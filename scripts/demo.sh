@@ -20,4 +20,5 @@ roslaunch reflection_classifier demo.launch world:="$WORLD" port:=10945 initial_
   map_prefix:="$REPO/demo_output/map" >"$WS/demo_launch.log" 2>&1 &
 LAUNCH=$!
 echo "== world '$WORLD' for $SECONDS_TO_RUN s (launch log: $WS/demo_launch.log)"
-"$WS/devel/lib/reflection_classifier/demo_monitor" _duration:="$SECONDS_TO_RUN" _output_dir:="$REPO/demo_output"
+"$WS/devel/lib/reflection_classifier/demo_monitor" _duration:="$SECONDS_TO_RUN" \
+  _output_dir:="$REPO/demo_output" _world:="$REPO/worlds/$WORLD.yaml"

@@ -101,7 +101,13 @@ class PostFilterNodelet : public nodelet::Nodelet {
       NODELET_FATAL("PostFilter: bad parameter: %s", error.c_str());
       return;
     }
-    const double tf_tolerance = pnh.param("tf_tolerance", 0.5);
+    // A scan waits in the queue until tf has its pose at the stamp, no longer (a tolerance
+    // would hold back every scan until tf runs that far ahead, and the last ones forever).
+    const int tf_queue_size = pnh.param("tf_queue_size", 50);
+    if (tf_queue_size < 1) {
+      NODELET_FATAL("PostFilter: tf_queue_size must be at least 1, it is %d", tf_queue_size);
+      return;
+    }
 
     classified_pub_ = nh.advertise<ClassifiedScan>("postfilter/classified", 10);
     surfaces_pub_ = nh.advertise<ReflectiveSurfaceArray>(topics::kPostFilterSurfaces, 1, true);
@@ -116,9 +122,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     scan_sub_.subscribe(nh, topics::kPreFilterClassified, 20);
-    tf_filter_ = std::make_unique<tf2_ros::MessageFilter<ClassifiedScan>>(scan_sub_, *tf_buffer_,
-                                                                          fixed_frame_, 50, nh);
-    tf_filter_->setTolerance(ros::Duration(tf_tolerance));
+    tf_filter_ = std::make_unique<tf2_ros::MessageFilter<ClassifiedScan>>(
+        scan_sub_, *tf_buffer_, fixed_frame_, tf_queue_size, nh);
     tf_filter_->registerCallback(&PostFilterNodelet::onScan, this);
     tf_filter_->registerFailureCallback(
         [this](const ClassifiedScan::ConstPtr& msg,

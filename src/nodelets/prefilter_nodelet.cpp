@@ -55,6 +55,7 @@ class PreFilterNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     fixed_frame_ = pnh.param<std::string>("fixed_frame", "map");
+    odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
@@ -118,9 +119,30 @@ class PreFilterNodelet : public nodelet::Nodelet {
   std::vector<SurfaceLine> knownSurfacesIn(const std::string& frame, const ros::Time& stamp) {
     std::vector<SurfaceLine> lines;
     if (!known_surfaces_ || known_surfaces_->surfaces.empty()) return lines;
+    // The map->sensor pose at the stamp usually comes from the mapper, which runs after this
+    // filter: bridge with odometry (the latest map->odom, odom->sensor at the stamp), else take
+    // the latest pose when it is recent.
+    const std::string& surfaces_frame = known_surfaces_->header.frame_id;
     geometry_msgs::TransformStamped transform;
+    std::string error;
     try {
-      transform = tf_buffer_->lookupTransform(frame, known_surfaces_->header.frame_id, stamp);
+      if (tf_buffer_->canTransform(frame, surfaces_frame, stamp)) {
+        transform = tf_buffer_->lookupTransform(frame, surfaces_frame, stamp);
+      } else if (!odom_frame_.empty() &&
+                 tf_buffer_->canTransform(odom_frame_, frame, stamp,
+                                          odometry_seen_ ? kOdomWait : ros::Duration(0)) &&
+                 tf_buffer_->canTransform(frame, stamp, surfaces_frame, ros::Time(0),
+                                          odom_frame_)) {
+        odometry_seen_ = true;
+        transform =
+            tf_buffer_->lookupTransform(frame, stamp, surfaces_frame, ros::Time(0), odom_frame_);
+      } else {
+        transform = tf_buffer_->lookupTransform(frame, surfaces_frame, ros::Time(0));
+        if ((stamp - transform.header.stamp).toSec() > kMaxPoseAge)
+          throw tf2::ExtrapolationException(
+              "the latest pose is " + std::to_string((stamp - transform.header.stamp).toSec()) +
+              " s older than the scan");
+      }
     } catch (const tf2::TransformException& e) {
       ++known_without_pose_;
       NODELET_WARN_THROTTLE(5.0, "PreFilter: known surfaces not used for scan at %.3f in '%s': %s",
@@ -291,7 +313,11 @@ class PreFilterNodelet : public nodelet::Nodelet {
   PreFilterResult result_;
   EchoScan scan_;
   ReflectiveSurfaceArray::ConstPtr known_surfaces_;
-  std::string fixed_frame_;
+  std::string fixed_frame_, odom_frame_;
+  static constexpr double kMaxPoseAge = 0.1;  // s: a latest pose older is not used
+  // Once odometry has been seen, a scan waits this long for its odom tf (it may overtake it).
+  const ros::Duration kOdomWait{0.05};
+  bool odometry_seen_ = false;  // guarded by filter_mutex_
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber echoes_sub_, surfaces_sub_;

@@ -1,6 +1,7 @@
 // TsdMapper: the TSD grid mapper of src/core on LaserScan input, with odometry from tf when it
 // exists, the map and pose out, map->odom (or map->sensor) tf, and the refined map rebuilt in
 // the background from the post-filter's history.
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <nav_msgs/GetMap.h>
 #include <nav_msgs/OccupancyGrid.h>
@@ -49,6 +50,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
+    odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
     if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) ||
@@ -83,6 +85,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     map_srv_ = nh.advertiseService("static_map", &TsdMapperNodelet::onGetMap, this);
     save_srv_ = nh.advertiseService("save_map", &TsdMapperNodelet::onSave, this);
     reset_srv_ = nh.advertiseService("reset", &TsdMapperNodelet::onReset, this);
+    diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
+    diagnostics_->setHardwareID("none");
+    diagnostics_->add("Mapper", this, &TsdMapperNodelet::mapperStatus);
+    diagnostics_timer_ = nh.createWallTimer(
+        ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
     map_timer_ = nh.createWallTimer(ros::WallDuration(pnh.param("map_period", 1.0)),
                                     [this](const ros::WallTimerEvent&) { publishMap(); });
   }
@@ -101,17 +108,36 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     for (size_t i = 0; i < scan.angles.size(); ++i)
       scan.angles[i] = msg->angle_min + i * msg->angle_increment;
     // Odometry, when tf has it: the sensor's motion in the odometry frame since the last scan.
+    // Once tf has shown odometry, a scan waits for it (up to odom_wait) and is dropped without:
+    // a scan that overtook its odom tf must not be predicted blind nor switch the map frame's
+    // child from odom to base_frame.
     std::optional<Pose2D> delta;
     std::optional<Pose2D> odom_sensor;
-    try {
-      odom_sensor = fromPoseMsg(toPoseMsg(
-          tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp)
-              .transform));
-      if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
-    } catch (const tf2::TransformException&) {
-      odom_sensor.reset();
+    std::string tf_error;
+    if (!odom_frame_.empty() &&
+        tf_buffer_->canTransform(odom_frame_, msg->header.frame_id, msg->header.stamp,
+                                 odometry_seen_ ? odom_wait_ : ros::Duration(0), &tf_error)) {
+      try {
+        odom_sensor = fromPoseMsg(toPoseMsg(
+            tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp)
+                .transform));
+      } catch (const tf2::TransformException& e) {
+        tf_error = e.what();
+      }
     }
-    last_odom_ = odom_sensor;
+    if (odom_sensor) {
+      odometry_seen_ = true;
+      if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
+      last_odom_ = odom_sensor;
+    } else if (odometry_seen_) {
+      ++without_odometry_;
+      NODELET_WARN_THROTTLE(5.0,
+                            "TsdMapper: dropped scan at %.3f: no odometry (%s -> %s) within "
+                            "%.2f s: %s",
+                            msg->header.stamp.toSec(), odom_frame_.c_str(),
+                            msg->header.frame_id.c_str(), odom_wait_.toSec(), tf_error.c_str());
+      return;
+    }
     // Without odometry the map frame becomes the parent of the sensor's tree: base_frame when
     // tf mounts the sensor on it (robot_state_publisher), else the sensor frame itself.
     std::optional<Pose2D> base_sensor;
@@ -130,6 +156,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       update = mapper_->addScan(scan, delta);
       sensor_frame_ = msg->header.frame_id;
     }
+    ++scans_;
     if (!update.registered) ++unregistered_;
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = msg->header.stamp;
@@ -273,11 +300,28 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
+    const bool dropping = rejected_ > 0 || without_odometry_ > 0;
+    status.summary(
+        dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
+        dropping ? "scans dropped (bad scans or missing odometry)" : "ok");
+    status.add("Scans mapped", scans_.load());
+    status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
+    status.add("Scans dropped: bad angles or lengths", rejected_.load());
+    status.add("Scans dropped: odometry missing", without_odometry_.load());
+    status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
+    std::lock_guard<std::mutex> lock(mutex_);
+    status.add("Partitions", mapper_->grid().partitions());
+    status.add("Bytes", mapper_->grid().bytes());
+  }
+
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
   std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
+  std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
+  ros::Duration odom_wait_;
   static constexpr size_t kMaxTrajectoryPoses = 20000;
   std::mutex trajectory_mutex_;  // guards trajectory_
   nav_msgs::Path trajectory_;    // the poses of the integrated scans
@@ -285,7 +329,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   bool refine_ = true;
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
-  std::atomic<uint64_t> rejected_{0}, unregistered_{0};
+  std::atomic<uint64_t> scans_{0}, rejected_{0}, unregistered_{0}, without_odometry_{0};
+  std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
+  ros::WallTimer diagnostics_timer_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> broadcaster_;

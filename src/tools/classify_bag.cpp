@@ -98,8 +98,8 @@ void loadParams(const std::string& path, rc::PreFilterOptions& pre, rc::PostFilt
                                             {"min_surface_points", &pre.min_surface_points},
                                             {"max_surfaces", &pre.max_surfaces},
                                             {"min_surface_cells", &post.min_surface_cells}};
-  const std::set<std::string> ignored = {"fixed_frame", "tf_tolerance", "max_scans",
-                                         "memory_budget_mb", "pass_by_trigger"};
+  const std::set<std::string> ignored = {"fixed_frame", "odom_frame",       "tf_queue_size",
+                                         "max_scans",   "memory_budget_mb", "pass_by_trigger"};
   for (const auto& entry : root) {
     const std::string key = entry.first.as<std::string>();
     try {

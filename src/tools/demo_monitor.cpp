@@ -1,8 +1,13 @@
 // Watches the running demo chain: prints, once a second, what the scanner sees and how the
-// pre-filter's labels compare with the emulator's truth; at the end writes the classified
-// layers as an image and a summary into the output directory.
+// pre-filter's labels compare with the emulator's truth. At the end it asks the post-filter for
+// a last run and writes into the output directory: the classified layers of both filters as
+// images, maps (2.5 cm TSD grids on the truth poses) from the raw first echoes, from the
+// pre-filter's and from the post-filter's labels, the surfaces report with the truth material
+// of each, and a summary with the accuracy against the truth.
+#include <geometry_msgs/PoseStamped.h>
 #include <ros/ros.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
+#include <std_srvs/Trigger.h>
 
 #include <cmath>
 #include <cstdio>
@@ -11,24 +16,20 @@
 #include <mutex>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-
-#include <std_srvs/Trigger.h>
+#include <sstream>
 
 #include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/scip/world_truth.h"
+#include "reflection_classifier/tsd_grid.h"
 
 namespace rc = reflection_classifier;
 
 namespace {
-
-struct Statistics {
-  size_t scans = 0;
-  size_t beams_by_echoes[4] = {0, 0, 0, 0};
-  size_t labels[rc::kLabelCount] = {};
-  size_t tp = 0, fp = 0, fn = 0, truth_matched = 0;
-};
 
 // Colours of the layers, as in the rviz config (BGR).
 cv::Scalar labelColour(uint8_t label) {
@@ -51,133 +52,326 @@ cv::Scalar labelColour(uint8_t label) {
   return {255, 255, 255};
 }
 
+// What the monitor keeps of a truth scan: the whole message would be 25 KB a scan.
+struct TruthScan {
+  geometry_msgs::Pose sensor_pose;
+  std::vector<uint8_t> labels;
+};
+
+struct LabelledPoint {
+  double x, y;
+  uint8_t label;
+};
+
+// Returns of a classified scan in the map frame of `pose`, with their labels.
+void appendPoints(const rc::ClassifiedScan& msg, const rc::Pose2D& pose,
+                  std::vector<LabelledPoint>& points) {
+  size_t k = 0;
+  for (size_t i = 0; i < msg.scan.ranges.size(); ++i) {
+    const double a = msg.scan.angle_min + i * msg.scan.angle_increment;
+    for (float r : msg.scan.ranges[i].echoes) {
+      const uint8_t label = k < msg.labels.size() ? msg.labels[k] : uint8_t{rc::kValid};
+      ++k;
+      if (!std::isfinite(r) || r > 30.0f) continue;
+      const Eigen::Vector2d p = pose.apply({r * std::cos(a), r * std::sin(a)});
+      points.push_back({p.x(), p.y(), label});
+    }
+  }
+}
+
+// The points drawn in the layer colours, ordinary returns under the reflective layers.
+bool writeLayers(const std::vector<LabelledPoint>& points, double resolution,
+                 const std::string& path) {
+  if (points.empty()) return false;
+  double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
+  for (const auto& p : points) {
+    min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
+    min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+  }
+  const int width = static_cast<int>((max_x - min_x) / resolution) + 21;
+  const int height = static_cast<int>((max_y - min_y) / resolution) + 21;
+  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& p : points) {
+      if ((p.label == rc::kValid || p.label == rc::kNoise) != (pass == 0)) continue;
+      const cv::Point pixel(static_cast<int>((p.x - min_x) / resolution) + 10,
+                            height - 11 - static_cast<int>((p.y - min_y) / resolution));
+      cv::circle(image, pixel, 1, labelColour(p.label), cv::FILLED);
+    }
+  }
+  return cv::imwrite(path, image);
+}
+
+rc::RangeScan firstEchoes(const sensor_msgs::MultiEchoLaserScan& scan) {
+  rc::RangeScan out;
+  for (size_t i = 0; i < scan.ranges.size(); ++i) {
+    out.angles.push_back(scan.angle_min + i * scan.angle_increment);
+    out.ranges.push_back(scan.ranges[i].echoes.empty() ? std::numeric_limits<float>::infinity()
+                                                       : scan.ranges[i].echoes.front());
+  }
+  return out;
+}
+
+rc::RangeScan keptReturns(const rc::ClassifiedScan& msg) {
+  rc::RangeScan out;
+  rc::EchoScan scan;
+  std::string error;
+  if (!rc::fromMultiEchoScan(msg.scan, scan, error) || scan.returns() != msg.labels.size())
+    return out;
+  rc::mappingRanges(scan, msg.labels, out.ranges);
+  for (size_t i = 0; i < scan.beams(); ++i) out.angles.push_back(scan.angle(i));
+  return out;
+}
+
+struct MapScore {
+  size_t occupied = 0, off_world = 0;
+};
+
+// Occupied cells farther than 10 cm from every segment of the world: phantoms and clutter.
+MapScore scoreMap(const rc::OccupancyMap& map, const rc::scip::World& world) {
+  MapScore score;
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      if (map.cells[static_cast<size_t>(y) * map.width + x] != 100) continue;
+      ++score.occupied;
+      const Eigen::Vector2d centre(map.origin_x + (x + 0.5) * map.resolution,
+                                   map.origin_y + (y + 0.5) * map.resolution);
+      score.off_world += rc::scip::distanceToWorld(world, centre) > 0.1;
+    }
+  return score;
+}
+
 class Monitor {
  public:
   Monitor(ros::NodeHandle& nh, double resolution) : resolution_(resolution) {
     echoes_sub_ = nh.subscribe("echoes", 50, &Monitor::onEchoes, this);
     classified_sub_ = nh.subscribe("prefilter/classified", 50, &Monitor::onClassified, this);
     truth_sub_ = nh.subscribe("ground_truth/classified", 50, &Monitor::onTruth, this);
+    pose_sub_ = nh.subscribe("pose", 50, &Monitor::onPose, this);
   }
 
   void onEchoes(const sensor_msgs::MultiEchoLaserScan::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    ++stats_.scans;
+    ++scans_;
     for (const auto& beam : msg->ranges) {
       size_t finite = 0;
       for (float r : beam.echoes) finite += std::isfinite(r);
-      ++stats_.beams_by_echoes[std::min<size_t>(finite, 3)];
+      ++beams_by_echoes_[std::min<size_t>(finite, 3)];
     }
   }
 
+  // Truth by stamp (ms): the driver's stamps of a scan and the emulator's can differ by the
+  // clock filter, a few ms.
   void onTruth(const rc::ClassifiedScan::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    truth_[msg->header.stamp.toNSec() / 5000000] = msg;
-    while (truth_.size() > 400) truth_.erase(truth_.begin());
+    truth_[msg->header.stamp.toNSec() / 1000000] = {msg->sensor_pose, msg->labels};
+  }
+
+  const TruthScan* truthAt(const ros::Time& stamp) const {
+    const int64_t ms = static_cast<int64_t>(stamp.toNSec() / 1000000);
+    const auto it = truth_.lower_bound(ms - kStampSlackMs);
+    if (it == truth_.end() || it->first > ms + kStampSlackMs) return nullptr;
+    return &it->second;
+  }
+
+  void onPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const TruthScan* truth = truthAt(msg->header.stamp);
+    if (!truth) return;
+    const rc::Pose2D estimate = rc::fromPoseMsg(msg->pose),
+                     real = rc::fromPoseMsg(truth->sensor_pose);
+    trajectory_sq_ += std::pow(estimate.x - real.x, 2) + std::pow(estimate.y - real.y, 2);
+    ++trajectory_n_;
   }
 
   void onClassified(const rc::ClassifiedScan::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (uint8_t l : msg->labels) ++stats_.labels[l < rc::kLabelCount ? l : 0];
-    const uint64_t bucket = msg->header.stamp.toNSec() / 5000000;
-    for (uint64_t b : {bucket, bucket - 1, bucket + 1}) {
-      const auto it = truth_.find(b);
-      if (it == truth_.end() || it->second->labels.size() != msg->labels.size()) continue;
-      ++stats_.truth_matched;
-      for (size_t k = 0; k < msg->labels.size(); ++k) {
-        const uint8_t t = it->second->labels[k];
-        const bool truth = rc::isSurfaceLabel(t) || rc::isAffectedLabel(t);
-        const bool predicted = msg->labels[k] == rc::kReflective || msg->labels[k] == rc::kAffected;
-        stats_.tp += truth && predicted;
-        stats_.fp += !truth && predicted;
-        stats_.fn += truth && !predicted;
-      }
-      if (++classified_count_ % 4 == 0) draw(*msg, it->second->sensor_pose);
-      break;
+    for (uint8_t l : msg->labels) ++labels_[l < rc::kLabelCount ? l : 0];
+    const TruthScan* truth = truthAt(msg->header.stamp);
+    if (!truth || truth->labels.size() != msg->labels.size()) return;
+    ++matched_;
+    for (size_t k = 0; k < msg->labels.size(); ++k) {
+      const uint8_t t = truth->labels[k], l = msg->labels[k];
+      const bool reflective = rc::isSurfaceLabel(t) || rc::isAffectedLabel(t);
+      const bool predicted = rc::isSurfaceLabel(l) || rc::isAffectedLabel(l);
+      if (predicted) precision_.add(reflective);
+      if (reflective) recall_.add(predicted);
     }
-  }
-
-  void draw(const rc::ClassifiedScan& msg, const geometry_msgs::Pose& pose_msg) {
-    const rc::Pose2D pose = rc::fromPoseMsg(pose_msg);
-    size_t k = 0;
-    for (size_t i = 0; i < msg.scan.ranges.size(); ++i) {
-      const double a = msg.scan.angle_min + i * msg.scan.angle_increment;
-      for (float r : msg.scan.ranges[i].echoes) {
-        const uint8_t label = msg.labels[k++];
-        if (!std::isfinite(r) || r > 30.0f) continue;
-        const Eigen::Vector2d p = pose.apply({r * std::cos(a), r * std::sin(a)});
-        points_.push_back({p.x(), p.y(), label});
-      }
-    }
+    // Every 4th scan into the pictures and the raw and pre-filter maps.
+    if (matched_ % 4 != 0) return;
+    const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
+    appendPoints(*msg, pose, prefilter_points_);
+    raw_grid_.integrate(firstEchoes(msg->scan), pose);
+    prefilter_grid_.integrate(keptReturns(*msg), pose);
   }
 
   void report(double elapsed, double duration) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const double beams = stats_.beams_by_echoes[0] + stats_.beams_by_echoes[1] +
-                         stats_.beams_by_echoes[2] + stats_.beams_by_echoes[3];
+    const double beams =
+        beams_by_echoes_[0] + beams_by_echoes_[1] + beams_by_echoes_[2] + beams_by_echoes_[3];
     size_t returns = 0;
-    for (size_t l : stats_.labels) returns += l;
+    for (size_t l : labels_) returns += l;
     const auto pct = [](double a, double b) { return b > 0 ? 100.0 * a / b : 0.0; };
     std::printf(
         "[%5.1f/%4.0f s] %5zu scans %5.1f Hz | beams with 1/2/3 echoes %5.1f/%4.1f/%4.2f %% | "
         "reflective %4.1f %% affected %4.1f %% noise %4.1f %% | precision %.3f recall %.3f\n",
-        elapsed, duration, stats_.scans, elapsed > 0 ? stats_.scans / elapsed : 0.0,
-        pct(stats_.beams_by_echoes[1], beams), pct(stats_.beams_by_echoes[2], beams),
-        pct(stats_.beams_by_echoes[3], beams), pct(stats_.labels[rc::kReflective], returns),
-        pct(stats_.labels[rc::kAffected], returns), pct(stats_.labels[rc::kNoise], returns),
-        precision(), recall());
+        elapsed, duration, scans_, elapsed > 0 ? scans_ / elapsed : 0.0,
+        pct(beams_by_echoes_[1], beams), pct(beams_by_echoes_[2], beams),
+        pct(beams_by_echoes_[3], beams), pct(labels_[rc::kReflective], returns),
+        pct(labels_[rc::kAffected], returns), pct(labels_[rc::kNoise], returns), precision_.value(),
+        recall_.value());
     std::fflush(stdout);
   }
 
-  double precision() const { return stats_.tp / std::max(1.0, double(stats_.tp + stats_.fp)); }
-  double recall() const { return stats_.tp / std::max(1.0, double(stats_.tp + stats_.fn)); }
-
-  bool write(const std::string& dir) {
+  // The post-filter's final labels (its history after the last run) against the truth.
+  void finish(const rc::ClassifiedScanArray::ConstPtr& history,
+              const rc::ReflectiveSurfaceArray::ConstPtr& surfaces, const rc::scip::World& world,
+              const std::string& dir) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (points_.empty()) return false;
-    double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
-    for (const auto& p : points_) {
-      min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
-      min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
+    std::ostringstream summary;
+    summary << "world: " << world.name << "\nscans: " << scans_
+            << "\nscans_matched_to_truth: " << matched_
+            << "\nprefilter_precision: " << precision_.value()
+            << "\nprefilter_recall: " << recall_.value() << "\n";
+    std::printf("\n== accuracy against the emulator's truth (%s)\n", world.name.c_str());
+    std::printf("pre-filter, %zu scans: precision %.4f recall %.4f (reflective returns)\n",
+                matched_, precision_.value(), recall_.value());
+    if (trajectory_n_ > 0) {
+      const double rms = std::sqrt(trajectory_sq_ / trajectory_n_);
+      std::printf("mapper, %zu poses: trajectory RMS error %.3f m\n", trajectory_n_, rms);
+      summary << "mapper_trajectory_rms: " << rms << "\n";
     }
-    const int width = static_cast<int>((max_x - min_x) / resolution_) + 21;
-    const int height = static_cast<int>((max_y - min_y) / resolution_) + 21;
-    cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-    // Ordinary returns first, so that the reflective layers stay visible on top.
-    for (int pass = 0; pass < 2; ++pass) {
-      for (const auto& p : points_) {
-        if ((p.label == rc::kValid || p.label == rc::kNoise) != (pass == 0)) continue;
-        const cv::Point pixel(static_cast<int>((p.x - min_x) / resolution_) + 10,
-                              height - 11 - static_cast<int>((p.y - min_y) / resolution_));
-        cv::circle(image, pixel, 1, labelColour(p.label), cv::FILLED);
+
+    rc::scip::TruthShare phantoms_removed, behind_glass_kept, valid_kept;
+    std::vector<LabelledPoint> postfilter_points;
+    rc::TsdGrid postfilter_grid(grid_options_);
+    size_t drawn = 0;
+    if (history) {
+      for (const rc::ClassifiedScan& scan : history->scans) {
+        const TruthScan* truth = truthAt(scan.header.stamp);
+        if (!truth || truth->labels.size() != scan.labels.size()) continue;
+        for (size_t k = 0; k < scan.labels.size(); ++k) {
+          const uint8_t t = truth->labels[k];
+          const bool kept = rc::keptForMapping(scan.labels[k]);
+          if (t == rc::kMirrorAffected) phantoms_removed.add(!kept);
+          if (t == rc::kTransparentAffected) behind_glass_kept.add(kept);
+          if (t == rc::kValid) valid_kept.add(kept);
+        }
+        const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
+        postfilter_grid.integrate(keptReturns(scan), pose);
+        if (drawn++ % 2 == 0) appendPoints(scan, pose, postfilter_points);
       }
+      std::printf(
+          "post-filter, %zu stored scans: phantoms removed %.2f %%, seen through glass kept "
+          "%.2f %%, valid kept %.2f %%\n",
+          history->scans.size(), 100 * phantoms_removed.value(), 100 * behind_glass_kept.value(),
+          100 * valid_kept.value());
+      summary << "postfilter_phantoms_removed: " << phantoms_removed.value()
+              << "\npostfilter_behind_glass_kept: " << behind_glass_kept.value()
+              << "\npostfilter_valid_kept: " << valid_kept.value() << "\n";
     }
-    const std::string path = dir + "/prefilter_layers.png";
-    if (!cv::imwrite(path, image)) return false;
-    std::ofstream summary(dir + "/summary.yaml");
-    summary << "scans: " << stats_.scans << "\nscans_matched_to_truth: " << stats_.truth_matched
-            << "\nprefilter_precision: " << precision() << "\nprefilter_recall: " << recall()
-            << "\nlabels:\n";
-    for (int l = 0; l < rc::kLabelCount; ++l)
-      summary << "  " << rc::labelName(l) << ": " << stats_.labels[l] << "\n";
+
+    if (surfaces) writeSurfaces(*surfaces, world, dir, summary);
+
+    // The three maps on the same (truth) poses: what the filters leave for mapping.
+    summary << "maps:\n";
     std::printf(
-        "wrote %s (%dx%d, %.3f m per pixel: grey valid, blue on reflective surfaces, red behind "
-        "them) and %s/summary.yaml\n",
-        path.c_str(), width, height, resolution_, dir.c_str());
-    return true;
+        "maps (truth poses, %.3f m cells), occupied cells farther than 10 cm from the "
+        "world:\n",
+        grid_options_.cell_size);
+    const std::pair<const char*, const rc::TsdGrid*> maps[] = {{"raw_first_echoes", &raw_grid_},
+                                                               {"prefilter", &prefilter_grid_},
+                                                               {"postfilter", &postfilter_grid}};
+    for (const auto& entry : maps) {
+      const rc::OccupancyMap map = rc::toOccupancy(*entry.second);
+      const std::string prefix = dir + "/map_" + entry.first;
+      std::string error;
+      if (!rc::saveMapFiles(map, prefix, error)) {
+        std::printf("  %-17s not written: %s\n", entry.first, error.c_str());
+        continue;
+      }
+      const MapScore score = scoreMap(map, world);
+      std::printf("  %-17s %6zu of %6zu occupied  (%s.png)\n", entry.first, score.off_world,
+                  score.occupied, prefix.c_str());
+      summary << "  " << entry.first << ": {occupied: " << score.occupied
+              << ", off_world: " << score.off_world << "}\n";
+    }
+
+    summary << "labels:\n";
+    for (int l = 0; l < rc::kLabelCount; ++l)
+      summary << "  " << rc::labelName(l) << ": " << labels_[l] << "\n";
+    std::ofstream(dir + "/summary.yaml") << summary.str();
+    const bool pre = writeLayers(prefilter_points_, resolution_, dir + "/prefilter_layers.png");
+    const bool post = writeLayers(postfilter_points, resolution_, dir + "/postfilter_layers.png");
+    std::printf(
+        "layers (%.3f m per pixel; grey valid, blue on a reflective surface, red behind one, "
+        "cyan glass, green seen through glass): %s %s\nwrote %s/summary.yaml\n",
+        resolution_, pre ? (dir + "/prefilter_layers.png").c_str() : "",
+        post ? (dir + "/postfilter_layers.png").c_str() : "", dir.c_str());
+  }
+
+  size_t matched() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
   }
 
  private:
-  struct Point {
-    double x, y;
-    uint8_t label;
-  };
+  static constexpr int64_t kStampSlackMs = 5;
+
+  void writeSurfaces(const rc::ReflectiveSurfaceArray& surfaces, const rc::scip::World& world,
+                     const std::string& dir, std::ostringstream& summary) {
+    static const char* const kMaterials[] = {"UNKNOWN", "MIRROR", "GLASS", "METAL"};
+    const auto name = [](unsigned m) { return kMaterials[m < 4 ? m : 0]; };
+    std::ofstream report(dir + "/surfaces.yaml");
+    report << "surfaces:\n";
+    size_t right = 0, on_world = 0;
+    std::printf("surfaces:\n");
+    for (const auto& s : surfaces.surfaces) {
+      const rc::scip::Segment* segment =
+          rc::scip::segmentUnder(world, {s.start.x, s.start.y}, {s.end.x, s.end.y}, 0.1, 0.1);
+      const unsigned truth =
+          segment ? static_cast<unsigned>(rc::scip::truthMaterial(*segment)) : 0u;
+      on_world += segment != nullptr;
+      right += segment && truth == s.material;
+      std::printf(
+          "  %2u %-7s %3.0f %%  (%5.2f, %5.2f) - (%5.2f, %5.2f)  I2/I1 %.2f  fit %.2f  truth "
+          "%s%s\n",
+          s.id, name(s.material), 100 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y,
+          s.intensity_factor, s.reflection_fit,
+          segment ? segment->material_name.c_str() : "no segment",
+          segment && truth == s.material ? "" : "  <- wrong");
+      report << "  - {id: " << s.id << ", material: " << name(s.material)
+             << ", confidence: " << s.confidence << ", start: [" << s.start.x << ", " << s.start.y
+             << "], end: [" << s.end.x << ", " << s.end.y
+             << "], intensity_factor: " << s.intensity_factor
+             << ", phong_exponent: " << s.phong_exponent << ", reflection_fit: " << s.reflection_fit
+             << ", observations: " << s.observations
+             << ", truth: " << (segment ? segment->material_name : std::string("none")) << "}\n";
+    }
+    size_t reflective_segments = 0;
+    for (const auto& segment : world.segments)
+      reflective_segments += rc::scip::truthMaterial(segment) != rc::Material::kUnknown;
+    std::printf(
+        "  %zu found (%zu on a world segment), %zu with the right material; the world "
+        "has %zu reflective segments\n",
+        surfaces.surfaces.size(), on_world, right, reflective_segments);
+    summary << "surfaces_found: " << surfaces.surfaces.size() << "\nsurfaces_right: " << right
+            << "\nreflective_segments: " << reflective_segments << "\n";
+  }
+
   double resolution_;
-  ros::Subscriber echoes_sub_, classified_sub_, truth_sub_;
+  rc::TsdOptions grid_options_;
+  ros::Subscriber echoes_sub_, classified_sub_, truth_sub_, pose_sub_;
   std::mutex mutex_;
-  Statistics stats_;
-  std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth_;
-  std::vector<Point> points_;
-  size_t classified_count_ = 0;
+  size_t scans_ = 0, matched_ = 0;
+  size_t beams_by_echoes_[4] = {0, 0, 0, 0};
+  size_t labels_[rc::kLabelCount] = {};
+  rc::scip::TruthShare precision_, recall_;
+  double trajectory_sq_ = 0.0;
+  size_t trajectory_n_ = 0;
+  std::map<int64_t, TruthScan> truth_;
+  std::vector<LabelledPoint> prefilter_points_;
+  rc::TsdGrid raw_grid_{grid_options_}, prefilter_grid_{grid_options_};
 };
 
 }  // namespace
@@ -187,6 +381,14 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh, pnh("~");
   const double duration = pnh.param("duration", 30.0);
   const std::string output = pnh.param<std::string>("output_dir", "demo_output");
+  const std::string world_file = pnh.param<std::string>("world", "");
+  rc::scip::World world;
+  try {
+    world = rc::scip::loadWorld(world_file);
+  } catch (const rc::scip::WorldError& e) {
+    std::fprintf(stderr, "demo_monitor: %s\n", e.what());
+    return 2;
+  }
   Monitor monitor(nh, pnh.param("resolution", 0.02));
   ros::AsyncSpinner spinner(2);
   spinner.start();
@@ -197,62 +399,51 @@ int main(int argc, char** argv) {
     monitor.report(elapsed, duration);
     if (elapsed >= duration) break;
   }
-  const bool written = monitor.write(output);
 
-  // A last classification run, the refined map, the surfaces report.
-  std::mutex surfaces_mutex;
+  // A last classification run over the whole history: the final labels and surfaces.
+  std::mutex results_mutex;
   reflection_classifier::ReflectiveSurfaceArray::ConstPtr surfaces;
+  reflection_classifier::ClassifiedScanArray::ConstPtr history;
   ros::Subscriber surfaces_sub = nh.subscribe<reflection_classifier::ReflectiveSurfaceArray>(
       "postfilter/surfaces", 1,
       [&](const reflection_classifier::ReflectiveSurfaceArray::ConstPtr& msg) {
-        std::lock_guard<std::mutex> lock(surfaces_mutex);
+        std::lock_guard<std::mutex> lock(results_mutex);
         surfaces = msg;
       });
-  ros::WallDuration(0.5).sleep();
+  ros::Subscriber history_sub = nh.subscribe<reflection_classifier::ClassifiedScanArray>(
+      "postfilter/history", 1,
+      [&](const reflection_classifier::ClassifiedScanArray::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(results_mutex);
+        history = msg;
+      });
+  ros::WallDuration(1.0).sleep();  // the latched results of earlier runs arrive first
   std_srvs::Trigger trigger;
   const ros::Time asked = ros::Time::now();
   if (ros::service::call("postfilter/trigger", trigger)) {
     std::printf("post-filter: %s\n", trigger.response.message.c_str());
-    for (int i = 0; i < 100; ++i) {
+    for (int i = 0; i < 300; ++i) {
       {
-        std::lock_guard<std::mutex> lock(surfaces_mutex);
-        if (surfaces && surfaces->header.stamp >= asked) break;
+        std::lock_guard<std::mutex> lock(results_mutex);
+        if (surfaces && surfaces->header.stamp >= asked && history &&
+            history->header.stamp >= asked)
+          break;
       }
       ros::WallDuration(0.1).sleep();
     }
+  } else {
+    std::printf("post-filter: postfilter/trigger is not available\n");
   }
   {
-    std::lock_guard<std::mutex> lock(surfaces_mutex);
-    if (surfaces) {
-      static const char* const kMaterials[] = {"UNKNOWN", "MIRROR", "GLASS", "METAL"};
-      std::ofstream report(output + "/surfaces.yaml");
-      report << "surfaces:\n";
-      for (const auto& s : surfaces->surfaces) {
-        const char* material = kMaterials[s.material < 4 ? s.material : 0];
-        std::printf(
-            "  surface %u %-7s %3.0f%%  (%.2f, %.2f) - (%.2f, %.2f)  I2/I1 %.2f  reflection fit "
-            "%.2f\n",
-            s.id, material, 100 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y,
-            s.intensity_factor, s.reflection_fit);
-        report << "  - {id: " << s.id << ", material: " << material
-               << ", confidence: " << s.confidence << ", start: [" << s.start.x << ", " << s.start.y
-               << "], end: [" << s.end.x << ", " << s.end.y
-               << "], intensity_factor: " << s.intensity_factor
-               << ", phong_exponent: " << s.phong_exponent
-               << ", reflection_fit: " << s.reflection_fit << ", observations: " << s.observations
-               << "}\n";
-      }
-      std::printf("wrote %s/surfaces.yaml\n", output.c_str());
-    }
+    std::lock_guard<std::mutex> lock(results_mutex);
+    monitor.finish(history, surfaces, world, output);
   }
   ros::WallDuration(3.0).sleep();  // the mapper rebuilds the refined map from the history
   std_srvs::Trigger save;
   if (ros::service::call("save_map", save))
-    std::printf("mapper: %s\n", save.response.message.c_str());
+    std::printf("mapper (its own poses): %s\n", save.response.message.c_str());
   spinner.stop();
-  if (!written) {
-    std::fprintf(stderr, "demo_monitor: no classified scans arrived, nothing written to %s\n",
-                 output.c_str());
+  if (monitor.matched() == 0) {
+    std::fprintf(stderr, "demo_monitor: no classified scans matched the truth\n");
     return 1;
   }
   return 0;

@@ -2,7 +2,8 @@
 // /echoes, tf (odom->base_link with drift, map->odom truth), tf_static (base_link->laser) and
 // the truth on /ground_truth/classified. Deterministic for world and seed.
 //
-//   emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]
+//   emulate_bag WORLD.yaml OUT.bag [--scans N] [--every K] [--seed S] [--no-tf | --no-truth-tf]
+//               [--bz2]
 //   emulate_bag --initial-pose WORLD.yaml      prints the first sensor pose as [x, y, yaw]
 #include <geometry_msgs/TransformStamped.h>
 #include <rosbag/bag.h>
@@ -22,7 +23,11 @@ namespace {
 
 int usage() {
   std::fprintf(stderr,
-               "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--seed S] [--no-tf]\n"
+               "usage: emulate_bag WORLD.yaml OUT.bag [--scans N] [--every K] [--seed S]\n"
+               "                   [--no-tf | --no-truth-tf] [--bz2]\n"
+               "  --every K      write every K-th of the N scans (small bags of a long drive)\n"
+               "  --no-truth-tf  odom->base_link only, no map->odom (a mapper provides it)\n"
+               "  --bz2          compress the bag\n"
                "       emulate_bag --initial-pose WORLD.yaml\n");
   return 2;
 }
@@ -44,17 +49,28 @@ int main(int argc, char** argv) {
   if (argc < 3) return usage();
   int scans = 1000;
   long seed = -1;
-  bool with_tf = true;
+  int every = 1;
+  bool with_tf = true, with_truth_tf = true, compress = false;
   for (int i = 3; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scans") && i + 1 < argc) {
       scans = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--seed") && i + 1 < argc) {
       seed = std::atol(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--every") && i + 1 < argc) {
+      every = std::atoi(argv[++i]);
     } else if (!std::strcmp(argv[i], "--no-tf")) {
       with_tf = false;
+    } else if (!std::strcmp(argv[i], "--no-truth-tf")) {
+      with_truth_tf = false;
+    } else if (!std::strcmp(argv[i], "--bz2")) {
+      compress = true;
     } else {
       return usage();
     }
+  }
+  if (scans < 1 || every < 1) {
+    std::fprintf(stderr, "emulate_bag: --scans and --every must be at least 1\n");
+    return 1;
   }
   rc::scip::World world;
   try {
@@ -68,6 +84,7 @@ int main(int argc, char** argv) {
   rosbag::Bag bag;
   try {
     bag.open(argv[2], rosbag::bagmode::Write);
+    if (compress) bag.setCompression(rosbag::compression::BZ2);
   } catch (const rosbag::BagException& e) {
     std::fprintf(stderr, "emulate_bag: cannot write %s: %s\n", argv[2], e.what());
     return 1;
@@ -86,6 +103,9 @@ int main(int argc, char** argv) {
     rc::scip::SimulatedScan simulated;
     model.scan(static_cast<uint64_t>(i), simulated);
     const ros::Time stamp = start + ros::Duration(simulated.time);
+    // Odometry integrates every scan's motion, also of the scans not written.
+    const rc::Pose2D odom = odometry.update(simulated.base_pose);
+    if (i % every != 0) continue;
     rc::ClassifiedScan truth;
     truth.header.stamp = stamp;
     truth.header.frame_id = "laser";
@@ -97,11 +117,11 @@ int main(int argc, char** argv) {
     bag.write("/echoes", stamp, truth.scan);
     bag.write("/ground_truth/classified", stamp, truth);
     if (with_tf) {
-      const rc::Pose2D odom = odometry.update(simulated.base_pose);
       tf2_msgs::TFMessage tf;
       tf.transforms.push_back(rc::toTransformMsg(odom, stamp, "odom", "base_link"));
-      tf.transforms.push_back(
-          rc::toTransformMsg(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
+      if (with_truth_tf)
+        tf.transforms.push_back(
+            rc::toTransformMsg(simulated.base_pose.compose(odom.inverse()), stamp, "map", "odom"));
       bag.write("/tf", stamp, tf);
     }
     if ((i + 1) % 200 == 0 || i + 1 == scans)

@@ -6,6 +6,7 @@
 
 #include "emulated_history.h"
 #include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/scip/world_truth.h"
 #include "reflection_classifier/tsd_grid.h"
 
 namespace rc = reflection_classifier;
@@ -14,33 +15,13 @@ using rc::testing::recordHistory;
 
 namespace {
 
-rc::Material expectedMaterial(const rc::scip::Segment& segment) {
-  switch (segment.material.kind) {
-    case rc::scip::MaterialKind::kMirror:
-      return rc::Material::kMirror;
-    case rc::scip::MaterialKind::kMetal:
-      return rc::Material::kMetal;
-    case rc::scip::MaterialKind::kTransparent:
-      return rc::Material::kGlass;
-    case rc::scip::MaterialKind::kDiffuse:
-      break;
-  }
-  return rc::Material::kUnknown;
-}
-
-// The found surface lying on a world segment: same direction, midpoint on it.
+// The found surface lying on a world segment with the largest overlap.
 const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surfaces,
                                    const rc::scip::Segment& segment) {
-  const Eigen::Vector2d d = (segment.to - segment.from).normalized();
-  const Eigen::Vector2d n(-d.y(), d.x());
   const rc::GlobalSurface* best = nullptr;
   double best_overlap = 0.0;
   for (const rc::GlobalSurface& s : surfaces) {
-    if (std::abs(s.direction().x() * d.y() - s.direction().y() * d.x()) > 0.05) continue;
-    if (std::abs(n.dot(0.5 * (s.start + s.end) - segment.from)) > 0.05) continue;
-    const double a = d.dot(s.start - segment.from), b = d.dot(s.end - segment.from);
-    const double overlap = std::min(std::max(a, b), (segment.to - segment.from).norm()) -
-                           std::max(std::min(a, b), 0.0);
+    const double overlap = rc::scip::overlapOnSegment(segment, s.start, s.end);
     if (overlap > best_overlap) best_overlap = overlap, best = &s;
   }
   return best;
@@ -74,7 +55,7 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
 void expectWorldClassified(const EmulatedHistory& h, const char* name) {
   const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
   for (const rc::scip::Segment& segment : h.world.segments) {
-    const rc::Material expected = expectedMaterial(segment);
+    const rc::Material expected = rc::scip::truthMaterial(segment);
     if (expected == rc::Material::kUnknown) continue;
     const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
     ASSERT_NE(found, nullptr) << name << ": no surface on the " << segment.material_name

@@ -148,21 +148,26 @@ TEST(TsdGrid, MapFilesAndGridFileRoundTrip) {
   EXPECT_NE(error.find("not a TSD grid file"), std::string::npos);
 }
 
-TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
-  const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
+struct MappedRun {
+  int scans = 0, registered = 0;
+  double rms = 0.0, largest_error = 0.0, largest_step = 0.0;
+  size_t partitions = 0;
+};
+
+// The mapper on the pre-filter's mapping scans of a world, without odometry, against the truth.
+MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
+  const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/" + world), 1);
   rc::TsdMapperCore mapper;
   rc::PreFilter prefilter;
   rc::PreFilterResult labels;
   scip::DataRequest full;
   full.name = "HE";
-  rc::Pose2D first;
-  double sq = 0.0, max_step = 0.0;
-  int n = 0, registered = 0;
+  MappedRun run;
+  double sq = 0.0;
   rc::Pose2D previous;
-  for (uint64_t index = 0; index < 1200; ++index) {
+  for (uint64_t index = 0; index < scans; ++index) {
     scip::SimulatedScan s;
     model.scan(index, s);
-    // The mapping scan of the pre-filter: nearest kept return per beam.
     rc::EchoScan scan;
     scip::toEchoScan(s.record, model.spec(), full, scan);
     prefilter.process(scan, labels);
@@ -170,26 +175,40 @@ TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
     rc::mappingRanges(scan, labels.labels, ranges.ranges);
     for (size_t i = 0; i < scan.beams(); ++i)
       ranges.angles.push_back(static_cast<float>(scan.angle(i)));
-    if (index == 0) {
-      first = s.sensor_pose;
-      mapper.reset(first);  // the map frame starts at the first truth pose, for comparison
-    }
+    // The map frame starts at the first truth pose, for comparison.
+    if (index == 0) mapper.reset(s.sensor_pose);
     const rc::MapperUpdate update = mapper.addScan(ranges);
-    registered += update.registered;
+    run.registered += update.registered;
     const double error =
         std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
     sq += error * error;
-    ++n;
+    run.largest_error = std::max(run.largest_error, error);
     if (index > 0)
-      max_step =
-          std::max(max_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
+      run.largest_step = std::max(
+          run.largest_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
     previous = update.pose;
+    ++run.scans;
   }
-  const double rms = std::sqrt(sq / n);
+  run.rms = std::sqrt(sq / run.scans);
+  run.partitions = mapper.grid().partitions();
   std::printf(
-      "mapper: %d scans, %d registered, trajectory RMS error %.4f m, largest step %.4f m, %zu "
-      "partitions\n",
-      n, registered, rms, max_step, mapper.grid().partitions());
-  EXPECT_LE(rms, 0.03);
-  EXPECT_LT(max_step, 0.1);
+      "mapper on %s: %d scans, %d registered, trajectory RMS error %.4f m (largest %.4f m), "
+      "largest step %.4f m, %zu partitions\n",
+      world.c_str(), run.scans, run.registered, run.rms, run.largest_error, run.largest_step,
+      run.partitions);
+  return run;
+}
+
+TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
+  const MappedRun run = mapWithoutOdometry("experiment1.yaml", 1200);
+  EXPECT_LE(run.rms, 0.03);
+  EXPECT_LT(run.largest_step, 0.1);
+}
+
+// A 46 m loop through a hall with a mirror wall, metal panels and glass cases.
+TEST(TsdMapper, TrajectoryWithoutOdometryAroundTheMuseum) {
+  const MappedRun run = mapWithoutOdometry("museum.yaml", 3700);
+  EXPECT_LE(run.rms, 0.04);
+  EXPECT_LE(run.largest_error, 0.10);
+  EXPECT_LT(run.largest_step, 0.1);
 }

@@ -1,0 +1,43 @@
+// What the emulator's world says a filter should find: the material class of a segment and
+// whether a found line or point lies on the world. Used to score results against the truth
+// (tests, the demo). ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+
+#include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/scip/world.h"
+
+namespace reflection_classifier {
+namespace scip {
+
+// The post-filter's material class of a segment; kUnknown for diffuse (not reflective) ones.
+reflection_classifier::Material truthMaterial(const Segment& segment);
+
+// Length (m) of the line start-end lying on the segment: parallel within `max_direction`
+// (sine of the angle), its midpoint within `max_distance` of the segment's line; 0 otherwise.
+double overlapOnSegment(const Segment& segment, const Eigen::Vector2d& start,
+                        const Eigen::Vector2d& end, double max_distance = 0.05,
+                        double max_direction = 0.05);
+
+// The segment the line lies on with the largest overlap, nullptr when none.
+const Segment* segmentUnder(const World& world, const Eigen::Vector2d& start,
+                            const Eigen::Vector2d& end, double max_distance = 0.05,
+                            double max_direction = 0.05);
+
+// Distance (m) from a point to the nearest segment of the world.
+double distanceToWorld(const World& world, const Eigen::Vector2d& point);
+
+// A share counted against the truth: of `total` cases, `hits` went right; 1 when there were none.
+struct TruthShare {
+  size_t hits = 0, total = 0;
+  void add(bool hit) {
+    hits += hit;
+    ++total;
+  }
+  double value() const { return total ? static_cast<double>(hits) / total : 1.0; }
+};
+
+}  // namespace scip
+}  // namespace reflection_classifier

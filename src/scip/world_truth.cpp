@@ -1,0 +1,64 @@
+#include "reflection_classifier/scip/world_truth.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reflection_classifier {
+namespace scip {
+
+// scip::Material is the emulator's physics; the class the post-filter decides is the other one.
+using SurfaceMaterial = reflection_classifier::Material;
+
+SurfaceMaterial truthMaterial(const Segment& segment) {
+  switch (segment.material.kind) {
+    case MaterialKind::kMirror:
+      return SurfaceMaterial::kMirror;
+    case MaterialKind::kMetal:
+      return SurfaceMaterial::kMetal;
+    case MaterialKind::kTransparent:
+      return SurfaceMaterial::kGlass;
+    case MaterialKind::kDiffuse:
+      break;
+  }
+  return SurfaceMaterial::kUnknown;
+}
+
+double overlapOnSegment(const Segment& segment, const Eigen::Vector2d& start,
+                        const Eigen::Vector2d& end, double max_distance, double max_direction) {
+  const double length = (segment.to - segment.from).norm();
+  if (length <= 0.0 || (end - start).norm() <= 0.0) return 0.0;
+  const Eigen::Vector2d d = (segment.to - segment.from) / length;
+  const Eigen::Vector2d line = (end - start).normalized();
+  if (std::abs(line.x() * d.y() - line.y() * d.x()) > max_direction) return 0.0;
+  const Eigen::Vector2d n(-d.y(), d.x());
+  if (std::abs(n.dot(0.5 * (start + end) - segment.from)) > max_distance) return 0.0;
+  const double a = d.dot(start - segment.from), b = d.dot(end - segment.from);
+  return std::max(0.0, std::min(std::max(a, b), length) - std::max(std::min(a, b), 0.0));
+}
+
+const Segment* segmentUnder(const World& world, const Eigen::Vector2d& start,
+                            const Eigen::Vector2d& end, double max_distance, double max_direction) {
+  const Segment* best = nullptr;
+  double best_overlap = 0.0;
+  for (const Segment& segment : world.segments) {
+    const double overlap = overlapOnSegment(segment, start, end, max_distance, max_direction);
+    if (overlap > best_overlap) best_overlap = overlap, best = &segment;
+  }
+  return best;
+}
+
+double distanceToWorld(const World& world, const Eigen::Vector2d& point) {
+  double best = std::numeric_limits<double>::infinity();
+  for (const Segment& segment : world.segments) {
+    const Eigen::Vector2d v = segment.to - segment.from;
+    const double t =
+        std::clamp(v.dot(point - segment.from) / std::max(v.squaredNorm(), 1e-12), 0.0, 1.0);
+    best = std::min(best, (segment.from + t * v - point).norm());
+  }
+  return best;
+}
+
+}  // namespace scip
+}  // namespace reflection_classifier

@@ -1,0 +1,177 @@
+// Regression of the whole chain on a committed emulator bag (replay.launch): every stage's
+// output against the bag's truth, compared with golden metrics within tolerances
+// (test/bags/WORLD.yaml). A change that moves a metric on purpose updates the golden file.
+#include <geometry_msgs/PoseStamped.h>
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <std_srvs/Trigger.h>
+
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
+
+#include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/scip/world_truth.h"
+#include "rostest_main.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+// Golden value and tolerance: ~golden/NAME is [value, tolerance].
+void expectGolden(const std::string& name, double measured) {
+  std::vector<double> golden;
+  ASSERT_TRUE(ros::NodeHandle("~golden").getParam(name, golden) && golden.size() == 2)
+      << "no [value, tolerance] for " << name;
+  std::printf("regression: %-24s %10.4f  (golden %.4f +- %.4f)\n", name.c_str(), measured,
+              golden[0], golden[1]);
+  EXPECT_NEAR(measured, golden[0], golden[1]) << name;
+}
+
+TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
+  ros::NodeHandle nh;
+  std::mutex mutex;
+  std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth;  // by stamp
+  std::map<uint64_t, geometry_msgs::Pose> poses;
+  rc::scip::TruthShare precision, recall;
+  size_t prefiltered = 0, postfiltered = 0;
+  rc::ClassifiedScanArray::ConstPtr history;
+  rc::ReflectiveSurfaceArray::ConstPtr surfaces;
+  ros::WallTime last_message = ros::WallTime::now();
+  ros::Subscriber truth_sub = nh.subscribe<rc::ClassifiedScan>(
+      "ground_truth/classified", 500, [&](const rc::ClassifiedScan::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        truth[msg->header.stamp.toNSec()] = msg;
+      });
+  // The pre-filter's labels arrive after the truth of the same scan (the bag plays the truth
+  // right after the echoes, the pre-filter needs a moment).
+  ros::Subscriber prefilter_sub = nh.subscribe<rc::ClassifiedScan>(
+      "prefilter/classified", 500, [&](const rc::ClassifiedScan::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++prefiltered;
+        last_message = ros::WallTime::now();
+        const auto it = truth.find(msg->header.stamp.toNSec());
+        if (it == truth.end() || it->second->labels.size() != msg->labels.size()) return;
+        for (size_t k = 0; k < msg->labels.size(); ++k) {
+          const uint8_t t = it->second->labels[k];
+          const bool reflective = rc::isSurfaceLabel(t) || rc::isAffectedLabel(t);
+          const bool predicted =
+              rc::isSurfaceLabel(msg->labels[k]) || rc::isAffectedLabel(msg->labels[k]);
+          if (predicted) precision.add(reflective);
+          if (reflective) recall.add(predicted);
+        }
+      });
+  ros::Subscriber postfilter_sub = nh.subscribe<rc::ClassifiedScan>(
+      "postfilter/classified", 500, [&](const rc::ClassifiedScan::ConstPtr&) {
+        std::lock_guard<std::mutex> lock(mutex);
+        ++postfiltered;
+      });
+  ros::Subscriber pose_sub = nh.subscribe<geometry_msgs::PoseStamped>(
+      "pose", 500, [&](const geometry_msgs::PoseStamped::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        poses[msg->header.stamp.toNSec()] = msg->pose;
+      });
+  ros::Subscriber history_sub = nh.subscribe<rc::ClassifiedScanArray>(
+      "postfilter/history", 1, [&](const rc::ClassifiedScanArray::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        history = msg;
+      });
+  ros::Subscriber surfaces_sub = nh.subscribe<rc::ReflectiveSurfaceArray>(
+      "postfilter/surfaces", 1, [&](const rc::ReflectiveSurfaceArray::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        surfaces = msg;
+      });
+
+  // The bag has ended when nothing came for three seconds after the first scan.
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(150.0);
+  while (ros::WallTime::now() < deadline) {
+    ros::WallDuration(0.2).sleep();
+    std::lock_guard<std::mutex> lock(mutex);
+    if (prefiltered > 0 && ros::WallTime::now() - last_message > ros::WallDuration(3.0)) break;
+  }
+  // A last run over the whole history: its labels are the final ones.
+  {
+    std::lock_guard<std::mutex> lock(mutex);
+    history.reset();
+  }
+  std_srvs::Trigger trigger;
+  ASSERT_TRUE(ros::service::call("postfilter/trigger", trigger));
+  ASSERT_TRUE(trigger.response.success) << trigger.response.message;
+  for (int i = 0; i < 300; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (history) break;
+    }
+    ros::WallDuration(0.1).sleep();
+  }
+
+  std::lock_guard<std::mutex> lock(mutex);
+  ASSERT_TRUE(history) << "no post-filter history after the trigger";
+  ASSERT_TRUE(surfaces);
+  const int scans = ros::NodeHandle("~").param("scans", 0);
+  std::printf(
+      "regression: %zu truth scans, %zu pre-filtered, %zu post-filtered, %zu poses, "
+      "%zu in the history\n",
+      truth.size(), prefiltered, postfiltered, poses.size(), history->scans.size());
+  // Every stage saw every scan of the bag.
+  EXPECT_EQ(static_cast<int>(truth.size()), scans);
+  EXPECT_EQ(static_cast<int>(prefiltered), scans);
+  EXPECT_EQ(static_cast<int>(postfiltered), scans);
+  EXPECT_EQ(static_cast<int>(poses.size()), scans);
+
+  // Final labels against the truth, return by return.
+  rc::scip::TruthShare phantoms_removed, behind_glass_kept, valid_kept, surfaces_kept;
+  size_t compared = 0;
+  for (const rc::ClassifiedScan& scan : history->scans) {
+    const auto it = truth.find(scan.header.stamp.toNSec());
+    if (it == truth.end() || it->second->labels.size() != scan.labels.size()) continue;
+    ++compared;
+    for (size_t k = 0; k < scan.labels.size(); ++k) {
+      const uint8_t t = it->second->labels[k];
+      const bool kept = rc::keptForMapping(scan.labels[k]);
+      if (t == rc::kMirrorAffected) phantoms_removed.add(!kept);
+      if (t == rc::kTransparentAffected) behind_glass_kept.add(kept);
+      if (t == rc::kValid) valid_kept.add(kept);
+      if (rc::isSurfaceLabel(t)) surfaces_kept.add(kept);
+    }
+  }
+  EXPECT_GE(compared, history->scans.size() * 9 / 10);
+
+  // The mapper's sensor pose against the truth (the launch aligns the map with the world).
+  double sq = 0.0, largest = 0.0;
+  size_t matched = 0;
+  for (const auto& entry : truth) {
+    const auto it = poses.find(entry.first);
+    if (it == poses.end()) continue;
+    const double e = std::hypot(it->second.position.x - entry.second->sensor_pose.position.x,
+                                it->second.position.y - entry.second->sensor_pose.position.y);
+    sq += e * e;
+    largest = std::max(largest, e);
+    ++matched;
+  }
+  ASSERT_GT(matched, 0u);
+
+  size_t materials[4] = {0, 0, 0, 0};
+  for (const auto& s : surfaces->surfaces) ++materials[s.material < 4 ? s.material : 0];
+
+  expectGolden("prefilter_precision", precision.value());
+  expectGolden("prefilter_recall", recall.value());
+  expectGolden("phantoms_removed", phantoms_removed.value());
+  expectGolden("behind_glass_kept", behind_glass_kept.value());
+  expectGolden("valid_kept", valid_kept.value());
+  expectGolden("surfaces_kept", surfaces_kept.value());
+  expectGolden("trajectory_rms", std::sqrt(sq / matched));
+  expectGolden("trajectory_largest_error", largest);
+  expectGolden("mirror_surfaces", materials[rc::ReflectiveSurface::MIRROR]);
+  expectGolden("glass_surfaces", materials[rc::ReflectiveSurface::GLASS]);
+  expectGolden("metal_surfaces", materials[rc::ReflectiveSurface::METAL]);
+  expectGolden("unknown_surfaces", materials[rc::ReflectiveSurface::UNKNOWN]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return runRosTests(argc, argv, "test_regression_bag"); }
