@@ -44,6 +44,7 @@
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>
   <test_depend>gtest</test_depend>
+  <test_depend>topic_tools</test_depend>
 
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
