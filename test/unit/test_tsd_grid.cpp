@@ -56,9 +56,9 @@ TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
   const rc::TsdGrid grid = roomGrid(model);
   const double cell = grid.options().cell_size;
   int checked = 0;
-  // Where the field crosses zero along the wall normal, against where the wall is. The last
-  // 0.3 m before each corner are left out: there the distance measured along oblique beams
-  // bends the field (2.7 cm off at 0.2 m from a corner, measured).
+  // Where the field crosses zero along the wall normal, against where the wall is, up to 0.1 m
+  // from each corner. (With distances taken along the beams instead of to the surface the
+  // field bent near corners: 2.7 cm off at 0.2 m from one.)
   const auto crossing = [&](const Eigen::Vector2d& wall, const Eigen::Vector2d& inward) {
     double previous = 0.0;
     for (double t = 3.0 * cell; t >= -3.0 * cell; t -= 0.1 * cell) {
@@ -69,13 +69,13 @@ TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
     }
     return std::numeric_limits<double>::infinity();
   };
-  for (double x = 0.3; x < 5.75; x += 0.1) {
+  for (double x = 0.1; x < 5.95; x += 0.1) {
     const double bottom = crossing({x, 0.0}, {0.0, 1.0}), top = crossing({x, 4.0}, {0.0, -1.0});
     EXPECT_LT(std::abs(bottom), cell) << "bottom wall at x = " << x;
     EXPECT_LT(std::abs(top), cell) << "top wall at x = " << x;
     checked += 2;
   }
-  for (double y = 0.3; y < 3.75; y += 0.1) {
+  for (double y = 0.1; y < 3.95; y += 0.1) {
     EXPECT_LT(std::abs(crossing({0.0, y}, {1.0, 0.0})), cell) << "left wall at y = " << y;
     EXPECT_LT(std::abs(crossing({6.0, y}, {-1.0, 0.0})), cell) << "right wall at y = " << y;
     checked += 2;
