@@ -56,6 +56,20 @@ target_link_libraries(reflection_classifier_nodelets
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
+# rviz panel: built when Debian's librviz-dev is installed (the scripts install it).
+find_package(rviz QUIET)
+if(rviz_FOUND)
+  find_package(Qt5 REQUIRED COMPONENTS Widgets)
+  add_library(reflection_classifier_rviz src/rviz/surfaces_panel.cpp src/rviz/surfaces_panel.h)
+  set_target_properties(reflection_classifier_rviz PROPERTIES AUTOMOC ON)
+  target_include_directories(reflection_classifier_rviz SYSTEM PRIVATE ${rviz_INCLUDE_DIRS})
+  target_link_libraries(reflection_classifier_rviz ${rviz_LIBRARIES} Qt5::Widgets ${catkin_LIBRARIES})
+  add_dependencies(reflection_classifier_rviz ${PROJECT_NAME}_generate_messages_cpp)
+  install(TARGETS reflection_classifier_rviz LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+else()
+  message(STATUS "rviz not found: the Surfaces panel is not built")
+endif()
+
 foreach(pair scip_emulator:ScipEmulator urg_driver:UrgDriver prefilter:PreFilter postfilter:PostFilter tsd_mapper:TsdMapper)
   string(REPLACE ":" ";" parts ${pair})
   list(GET parts 0 node)
@@ -84,7 +98,7 @@ install(TARGETS scip_emulator urg_driver prefilter postfilter tsd_mapper demo_mo
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelets.xml rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 find_package(benchmark QUIET)
 if(benchmark_FOUND)

@@ -36,6 +36,7 @@
   <depend>dynamic_reconfigure</depend>
   <depend>pcl_conversions</depend>
   <depend>rosbag</depend>
+  <depend>rviz</depend>
   <depend>eigen</depend>
   <depend>libpcl-all-dev</depend>
   <depend>yaml-cpp</depend>
@@ -48,5 +49,6 @@
 
   <export>
     <nodelet plugin="${prefix}/nodelets.xml"/>
+    <rviz plugin="${prefix}/rviz_plugins.xml"/>
   </export>
 </package>

@@ -10,6 +10,11 @@
   <arg name="rate" default="1.0"/>
   <!-- start_delay: seconds before playback starts, so that every node is subscribed. -->
   <arg name="start_delay" default="2.0"/>
+  <!-- paused: start playback paused; the service /player/pause_playback (std_srvs/SetBool,
+       false) starts it, e.g. once every node is up (the rostests do). -->
+  <arg name="paused" default="false"/>
+  <!-- wait_for_subscribers: publish only once every topic of the bag has a subscriber. -->
+  <arg name="wait_for_subscribers" default="false"/>
   <!-- base_frame: see chain.launch; the laser frame is the bag's. -->
   <arg name="base_frame" default="base_link"/>
   <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
@@ -19,9 +24,14 @@
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
   <arg name="rviz" default="false"/>
 
+  <arg name="pause_flag" value="$(eval '--pause' if str(paused).lower() == 'true' else '')"/>
+  <arg name="wait_flag"
+       value="$(eval '--wait-for-subscribers' if str(wait_for_subscribers).lower() == 'true' else '')"/>
   <param name="use_sim_time" value="true"/>
+  <!-- keep-alive: the player stays after the bag, so that its last messages reach their
+       subscribers (an exiting player loses them) and the chain can still be asked to save. -->
   <node pkg="rosbag" type="play" name="player"
-        args="--clock --rate $(arg rate) --delay $(arg start_delay) $(arg bag)">
+        args="--clock --keep-alive --rate $(arg rate) --delay $(arg start_delay) $(arg pause_flag) $(arg wait_flag) $(arg bag)">
     <remap from="$(arg topic)" to="echoes"/>
   </node>
   <include file="$(find reflection_classifier)/launch/chain.launch">

@@ -11,7 +11,7 @@ PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-messa
   libdynamic-reconfigure-config-init-mutex-dev librosbag-dev python3-rosbag libbenchmark-dev
   libgtest-dev googletest libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash
-  ros-robot-state-publisher rviz xvfb python3-pil python3-yaml libtopic-tools-dev"
+  ros-robot-state-publisher rviz librviz-dev xvfb python3-pil python3-yaml libtopic-tools-dev"
 
 install_packages() {
   local missing=""

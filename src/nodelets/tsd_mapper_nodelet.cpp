@@ -79,7 +79,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>("pose", 10);
     trajectory_pub_ = nh.advertise<nav_msgs::Path>("trajectory", 1, true);
     trajectory_.header.frame_id = map_frame_;
-    scan_sub_ = nh.subscribe("scan", 10, &TsdMapperNodelet::onScan, this);
+    // Room for the scans that arrive while the first ones wait for odometry (5 x odom_wait).
+    scan_sub_ = nh.subscribe("scan", 50, &TsdMapperNodelet::onScan, this);
     if (refine_)
       history_sub_ = nh.subscribe("postfilter/history", 1, &TsdMapperNodelet::onHistory, this);
     map_srv_ = nh.advertiseService("static_map", &TsdMapperNodelet::onGetMap, this);
@@ -108,7 +109,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     for (size_t i = 0; i < scan.angles.size(); ++i)
       scan.angles[i] = msg->angle_min + i * msg->angle_increment;
     // Odometry, when tf has it: the sensor's motion in the odometry frame since the last scan.
-    // Once tf has shown odometry, a scan waits for it (up to odom_wait) and is dropped without:
+    // The first scans, and all once tf has shown odometry, wait for it (up to odom_wait); after
+    // odometry was seen a scan without it is dropped:
     // a scan that overtook its odom tf must not be predicted blind nor switch the map frame's
     // child from odom to base_frame.
     std::optional<Pose2D> delta;
@@ -116,7 +118,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     std::string tf_error;
     if (!odom_frame_.empty() &&
         tf_buffer_->canTransform(odom_frame_, msg->header.frame_id, msg->header.stamp,
-                                 odometry_seen_ ? odom_wait_ : ros::Duration(0), &tf_error)) {
+                                 waitsForOdometry() ? odom_wait_ : ros::Duration(0), &tf_error)) {
       try {
         odom_sensor = fromPoseMsg(toPoseMsg(
             tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp)
@@ -125,6 +127,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
         tf_error = e.what();
       }
     }
+    if (!odometry_seen_) ++scans_before_odometry_;
     if (odom_sensor) {
       odometry_seen_ = true;
       if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
@@ -321,6 +324,13 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
   std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
+  // The first scans wait for odometry too (a scan may overtake its odom tf); after this many
+  // without, the mapper runs without odometry and stops waiting.
+  static constexpr int kScansToFindOdometry = 5;
+  int scans_before_odometry_ = 0;
+  bool waitsForOdometry() const {
+    return odometry_seen_ || scans_before_odometry_ < kScansToFindOdometry;
+  }
   ros::Duration odom_wait_;
   static constexpr size_t kMaxTrajectoryPoses = 20000;
   std::mutex trajectory_mutex_;  // guards trajectory_

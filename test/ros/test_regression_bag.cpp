@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <map>
+#include <set>
 #include <mutex>
 #include <string>
 
@@ -16,6 +17,7 @@
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/scip/world_truth.h"
+#include "replay_start.h"
 #include "rostest_main.h"
 
 namespace rc = reflection_classifier;
@@ -39,6 +41,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   std::map<uint64_t, geometry_msgs::Pose> poses;
   rc::scip::TruthShare precision, recall;
   size_t prefiltered = 0, postfiltered = 0;
+  std::set<uint64_t> prefiltered_stamps;
   rc::ClassifiedScanArray::ConstPtr history;
   rc::ReflectiveSurfaceArray::ConstPtr surfaces;
   ros::WallTime last_message = ros::WallTime::now();
@@ -53,6 +56,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
       "prefilter/classified", 500, [&](const rc::ClassifiedScan::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
         ++prefiltered;
+        prefiltered_stamps.insert(msg->header.stamp.toNSec());
         last_message = ros::WallTime::now();
         const auto it = truth.find(msg->header.stamp.toNSec());
         if (it == truth.end() || it->second->labels.size() != msg->labels.size()) return;
@@ -86,6 +90,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
         surfaces = msg;
       });
 
+  ASSERT_TRUE(startPausedPlayback());
   // The bag has ended when nothing came for three seconds after the first scan.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(150.0);
   while (ros::WallTime::now() < deadline) {
@@ -118,6 +123,13 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
       "%zu in the history\n",
       truth.size(), prefiltered, postfiltered, poses.size(), history->scans.size());
   // Every stage saw every scan of the bag.
+  size_t index = 0;
+  for (const auto& entry : truth) {
+    if (!prefiltered_stamps.count(entry.first))
+      std::printf("regression: scan %zu of the bag (%.3f s) was not pre-filtered\n", index,
+                  entry.first * 1e-9);
+    ++index;
+  }
   EXPECT_EQ(static_cast<int>(truth.size()), scans);
   EXPECT_EQ(static_cast<int>(prefiltered), scans);
   EXPECT_EQ(static_cast<int>(postfiltered), scans);

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <vector>
 
+#include "replay_start.h"
 #include "rostest_main.h"
 
 namespace {
@@ -38,6 +39,7 @@ TEST(ReplayRecording, ChainKeepsTheRecordedRateAndMapsWithoutJumps) {
         std::lock_guard<std::mutex> lock(mutex);
         ++filtered_scans;
       });
+  ASSERT_TRUE(startPausedPlayback());
   // Until the bag has ended: two seconds without a pose after the first one.
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
   while (ros::WallTime::now() < deadline) {

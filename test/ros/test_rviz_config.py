@@ -29,6 +29,10 @@ def config_topics(config_path):
         for key in ("Topic", "Marker Topic"):
             if key in display:
                 topics.append(display[key])
+    # The package's Surfaces panel listens to the post-filter's surfaces.
+    for panel in config.get("Panels", []):
+        if panel.get("Class") == "reflection_classifier/Surfaces":
+            topics.append("/" + panel.get("Namespace", "postfilter") + "/surfaces")
     return topics
 
 
