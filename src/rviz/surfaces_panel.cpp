@@ -12,22 +12,11 @@
 #include <cmath>
 #include <pluginlib/class_list_macros.hpp>
 
+#include "reflection_classifier/postfilter.h"
+
 namespace reflection_classifier {
 
 namespace {
-
-const char* materialName(uint8_t material) {
-  switch (material) {
-    case ReflectiveSurface::MIRROR:
-      return "mirror";
-    case ReflectiveSurface::GLASS:
-      return "glass";
-    case ReflectiveSurface::METAL:
-      return "metal";
-    default:
-      return "unknown";
-  }
-}
 
 QTableWidgetItem* cell(const QString& text) {
   auto* item = new QTableWidgetItem(text);
@@ -99,7 +88,10 @@ void SurfacesPanel::showSurfaces(const ReflectiveSurfaceArrayConstPtr& msg) {
   for (const ReflectiveSurface& s : msg->surfaces) {
     const double length = std::hypot(s.end.x - s.start.x, s.end.y - s.start.y);
     table_->setItem(row, 0, cell(QString::number(s.id)));
-    table_->setItem(row, 1, cell(materialName(s.material)));
+    table_->setItem(
+        row, 1,
+        cell(materialName(s.material <= ReflectiveSurface::METAL ? static_cast<Material>(s.material)
+                                                                 : Material::kUnknown)));
     table_->setItem(row, 2, cell(QString::number(100.0 * s.confidence, 'f', 0) + " %"));
     table_->setItem(row, 3, cell(QString::number(s.observations)));
     table_->setItem(row, 4, cell(QString::number(s.intensity_factor, 'f', 2)));
