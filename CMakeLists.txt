@@ -137,7 +137,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_tsd_grid reflection_classifier_core reflection_classifier_scip)
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
-  rc_unit_test(test_classify_bag ${catkin_LIBRARIES})
+  rc_unit_test(test_classify_bag reflection_classifier_nodelets ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_classify_bag PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")

@@ -23,6 +23,7 @@
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
   <node if="$(arg driver)" pkg="nodelet" type="nodelet" name="urg_driver"
         args="load reflection_classifier/UrgDriver $(arg manager)" output="screen">
+    <rosparam command="load" file="$(find reflection_classifier)/config/urg_driver.yaml"/>
     <param name="ip_address" value="$(arg ip_address)"/>
     <param name="ip_port" value="$(arg ip_port)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
@@ -38,6 +39,7 @@
   <node pkg="nodelet" type="nodelet" name="tsd_mapper"
         args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">
     <remap from="scan" to="prefilter/scan"/>
+    <rosparam command="load" file="$(find reflection_classifier)/config/tsd_mapper.yaml"/>
     <param name="save_prefix" value="$(arg map_prefix)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
     <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>

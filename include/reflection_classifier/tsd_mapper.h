@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"
 
 namespace reflection_classifier {
@@ -22,6 +23,10 @@ struct MapperUpdate {
   bool integrated = false;
   RegistrationResult registration;
 };
+
+// The scan a map is built from: per beam the nearest return its labels keep for mapping
+// (mappingRanges), with the beam angles. `labels` has one entry per return of `scan`.
+RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels);
 
 class TsdMapperCore {
  public:

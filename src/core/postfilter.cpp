@@ -165,6 +165,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
       const bool in_corner = u < o.corner_margin || u > length - o.corner_margin;
       int on_return = -1;
       int strongest_behind = -1;
+      // Whether the next return behind the surface goes to the reflected-points test: while the
+      // beam has met nothing in front of the surface and given no return behind it yet.
+      bool takes_next_behind = true;
       for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
         if (!scan.measured(k)) {
           // No return through a specular surface: the beam went into the reflection and never
@@ -174,7 +177,10 @@ void labelScan(const StoredScan& scan, size_t scan_index,
           continue;
         }
         const double r = scan.range(k);
-        if (r < crossing - o.surface_band) continue;
+        if (r < crossing - o.surface_band) {
+          takes_next_behind = false;
+          continue;
+        }
         const bool on = r <= crossing + o.surface_band;
         if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
         const uint8_t verdict = on ? on_label : behind_here;
@@ -191,7 +197,16 @@ void labelScan(const StoredScan& scan, size_t scan_index,
           }
         } else if (!on) {
           strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
-          behind_points.push_back(scan.sensor_pose.apply(r * d));
+          // The reflected-points test takes the first return behind the surface of beams that
+          // met it first and not at grazing incidence. Grazing beams see a reflection behind
+          // any surface, glass too; through another pane, before or after this one, a beam may
+          // bring back a reflection from beyond both (a pane facing a metal panel across a
+          // glass case: mirrored twice, the room's walls line up again). Each made glass look
+          // specular.
+          if (!grazing && takes_next_behind) {
+            behind_points.push_back(scan.sensor_pose.apply(r * d));
+            takes_next_behind = false;
+          }
         }
       }
       // I2 is the strongest return behind the surface: behind a glass pane the next echo may
@@ -576,7 +591,19 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       const size_t step = std::max<size_t>(1, behind.size() / o.max_icp_scans);
       for (size_t j = 0; j < behind.size() && tested < o.max_icp_scans; j += step) {
         Cloud::Ptr source(new Cloud);
+        std::vector<int> nearest(1);
+        std::vector<float> nearest_sq(1);
+        // Behind points that lie on real returns as they are were seen through the surface:
+        // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
+        // and made glass look specular. A scan is evidence of a reflection only where the
+        // mirrored points land on real returns clearly more often than the points as they are.
+        // (Not "none as they are": phantoms a pose error let escape the labels lie among the
+        // real returns too.)
+        int on_real = 0;
         for (const auto& p : thin(behind[j].second, 0.05)) {
+          on_real += tree->nearestKSearch(pcl::PointXYZ(p.x(), p.y(), 0.0f), 1, nearest,
+                                          nearest_sq) == 1 &&
+                     nearest_sq[0] <= 0.01f;
           const Eigen::Vector2d q = surface.reflect(p);
           source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
         }
@@ -584,8 +611,6 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
         ++tested;
         // Mirrored points far from every real return cannot fit: no ICP needed.
         int near = 0;
-        std::vector<int> nearest(1);
-        std::vector<float> nearest_sq(1);
         for (const auto& p : *source)
           near += tree->nearestKSearch(p, 1, nearest, nearest_sq) == 1 && nearest_sq[0] <= 0.09f;
         if (near < 0.6 * source->size()) continue;
@@ -600,7 +625,13 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
         icp.align(aligned);
         if (!icp.hasConverged()) continue;
         const Eigen::Matrix4f t = icp.getFinalTransformation();
-        const double translation = std::hypot(t(0, 3), t(1, 3));
+        // The correction is judged where the points are, at their centroid: taken at the map
+        // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
+        Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
+        for (const auto& p : *source) centroid += Eigen::Vector2f(p.x, p.y);
+        centroid /= static_cast<float>(source->size());
+        const double translation =
+            (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
         const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
         // A good fit: most mirrored points land on real returns, after a small correction.
         int inliers = 0;
@@ -614,6 +645,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
           }
         }
         const bool fits = inliers >= 0.6 * aligned.size() &&
+                          inliers >= on_real + 0.2 * aligned.size() &&
                           std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
         good += fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
       }

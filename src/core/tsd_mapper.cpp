@@ -2,7 +2,17 @@
 
 #include <cmath>
 
+#include "reflection_classifier/prefilter.h"
+
 namespace reflection_classifier {
+
+RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) {
+  RangeScan out;
+  mappingRanges(scan, labels, out.ranges);
+  out.angles.resize(scan.beams());
+  for (size_t i = 0; i < scan.beams(); ++i) out.angles[i] = static_cast<float>(scan.angle(i));
+  return out;
+}
 
 void TsdMapperCore::reset(const Pose2D& pose) {
   grid_.clear();

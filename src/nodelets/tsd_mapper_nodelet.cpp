@@ -91,7 +91,12 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     diagnostics_->add("Mapper", this, &TsdMapperNodelet::mapperStatus);
     diagnostics_timer_ = nh.createWallTimer(
         ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
-    map_timer_ = nh.createWallTimer(ros::WallDuration(pnh.param("map_period", 1.0)),
+    double map_period = pnh.param("map_period", 1.0);
+    if (!(map_period > 0.0)) {
+      NODELET_ERROR("TsdMapper: map_period must be > 0 s, not %g; using 1 s", map_period);
+      map_period = 1.0;
+    }
+    map_timer_ = nh.createWallTimer(ros::WallDuration(map_period),
                                     [this](const ros::WallTimerEvent&) { publishMap(); });
   }
 
@@ -199,11 +204,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
         if (!fromMultiEchoScan(classified.scan, scan, error) ||
             classified.labels.size() != scan.returns())
           continue;
-        RangeScan ranges;
-        mappingRanges(scan, classified.labels, ranges.ranges);
-        for (size_t i = 0; i < scan.beams(); ++i)
-          ranges.angles.push_back(static_cast<float>(scan.angle(i)));
-        grid.integrate(ranges, fromPoseMsg(classified.sensor_pose));
+        grid.integrate(mappingScan(scan, classified.labels), fromPoseMsg(classified.sensor_pose));
       }
       {
         std::lock_guard<std::mutex> lock(mutex_);

@@ -60,5 +60,18 @@ double distanceToWorld(const World& world, const Eigen::Vector2d& point) {
   return best;
 }
 
+MapScore scoreMap(const OccupancyMap& map, const World& world, double max_distance) {
+  MapScore score;
+  for (int y = 0; y < map.height; ++y)
+    for (int x = 0; x < map.width; ++x) {
+      if (map.cells[static_cast<size_t>(y) * map.width + x] != 100) continue;
+      ++score.occupied;
+      const Eigen::Vector2d centre(map.origin_x + (x + 0.5) * map.resolution,
+                                   map.origin_y + (y + 0.5) * map.resolution);
+      score.off_world += distanceToWorld(world, centre) > max_distance;
+    }
+  return score;
+}
+
 }  // namespace scip
 }  // namespace reflection_classifier

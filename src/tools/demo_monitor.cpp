@@ -25,7 +25,7 @@
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/scip/world_truth.h"
-#include "reflection_classifier/tsd_grid.h"
+#include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
 
@@ -113,32 +113,11 @@ rc::RangeScan firstEchoes(const sensor_msgs::MultiEchoLaserScan& scan) {
 }
 
 rc::RangeScan keptReturns(const rc::ClassifiedScan& msg) {
-  rc::RangeScan out;
   rc::EchoScan scan;
   std::string error;
   if (!rc::fromMultiEchoScan(msg.scan, scan, error) || scan.returns() != msg.labels.size())
-    return out;
-  rc::mappingRanges(scan, msg.labels, out.ranges);
-  for (size_t i = 0; i < scan.beams(); ++i) out.angles.push_back(scan.angle(i));
-  return out;
-}
-
-struct MapScore {
-  size_t occupied = 0, off_world = 0;
-};
-
-// Occupied cells farther than 10 cm from every segment of the world: phantoms and clutter.
-MapScore scoreMap(const rc::OccupancyMap& map, const rc::scip::World& world) {
-  MapScore score;
-  for (int y = 0; y < map.height; ++y)
-    for (int x = 0; x < map.width; ++x) {
-      if (map.cells[static_cast<size_t>(y) * map.width + x] != 100) continue;
-      ++score.occupied;
-      const Eigen::Vector2d centre(map.origin_x + (x + 0.5) * map.resolution,
-                                   map.origin_y + (y + 0.5) * map.resolution);
-      score.off_world += rc::scip::distanceToWorld(world, centre) > 0.1;
-    }
-  return score;
+    return rc::RangeScan();
+  return rc::mappingScan(scan, msg.labels);
 }
 
 class Monitor {
@@ -290,7 +269,7 @@ class Monitor {
         std::printf("  %-17s not written: %s\n", entry.first, error.c_str());
         continue;
       }
-      const MapScore score = scoreMap(map, world);
+      const rc::scip::MapScore score = rc::scip::scoreMap(map, world);
       std::printf("  %-17s %6zu of %6zu occupied  (%s.png)\n", entry.first, score.off_world,
                   score.occupied, prefix.c_str());
       summary << "  " << entry.first << ": {occupied: " << score.occupied

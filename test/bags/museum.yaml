@@ -2,14 +2,15 @@
 # this commit (two runs: the pre-filter recall varies by up to 0.04 between runs, as
 # the post-filter's surfaces reach it at timing-dependent moments). The surface counts may
 # differ by one: an aluminium panel flips between glass and unknown with the pass-by timing.
+# Three runs of this commit gave the same label shares.
 scans: 463
 golden:
   prefilter_precision: [0.9746, 0.01]
   prefilter_recall: [0.6266, 0.05]
-  phantoms_removed: [0.3561, 0.01]
-  behind_glass_kept: [0.9757, 0.01]
-  valid_kept: [0.9749, 0.01]
-  surfaces_kept: [0.9828, 0.01]
+  phantoms_removed: [0.7067, 0.01]
+  behind_glass_kept: [0.9725, 0.01]
+  valid_kept: [0.9187, 0.01]
+  surfaces_kept: [0.9823, 0.01]
   trajectory_rms: [0.0499, 0.005]
   trajectory_largest_error: [0.1149, 0.01]
   mirror_surfaces: [1.0000, 1.5]

@@ -8,8 +8,8 @@
 
 #include <cmath>
 #include <map>
-#include <set>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "reflection_classifier/ClassifiedScan.h"
@@ -168,7 +168,14 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   ASSERT_GT(matched, 0u);
 
   size_t materials[4] = {0, 0, 0, 0};
-  for (const auto& s : surfaces->surfaces) ++materials[s.material < 4 ? s.material : 0];
+  for (const auto& s : surfaces->surfaces) {
+    ++materials[s.material < 4 ? s.material : 0];
+    std::printf(
+        "regression: surface %u material %u (%.0f %%) (%.2f, %.2f) - (%.2f, %.2f) I2/I1 %.2f "
+        "reflection fit %.2f\n",
+        s.id, s.material, 100.0 * s.confidence, s.start.x, s.start.y, s.end.x, s.end.y,
+        s.intensity_factor, s.reflection_fit);
+  }
 
   expectGolden("prefilter_precision", precision.value());
   expectGolden("prefilter_recall", recall.value());

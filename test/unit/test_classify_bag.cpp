@@ -12,6 +12,9 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/scip/world_truth.h"
+#include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
 
@@ -43,6 +46,17 @@ std::string emulate(const std::string& world, int scans, const std::string& extr
   return bag;
 }
 
+// The emulator's truth of every scan in a bag, by stamp.
+std::map<uint64_t, rc::ClassifiedScan::ConstPtr> readTruth(const std::string& path) {
+  rosbag::Bag bag(path);
+  std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth;
+  for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/ground_truth/classified"))) {
+    const auto msg = m.instantiate<rc::ClassifiedScan>();
+    truth[msg->header.stamp.toNSec()] = msg;
+  }
+  return truth;
+}
+
 }  // namespace
 
 TEST(ClassifyBag, MirrorWorldEndToEnd) {
@@ -53,12 +67,8 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("100%"), std::string::npos) << "no progress shown: " << r.output;
 
-  rosbag::Bag truth_bag(in), out_bag(out);
-  std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth;
-  for (const auto& m : rosbag::View(truth_bag, rosbag::TopicQuery("/ground_truth/classified"))) {
-    const auto msg = m.instantiate<rc::ClassifiedScan>();
-    truth[msg->header.stamp.toNSec()] = msg;
-  }
+  rosbag::Bag out_bag(out);
+  const std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth = readTruth(in);
   size_t pre = 0, post = 0, phantoms = 0, phantoms_valid = 0;
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/prefilter/classified"))) {
     ASSERT_TRUE(truth.count(m.instantiate<rc::ClassifiedScan>()->header.stamp.toNSec()));
@@ -94,6 +104,122 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
   text << file.rdbuf();
   EXPECT_NE(text.str().find("material: MIRROR"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("reflection_fit"), std::string::npos);
+}
+
+// A bag without tf: the mapper's poses feed the post-filter, and the map it writes from the
+// final labels has none of the phantom room the first echoes put behind the mirror.
+TEST(ClassifyBag, MapsABagWithoutTf) {
+  const std::string in = emulate("drive_by_mirror", 1100, "--no-tf");
+  const Result initial =
+      run(kTools + "/emulate_bag --initial-pose " + WORLDS_DIR + "/drive_by_mirror.yaml");
+  ASSERT_EQ(initial.status, 0) << initial.output;
+  const std::string out = kTmp + "/mapped_out.bag", prefix = kTmp + "/mapped";
+  const Result r =
+      run(kTools + "/classify_bag " + in + " " + out + " --map " + prefix + " --initial-pose \"" +
+          initial.output.substr(0, initial.output.find('\n')) + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("100%"), std::string::npos) << "no progress shown: " << r.output;
+
+  rosbag::Bag out_bag(out);
+  const std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth = readTruth(in);
+  ASSERT_EQ(truth.size(), 1100u);
+
+  // Trajectory: one row per scan, against the emulator's sensor poses.
+  std::ifstream csv(prefix + "_trajectory.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(csv, line));
+  EXPECT_EQ(line, "stamp_ns,x,y,yaw");
+  size_t rows = 0;
+  double squared = 0.0, largest = 0.0;
+  while (std::getline(csv, line)) {
+    unsigned long long stamp = 0;
+    double x = 0, y = 0, yaw = 0;
+    ASSERT_EQ(std::sscanf(line.c_str(), "%llu,%lf,%lf,%lf", &stamp, &x, &y, &yaw), 4) << line;
+    const auto it = truth.find(stamp);
+    ASSERT_NE(it, truth.end()) << line;
+    const rc::Pose2D expected = rc::fromPoseMsg(it->second->sensor_pose);
+    const double error = std::hypot(x - expected.x, y - expected.y);
+    squared += error * error;
+    largest = std::max(largest, error);
+    ++rows;
+  }
+  ASSERT_EQ(rows, truth.size());
+  const double rms = std::sqrt(squared / rows);
+  std::printf("classify_bag --map: trajectory RMS %.1f mm, largest %.1f mm\n", 1000 * rms,
+              1000 * largest);
+  EXPECT_LT(rms, 0.03);
+  EXPECT_LT(largest, 0.06);
+
+  // Labels on the mapper's poses: the phantoms go as they do on the emulator's tf.
+  size_t phantoms = 0, phantoms_valid = 0, mirrors = 0;
+  for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/classified"))) {
+    const auto msg = m.instantiate<rc::ClassifiedScan>();
+    const auto& expected = truth.at(msg->header.stamp.toNSec())->labels;
+    ASSERT_EQ(expected.size(), msg->labels.size());
+    for (size_t k = 0; k < msg->labels.size(); ++k) {
+      if (expected[k] != rc::kMirrorAffected) continue;
+      ++phantoms;
+      phantoms_valid += msg->labels[k] == rc::kValid;
+    }
+  }
+  for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces")))
+    for (const auto& s : m.instantiate<rc::ReflectiveSurfaceArray>()->surfaces)
+      mirrors += s.material == rc::ReflectiveSurface::MIRROR;
+  ASSERT_GT(phantoms, 1000u);
+  std::printf("classify_bag --map: phantoms left VALID %.4f\n", double(phantoms_valid) / phantoms);
+  EXPECT_LE(double(phantoms_valid) / phantoms, 0.005);
+  EXPECT_EQ(mirrors, 1u);
+
+  // The written map against a map of the first echoes on the same poses.
+  rc::OccupancyMap map;
+  std::string error;
+  ASSERT_TRUE(rc::loadMapFiles(prefix + ".yaml", map, error)) << error;
+  std::ifstream png(prefix + ".png");
+  EXPECT_TRUE(png.good()) << "no " << prefix << ".png";
+  rc::TsdGrid first_echoes;
+  for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/classified"))) {
+    const auto msg = m.instantiate<rc::ClassifiedScan>();
+    rc::EchoScan scan;
+    ASSERT_TRUE(rc::fromMultiEchoScan(msg->scan, scan, error)) << error;
+    first_echoes.integrate(rc::mappingScan(scan, std::vector<uint8_t>(scan.returns(), rc::kValid)),
+                           rc::fromPoseMsg(msg->sensor_pose));
+  }
+  // Phantom cells: occupied, off the world, behind the mirror (y < 0 between x = 4 and 7.2 m;
+  // the aisle there is real). Elsewhere off-world cells come from grazing beams without a
+  // return that cleared the space behind a far wall before the wall was seen; both maps have
+  // them.
+  const rc::scip::World world = rc::scip::loadWorld(WORLDS_DIR "/drive_by_mirror.yaml");
+  const auto phantomCells = [&](const rc::OccupancyMap& m) {
+    size_t count = 0;
+    for (int y = 0; y < m.height; ++y)
+      for (int x = 0; x < m.width; ++x) {
+        const Eigen::Vector2d p(m.origin_x + (x + 0.5) * m.resolution,
+                                m.origin_y + (y + 0.5) * m.resolution);
+        count += m.cells[static_cast<size_t>(y) * m.width + x] == 100 && p.y() < 0.0 &&
+                 p.x() > 4.0 && p.x() < 7.2 && rc::scip::distanceToWorld(world, p) > 0.1;
+      }
+    return count;
+  };
+  const rc::OccupancyMap raw = rc::toOccupancy(first_echoes);
+  const rc::scip::MapScore raw_score = rc::scip::scoreMap(raw, world);
+  const rc::scip::MapScore refined_score = rc::scip::scoreMap(map, world);
+  std::printf(
+      "classify_bag --map: phantom cells behind the mirror %zu (first echoes %zu); off-world "
+      "cells %zu of %zu (first echoes %zu of %zu)\n",
+      phantomCells(map), phantomCells(raw), refined_score.off_world, refined_score.occupied,
+      raw_score.off_world, raw_score.occupied);
+  EXPECT_GT(phantomCells(raw), 100u);
+  EXPECT_LE(phantomCells(map), 5u);
+  EXPECT_LT(refined_score.off_world, raw_score.off_world / 2);
+  EXPECT_GT(refined_score.occupied, raw_score.occupied / 2);
+
+  const Result no_map = run(kTools + "/classify_bag " + in + " " + out + " --initial-pose 1,2,3");
+  EXPECT_EQ(no_map.status, 2);
+  EXPECT_NE(no_map.output.find("--initial-pose needs --map"), std::string::npos) << no_map.output;
+  const Result bad_pose = run(kTools + "/classify_bag " + in + " " + out + " --map " + prefix +
+                              " --initial-pose '[1, 2]'");
+  EXPECT_EQ(bad_pose.status, 2);
+  EXPECT_NE(bad_pose.output.find("three finite numbers"), std::string::npos) << bad_pose.output;
 }
 
 TEST(ClassifyBag, ClearErrors) {

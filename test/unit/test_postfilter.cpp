@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "emulated_history.h"
 #include "reflection_classifier/postfilter.h"
@@ -52,7 +53,8 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
           share(valid_removed, valid)};
 }
 
-void expectWorldClassified(const EmulatedHistory& h, const char* name) {
+void expectWorldClassified(const EmulatedHistory& h, const char* name,
+                           double max_phantoms_valid = 0.005) {
   const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
   for (const rc::scip::Segment& segment : h.world.segments) {
     const rc::Material expected = rc::scip::truthMaterial(segment);
@@ -73,9 +75,30 @@ void expectWorldClassified(const EmulatedHistory& h, const char* name) {
       "VALID removed %.4f\n",
       name, h.scans.size(), run.surfaces.size(), run.seconds, shares.phantoms_valid,
       shares.behind_glass_kept, shares.valid_removed);
-  EXPECT_LE(shares.phantoms_valid, 0.005) << name;
+  EXPECT_LE(shares.phantoms_valid, max_phantoms_valid) << name;
   EXPECT_GE(shares.behind_glass_kept, 0.95) << name;
   EXPECT_LE(shares.valid_removed, 0.01) << name;
+}
+
+// The history and its world moved rigidly by `where`, and every scan's pose perturbed in its own
+// frame (Gaussian, `xy_sigma` m and `yaw_sigma` rad): what a SLAM front end far from its map's
+// origin hands the post-filter.
+EmulatedHistory movedWithPoseErrors(const EmulatedHistory& h, const rc::Pose2D& where,
+                                    double xy_sigma, double yaw_sigma) {
+  EmulatedHistory out = h;
+  std::mt19937 random(7);
+  std::normal_distribution<double> xy(0.0, xy_sigma), yaw(0.0, yaw_sigma);
+  for (auto& scan : out.scans) {
+    auto moved = std::make_shared<rc::StoredScan>(*scan);
+    moved->sensor_pose =
+        where.compose(scan->sensor_pose).compose({xy(random), xy(random), yaw(random)});
+    scan = moved;
+  }
+  for (rc::scip::Segment& segment : out.world.segments) {
+    segment.from = where.apply(segment.from);
+    segment.to = where.apply(segment.to);
+  }
+  return out;
 }
 
 }  // namespace
@@ -99,6 +122,23 @@ TEST(PostFilter, DriveByPlastic) {
   expectWorldClassified(recordHistory("drive_by_plastic.yaml", 1400), "drive_by_plastic");
 }
 TEST(PostFilter, Museum) { expectWorldClassified(recordHistory("museum.yaml", 8000), "museum"); }
+
+// The reflected-points test judges the correction of a fit where the points are, not at the map
+// origin: 25 m away, a rotation of 0.3 degrees moves the origin by 13 cm. (Judged at the origin,
+// the mirror and the aluminium panel here were taken for glass.) Glass stays glass; of its
+// reflections at grazing incidence, 4.7 % stay VALID with 1 cm of pose noise (none without).
+TEST(PostFilter, MaterialsHoldWithPoseErrorsFarFromTheOrigin) {
+  const rc::Pose2D where{25.0, -18.0, 0.6};
+  expectWorldClassified(
+      movedWithPoseErrors(recordHistory("drive_by_mirror.yaml", 1400), where, 0.01, 0.004),
+      "drive_by_mirror moved, pose errors");
+  expectWorldClassified(
+      movedWithPoseErrors(recordHistory("drive_by_aluminium.yaml", 1400), where, 0.01, 0.004),
+      "drive_by_aluminium moved, pose errors");
+  expectWorldClassified(
+      movedWithPoseErrors(recordHistory("drive_by.yaml", 1400), where, 0.01, 0.004),
+      "drive_by moved, pose errors", 0.06);
+}
 
 TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
   const rc::scip::World world = rc::scip::parseWorld(

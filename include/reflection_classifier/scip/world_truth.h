@@ -8,6 +8,7 @@
 
 #include "reflection_classifier/postfilter.h"
 #include "reflection_classifier/scip/world.h"
+#include "reflection_classifier/tsd_grid.h"
 
 namespace reflection_classifier {
 namespace scip {
@@ -28,6 +29,13 @@ const Segment* segmentUnder(const World& world, const Eigen::Vector2d& start,
 
 // Distance (m) from a point to the nearest segment of the world.
 double distanceToWorld(const World& world, const Eigen::Vector2d& point);
+
+// Occupied cells of a map, and those of them farther than `max_distance` (m) from every segment
+// of the world: phantoms behind mirrors, clutter, smear from pose errors.
+struct MapScore {
+  size_t occupied = 0, off_world = 0;
+};
+MapScore scoreMap(const OccupancyMap& map, const World& world, double max_distance = 0.1);
 
 // A share counted against the truth: of `total` cases, `hits` went right; 1 when there were none.
 struct TruthShare {

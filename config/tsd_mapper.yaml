@@ -1,0 +1,30 @@
+# TsdMapper parameters (truncated signed distance grid, scans registered against the field).
+# map_frame, save_prefix, base_frame and initial_pose come from the launch arguments.
+
+# Cell edge (m), in (0.001, 1]; 2.5 cm keeps walls within one cell at 23 KB per square metre.
+cell_size: 0.025
+# Half width of the truncation band around a surface, in cells (>= 1).
+truncation_cells: 4
+# Returns beyond this range (m) are not integrated: far returns are sparse and noisy.
+max_range: 30.0
+# Free space cleared (m) along beams without a return (glass edges, open doors, the sky).
+free_range: 10.0
+# A registered scan is integrated when the sensor moved this far (m) ...
+integrate_distance: 0.05
+# ... or turned this much (rad) since the last integrated one.
+integrate_angle: 0.05
+# Registration corrections beyond this (m) are rejected as implausible jumps; the pose keeps
+# the prediction and the map is not updated from that scan.
+max_jump: 0.3
+# Root mean square residual (m) of a fit still called good; worse fits are rejected too.
+max_rms: 0.05
+# Odometry frame; the mapper then publishes map->odom and predicts from odometry.
+odom_frame: odom
+# Seconds a scan waits for its odometry in tf (the first 5 scans, and all once odometry was
+# seen; after that a scan without odometry is dropped and counted).
+odom_wait: 0.1
+# Rebuild the map from the post-filter's history (its poses and final labels) after every
+# classification run: phantoms out, surfaces and objects behind glass in.
+refine_from_history: true
+# Seconds between map, map_metadata and trajectory messages (> 0).
+map_period: 1.0
