@@ -47,6 +47,29 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
   return out;
 }
 
+// How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
+// again from a few stray returns.
+class PointDensity {
+ public:
+  PointDensity(const std::vector<Eigen::Vector2d>& points, double cell) : cell_(cell) {
+    counts_.reserve(points.size() / 4 + 1);
+    for (const Eigen::Vector2d& p : points) ++counts_[cellKey(p, cell_)];
+  }
+  int around(const Eigen::Vector2d& p) const {
+    int sum = 0;
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const auto it = counts_.find(cellKey(p + cell_ * Eigen::Vector2d(dx, dy), cell_));
+        if (it != counts_.end()) sum += it->second;
+      }
+    return sum;
+  }
+
+ private:
+  double cell_;
+  std::unordered_map<uint64_t, int> counts_;
+};
+
 struct Line {
   Eigen::Vector2d centroid, direction, normal;
 };
@@ -569,13 +592,15 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     const StoredScan& scan = *scans[i];
     const BeamDirections& directions = directionsOf(scan);
     for (size_t b = 0; b < scan.beams(); ++b) {
-      for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k) {
-        if (scan.measured(k) && run.labels[i][k] == kValid)
-          real.push_back(scan.sensor_pose.apply(scan.range(k) * directions[b]));
-      }
+      // Only beams with one return: a phantom beyond the end of a found surface (or moved there
+      // by a pose error) keeps its VALID label but comes after the surface's own return.
+      const uint32_t k = scan.offsets[b];
+      if (scan.offsets[b + 1] == k + 1 && scan.measured(k) && run.labels[i][k] == kValid)
+        real.push_back(scan.sensor_pose.apply(scan.range(k) * directions[b]));
     }
   }
   const std::vector<Eigen::Vector2d> target_points = thin(real, 0.05);
+  const PointDensity real_density(real, 0.05);
   Cloud::Ptr target(new Cloud);
   for (const auto& p : target_points) target->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
   pcl::KdTreeFLANN<pcl::PointXYZ>::Ptr tree(new pcl::KdTreeFLANN<pcl::PointXYZ>);
@@ -596,14 +621,13 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
         // Behind points that lie on real returns as they are were seen through the surface:
         // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
         // and made glass look specular. A scan is evidence of a reflection only where the
-        // mirrored points land on real returns clearly more often than the points as they are.
-        // (Not "none as they are": phantoms a pose error let escape the labels lie among the
-        // real returns too.)
+        // mirrored points land on real returns clearly more often than the points as they are
+        // land on solidly real ones: returns seen again and again (kSolidReturns within 7.5 cm),
+        // not the few phantoms that a pose error let escape the labels.
+        constexpr int kSolidReturns = 10;
         int on_real = 0;
         for (const auto& p : thin(behind[j].second, 0.05)) {
-          on_real += tree->nearestKSearch(pcl::PointXYZ(p.x(), p.y(), 0.0f), 1, nearest,
-                                          nearest_sq) == 1 &&
-                     nearest_sq[0] <= 0.01f;
+          on_real += real_density.around(p) >= kSolidReturns;
           const Eigen::Vector2d q = surface.reflect(p);
           source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
         }

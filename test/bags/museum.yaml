@@ -1,19 +1,18 @@
 # Golden metrics of regression_museum.test: [value, tolerance]. Measured with the chain of
 # this commit (two runs: the pre-filter recall varies by up to 0.04 between runs, as
 # the post-filter's surfaces reach it at timing-dependent moments). The surface counts may
-# differ by one: an aluminium panel flips between glass and unknown with the pass-by timing.
-# Three runs of this commit gave the same label shares.
+# differ by one. The aluminium panel at x = 0 (I2/I1 1.0) counts as a mirror here.
 scans: 463
 golden:
   prefilter_precision: [0.9746, 0.01]
   prefilter_recall: [0.6266, 0.05]
-  phantoms_removed: [0.7067, 0.01]
-  behind_glass_kept: [0.9725, 0.01]
-  valid_kept: [0.9187, 0.01]
-  surfaces_kept: [0.9823, 0.01]
+  phantoms_removed: [0.9824, 0.01]
+  behind_glass_kept: [0.9765, 0.01]
+  valid_kept: [0.8737, 0.01]
+  surfaces_kept: [0.9832, 0.01]
   trajectory_rms: [0.0499, 0.005]
   trajectory_largest_error: [0.1149, 0.01]
-  mirror_surfaces: [1.0000, 1.5]
-  glass_surfaces: [11.0000, 1.5]
-  metal_surfaces: [0.0000, 1.5]
+  mirror_surfaces: [2.0000, 1.5]
+  glass_surfaces: [8.0000, 1.5]
+  metal_surfaces: [1.0000, 1.5]
   unknown_surfaces: [0.0000, 1.5]

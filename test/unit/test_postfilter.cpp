@@ -140,6 +140,15 @@ TEST(PostFilter, MaterialsHoldWithPoseErrorsFarFromTheOrigin) {
       "drive_by moved, pose errors", 0.06);
 }
 
+// The museum with 2 cm and 0.23 degrees of pose noise per scan: the aluminium panels' phantoms
+// then also escape the labels here and there; a few of them among the real returns must not
+// make the panels' reflections look like objects seen through glass.
+TEST(PostFilter, MuseumWithPoseErrors) {
+  expectWorldClassified(
+      movedWithPoseErrors(recordHistory("museum.yaml", 8000), rc::Pose2D(), 0.02, 0.004),
+      "museum, pose errors");
+}
+
 TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
   const rc::scip::World world = rc::scip::parseWorld(
       "segments:\n"
