@@ -22,7 +22,7 @@ find_package(Threads REQUIRED)
 add_message_files(FILES
   ClassifiedScan.msg ReflectiveSurface.msg ReflectiveSurfaceArray.msg ClassifiedScanArray.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
-generate_dynamic_reconfigure_options(cfg/PreFilter.cfg)
+generate_dynamic_reconfigure_options(cfg/PreFilter.cfg cfg/PostFilter.cfg)
 
 catkin_package(
   INCLUDE_DIRS include

@@ -28,3 +28,13 @@ corner_margin: 0.15
 surface_band: 0.05
 # Beams closer than this (rad) to the surface plane see it as a mirror, also glass. [0, pi/2).
 angle_threshold: 0.349
+# Material decision. Share of tested scans whose reflected points fit that makes a surface
+# specular (mirror or metal). [0.05, 1].
+reflection_fit_specular: 0.5
+# I2/I1 below which a specular surface is metal (its weak diffuse return comes first), else a
+# mirror. [0, 5].
+metal_factor: 0.88
+# I2/I1 above which a surface whose reflected points could not be tested is glass. [0, 10].
+glass_factor: 1.2
+# Phong exponent above which a surface without reflections is metal. [1, 100000].
+metal_phong_exponent: 500.0

@@ -1,6 +1,7 @@
 // PostFilter: keeps the scan history with poses from tf, runs the Reflection Classifier on
 // trigger (service, topic, pass-by) in the background, and publishes labels, surfaces and layers.
 #include <diagnostic_updater/diagnostic_updater.h>
+#include <dynamic_reconfigure/server.h>
 #include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
@@ -20,6 +21,7 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/postfilter.h"
@@ -29,6 +31,22 @@
 namespace reflection_classifier {
 
 namespace {
+
+// The live-tunable thresholds over the others' defaults.
+PostFilterOptions toOptions(const PostFilterConfig& c) {
+  PostFilterOptions o;
+  o.echo_difference = c.echo_difference;
+  o.ransac_threshold = c.ransac_threshold;
+  o.min_surface_cells = c.min_surface_cells;
+  o.corner_margin = c.corner_margin;
+  o.surface_band = c.surface_band;
+  o.angle_threshold = c.angle_threshold;
+  o.reflection_fit_specular = c.reflection_fit_specular;
+  o.metal_factor = c.metal_factor;
+  o.glass_factor = c.glass_factor;
+  o.metal_phong_exponent = c.metal_phong_exponent;
+  return o;
+}
 
 sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points,
                                     const std_msgs::Header& header) {
@@ -89,18 +107,22 @@ class PostFilterNodelet : public nodelet::Nodelet {
         pnh.param("memory_budget_mb", static_cast<double>(history.memory_budget >> 20)) *
         (1 << 20));
     history_.setOptions(history);
-    options_.corner_margin = pnh.param("corner_margin", options_.corner_margin);
-    options_.surface_band = pnh.param("surface_band", options_.surface_band);
-    options_.angle_threshold = pnh.param("angle_threshold", options_.angle_threshold);
-    options_.ransac_threshold = pnh.param("ransac_threshold", options_.ransac_threshold);
-    options_.min_surface_cells = pnh.param("min_surface_cells", options_.min_surface_cells);
-    options_.echo_difference = pnh.param("echo_difference", options_.echo_difference);
     pass_by_enabled_ = pnh.param("pass_by_trigger", true);
-    std::string error;
-    if (!validate(options_, error)) {
-      NODELET_FATAL("PostFilter: bad parameter: %s", error.c_str());
-      return;
-    }
+    // The thresholds come from the parameter server through dynamic_reconfigure (which clamps
+    // them to the ranges of cfg/PostFilter.cfg); the first callback sets them before any scan.
+    reconfigure_ =
+        std::make_unique<dynamic_reconfigure::Server<PostFilterConfig>>(config_mutex_, pnh);
+    reconfigure_->setCallback([this](PostFilterConfig& config, uint32_t) {
+      const PostFilterOptions options = toOptions(config);
+      std::string error;
+      if (!validate(options, error)) {
+        NODELET_ERROR("PostFilter: rejected parameters: %s; keeping the previous ones",
+                      error.c_str());
+        return;
+      }
+      std::lock_guard<std::mutex> lock(mutex_);
+      options_ = options;
+    });
     // A scan waits in the queue until tf has its pose at the stamp, no longer (a tolerance
     // would hold back every scan until tf runs that far ahead, and the last ones forever).
     const int tf_queue_size = pnh.param("tf_queue_size", 50);
@@ -196,10 +218,12 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (running_.exchange(true)) return false;
     std::vector<std::shared_ptr<const StoredScan>> snapshot;
     std::vector<GlobalSurface> previous;
+    PostFilterOptions options;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       snapshot.assign(history_.scans().begin(), history_.scans().end());
       previous = surfaces_;
+      options = options_;
     }
     if (snapshot.empty()) {
       running_ = false;
@@ -207,11 +231,12 @@ class PostFilterNodelet : public nodelet::Nodelet {
     }
     if (worker_.joinable()) worker_.join();
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.size());
-    worker_ = std::thread([this, snapshot = std::move(snapshot), previous = std::move(previous)] {
-      ClassificationRun run = classify(snapshot, previous, options_);
-      publishRun(snapshot, run);
-      running_ = false;
-    });
+    worker_ = std::thread(
+        [this, snapshot = std::move(snapshot), previous = std::move(previous), options] {
+          ClassificationRun run = classify(snapshot, previous, options);
+          publishRun(snapshot, run);
+          running_ = false;
+        });
     return true;
   }
 
@@ -332,7 +357,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::string fixed_frame_, frame_id_;
   PostFilterOptions options_;
   bool pass_by_enabled_ = true;
-  std::mutex mutex_;  // guards history_, surfaces_, pass_by_, frame_id_, run statistics
+  std::mutex mutex_;  // guards options_, history_, surfaces_, pass_by_, frame_id_, run statistics
+  boost::recursive_mutex config_mutex_;
+  std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
   ScanHistory history_;
   std::vector<GlobalSurface> surfaces_;
   PassByTrigger pass_by_;

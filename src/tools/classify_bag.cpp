@@ -142,7 +142,11 @@ void loadParams(const std::string& path, Options& options) {
       {"integrate_distance", &mapper.integrate_distance},
       {"integrate_angle", &mapper.integrate_angle},
       {"max_jump", &mapper.registration.max_jump},
-      {"max_rms", &mapper.registration.max_rms}};
+      {"max_rms", &mapper.registration.max_rms},
+      {"reflection_fit_specular", &post.reflection_fit_specular},
+      {"metal_factor", &post.metal_factor},
+      {"glass_factor", &post.glass_factor},
+      {"metal_phong_exponent", &post.metal_phong_exponent}};
   const std::map<std::string, int*> ints = {{"sparse_window", &pre.sparse_window},
                                             {"ransac_iterations", &pre.ransac_iterations},
                                             {"ransac_min_points", &pre.ransac_min_points},

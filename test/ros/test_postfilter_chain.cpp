@@ -1,5 +1,7 @@
 // The whole chain on drive_by_mirror: the pass-by trigger finds the mirror, its phantoms are
-// relabelled, the trigger service starts another run, every output is published.
+// relabelled, the trigger service starts another run, every output is published; a threshold
+// changed through dynamic_reconfigure decides the next run.
+#include <dynamic_reconfigure/Reconfigure.h>
 #include <gtest/gtest.h>
 
 #include <ros/ros.h>
@@ -51,6 +53,37 @@ class PostFilterChain : public ::testing::Test {
     layer_sub_.shutdown();
   }
 
+  // Calls postfilter/trigger until a run starts (the service refuses while one is in progress)
+  // and waits for its surfaces.
+  bool runAgain() {
+    ros::ServiceClient trigger = nh_.serviceClient<std_srvs::Trigger>("postfilter/trigger");
+    if (!trigger.waitForExistence(ros::Duration(5.0))) return false;
+    const int before = surface_messages_;
+    std_srvs::Trigger call;
+    const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(10.0);
+    do {
+      if (!trigger.call(call)) return false;
+      if (!call.response.success) ros::WallDuration(0.2).sleep();
+    } while (!call.response.success && ros::WallTime::now() < give_up);
+    if (!call.response.success) return false;
+    const ros::WallTime again = ros::WallTime::now() + ros::WallDuration(20.0);
+    while (ros::WallTime::now() < again && surface_messages_ == before)
+      ros::WallDuration(0.1).sleep();
+    return surface_messages_ > before;
+  }
+
+  // Material of the surface on the sample (5.0 .. 6.2 m on y = 0), 255 when none.
+  int sampleMaterial() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!surfaces_) return 255;
+    for (const auto& s : surfaces_->surfaces) {
+      const double mid_x = 0.5 * (s.start.x + s.end.x);
+      if (std::abs(s.start.y) < 0.05 && std::abs(s.end.y) < 0.05 && mid_x > 5.0 && mid_x < 6.2)
+        return s.material;
+    }
+    return 255;
+  }
+
   ros::NodeHandle nh_;
   ros::Subscriber surfaces_sub_, classified_sub_, history_sub_, layer_sub_;
   std::mutex mutex_;
@@ -79,21 +112,7 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
     }
     EXPECT_TRUE(found) << "no MIRROR surface on the sample (5.0 .. 6.2, 0)";
   }
-  ros::ServiceClient trigger = nh_.serviceClient<std_srvs::Trigger>("postfilter/trigger");
-  ASSERT_TRUE(trigger.waitForExistence(ros::Duration(5.0)));
-  const int before = surface_messages_;
-  // The pass-by run may still be publishing: the service refuses while a run is in progress.
-  std_srvs::Trigger call;
-  const ros::WallTime give_up = ros::WallTime::now() + ros::WallDuration(10.0);
-  do {
-    ASSERT_TRUE(trigger.call(call));
-    if (!call.response.success) ros::WallDuration(0.2).sleep();
-  } while (!call.response.success && ros::WallTime::now() < give_up);
-  EXPECT_TRUE(call.response.success) << call.response.message;
-  const ros::WallTime again = ros::WallTime::now() + ros::WallDuration(20.0);
-  while (ros::WallTime::now() < again && surface_messages_ == before)
-    ros::WallDuration(0.1).sleep();
-  EXPECT_GT(surface_messages_.load(), before);
+  EXPECT_TRUE(runAgain()) << "the trigger service started no run";
   EXPECT_GT(classified_.load(), 100);
   EXPECT_GT(layer_points_.load(), 50);
   EXPECT_GT(history_scans_.load(), 20);
@@ -101,6 +120,36 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
       "classified %d scans, %ld MIRROR_AFFECTED returns, history %d scans, %d phantom layer "
       "points\n",
       classified_.load(), mirror_affected_.load(), history_scans_.load(), layer_points_.load());
+}
+
+// The mirror's I2/I1 is about 0.97: with metal_factor raised above it, live, the next run calls
+// the same surface metal; back at the default, a mirror again.
+TEST_F(PostFilterChain, ReconfiguredMetalFactorDecidesTheNextRun) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (ros::WallTime::now() < deadline && surface_messages_ == 0) ros::WallDuration(0.1).sleep();
+  ASSERT_GT(surface_messages_.load(), 0) << "no classification run within 60 s";
+  ros::ServiceClient reconfigure =
+      nh_.serviceClient<dynamic_reconfigure::Reconfigure>("postfilter/set_parameters");
+  ASSERT_TRUE(reconfigure.waitForExistence(ros::Duration(5.0)));
+  const auto setMetalFactor = [&](double value) {
+    dynamic_reconfigure::Reconfigure call;
+    dynamic_reconfigure::DoubleParameter parameter;
+    parameter.name = "metal_factor";
+    parameter.value = value;
+    call.request.config.doubles.push_back(parameter);
+    if (!reconfigure.call(call)) return -1.0;
+    for (const auto& d : call.response.config.doubles)
+      if (d.name == "metal_factor") return d.value;
+    return -1.0;
+  };
+  EXPECT_DOUBLE_EQ(setMetalFactor(1.5), 1.5);
+  ASSERT_TRUE(runAgain());
+  EXPECT_EQ(sampleMaterial(), rc::ReflectiveSurface::METAL);
+  // Out of range (0 .. 5): clamped by dynamic_reconfigure, not taken as it is.
+  EXPECT_DOUBLE_EQ(setMetalFactor(50.0), 5.0);
+  EXPECT_DOUBLE_EQ(setMetalFactor(0.88), 0.88);
+  ASSERT_TRUE(runAgain());
+  EXPECT_EQ(sampleMaterial(), rc::ReflectiveSurface::MIRROR);
 }
 
 }  // namespace
