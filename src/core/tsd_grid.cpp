@@ -83,7 +83,8 @@ void TsdGrid::updateCell(TsdCell& c, float distance) const {
 }
 
 void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
-  constexpr double kNearFreeSpace = 1.0;  // m before a return updated on every integration
+  constexpr double kNearFreeSpace = 1.0;   // m before a return updated on every integration
+  constexpr float kNoReturnWeight = 1.0f;  // weight of the free space beams without return claim
   const double cell = options_.cell_size;
   const double band = options_.truncation_cells * cell;
   const Eigen::Vector2d origin = sensor_pose.translation();
@@ -134,8 +135,17 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
         py = partitionOf(y);
         cells = &touch(x, y) - localIndex(x, y);
       }
-      updateCell(cells[localIndex(x, y)],
-                 static_cast<float>(std::min(sdf * incidence, band) / band));
+      TsdCell& c = cells[localIndex(x, y)];
+      if (hit) {
+        updateCell(c, static_cast<float>(std::min(sdf * incidence, band) / band));
+      } else if (c.weight < kNoReturnWeight) {
+        // A beam without a return may have died on a dark or grazing wall it crossed: it
+        // claims unobserved cells as free, with the weight of one look, and never outvotes a
+        // return. Otherwise the space behind a far wall, cleared before the wall was seen,
+        // met the wall's band and drew a second wall behind it.
+        c.distance = 1.0f;
+        c.weight = kNoReturnWeight;
+      }
       if (next_x < next_y) {
         t = next_x;
         next_x += delta_x;
@@ -342,6 +352,7 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
 }
 
 OccupancyMap toOccupancy(const TsdGrid& grid) {
+  constexpr float kMaxCrossingStep = 1.0f;  // band units between neighbours across a surface
   OccupancyMap map;
   int64_t min_x, min_y, max_x, max_y;
   map.resolution = grid.options().cell_size;
@@ -351,8 +362,10 @@ OccupancyMap toOccupancy(const TsdGrid& grid) {
   map.width = static_cast<int>(max_x - min_x);
   map.height = static_cast<int>(max_y - min_y);
   map.cells.assign(static_cast<size_t>(map.width) * map.height, -1);
-  // Free where observed in front of a surface; occupied where the field changes sign between
-  // two neighbouring cells (the one nearer the zero crossing); unknown elsewhere.
+  // Free where observed in front of a surface; occupied where the field crosses zero between
+  // two neighbouring cells (the one nearer the crossing); unknown elsewhere. A sign change
+  // from the far edge of a band (-1) to free space beyond it (+1) is a jump, not a crossing:
+  // across a surface neighbours differ by about a cell over the band.
   const auto at = [&](int64_t x, int64_t y) -> int8_t& {
     return map.cells[(y - min_y) * map.width + (x - min_x)];
   };
@@ -370,7 +383,9 @@ OccupancyMap toOccupancy(const TsdGrid& grid) {
         const int64_t nx = x + offset.first, ny = y + offset.second;
         if (nx >= max_x || ny >= max_y) continue;
         const TsdCell* n = grid.cell(nx, ny);
-        if (!n || n->weight <= 0 || (c->distance > 0) == (n->distance > 0)) continue;
+        if (!n || n->weight <= 0 || (c->distance > 0) == (n->distance > 0) ||
+            std::abs(c->distance - n->distance) > kMaxCrossingStep)
+          continue;
         if (std::abs(c->distance) <= std::abs(n->distance)) {
           at(x, y) = 100;
         } else {

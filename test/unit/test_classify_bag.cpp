@@ -185,9 +185,8 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
                            rc::fromPoseMsg(msg->sensor_pose));
   }
   // Phantom cells: occupied, off the world, behind the mirror (y < 0 between x = 4 and 7.2 m;
-  // the aisle there is real). Elsewhere off-world cells come from grazing beams without a
-  // return that cleared the space behind a far wall before the wall was seen; both maps have
-  // them.
+  // the aisle there is real). Both maps have other off-world cells as well (mixed pixels at
+  // edges, the band of far grazing walls).
   const rc::scip::World world = rc::scip::loadWorld(WORLDS_DIR "/drive_by_mirror.yaml");
   const auto phantomCells = [&](const rc::OccupancyMap& m) {
     size_t count = 0;

@@ -201,14 +201,15 @@ MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
 
 TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
   const MappedRun run = mapWithoutOdometry("experiment1.yaml", 1200);
-  EXPECT_LE(run.rms, 0.03);
+  EXPECT_LE(run.rms, 0.01);
   EXPECT_LT(run.largest_step, 0.1);
 }
 
-// A 46 m loop through a hall with a mirror wall, metal panels and glass cases.
+// A 46 m loop through a hall with a mirror wall, metal panels and glass cases. (3.1 cm RMS
+// while beams without a return cleared the space behind far walls; 9.5 mm since.)
 TEST(TsdMapper, TrajectoryWithoutOdometryAroundTheMuseum) {
   const MappedRun run = mapWithoutOdometry("museum.yaml", 3700);
-  EXPECT_LE(run.rms, 0.04);
-  EXPECT_LE(run.largest_error, 0.10);
+  EXPECT_LE(run.rms, 0.02);
+  EXPECT_LE(run.largest_error, 0.04);
   EXPECT_LT(run.largest_step, 0.1);
 }
