@@ -23,7 +23,6 @@
 
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"
 

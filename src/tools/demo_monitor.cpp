@@ -22,7 +22,6 @@
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/scip/world_truth.h"
 #include "reflection_classifier/tsd_mapper.h"
