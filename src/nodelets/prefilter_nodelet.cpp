@@ -16,6 +16,7 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <mutex>
 
@@ -191,11 +192,18 @@ class PreFilterNodelet : public nodelet::Nodelet {
     }
     classified->header = msg->header;
     classified->scan = *msg;
+    // Once tf has given poses, a scan whose pose is late (tf lagging under load) waits for it a
+    // little instead of going out without one.
+    const ros::Duration pose_wait(pose_seen_ ? kPoseWait : 0.0);
     try {
+      if (!tf_buffer_->canTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp,
+                                    pose_wait))
+        throw tf2::LookupException("no pose at the stamp");
       const geometry_msgs::TransformStamped pose =
           tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
       classified->fixed_frame = fixed_frame_;
       classified->sensor_pose = toPoseMsg(pose.transform);
+      pose_seen_ = true;
     } catch (const tf2::TransformException&) {
       classified->sensor_pose.orientation.w = 1.0;  // no pose known: fixed_frame stays ""
     }
@@ -315,6 +323,8 @@ class PreFilterNodelet : public nodelet::Nodelet {
   ReflectiveSurfaceArray::ConstPtr known_surfaces_;
   std::string fixed_frame_, odom_frame_;
   static constexpr double kMaxPoseAge = 0.1;  // s: a latest pose older is not used
+  static constexpr double kPoseWait = 0.05;   // s a scan waits for its pose once tf gave poses
+  std::atomic<bool> pose_seen_{false};
   // Once odometry has been seen, a scan waits this long for its odom tf (it may overtake it).
   const ros::Duration kOdomWait{0.05};
   bool odometry_seen_ = false;  // guarded by filter_mutex_
