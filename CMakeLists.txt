@@ -26,33 +26,49 @@ generate_dynamic_reconfigure_options(cfg/PreFilter.cfg cfg/PostFilter.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES reflection_classifier_scip reflection_classifier_core reflection_classifier_nodelets
+  LIBRARIES reflection_classifier_scip reflection_classifier_core reflection_classifier_emulator
+    reflection_classifier_evaluation reflection_classifier_nodelets
   CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs std_msgs message_runtime
   DEPENDS EIGEN3)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
-# SCIP 2.0 codec, transport, emulator world and physics: ROS-free.
+# SCIP 2.0 codec, transport and the device client (the driver's side): ROS-free.
 add_library(reflection_classifier_scip
-  src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/world.cpp
-  src/scip/scanner_model.cpp src/scip/emulator.cpp src/scip/urg_client.cpp src/scip/device.cpp
-  src/scip/world_truth.cpp)
-target_link_libraries(reflection_classifier_scip yaml-cpp Threads::Threads)
+  src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/urg_client.cpp
+  src/scip/device.cpp)
+target_link_libraries(reflection_classifier_scip Threads::Threads)
 
-# The algorithms: ROS-free (Eigen, PCL, OpenCV).
+# The algorithms: ROS-free (Eigen, PCL, OpenCV). Pre-filter, the post-filter's pieces, the TSD
+# grid with registration and map files, and the chain that composes them.
 add_library(reflection_classifier_core
-  src/core/labels.cpp src/core/prefilter.cpp src/core/history.cpp src/core/postfilter.cpp src/core/tsd_grid.cpp
-  src/core/tsd_mapper.cpp)
+  src/core/labels.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
+  src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp src/core/material.cpp
+  src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
+  src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
+  src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
+  src/core/parameters.cpp src/core/chain.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 
+# The SCIP emulator: world files, scanner physics, the SCIP server (ROS-free).
+add_library(reflection_classifier_emulator
+  src/emulator/world.cpp src/emulator/scanner_model.cpp src/emulator/emulator.cpp)
+target_link_libraries(reflection_classifier_emulator reflection_classifier_scip yaml-cpp)
+
+# Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
+add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp)
+target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
+  reflection_classifier_core)
+
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
-  src/nodelets/conversions.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/conversions.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
   src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
-  reflection_classifier_core reflection_classifier_scip ${catkin_LIBRARIES})
+  reflection_classifier_core reflection_classifier_scip reflection_classifier_emulator
+  ${catkin_LIBRARIES})
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -88,10 +104,12 @@ foreach(tool classify_bag emulate_bag)
 endforeach()
 
 add_executable(demo_monitor src/tools/demo_monitor.cpp)
-target_link_libraries(demo_monitor reflection_classifier_nodelets ${OpenCV_LIBS} ${catkin_LIBRARIES})
+target_link_libraries(demo_monitor reflection_classifier_nodelets reflection_classifier_evaluation
+  ${OpenCV_LIBS} ${catkin_LIBRARIES})
 add_dependencies(demo_monitor ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_nodelets
+install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_emulator
+  reflection_classifier_evaluation reflection_classifier_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -107,13 +125,13 @@ if(benchmark_FOUND)
   add_executable(bench_scip_decode bench/bench_scip_decode.cpp)
   target_link_libraries(bench_scip_decode reflection_classifier_scip benchmark::benchmark)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
-  target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_scip
+  target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_emulator
     benchmark::benchmark)
   add_executable(bench_tsd bench/bench_tsd.cpp)
   target_link_libraries(bench_tsd reflection_classifier_core benchmark::benchmark ${catkin_LIBRARIES})
   target_compile_definitions(bench_tsd PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
-  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_scip
+  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_emulator
     benchmark::benchmark)
 endif()
 
@@ -129,15 +147,32 @@ if(CATKIN_ENABLE_TESTING)
     target_link_libraries(${name} ${ARGN} gtest_main)
   endfunction()
   rc_unit_test(test_scip_codec reflection_classifier_scip)
-  rc_unit_test(test_world reflection_classifier_scip)
-  rc_unit_test(test_scanner_model reflection_classifier_scip)
-  rc_unit_test(test_emulator reflection_classifier_scip)
-  rc_unit_test(test_prefilter reflection_classifier_core reflection_classifier_scip)
-  rc_unit_test(test_postfilter reflection_classifier_core reflection_classifier_scip)
-  rc_unit_test(test_tsd_grid reflection_classifier_core reflection_classifier_scip)
+  rc_unit_test(test_world reflection_classifier_emulator)
+  rc_unit_test(test_scanner_model reflection_classifier_emulator)
+  rc_unit_test(test_emulator reflection_classifier_emulator)
+  set(RC_EMULATED reflection_classifier_core reflection_classifier_evaluation)
+  rc_unit_test(test_prefilter ${RC_EMULATED})
+  rc_unit_test(test_postfilter ${RC_EMULATED})
+  rc_unit_test(test_tsd_grid ${RC_EMULATED})
+  rc_unit_test(test_surface_geometry reflection_classifier_core)
+  rc_unit_test(test_ransac_lines reflection_classifier_core)
+  rc_unit_test(test_point_cells reflection_classifier_core)
+  rc_unit_test(test_material reflection_classifier_core)
+  rc_unit_test(test_surface_labelling ${RC_EMULATED})
+  rc_unit_test(test_reflected_points ${RC_EMULATED})
+  rc_unit_test(test_pass_by_trigger ${RC_EMULATED})
+  rc_unit_test(test_surface_classifier ${RC_EMULATED})
+  rc_unit_test(test_tsd_registration ${RC_EMULATED})
+  rc_unit_test(test_map_files ${RC_EMULATED})
+  rc_unit_test(test_parameters reflection_classifier_core yaml-cpp ${catkin_LIBRARIES})
+  add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)
+  target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rc_unit_test(test_chain ${RC_EMULATED})
+  rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
-  rc_unit_test(test_classify_bag reflection_classifier_nodelets ${catkin_LIBRARIES})
+  rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
+    ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_classify_bag PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
@@ -145,7 +180,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
-  target_link_libraries(test_driver_emulator reflection_classifier_scip ${catkin_LIBRARIES})
+  target_link_libraries(test_driver_emulator reflection_classifier_emulator ${catkin_LIBRARIES})
   add_rostest(test/ros/driver_emulator_node.test DEPENDENCIES test_driver_emulator)
   add_dependencies(test_driver_emulator ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_prefilter_chain test/ros/prefilter_chain.test test/ros/test_prefilter_chain.cpp)

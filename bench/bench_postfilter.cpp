@@ -14,8 +14,8 @@ const rc::testing::EmulatedHistory& museum() {
     rc::HistoryOptions options;
     options.keyframe_distance = 0.0;
     options.keyframe_angle = 0.0;
-    return rc::testing::recordHistory(rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"),
-                                      10000, 1, options);
+    return rc::testing::recordHistory(
+        rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 10000, 1, options);
   }();
   return h;
 }

@@ -4,17 +4,19 @@
 // echoes far apart, so every beam is a candidate.
 #include <benchmark/benchmark.h>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/scanner_model.h"
 
 namespace rc = reflection_classifier;
 namespace scip = reflection_classifier::scip;
+namespace emulator = reflection_classifier::emulator;
 
 namespace {
 
 rc::EchoScan emulatedScan(bool three_echoes_everywhere) {
-  const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
-  scip::SimulatedScan simulated;
+  const emulator::ScannerModel model(
+      emulator::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
+  emulator::SimulatedScan simulated;
   model.scanFrom({3.8, 2.0, -M_PI / 2 + 0.4}, 0, simulated);
   scip::EchoRecord record = simulated.record;
   if (three_echoes_everywhere) {

@@ -1,7 +1,8 @@
 # PostFilter (Reflection Classifier) parameters. Defaults: Koch et al. 2016 where the paper
 # gives them (15 cm corners, 5 cm band, 20 degree angle threshold).
 
-# Frame the history, the surfaces and the layer clouds live in; poses come from tf.
+# Frame the history, the surfaces and the layer clouds live in. A scan's pose is the one it
+# carries in this frame, else tf's at its stamp (the mapper's).
 fixed_frame: map
 # Scans that wait for their pose in tf; when tf lags by more scans than this, the oldest
 # waiting scan is dropped and counted (50 scans: 1.25 s at 40 Hz).

@@ -1,9 +1,9 @@
 # PreFilter (Mirror Detector) parameters. Every key is also a dynamic_reconfigure parameter
 # (cfg/PreFilter.cfg), so it can be tuned live with rqt_reconfigure. Defaults: Koch et al. 2016.
 
-# Frame in which the sensor pose of each scan is looked up (ClassifiedScan.fixed_frame).
-fixed_frame: map
-# Odometry frame that bridges the post-filter's surfaces to a scan the mapper has not placed yet.
+# The pre-filter needs no pose: its ClassifiedScan leaves fixed_frame empty. Only the typed
+# surfaces the post-filter publishes are placed in a scan's frame with the best pose tf has at
+# once (never waited for): at the stamp, else the latest map->odom over this odometry frame.
 odom_frame: odom
 # Last minus first echo of a beam (m) above which the first echo marks a reflective surface.
 # Range 0.005 .. 5.0.

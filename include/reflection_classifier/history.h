@@ -50,8 +50,8 @@ struct StoredScan {
 struct HistoryOptions {
   double keyframe_distance = 0.05;  // m the sensor moves before the next scan is kept
   double keyframe_angle = 0.05;     // rad it turns before the next scan is kept
-  size_t max_scans = 10000;
-  size_t memory_budget = 256u << 20;  // bytes
+  int max_scans = 10000;
+  double memory_budget_mb = 256.0;  // MiB
 };
 
 class ScanHistory {

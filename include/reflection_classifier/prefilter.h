@@ -25,9 +25,6 @@ struct PreFilterOptions {
   int max_surfaces = 8;
 };
 
-// Fills `error` and returns false for values outside their documented ranges.
-bool validate(const PreFilterOptions& options, std::string& error);
-
 // A straight surface in the sensor frame: points p with normal.dot(p) == offset between the
 // end points, `start` at the smaller beam angle.
 struct SurfaceLine {

@@ -1,7 +1,7 @@
 // A 2D truncated signed distance grid (TSD-SLAM style): square partitions allocated when first
 // touched, per cell a truncated signed distance and a weight, scans integrated along their beams,
-// ray casting of the model, and registration of a scan directly against the field.
-// ROS-free (Eigen; OpenCV only in the .cpp for the image and map files).
+// and ray casting of the model. Registration against the field: tsd_registration.h; occupancy
+// and map files: map_files.h. ROS-free (Eigen).
 #pragma once
 
 #include <Eigen/Core>
@@ -103,42 +103,5 @@ class TsdGrid {
   mutable uint64_t cached_key_ = ~0ull;
   mutable Partition* cached_partition_ = nullptr;
 };
-
-struct RegistrationOptions {
-  int iterations = 15;            // Gauss-Newton iterations per level
-  double huber = 0.05;            // m: residuals beyond are down-weighted
-  double max_jump = 0.3;          // m of correction beyond which the result is rejected
-  double max_turn = 0.35;         // rad
-  double min_inlier_share = 0.3;  // share of points with a valid field value
-  double max_rms = 0.05;          // m of a good fit
-};
-
-struct RegistrationResult {
-  Pose2D pose;
-  bool accepted = false;
-  double rms = 0.0;
-  double inlier_share = 0.0;
-  int iterations = 0;
-};
-
-// Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
-// every 4th, 2nd and every point.
-RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
-                                const Pose2D& prediction,
-                                const RegistrationOptions& options = RegistrationOptions());
-
-// Map export: occupancy (-1 unknown, 0 free, 100 occupied) row-major from the origin cell.
-struct OccupancyMap {
-  double resolution = 0.0;
-  double origin_x = 0.0, origin_y = 0.0;
-  int width = 0, height = 0;
-  std::vector<int8_t> cells;
-};
-OccupancyMap toOccupancy(const TsdGrid& grid);
-// map_server files: PREFIX.pgm and PREFIX.yaml (occupied 0, free 254, unknown 205); PREFIX.png
-// as a picture. False with `error` when a file cannot be written.
-bool saveMapFiles(const OccupancyMap& map, const std::string& prefix, std::string& error);
-// Reads map_server files back (trinary interpretation).
-bool loadMapFiles(const std::string& yaml_path, OccupancyMap& map, std::string& error);
 
 }  // namespace reflection_classifier

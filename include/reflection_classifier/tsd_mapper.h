@@ -5,8 +5,10 @@
 
 #include <optional>
 
+#include "reflection_classifier/map_files.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"
+#include "reflection_classifier/tsd_registration.h"
 
 namespace reflection_classifier {
 
@@ -36,6 +38,9 @@ class TsdMapperCore {
   // One scan (sensor frame). `odometry_delta`: sensor motion since the previous scan, if known.
   MapperUpdate addScan(const RangeScan& scan,
                        const std::optional<Pose2D>& odometry_delta = std::nullopt);
+  // Where the next scan is expected: the last pose moved by the odometry, else by the last
+  // motion (constant velocity).
+  Pose2D predict(const std::optional<Pose2D>& odometry_delta = std::nullopt) const;
   void reset(const Pose2D& pose = Pose2D());
   const TsdGrid& grid() const { return grid_; }
   TsdGrid& grid() { return grid_; }

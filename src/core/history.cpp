@@ -29,8 +29,11 @@ std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
     } else {
       stored->range_mm[k] = std::isnan(r) ? kError : kNoObject;
     }
+    // NaN intensities (no reading) are stored as 0: a cast of NaN is undefined.
     const float intensity = scan.hasIntensities() ? scan.intensities[k] : 0.0f;
-    stored->intensity[k] = static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f));
+    stored->intensity[k] = std::isfinite(intensity) || intensity > 0
+                               ? static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f))
+                               : uint16_t{0};
   }
   stored->prefilter_labels = labels;
   stored->labels = labels;
@@ -85,8 +88,8 @@ bool ScanHistory::add(std::shared_ptr<StoredScan> scan) {
 }
 
 void ScanHistory::enforceBounds() {
-  while (!scans_.empty() &&
-         (scans_.size() > options_.max_scans || bytes_ > options_.memory_budget)) {
+  while (!scans_.empty() && (scans_.size() > static_cast<size_t>(options_.max_scans) ||
+                             static_cast<double>(bytes_) > options_.memory_budget_mb * (1 << 20))) {
     bytes_ -= scans_.front()->bytes();
     scans_.pop_front();
     ++evicted_;

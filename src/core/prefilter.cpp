@@ -1,15 +1,12 @@
 #include "reflection_classifier/prefilter.h"
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
-#include <pcl/sample_consensus/sac_model_line.h>
-
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
+
+#include "reflection_classifier/ransac_lines.h"
+#include "reflection_classifier/surface_geometry.h"
 
 namespace reflection_classifier {
 
@@ -17,54 +14,7 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
-struct LineFit {
-  Eigen::Vector2d centroid;
-  Eigen::Vector2d direction;
-  Eigen::Vector2d normal;
-  double offset;
-};
-
-// Total least squares through the points (PCA), normal pointing away from the sensor.
-LineFit fitLine(const std::vector<Eigen::Vector2f>& points, const std::vector<uint32_t>& indices) {
-  Eigen::Vector2d centroid = Eigen::Vector2d::Zero();
-  for (uint32_t i : indices) centroid += points[i].cast<double>();
-  centroid /= static_cast<double>(indices.size());
-  Eigen::Matrix2d scatter = Eigen::Matrix2d::Zero();
-  for (uint32_t i : indices) {
-    const Eigen::Vector2d d = points[i].cast<double>() - centroid;
-    scatter += d * d.transpose();
-  }
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> solver(scatter);
-  LineFit fit;
-  fit.centroid = centroid;
-  fit.direction = solver.eigenvectors().col(1);
-  fit.normal = solver.eigenvectors().col(0);
-  if (fit.normal.dot(centroid) < 0) fit.normal = -fit.normal;
-  fit.offset = fit.normal.dot(centroid);
-  return fit;
-}
-
 }  // namespace
-
-bool validate(const PreFilterOptions& o, std::string& error) {
-  const auto check = [&](bool ok, const char* what) {
-    if (!ok && error.empty()) error = what;
-  };
-  error.clear();
-  check(o.echo_difference > 0 && o.echo_difference <= 5, "echo_difference must be in (0, 5] m");
-  check(o.sparse_threshold > 0 && o.sparse_threshold <= 1, "sparse_threshold must be in (0, 1] m");
-  check(o.sparse_window >= 1 && o.sparse_window <= 10, "sparse_window must be in [1, 10]");
-  check(o.ransac_threshold > 0 && o.ransac_threshold <= 1, "ransac_threshold must be in (0, 1] m");
-  check(o.ransac_iterations >= 1 && o.ransac_iterations <= 100000,
-        "ransac_iterations must be in [1, 100000]");
-  check(o.ransac_min_points >= 2, "ransac_min_points must be >= 2");
-  check(o.min_surface_points >= 2, "min_surface_points must be >= 2");
-  check(o.surface_band > 0 && o.surface_band <= 1, "surface_band must be in (0, 1] m");
-  check(o.segment_gap > 0, "segment_gap must be > 0");
-  check(o.specular_lobe >= 0 && o.specular_lobe < M_PI / 2, "specular_lobe must be in [0, pi/2)");
-  check(o.max_surfaces >= 0 && o.max_surfaces <= 100, "max_surfaces must be in [0, 100]");
-  return error.empty();
-}
 
 void BeamDirections::update(const EchoScan& scan) {
   if (directions_.size() == scan.beams() && angle_min_ == scan.angle_min &&
@@ -151,18 +101,8 @@ void findCandidates(const EchoScan& scan, const std::vector<uint8_t>& labels,
 }
 
 bool sectorOf(const EchoScan& scan, const SurfaceLine& surface, int64_t& begin, int64_t& end) {
-  if (scan.beams() == 0 || scan.angle_increment == 0.0) return false;
-  const double half_beam = 0.5 * std::abs(scan.angle_increment);
-  double lo = std::atan2(surface.start.y(), surface.start.x());
-  double hi = std::atan2(surface.end.y(), surface.end.x());
-  if (lo > hi) std::swap(lo, hi);
-  double first = (lo - half_beam - scan.angle_min) / scan.angle_increment;
-  double last = (hi + half_beam - scan.angle_min) / scan.angle_increment;
-  if (first > last) std::swap(first, last);
-  begin = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(first)));
-  end = std::min<int64_t>(static_cast<int64_t>(scan.beams()) - 1,
-                          static_cast<int64_t>(std::floor(last)));
-  return begin <= end;
+  return beamSector(scan.angle_min, scan.angle_increment, scan.beams(), surface.start, surface.end,
+                    begin, end);
 }
 
 namespace {
@@ -199,58 +139,31 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const BeamDirections&
                                      const PreFilterOptions& options) {
   std::vector<SurfaceLine> surfaces;
   if (static_cast<int>(candidates.size()) < options.ransac_min_points) return surfaces;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->reserve(candidates.size());
-  for (uint32_t k : candidates) cloud->push_back(pcl::PointXYZ(points[k].x(), points[k].y(), 0.0f));
-
-  std::vector<int> remaining(candidates.size());
-  for (size_t i = 0; i < remaining.size(); ++i) remaining[i] = static_cast<int>(i);
-  const double threshold = options.ransac_threshold;
-  for (int attempt = 0; attempt < 2 * options.max_surfaces + 2; ++attempt) {
-    if (static_cast<int>(remaining.size()) < options.ransac_min_points ||
-        static_cast<int>(surfaces.size()) >= options.max_surfaces)
-      break;
-    // PCL seeds its sampler with a fixed value: the same scan gives the same surfaces.
-    pcl::SampleConsensusModelLine<pcl::PointXYZ>::Ptr model(
-        new pcl::SampleConsensusModelLine<pcl::PointXYZ>(cloud, remaining));
-    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, threshold);
-    ransac.setMaxIterations(options.ransac_iterations);
-    std::vector<int> inliers;
-    if (!ransac.computeModel()) break;
-    ransac.getInliers(inliers);
-    if (static_cast<int>(inliers.size()) < options.ransac_min_points) break;
-
-    // Refine by least squares on the inliers, then collect the inliers of the refined line.
-    std::vector<uint32_t> members;
-    for (int i : inliers) members.push_back(candidates[i]);
-    LineFit fit = fitLine(points, members);
-    std::vector<std::pair<double, int>> along;  // position on the line, cloud index
-    std::vector<int> rest;
-    for (int i : remaining) {
-      const Eigen::Vector2d p = points[candidates[i]].cast<double>();
-      if (std::abs(fit.normal.dot(p) - fit.offset) <= threshold) {
-        along.emplace_back(fit.direction.dot(p - fit.centroid), i);
-      } else {
-        rest.push_back(i);
-      }
-    }
-    remaining.swap(rest);
-    std::sort(along.begin(), along.end());
-
+  std::vector<Eigen::Vector2d> candidate_points;
+  candidate_points.reserve(candidates.size());
+  for (uint32_t k : candidates) candidate_points.push_back(points[k].cast<double>());
+  RansacLines lines(candidate_points, {options.ransac_threshold, options.ransac_iterations,
+                                       options.ransac_min_points});
+  LineGroup group;
+  const auto beamOf = [&](int index) {
+    return static_cast<size_t>(
+        std::upper_bound(scan.offsets.begin(), scan.offsets.end(), candidates[index]) -
+        scan.offsets.begin() - 1);
+  };
+  for (int round = 0; round < 2 * options.max_surfaces + 2 &&
+                      static_cast<int>(surfaces.size()) < options.max_surfaces && lines.next(group);
+       ++round) {
+    const LineFit& fit = group.fit;
+    const auto& along = group.along;
     // Split at gaps: two mirrors on one wall are two surfaces. A gap splits when it is wider
     // than segment_gap and solid: more of its beams end on the line, as on a wall, than pass
-    // it, as through glass drop-outs. A specular surface seen near normal
-    // incidence returns one strong echo there and no candidates: a gap around the foot of the
-    // perpendicular, narrower than the specular lobe, is bridged.
+    // it, as through glass drop-outs. A specular surface seen near normal incidence returns one
+    // strong echo there and no candidates: a gap around the foot of the perpendicular, narrower
+    // than the specular lobe, is bridged.
     SurfaceLine line;
     line.normal = fit.normal;
     line.offset = fit.offset;
     const double foot = fit.direction.dot(fit.normal * fit.offset - fit.centroid);
-    const auto beamOf = [&](int cloud_index) {
-      const uint32_t k = candidates[cloud_index];
-      return static_cast<size_t>(std::upper_bound(scan.offsets.begin(), scan.offsets.end(), k) -
-                                 scan.offsets.begin() - 1);
-    };
     const auto splits = [&](size_t i) {
       if (along[i].first - along[i - 1].first <= options.segment_gap) return false;
       size_t a = beamOf(along[i - 1].second), b = beamOf(along[i].second);
@@ -272,32 +185,18 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const BeamDirections&
       }
       return solid > passing;
     };
-    size_t begin = 0;
-    for (size_t i = 1; i <= along.size(); ++i) {
-      if (i < along.size() && !splits(i)) continue;
-      if (static_cast<int>(i - begin) >= options.ransac_min_points) {
-        std::vector<uint32_t> piece;
-        for (size_t j = begin; j < i; ++j) piece.push_back(candidates[along[j].second]);
-        const LineFit local = fitLine(points, piece);
-        SurfaceLine surface;
-        surface.normal = local.normal;
-        surface.offset = local.offset;
-        surface.inliers = static_cast<int>(piece.size());
-        double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-        for (uint32_t k : piece) {
-          const double s = local.direction.dot(points[k].cast<double>() - local.centroid);
-          lo = std::min(lo, s);
-          hi = std::max(hi, s);
-        }
-        surface.start = local.centroid + lo * local.direction;
-        surface.end = local.centroid + hi * local.direction;
-        if (std::atan2(surface.start.y(), surface.start.x()) >
-            std::atan2(surface.end.y(), surface.end.x()))
-          std::swap(surface.start, surface.end);
-        surface.support = countSupport(scan, directions, surface, options.surface_band);
-        if (surface.support >= options.min_surface_points) surfaces.push_back(surface);
-      }
-      begin = i;
+    for (const std::vector<int>& piece : splitRuns(along, options.ransac_min_points, splits)) {
+      const LineFit local = fitLine(candidate_points, piece);
+      SurfaceLine surface;
+      surface.normal = local.normal;
+      surface.offset = local.offset;
+      surface.inliers = static_cast<int>(piece.size());
+      segmentEnds(local, candidate_points, piece, surface.start, surface.end);
+      if (std::atan2(surface.start.y(), surface.start.x()) >
+          std::atan2(surface.end.y(), surface.end.x()))
+        std::swap(surface.start, surface.end);
+      surface.support = countSupport(scan, directions, surface, options.surface_band);
+      if (surface.support >= options.min_surface_points) surfaces.push_back(surface);
     }
   }
   return surfaces;
@@ -314,17 +213,9 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
       if (std::isnan(crossing)) continue;  // the beam runs parallel to or away from the surface
       for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
         if (!scan.measured(k)) continue;
-        const double r = scan.ranges[k];
-        uint8_t verdict;
-        if (r < crossing - band) {
-          continue;  // in front: stays what it is
-        } else if (r <= crossing + band) {
-          verdict = surface.on_label;
-        } else {
-          verdict = surface.behind_label;
-        }
-        if (labels[k] == kNoise || verdictRank(verdict) > verdictRank(labels[k]))
-          labels[k] = verdict;
+        const Side side = sideOf(scan.ranges[k], crossing, band);
+        if (side == Side::kInFront) continue;  // stays what it is
+        applyVerdict(side == Side::kOn ? surface.on_label : surface.behind_label, labels[k]);
       }
     }
   }

@@ -21,6 +21,10 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   started_ = false;
 }
 
+Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta) const {
+  return pose_.compose(odometry_delta ? *odometry_delta : velocity_);
+}
+
 MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
                                     const std::optional<Pose2D>& odometry_delta) {
   MapperUpdate update;
@@ -32,8 +36,7 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
     update.integrated = true;
     return update;
   }
-  const Pose2D delta = odometry_delta ? *odometry_delta : velocity_;
-  const Pose2D prediction = pose_.compose(delta);
+  const Pose2D prediction = predict(odometry_delta);
   update.registration = registerScan(grid_, scan, prediction, options_.registration);
   update.registered = update.registration.accepted;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;

@@ -125,6 +125,21 @@ ReflectiveSurface toSurfaceMsg(const GlobalSurface& s) {
   return msg;
 }
 
+GlobalSurface fromSurfaceMsg(const ReflectiveSurface& msg) {
+  GlobalSurface s;
+  s.id = msg.id;
+  s.start = {msg.start.x, msg.start.y};
+  s.end = {msg.end.x, msg.end.y};
+  s.material = msg.material <= ReflectiveSurface::METAL ? static_cast<Material>(msg.material)
+                                                        : Material::kUnknown;
+  s.confidence = msg.confidence;
+  s.evidence.intensity_factor = msg.intensity_factor;
+  s.evidence.phong_exponent = msg.phong_exponent;
+  s.evidence.reflection_fit = msg.reflection_fit;
+  s.evidence.observations = static_cast<int>(msg.observations);
+  return s;
+}
+
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose) {
   geometry_msgs::Pose msg;
   msg.position.x = pose.x;

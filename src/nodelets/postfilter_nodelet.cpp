@@ -1,8 +1,11 @@
-// PostFilter: keeps the scan history with poses from tf, runs the Reflection Classifier on
-// trigger (service, topic, pass-by) in the background, and publishes labels, surfaces and layers.
+// PostFilter: the glue around the core's SurfaceClassifier. A scan's pose is the one it carries
+// in fixed_frame, else tf's at its stamp (the mapper's), waited for in a bounded queue; scans
+// without one are dropped and counted. Classification runs (service, topic, pass-by) go to a
+// worker that runs them one after the other, each on the history as it was when it was asked
+// for, so the same scans give the same surfaces as classify_bag. Publishes labels, surfaces,
+// layers and the history.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
-#include <message_filters/subscriber.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
@@ -16,6 +19,8 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <mutex>
 #include <thread>
 
@@ -24,29 +29,15 @@
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/surface_classifier.h"
 
 namespace reflection_classifier {
 
 namespace {
-
-// The live-tunable thresholds over the others' defaults.
-PostFilterOptions toOptions(const PostFilterConfig& c) {
-  PostFilterOptions o;
-  o.echo_difference = c.echo_difference;
-  o.ransac_threshold = c.ransac_threshold;
-  o.min_surface_cells = c.min_surface_cells;
-  o.corner_margin = c.corner_margin;
-  o.surface_band = c.surface_band;
-  o.angle_threshold = c.angle_threshold;
-  o.reflection_fit_specular = c.reflection_fit_specular;
-  o.metal_factor = c.metal_factor;
-  o.glass_factor = c.glass_factor;
-  o.metal_phong_exponent = c.metal_phong_exponent;
-  return o;
-}
 
 sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points,
                                     const std_msgs::Header& header) {
@@ -90,6 +81,11 @@ std_msgs::ColorRGBA colourOf(Material m) {
 class PostFilterNodelet : public nodelet::Nodelet {
  public:
   ~PostFilterNodelet() override {
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      stopping_ = true;
+    }
+    queue_changed_.notify_all();
     if (worker_.joinable()) worker_.join();
   }
 
@@ -98,36 +94,36 @@ class PostFilterNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     fixed_frame_ = pnh.param<std::string>("fixed_frame", "map");
-    HistoryOptions history;
-    history.keyframe_distance = pnh.param("keyframe_distance", history.keyframe_distance);
-    history.keyframe_angle = pnh.param("keyframe_angle", history.keyframe_angle);
-    history.max_scans =
-        static_cast<size_t>(pnh.param("max_scans", static_cast<int>(history.max_scans)));
-    history.memory_budget = static_cast<size_t>(
-        pnh.param("memory_budget_mb", static_cast<double>(history.memory_budget >> 20)) *
-        (1 << 20));
-    history_.setOptions(history);
-    pass_by_enabled_ = pnh.param("pass_by_trigger", true);
-    // The thresholds come from the parameter server through dynamic_reconfigure (which clamps
-    // them to the ranges of cfg/PostFilter.cfg); the first callback sets them before any scan.
+    // Every threshold from the parameter server, checked by the core's table; the live-tunable
+    // ones then come through dynamic_reconfigure (which clamps them to cfg/PostFilter.cfg).
+    SurfaceClassifierOptions options;
+    std::vector<std::string> errors;
+    loadParameters(lookupIn(pnh), options.postfilter, errors);
+    loadParameters(lookupIn(pnh), options.history, errors);
+    if (!errors.empty())
+      NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
+                    joinErrors(errors).c_str());
+    options.pass_by_trigger = pnh.param("pass_by_trigger", true);
+    options_ = options.postfilter;
+    classifier_ = std::make_unique<SurfaceClassifier>(options);
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<PostFilterConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](PostFilterConfig& config, uint32_t) {
-      const PostFilterOptions options = toOptions(config);
-      std::string error;
-      if (!validate(options, error)) {
+      PostFilterOptions options = options_;
+      std::vector<std::string> errors;
+      if (!loadParameters(lookupIn(config), options, errors)) {
         NODELET_ERROR("PostFilter: rejected parameters: %s; keeping the previous ones",
-                      error.c_str());
+                      joinErrors(errors).c_str());
         return;
       }
-      std::lock_guard<std::mutex> lock(mutex_);
       options_ = options;
+      classifier_->setPostFilterOptions(options);
     });
-    // A scan waits in the queue until tf has its pose at the stamp, no longer (a tolerance
-    // would hold back every scan until tf runs that far ahead, and the last ones forever).
+    // A scan without a pose waits in this queue until tf has one at its stamp; when tf lags by
+    // more scans than this, the oldest waiting scan is dropped and counted.
     const int tf_queue_size = pnh.param("tf_queue_size", 50);
-    if (tf_queue_size < 1) {
-      NODELET_FATAL("PostFilter: tf_queue_size must be at least 1, it is %d", tf_queue_size);
+    if (tf_queue_size < 1 || tf_queue_size > 10000) {
+      NODELET_FATAL("PostFilter: tf_queue_size must be in [1, 10000], it is %d", tf_queue_size);
       return;
     }
 
@@ -143,38 +139,60 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
-    scan_sub_.subscribe(nh, topics::kPreFilterClassified, 20);
     tf_filter_ = std::make_unique<tf2_ros::MessageFilter<ClassifiedScan>>(
-        scan_sub_, *tf_buffer_, fixed_frame_, tf_queue_size, nh);
-    tf_filter_->registerCallback(&PostFilterNodelet::onScan, this);
+        *tf_buffer_, fixed_frame_, static_cast<uint32_t>(tf_queue_size), nh);
+    tf_filter_->registerCallback(&PostFilterNodelet::onPosedByTf, this);
     tf_filter_->registerFailureCallback(
         [this](const ClassifiedScan::ConstPtr& msg,
                tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
           ++dropped_without_pose_;
           NODELET_WARN_THROTTLE(
-              5.0, "PostFilter: dropped scan at %.3f in '%s': no pose in '%s' (reason %d)",
+              5.0, "PostFilter: dropped scan at %.3f in '%s': no pose in '%s' (%s)",
               msg->header.stamp.toSec(), msg->header.frame_id.c_str(), fixed_frame_.c_str(),
-              static_cast<int>(reason));
+              reason == tf2_ros::filter_failure_reasons::OutTheBack ? "older than tf's buffer"
+              : reason == tf2_ros::filter_failure_reasons::EmptyFrameID
+                  ? "empty frame id"
+                  : "tf did not have it before the queue overflowed");
         });
+    scan_sub_ = nh.subscribe(topics::kPreFilterClassified, 20, &PostFilterNodelet::onScan, this);
     trigger_srv_ =
         nh.advertiseService("postfilter/trigger", &PostFilterNodelet::onTriggerService, this);
     trigger_sub_ = nh.subscribe<std_msgs::Empty>(
-        "postfilter/trigger", 1, [this](const std_msgs::Empty::ConstPtr&) { startRun("topic"); });
+        "postfilter/trigger", 1, [this](const std_msgs::Empty::ConstPtr&) { requestRun("topic"); });
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     diagnostics_->setHardwareID("none");
     diagnostics_->add("History", this, &PostFilterNodelet::historyStatus);
     diagnostics_timer_ = nh.createWallTimer(
         ros::WallDuration(1.0), [this](const ros::WallTimerEvent&) { diagnostics_->update(); });
+    worker_ = std::thread([this] { runWorker(); });
   }
 
+  // A scan that carries its pose in the fixed frame goes straight on; others wait for tf.
   void onScan(const ClassifiedScan::ConstPtr& msg) {
-    geometry_msgs::TransformStamped pose_tf;
+    if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
+      dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
+    last_seq_ = msg->header.seq;
+    if (msg->fixed_frame == fixed_frame_) {
+      addScan(msg, fromPoseMsg(msg->sensor_pose));
+    } else {
+      tf_filter_->add(msg);
+    }
+  }
+
+  void onPosedByTf(const ClassifiedScan::ConstPtr& msg) {
     try {
-      pose_tf = tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
+      const geometry_msgs::TransformStamped pose =
+          tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
+      addScan(msg, fromPoseMsg(toPoseMsg(pose.transform)), &pose.transform);
     } catch (const tf2::TransformException& e) {
       ++dropped_without_pose_;
-      return;
+      NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f: %s", msg->header.stamp.toSec(),
+                            e.what());
     }
+  }
+
+  void addScan(const ClassifiedScan::ConstPtr& msg, const Pose2D& pose,
+               const geometry_msgs::Transform* transform = nullptr) {
     EchoScan scan;
     std::string error;
     if (!fromMultiEchoScan(msg->scan, scan, error) || msg->labels.size() != scan.returns()) {
@@ -183,75 +201,67 @@ class PostFilterNodelet : public nodelet::Nodelet {
                             error.empty() ? "labels and returns differ in number" : error.c_str());
       return;
     }
-    const geometry_msgs::Pose pose = toPoseMsg(pose_tf.transform);
-    auto stored = StoredScan::fromScan(scan, msg->labels, fromPoseMsg(pose),
-                                       static_cast<int64_t>(msg->header.stamp.toNSec()));
-    if (!stored) {
+    SurfaceClassifier::Added added;
+    if (!classifier_->addScan(scan, msg->labels, pose,
+                              static_cast<int64_t>(msg->header.stamp.toNSec()), added)) {
       ++rejected_;
+      NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f: more than 65535 returns",
+                            msg->header.stamp.toSec());
       return;
     }
-    auto out = boost::make_shared<ClassifiedScan>(*msg);
-    bool due = false;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
+      std::lock_guard<std::mutex> lock(queue_mutex_);
       frame_id_ = msg->header.frame_id;
-      labelAgainstGlobalSurfaces(*stored, surfaces_, options_, stored->labels);
-      out->labels = stored->labels;
-      history_.add(stored);
-      due = pass_by_enabled_ && pass_by_.update(*stored);
     }
+    auto out = boost::make_shared<ClassifiedScan>(*msg);
+    out->labels = std::move(added.labels);
     out->fixed_frame = fixed_frame_;
-    out->sensor_pose = pose;
+    // The sensor height stays as tf gives it.
+    out->sensor_pose = transform ? toPoseMsg(*transform) : msg->sensor_pose;
     classified_pub_.publish(boost::shared_ptr<const ClassifiedScan>(out));
-    if (due) startRun("pass-by");
+    if (added.run_due) requestRun("pass-by");
   }
 
   bool onTriggerService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
-    response.success = startRun("service");
-    response.message = response.success ? "classification run started"
-                                        : "a run is in progress or the history is empty";
+    response.success = requestRun("service");
+    response.message = response.success ? "classification run queued" : "the history is empty";
     return true;
   }
 
-  // Starts a run on a snapshot of the history in the background; scans keep arriving meanwhile.
-  bool startRun(const char* why) {
-    if (running_.exchange(true)) return false;
-    std::vector<std::shared_ptr<const StoredScan>> snapshot;
-    std::vector<GlobalSurface> previous;
-    PostFilterOptions options;
+  // Queues a run on the history as it is now; the worker runs them in order.
+  bool requestRun(const char* why) {
+    SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
+    if (snapshot.scans.empty()) return false;
+    NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
     {
-      std::lock_guard<std::mutex> lock(mutex_);
-      snapshot.assign(history_.scans().begin(), history_.scans().end());
-      previous = surfaces_;
-      options = options_;
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      runs_queued_.push_back(std::move(snapshot));
     }
-    if (snapshot.empty()) {
-      running_ = false;
-      return false;
-    }
-    if (worker_.joinable()) worker_.join();
-    NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.size());
-    worker_ = std::thread(
-        [this, snapshot = std::move(snapshot), previous = std::move(previous), options] {
-          ClassificationRun run = classify(snapshot, previous, options);
-          publishRun(snapshot, run);
-          running_ = false;
-        });
+    queue_changed_.notify_one();
     return true;
+  }
+
+  void runWorker() {
+    for (;;) {
+      SurfaceClassifier::Snapshot snapshot;
+      {
+        std::unique_lock<std::mutex> lock(queue_mutex_);
+        queue_changed_.wait(lock, [this] { return stopping_ || !runs_queued_.empty(); });
+        if (stopping_) return;
+        snapshot = std::move(runs_queued_.front());
+        runs_queued_.pop_front();
+      }
+      const ClassificationRun run = classifier_->run(snapshot);
+      publishRun(snapshot.scans, run);
+    }
   }
 
   void publishRun(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
                   const ClassificationRun& run) {
     std::string frame_id;
     {
-      std::lock_guard<std::mutex> lock(mutex_);
-      surfaces_ = run.surfaces;
-      // Scans still in the history take the run's labels.
-      for (size_t i = 0; i < snapshot.size(); ++i)
-        const_cast<StoredScan&>(*snapshot[i]).labels = run.labels[i];
+      std::lock_guard<std::mutex> lock(queue_mutex_);
       frame_id = frame_id_;
-      ++runs_;
-      last_run_seconds_ = run.seconds;
     }
     NODELET_INFO("PostFilter: run took %.3f s, %zu surfaces", run.seconds, run.surfaces.size());
     std_msgs::Header header;
@@ -339,39 +349,44 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    status.summary(dropped_without_pose_ > 0 ? diagnostic_msgs::DiagnosticStatus::WARN
-                                             : diagnostic_msgs::DiagnosticStatus::OK,
-                   dropped_without_pose_ > 0 ? "scans dropped without pose" : "ok");
-    status.add("Stored scans", history_.size());
-    status.add("Bytes", history_.bytes());
-    status.add("Bytes per stored scan", history_.size() ? history_.bytes() / history_.size() : 0);
-    status.add("Evicted scans", history_.evicted());
+    const SurfaceClassifier::Statistics stats = classifier_->statistics();
+    const bool dropping = dropped_without_pose_ > 0 || dropped_in_queue_ > 0 || rejected_ > 0;
+    status.summary(
+        dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
+        dropping ? "scans dropped (see the counts)" : "ok");
+    status.add("Stored scans", stats.stored_scans);
+    status.add("Bytes", stats.bytes);
+    status.add("Bytes per stored scan", stats.stored_scans ? stats.bytes / stats.stored_scans : 0);
+    status.add("Evicted scans", stats.evicted);
     status.add("Dropped without pose", dropped_without_pose_.load());
+    status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
     status.add("Rejected scans", rejected_.load());
-    status.add("Classification runs", runs_);
-    status.add("Last run (s)", last_run_seconds_);
-    status.add("Surfaces", surfaces_.size());
+    status.add("Classification runs", stats.runs);
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      status.add("Runs waiting", runs_queued_.size());
+    }
+    status.add("Last run (s)", stats.last_run_seconds);
+    status.add("Surfaces", stats.surfaces);
   }
 
-  std::string fixed_frame_, frame_id_;
-  PostFilterOptions options_;
-  bool pass_by_enabled_ = true;
-  std::mutex mutex_;  // guards options_, history_, surfaces_, pass_by_, frame_id_, run statistics
+  std::string fixed_frame_;
+  PostFilterOptions options_;  // the last accepted thresholds (dynamic_reconfigure's thread)
+  std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  ScanHistory history_;
-  std::vector<GlobalSurface> surfaces_;
-  PassByTrigger pass_by_;
-  std::atomic<bool> running_{false};
+  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_
+  std::condition_variable queue_changed_;
+  std::deque<SurfaceClassifier::Snapshot> runs_queued_;
+  bool stopping_ = false;
+  std::string frame_id_;
   std::thread worker_;
-  uint64_t runs_ = 0;
-  double last_run_seconds_ = 0.0;
-  std::atomic<uint64_t> dropped_without_pose_{0}, rejected_{0};
+  uint32_t last_seq_ = 0;
+  std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0}, rejected_{0};
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  message_filters::Subscriber<ClassifiedScan> scan_sub_;
   std::unique_ptr<tf2_ros::MessageFilter<ClassifiedScan>> tf_filter_;
+  ros::Subscriber scan_sub_;
   ros::Publisher classified_pub_, surfaces_pub_, history_pub_, markers_pub_, recovered_pub_;
   std::vector<ros::Publisher> layer_pubs_;
   ros::ServiceServer trigger_srv_;

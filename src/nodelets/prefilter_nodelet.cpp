@@ -1,5 +1,7 @@
 // PreFilter: translates MultiEchoLaserScan to the core's EchoScan, runs the Mirror Detector and
-// publishes labels, the mapping scan, a labelled cloud and surface markers.
+// publishes labels, the mapping scan, a labelled cloud and surface markers. It needs no pose:
+// poses flow one way, from the mapper (tf) to the post-filter. Only the typed surfaces it is
+// told about are placed with the best pose tf has at the moment, without waiting.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <dynamic_reconfigure/server.h>
@@ -23,31 +25,13 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/PreFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/chain.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
 
 namespace reflection_classifier {
-
-namespace {
-
-PreFilterOptions toOptions(const PreFilterConfig& c) {
-  PreFilterOptions o;
-  o.echo_difference = c.echo_difference;
-  o.sparse_threshold = c.sparse_threshold;
-  o.sparse_window = c.sparse_window;
-  o.ransac_threshold = c.ransac_threshold;
-  o.ransac_iterations = c.ransac_iterations;
-  o.ransac_min_points = c.ransac_min_points;
-  o.min_surface_points = c.min_surface_points;
-  o.surface_band = c.surface_band;
-  o.segment_gap = c.segment_gap;
-  o.specular_lobe = c.specular_lobe;
-  o.max_surfaces = c.max_surfaces;
-  return o;
-}
-
-}  // namespace
 
 class PreFilterNodelet : public nodelet::Nodelet {
  private:
@@ -55,20 +39,28 @@ class PreFilterNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(connect_mutex_);
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    fixed_frame_ = pnh.param<std::string>("fixed_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
+    {
+      // The parameter server's values as given: dynamic_reconfigure clamps them to the .cfg
+      // ranges without a word, so bad ones are named here first.
+      PreFilterOptions given;
+      std::vector<std::string> errors;
+      if (!loadParameters(lookupIn(pnh), given, errors))
+        NODELET_ERROR("PreFilter: bad parameters, using the nearest allowed values: %s",
+                      joinErrors(errors).c_str());
+    }
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
 
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<PreFilterConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](PreFilterConfig& config, uint32_t) {
-      const PreFilterOptions options = toOptions(config);
-      std::string error;
+      PreFilterOptions options;
+      std::vector<std::string> errors;
       std::lock_guard<std::mutex> lock(filter_mutex_);
-      if (!validate(options, error)) {
+      if (!loadParameters(lookupIn(config), options, errors)) {
         NODELET_ERROR("PreFilter: rejected parameters: %s; keeping the previous ones",
-                      error.c_str());
+                      joinErrors(errors).c_str());
         return;
       }
       filter_.setOptions(options);
@@ -113,32 +105,27 @@ class PreFilterNodelet : public nodelet::Nodelet {
 
   void onSurfaces(const ReflectiveSurfaceArray::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(filter_mutex_);
-    known_surfaces_ = msg;
+    surfaces_frame_ = msg->header.frame_id;
+    known_surfaces_.clear();
+    for (const ReflectiveSurface& s : msg->surfaces) known_surfaces_.push_back(fromSurfaceMsg(s));
   }
 
-  // Typed surfaces of the post-filter, moved into the scan's frame at its stamp.
+  // Typed surfaces of the post-filter in the scan's frame: placed with the sensor pose at the
+  // stamp when tf has it, else the latest map->odom over odometry at the stamp, else the latest
+  // pose when it is recent. Never waits: the mapper that gives the pose runs after this filter.
   std::vector<SurfaceLine> knownSurfacesIn(const std::string& frame, const ros::Time& stamp) {
-    std::vector<SurfaceLine> lines;
-    if (!known_surfaces_ || known_surfaces_->surfaces.empty()) return lines;
-    // The map->sensor pose at the stamp usually comes from the mapper, which runs after this
-    // filter: bridge with odometry (the latest map->odom, odom->sensor at the stamp), else take
-    // the latest pose when it is recent.
-    const std::string& surfaces_frame = known_surfaces_->header.frame_id;
+    if (known_surfaces_.empty()) return {};
     geometry_msgs::TransformStamped transform;
-    std::string error;
     try {
-      if (tf_buffer_->canTransform(frame, surfaces_frame, stamp)) {
-        transform = tf_buffer_->lookupTransform(frame, surfaces_frame, stamp);
-      } else if (!odom_frame_.empty() &&
-                 tf_buffer_->canTransform(odom_frame_, frame, stamp,
-                                          odometry_seen_ ? kOdomWait : ros::Duration(0)) &&
-                 tf_buffer_->canTransform(frame, stamp, surfaces_frame, ros::Time(0),
+      if (tf_buffer_->canTransform(surfaces_frame_, frame, stamp)) {
+        transform = tf_buffer_->lookupTransform(surfaces_frame_, frame, stamp);
+      } else if (!odom_frame_.empty() && tf_buffer_->canTransform(odom_frame_, frame, stamp) &&
+                 tf_buffer_->canTransform(surfaces_frame_, ros::Time(0), frame, stamp,
                                           odom_frame_)) {
-        odometry_seen_ = true;
         transform =
-            tf_buffer_->lookupTransform(frame, stamp, surfaces_frame, ros::Time(0), odom_frame_);
+            tf_buffer_->lookupTransform(surfaces_frame_, ros::Time(0), frame, stamp, odom_frame_);
       } else {
-        transform = tf_buffer_->lookupTransform(frame, surfaces_frame, ros::Time(0));
+        transform = tf_buffer_->lookupTransform(surfaces_frame_, frame, ros::Time(0));
         if ((stamp - transform.header.stamp).toSec() > kMaxPoseAge)
           throw tf2::ExtrapolationException(
               "the latest pose is " + std::to_string((stamp - transform.header.stamp).toSec()) +
@@ -148,26 +135,9 @@ class PreFilterNodelet : public nodelet::Nodelet {
       ++known_without_pose_;
       NODELET_WARN_THROTTLE(5.0, "PreFilter: known surfaces not used for scan at %.3f in '%s': %s",
                             stamp.toSec(), frame.c_str(), e.what());
-      return lines;
+      return {};
     }
-    for (const ReflectiveSurface& s : known_surfaces_->surfaces) {
-      if (s.material == ReflectiveSurface::UNKNOWN) continue;
-      geometry_msgs::Point a, b;
-      tf2::doTransform(s.start, a, transform);
-      tf2::doTransform(s.end, b, transform);
-      SurfaceLine line;
-      line.start = {a.x, a.y};
-      line.end = {b.x, b.y};
-      const Eigen::Vector2d direction = (line.end - line.start).normalized();
-      line.normal = {-direction.y(), direction.x()};
-      if (line.normal.dot(line.start) < 0) line.normal = -line.normal;
-      line.offset = line.normal.dot(line.start);
-      const bool transparent = s.material == ReflectiveSurface::GLASS;
-      line.on_label = transparent ? kTransparent : kMirror;
-      line.behind_label = transparent ? kTransparentAffected : kMirrorAffected;
-      lines.push_back(line);
-    }
-    return lines;
+    return surfacesInSensorFrame(known_surfaces_, fromPoseMsg(toPoseMsg(transform.transform)));
   }
 
   void onScan(const sensor_msgs::MultiEchoLaserScan::ConstPtr& msg) {
@@ -191,24 +161,12 @@ class PreFilterNodelet : public nodelet::Nodelet {
       classified->labels = result_.labels;
     }
     classified->header = msg->header;
+    // Numbered, so that the nodes behind can count what their queues dropped.
+    classified->header.seq = ++published_;
     classified->scan = *msg;
-    // Once tf has given poses, a scan whose pose is late (tf lagging under load) waits for it a
-    // little instead of going out without one.
-    const ros::Duration pose_wait(pose_seen_ ? kPoseWait : 0.0);
-    try {
-      if (!tf_buffer_->canTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp,
-                                    pose_wait))
-        throw tf2::LookupException("no pose at the stamp");
-      const geometry_msgs::TransformStamped pose =
-          tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
-      classified->fixed_frame = fixed_frame_;
-      classified->sensor_pose = toPoseMsg(pose.transform);
-      pose_seen_ = true;
-    } catch (const tf2::TransformException&) {
-      classified->sensor_pose.orientation.w = 1.0;  // no pose known: fixed_frame stays ""
-    }
+    classified->sensor_pose.orientation.w = 1.0;  // no pose: fixed_frame stays ""
     classified_pub_.publish(boost::shared_ptr<const ClassifiedScan>(classified));
-    if (scan_pub_.getNumSubscribers() > 0) publishMappingScan(*msg, classified->labels);
+    if (scan_pub_.getNumSubscribers() > 0) publishMappingScan(*classified);
     if (cloud_pub_.getNumSubscribers() > 0) publishCloud(*msg, classified->labels);
     if (markers_pub_.getNumSubscribers() > 0) publishMarkers(msg->header);
 
@@ -224,11 +182,11 @@ class PreFilterNodelet : public nodelet::Nodelet {
     reflective_returns_ += reflective;
   }
 
-  void publishMappingScan(const sensor_msgs::MultiEchoLaserScan& msg,
-                          const std::vector<uint8_t>& labels) {
+  void publishMappingScan(const ClassifiedScan& classified) {
     auto out = boost::make_shared<sensor_msgs::LaserScan>();
-    toLaserScan(msg, EchoSelection::kFirst, *out);
-    mappingRanges(scan_, labels, out->ranges);
+    toLaserScan(classified.scan, EchoSelection::kFirst, *out);
+    out->header = classified.header;
+    mappingRanges(scan_, classified.labels, out->ranges);
     // The intensity of the chosen return, where the scan has intensities.
     for (size_t i = 0; i < scan_.beams() && !out->intensities.empty(); ++i) {
       out->intensities[i] = 0.0f;
@@ -314,20 +272,16 @@ class PreFilterNodelet : public nodelet::Nodelet {
 
   std::mutex connect_mutex_;
   boost::recursive_mutex config_mutex_;
-  std::mutex filter_mutex_;  // guards filter_, result_, known_surfaces_
+  std::mutex filter_mutex_;  // guards filter_, result_, known_surfaces_, surfaces_frame_
   std::mutex stats_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PreFilterConfig>> reconfigure_;
   PreFilter filter_;
   PreFilterResult result_;
   EchoScan scan_;
-  ReflectiveSurfaceArray::ConstPtr known_surfaces_;
-  std::string fixed_frame_, odom_frame_;
+  std::vector<GlobalSurface> known_surfaces_;
+  std::string surfaces_frame_, odom_frame_;
   static constexpr double kMaxPoseAge = 0.1;  // s: a latest pose older is not used
-  static constexpr double kPoseWait = 0.05;   // s a scan waits for its pose once tf gave poses
-  std::atomic<bool> pose_seen_{false};
-  // Once odometry has been seen, a scan waits this long for its odom tf (it may overtake it).
-  const ros::Duration kOdomWait{0.05};
-  bool odometry_seen_ = false;  // guarded by filter_mutex_
+  uint32_t published_ = 0;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   ros::Subscriber echoes_sub_, surfaces_sub_;

@@ -13,28 +13,28 @@
 #include <mutex>
 
 #include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/emulator/emulator.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/topics.h"
-#include "reflection_classifier/scip/emulator.h"
 
 namespace reflection_classifier {
 
 namespace {
 
-std_msgs::ColorRGBA materialColour(scip::MaterialKind kind) {
+std_msgs::ColorRGBA materialColour(emulator::MaterialKind kind) {
   std_msgs::ColorRGBA c;
   c.a = 1.0;
   switch (kind) {
-    case scip::MaterialKind::kDiffuse:
+    case emulator::MaterialKind::kDiffuse:
       c.r = c.g = c.b = 0.6;
       break;
-    case scip::MaterialKind::kMetal:
+    case emulator::MaterialKind::kMetal:
       c.r = 0.8, c.g = 0.8, c.b = 1.0;
       break;
-    case scip::MaterialKind::kMirror:
+    case emulator::MaterialKind::kMirror:
       c.b = 1.0;
       break;
-    case scip::MaterialKind::kTransparent:
+    case emulator::MaterialKind::kTransparent:
       c.g = c.b = 1.0;
       break;
   }
@@ -55,15 +55,15 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const std::string world_path = pnh.param<std::string>(
         "world", ros::package::getPath("reflection_classifier") + "/worlds/experiment1.yaml");
-    scip::World world;
+    emulator::World world;
     try {
-      world = scip::loadWorld(world_path);
-    } catch (const scip::WorldError& e) {
+      world = emulator::loadWorld(world_path);
+    } catch (const emulator::WorldError& e) {
       NODELET_FATAL("ScipEmulator: bad world file: %s", e.what());
       return;
     }
     const int seed = pnh.param("seed", static_cast<int>(world.seed));
-    scip::EmulatorOptions options;
+    emulator::EmulatorOptions options;
     options.host = pnh.param<std::string>("host", "127.0.0.1");
     options.port = pnh.param("port", 10940);
     options.rate = pnh.param("rate", 1.0);
@@ -83,11 +83,11 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     laser_frame_ = pnh.param<std::string>("frame_id", "laser");
     publish_truth_tf_ = pnh.param("publish_truth_tf", false);
     publish_odom_tf_ = pnh.param("publish_odom_tf", true);
-    odometry_ =
-        std::make_unique<scip::OdometryModel>(seed + 1, pnh.param("odom_translation_noise", 0.02),
-                                              pnh.param("odom_rotation_noise", 0.02));
+    odometry_ = std::make_unique<emulator::OdometryModel>(seed + 1,
+                                                          pnh.param("odom_translation_noise", 0.02),
+                                                          pnh.param("odom_rotation_noise", 0.02));
 
-    model_ = std::make_shared<scip::ScannerModel>(world, static_cast<uint32_t>(seed));
+    model_ = std::make_shared<emulator::ScannerModel>(world, static_cast<uint32_t>(seed));
     device_ = model_->spec();
 
     pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>(topics::kTruthPose, 10);
@@ -100,9 +100,9 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
                          base_frame_, laser_frame_));
     }
 
-    emulator_ = std::make_unique<scip::ScipEmulator>(model_, options);
+    emulator_ = std::make_unique<emulator::ScipEmulator>(model_, options);
     emulator_->setObserver(
-        [this](const scip::SimulatedScan& scan, const scip::DataRequest& request) {
+        [this](const emulator::SimulatedScan& scan, const scip::DataRequest& request) {
           publishTruth(scan, request);
         });
     ros_start_ = ros::Time::now();
@@ -141,7 +141,7 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
           toTransformMsg(truth.compose(odom.inverse()), stamp, map_frame_, odom_frame_));
   }
 
-  void publishTruth(const scip::SimulatedScan& scan, const scip::DataRequest& request) {
+  void publishTruth(const emulator::SimulatedScan& scan, const scip::DataRequest& request) {
     if (truth_pub_.getNumSubscribers() == 0) return;
     auto msg = boost::make_shared<ClassifiedScan>();
     msg->header.stamp = stampOf(scan.time);
@@ -154,10 +154,10 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     truth_pub_.publish(boost::shared_ptr<const ClassifiedScan>(msg));
   }
 
-  void publishWorld(const scip::World& world) {
+  void publishWorld(const emulator::World& world) {
     visualization_msgs::MarkerArray markers;
     int id = 0;
-    for (const scip::Segment& segment : world.segments) {
+    for (const emulator::Segment& segment : world.segments) {
       visualization_msgs::Marker m;
       m.header.frame_id = map_frame_;
       m.ns = "world";
@@ -177,9 +177,9 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     world_pub_.publish(markers);
   }
 
-  std::shared_ptr<scip::ScannerModel> model_;
-  std::unique_ptr<scip::ScipEmulator> emulator_;
-  std::unique_ptr<scip::OdometryModel> odometry_;
+  std::shared_ptr<emulator::ScannerModel> model_;
+  std::unique_ptr<emulator::ScipEmulator> emulator_;
+  std::unique_ptr<emulator::OdometryModel> odometry_;
   scip::DeviceParameters device_;
   ros::Publisher pose_pub_, truth_pub_, world_pub_;
   ros::WallTimer pose_timer_;

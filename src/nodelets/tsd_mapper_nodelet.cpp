@@ -22,8 +22,11 @@
 #include <thread>
 
 #include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/chain.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
@@ -38,32 +41,23 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
-    options_.grid.cell_size = pnh.param("cell_size", options_.grid.cell_size);
-    options_.grid.truncation_cells = pnh.param("truncation_cells", options_.grid.truncation_cells);
-    options_.grid.max_range = pnh.param("max_range", options_.grid.max_range);
-    options_.grid.free_range = pnh.param("free_range", options_.grid.free_range);
-    options_.integrate_distance = pnh.param("integrate_distance", options_.integrate_distance);
-    options_.integrate_angle = pnh.param("integrate_angle", options_.integrate_angle);
-    options_.registration.max_jump = pnh.param("max_jump", options_.registration.max_jump);
-    options_.registration.max_rms = pnh.param("max_rms", options_.registration.max_rms);
+    std::vector<std::string> errors;
+    if (!loadParameters(lookupIn(pnh), options_, errors))
+      NODELET_ERROR("TsdMapper: bad parameters, using the defaults for them: %s",
+                    joinErrors(errors).c_str());
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
-    if (!(options_.grid.cell_size > 0.001 && options_.grid.cell_size <= 1.0) ||
-        options_.grid.truncation_cells < 1 || !(options_.grid.max_range > 0)) {
-      NODELET_FATAL(
-          "TsdMapper: cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0");
-      return;
-    }
     std::vector<double> initial;
     pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
-    if (initial.size() != 3) {
-      NODELET_FATAL("TsdMapper: initial_pose must be [x, y, yaw], it has %zu values",
-                    initial.size());
-      return;
+    if (initial.size() != 3 || !std::isfinite(initial[0] + initial[1] + initial[2])) {
+      NODELET_ERROR(
+          "TsdMapper: initial_pose must be [x, y, yaw], three finite numbers; "
+          "starting at [0, 0, 0]");
+      initial = {0.0, 0.0, 0.0};
     }
     initial_pose_ = {initial[0], initial[1], initial[2]};
     mapper_ = std::make_unique<TsdMapperCore>(options_);
@@ -100,6 +94,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    // The pre-filter numbers its scans: a gap is what this subscriber's queue dropped.
+    if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
+      dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
+    last_seq_ = msg->header.seq;
+    if ((ros::Time::now() - msg->header.stamp).toSec() > kLateAfter) ++late_;
     if (!std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
         (!msg->intensities.empty() && msg->intensities.size() != msg->ranges.size())) {
       ++rejected_;
@@ -196,15 +195,20 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     if (rebuilding_.exchange(true)) return;
     if (rebuild_.joinable()) rebuild_.join();
     rebuild_ = std::thread([this, msg] {
-      TsdGrid grid(options_.grid);
+      std::vector<std::shared_ptr<const StoredScan>> scans;
       for (const ClassifiedScan& classified : msg->scans) {
         EchoScan scan;
         std::string error;
         if (!fromMultiEchoScan(classified.scan, scan, error) ||
             classified.labels.size() != scan.returns())
           continue;
-        grid.integrate(mappingScan(scan, classified.labels), fromPoseMsg(classified.sensor_pose));
+        auto stored =
+            StoredScan::fromScan(scan, classified.labels, fromPoseMsg(classified.sensor_pose),
+                                 static_cast<int64_t>(classified.header.stamp.toNSec()));
+        if (stored) scans.push_back(std::move(stored));
       }
+      TsdGrid grid(options_.grid);
+      rebuildMap(scans, grid);
       {
         std::lock_guard<std::mutex> lock(mutex_);
         mapper_->grid().swap(grid);
@@ -304,14 +308,16 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
-    const bool dropping = rejected_ > 0 || without_odometry_ > 0;
+    const bool dropping = rejected_ > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
     status.summary(
         dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
-        dropping ? "scans dropped (bad scans or missing odometry)" : "ok");
+        dropping ? "scans dropped (see the counts)" : "ok");
     status.add("Scans mapped", scans_.load());
     status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
     status.add("Scans dropped: bad angles or lengths", rejected_.load());
     status.add("Scans dropped: odometry missing", without_odometry_.load());
+    status.add("Scans dropped: input queue full", dropped_in_queue_.load());
+    status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
     status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);
     status.add("Partitions", mapper_->grid().partitions());
@@ -340,6 +346,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
   std::atomic<uint64_t> scans_{0}, rejected_{0}, unregistered_{0}, without_odometry_{0};
+  std::atomic<uint64_t> dropped_in_queue_{0}, late_{0};
+  uint32_t last_seq_ = 0;
+  static constexpr double kLateAfter = 0.25;  // s between a scan's stamp and its processing
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diagnostics_timer_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

@@ -1,13 +1,15 @@
-// Offline PreFilter + PostFilter over a bag (DESIGN.md section 5): reads MultiEchoLaserScan and
-// tf, writes /prefilter/classified, /postfilter/classified (final labels, one per input scan,
-// same stamps) and /postfilter/surfaces, and a YAML report of the surfaces with their evidence.
-// With --map the TSD mapper estimates the poses from the pre-filtered scans (tf in the bag is
-// not used) and the map rebuilt from the final labels is written as PREFIX.pgm/.yaml/.png, the
-// poses as PREFIX_trajectory.csv.
+// The chain offline over a bag (DESIGN.md section 5): the core's ReflectionChain, the same code
+// the nodelets run, in the same order. Reads MultiEchoLaserScan and tf, writes
+// /prefilter/classified, /postfilter/classified (final labels, one per input scan, same stamps)
+// and /postfilter/surfaces, and a YAML report of the surfaces with their evidence. With --map
+// the TSD mapper estimates the poses from the pre-filtered scans (the map pose of tf is not
+// used; odometry in tf, odom -> sensor, is, as on the robot) and the map rebuilt from the
+// history's final labels is written as PREFIX.pgm/.yaml/.png, the poses as
+// PREFIX_trajectory.csv.
 //
 //   classify_bag IN.bag OUT.bag [--echoes-topic /echoes] [--fixed-frame map]
 //                [--params FILE.yaml]... [--report FILE.yaml]
-//                [--map PREFIX [--initial-pose "[x, y, yaw]"]]
+//                [--map PREFIX [--initial-pose "[x, y, yaw]"] [--odom-frame odom]]
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
@@ -23,21 +25,22 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <set>
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
-#include "reflection_classifier/postfilter.h"
-#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/chain.h"
+#include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
 
 namespace {
 
 struct Arguments {
-  std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, map;
+  std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, map,
+                       odom_frame = "odom";
   std::vector<std::string> params;
   rc::Pose2D initial_pose;  // of the sensor in the map at the first scan, with --map
 };
@@ -45,11 +48,15 @@ struct Arguments {
 const char* const kUsage =
     "usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F]\n"
     "                    [--params FILE.yaml]... [--report FILE.yaml]\n"
-    "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"]]\n"
-    "  --params        flat keys of config/{prefilter,postfilter,tsd_mapper}.yaml; repeatable\n"
+    "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]]\n"
+    "  --params        keys of config/{prefilter,postfilter,tsd_mapper}.yaml; repeatable. A\n"
+    "                  top-level key sets every component that has it; sections prefilter:,\n"
+    "                  postfilter:, tsd_mapper: set one\n"
     "  --map PREFIX    poses from the TSD mapper instead of tf; writes PREFIX.pgm, .yaml, .png\n"
     "                  (the map from the final labels) and PREFIX_trajectory.csv\n"
-    "  --initial-pose  the sensor's pose in the map at the first scan (default [0, 0, 0])";
+    "  --initial-pose  the sensor's pose in the map at the first scan (default [0, 0, 0])\n"
+    "  --odom-frame    odometry frame in the bag's tf the mapper predicts from (default odom;\n"
+    "                  \"\" for none)";
 
 [[noreturn]] void fail(const std::string& message, int code = 1) {
   std::fprintf(stderr, "classify_bag: %s\n", message.c_str());
@@ -78,6 +85,8 @@ Arguments parse(int argc, char** argv) {
       a.map = value();
     else if (arg == "--initial-pose")
       initial_pose = value();
+    else if (arg == "--odom-frame")
+      a.odom_frame = value();
     else if (arg == "-h" || arg == "--help")
       fail(kUsage, 0);
     else if (!arg.empty() && arg[0] == '-')
@@ -105,85 +114,102 @@ Arguments parse(int argc, char** argv) {
   return a;
 }
 
-struct Options {
-  rc::PreFilterOptions pre;
-  rc::PostFilterOptions post;
-  rc::HistoryOptions history;
-  rc::TsdMapperOptions mapper;
-};
+// Keys of the nodes' ROS side (frames, queues, services, timing): not the core's, ignored here.
+const std::set<std::string> kRosSideKeys = {
+    "fixed_frame", "odom_frame", "tf_queue_size", "odom_wait",   "refine_from_history",
+    "map_frame",   "base_frame", "map_period",    "save_prefix", "initial_pose"};
 
-// Flat keys as in config/prefilter.yaml, postfilter.yaml and tsd_mapper.yaml; unknown keys are
-// errors, keys of the nodes' ROS side (frames, queues, services) are ignored.
-void loadParams(const std::string& path, Options& options) {
-  rc::PreFilterOptions& pre = options.pre;
-  rc::PostFilterOptions& post = options.post;
-  rc::HistoryOptions& history = options.history;
-  rc::TsdMapperOptions& mapper = options.mapper;
+rc::ParameterLookup lookupIn(const YAML::Node& map, const std::string& path) {
+  return [map, path](const std::string& key) {
+    rc::ParameterValue value;
+    const YAML::Node node = map[key];
+    if (!node) return value;
+    const std::string where = path + ":" + std::to_string(node.Mark().line + 1);
+    double number = 0.0;
+    if (node.IsScalar() && YAML::convert<double>::decode(node, number)) {
+      value.state = rc::ParameterValue::State::kNumber;
+      value.number = number;
+    } else if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) {
+      value.state = rc::ParameterValue::State::kNumber;
+      value.number = node.Scalar() == "true" ? 1.0 : 0.0;
+    } else {
+      value.state = rc::ParameterValue::State::kNotANumber;
+      value.error = (node.IsScalar() ? "'" + node.Scalar() + "'" : std::string("not a scalar")) +
+                    " at " + where;
+    }
+    return value;
+  };
+}
+
+bool hasKey(const std::vector<rc::ParameterSpec>& specs, const std::string& key) {
+  return std::any_of(specs.begin(), specs.end(),
+                     [&](const rc::ParameterSpec& s) { return key == s.key; });
+}
+
+// Applies one map of keys to the components named in `components` (pre, post, mapper), naming
+// every unknown key and bad value.
+void applyKeys(const YAML::Node& map, const std::string& path, const std::string& section,
+               rc::ChainOptions& o, std::vector<std::string>& errors) {
+  const bool all = section.empty();
+  const auto pre = rc::parameterSpecs(o.prefilter),
+             post = rc::parameterSpecs(o.classifier.postfilter),
+             history = rc::parameterSpecs(o.classifier.history),
+             mapper = rc::parameterSpecs(o.mapper);
+  for (const auto& entry : map) {
+    const std::string where = path + ":" + std::to_string(entry.first.Mark().line + 1);
+    if (!entry.first.IsScalar()) {
+      errors.push_back(where + ": a key must be a name");
+      continue;
+    }
+    const std::string key = entry.first.Scalar();
+    if (all && (key == "prefilter" || key == "postfilter" || key == "tsd_mapper")) continue;
+    const bool known = (all || section == "prefilter") && hasKey(pre, key);
+    const bool known_post = (all || section == "postfilter") &&
+                            (hasKey(post, key) || hasKey(history, key) || key == "pass_by_trigger");
+    const bool known_mapper = (all || section == "tsd_mapper") && hasKey(mapper, key);
+    if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
+      errors.push_back(where + ": unknown key '" + key + "'" +
+                       (all ? "" : " in section " + section));
+  }
+  const rc::ParameterLookup lookup = lookupIn(map, path);
+  if (all || section == "prefilter") rc::loadParameters(lookup, o.prefilter, errors);
+  if (all || section == "postfilter") {
+    rc::loadParameters(lookup, o.classifier.postfilter, errors);
+    rc::loadParameters(lookup, o.classifier.history, errors);
+    const rc::ParameterValue pass_by = lookup("pass_by_trigger");
+    if (pass_by.state == rc::ParameterValue::State::kNumber)
+      o.classifier.pass_by_trigger = pass_by.number != 0.0;
+  }
+  if (all || section == "tsd_mapper") rc::loadParameters(lookup, o.mapper, errors);
+}
+
+// One --params file: keys at the top apply to every component that has them (echo_difference
+// and surface_band to both filters, as the nodes' yaml files hold the same values), the
+// sections prefilter:, postfilter: and tsd_mapper: to one.
+void loadParams(const std::string& path, rc::ChainOptions& options) {
   YAML::Node root;
   try {
     root = YAML::LoadFile(path);
-  } catch (const YAML::Exception& e) {
-    fail(path + ": " + e.what());
+  } catch (const std::exception& e) {
+    fail("cannot read parameters " + path + ": " + e.what());
   }
-  const std::map<std::string, double*> doubles = {
-      {"echo_difference", &pre.echo_difference},
-      {"sparse_threshold", &pre.sparse_threshold},
-      {"ransac_threshold", &pre.ransac_threshold},
-      {"surface_band", &pre.surface_band},
-      {"segment_gap", &pre.segment_gap},
-      {"specular_lobe", &pre.specular_lobe},
-      {"corner_margin", &post.corner_margin},
-      {"angle_threshold", &post.angle_threshold},
-      {"keyframe_distance", &history.keyframe_distance},
-      {"keyframe_angle", &history.keyframe_angle},
-      {"cell_size", &mapper.grid.cell_size},
-      {"max_range", &mapper.grid.max_range},
-      {"free_range", &mapper.grid.free_range},
-      {"integrate_distance", &mapper.integrate_distance},
-      {"integrate_angle", &mapper.integrate_angle},
-      {"max_jump", &mapper.registration.max_jump},
-      {"max_rms", &mapper.registration.max_rms},
-      {"reflection_fit_specular", &post.reflection_fit_specular},
-      {"metal_factor", &post.metal_factor},
-      {"glass_factor", &post.glass_factor},
-      {"metal_phong_exponent", &post.metal_phong_exponent}};
-  const std::map<std::string, int*> ints = {{"sparse_window", &pre.sparse_window},
-                                            {"ransac_iterations", &pre.ransac_iterations},
-                                            {"ransac_min_points", &pre.ransac_min_points},
-                                            {"min_surface_points", &pre.min_surface_points},
-                                            {"max_surfaces", &pre.max_surfaces},
-                                            {"min_surface_cells", &post.min_surface_cells},
-                                            {"truncation_cells", &mapper.grid.truncation_cells}};
-  const std::set<std::string> ignored = {"fixed_frame", "odom_frame",          "tf_queue_size",
-                                         "max_scans",   "memory_budget_mb",    "pass_by_trigger",
-                                         "odom_wait",   "refine_from_history", "map_frame",
-                                         "base_frame",  "map_period"};
-  for (const auto& entry : root) {
-    const std::string key = entry.first.as<std::string>();
-    try {
-      if (doubles.count(key))
-        *doubles.at(key) = entry.second.as<double>();
-      else if (ints.count(key))
-        *ints.at(key) = entry.second.as<int>();
-      else if (!ignored.count(key))
-        fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": unknown key '" + key +
-             "'");
-    } catch (const YAML::Exception&) {
-      fail(path + ":" + std::to_string(entry.first.Mark().line + 1) + ": bad value for '" + key +
-           "'");
-    }
+  if (!root.IsMap()) fail(path + ": must hold a map of key: value (see config/*.yaml)");
+  std::vector<std::string> errors;
+  applyKeys(root, path, "", options, errors);
+  for (const char* section : {"prefilter", "postfilter", "tsd_mapper"}) {
+    const YAML::Node node = root[section];
+    if (!node) continue;
+    if (!node.IsMap())
+      errors.push_back(path + ":" + std::to_string(node.Mark().line + 1) + ": section " + section +
+                       " must be a map");
+    else
+      applyKeys(node, path, section, options, errors);
   }
-  post.echo_difference = pre.echo_difference;
-  post.surface_band = pre.surface_band;
-  std::string error;
-  if (!rc::validate(pre, error) || !rc::validate(post, error)) fail(path + ": " + error);
-  if (!(mapper.grid.cell_size > 0.001 && mapper.grid.cell_size <= 1.0) ||
-      mapper.grid.truncation_cells < 1 || !(mapper.grid.max_range > 0) ||
-      !(mapper.grid.free_range >= 0) || !(mapper.registration.max_jump > 0) ||
-      !(mapper.registration.max_rms > 0))
-    fail(path +
-         ": cell_size must be in (0.001, 1] m, truncation_cells >= 1, max_range > 0, "
-         "free_range >= 0, max_jump > 0, max_rms > 0");
+  if (!errors.empty()) {
+    std::string all;
+    for (const std::string& e : errors) all += "\n  " + e;
+    fail(path + ": bad parameters:" + all);
+  }
 }
 
 void progress(size_t done, size_t total) {
@@ -197,9 +223,9 @@ void progress(size_t done, size_t total) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const Arguments args = parse(argc, argv);
-  Options options;
+// The bag's messages, read once: scans with their stamps and tf.
+int run(const Arguments& args) {
+  rc::ChainOptions options;
   for (const std::string& path : args.params) loadParams(path, options);
   const bool mapping = !args.map.empty();
 
@@ -219,13 +245,12 @@ int main(int argc, char** argv) {
     fail("no messages on " + args.echoes_topic + " in " + args.in + "; topics:" + topics);
   }
 
-  // All of tf first: poses are looked up at each scan's stamp. With --map the mapper gives them.
+  // All of tf first: poses (without --map) and odometry (with) are looked up at each stamp.
   const ros::Duration span = scan_view.getEndTime() - scan_view.getBeginTime();
   tf2::BufferCore tf(span + ros::Duration(60.0));
   rosbag::View tf_view(
       in, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static", "tf", "tf_static"}));
   for (const rosbag::MessageInstance& m : tf_view) {
-    if (mapping) break;
     const auto msg = m.instantiate<tf2_msgs::TFMessage>();
     if (!msg) continue;
     const bool is_static = m.getTopic().find("static") != std::string::npos;
@@ -239,22 +264,15 @@ int main(int argc, char** argv) {
     fail("cannot write " + args.out + ": " + e.what());
   }
 
-  const rc::PostFilterOptions& post = options.post;
-  rc::PreFilter prefilter(options.pre);
-  rc::PreFilterResult result;
-  rc::ScanHistory history(options.history);
-  rc::PassByTrigger pass_by;
-  rc::TsdMapperCore mapper(options.mapper);
-  mapper.reset(args.initial_pose);
-  std::vector<rc::GlobalSurface> surfaces;
+  rc::ReflectionChain chain(options, mapping, args.initial_pose);
   struct Posed {
     rc::ClassifiedScan classified;
-    std::shared_ptr<const rc::StoredScan> stored;
-    bool integrated;  // by the mapper: the scans the refined map is rebuilt from
+    std::shared_ptr<const rc::StoredScan> stored;  // the scan as the history holds it
   };
   std::vector<Posed> posed;
-  size_t done = 0, rejected = 0, without_pose = 0, runs = 0, mapped = 0, unregistered = 0;
-  std::string last_pose_error;
+  size_t done = 0, rejected = 0, without_pose = 0, mapped = 0, unregistered = 0, odometry = 0;
+  std::string last_pose_error, last_rejection;
+  std::optional<rc::Pose2D> last_odom;
   for (const rosbag::MessageInstance& m : scan_view) {
     progress(++done, total);
     const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
@@ -262,68 +280,66 @@ int main(int argc, char** argv) {
     std::string error;
     if (!msg || !rc::fromMultiEchoScan(*msg, scan, error)) {
       ++rejected;
+      last_rejection = msg ? error : "not a sensor_msgs/MultiEchoLaserScan but " + m.getDataType();
       continue;
     }
-    prefilter.process(scan, result);
-    rc::ClassifiedScan classified;
-    classified.header = msg->header;
-    classified.scan = *msg;
-    classified.labels = result.labels;
-    classified.sensor_pose.orientation.w = 1.0;
-    bool integrated = false;
+    std::optional<rc::Pose2D> pose, delta;
     if (mapping) {
-      const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, result.labels));
-      // The first scan starts the map; every later one is registered against it.
-      if (++mapped > 1 && !update.registered) ++unregistered;
-      integrated = update.integrated;
-      classified.sensor_pose = rc::toPoseMsg(update.pose);
+      if (!args.odom_frame.empty()) {
+        try {
+          const rc::Pose2D odom = rc::fromPoseMsg(rc::toPoseMsg(
+              tf.lookupTransform(args.odom_frame, msg->header.frame_id, msg->header.stamp)
+                  .transform));
+          if (last_odom) delta = last_odom->inverse().compose(odom);
+          last_odom = odom;
+          ++odometry;
+        } catch (const tf2::TransformException&) {
+          last_odom.reset();
+        }
+      }
     } else {
       try {
-        classified.sensor_pose = rc::toPoseMsg(
+        pose = rc::fromPoseMsg(rc::toPoseMsg(
             tf.lookupTransform(args.fixed_frame, msg->header.frame_id, msg->header.stamp)
-                .transform);
+                .transform));
       } catch (const tf2::TransformException& e) {
         ++without_pose;
         last_pose_error = e.what();
-        out.write("/prefilter/classified", m.getTime(), classified);
-        continue;
       }
     }
-    classified.fixed_frame = args.fixed_frame;
+    const rc::ReflectionChain::Step step =
+        chain.process(scan, static_cast<int64_t>(msg->header.stamp.toNSec()), pose, delta);
+    rc::ClassifiedScan classified;
+    classified.header = msg->header;
+    classified.scan = *msg;
+    classified.labels = step.prefilter_labels;
+    classified.sensor_pose.orientation.w = 1.0;  // the pre-filter needs and gives no pose
     out.write("/prefilter/classified", m.getTime(), classified);
-    auto stored =
-        rc::StoredScan::fromScan(scan, result.labels, rc::fromPoseMsg(classified.sensor_pose),
-                                 static_cast<int64_t>(msg->header.stamp.toNSec()));
+    if (!step.posed) continue;
+    if (mapping && ++mapped > 1 && !step.registered) ++unregistered;
+    classified.fixed_frame = args.fixed_frame;
+    classified.sensor_pose = rc::toPoseMsg(step.pose);
+    auto stored = rc::StoredScan::fromScan(scan, step.prefilter_labels, step.pose,
+                                           static_cast<int64_t>(msg->header.stamp.toNSec()));
     if (!stored) {
       ++rejected;
+      last_rejection = "more than 65535 returns";
       continue;
     }
-    history.add(stored);
-    posed.push_back({classified, stored, integrated});
-    if (pass_by.update(*stored)) {
-      surfaces =
-          rc::classify({history.scans().begin(), history.scans().end()}, surfaces, post).surfaces;
-      ++runs;
-    }
+    posed.push_back({classified, stored});
   }
-  if (posed.empty())
+  if (posed.empty()) {
+    if (rejected == total)
+      fail("all " + std::to_string(total) + " scans were rejected: " + last_rejection);
     fail("none of the " + std::to_string(total) + " scans has a pose in '" + args.fixed_frame +
          "' (" + last_pose_error + "); a bag without tf needs --map");
-  const rc::ClassificationRun final_run =
-      rc::classify({history.scans().begin(), history.scans().end()}, surfaces, post);
-  ++runs;
-  // The refined map: the mapper's scans again at its poses, with the final labels.
-  rc::TsdGrid refined(options.mapper.grid);
+  }
+  const rc::ClassificationRun final_run = chain.finish();
+  const rc::PostFilterOptions& post = options.classifier.postfilter;
   for (Posed& entry : posed) {
     rc::labelAgainstGlobalSurfaces(*entry.stored, final_run.surfaces, post,
                                    entry.classified.labels);
     out.write("/postfilter/classified", entry.classified.header.stamp, entry.classified);
-    if (!entry.integrated) continue;
-    rc::EchoScan scan;
-    std::string error;
-    if (rc::fromMultiEchoScan(entry.classified.scan, scan, error))
-      refined.integrate(rc::mappingScan(scan, entry.classified.labels),
-                        rc::fromPoseMsg(entry.classified.sensor_pose));
   }
   rc::ReflectiveSurfaceArray surfaces_msg;
   surfaces_msg.header.stamp = posed.back().classified.header.stamp;
@@ -332,7 +348,12 @@ int main(int argc, char** argv) {
     surfaces_msg.surfaces.push_back(rc::toSurfaceMsg(s));
   out.write("/postfilter/surfaces", surfaces_msg.header.stamp, surfaces_msg);
   out.close();
+  const rc::SurfaceClassifier::Statistics history = chain.classifier().statistics();
   if (mapping) {
+    // The refined map, as the TsdMapper rebuilds it after a run: the history on its poses with
+    // the run's labels.
+    rc::TsdGrid refined(options.mapper.grid);
+    rc::rebuildMap(chain.classifier().snapshot().scans, refined);
     std::string error;
     if (!rc::saveMapFiles(rc::toOccupancy(refined), args.map, error)) fail(error);
     const std::string csv = args.map + "_trajectory.csv";
@@ -348,19 +369,19 @@ int main(int argc, char** argv) {
     }
     if (!trajectory) fail("cannot write " + csv);
   }
+  const size_t runs = chain.runs();
 
   YAML::Emitter report;
   report << YAML::BeginMap << YAML::Key << "input" << YAML::Value << args.in << YAML::Key << "scans"
          << YAML::Value << total << YAML::Key << "scans_with_pose" << YAML::Value << posed.size()
          << YAML::Key << "scans_without_pose" << YAML::Value << without_pose << YAML::Key
          << "scans_rejected" << YAML::Value << rejected << YAML::Key << "history_scans"
-         << YAML::Value << history.size() << YAML::Key << "classification_runs" << YAML::Value
+         << YAML::Value << history.stored_scans << YAML::Key << "classification_runs" << YAML::Value
          << runs;
   if (mapping)
     report << YAML::Key << "mapper" << YAML::Value << YAML::BeginMap << YAML::Key << "map"
            << YAML::Value << args.map << YAML::Key << "unregistered_scans" << YAML::Value
-           << unregistered << YAML::Key << "integrated_scans" << YAML::Value
-           << std::count_if(posed.begin(), posed.end(), [](const Posed& p) { return p.integrated; })
+           << unregistered << YAML::Key << "scans_with_odometry" << YAML::Value << odometry
            << YAML::EndMap;
   report << YAML::Key << "surfaces" << YAML::Value << YAML::BeginSeq;
   for (const rc::GlobalSurface& s : final_run.surfaces) {
@@ -400,4 +421,20 @@ int main(int argc, char** argv) {
                  rc::materialName(s.material), 100 * s.confidence, s.start.x(), s.start.y(),
                  s.end.x(), s.end.y());
   return 0;
+}
+
+int main(int argc, char** argv) {
+  const Arguments args = parse(argc, argv);
+  // Whatever a damaged bag or a full disk throws ends here with its reason, not in an abort.
+  try {
+    return run(args);
+  } catch (const rosbag::BagException& e) {
+    fail(std::string("bad bag: ") + e.what());
+  } catch (const ros::Exception& e) {
+    fail(std::string("bad message in the bag: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    fail("out of memory (a message in the bag claims more than this machine has)");
+  } catch (const std::exception& e) {
+    fail(e.what());
+  }
 }

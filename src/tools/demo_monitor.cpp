@@ -21,9 +21,9 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/world_truth.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
@@ -203,8 +203,8 @@ class Monitor {
 
   // The post-filter's final labels (its history after the last run) against the truth.
   void finish(const rc::ClassifiedScanArray::ConstPtr& history,
-              const rc::ReflectiveSurfaceArray::ConstPtr& surfaces, const rc::scip::World& world,
-              const std::string& dir) {
+              const rc::ReflectiveSurfaceArray::ConstPtr& surfaces,
+              const rc::emulator::World& world, const std::string& dir) {
     std::lock_guard<std::mutex> lock(mutex_);
     std::ostringstream summary;
     summary << "world: " << world.name << "\nscans: " << scans_
@@ -220,7 +220,7 @@ class Monitor {
       summary << "mapper_trajectory_rms: " << rms << "\n";
     }
 
-    rc::scip::TruthShare phantoms_removed, behind_glass_kept, valid_kept;
+    rc::evaluation::TruthShare phantoms_removed, behind_glass_kept, valid_kept;
     std::vector<LabelledPoint> postfilter_points;
     rc::TsdGrid postfilter_grid(grid_options_);
     size_t drawn = 0;
@@ -268,7 +268,7 @@ class Monitor {
         std::printf("  %-17s not written: %s\n", entry.first, error.c_str());
         continue;
       }
-      const rc::scip::MapScore score = rc::scip::scoreMap(map, world);
+      const rc::evaluation::MapScore score = rc::evaluation::scoreMap(map, world);
       std::printf("  %-17s %6zu of %6zu occupied  (%s.png)\n", entry.first, score.off_world,
                   score.occupied, prefix.c_str());
       summary << "  " << entry.first << ": {occupied: " << score.occupied
@@ -296,7 +296,7 @@ class Monitor {
  private:
   static constexpr int64_t kStampSlackMs = 5;
 
-  void writeSurfaces(const rc::ReflectiveSurfaceArray& surfaces, const rc::scip::World& world,
+  void writeSurfaces(const rc::ReflectiveSurfaceArray& surfaces, const rc::emulator::World& world,
                      const std::string& dir, std::ostringstream& summary) {
     static const char* const kMaterials[] = {"UNKNOWN", "MIRROR", "GLASS", "METAL"};
     const auto name = [](unsigned m) { return kMaterials[m < 4 ? m : 0]; };
@@ -305,10 +305,10 @@ class Monitor {
     size_t right = 0, on_world = 0;
     std::printf("surfaces:\n");
     for (const auto& s : surfaces.surfaces) {
-      const rc::scip::Segment* segment =
-          rc::scip::segmentUnder(world, {s.start.x, s.start.y}, {s.end.x, s.end.y}, 0.1, 0.1);
+      const rc::emulator::Segment* segment =
+          rc::evaluation::segmentUnder(world, {s.start.x, s.start.y}, {s.end.x, s.end.y}, 0.1, 0.1);
       const unsigned truth =
-          segment ? static_cast<unsigned>(rc::scip::truthMaterial(*segment)) : 0u;
+          segment ? static_cast<unsigned>(rc::evaluation::truthMaterial(*segment)) : 0u;
       on_world += segment != nullptr;
       right += segment && truth == s.material;
       std::printf(
@@ -328,7 +328,7 @@ class Monitor {
     }
     size_t reflective_segments = 0;
     for (const auto& segment : world.segments)
-      reflective_segments += rc::scip::truthMaterial(segment) != rc::Material::kUnknown;
+      reflective_segments += rc::evaluation::truthMaterial(segment) != rc::Material::kUnknown;
     std::printf(
         "  %zu found (%zu on a world segment), %zu with the right material; the world "
         "has %zu reflective segments\n",
@@ -344,7 +344,7 @@ class Monitor {
   size_t scans_ = 0, matched_ = 0;
   size_t beams_by_echoes_[4] = {0, 0, 0, 0};
   size_t labels_[rc::kLabelCount] = {};
-  rc::scip::TruthShare precision_, recall_;
+  rc::evaluation::TruthShare precision_, recall_;
   double trajectory_sq_ = 0.0;
   size_t trajectory_n_ = 0;
   std::map<int64_t, TruthScan> truth_;
@@ -360,10 +360,10 @@ int main(int argc, char** argv) {
   const double duration = pnh.param("duration", 30.0);
   const std::string output = pnh.param<std::string>("output_dir", "demo_output");
   const std::string world_file = pnh.param<std::string>("world", "");
-  rc::scip::World world;
+  rc::emulator::World world;
   try {
-    world = rc::scip::loadWorld(world_file);
-  } catch (const rc::scip::WorldError& e) {
+    world = rc::emulator::loadWorld(world_file);
+  } catch (const rc::emulator::WorldError& e) {
     std::fprintf(stderr, "demo_monitor: %s\n", e.what());
     return 2;
   }

@@ -14,8 +14,8 @@
 #include <string>
 
 #include "reflection_classifier/ClassifiedScan.h"
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/scanner_model.h"
 
 namespace rc = reflection_classifier;
 
@@ -37,11 +37,11 @@ int usage() {
 int main(int argc, char** argv) {
   if (argc == 3 && !std::strcmp(argv[1], "--initial-pose")) {
     try {
-      const rc::scip::ScannerModel model(rc::scip::loadWorld(argv[2]), 0);
+      const rc::emulator::ScannerModel model(rc::emulator::loadWorld(argv[2]), 0);
       const rc::Pose2D pose = model.sensorPoseOf(model.basePoseAt(0.0));
       std::printf("[%.4f, %.4f, %.6f]\n", pose.x, pose.y, pose.yaw);
       return 0;
-    } catch (const rc::scip::WorldError& e) {
+    } catch (const rc::emulator::WorldError& e) {
       std::fprintf(stderr, "emulate_bag: %s\n", e.what());
       return 1;
     }
@@ -72,15 +72,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "emulate_bag: --scans and --every must be at least 1\n");
     return 1;
   }
-  rc::scip::World world;
+  rc::emulator::World world;
   try {
-    world = rc::scip::loadWorld(argv[1]);
-  } catch (const rc::scip::WorldError& e) {
+    world = rc::emulator::loadWorld(argv[1]);
+  } catch (const rc::emulator::WorldError& e) {
     std::fprintf(stderr, "emulate_bag: %s\n", e.what());
     return 1;
   }
-  const rc::scip::ScannerModel model(world, seed >= 0 ? static_cast<uint32_t>(seed) : world.seed);
-  rc::scip::OdometryModel odometry(world.seed + 1);
+  const rc::emulator::ScannerModel model(world,
+                                         seed >= 0 ? static_cast<uint32_t>(seed) : world.seed);
+  rc::emulator::OdometryModel odometry(world.seed + 1);
   rosbag::Bag bag;
   try {
     bag.open(argv[2], rosbag::bagmode::Write);
@@ -100,7 +101,7 @@ int main(int argc, char** argv) {
     bag.write("/tf_static", static_stamp, statics);
   }
   for (int i = 0; i < scans; ++i) {
-    rc::scip::SimulatedScan simulated;
+    rc::emulator::SimulatedScan simulated;
     model.scan(static_cast<uint64_t>(i), simulated);
     const ros::Time stamp = start + ros::Duration(simulated.time);
     // Odometry integrates every scan's motion, also of the scans not written.

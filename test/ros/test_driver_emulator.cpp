@@ -9,9 +9,10 @@
 #include <atomic>
 #include <mutex>
 
-#include "reflection_classifier/scip/emulator.h"
+#include "reflection_classifier/emulator/emulator.h"
 
 namespace scip = reflection_classifier::scip;
+namespace emulator = reflection_classifier::emulator;
 
 namespace {
 
@@ -20,8 +21,8 @@ int g_port = 10951;
 class DriverTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    model_ = std::make_shared<scip::ScannerModel>(
-        scip::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
+    model_ = std::make_shared<emulator::ScannerModel>(
+        emulator::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
     startEmulator();
     sub_ = nh_.subscribe("echoes", 100, &DriverTest::onScan, this);
     diag_sub_ = nh_.subscribe("diagnostics", 100, &DriverTest::onDiagnostics, this);
@@ -36,10 +37,10 @@ class DriverTest : public ::testing::Test {
   }
 
   void startEmulator() {
-    scip::EmulatorOptions options;
+    emulator::EmulatorOptions options;
     options.port = g_port;
-    emulator_ = std::make_unique<scip::ScipEmulator>(model_, options);
-    emulator_->setObserver([this](const scip::SimulatedScan& scan, const scip::DataRequest&) {
+    emulator_ = std::make_unique<emulator::ScipEmulator>(model_, options);
+    emulator_->setObserver([this](const emulator::SimulatedScan& scan, const scip::DataRequest&) {
       std::lock_guard<std::mutex> lock(mutex_);
       served_poses_.push_back(scan.sensor_pose);
     });
@@ -76,8 +77,8 @@ class DriverTest : public ::testing::Test {
 
   ros::NodeHandle nh_;
   ros::Subscriber sub_, diag_sub_, first_sub_;
-  std::shared_ptr<scip::ScannerModel> model_;
-  std::unique_ptr<scip::ScipEmulator> emulator_;
+  std::shared_ptr<emulator::ScannerModel> model_;
+  std::unique_ptr<emulator::ScipEmulator> emulator_;
   std::mutex mutex_;
   std::vector<sensor_msgs::MultiEchoLaserScan::ConstPtr> scans_;
   std::vector<ros::WallTime> arrivals_;
@@ -166,7 +167,7 @@ TEST_F(DriverTest, ReconnectsWithinTwoSecondsAfterRestart) {
 
 TEST_F(DriverTest, CorruptedLinesAreCountedWhilePublishingGoesOn) {
   ASSERT_TRUE(waitFor(5, 10.0));
-  scip::FaultInjection faults;
+  emulator::FaultInjection faults;
   faults.corrupt_every_lines = 200;  // about 100 data lines per scan here: one scan in two
   emulator_->setFaults(faults);
   size_t before;

@@ -15,8 +15,8 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/scip/world_truth.h"
 #include "replay_start.h"
 #include "rostest_main.h"
 
@@ -39,7 +39,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   std::mutex mutex;
   std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth;  // by stamp
   std::map<uint64_t, geometry_msgs::Pose> poses;
-  rc::scip::TruthShare precision, recall;
+  rc::evaluation::TruthShare precision, recall;
   size_t prefiltered = 0, postfiltered = 0;
   std::set<uint64_t> prefiltered_stamps;
   rc::ClassifiedScanArray::ConstPtr history;
@@ -136,7 +136,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   EXPECT_EQ(static_cast<int>(poses.size()), scans);
 
   // Final labels against the truth, return by return.
-  rc::scip::TruthShare phantoms_removed, behind_glass_kept, valid_kept, surfaces_kept;
+  rc::evaluation::TruthShare phantoms_removed, behind_glass_kept, valid_kept, surfaces_kept;
   size_t compared = 0;
   for (const rc::ClassifiedScan& scan : history->scans) {
     const auto it = truth.find(scan.header.stamp.toNSec());

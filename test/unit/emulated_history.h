@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/scanner_model.h"
 
 namespace reflection_classifier {
 namespace testing {
@@ -17,13 +17,14 @@ struct EmulatedHistory {
   std::vector<std::shared_ptr<const StoredScan>> scans;
   std::vector<std::vector<uint8_t>> truth;
   std::vector<std::vector<int>> truth_surfaces;
-  scip::World world;
+  emulator::World world;
 };
 
 // Scans 0, step, 2 step, ... below `count` of the world, kept as keyframes by `options`.
-inline EmulatedHistory recordHistory(const scip::World& world, uint64_t count, uint64_t step = 2,
+inline EmulatedHistory recordHistory(const emulator::World& world, uint64_t count,
+                                     uint64_t step = 2,
                                      const HistoryOptions& options = HistoryOptions()) {
-  const scip::ScannerModel model(world, 3);
+  const emulator::ScannerModel model(world, 3);
   ScanHistory history(options);
   PreFilter prefilter;
   PreFilterResult result;
@@ -32,7 +33,7 @@ inline EmulatedHistory recordHistory(const scip::World& world, uint64_t count, u
   scip::DataRequest full;
   full.name = "HE";
   for (uint64_t index = 0; index < count; index += step) {
-    scip::SimulatedScan simulated;
+    emulator::SimulatedScan simulated;
     model.scan(index, simulated);
     EchoScan scan;
     scip::toEchoScan(simulated.record, model.spec(), full, scan);
@@ -49,7 +50,8 @@ inline EmulatedHistory recordHistory(const scip::World& world, uint64_t count, u
 
 inline EmulatedHistory recordHistory(const std::string& world_file, uint64_t count,
                                      uint64_t step = 2) {
-  return recordHistory(scip::loadWorld(std::string(WORLDS_DIR) + "/" + world_file), count, step);
+  return recordHistory(emulator::loadWorld(std::string(WORLDS_DIR) + "/" + world_file), count,
+                       step);
 }
 
 }  // namespace testing

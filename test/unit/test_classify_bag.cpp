@@ -11,9 +11,9 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/world_truth.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
@@ -187,7 +187,7 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
   // Phantom cells: occupied, off the world, behind the mirror (y < 0 between x = 4 and 7.2 m;
   // the aisle there is real). Both maps have other off-world cells as well (mixed pixels at
   // edges, the band of far grazing walls).
-  const rc::scip::World world = rc::scip::loadWorld(WORLDS_DIR "/drive_by_mirror.yaml");
+  const rc::emulator::World world = rc::emulator::loadWorld(WORLDS_DIR "/drive_by_mirror.yaml");
   const auto phantomCells = [&](const rc::OccupancyMap& m) {
     size_t count = 0;
     for (int y = 0; y < m.height; ++y)
@@ -195,13 +195,13 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
         const Eigen::Vector2d p(m.origin_x + (x + 0.5) * m.resolution,
                                 m.origin_y + (y + 0.5) * m.resolution);
         count += m.cells[static_cast<size_t>(y) * m.width + x] == 100 && p.y() < 0.0 &&
-                 p.x() > 4.0 && p.x() < 7.2 && rc::scip::distanceToWorld(world, p) > 0.1;
+                 p.x() > 4.0 && p.x() < 7.2 && rc::evaluation::distanceToWorld(world, p) > 0.1;
       }
     return count;
   };
   const rc::OccupancyMap raw = rc::toOccupancy(first_echoes);
-  const rc::scip::MapScore raw_score = rc::scip::scoreMap(raw, world);
-  const rc::scip::MapScore refined_score = rc::scip::scoreMap(map, world);
+  const rc::evaluation::MapScore raw_score = rc::evaluation::scoreMap(raw, world);
+  const rc::evaluation::MapScore refined_score = rc::evaluation::scoreMap(map, world);
   std::printf(
       "classify_bag --map: phantom cells behind the mirror %zu (first echoes %zu); off-world "
       "cells %zu of %zu (first echoes %zu of %zu)\n",

@@ -3,12 +3,13 @@
 
 #include <cmath>
 
+#include "reflection_classifier/emulator/emulator.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/scip/codec.h"
-#include "reflection_classifier/scip/emulator.h"
 #include "reflection_classifier/scip/urg_client.h"
 
-namespace rc = reflection_classifier::scip;
+namespace rc = reflection_classifier::emulator;
+namespace scip = reflection_classifier::scip;
 
 namespace {
 
@@ -23,8 +24,8 @@ rc::EmulatorOptions ephemeral() {
   return options;
 }
 
-rc::DataRequest fullNE() {
-  rc::DataRequest request;
+scip::DataRequest fullNE() {
+  scip::DataRequest request;
   request.name = "NE";
   return request;
 }
@@ -33,13 +34,13 @@ rc::DataRequest fullNE() {
 
 TEST(Emulator, RepliesLikeAUtm30lxEw) {
   rc::ScipEmulator emulator(model(), ephemeral());
-  EXPECT_EQ(emulator.reply("XX"), "XX\n0E" + std::string(1, rc::checksum("0E")) + "\n\n");
+  EXPECT_EQ(emulator.reply("XX"), "XX\n0E" + std::string(1, scip::checksum("0E")) + "\n\n");
   EXPECT_EQ(emulator.reply("BM"), "BM\n00P\n\n");
   EXPECT_EQ(emulator.reply("BM").substr(0, 6), "BM\n02R");  // already on
   EXPECT_EQ(emulator.reply("GD0000109001").substr(0, 15), "GD0000109001\n04");
   EXPECT_EQ(emulator.reply("GD0500010001").substr(0, 15), "GD0500010001\n05");
   EXPECT_EQ(emulator.reply("MD00001080"),
-            "MD00001080\n0C" + std::string(1, rc::checksum("0C")) + "\n\n");
+            "MD00001080\n0C" + std::string(1, scip::checksum("0C")) + "\n\n");
   EXPECT_EQ(emulator.reply("TM1").substr(0, 6), "TM1\n04");
   EXPECT_EQ(emulator.reply("TM0"), "TM0\n00P\n\n");
   EXPECT_EQ(emulator.reply("TM0").substr(0, 6), "TM0\n02");
@@ -48,12 +49,12 @@ TEST(Emulator, RepliesLikeAUtm30lxEw) {
   EXPECT_EQ(emulator.reply("GD0000108001").substr(0, 15), "GD0000108001\n10");  // laser off
   EXPECT_EQ(emulator.reply("VV;01234567890123456789").substr(0, 27).find("0G"), 24u);
 
-  rc::Reply reply;
+  scip::Reply reply;
   std::string error;
   std::map<std::string, std::string> pp;
   const std::string block = emulator.reply("PP");
-  ASSERT_TRUE(rc::splitReply(block, reply, error)) << error;
-  ASSERT_TRUE(rc::parseParameters(reply, pp, error)) << error;
+  ASSERT_TRUE(scip::splitReply(block, reply, error)) << error;
+  ASSERT_TRUE(scip::parseParameters(reply, pp, error)) << error;
   EXPECT_EQ(pp["MODL"], "UTM-30LX-EW");
   EXPECT_EQ(pp["DMIN"], "23");
   EXPECT_EQ(pp["DMAX"], "60000");
@@ -68,21 +69,21 @@ TEST(Emulator, StreamsMultiEchoScansAtFortyHertz) {
   rc::ScipEmulator emulator(model(), ephemeral());
   std::string error;
   ASSERT_TRUE(emulator.start(error)) << error;
-  rc::UrgClient client;
+  scip::UrgClient client;
   ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
   std::map<std::string, std::string> pp;
   ASSERT_TRUE(client.query("PP", pp, error)) << error;
-  rc::DeviceParameters device;
-  ASSERT_TRUE(rc::toDeviceParameters(pp, device, error)) << error;
+  scip::DeviceParameters device;
+  ASSERT_TRUE(scip::toDeviceParameters(pp, device, error)) << error;
   EXPECT_EQ(device.max_step, 1080);
   ASSERT_TRUE(client.startStreaming(fullNE(), error)) << error;
 
-  rc::EchoRecord record;
+  scip::EchoRecord record;
   std::vector<uint32_t> stamps;
   size_t multi = 0;
-  const auto begin = rc::UrgClient::Clock::now();
+  const auto begin = scip::UrgClient::Clock::now();
   for (int i = 0; i < 40; ++i) {
-    rc::UrgClient::Clock::time_point received;
+    scip::UrgClient::Clock::time_point received;
     bool fatal = false;
     ASSERT_TRUE(client.readScan(record, received, fatal, error)) << error;
     ASSERT_EQ(record.steps(), 1081u);
@@ -90,7 +91,8 @@ TEST(Emulator, StreamsMultiEchoScansAtFortyHertz) {
     for (size_t s = 0; s < record.steps(); ++s)
       multi += record.offsets[s + 1] - record.offsets[s] > 1;
   }
-  const double seconds = std::chrono::duration<double>(rc::UrgClient::Clock::now() - begin).count();
+  const double seconds =
+      std::chrono::duration<double>(scip::UrgClient::Clock::now() - begin).count();
   for (size_t i = 1; i < stamps.size(); ++i) EXPECT_EQ(stamps[i] - stamps[i - 1], 25u) << i;
   EXPECT_NEAR(39 / seconds, 40.0, 4.0);
   EXPECT_GT(multi, 40u);  // glass and mirror give second echoes
@@ -104,14 +106,14 @@ TEST(Emulator, FaultsAreSeenByTheClient) {
   rc::ScipEmulator emulator(model(), options);
   std::string error;
   ASSERT_TRUE(emulator.start(error)) << error;
-  rc::UrgClient client;
+  scip::UrgClient client;
   ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
   ASSERT_TRUE(client.startStreaming(fullNE(), error)) << error;
   int good = 0, bad = 0;
   bool fatal = false;
-  rc::EchoRecord record;
+  scip::EchoRecord record;
   while (!fatal) {
-    rc::UrgClient::Clock::time_point received;
+    scip::UrgClient::Clock::time_point received;
     if (client.readScan(record, received, fatal, error)) {
       ++good;
     } else if (!fatal) {
@@ -128,21 +130,21 @@ TEST(Emulator, ServedTruthMatchesTheWire) {
   rc::ScipEmulator emulator(model(), ephemeral());
   std::vector<rc::SimulatedScan> served;
   std::mutex mutex;
-  emulator.setObserver([&](const rc::SimulatedScan& scan, const rc::DataRequest&) {
+  emulator.setObserver([&](const rc::SimulatedScan& scan, const scip::DataRequest&) {
     std::lock_guard<std::mutex> lock(mutex);
     served.push_back(scan);
   });
   std::string error;
   ASSERT_TRUE(emulator.start(error)) << error;
-  rc::UrgClient client;
+  scip::UrgClient client;
   ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
-  rc::DataRequest request = fullNE();
+  scip::DataRequest request = fullNE();
   request.start = 100;
   request.end = 900;
   request.cluster = 2;
   ASSERT_TRUE(client.startStreaming(request, error)) << error;
-  rc::EchoRecord record;
-  rc::UrgClient::Clock::time_point received;
+  scip::EchoRecord record;
+  scip::UrgClient::Clock::time_point received;
   bool fatal;
   ASSERT_TRUE(client.readScan(record, received, fatal, error)) << error;
   std::lock_guard<std::mutex> lock(mutex);
@@ -153,7 +155,7 @@ TEST(Emulator, ServedTruthMatchesTheWire) {
 }
 
 TEST(SensorClock, FilterUnwrapsTheTwentyFourBitClock) {
-  rc::SensorClockFilter filter(50);
+  scip::SensorClockFilter filter(50);
   // Sensor clock near its wrap, host 1000 s; latency 2 ms, sometimes 10 ms more.
   const uint32_t start = 0xFFFFFF - 500;
   double last = 0.0;
@@ -174,16 +176,16 @@ TEST(SensorClock, TimeAdjustModeMeasuresTheOffset) {
   rc::ScipEmulator emulator(model(), options);
   std::string error;
   ASSERT_TRUE(emulator.start(error)) << error;
-  rc::UrgClient client;
+  scip::UrgClient client;
   ASSERT_TRUE(client.connect("127.0.0.1", emulator.port(), 1000, error)) << error;
   double offset_ms = 0.0, round_trip_ms = 0.0;
-  const auto before = rc::UrgClient::Clock::now();
+  const auto before = scip::UrgClient::Clock::now();
   ASSERT_TRUE(client.measureClockOffset(10, offset_ms, round_trip_ms, error)) << error;
   // The client's epoch is the moment it entered TM mode: the sensor clock then read the
   // emulator's offset plus its running time.
   const double running_ms =
       emulator.simTime() * 1000.0 -
-      std::chrono::duration<double, std::milli>(rc::UrgClient::Clock::now() - before).count();
+      std::chrono::duration<double, std::milli>(scip::UrgClient::Clock::now() - before).count();
   const double expected = std::fmod(options.clock_offset_ms + running_ms, 16777216.0);
   std::printf("TM offset %.1f ms, expected about %.1f ms, best round trip %.3f ms\n", offset_ms,
               expected, round_trip_ms);

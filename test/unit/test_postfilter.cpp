@@ -6,8 +6,8 @@
 #include <random>
 
 #include "emulated_history.h"
+#include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/postfilter.h"
-#include "reflection_classifier/scip/world_truth.h"
 #include "reflection_classifier/tsd_grid.h"
 
 namespace rc = reflection_classifier;
@@ -18,11 +18,11 @@ namespace {
 
 // The found surface lying on a world segment with the largest overlap.
 const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surfaces,
-                                   const rc::scip::Segment& segment) {
+                                   const rc::emulator::Segment& segment) {
   const rc::GlobalSurface* best = nullptr;
   double best_overlap = 0.0;
   for (const rc::GlobalSurface& s : surfaces) {
-    const double overlap = rc::scip::overlapOnSegment(segment, s.start, s.end);
+    const double overlap = rc::evaluation::overlapOnSegment(segment, s.start, s.end);
     if (overlap > best_overlap) best_overlap = overlap, best = &s;
   }
   return best;
@@ -56,8 +56,8 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
 void expectWorldClassified(const EmulatedHistory& h, const char* name,
                            double max_phantoms_valid = 0.005) {
   const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
-  for (const rc::scip::Segment& segment : h.world.segments) {
-    const rc::Material expected = rc::scip::truthMaterial(segment);
+  for (const rc::emulator::Segment& segment : h.world.segments) {
+    const rc::Material expected = rc::evaluation::truthMaterial(segment);
     if (expected == rc::Material::kUnknown) continue;
     const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
     ASSERT_NE(found, nullptr) << name << ": no surface on the " << segment.material_name
@@ -94,7 +94,7 @@ EmulatedHistory movedWithPoseErrors(const EmulatedHistory& h, const rc::Pose2D& 
         where.compose(scan->sensor_pose).compose({xy(random), xy(random), yaw(random)});
     scan = moved;
   }
-  for (rc::scip::Segment& segment : out.world.segments) {
+  for (rc::emulator::Segment& segment : out.world.segments) {
     segment.from = where.apply(segment.from);
     segment.to = where.apply(segment.to);
   }
@@ -150,7 +150,7 @@ TEST(PostFilter, MuseumWithPoseErrors) {
 }
 
 TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
-  const rc::scip::World world = rc::scip::parseWorld(
+  const rc::emulator::World world = rc::emulator::parseWorld(
       "segments:\n"
       "  - {from: [0, 0], to: [3, 0], material: wall}\n"
       "  - {from: [3, 0], to: [4.2, 0], material: mirror}\n"
@@ -201,15 +201,15 @@ TEST(PostFilter, RecoveredReflectionsLieWhereTheObjectIs) {
 
 TEST(ScanHistory, StaysWithinItsMemoryBudget) {
   rc::HistoryOptions options;
-  options.memory_budget = 2u << 20;
+  options.memory_budget_mb = 2.0;
   options.keyframe_distance = 0.0;
   options.keyframe_angle = 0.0;
   const EmulatedHistory h = recordHistory(
-      rc::scip::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
   rc::ScanHistory history(options);
   for (const auto& scan : h.scans) {
     history.add(std::make_shared<rc::StoredScan>(*scan));
-    EXPECT_LE(history.bytes(), options.memory_budget);
+    EXPECT_LE(history.bytes(), 2u << 20);
   }
   std::printf("history: %zu scans in %zu bytes (%.0f bytes per scan), %lu evicted\n",
               history.size(), history.bytes(),
@@ -229,19 +229,6 @@ TEST(ScanHistory, KeyframesByMotion) {
   EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0}, 2)));
   EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0.06}, 3)));
   EXPECT_EQ(history.size(), 3u);
-}
-
-TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
-  const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
-  rc::PassByTrigger trigger;
-  int fired_at = -1;
-  for (size_t i = 0; i < h.scans.size(); ++i) {
-    if (trigger.update(*h.scans[i]) && fired_at < 0) fired_at = static_cast<int>(i);
-  }
-  ASSERT_GE(fired_at, 0) << "the pass-by trigger never fired";
-  const double x = h.scans[fired_at]->sensor_pose.x;
-  std::printf("pass-by trigger fired at x = %.2f m (sample at 5.0 .. 6.2 m)\n", x);
-  EXPECT_GT(x, 6.2);  // only once the sample is behind the robot
 }
 
 TEST(RefinedMap, PhantomCellsBehindTheMirrorOnlyInTheRawMap) {

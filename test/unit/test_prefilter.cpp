@@ -5,11 +5,12 @@
 #include <limits>
 #include <map>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/scanner_model.h"
 
 namespace rc = reflection_classifier;
 namespace scip = reflection_classifier::scip;
+namespace emulator = reflection_classifier::emulator;
 
 namespace {
 
@@ -18,8 +19,8 @@ struct TruthScan {
   std::vector<uint8_t> truth;
 };
 
-TruthScan simulate(const scip::ScannerModel& model, const rc::Pose2D& sensor, uint64_t seed) {
-  scip::SimulatedScan simulated;
+TruthScan simulate(const emulator::ScannerModel& model, const rc::Pose2D& sensor, uint64_t seed) {
+  emulator::SimulatedScan simulated;
   model.scanFrom(sensor, seed, simulated);
   TruthScan out;
   scip::DataRequest full;
@@ -29,14 +30,15 @@ TruthScan simulate(const scip::ScannerModel& model, const rc::Pose2D& sensor, ui
   return out;
 }
 
-scip::ScannerModel worldModel(const std::string& segments) {
-  return scip::ScannerModel(
-      scip::parseWorld("segments:\n" + segments + "trajectory: {waypoints: [[0, 0]]}\n", "t.yaml"),
+emulator::ScannerModel worldModel(const std::string& segments) {
+  return emulator::ScannerModel(
+      emulator::parseWorld("segments:\n" + segments + "trajectory: {waypoints: [[0, 0]]}\n",
+                           "t.yaml"),
       2);
 }
 
-scip::ScannerModel fileModel(const std::string& name) {
-  return scip::ScannerModel(scip::loadWorld(std::string(WORLDS_DIR) + "/" + name), 3);
+emulator::ScannerModel fileModel(const std::string& name) {
+  return emulator::ScannerModel(emulator::loadWorld(std::string(WORLDS_DIR) + "/" + name), 3);
 }
 
 bool truthReflective(uint8_t t) { return rc::isSurfaceLabel(t) || rc::isAffectedLabel(t); }
@@ -75,7 +77,7 @@ const char* kRoom =
 
 TEST(PreFilter, MirrorAtAnAngle) {
   // A mirror 2.5 m ahead, turned 30 degrees, a box between sensor and mirror.
-  const scip::ScannerModel model =
+  const emulator::ScannerModel model =
       worldModel(std::string(kRoom) +
                  "  - {from: [2.8, -1.2], to: [2.2, 1.2], material: mirror}\n"
                  "  - {from: [1.2, -0.1], to: [1.4, -0.1], material: paper}\n"
@@ -100,7 +102,7 @@ TEST(PreFilter, MirrorAtAnAngle) {
 }
 
 TEST(PreFilter, TwoMirrorsOnOneWallAreTwoSurfaces) {
-  const scip::ScannerModel model = worldModel(
+  const emulator::ScannerModel model = worldModel(
       "  - {from: [2, -4], to: [2, -2.5], material: wall}\n"
       "  - {from: [2, -2.5], to: [2, -1.3], material: mirror}\n"
       "  - {from: [2, -1.3], to: [2, 0.3], material: wall}\n"
@@ -125,7 +127,7 @@ TEST(PreFilter, TwoMirrorsOnOneWallAreTwoSurfaces) {
 }
 
 TEST(PreFilter, GlassWithBackgroundIsAffected) {
-  const scip::ScannerModel model = fileModel("drive_by.yaml");
+  const emulator::ScannerModel model = fileModel("drive_by.yaml");
   const TruthScan s = simulate(model, {5.6, 1.0, -M_PI / 2}, 7);
   rc::PreFilter filter;
   rc::PreFilterResult result;
@@ -137,7 +139,7 @@ TEST(PreFilter, GlassWithBackgroundIsAffected) {
 }
 
 TEST(PreFilter, NothingReflectiveStaysValid) {
-  const scip::ScannerModel model =
+  const emulator::ScannerModel model =
       worldModel(std::string(kRoom) +
                  "  - {from: [2, -0.5], to: [2.5, -0.5], material: paper}\n"
                  "  - {from: [2.5, -0.5], to: [2.5, 0.5], material: paper}\n");
@@ -202,7 +204,7 @@ TEST(PreFilter, NaNInfAndOutOfRangeReturns) {
 }
 
 TEST(PreFilter, DeterministicLabels) {
-  const scip::ScannerModel model = fileModel("experiment1.yaml");
+  const emulator::ScannerModel model = fileModel("experiment1.yaml");
   const TruthScan s = simulate(model, {4.5, 3.0, M_PI / 2}, 9);
   rc::PreFilter a, b;
   rc::PreFilterResult ra, rb;
@@ -216,7 +218,7 @@ TEST(PreFilter, DeterministicLabels) {
 }
 
 TEST(PreFilter, KnownSurfacesGiveFinalLabels) {
-  const scip::ScannerModel model = fileModel("drive_by_mirror.yaml");
+  const emulator::ScannerModel model = fileModel("drive_by_mirror.yaml");
   const TruthScan s = simulate(model, {5.6, 1.0, -M_PI / 2}, 2);
   rc::SurfaceLine known;  // the mirror, as the post-filter would send it, in the sensor frame
   known.start = {1.0, 0.6};
@@ -235,10 +237,10 @@ TEST(PreFilter, KnownSurfacesGiveFinalLabels) {
 
 TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
   for (const char* world : {"experiment1.yaml", "museum.yaml", "drive_by_aluminium.yaml"}) {
-    const scip::ScannerModel model = fileModel(world);
+    const emulator::ScannerModel model = fileModel(world);
     size_t tp = 0, fp = 0, fn = 0, recall_tp = 0;
     for (uint64_t index = 0; index < 4000; index += 40) {
-      scip::SimulatedScan simulated;
+      emulator::SimulatedScan simulated;
       model.scan(index, simulated);
       TruthScan s;
       scip::DataRequest full;

@@ -4,10 +4,11 @@
 #include <Eigen/Dense>
 #include <cmath>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/scip/scanner_model.h"
 
-namespace rc = reflection_classifier::scip;
+namespace rc = reflection_classifier::emulator;
+namespace scip = reflection_classifier::scip;
 using reflection_classifier::Pose2D;
 
 namespace {

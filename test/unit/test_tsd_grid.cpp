@@ -1,58 +1,30 @@
-// The TSD grid and mapper: zero crossings on the walls, ray casting, registration of an
-// offset, map files, the grid file, and SLAM on the emulator against its truth.
+// The TSD grid and mapper: zero crossings on the walls, ray casting, the grid file, and SLAM on
+// the emulator against its truth.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/scanner_model.h"
 #include "reflection_classifier/tsd_mapper.h"
+#include "room_world.h"
 
 namespace rc = reflection_classifier;
 namespace scip = reflection_classifier::scip;
+namespace emulator = reflection_classifier::emulator;
 
 namespace {
 
-const char* kRoom =
-    "segments:\n"
-    "  - {from: [0, 0], to: [6, 0], material: wall}\n"
-    "  - {from: [6, 0], to: [6, 4], material: wall}\n"
-    "  - {from: [6, 4], to: [0, 4], material: wall}\n"
-    "  - {from: [0, 4], to: [0, 0], material: wall}\n"
-    "  - {from: [2.5, 1.5], to: [3.0, 1.5], material: paper}\n"
-    "  - {from: [3.0, 1.5], to: [3.0, 2.0], material: paper}\n"
-    "  - {from: [3.0, 2.0], to: [2.5, 2.0], material: paper}\n"
-    "  - {from: [2.5, 2.0], to: [2.5, 1.5], material: paper}\n"
-    "trajectory: {waypoints: [[1, 1]]}\n";
-
-// First echoes of an emulated scan from `pose`, as the mapper takes them.
-rc::RangeScan firstEchoes(const scip::ScannerModel& model, const rc::Pose2D& pose, uint64_t seed) {
-  scip::SimulatedScan s;
-  model.scanFrom(pose, seed, s);
-  rc::RangeScan out;
-  for (size_t i = 0; i < s.record.steps(); ++i) {
-    out.angles.push_back(static_cast<float>(model.spec().stepAngle(static_cast<int>(i))));
-    out.ranges.push_back(scip::rangeOf(s.record.distance_mm[s.record.offsets[i]], model.spec()));
-  }
-  return out;
-}
-
-rc::TsdGrid roomGrid(const scip::ScannerModel& model) {
-  rc::TsdGrid grid;
-  int seed = 0;
-  for (const rc::Pose2D pose :
-       {rc::Pose2D{1, 1, 0}, rc::Pose2D{5, 1, 1.6}, rc::Pose2D{5, 3, 3.1}, rc::Pose2D{1, 3, -1.6},
-        rc::Pose2D{3, 0.7, 0.5}, rc::Pose2D{3, 3.3, -2.5}})
-    grid.integrate(firstEchoes(model, pose, seed++), pose);
-  return grid;
-}
+using rc::testing::firstEchoes;
+using rc::testing::kRoom;
+using rc::testing::roomGrid;
 
 }  // namespace
 
 TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
-  const scip::ScannerModel model(scip::parseWorld(kRoom, "room.yaml"), 1);
+  const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
   const rc::TsdGrid grid = roomGrid(model);
   const double cell = grid.options().cell_size;
   int checked = 0;
@@ -88,7 +60,7 @@ TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
 }
 
 TEST(TsdGrid, RayCastReturnsTheWalls) {
-  const scip::ScannerModel model(scip::parseWorld(kRoom, "room.yaml"), 1);
+  const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
   const rc::TsdGrid grid = roomGrid(model);
   const rc::Pose2D pose{1.5, 2.5, 0.3};
   const rc::RangeScan measured = firstEchoes(model, pose, 99);
@@ -107,47 +79,6 @@ TEST(TsdGrid, RayCastReturnsTheWalls) {
   EXPECT_NEAR(cast.ranges.back(), measured.ranges.back(), 0.05);
 }
 
-TEST(TsdGrid, RegistrationRecoversTenCentimetresAndFiveDegrees) {
-  const scip::ScannerModel model(scip::parseWorld(kRoom, "room.yaml"), 1);
-  const rc::TsdGrid grid = roomGrid(model);
-  const rc::Pose2D truth{2.0, 2.6, 0.4};
-  const rc::RangeScan scan = firstEchoes(model, truth, 7);
-  const rc::Pose2D start{truth.x + 0.1, truth.y - 0.05, truth.yaw + 5.0 * M_PI / 180.0};
-  const rc::RegistrationResult r = rc::registerScan(grid, scan, start);
-  std::printf("registration: error %.4f m, %.3f deg, rms %.4f, inliers %.2f, %d iterations\n",
-              std::hypot(r.pose.x - truth.x, r.pose.y - truth.y),
-              (r.pose.yaw - truth.yaw) * 180 / M_PI, r.rms, r.inlier_share, r.iterations);
-  EXPECT_TRUE(r.accepted);
-  EXPECT_LT(std::hypot(r.pose.x - truth.x, r.pose.y - truth.y), 0.01);
-  EXPECT_LT(std::abs(r.pose.yaw - truth.yaw), 0.5 * M_PI / 180.0);
-}
-
-TEST(TsdGrid, MapFilesAndGridFileRoundTrip) {
-  const scip::ScannerModel model(scip::parseWorld(kRoom, "room.yaml"), 1);
-  rc::TsdGrid grid = roomGrid(model);
-  const rc::OccupancyMap map = rc::toOccupancy(grid);
-  ASSERT_GT(map.width, 200);
-  size_t occupied = 0;
-  for (int8_t v : map.cells) occupied += v == 100;
-  EXPECT_GT(occupied, 500u);
-  const std::string prefix = ::testing::TempDir() + "/room_map";
-  std::string error;
-  ASSERT_TRUE(rc::saveMapFiles(map, prefix, error)) << error;
-  rc::OccupancyMap back;
-  ASSERT_TRUE(rc::loadMapFiles(prefix + ".yaml", back, error)) << error;
-  EXPECT_EQ(back.width, map.width);
-  EXPECT_EQ(back.height, map.height);
-  EXPECT_NEAR(back.origin_x, map.origin_x, 1e-6);
-  EXPECT_EQ(back.cells, map.cells);
-
-  ASSERT_TRUE(grid.save(prefix + ".tsd"));
-  rc::TsdGrid loaded;
-  ASSERT_TRUE(loaded.load(prefix + ".tsd", error)) << error;
-  EXPECT_EQ(rc::toOccupancy(loaded).cells, map.cells);
-  EXPECT_FALSE(loaded.load(prefix + ".yaml", error));
-  EXPECT_NE(error.find("not a TSD grid file"), std::string::npos);
-}
-
 struct MappedRun {
   int scans = 0, registered = 0;
   double rms = 0.0, largest_error = 0.0, largest_step = 0.0;
@@ -156,7 +87,7 @@ struct MappedRun {
 
 // The mapper on the pre-filter's mapping scans of a world, without odometry, against the truth.
 MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
-  const scip::ScannerModel model(scip::loadWorld(std::string(WORLDS_DIR) + "/" + world), 1);
+  const emulator::ScannerModel model(emulator::loadWorld(std::string(WORLDS_DIR) + "/" + world), 1);
   rc::TsdMapperCore mapper;
   rc::PreFilter prefilter;
   rc::PreFilterResult labels;
@@ -166,7 +97,7 @@ MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
   double sq = 0.0;
   rc::Pose2D previous;
   for (uint64_t index = 0; index < scans; ++index) {
-    scip::SimulatedScan s;
+    emulator::SimulatedScan s;
     model.scan(index, s);
     rc::EchoScan scan;
     scip::toEchoScan(s.record, model.spec(), full, scan);

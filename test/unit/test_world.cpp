@@ -1,9 +1,9 @@
 // World files: the shipped ones load; every kind of mistake names file and line.
 #include <gtest/gtest.h>
 
-#include "reflection_classifier/scip/world.h"
+#include "reflection_classifier/emulator/world.h"
 
-namespace rc = reflection_classifier::scip;
+namespace rc = reflection_classifier::emulator;
 
 namespace {
 

@@ -10,7 +10,7 @@
 
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/geometry.h"
-#include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/global_surface.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/scip/protocol.h"
 #include "reflection_classifier/scip/urg_client.h"
@@ -33,6 +33,8 @@ bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
                        std::string& error);
 
 ReflectiveSurface toSurfaceMsg(const GlobalSurface& surface);
+// A surface from a message (another node's, a file's); materials beyond METAL become UNKNOWN.
+GlobalSurface fromSurfaceMsg(const ReflectiveSurface& msg);
 
 geometry_msgs::Pose toPoseMsg(const Pose2D& pose);
 // A tf transform as a pose (translation and rotation as they are).

@@ -10,11 +10,11 @@
 #include <string>
 #include <thread>
 
-#include "reflection_classifier/scip/scanner_model.h"
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/scip/tcp.h"
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 struct FaultInjection {
   int drop_after_scans = 0;     // close the connection after this many scans (0 = never)
@@ -42,7 +42,7 @@ struct EmulatorStatistics {
 class ScipEmulator {
  public:
   // Called from the session thread for every scan sent; the scan holds only the served steps.
-  using ScanObserver = std::function<void(const SimulatedScan&, const DataRequest&)>;
+  using ScanObserver = std::function<void(const SimulatedScan&, const scip::DataRequest&)>;
 
   ScipEmulator(std::shared_ptr<const ScannerModel> model, EmulatorOptions options);
   ~ScipEmulator();
@@ -63,14 +63,14 @@ class ScipEmulator {
  private:
   struct Session;
   void acceptLoop();
-  void serve(TcpConnection& connection);
+  void serve(scip::TcpConnection& connection);
   std::string handle(const std::string& line, Session& session);
-  std::string scanReply(const DataRequest& request, int remaining, uint64_t index);
+  std::string scanReply(const scip::DataRequest& request, int remaining, uint64_t index);
   void applyFaults(std::string& bytes, int every, Session& session) const;
 
   std::shared_ptr<const ScannerModel> model_;
   EmulatorOptions options_;
-  TcpListener listener_;
+  scip::TcpListener listener_;
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::chrono::steady_clock::time_point start_;
@@ -82,8 +82,8 @@ class ScipEmulator {
 };
 
 // Cuts a full scan to the request's steps; cluster > 1 keeps the step whose first echo is nearest.
-void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_step,
+void selectSteps(const SimulatedScan& full, const scip::DataRequest& request, int min_step,
                  SimulatedScan& served);
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

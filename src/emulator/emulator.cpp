@@ -1,4 +1,4 @@
-#include "reflection_classifier/scip/emulator.h"
+#include "reflection_classifier/emulator/emulator.h"
 
 #include <cmath>
 #include <cstdio>
@@ -6,29 +6,29 @@
 #include "reflection_classifier/scip/codec.h"
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 struct ScipEmulator::Session {
   bool streaming = false;
-  DataRequest request;
+  scip::DataRequest request;
   uint64_t next_index = 0;  // next scan index eligible for sending
   int sent_in_request = 0;
   int scans_in_session = 0;
   uint64_t data_lines = 0;
 };
 
-void selectSteps(const SimulatedScan& full, const DataRequest& request, int min_step,
+void selectSteps(const SimulatedScan& full, const scip::DataRequest& request, int min_step,
                  SimulatedScan& served) {
   served.index = full.index;
   served.time = full.time;
   served.base_pose = full.base_pose;
   served.sensor_pose = full.sensor_pose;
-  EchoRecord& out = served.record;
+  scip::EchoRecord& out = served.record;
   out.clear();
   out.timestamp_ms = full.record.timestamp_ms;
   served.labels.clear();
   served.surfaces.clear();
-  const EchoRecord& in = full.record;
+  const scip::EchoRecord& in = full.record;
   for (int first = request.start; first <= request.end; first += request.cluster) {
     const int last = std::min(first + request.cluster - 1, request.end);
     int chosen = first;
@@ -98,7 +98,7 @@ uint32_t ScipEmulator::sensorClockMs() const {
 
 void ScipEmulator::acceptLoop() {
   while (running_) {
-    std::unique_ptr<TcpConnection> connection = listener_.accept(100);
+    std::unique_ptr<scip::TcpConnection> connection = listener_.accept(100);
     if (!connection) continue;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -111,7 +111,8 @@ void ScipEmulator::acceptLoop() {
   }
 }
 
-std::string ScipEmulator::scanReply(const DataRequest& request, int remaining, uint64_t index) {
+std::string ScipEmulator::scanReply(const scip::DataRequest& request, int remaining,
+                                    uint64_t index) {
   SimulatedScan full;
   model_->scan(index, full);
   full.record.timestamp_ms =
@@ -119,8 +120,8 @@ std::string ScipEmulator::scanReply(const DataRequest& request, int remaining, u
       0xFFFFFF;
   SimulatedScan served;
   selectSteps(full, request, model_->spec().min_step, served);
-  const char* status = request.continuous() ? status::kStreaming : status::kOk;
-  std::string bytes = formatDataReply(request, remaining, status, served.record);
+  const char* status = request.continuous() ? scip::status::kStreaming : scip::status::kOk;
+  std::string bytes = scip::formatDataReply(request, remaining, status, served.record);
   ScanObserver observer;
   {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -160,84 +161,85 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
   const auto reject = [&](const char* code) {
     std::lock_guard<std::mutex> lock(mutex_);
     ++stats_.rejected_commands;
-    return formatStatusReply(line, code);
+    return scip::formatStatusReply(line, code);
   };
-  if (line == "SCIP2.0") return formatStatusReply(line, status::kOk);
-  const Command command = splitCommand(line);
-  if (command.tag_too_long) return reject(status::kStringTooLong);
-  if (command.tag_invalid) return reject(status::kStringInvalid);
-  const DeviceParameters& spec = model_->spec();
+  if (line == "SCIP2.0") return scip::formatStatusReply(line, scip::status::kOk);
+  const scip::Command command = scip::splitCommand(line);
+  if (command.tag_too_long) return reject(scip::status::kStringTooLong);
+  if (command.tag_invalid) return reject(scip::status::kStringInvalid);
+  const scip::DeviceParameters& spec = model_->spec();
 
   if (command.name == "VV" || command.name == "PP" || command.name == "II") {
-    if (!command.arguments.empty()) return reject(status::kUndefinedCommand);
+    if (!command.arguments.empty()) return reject(scip::status::kUndefinedCommand);
     std::vector<std::string> body;
     if (command.name == "VV") {
-      body = {formatParameterLine("VEND", "Hokuyo Automatic Co.,Ltd."),
-              formatParameterLine("PROD", "SOKUIKI Sensor TOP-URG UTM-30LX-EW"),
-              formatParameterLine("FIRM", "1.1.0(reflection_classifier emulator)"),
-              formatParameterLine("PROT", "SCIP 2.0"),
-              formatParameterLine("SERI", options_.serial)};
+      body = {scip::formatParameterLine("VEND", "Hokuyo Automatic Co.,Ltd."),
+              scip::formatParameterLine("PROD", "SOKUIKI Sensor TOP-URG UTM-30LX-EW"),
+              scip::formatParameterLine("FIRM", "1.1.0(reflection_classifier emulator)"),
+              scip::formatParameterLine("PROT", "SCIP 2.0"),
+              scip::formatParameterLine("SERI", options_.serial)};
     } else if (command.name == "PP") {
-      body = {formatParameterLine("MODL", "UTM-30LX-EW"),
-              formatParameterLine("DMIN", std::to_string(spec.min_range_mm)),
-              formatParameterLine("DMAX", std::to_string(spec.max_range_mm)),
-              formatParameterLine("ARES", std::to_string(spec.resolution)),
-              formatParameterLine("AMIN", std::to_string(spec.min_step)),
-              formatParameterLine("AMAX", std::to_string(spec.max_step)),
-              formatParameterLine("AFRT", std::to_string(spec.front_step)),
-              formatParameterLine("SCAN", std::to_string(spec.rpm))};
+      body = {scip::formatParameterLine("MODL", "UTM-30LX-EW"),
+              scip::formatParameterLine("DMIN", std::to_string(spec.min_range_mm)),
+              scip::formatParameterLine("DMAX", std::to_string(spec.max_range_mm)),
+              scip::formatParameterLine("ARES", std::to_string(spec.resolution)),
+              scip::formatParameterLine("AMIN", std::to_string(spec.min_step)),
+              scip::formatParameterLine("AMAX", std::to_string(spec.max_step)),
+              scip::formatParameterLine("AFRT", std::to_string(spec.front_step)),
+              scip::formatParameterLine("SCAN", std::to_string(spec.rpm))};
     } else {
       char clock[16];
       std::snprintf(clock, sizeof(clock), "%06X", sensorClockMs());
-      body = {formatParameterLine("MODL", "UTM-30LX-EW"),
-              formatParameterLine("LASR", laser_on_ ? "ON" : "OFF"),
-              formatParameterLine("SCSP", "Initial(" + std::to_string(spec.rpm) + "[rpm])"),
-              formatParameterLine("MESM", "Measuring by Normal Mode"),
-              formatParameterLine("SBPS", "Ethernet 100 [Mbps]"),
-              formatParameterLine("TIME", clock),
-              formatParameterLine("STAT", "Sensor works well.")};
+      body = {scip::formatParameterLine("MODL", "UTM-30LX-EW"),
+              scip::formatParameterLine("LASR", laser_on_ ? "ON" : "OFF"),
+              scip::formatParameterLine("SCSP", "Initial(" + std::to_string(spec.rpm) + "[rpm])"),
+              scip::formatParameterLine("MESM", "Measuring by Normal Mode"),
+              scip::formatParameterLine("SBPS", "Ethernet 100 [Mbps]"),
+              scip::formatParameterLine("TIME", clock),
+              scip::formatParameterLine("STAT", "Sensor works well.")};
     }
-    return formatStatusReply(line, status::kOk, body);
+    return scip::formatStatusReply(line, scip::status::kOk, body);
   }
   if (command.name == "BM") {
-    if (laser_on_) return reject(status::kLaserAlreadyOn);
+    if (laser_on_) return reject(scip::status::kLaserAlreadyOn);
     laser_on_ = true;
-    return formatStatusReply(line, status::kOk);
+    return scip::formatStatusReply(line, scip::status::kOk);
   }
   if (command.name == "QT") {
     session.streaming = false;
     laser_on_ = false;
-    return formatStatusReply(line, status::kOk);
+    return scip::formatStatusReply(line, scip::status::kOk);
   }
   if (command.name == "RS") {
     session.streaming = false;
     laser_on_ = false;
     time_adjust_ = false;
-    return formatStatusReply(line, status::kOk);
+    return scip::formatStatusReply(line, scip::status::kOk);
   }
   if (command.name == "TM") {
     if (command.arguments == "0") {
-      if (time_adjust_) return reject(status::kTimeAlreadyAdjusting);
+      if (time_adjust_) return reject(scip::status::kTimeAlreadyAdjusting);
       time_adjust_ = true;
-      return formatStatusReply(line, status::kOk);
+      return scip::formatStatusReply(line, scip::status::kOk);
     }
     if (command.arguments == "1") {
-      if (!time_adjust_) return reject(status::kTimeRequestOutsideAdjust);
-      return formatStatusReply(line, status::kOk, {withChecksum(encode(sensorClockMs(), 4))});
+      if (!time_adjust_) return reject(scip::status::kTimeRequestOutsideAdjust);
+      return scip::formatStatusReply(line, scip::status::kOk,
+                                     {scip::withChecksum(scip::encode(sensorClockMs(), 4))});
     }
     if (command.arguments == "2") {
-      if (!time_adjust_) return reject(status::kTimeNotAdjusting);
+      if (!time_adjust_) return reject(scip::status::kTimeNotAdjusting);
       time_adjust_ = false;
-      return formatStatusReply(line, status::kOk);
+      return scip::formatStatusReply(line, scip::status::kOk);
     }
-    return reject(status::kTimeInvalidCode);
+    return reject(scip::status::kTimeInvalidCode);
   }
-  if (isDataCommand(command.name)) {
-    DataRequest request;
+  if (scip::isDataCommand(command.name)) {
+    scip::DataRequest request;
     std::string code;
-    if (!parseDataRequest(command, spec.max_step, request, code)) return reject(code.c_str());
+    if (!scip::parseDataRequest(command, spec.max_step, request, code)) return reject(code.c_str());
     if (!request.continuous()) {
-      if (!laser_on_) return reject(status::kLaserOff);
+      if (!laser_on_) return reject(scip::status::kLaserOff);
       const uint64_t index = static_cast<uint64_t>(simTime() / spec.scanPeriod());
       return scanReply(request, -1, index);
     }
@@ -246,12 +248,12 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
     session.request = request;
     session.sent_in_request = 0;
     session.next_index = static_cast<uint64_t>(simTime() / spec.scanPeriod()) + 1;
-    return formatStatusReply(line, status::kOk);
+    return scip::formatStatusReply(line, scip::status::kOk);
   }
-  return reject(status::kUndefinedCommand);
+  return reject(scip::status::kUndefinedCommand);
 }
 
-void ScipEmulator::serve(TcpConnection& connection) {
+void ScipEmulator::serve(scip::TcpConnection& connection) {
   Session session;
   const double period = model_->spec().scanPeriod();
   std::string line;
@@ -281,7 +283,7 @@ void ScipEmulator::serve(TcpConnection& connection) {
 
     const uint64_t index = session.next_index;
     session.next_index += 1 + session.request.interval;
-    const DataRequest& request = session.request;
+    const scip::DataRequest& request = session.request;
     ++session.sent_in_request;
     const int remaining = request.count == 0 ? 0 : request.count - session.sent_in_request;
     std::string bytes = scanReply(request, remaining, index);
@@ -306,5 +308,5 @@ void ScipEmulator::serve(TcpConnection& connection) {
   }
 }
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

@@ -1,4 +1,4 @@
-#include "reflection_classifier/scip/world.h"
+#include "reflection_classifier/emulator/world.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -8,7 +8,7 @@
 #include <sstream>
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 namespace {
 
@@ -215,5 +215,5 @@ World loadWorld(const std::string& path) {
   return parseWorld(text.str(), path);
 }
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

@@ -1,4 +1,4 @@
-#include "reflection_classifier/scip/scanner_model.h"
+#include "reflection_classifier/emulator/scanner_model.h"
 
 #include <algorithm>
 #include <cmath>
@@ -7,7 +7,7 @@
 #include "reflection_classifier/labels.h"
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 namespace {
 
@@ -73,7 +73,7 @@ struct ScannerModel::Hit {
   double cos_theta;
 };
 
-ScannerModel::ScannerModel(World world, uint32_t seed, DeviceParameters spec)
+ScannerModel::ScannerModel(World world, uint32_t seed, scip::DeviceParameters spec)
     : world_(std::move(world)), seed_(seed), spec_(spec) {
   pieces_ = buildPieces(world_.trajectory);
   double time = 0.0;
@@ -227,7 +227,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
 
   out.sensor_pose = sensor_pose;
-  EchoRecord& record = out.record;
+  scip::EchoRecord& record = out.record;
   record.clear();
   out.labels.clear();
   out.surfaces.clear();
@@ -289,7 +289,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
       ++echoes;
     }
     if (echoes == 0) {
-      record.distance_mm.push_back(kNoObjectCode);
+      record.distance_mm.push_back(scip::kNoObjectCode);
       record.intensity.push_back(0);
       out.labels.push_back(kValid);
       out.surfaces.push_back(-1);
@@ -319,5 +319,5 @@ Pose2D OdometryModel::update(const Pose2D& truth) {
   return odom_;
 }
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

@@ -6,36 +6,36 @@
 #include <Eigen/Core>
 #include <cstddef>
 
-#include "reflection_classifier/postfilter.h"
-#include "reflection_classifier/scip/world.h"
-#include "reflection_classifier/tsd_grid.h"
+#include "reflection_classifier/emulator/world.h"
+#include "reflection_classifier/map_files.h"
+#include "reflection_classifier/material.h"
 
 namespace reflection_classifier {
-namespace scip {
+namespace evaluation {
 
 // The post-filter's material class of a segment; kUnknown for diffuse (not reflective) ones.
-reflection_classifier::Material truthMaterial(const Segment& segment);
+reflection_classifier::Material truthMaterial(const emulator::Segment& segment);
 
 // Length (m) of the line start-end lying on the segment: parallel within `max_direction`
 // (sine of the angle), its midpoint within `max_distance` of the segment's line; 0 otherwise.
-double overlapOnSegment(const Segment& segment, const Eigen::Vector2d& start,
+double overlapOnSegment(const emulator::Segment& segment, const Eigen::Vector2d& start,
                         const Eigen::Vector2d& end, double max_distance = 0.05,
                         double max_direction = 0.05);
 
 // The segment the line lies on with the largest overlap, nullptr when none.
-const Segment* segmentUnder(const World& world, const Eigen::Vector2d& start,
-                            const Eigen::Vector2d& end, double max_distance = 0.05,
-                            double max_direction = 0.05);
+const emulator::Segment* segmentUnder(const emulator::World& world, const Eigen::Vector2d& start,
+                                      const Eigen::Vector2d& end, double max_distance = 0.05,
+                                      double max_direction = 0.05);
 
 // Distance (m) from a point to the nearest segment of the world.
-double distanceToWorld(const World& world, const Eigen::Vector2d& point);
+double distanceToWorld(const emulator::World& world, const Eigen::Vector2d& point);
 
 // Occupied cells of a map, and those of them farther than `max_distance` (m) from every segment
 // of the world: phantoms behind mirrors, clutter, smear from pose errors.
 struct MapScore {
   size_t occupied = 0, off_world = 0;
 };
-MapScore scoreMap(const OccupancyMap& map, const World& world, double max_distance = 0.1);
+MapScore scoreMap(const OccupancyMap& map, const emulator::World& world, double max_distance = 0.1);
 
 // A share counted against the truth: of `total` cases, `hits` went right; 1 when there were none.
 struct TruthShare {
@@ -47,5 +47,5 @@ struct TruthShare {
   double value() const { return total ? static_cast<double>(hits) / total : 1.0; }
 };
 
-}  // namespace scip
+}  // namespace evaluation
 }  // namespace reflection_classifier

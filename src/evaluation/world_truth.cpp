@@ -1,4 +1,4 @@
-#include "reflection_classifier/scip/world_truth.h"
+#include "reflection_classifier/evaluation/world_truth.h"
 
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -6,26 +6,26 @@
 #include <limits>
 
 namespace reflection_classifier {
-namespace scip {
+namespace evaluation {
 
-// scip::Material is the emulator's physics; the class the post-filter decides is the other one.
+// emulator::Material is the emulator's physics; the class the post-filter decides is the other one.
 using SurfaceMaterial = reflection_classifier::Material;
 
-SurfaceMaterial truthMaterial(const Segment& segment) {
+SurfaceMaterial truthMaterial(const emulator::Segment& segment) {
   switch (segment.material.kind) {
-    case MaterialKind::kMirror:
+    case emulator::MaterialKind::kMirror:
       return SurfaceMaterial::kMirror;
-    case MaterialKind::kMetal:
+    case emulator::MaterialKind::kMetal:
       return SurfaceMaterial::kMetal;
-    case MaterialKind::kTransparent:
+    case emulator::MaterialKind::kTransparent:
       return SurfaceMaterial::kGlass;
-    case MaterialKind::kDiffuse:
+    case emulator::MaterialKind::kDiffuse:
       break;
   }
   return SurfaceMaterial::kUnknown;
 }
 
-double overlapOnSegment(const Segment& segment, const Eigen::Vector2d& start,
+double overlapOnSegment(const emulator::Segment& segment, const Eigen::Vector2d& start,
                         const Eigen::Vector2d& end, double max_distance, double max_direction) {
   const double length = (segment.to - segment.from).norm();
   if (length <= 0.0 || (end - start).norm() <= 0.0) return 0.0;
@@ -38,20 +38,21 @@ double overlapOnSegment(const Segment& segment, const Eigen::Vector2d& start,
   return std::max(0.0, std::min(std::max(a, b), length) - std::max(std::min(a, b), 0.0));
 }
 
-const Segment* segmentUnder(const World& world, const Eigen::Vector2d& start,
-                            const Eigen::Vector2d& end, double max_distance, double max_direction) {
-  const Segment* best = nullptr;
+const emulator::Segment* segmentUnder(const emulator::World& world, const Eigen::Vector2d& start,
+                                      const Eigen::Vector2d& end, double max_distance,
+                                      double max_direction) {
+  const emulator::Segment* best = nullptr;
   double best_overlap = 0.0;
-  for (const Segment& segment : world.segments) {
+  for (const emulator::Segment& segment : world.segments) {
     const double overlap = overlapOnSegment(segment, start, end, max_distance, max_direction);
     if (overlap > best_overlap) best_overlap = overlap, best = &segment;
   }
   return best;
 }
 
-double distanceToWorld(const World& world, const Eigen::Vector2d& point) {
+double distanceToWorld(const emulator::World& world, const Eigen::Vector2d& point) {
   double best = std::numeric_limits<double>::infinity();
-  for (const Segment& segment : world.segments) {
+  for (const emulator::Segment& segment : world.segments) {
     const Eigen::Vector2d v = segment.to - segment.from;
     const double t =
         std::clamp(v.dot(point - segment.from) / std::max(v.squaredNorm(), 1e-12), 0.0, 1.0);
@@ -60,7 +61,7 @@ double distanceToWorld(const World& world, const Eigen::Vector2d& point) {
   return best;
 }
 
-MapScore scoreMap(const OccupancyMap& map, const World& world, double max_distance) {
+MapScore scoreMap(const OccupancyMap& map, const emulator::World& world, double max_distance) {
   MapScore score;
   for (int y = 0; y < map.height; ++y)
     for (int x = 0; x < map.width; ++x) {
@@ -73,5 +74,5 @@ MapScore scoreMap(const OccupancyMap& map, const World& world, double max_distan
   return score;
 }
 
-}  // namespace scip
+}  // namespace evaluation
 }  // namespace reflection_classifier

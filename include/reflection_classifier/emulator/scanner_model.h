@@ -6,20 +6,20 @@
 #include <random>
 #include <vector>
 
+#include "reflection_classifier/emulator/world.h"
 #include "reflection_classifier/geometry.h"
 #include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/scip/protocol.h"
-#include "reflection_classifier/scip/world.h"
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 struct SimulatedScan {
   uint64_t index = 0;
   double time = 0.0;  // simulation seconds
   Pose2D base_pose;   // base_link in map
   Pose2D sensor_pose;
-  EchoRecord record;            // what goes over the wire, all steps
+  scip::EchoRecord record;      // what goes over the wire, all steps
   std::vector<uint8_t> labels;  // truth per return, beam-major like record.distance_mm
   // Per return: index of the reflective segment it lies on or behind (the first one along the
   // beam), -1 for ordinary returns. For evaluations in tests and tools.
@@ -28,7 +28,7 @@ struct SimulatedScan {
 
 class ScannerModel {
  public:
-  ScannerModel(World world, uint32_t seed, DeviceParameters spec = DeviceParameters());
+  ScannerModel(World world, uint32_t seed, scip::DeviceParameters spec = scip::DeviceParameters());
 
   // Scan number `index` at the trajectory pose of its time. Deterministic in (seed, index).
   void scan(uint64_t index, SimulatedScan& out) const;
@@ -38,7 +38,7 @@ class ScannerModel {
   Pose2D basePoseAt(double time) const;
   Pose2D sensorPoseOf(const Pose2D& base_pose) const;
   const World& world() const { return world_; }
-  const DeviceParameters& spec() const { return spec_; }
+  const scip::DeviceParameters& spec() const { return spec_; }
 
  private:
   struct Hit;
@@ -67,7 +67,7 @@ class ScannerModel {
 
   World world_;
   uint32_t seed_;
-  DeviceParameters spec_;
+  scip::DeviceParameters spec_;
   std::vector<Piece> pieces_;
   std::vector<double> leg_start_time_;
   double cycle_time_ = 0.0;
@@ -90,5 +90,5 @@ class OdometryModel {
   Pose2D odom_;
 };
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

@@ -9,7 +9,7 @@
 #include <vector>
 
 namespace reflection_classifier {
-namespace scip {
+namespace emulator {
 
 enum class MaterialKind { kDiffuse, kMetal, kMirror, kTransparent };
 
@@ -76,5 +76,5 @@ class WorldError : public std::runtime_error {
 World loadWorld(const std::string& path);
 World parseWorld(const std::string& yaml_text, const std::string& source_name);
 
-}  // namespace scip
+}  // namespace emulator
 }  // namespace reflection_classifier

@@ -1,0 +1,30 @@
+// A reflective surface in the fixed frame, as the classification runs find and type it.
+// ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+
+#include "reflection_classifier/material.h"
+
+namespace reflection_classifier {
+
+struct GlobalSurface {
+  uint32_t id = 0;
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+  Eigen::Vector2d end = Eigen::Vector2d::Zero();
+  Material material = Material::kUnknown;
+  double confidence = 0.0;
+  MaterialEvidence evidence;
+
+  Eigen::Vector2d direction() const { return (end - start).normalized(); }
+  Eigen::Vector2d normal() const { return {-direction().y(), direction().x()}; }
+  double length() const { return (end - start).norm(); }
+  // Mirror image of a point across the surface line.
+  Eigen::Vector2d reflect(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2d n = normal();
+    return p - 2.0 * n.dot(p - start) * n;
+  }
+};
+
+}  // namespace reflection_classifier

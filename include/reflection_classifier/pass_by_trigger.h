@@ -1,0 +1,36 @@
+// The pass-by trigger: starts a classification run by itself when reflective returns were seen
+// over a wide enough range of viewing directions and the robot has since moved on (none seen
+// for a while, far enough). ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "reflection_classifier/history.h"
+
+namespace reflection_classifier {
+
+struct PassByOptions {
+  double min_view_span = 0.6;  // rad of viewing directions onto the candidates
+  int quiet_scans = 40;        // scans without reflective returns after them
+  double min_travel = 1.0;     // m travelled since the first candidate
+  int min_candidates = 200;    // reflective returns pooled since the last run
+};
+
+class PassByTrigger {
+ public:
+  explicit PassByTrigger(const PassByOptions& options = PassByOptions()) : options_(options) {}
+  // Feeds one scan (its pose and pre-filter labels); true when a run is due.
+  bool update(const StoredScan& scan);
+  void reset();
+
+ private:
+  PassByOptions options_;
+  int candidates_ = 0;
+  int quiet_ = 0;
+  double view_min_ = 0.0, view_max_ = 0.0;
+  Eigen::Vector2d first_position_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
+  double travelled_ = 0.0;
+};
+
+}  // namespace reflection_classifier

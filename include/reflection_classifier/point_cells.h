@@ -1,0 +1,31 @@
+// Points binned into square cells: thinning to one point per cell, and counts around a
+// position. ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+namespace reflection_classifier {
+
+// Key of the cell of `p`; cells of one key are `cell` wide.
+uint64_t cellKey(const Eigen::Vector2d& p, double cell);
+
+// Points thinned to the centroid of each occupied cell, sorted (deterministic across
+// platforms).
+std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, double cell);
+
+// How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
+// again from a few stray returns.
+class PointDensity {
+ public:
+  PointDensity(const std::vector<Eigen::Vector2d>& points, double cell);
+  int around(const Eigen::Vector2d& p) const;
+
+ private:
+  double cell_;
+  std::unordered_map<uint64_t, int> counts_;
+};
+
+}  // namespace reflection_classifier

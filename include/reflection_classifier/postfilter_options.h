@@ -1,0 +1,34 @@
+// Options of the Reflection Classifier (the post-filter). Defaults: Koch et al. (2016) where
+// the paper gives them; ranges and checks in parameters.h. ROS-free.
+#pragma once
+
+namespace reflection_classifier {
+
+struct PostFilterOptions {
+  double echo_difference = 0.05;   // m: a first echo this far before the last is a candidate
+  double cell_size = 0.02;         // m: pooled candidates are thinned to one per cell
+  double ransac_threshold = 0.04;  // m
+  int ransac_iterations = 200;
+  int min_surface_cells = 15;   // cells a global surface needs
+  double segment_gap = 0.3;     // m: a gap this wide splits a line into two surfaces
+  double corner_margin = 0.15;  // m at each end of a surface where returns are not relabelled
+  double surface_band = 0.05;   // m: half width of "on the surface"
+  double angle_threshold =
+      0.349;  // rad (20 deg): beams closer than this to the surface plane are left alone
+  double merge_angle = 0.087;   // rad: a new surface this close in direction ...
+  double merge_distance = 0.1;  // m: ... and this close to a known one refines it
+  int max_surfaces = 32;
+  // Material checks.
+  int min_factor_beams = 5;              // beams with a surface and a later echo for a scan's I2/I1
+  int min_reflected_points = 20;         // behind-surface returns for a scan's ICP test
+  int max_icp_scans = 40;                // scans tested per surface (evenly spread)
+  double icp_max_translation = 0.1;      // m of a good reflected-points fit
+  double icp_max_rotation = 0.1745;      // rad (10 deg)
+  double icp_max_rms = 0.05;             // m of a good fit
+  double reflection_fit_specular = 0.5;  // share of good fits that makes a surface specular
+  double glass_factor = 1.2;             // I2/I1 above which a non-specular surface is glass
+  double metal_factor = 0.88;            // I2/I1 below which a specular surface is metal
+  double metal_phong_exponent = 500.0;   // n above which a surface without reflections is metal
+};
+
+}  // namespace reflection_classifier

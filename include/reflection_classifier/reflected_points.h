@@ -1,0 +1,48 @@
+// The reflected-points test (Koch et al. 2016, section 4.3): returns behind a surface, mirrored
+// across it, registered with ICP against the real returns of the history. Where they fit, the
+// surface reflects (mirror, metal); where they do not, what lies behind is real (glass).
+// ROS-free; PCL stays in the .cpp.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "reflection_classifier/global_surface.h"
+#include "reflection_classifier/history.h"
+#include "reflection_classifier/postfilter_options.h"
+
+namespace reflection_classifier {
+
+struct ReflectionFit {
+  int tested = 0;  // scans with enough behind points
+  int good = 0;    // of them, scans whose mirrored points fit the real returns
+};
+
+class ReflectionTest {
+ public:
+  // The target: real returns (VALID under `labels`, beams with one return) of at most 1000
+  // evenly spread scans.
+  ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                 const std::vector<std::vector<uint8_t>>& labels);
+  ~ReflectionTest();
+  bool empty() const;
+
+  // Tests up to max_icp_scans of the per-scan behind points (scan index, fixed-frame points).
+  ReflectionFit test(const GlobalSurface& surface,
+                     const std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>>& behind,
+                     const PostFilterOptions& options) const;
+
+  // A specular surface goes on where no candidate showed it (metal far from what it reflects
+  // gives no weak first echo): grows it along its line while the returns behind the next piece,
+  // mirrored across the line, land on real returns, i.e. are reflections too.
+  void extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
+                      GlobalSurface& surface) const;
+
+ private:
+  struct Target;
+  std::unique_ptr<Target> target_;
+};
+
+}  // namespace reflection_classifier

@@ -1,0 +1,73 @@
+// The post-filter's side of the chain: the scan history with poses, the global surfaces, the
+// pass-by trigger and the classification runs. The PostFilter nodelet and the offline chain
+// (chain.h) both drive this one class. Runs are sequential: each refines the surfaces of the
+// one before, so the same scans in the same order give the same surfaces whether a run takes
+// place in a worker thread (online) or at once (offline). Thread-safe. ROS-free.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "reflection_classifier/history.h"
+#include "reflection_classifier/pass_by_trigger.h"
+#include "reflection_classifier/postfilter.h"
+
+namespace reflection_classifier {
+
+struct SurfaceClassifierOptions {
+  PostFilterOptions postfilter;
+  HistoryOptions history;
+  PassByOptions pass_by;
+  bool pass_by_trigger = true;
+};
+
+class SurfaceClassifier {
+ public:
+  explicit SurfaceClassifier(const SurfaceClassifierOptions& options = SurfaceClassifierOptions());
+
+  struct Added {
+    std::vector<uint8_t> labels;  // against the current surfaces
+    bool stored = false;          // kept in the history (a keyframe)
+    bool run_due = false;         // the pass-by trigger fired
+  };
+  // A pre-filtered scan with its sensor pose in the fixed frame. False (nothing changed) for a
+  // scan the history cannot hold (more than 65535 returns) or labels that do not match it.
+  bool addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
+               const Pose2D& sensor_pose, int64_t stamp_ns, Added& added);
+
+  // The history at this moment, and the thresholds of the run on it.
+  struct Snapshot {
+    std::vector<std::shared_ptr<const StoredScan>> scans;
+    PostFilterOptions options;
+  };
+  Snapshot snapshot() const;
+  // One classification run on `snapshot`, refining the current surfaces; then the surfaces are
+  // replaced and the snapshot's scans take the run's labels. Runs must not overlap.
+  ClassificationRun run(const Snapshot& snapshot);
+
+  std::vector<GlobalSurface> surfaces() const;
+  // Surfaces from elsewhere (a file, another robot); the next run refines them.
+  void setSurfaces(std::vector<GlobalSurface> surfaces);
+  // New thresholds: labels of new scans at once, runs from the next one.
+  void setPostFilterOptions(const PostFilterOptions& options);
+
+  struct Statistics {
+    size_t stored_scans = 0, bytes = 0;
+    uint64_t evicted = 0, runs = 0, rejected = 0;
+    double last_run_seconds = 0.0;
+    size_t surfaces = 0;
+  };
+  Statistics statistics() const;
+
+ private:
+  mutable std::mutex mutex_;  // guards everything below
+  SurfaceClassifierOptions options_;
+  ScanHistory history_;
+  PassByTrigger pass_by_;
+  std::vector<GlobalSurface> surfaces_;
+  Statistics statistics_;
+};
+
+}  // namespace reflection_classifier

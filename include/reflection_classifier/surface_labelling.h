@@ -1,0 +1,59 @@
+// Stored scans labelled against the global surfaces: which beams cross a surface, in front /
+// on / behind verdicts by material, and the evidence a labelling pass collects for the material
+// rule (Phong samples, per-scan I2/I1, the returns behind for the reflected-points test).
+// ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <utility>
+#include <vector>
+
+#include "reflection_classifier/global_surface.h"
+#include "reflection_classifier/history.h"
+#include "reflection_classifier/postfilter_options.h"
+#include "reflection_classifier/prefilter.h"
+
+namespace reflection_classifier {
+
+// What one labelling pass learns about a surface.
+struct SurfaceEvidence {
+  std::vector<double> log_cos, log_intensity;                           // Phong samples
+  std::vector<double> factors;                                          // per scan I2/I1
+  std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind;  // scan, points behind
+  int observations = 0;
+};
+
+// A segment [start, end] of the fixed frame as one scan sees it: its line in the sensor frame
+// (normal away from the sensor) and the beams that may cross it. False when the sensor stands
+// on the line or the segment lies behind it.
+struct SegmentView {
+  Eigen::Vector2d a, along, normal;
+  double offset = 0.0;
+  int64_t begin = 0, end = -1;
+};
+
+// Unit direction of every beam of the scan, per thread; scans of one sensor share them, so they
+// are computed once.
+const BeamDirections& directionsOf(const StoredScan& scan);
+
+bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
+                 SegmentView& view);
+
+// Labels one scan (from its pre-filter labels) against the surfaces; with `evidence` (one per
+// surface) also collects the material evidence, `scan_index` naming the scan in it.
+void labelScan(const StoredScan& scan, size_t scan_index,
+               const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& options,
+               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence);
+
+// Labels of one scan against known surfaces (typed ones give their final labels).
+void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
+                                const PostFilterOptions& options, std::vector<uint8_t>& labels);
+
+// The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
+// more than `band` behind it, in the fixed frame.
+void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                     const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                     std::vector<Eigen::Vector2d>& behind);
+
+}  // namespace reflection_classifier

@@ -1,0 +1,79 @@
+#include "reflection_classifier/material.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reflection_classifier/labels.h"
+
+namespace reflection_classifier {
+
+const char* materialName(Material material) {
+  switch (material) {
+    case Material::kMirror:
+      return "MIRROR";
+    case Material::kGlass:
+      return "GLASS";
+    case Material::kMetal:
+      return "METAL";
+    case Material::kUnknown:
+      break;
+  }
+  return "UNKNOWN";
+}
+
+MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidence& e) {
+  MaterialVerdict s;
+  const auto clamp01 = [](double v) { return std::clamp(v, 0.0, 1.0); };
+  const bool has_factor = e.factor_scans > 0;
+  // How clearly the reflected-points test decided, 0 at the threshold, 1 at 0 or 1.
+  const double fit_margin =
+      e.reflection_fit >= o.reflection_fit_specular
+          ? (e.reflection_fit - o.reflection_fit_specular) / (1.0 - o.reflection_fit_specular)
+          : (o.reflection_fit_specular - e.reflection_fit) / o.reflection_fit_specular;
+  if (e.reflection_tested >= 3) {
+    if (e.reflection_fit >= o.reflection_fit_specular) {
+      // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
+      // comes first and is the stronger one; a mirror's front returns about as much.
+      if (has_factor && e.intensity_factor < o.metal_factor) {
+        s.material = Material::kMetal;
+        s.confidence =
+            0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);
+      } else {
+        s.material = Material::kMirror;
+        s.confidence =
+            0.5 + 0.25 * fit_margin +
+            0.25 * (has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3) : 0.0);
+      }
+    } else {
+      // Returns behind that are no reflections are real objects seen through the surface.
+      s.material = Material::kGlass;
+      s.confidence = 0.5 + 0.25 * fit_margin +
+                     0.25 * (has_factor ? clamp01((e.intensity_factor - 1.0) / 0.5) : 0.0);
+    }
+  } else if (has_factor && e.intensity_factor > o.glass_factor) {
+    s.material = Material::kGlass;
+    s.confidence = 0.25 + 0.25 * clamp01((e.intensity_factor - o.glass_factor) / 0.5);
+  } else if (e.phong_samples >= 10 && e.phong_exponent > o.metal_phong_exponent) {
+    s.material = Material::kMetal;
+    s.confidence = 0.25 + 0.25 * clamp01(e.phong_exponent / (4.0 * o.metal_phong_exponent));
+  } else {
+    s.material = Material::kUnknown;
+    s.confidence = 0.0;
+  }
+  return s;
+}
+
+MaterialLabels labelsOf(Material material) {
+  switch (material) {
+    case Material::kMirror:
+    case Material::kMetal:
+      return {kMirror, kMirrorAffected};
+    case Material::kGlass:
+      return {kTransparent, kTransparentAffected};
+    case Material::kUnknown:
+      break;
+  }
+  return {kReflective, kAffected};
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,52 @@
+#include "reflection_classifier/pass_by_trigger.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reflection_classifier/labels.h"
+
+namespace reflection_classifier {
+
+bool PassByTrigger::update(const StoredScan& scan) {
+  const Eigen::Vector2d position = scan.sensor_pose.translation();
+  if (candidates_ > 0) travelled_ += (position - last_position_).norm();
+  last_position_ = position;
+  int seen = 0;
+  for (size_t i = 0; i < scan.beams(); ++i) {
+    for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+      if (!scan.measured(k) || !isSurfaceLabel(scan.prefilter_labels[k])) continue;
+      const Eigen::Vector2d view = scan.point(i, k) - position;
+      const double direction = std::atan2(view.y(), view.x());
+      if (candidates_ == 0 && seen == 0) {
+        first_position_ = position;
+        view_min_ = view_max_ = direction;
+        travelled_ = 0.0;
+      }
+      // Viewing directions relative to the first one, so the span never wraps.
+      const double relative = view_min_ + normalizeAngle(direction - view_min_);
+      view_min_ = std::min(view_min_, relative);
+      view_max_ = std::max(view_max_, relative);
+      ++seen;
+    }
+  }
+  if (seen > 0) {
+    candidates_ += seen;
+    quiet_ = 0;
+    return false;
+  }
+  if (candidates_ == 0) return false;
+  ++quiet_;
+  const bool due = candidates_ >= options_.min_candidates &&
+                   view_max_ - view_min_ >= options_.min_view_span &&
+                   quiet_ >= options_.quiet_scans && travelled_ >= options_.min_travel;
+  if (due) reset();
+  return due;
+}
+
+void PassByTrigger::reset() {
+  candidates_ = 0;
+  quiet_ = 0;
+  travelled_ = 0.0;
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,64 @@
+#include "reflection_classifier/point_cells.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reflection_classifier {
+
+namespace {
+
+// Cell index along one axis, clamped so that a coordinate far beyond any building lands in an
+// edge cell instead of overflowing the cast; NaN lands in cell 0.
+int64_t cellIndex(double coordinate, double cell) {
+  constexpr double kLimit = 1e9;
+  const double f = std::floor(coordinate / cell);
+  return std::isnan(f) ? 0 : static_cast<int64_t>(std::clamp(f, -kLimit, kLimit));
+}
+
+uint64_t keyOf(int64_t x, int64_t y) {
+  return (static_cast<uint64_t>(x) << 32) ^ (static_cast<uint64_t>(y) & 0xFFFFFFFFu);
+}
+
+}  // namespace
+
+uint64_t cellKey(const Eigen::Vector2d& p, double cell) {
+  return keyOf(cellIndex(p.x(), cell), cellIndex(p.y(), cell));
+}
+
+std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, double cell) {
+  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> cells;
+  cells.reserve(points.size() / 2 + 1);
+  for (const Eigen::Vector2d& p : points) {
+    auto& c = cells.try_emplace(cellKey(p, cell), Eigen::Vector2d::Zero(), 0).first->second;
+    c.first += p;
+    ++c.second;
+  }
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(cells.size());
+  for (const auto& c : cells) out.push_back(c.second.first / c.second.second);
+  // Cells come out in hash order; sort so that runs are deterministic across platforms.
+  std::sort(out.begin(), out.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  return out;
+}
+
+PointDensity::PointDensity(const std::vector<Eigen::Vector2d>& points, double cell) : cell_(cell) {
+  counts_.reserve(points.size() / 4 + 1);
+  for (const Eigen::Vector2d& p : points) ++counts_[cellKey(p, cell_)];
+}
+
+int PointDensity::around(const Eigen::Vector2d& p) const {
+  // By cell index: probing at p +- one cell counted a cell twice where p lies on a border.
+  const int64_t x = cellIndex(p.x(), cell_), y = cellIndex(p.y(), cell_);
+  int sum = 0;
+  for (int64_t dx = -1; dx <= 1; ++dx)
+    for (int64_t dy = -1; dy <= 1; ++dy) {
+      const auto it = counts_.find(keyOf(x + dx, y + dy));
+      if (it != counts_.end()) sum += it->second;
+    }
+  return sum;
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,72 @@
+#include "reflection_classifier/surface_classifier.h"
+
+#include "reflection_classifier/surface_labelling.h"
+
+namespace reflection_classifier {
+
+SurfaceClassifier::SurfaceClassifier(const SurfaceClassifierOptions& options)
+    : options_(options), history_(options.history), pass_by_(options.pass_by) {}
+
+bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
+                                const Pose2D& sensor_pose, int64_t stamp_ns, Added& added) {
+  added = Added();
+  std::shared_ptr<StoredScan> stored;
+  if (prefilter_labels.size() == scan.returns())
+    stored = StoredScan::fromScan(scan, prefilter_labels, sensor_pose, stamp_ns);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!stored) {
+    ++statistics_.rejected;
+    return false;
+  }
+  labelAgainstGlobalSurfaces(*stored, surfaces_, options_.postfilter, stored->labels);
+  added.labels = stored->labels;
+  added.run_due = options_.pass_by_trigger && pass_by_.update(*stored);
+  added.stored = history_.add(std::move(stored));
+  return true;
+}
+
+SurfaceClassifier::Snapshot SurfaceClassifier::snapshot() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return {{history_.scans().begin(), history_.scans().end()}, options_.postfilter};
+}
+
+ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
+  const std::vector<GlobalSurface> previous = surfaces();
+  ClassificationRun run = classify(snapshot.scans, previous, snapshot.options);
+  std::lock_guard<std::mutex> lock(mutex_);
+  surfaces_ = run.surfaces;
+  // The snapshot's scans take the run's labels (those still in the history keep them); the
+  // history only shares them, and only this class writes labels.
+  for (size_t i = 0; i < snapshot.scans.size(); ++i)
+    const_cast<StoredScan&>(*snapshot.scans[i]).labels = run.labels[i];
+  ++statistics_.runs;
+  statistics_.last_run_seconds = run.seconds;
+  return run;
+}
+
+std::vector<GlobalSurface> SurfaceClassifier::surfaces() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return surfaces_;
+}
+
+void SurfaceClassifier::setSurfaces(std::vector<GlobalSurface> surfaces) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  surfaces_ = std::move(surfaces);
+}
+
+void SurfaceClassifier::setPostFilterOptions(const PostFilterOptions& options) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  options_.postfilter = options;
+}
+
+SurfaceClassifier::Statistics SurfaceClassifier::statistics() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Statistics s = statistics_;
+  s.stored_scans = history_.size();
+  s.bytes = history_.bytes();
+  s.evicted = history_.evicted();
+  s.surfaces = surfaces_.size();
+  return s;
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,166 @@
+#include "reflection_classifier/surface_labelling.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/surface_geometry.h"
+
+namespace reflection_classifier {
+
+const BeamDirections& directionsOf(const StoredScan& scan) {
+  thread_local BeamDirections directions;
+  EchoScan geometry;
+  geometry.angle_min = scan.angle_min;
+  geometry.angle_increment = scan.angle_increment;
+  geometry.offsets.resize(scan.beams() + 1);
+  directions.update(geometry);
+  return directions;
+}
+
+bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
+                 SegmentView& view) {
+  const Pose2D to_sensor = scan.sensor_pose.inverse();
+  view.a = to_sensor.apply(start);
+  const Eigen::Vector2d b = to_sensor.apply(end);
+  view.along = (b - view.a).normalized();
+  view.normal = {-view.along.y(), view.along.x()};
+  view.offset = view.normal.dot(view.a);
+  if (view.offset < 0) {
+    view.normal = -view.normal;
+    view.offset = -view.offset;
+  }
+  if (!(view.offset >= 1e-3)) return false;
+  return beamSector(scan.angle_min, scan.angle_increment, scan.beams(), view.a, b, view.begin,
+                    view.end);
+}
+
+void labelScan(const StoredScan& scan, size_t scan_index,
+               const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
+               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence) {
+  labels = scan.prefilter_labels;
+  const BeamDirections& directions = directionsOf(scan);
+  const double min_facing = std::sin(o.angle_threshold);
+  for (size_t s = 0; s < surfaces.size(); ++s) {
+    const GlobalSurface& surface = surfaces[s];
+    const double length = surface.length();
+    SegmentView view;
+    if (!viewSegment(scan, surface.start, surface.end, view)) continue;
+    const Eigen::Vector2d& a = view.a;
+    const Eigen::Vector2d& along = view.along;
+    const Eigen::Vector2d& normal = view.normal;
+    const double offset = view.offset;
+    const int64_t begin = view.begin, end = view.end;
+    const auto [on_label, behind_label] = labelsOf(surface.material);
+    double sum_first = 0.0, sum_second = 0.0;
+    int factor_beams = 0;
+    bool observed = false;
+    std::vector<Eigen::Vector2d> behind_points;
+    for (int64_t i = begin; i <= end; ++i) {
+      const Eigen::Vector2d& d = directions[i];
+      const double facing = normal.dot(d);
+      if (facing < 1e-3) continue;
+      const double crossing = offset / facing;
+      // Within angle_threshold of the surface plane even glass reflects: what lies behind
+      // is a reflection.
+      const bool grazing = facing < min_facing;
+      const uint8_t behind_here =
+          grazing && surface.material == Material::kGlass ? uint8_t{kMirrorAffected} : behind_label;
+      const double u = along.dot(crossing * d - a);
+      if (u < 0.0 || u > length) continue;
+      // Near the ends the band may hold the adjoining wall: no "on" verdicts there.
+      const bool in_corner = u < o.corner_margin || u > length - o.corner_margin;
+      int on_return = -1;
+      int strongest_behind = -1;
+      // Whether the next return behind the surface goes to the reflected-points test: while the
+      // beam has met nothing in front of the surface and given no return behind it yet.
+      bool takes_next_behind = true;
+      for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+        if (!scan.measured(k)) {
+          // No return through a specular surface: the beam went into the reflection and never
+          // came back; it says nothing about the space behind the surface.
+          if (scan.range_mm[k] == StoredScan::kNoObject && behind_here == kMirrorAffected)
+            labels[k] = kMirrorAffected;
+          continue;
+        }
+        const double r = scan.range(k);
+        const Side side = sideOf(r, crossing, o.surface_band);
+        if (side == Side::kInFront) {
+          takes_next_behind = false;
+          continue;
+        }
+        const bool on = side == Side::kOn;
+        if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
+        applyVerdict(on ? on_label : behind_here, labels[k]);
+        if (!evidence) continue;
+        if (on && on_return < 0) {
+          on_return = static_cast<int>(k);
+          observed = true;
+          if (scan.intensity[k] > 0) {
+            const double s_eff = std::max(r, 0.7);
+            (*evidence)[s].log_cos.push_back(std::log(facing));
+            (*evidence)[s].log_intensity.push_back(std::log(scan.intensity[k] * s_eff * s_eff));
+          }
+        } else if (!on) {
+          strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
+          // The reflected-points test takes the first return behind the surface of beams that
+          // met it first and not at grazing incidence. Grazing beams see a reflection behind
+          // any surface, glass too; through another pane, before or after this one, a beam may
+          // bring back a reflection from beyond both (a pane facing a metal panel across a
+          // glass case: mirrored twice, the room's walls line up again). Each made glass look
+          // specular.
+          if (!grazing && takes_next_behind) {
+            behind_points.push_back(scan.sensor_pose.apply(r * d));
+            takes_next_behind = false;
+          }
+        }
+      }
+      // I2 is the strongest return behind the surface: behind a glass pane the next echo may
+      // be another pane, the object comes after it.
+      if (evidence && on_return >= 0 && strongest_behind >= 0 && !grazing) {
+        sum_first += scan.intensity[on_return];
+        sum_second += strongest_behind;
+        ++factor_beams;
+      }
+    }
+    if (!evidence) continue;
+    SurfaceEvidence& e = (*evidence)[s];
+    e.observations += observed;
+    if (factor_beams >= o.min_factor_beams && sum_first > 0)
+      e.factors.push_back(sum_second / sum_first);
+    if (static_cast<int>(behind_points.size()) >= o.min_reflected_points)
+      e.behind.emplace_back(scan_index, std::move(behind_points));
+  }
+}
+
+void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
+                                const PostFilterOptions& options, std::vector<uint8_t>& labels) {
+  labelScan(scan, 0, surfaces, options, labels, nullptr);
+}
+
+void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                     const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                     std::vector<Eigen::Vector2d>& behind) {
+  behind.clear();
+  for (const auto& scan : scans) {
+    SegmentView view;
+    if (!viewSegment(*scan, a, b, view)) continue;
+    const Eigen::Vector2d& normal = view.normal;
+    const double offset = view.offset;
+    const int64_t begin = view.begin, end = view.end;
+    const BeamDirections& directions = directionsOf(*scan);
+    for (int64_t i = begin; i <= end; ++i) {
+      const double facing = normal.dot(directions[i]);
+      if (facing < 1e-3) continue;
+      const double crossing = offset / facing;
+      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
+        if (!scan->measured(k)) continue;
+        const double r = scan->range(k);
+        if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * directions[i]));
+      }
+    }
+  }
+}
+
+}  // namespace reflection_classifier

@@ -1,0 +1,124 @@
+// The offline chain on emulator scans: with truth poses and with the mapper's, the mirror found
+// and typed, phantoms out, and the pre-filter typing returns on the known surface after a run.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "reflection_classifier/chain.h"
+#include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/scip/device.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+struct ChainRun {
+  std::vector<rc::GlobalSurface> surfaces;
+  double trajectory_rms = 0.0;
+  size_t phantoms = 0, phantoms_kept = 0;
+  size_t typed_by_prefilter = 0;  // returns the pre-filter labelled MIRROR(_AFFECTED)
+};
+
+// The world's first `scans` scans; with truth poses `passes` times over (the robot drives by
+// again: the pre-filter then knows the surfaces of the first pass's runs).
+ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 1) {
+  const rc::emulator::ScannerModel model(
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/" + world), 3);
+  rc::emulator::SimulatedScan first;
+  model.scan(0, first);
+  rc::ReflectionChain chain(rc::ChainOptions(), mapping, first.sensor_pose);
+  rc::scip::DataRequest full;
+  full.name = "HE";
+  ChainRun out;
+  double sq = 0.0;
+  std::vector<std::vector<uint8_t>> truth;
+  for (uint64_t n = 0; n < passes * scans; n += 2) {
+    const uint64_t index = n % scans;
+    const bool later_pass = n >= scans;
+    rc::emulator::SimulatedScan s;
+    model.scan(index, s);
+    rc::EchoScan scan;
+    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
+    const rc::ReflectionChain::Step step =
+        chain.process(scan, static_cast<int64_t>(index) * 25000000,
+                      mapping ? std::nullopt : std::optional<rc::Pose2D>(s.sensor_pose));
+    EXPECT_TRUE(step.posed);
+    sq += std::pow(step.pose.x - s.sensor_pose.x, 2) + std::pow(step.pose.y - s.sensor_pose.y, 2);
+    for (uint8_t l : step.prefilter_labels)
+      out.typed_by_prefilter += later_pass && (l == rc::kMirror || l == rc::kMirrorAffected);
+    if (step.stored) truth.push_back(s.labels);
+  }
+  const rc::ClassificationRun run = chain.finish();
+  out.surfaces = run.surfaces;
+  out.trajectory_rms = std::sqrt(sq / (passes * scans / 2));
+  for (size_t i = 0; i < run.labels.size() && i < truth.size(); ++i) {
+    for (size_t k = 0; k < truth[i].size(); ++k) {
+      if (truth[i][k] != rc::kMirrorAffected) continue;
+      ++out.phantoms;
+      out.phantoms_kept += rc::keptForMapping(run.labels[i][k]);
+    }
+  }
+  std::printf(
+      "%s (%s poses): %zu surfaces, trajectory RMS %.4f m, phantoms kept %zu of %zu, "
+      "%zu returns typed by the pre-filter\n",
+      world, mapping ? "mapper" : "truth", out.surfaces.size(), out.trajectory_rms,
+      out.phantoms_kept, out.phantoms, out.typed_by_prefilter);
+  return out;
+}
+
+void expectMirrorFound(const ChainRun& run, bool known_on_the_second_pass) {
+  ASSERT_FALSE(run.surfaces.empty());
+  const rc::GlobalSurface& s = run.surfaces.front();
+  EXPECT_EQ(s.material, rc::Material::kMirror);
+  EXPECT_NEAR(std::min(s.start.x(), s.end.x()), 5.0, 0.15);
+  EXPECT_NEAR(std::max(s.start.x(), s.end.x()), 6.2, 0.15);
+  EXPECT_GT(run.phantoms, 1000u);
+  EXPECT_LE(run.phantoms_kept, 0.01 * run.phantoms);
+  // After the pass-by run the pre-filter knows the mirror: on the way back its returns come
+  // typed.
+  if (known_on_the_second_pass) EXPECT_GT(run.typed_by_prefilter, 1000u);
+}
+
+}  // namespace
+
+TEST(Chain, DriveByMirrorWithTruthPoses) {
+  const ChainRun run = runChain("drive_by_mirror.yaml", false, 1400, 2);
+  EXPECT_EQ(run.trajectory_rms, 0.0);
+  expectMirrorFound(run, true);
+}
+
+TEST(Chain, DriveByMirrorWithMapperPoses) {
+  const ChainRun run = runChain("drive_by_mirror.yaml", true, 1400);
+  EXPECT_LT(run.trajectory_rms, 0.02);
+  expectMirrorFound(run, false);
+}
+
+TEST(Chain, KnownSurfacesInTheSensorFrame) {
+  rc::GlobalSurface mirror;
+  mirror.start = {2, -1};
+  mirror.end = {2, 1};
+  mirror.material = rc::Material::kMirror;
+  rc::GlobalSurface unknown = mirror;
+  unknown.material = rc::Material::kUnknown;
+  const std::vector<rc::SurfaceLine> lines =
+      rc::surfacesInSensorFrame({mirror, unknown}, {1.0, 0.0, M_PI / 2});
+  ASSERT_EQ(lines.size(), 1u);  // untyped surfaces are the post-filter's business
+  // Seen from (1, 0) facing +y, the mirror at x = 2 lies to the right, 1 m away.
+  EXPECT_NEAR(lines[0].offset, 1.0, 1e-9);
+  EXPECT_NEAR(lines[0].normal.y(), -1.0, 1e-9);
+  EXPECT_EQ(lines[0].behind_label, rc::kMirrorAffected);
+}
+
+TEST(Chain, ValidateNamesEveryBadValue) {
+  rc::ChainOptions options;
+  options.prefilter.echo_difference = -1.0;
+  options.mapper.integrate_distance = std::nan("");
+  options.classifier.history.keyframe_distance = -1.0;
+  std::string error;
+  EXPECT_FALSE(rc::validate(options, error));
+  EXPECT_NE(error.find("echo_difference"), std::string::npos) << error;
+  EXPECT_NE(error.find("integrate_distance"), std::string::npos) << error;
+  EXPECT_NE(error.find("keyframe_distance"), std::string::npos) << error;
+  EXPECT_TRUE(rc::validate(rc::ChainOptions(), error)) << error;
+}

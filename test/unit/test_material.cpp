@@ -1,0 +1,61 @@
+// The material rule: each branch with the evidence that should reach it, thresholds at their
+// edges, and the labels of each material.
+#include <gtest/gtest.h>
+
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/material.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+rc::MaterialEvidence tested(double fit, double factor) {
+  rc::MaterialEvidence e;
+  e.reflection_tested = 10;
+  e.reflection_fit = fit;
+  e.factor_scans = factor > 0 ? 10 : 0;
+  e.intensity_factor = factor;
+  return e;
+}
+
+}  // namespace
+
+TEST(Material, ReflectedPointsDecideSpecularOrGlass) {
+  const rc::PostFilterOptions o;
+  EXPECT_EQ(rc::decideMaterial(o, tested(0.9, 1.0)).material, rc::Material::kMirror);
+  EXPECT_EQ(rc::decideMaterial(o, tested(0.9, 0.5)).material, rc::Material::kMetal);
+  EXPECT_EQ(rc::decideMaterial(o, tested(0.1, 1.8)).material, rc::Material::kGlass);
+  // At the threshold the surface is specular; just below it is glass.
+  EXPECT_EQ(rc::decideMaterial(o, tested(o.reflection_fit_specular, 1.0)).material,
+            rc::Material::kMirror);
+  EXPECT_EQ(rc::decideMaterial(o, tested(o.reflection_fit_specular - 0.01, 1.0)).material,
+            rc::Material::kGlass);
+  // A clear verdict is more confident than one at the threshold.
+  EXPECT_GT(rc::decideMaterial(o, tested(1.0, 1.0)).confidence,
+            rc::decideMaterial(o, tested(0.55, 1.0)).confidence);
+  EXPECT_LE(rc::decideMaterial(o, tested(1.0, 1.0)).confidence, 1.0);
+}
+
+TEST(Material, UntestedSurfacesFallBackOnIntensities) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e;
+  e.factor_scans = 5;
+  e.intensity_factor = 1.6;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kGlass);
+  EXPECT_LE(rc::decideMaterial(o, e).confidence, 0.5);
+  e.intensity_factor = 1.0;
+  e.phong_samples = 20;
+  e.phong_exponent = 4000.0;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMetal);
+  e.phong_exponent = 5.0;
+  const rc::MaterialVerdict unknown = rc::decideMaterial(o, e);
+  EXPECT_EQ(unknown.material, rc::Material::kUnknown);
+  EXPECT_EQ(unknown.confidence, 0.0);
+}
+
+TEST(Material, LabelsAndNames) {
+  EXPECT_EQ(rc::labelsOf(rc::Material::kMetal).behind, rc::kMirrorAffected);
+  EXPECT_EQ(rc::labelsOf(rc::Material::kGlass).on, rc::kTransparent);
+  EXPECT_EQ(rc::labelsOf(rc::Material::kUnknown).behind, rc::kAffected);
+  EXPECT_STREQ(rc::materialName(rc::Material::kMirror), "MIRROR");
+}

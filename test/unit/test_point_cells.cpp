@@ -1,0 +1,33 @@
+// Point cells: thinning to centroids, density around a point, keys of far points.
+#include <gtest/gtest.h>
+
+#include <limits>
+
+#include "reflection_classifier/point_cells.h"
+
+namespace rc = reflection_classifier;
+
+TEST(PointCells, ThinKeepsOneCentroidPerCell) {
+  const std::vector<Eigen::Vector2d> points = {{0.01, 0.01}, {0.03, 0.03}, {0.51, 0.01}};
+  const std::vector<Eigen::Vector2d> thinned = rc::thin(points, 0.1);
+  ASSERT_EQ(thinned.size(), 2u);
+  EXPECT_NEAR(thinned[0].x(), 0.02, 1e-12);
+  EXPECT_NEAR(thinned[1].x(), 0.51, 1e-12);
+}
+
+TEST(PointCells, DensityCountsTheNeighbouringCells) {
+  std::vector<Eigen::Vector2d> points(12, Eigen::Vector2d(1.02, 1.02));
+  points.emplace_back(5.0, 5.0);
+  const rc::PointDensity density(points, 0.05);
+  EXPECT_EQ(density.around({1.06, 1.02}), 12);  // the next cell
+  EXPECT_EQ(density.around({1.2, 1.2}), 0);
+  EXPECT_EQ(density.around({5.0, 5.0}), 1);
+}
+
+TEST(PointCells, FarAndNonFinitePointsKeyWithoutOverflow) {
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(rc::cellKey({1e30, 0}, 0.05), rc::cellKey({1e31, 0}, 0.05));
+  EXPECT_NE(rc::cellKey({1.0, 0}, 0.05), rc::cellKey({2.0, 0}, 0.05));
+  rc::cellKey({inf, -inf}, 0.05);  // defined: UBSan checks it in the sanitizer build
+  rc::cellKey({std::numeric_limits<double>::quiet_NaN(), 0}, 0.05);
+}

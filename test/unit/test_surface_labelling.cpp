@@ -1,0 +1,122 @@
+// Labels of stored scans against global surfaces: on and behind by material, in front left
+// alone, corners and beams beside a surface untouched, grazing glass seen as a mirror, and the
+// evidence a pass collects.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "reflection_classifier/labels.h"
+#include "reflection_classifier/surface_labelling.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+// A scan from the origin facing +x: beams from `from` to `to` (rad); each beam's returns from
+// `ranges(angle)` with intensities 1000, 2000, ...
+template <typename Ranges>
+std::shared_ptr<rc::StoredScan> scanOf(double from, double to, double step, Ranges ranges) {
+  rc::EchoScan scan;
+  scan.angle_min = from;
+  scan.angle_increment = step;
+  scan.offsets.push_back(0);
+  for (double a = from; a <= to + 1e-9; a += step) {
+    int echo = 0;
+    for (float r : ranges(a)) {
+      scan.ranges.push_back(r);
+      scan.intensities.push_back(1000.0f * ++echo);
+    }
+    scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+  }
+  const std::vector<uint8_t> labels(scan.returns(), rc::kValid);
+  return rc::StoredScan::fromScan(scan, labels, rc::Pose2D(), 0);
+}
+
+rc::GlobalSurface surface(Eigen::Vector2d a, Eigen::Vector2d b, rc::Material m) {
+  rc::GlobalSurface s;
+  s.start = a;
+  s.end = b;
+  s.material = m;
+  return s;
+}
+
+}  // namespace
+
+TEST(SurfaceLabelling, GlassPaneOnAndBehindAndBeside) {
+  // A pane at x = 2 (|y| <= 1) before a wall at x = 3.
+  const auto scan = scanOf(-0.7, 0.7, 0.005, [](double a) {
+    std::vector<float> r;
+    if (std::abs(std::tan(a)) * 2 <= 1.0) r.push_back(static_cast<float>(2 / std::cos(a)));
+    r.push_back(static_cast<float>(3 / std::cos(a)));
+    return r;
+  });
+  std::vector<uint8_t> labels;
+  rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
+                                 rc::PostFilterOptions(), labels);
+  size_t on = 0, behind = 0, beside_valid = 0, beside = 0;
+  for (size_t b = 0; b < scan->beams(); ++b) {
+    const double a = scan->angle(b);
+    const uint32_t k = scan->offsets[b];
+    if (std::abs(std::tan(a)) * 2 < 0.8) {  // away from the pane's corners
+      on += labels[k] == rc::kTransparent;
+      behind += labels[k + 1] == rc::kTransparentAffected;
+    } else if (std::abs(std::tan(a)) * 2 > 1.05) {
+      ++beside;
+      beside_valid += labels[k] == rc::kValid;
+    }
+  }
+  EXPECT_GT(on, 100u);
+  EXPECT_EQ(on, behind);
+  EXPECT_GT(beside, 20u);
+  EXPECT_EQ(beside_valid, beside);
+}
+
+TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
+  // A pane along y = 1 from x = 1 to 6; beams at 15 degrees meet it within 20 degrees of its
+  // plane (a reflection behind), beams at 40 degrees do not (seen through).
+  const auto scan = scanOf(0.0, 0.8, 0.01, [](double a) {
+    std::vector<float> r;
+    if (a > 0.17 && a < 0.78) {
+      r.push_back(static_cast<float>(1 / std::sin(a)));
+      r.push_back(static_cast<float>(1 / std::sin(a) + 1.0));
+    }
+    return r;
+  });
+  std::vector<uint8_t> labels;
+  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
+                                 rc::PostFilterOptions(), labels);
+  const auto behindAt = [&](double angle) {
+    const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
+    return labels[scan->offsets[b] + 1];
+  };
+  EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
+  EXPECT_EQ(behindAt(0.70), rc::kTransparentAffected);
+}
+
+TEST(SurfaceLabelling, EvidenceOfAPass) {
+  const auto scan = scanOf(-0.3, 0.3, 0.005, [](double a) {
+    return std::vector<float>{static_cast<float>(2 / std::cos(a)),
+                              static_cast<float>(3 / std::cos(a))};
+  });
+  std::vector<rc::SurfaceEvidence> evidence(1);
+  std::vector<uint8_t> labels;
+  rc::labelScan(*scan, 7, {surface({2, -1}, {2, 1}, rc::Material::kUnknown)},
+                rc::PostFilterOptions(), labels, &evidence);
+  EXPECT_EQ(evidence[0].observations, 1);
+  EXPECT_GT(evidence[0].log_cos.size(), 100u);
+  ASSERT_EQ(evidence[0].factors.size(), 1u);
+  EXPECT_NEAR(evidence[0].factors[0], 2.0, 1e-6);  // I2 / I1 = 2000 / 1000
+  ASSERT_EQ(evidence[0].behind.size(), 1u);
+  EXPECT_EQ(evidence[0].behind[0].first, 7u);
+  EXPECT_NEAR(evidence[0].behind[0].second.front().x(), 3.0, 0.01);
+  EXPECT_EQ(labels[scan->offsets[60]], rc::kReflective);
+  EXPECT_EQ(labels[scan->offsets[60] + 1], rc::kAffected);
+}
+
+TEST(SurfaceLabelling, NoViewFromOnTheLine) {
+  const auto scan = scanOf(-0.3, 0.3, 0.005, [](double) { return std::vector<float>{1.0f}; });
+  rc::SegmentView view;
+  EXPECT_FALSE(rc::viewSegment(*scan, {-1, 0}, {1, 0}, view));
+  EXPECT_TRUE(rc::viewSegment(*scan, {2, -1}, {2, 1}, view));
+  EXPECT_NEAR(view.offset, 2.0, 1e-9);
+}
