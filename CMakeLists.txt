@@ -204,6 +204,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_regression_bag ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/regression_drive_by.test DEPENDENCIES test_regression_bag)
   add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)
+  add_rostest_gtest(test_online_offline test/ros/online_offline.test
+    test/ros/test_online_offline.cpp)
+  target_link_libraries(test_online_offline ${catkin_LIBRARIES})
+  add_dependencies(test_online_offline classify_bag ${PROJECT_NAME}_generate_messages_cpp)
+  target_compile_definitions(test_online_offline PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   add_rostest_gtest(test_robot_launch test/ros/robot_launch.test test/ros/test_robot_launch.cpp)
   target_link_libraries(test_robot_launch ${catkin_LIBRARIES})
   add_dependencies(test_robot_launch ${PROJECT_NAME}_generate_messages_cpp)

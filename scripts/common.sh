@@ -2,7 +2,9 @@
 # Debian's ROS 1 lives in /usr; a pyenv or venv Python first on PATH lacks catkin_pkg and rospy.
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
-WS=${RC_WORKSPACE:-$REPO/.ws}
+# The workspace lies beside the repository, not inside: a workspace inside the package it links
+# makes a directory loop that rosrun's find reports on every call.
+WS=${RC_WORKSPACE:-${REPO}_ws}
 
 PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-message-generation
   ros-message-runtime libnodeletlib-dev libnodeletlib-tools libtf2-ros-dev libtf2-geometry-msgs-dev

@@ -18,6 +18,9 @@ struct ChainOptions {
   PreFilterOptions prefilter;
   SurfaceClassifierOptions classifier;
   TsdMapperOptions mapper;
+  // After each run the mapper's map is rebuilt from the history with the run's labels and
+  // swapped in (TsdMapper's refine_from_history): phantoms out of what later scans register to.
+  bool refine_map = true;
 };
 
 // Every option of the chain checked; `error` names each bad value.
@@ -60,7 +63,8 @@ class ReflectionChain {
   PreFilterResult result_;
   SurfaceClassifier classifier_;
   TsdMapperCore mapper_;
-  bool mapping_;
+  TsdOptions grid_options_;
+  bool mapping_, refine_map_;
   size_t runs_ = 0;
 };
 

@@ -43,7 +43,9 @@ ReflectionChain::ReflectionChain(const ChainOptions& options, bool mapping,
     : prefilter_(options.prefilter),
       classifier_(options.classifier),
       mapper_(options.mapper),
-      mapping_(mapping) {
+      grid_options_(options.mapper.grid),
+      mapping_(mapping),
+      refine_map_(options.refine_map) {
   mapper_.reset(initial_pose);
 }
 
@@ -77,6 +79,11 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
     classifier_.run(classifier_.snapshot());
     ++runs_;
     step.ran = true;
+    if (mapping_ && refine_map_) {
+      TsdGrid refined(grid_options_);
+      rebuildMap(classifier_.snapshot().scans, refined);
+      mapper_.grid().swap(refined);
+    }
   }
   return step;
 }

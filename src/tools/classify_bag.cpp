@@ -166,7 +166,8 @@ void applyKeys(const YAML::Node& map, const std::string& path, const std::string
     const bool known = (all || section == "prefilter") && hasKey(pre, key);
     const bool known_post = (all || section == "postfilter") &&
                             (hasKey(post, key) || hasKey(history, key) || key == "pass_by_trigger");
-    const bool known_mapper = (all || section == "tsd_mapper") && hasKey(mapper, key);
+    const bool known_mapper =
+        (all || section == "tsd_mapper") && (hasKey(mapper, key) || key == "refine_from_history");
     if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
       errors.push_back(where + ": unknown key '" + key + "'" +
                        (all ? "" : " in section " + section));
@@ -180,7 +181,11 @@ void applyKeys(const YAML::Node& map, const std::string& path, const std::string
     if (pass_by.state == rc::ParameterValue::State::kNumber)
       o.classifier.pass_by_trigger = pass_by.number != 0.0;
   }
-  if (all || section == "tsd_mapper") rc::loadParameters(lookup, o.mapper, errors);
+  if (all || section == "tsd_mapper") {
+    rc::loadParameters(lookup, o.mapper, errors);
+    const rc::ParameterValue refine = lookup("refine_from_history");
+    if (refine.state == rc::ParameterValue::State::kNumber) o.refine_map = refine.number != 0.0;
+  }
 }
 
 // One --params file: keys at the top apply to every component that has them (echo_difference

@@ -74,12 +74,10 @@ TEST_F(ChainTest, LabelsMatchTheTruth) {
   std::lock_guard<std::mutex> lock(mutex_);
   ASSERT_GT(classified_.size(), 200u);
   size_t matched = 0, tp = 0, fp = 0, fn = 0;
-  // The first scans may come before the first tf; from the first scan with a pose on, every
-  // scan has one.
-  bool posed = false;
+  // Poses flow one way: the pre-filter needs none and gives none (the post-filter takes tf's).
+  size_t posed = 0;
   for (const auto& scan : classified_) {
-    posed = posed || !scan->fixed_frame.empty();
-    if (posed) EXPECT_EQ(scan->fixed_frame, "map");
+    posed += !scan->fixed_frame.empty();
     const auto truth = truthOf(*scan);
     if (!truth) continue;
     ++matched;
@@ -98,7 +96,7 @@ TEST_F(ChainTest, LabelsMatchTheTruth) {
       if (on_surface >= 40) fn += t && !p;
     }
   }
-  EXPECT_TRUE(posed) << "no classified scan had a sensor pose";
+  EXPECT_EQ(posed, 0u) << "the pre-filter put poses on its scans";
   const double precision = static_cast<double>(tp) / std::max<size_t>(1, tp + fp);
   const double recall = static_cast<double>(tp) / std::max<size_t>(1, tp + fn);
   std::printf("matched %zu of %zu scans; precision %.4f recall %.4f; %d mapping scans, %d clouds\n",
