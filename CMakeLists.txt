@@ -57,7 +57,8 @@ add_library(reflection_classifier_emulator
 target_link_libraries(reflection_classifier_emulator reflection_classifier_scip yaml-cpp)
 
 # Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
-add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp)
+add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
+  src/evaluation/label_scores.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
   reflection_classifier_core)
 
@@ -169,6 +170,7 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
+  rc_unit_test(test_label_scores ${RC_EMULATED})
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
@@ -200,7 +202,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_chain_rates ${topic_tools_LIBRARIES} ${catkin_LIBRARIES})
   add_rostest_gtest(test_regression_bag test/ros/regression_drive_by_mirror.test
     test/ros/test_regression_bag.cpp)
-  target_link_libraries(test_regression_bag ${catkin_LIBRARIES})
+  target_link_libraries(test_regression_bag reflection_classifier_evaluation ${catkin_LIBRARIES})
   add_dependencies(test_regression_bag ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/regression_drive_by.test DEPENDENCIES test_regression_bag)
   add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)

@@ -55,23 +55,38 @@ bool absorb(GlobalSurface& into, const GlobalSurface& other, const PostFilterOpt
   return true;
 }
 
-// Refines known surfaces with the newly found ones (ids stay), then joins known surfaces that
-// have grown into each other (the lower id stays).
+// Each run finds the surfaces anew from the whole history: a found surface on the line of a
+// known one replaces its geometry and keeps its id (a second piece of it joins it), others get
+// new ids; known surfaces no piece was found for stay as they were (their scans may have left
+// the history). Then surfaces that have grown into each other are joined (the lower id stays).
+// Taking the union instead kept a pane's ends where an early run, with fewer scans, had put
+// them.
 std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previous,
                                          const std::vector<GlobalSurface>& found,
                                          const PostFilterOptions& o) {
   std::vector<GlobalSurface> merged = previous;
+  std::vector<bool> refreshed(merged.size(), false);
   uint32_t next_id = 1;
   for (const GlobalSurface& s : previous) next_id = std::max(next_id, s.id + 1);
   for (const GlobalSurface& f : found) {
-    bool absorbed = false;
-    for (GlobalSurface& m : merged) {
-      if ((absorbed = absorb(m, f, o))) break;
+    bool placed = false;
+    for (size_t m = 0; m < merged.size() && !placed; ++m) {
+      GlobalSurface candidate = merged[m];
+      if (!absorb(candidate, f, o)) continue;
+      if (refreshed[m]) {
+        merged[m] = candidate;  // a second piece of a surface this run found already
+      } else {
+        merged[m].start = f.start;
+        merged[m].end = f.end;
+        refreshed[m] = true;
+      }
+      placed = true;
     }
-    if (!absorbed) {
+    if (!placed) {
       GlobalSurface added = f;
       added.id = next_id++;
       merged.push_back(added);
+      refreshed.push_back(true);
     }
   }
   for (size_t i = 0; i < merged.size(); ++i) {
@@ -85,6 +100,54 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
     }
   }
   return merged;
+}
+
+// A surface candidate and the sensor position of the scan that saw it.
+struct Candidate {
+  Eigen::Vector2d point, sensor;
+};
+
+// Pooled: the returns the pre-filter put on a surface, and every first echo with a later one
+// more than echo_difference behind, also where one scan had too few for a surface.
+std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                                      const PostFilterOptions& o) {
+  std::vector<Candidate> candidates;
+  for (const auto& scan : scans) {
+    const Eigen::Vector2d sensor = scan->sensor_pose.translation();
+    for (size_t i = 0; i < scan->beams(); ++i) {
+      int first = -1, last = -1;
+      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
+        if (!scan->measured(k) || scan->prefilter_labels[k] == kNoise) continue;
+        if (isSurfaceLabel(scan->prefilter_labels[k])) {
+          candidates.push_back({scan->point(i, k), sensor});
+          continue;
+        }
+        if (first < 0) first = static_cast<int>(k);
+        last = static_cast<int>(k);
+      }
+      if (first >= 0 && scan->range(last) - scan->range(first) > o.echo_difference)
+        candidates.push_back({scan->point(i, first), sensor});
+    }
+  }
+  return candidates;
+}
+
+// Whether the straight beam from the candidate's sensor passes through one of the surfaces
+// more than `band` before reaching it.
+bool behindASurface(const Candidate& c, const std::vector<GlobalSurface>& surfaces, double band) {
+  const Eigen::Vector2d beam = c.point - c.sensor;
+  const double length = beam.norm();
+  if (!(length > band)) return false;
+  for (const GlobalSurface& s : surfaces) {
+    const Eigen::Vector2d e = s.end - s.start;
+    const double denom = beam.x() * e.y() - beam.y() * e.x();
+    if (std::abs(denom) < 1e-12) continue;
+    const Eigen::Vector2d w = s.start - c.sensor;
+    const double t = (w.x() * e.y() - w.y() * e.x()) / denom;        // along the beam, 0..1
+    const double u = (w.x() * beam.y() - w.y() * beam.x()) / denom;  // along the surface
+    if (u >= 0.0 && u <= 1.0 && t > 0.0 && t * length < length - band) return true;
+  }
+  return false;
 }
 
 MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int tested) {
@@ -131,27 +194,20 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   const auto started = std::chrono::steady_clock::now();
   ClassificationRun run;
 
-  // 1. Global surfaces from the pooled candidates of every stored scan.
-  // Pooled: the returns the pre-filter put on a surface, and every first echo with a later
-  // one more than echo_difference behind, also where one scan had too few for a surface.
-  std::vector<Eigen::Vector2d> candidates;
-  for (const auto& scan : scans) {
-    for (size_t i = 0; i < scan->beams(); ++i) {
-      int first = -1, last = -1;
-      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
-        if (!scan->measured(k) || scan->prefilter_labels[k] == kNoise) continue;
-        if (isSurfaceLabel(scan->prefilter_labels[k])) {
-          candidates.push_back(scan->point(i, k));
-          continue;
-        }
-        if (first < 0) first = static_cast<int>(k);
-        last = static_cast<int>(k);
-      }
-      if (first >= 0 && scan->range(last) - scan->range(first) > o.echo_difference)
-        candidates.push_back(scan->point(i, first));
-    }
-  }
-  run.surfaces = mergeSurfaces(previous, findSurfaces(thin(candidates, o.cell_size), o), o);
+  // 1. Global surfaces from the pooled candidates of every stored scan, found twice: the
+  //    second time without the candidates that lie behind a surface of the first, as seen
+  //    from their scan. Through a pane a beam may meet the reflection of the next pane in a
+  //    third one at right angles, and that image lies on the next pane's line beyond its end
+  //    (a glass case's panes grew by 0.4 m at each end); the panes themselves are seen
+  //    directly from elsewhere.
+  const std::vector<Candidate> candidates = poolCandidates(scans, o);
+  std::vector<Eigen::Vector2d> points;
+  for (const Candidate& c : candidates) points.push_back(c.point);
+  const std::vector<GlobalSurface> first = findSurfaces(thin(points, o.cell_size), o);
+  points.clear();
+  for (const Candidate& c : candidates)
+    if (!behindASurface(c, first, o.surface_band)) points.push_back(c.point);
+  run.surfaces = mergeSurfaces(previous, findSurfaces(thin(points, o.cell_size), o), o);
   for (GlobalSurface& s : run.surfaces) s.material = Material::kUnknown;
 
   // 2. Every stored return against the untyped surfaces, collecting the evidence.

@@ -92,6 +92,12 @@ double ScipEmulator::simTime() const {
   return elapsed.count() * options_.rate;
 }
 
+double ScipEmulator::motionTime(double sim_time) const {
+  const uint64_t start = motion_start_index_;
+  if (start == std::numeric_limits<uint64_t>::max()) return 0.0;
+  return std::max(0.0, sim_time - start * model_->spec().scanPeriod());
+}
+
 uint32_t ScipEmulator::sensorClockMs() const {
   return (static_cast<uint32_t>(simTime() * 1000.0) + options_.clock_offset_ms) & 0xFFFFFF;
 }
@@ -113,8 +119,14 @@ void ScipEmulator::acceptLoop() {
 
 std::string ScipEmulator::scanReply(const scip::DataRequest& request, int remaining,
                                     uint64_t index) {
+  // The scan of the world at the robot's pose of this moment (motionTime), stamped with the
+  // sensor's own time.
+  const uint64_t start = motion_start_index_;
   SimulatedScan full;
-  model_->scan(index, full);
+  model_->scan(start != std::numeric_limits<uint64_t>::max() && index > start ? index - start : 0,
+               full);
+  full.index = index;
+  full.time = index * model_->spec().scanPeriod();
   full.record.timestamp_ms =
       (static_cast<uint32_t>(std::llround(full.time * 1000.0)) + options_.clock_offset_ms) &
       0xFFFFFF;
@@ -248,6 +260,8 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
     session.request = request;
     session.sent_in_request = 0;
     session.next_index = static_cast<uint64_t>(simTime() / spec.scanPeriod()) + 1;
+    uint64_t not_started = std::numeric_limits<uint64_t>::max();
+    motion_start_index_.compare_exchange_strong(not_started, session.next_index);
     return scip::formatStatusReply(line, scip::status::kOk);
   }
   return reject(scip::status::kUndefinedCommand);

@@ -126,7 +126,7 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
   void onPoseTimer(const ros::WallTimerEvent&) {
     const double sim_time = emulator_->simTime();
     const ros::Time stamp = stampOf(sim_time);
-    const Pose2D truth = model_->basePoseAt(sim_time);
+    const Pose2D truth = model_->basePoseAt(emulator_->motionTime(sim_time));
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = stamp;
     pose.header.frame_id = map_frame_;

@@ -21,6 +21,7 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -159,7 +160,14 @@ class Monitor {
     const rc::Pose2D estimate = rc::fromPoseMsg(msg->pose),
                      real = rc::fromPoseMsg(truth->sensor_pose);
     trajectory_sq_ += std::pow(estimate.x - real.x, 2) + std::pow(estimate.y - real.y, 2);
-    ++trajectory_n_;
+    if (trajectory_n_++ == 0) first_estimate_ = estimate, first_truth_ = real;
+    // The drift alone: both trajectories relative to their first pose. Where this is far below
+    // the error above, the map frame was placed off at the first scan (initial_pose is the
+    // world's pose at time 0; the first scan comes later).
+    const rc::Pose2D relative_estimate = first_estimate_.inverse().compose(estimate),
+                     relative_truth = first_truth_.inverse().compose(real);
+    drift_sq_ += std::pow(relative_estimate.x - relative_truth.x, 2) +
+                 std::pow(relative_estimate.y - relative_truth.y, 2);
   }
 
   void onClassified(const rc::ClassifiedScan::ConstPtr& msg) {
@@ -216,11 +224,17 @@ class Monitor {
                 matched_, precision_.value(), recall_.value());
     if (trajectory_n_ > 0) {
       const double rms = std::sqrt(trajectory_sq_ / trajectory_n_);
-      std::printf("mapper, %zu poses: trajectory RMS error %.3f m\n", trajectory_n_, rms);
+      const double drift = std::sqrt(drift_sq_ / trajectory_n_);
+      std::printf(
+          "mapper, %zu poses: trajectory RMS error %.3f m; relative to the first pose %.3f m "
+          "(first pose off by %.3f m)\n",
+          trajectory_n_, rms, drift,
+          std::hypot(first_estimate_.x - first_truth_.x, first_estimate_.y - first_truth_.y));
+      summary << "mapper_trajectory_rms_from_first_pose: " << drift << "\n";
       summary << "mapper_trajectory_rms: " << rms << "\n";
     }
 
-    rc::evaluation::TruthShare phantoms_removed, behind_glass_kept, valid_kept;
+    rc::evaluation::LabelScores scores;
     std::vector<LabelledPoint> postfilter_points;
     rc::TsdGrid postfilter_grid(grid_options_);
     size_t drawn = 0;
@@ -228,13 +242,10 @@ class Monitor {
       for (const rc::ClassifiedScan& scan : history->scans) {
         const TruthScan* truth = truthAt(scan.header.stamp);
         if (!truth || truth->labels.size() != scan.labels.size()) continue;
-        for (size_t k = 0; k < scan.labels.size(); ++k) {
-          const uint8_t t = truth->labels[k];
-          const bool kept = rc::keptForMapping(scan.labels[k]);
-          if (t == rc::kMirrorAffected) phantoms_removed.add(!kept);
-          if (t == rc::kTransparentAffected) behind_glass_kept.add(kept);
-          if (t == rc::kValid) valid_kept.add(kept);
-        }
+        std::vector<float> ranges;
+        for (const auto& beam : scan.scan.ranges)
+          ranges.insert(ranges.end(), beam.echoes.begin(), beam.echoes.end());
+        scores.add(truth->labels, scan.labels, ranges);
         const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
         postfilter_grid.integrate(keptReturns(scan), pose);
         if (drawn++ % 2 == 0) appendPoints(scan, pose, postfilter_points);
@@ -242,11 +253,11 @@ class Monitor {
       std::printf(
           "post-filter, %zu stored scans: phantoms removed %.2f %%, seen through glass kept "
           "%.2f %%, valid kept %.2f %%\n",
-          history->scans.size(), 100 * phantoms_removed.value(), 100 * behind_glass_kept.value(),
-          100 * valid_kept.value());
-      summary << "postfilter_phantoms_removed: " << phantoms_removed.value()
-              << "\npostfilter_behind_glass_kept: " << behind_glass_kept.value()
-              << "\npostfilter_valid_kept: " << valid_kept.value() << "\n";
+          history->scans.size(), 100 * scores.phantoms_removed.value(),
+          100 * scores.behind_glass_kept.value(), 100 * scores.valid_kept.value());
+      summary << "postfilter_phantoms_removed: " << scores.phantoms_removed.value()
+              << "\npostfilter_behind_glass_kept: " << scores.behind_glass_kept.value()
+              << "\npostfilter_valid_kept: " << scores.valid_kept.value() << "\n";
     }
 
     if (surfaces) writeSurfaces(*surfaces, world, dir, summary);
@@ -345,8 +356,9 @@ class Monitor {
   size_t beams_by_echoes_[4] = {0, 0, 0, 0};
   size_t labels_[rc::kLabelCount] = {};
   rc::evaluation::TruthShare precision_, recall_;
-  double trajectory_sq_ = 0.0;
+  double trajectory_sq_ = 0.0, drift_sq_ = 0.0;
   size_t trajectory_n_ = 0;
+  rc::Pose2D first_estimate_, first_truth_;
   std::map<int64_t, TruthScan> truth_;
   std::vector<LabelledPoint> prefilter_points_;
   rc::TsdGrid raw_grid_{grid_options_}, prefilter_grid_{grid_options_};

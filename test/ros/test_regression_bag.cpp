@@ -15,6 +15,7 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "replay_start.h"
@@ -136,20 +137,15 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   EXPECT_EQ(static_cast<int>(poses.size()), scans);
 
   // Final labels against the truth, return by return.
-  rc::evaluation::TruthShare phantoms_removed, behind_glass_kept, valid_kept, surfaces_kept;
+  rc::evaluation::LabelScores scores;
   size_t compared = 0;
   for (const rc::ClassifiedScan& scan : history->scans) {
     const auto it = truth.find(scan.header.stamp.toNSec());
-    if (it == truth.end() || it->second->labels.size() != scan.labels.size()) continue;
-    ++compared;
-    for (size_t k = 0; k < scan.labels.size(); ++k) {
-      const uint8_t t = it->second->labels[k];
-      const bool kept = rc::keptForMapping(scan.labels[k]);
-      if (t == rc::kMirrorAffected) phantoms_removed.add(!kept);
-      if (t == rc::kTransparentAffected) behind_glass_kept.add(kept);
-      if (t == rc::kValid) valid_kept.add(kept);
-      if (rc::isSurfaceLabel(t)) surfaces_kept.add(kept);
-    }
+    if (it == truth.end()) continue;
+    std::vector<float> ranges;
+    for (const auto& beam : scan.scan.ranges)
+      ranges.insert(ranges.end(), beam.echoes.begin(), beam.echoes.end());
+    compared += scores.add(it->second->labels, scan.labels, ranges);
   }
   EXPECT_GE(compared, history->scans.size() * 9 / 10);
 
@@ -179,10 +175,10 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
 
   expectGolden("prefilter_precision", precision.value());
   expectGolden("prefilter_recall", recall.value());
-  expectGolden("phantoms_removed", phantoms_removed.value());
-  expectGolden("behind_glass_kept", behind_glass_kept.value());
-  expectGolden("valid_kept", valid_kept.value());
-  expectGolden("surfaces_kept", surfaces_kept.value());
+  expectGolden("phantoms_removed", scores.phantoms_removed.value());
+  expectGolden("behind_glass_kept", scores.behind_glass_kept.value());
+  expectGolden("valid_kept", scores.valid_kept.value());
+  expectGolden("surfaces_kept", scores.surfaces_kept.value());
   expectGolden("trajectory_rms", std::sqrt(sq / matched));
   expectGolden("trajectory_largest_error", largest);
   expectGolden("mirror_surfaces", materials[rc::ReflectiveSurface::MIRROR]);

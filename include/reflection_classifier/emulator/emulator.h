@@ -5,6 +5,7 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -53,6 +54,11 @@ class ScipEmulator {
   void setFaults(const FaultInjection& faults);
 
   double simTime() const;
+  // Seconds the robot has driven along the world's trajectory at simulation time `sim_time`:
+  // it starts with the first scan stream and stands at the trajectory's start before, so that
+  // a chain started with the world's first pose (initial_pose) begins where the robot is,
+  // however long the driver took to connect.
+  double motionTime(double sim_time) const;
   uint32_t sensorClockMs() const;
   int port() const { return listener_.port(); }
   EmulatorStatistics statistics() const;
@@ -77,6 +83,8 @@ class ScipEmulator {
   mutable std::mutex mutex_;  // guards observer_, options_.faults, stats_
   ScanObserver observer_;
   EmulatorStatistics stats_;
+  // Scan index at which the robot started driving; none before the first stream.
+  std::atomic<uint64_t> motion_start_index_{std::numeric_limits<uint64_t>::max()};
   bool laser_on_ = false;
   bool time_adjust_ = false;
 };
