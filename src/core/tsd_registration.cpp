@@ -46,6 +46,12 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       }
       ++result.iterations;
       if (valid < 10) break;
+      // The prior toward the prediction, scaled with the points used at this stride.
+      const double prior = o.prediction_weight / stride;
+      Eigen::Vector3d offset(xi.x() - prediction.x, xi.y() - prediction.y,
+                             normalizeAngle(xi.z() - prediction.yaw));
+      h += prior * Eigen::Matrix3d::Identity();
+      g += prior * offset;
       const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
       xi += delta;
       if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
