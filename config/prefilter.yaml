@@ -5,6 +5,9 @@
 # surfaces the post-filter publishes are placed in a scan's frame with the best pose tf has at
 # once (never waited for): at the stamp, else the latest map->odom over this odometry frame.
 odom_frame: odom
+# Seconds a scan waits for its odometry in tf once odometry was seen, only while typed surfaces
+# are known (odometry comes from the robot, not from the chain). Range 0 .. 1.
+odom_wait: 0.05
 # Last minus first echo of a beam (m) above which the first echo marks a reflective surface.
 # Range 0.005 .. 5.0.
 echo_difference: 0.05

@@ -12,6 +12,7 @@
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
@@ -36,6 +37,7 @@ std::vector<ParameterSpec> parameterSpecs(const PreFilterOptions&);
 std::vector<ParameterSpec> parameterSpecs(const PostFilterOptions&);
 std::vector<ParameterSpec> parameterSpecs(const HistoryOptions&);
 std::vector<ParameterSpec> parameterSpecs(const TsdMapperOptions&);
+std::vector<ParameterSpec> parameterSpecs(const UrgDriverOptions&);
 
 // Sets every field whose key the lookup has; appends one message per bad value (not a number,
 // not finite, not an integer where one is needed, out of range) and leaves that field as it
@@ -48,6 +50,8 @@ bool loadParameters(const ParameterLookup& lookup, HistoryOptions& options,
                     std::vector<std::string>& errors);
 bool loadParameters(const ParameterLookup& lookup, TsdMapperOptions& options,
                     std::vector<std::string>& errors);
+bool loadParameters(const ParameterLookup& lookup, UrgDriverOptions& options,
+                    std::vector<std::string>& errors);
 
 // Every field of a filled struct against its table; `error` names each bad value ("; "
 // between them).
@@ -55,6 +59,8 @@ bool validate(const PreFilterOptions& options, std::string& error);
 bool validate(const PostFilterOptions& options, std::string& error);
 bool validate(const HistoryOptions& options, std::string& error);
 bool validate(const TsdMapperOptions& options, std::string& error);
+// Also angle_min < angle_max.
+bool validate(const UrgDriverOptions& options, std::string& error);
 
 // Reads the value of one field by its key (for the tests that compare defaults); false for a
 // key the struct does not have.
@@ -62,5 +68,6 @@ bool parameterValue(const PreFilterOptions& options, const std::string& key, dou
 bool parameterValue(const PostFilterOptions& options, const std::string& key, double& value);
 bool parameterValue(const HistoryOptions& options, const std::string& key, double& value);
 bool parameterValue(const TsdMapperOptions& options, const std::string& key, double& value);
+bool parameterValue(const UrgDriverOptions& options, const std::string& key, double& value);
 
 }  // namespace reflection_classifier

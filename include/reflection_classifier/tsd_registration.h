@@ -14,10 +14,11 @@ struct RegistrationOptions {
   double max_turn = 0.35;         // rad
   double min_inlier_share = 0.3;  // share of points with a valid field value
   double max_rms = 0.05;          // m of a good fit
-  // Pull toward the prediction, in scan points' worth of information (per metre, per radian
-  // over a metre of lever): where the scan constrains a direction (walls across it) hundreds
-  // of points outweigh it; along a corridor, where none do, the prediction (odometry) holds
-  // the pose instead of letting it slide.
+  // Pull toward the prediction along directions the scan constrains poorly (less than a tenth
+  // of the best-constrained one), in scan points' worth of information (per metre, per radian
+  // over a metre of lever): along a corridor the prediction (odometry) holds the pose instead
+  // of letting it slide; across it, and in a room, the scan alone decides. TsdMapperCore
+  // uses it only with odometry.
   double prediction_weight = 100.0;
 };
 

@@ -82,6 +82,23 @@ const std::vector<Field<HistoryOptions>>& fields(const HistoryOptions&) {
   return table;
 }
 
+const std::vector<Field<UrgDriverOptions>>& fields(const UrgDriverOptions&) {
+  using O = UrgDriverOptions;
+  static const std::vector<Field<O>> table = {
+      whole<O>("ip_port", 1, 65535, &O::ip_port),
+      real<O>("angle_min", -M_PI, M_PI, &O::angle_min),
+      real<O>("angle_max", -M_PI, M_PI, &O::angle_max),
+      whole<O>("cluster", 1, 99, &O::cluster),
+      whole<O>("skip", 0, 9, &O::skip),
+      real<O>("time_offset", -10.0, 10.0, &O::time_offset),
+      real<O>("connect_timeout", 0.01, 60.0, &O::connect_timeout),
+      real<O>("read_timeout", 0.01, 60.0, &O::read_timeout),
+      whole<O>("max_consecutive_errors", 1, 1000, &O::max_consecutive_errors),
+      real<O>("diagnostics_tolerance", 0.0, 1.0, &O::diagnostics_tolerance),
+  };
+  return table;
+}
+
 // The mapper's options are nested (grid, registration): fields of the outer struct reached
 // through accessors, so the table holds getters instead of member pointers.
 struct MapperField {
@@ -192,6 +209,7 @@ bool validateBy(const Options& options, std::string& error) {
 std::vector<ParameterSpec> parameterSpecs(const PreFilterOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const PostFilterOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const HistoryOptions& o) { return specsOf(o); }
+std::vector<ParameterSpec> parameterSpecs(const UrgDriverOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const TsdMapperOptions&) {
   std::vector<ParameterSpec> specs;
   for (const MapperField& f : mapperFields()) specs.push_back(f.spec);
@@ -207,6 +225,10 @@ bool loadParameters(const ParameterLookup& lookup, PostFilterOptions& options,
   return loadTable(lookup, options, errors);
 }
 bool loadParameters(const ParameterLookup& lookup, HistoryOptions& options,
+                    std::vector<std::string>& errors) {
+  return loadTable(lookup, options, errors);
+}
+bool loadParameters(const ParameterLookup& lookup, UrgDriverOptions& options,
                     std::vector<std::string>& errors) {
   return loadTable(lookup, options, errors);
 }
@@ -228,6 +250,9 @@ bool parameterValue(const PostFilterOptions& o, const std::string& key, double& 
 bool parameterValue(const HistoryOptions& o, const std::string& key, double& value) {
   return valueOf(o, key, value);
 }
+bool parameterValue(const UrgDriverOptions& o, const std::string& key, double& value) {
+  return valueOf(o, key, value);
+}
 bool parameterValue(const TsdMapperOptions& o, const std::string& key, double& value) {
   TsdMapperOptions copy = o;
   for (const MapperField& f : mapperFields()) {
@@ -242,5 +267,11 @@ bool validate(const PreFilterOptions& o, std::string& error) { return validateBy
 bool validate(const PostFilterOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const HistoryOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const TsdMapperOptions& o, std::string& error) { return validateBy(o, error); }
+bool validate(const UrgDriverOptions& o, std::string& error) {
+  validateBy(o, error);
+  if (!(o.angle_min < o.angle_max))
+    error += std::string(error.empty() ? "" : "; ") + "angle_min must be smaller than angle_max";
+  return error.empty();
+}
 
 }  // namespace reflection_classifier

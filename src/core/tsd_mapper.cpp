@@ -37,7 +37,11 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
     return update;
   }
   const Pose2D prediction = predict(odometry_delta);
-  update.registration = registerScan(grid_, scan, prediction, options_.registration);
+  // Only odometry is a prediction worth holding a poorly constrained direction to; constant
+  // velocity is not (without odometry the museum loop went from 9.5 to 16.7 mm RMS).
+  RegistrationOptions registration = options_.registration;
+  if (!odometry_delta) registration.prediction_weight = 0.0;
+  update.registration = registerScan(grid_, scan, prediction, registration);
   update.registered = update.registration.accepted;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
   velocity_ = pose_.inverse().compose(pose);

@@ -46,12 +46,22 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       }
       ++result.iterations;
       if (valid < 10) break;
-      // The prior toward the prediction, scaled with the points used at this stride.
+      // The pull toward the prediction, only along directions the scan constrains poorly
+      // (less than a tenth of the best one): along a corridor, not across it, and not at all
+      // in a room, where the scan alone recovers large offsets.
       const double prior = o.prediction_weight / stride;
-      Eigen::Vector3d offset(xi.x() - prediction.x, xi.y() - prediction.y,
-                             normalizeAngle(xi.z() - prediction.yaw));
-      h += prior * Eigen::Matrix3d::Identity();
-      g += prior * offset;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> directions(h);
+      const Eigen::Vector3d& strength = directions.eigenvalues();
+      Eigen::Matrix3d pull = Eigen::Matrix3d::Zero();
+      for (int d = 0; d < 3; ++d) {
+        if (strength(d) < 0.1 * strength(2))
+          pull += prior * directions.eigenvectors().col(d) *
+                  directions.eigenvectors().col(d).transpose();
+      }
+      const Eigen::Vector3d offset(xi.x() - prediction.x, xi.y() - prediction.y,
+                                   normalizeAngle(xi.z() - prediction.yaw));
+      h += pull;
+      g += pull * offset;
       const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
       xi += delta;
       if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;

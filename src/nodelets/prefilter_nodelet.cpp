@@ -40,6 +40,10 @@ class PreFilterNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
+    const double odom_wait = pnh.param("odom_wait", 0.05);
+    if (!(odom_wait >= 0.0 && odom_wait <= 1.0))
+      NODELET_ERROR("PreFilter: odom_wait is %g, must be in [0, 1] s; using 0.05", odom_wait);
+    odom_wait_ = ros::Duration(odom_wait >= 0.0 && odom_wait <= 1.0 ? odom_wait : 0.05);
     {
       // The parameter server's values as given: dynamic_reconfigure clamps them to the .cfg
       // ranges without a word, so bad ones are named here first.
@@ -112,16 +116,21 @@ class PreFilterNodelet : public nodelet::Nodelet {
 
   // Typed surfaces of the post-filter in the scan's frame: placed with the sensor pose at the
   // stamp when tf has it, else the latest map->odom over odometry at the stamp, else the latest
-  // pose when it is recent. Never waits: the mapper that gives the pose runs after this filter.
+  // pose when it is recent. Never waits for the map pose (the mapper that gives it runs after
+  // this filter); once odometry was seen, waits up to odom_wait for the odometry of the stamp,
+  // which comes from the robot, not from the chain.
   std::vector<SurfaceLine> knownSurfacesIn(const std::string& frame, const ros::Time& stamp) {
     if (known_surfaces_.empty()) return {};
     geometry_msgs::TransformStamped transform;
     try {
       if (tf_buffer_->canTransform(surfaces_frame_, frame, stamp)) {
         transform = tf_buffer_->lookupTransform(surfaces_frame_, frame, stamp);
-      } else if (!odom_frame_.empty() && tf_buffer_->canTransform(odom_frame_, frame, stamp) &&
+      } else if (!odom_frame_.empty() &&
+                 tf_buffer_->canTransform(odom_frame_, frame, stamp,
+                                          odometry_seen_ ? odom_wait_ : ros::Duration(0)) &&
                  tf_buffer_->canTransform(surfaces_frame_, ros::Time(0), frame, stamp,
                                           odom_frame_)) {
+        odometry_seen_ = true;
         transform =
             tf_buffer_->lookupTransform(surfaces_frame_, ros::Time(0), frame, stamp, odom_frame_);
       } else {
@@ -281,6 +290,8 @@ class PreFilterNodelet : public nodelet::Nodelet {
   std::vector<GlobalSurface> known_surfaces_;
   std::string surfaces_frame_, odom_frame_;
   static constexpr double kMaxPoseAge = 0.1;  // s: a latest pose older is not used
+  ros::Duration odom_wait_;
+  bool odometry_seen_ = false;  // guarded by filter_mutex_
   uint32_t published_ = 0;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

@@ -13,56 +13,30 @@
 #include <mutex>
 #include <thread>
 
+#include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/scip/urg_client.h"
 
 namespace reflection_classifier {
 
-struct UrgDriverOptions {
-  std::string ip_address = "192.168.0.10";
-  int ip_port = 10940;
-  std::string frame_id = "laser";
-  double angle_min = -3.0 * M_PI / 4.0;
-  double angle_max = 3.0 * M_PI / 4.0;
-  int cluster = 1;
-  int skip = 0;
-  bool publish_intensity = true;
-  bool publish_multiecho = true;
-  double time_offset = 0.0;
-  bool calibrate_time = false;
-  bool synchronize_time = false;
-  double connect_timeout = 1.0;
-  double read_timeout = 1.0;
-  int max_consecutive_errors = 10;
-  double diagnostics_tolerance = 0.05;
-};
-
-// Reads and checks the options; false with `error` naming the parameter.
+// Reads the options: strings and switches from the parameter server, numbers through the core's
+// table; false with `error` naming every bad value.
 bool loadUrgDriverOptions(const ros::NodeHandle& pnh, UrgDriverOptions& o, std::string& error) {
   pnh.param("ip_address", o.ip_address, o.ip_address);
-  pnh.param("ip_port", o.ip_port, o.ip_port);
   pnh.param("frame_id", o.frame_id, o.frame_id);
-  pnh.param("angle_min", o.angle_min, o.angle_min);
-  pnh.param("angle_max", o.angle_max, o.angle_max);
-  pnh.param("cluster", o.cluster, o.cluster);
-  pnh.param("skip", o.skip, o.skip);
   pnh.param("publish_intensity", o.publish_intensity, o.publish_intensity);
   pnh.param("publish_multiecho", o.publish_multiecho, o.publish_multiecho);
-  pnh.param("time_offset", o.time_offset, o.time_offset);
   pnh.param("calibrate_time", o.calibrate_time, o.calibrate_time);
   pnh.param("synchronize_time", o.synchronize_time, o.synchronize_time);
-  pnh.param("connect_timeout", o.connect_timeout, o.connect_timeout);
-  pnh.param("read_timeout", o.read_timeout, o.read_timeout);
-  pnh.param("max_consecutive_errors", o.max_consecutive_errors, o.max_consecutive_errors);
-  pnh.param("diagnostics_tolerance", o.diagnostics_tolerance, o.diagnostics_tolerance);
-  if (o.ip_port < 1 || o.ip_port > 65535) error = "ip_port must be in [1, 65535]";
-  if (o.cluster < 1 || o.cluster > 99) error = "cluster must be in [1, 99]";
-  if (o.skip < 0 || o.skip > 9) error = "skip must be in [0, 9]";
-  if (!(o.angle_min < o.angle_max)) error = "angle_min must be smaller than angle_max";
-  if (!(o.connect_timeout > 0) || !(o.read_timeout > 0)) error = "time-outs must be > 0";
-  if (o.max_consecutive_errors < 1) error = "max_consecutive_errors must be >= 1";
-  return error.empty();
+  std::vector<std::string> errors;
+  loadParameters(lookupIn(pnh), o, errors);
+  std::string cross;
+  if (!validate(o, cross)) errors.push_back(cross);
+  error = joinErrors(errors);
+  return errors.empty();
 }
 
 class UrgDriverNodelet : public nodelet::Nodelet {
@@ -78,7 +52,7 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     std::string error;
     if (!loadUrgDriverOptions(pnh, options_, error)) {
-      NODELET_FATAL("UrgDriver: bad parameter: %s", error.c_str());
+      NODELET_FATAL("UrgDriver: bad parameters: %s", error.c_str());
       return;
     }
     if (options_.publish_multiecho) {

@@ -115,9 +115,9 @@ Arguments parse(int argc, char** argv) {
 }
 
 // Keys of the nodes' ROS side (frames, queues, services, timing): not the core's, ignored here.
-const std::set<std::string> kRosSideKeys = {
-    "fixed_frame", "odom_frame", "tf_queue_size", "odom_wait",   "refine_from_history",
-    "map_frame",   "base_frame", "map_period",    "save_prefix", "initial_pose"};
+const std::set<std::string> kRosSideKeys = {"fixed_frame", "odom_frame",  "tf_queue_size",
+                                            "odom_wait",   "map_frame",   "base_frame",
+                                            "map_period",  "save_prefix", "initial_pose"};
 
 rc::ParameterLookup lookupIn(const YAML::Node& map, const std::string& path) {
   return [map, path](const std::string& key) {

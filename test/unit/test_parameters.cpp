@@ -98,6 +98,8 @@ TEST(Parameters, ConfigFilesHoldTheDefaults) {
   EXPECT_EQ(expectYamlAgrees(post, rc::HistoryOptions(), "postfilter.yaml"), 4);
   EXPECT_EQ(expectYamlAgrees(config("tsd_mapper.yaml"), rc::TsdMapperOptions(), "tsd_mapper.yaml"),
             8);
+  EXPECT_EQ(expectYamlAgrees(config("urg_driver.yaml"), rc::UrgDriverOptions(), "urg_driver.yaml"),
+            9);
 }
 
 TEST(Parameters, EveryBadValueIsNamed) {
@@ -128,4 +130,12 @@ TEST(Parameters, EveryBadValueIsNamed) {
   EXPECT_FALSE(rc::validate(mapper, error));
   EXPECT_NE(error.find("max_rms"), std::string::npos) << error;
   EXPECT_NE(error.find("truncation_cells"), std::string::npos) << error;
+
+  rc::UrgDriverOptions driver;
+  driver.angle_min = 1.0;
+  driver.angle_max = 0.5;
+  driver.cluster = 0;
+  EXPECT_FALSE(rc::validate(driver, error));
+  EXPECT_NE(error.find("cluster is 0"), std::string::npos) << error;
+  EXPECT_NE(error.find("angle_min must be smaller"), std::string::npos) << error;
 }
