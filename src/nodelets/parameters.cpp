@@ -22,9 +22,13 @@ ParameterLookup lookupIn(const ros::NodeHandle& private_nh) {
         value.state = ParameterValue::State::kNumber;
         value.number = static_cast<bool>(xml) ? 1.0 : 0.0;
         break;
+      case XmlRpc::XmlRpcValue::TypeString:
+        value.state = ParameterValue::State::kNotANumber;
+        value.error = "'" + static_cast<std::string>(xml) + "'";
+        break;
       default:
         value.state = ParameterValue::State::kNotANumber;
-        value.error = "'" + xml.toXml() + "'";
+        value.error = "not a scalar: " + xml.toXml();
         break;
     }
     return value;
