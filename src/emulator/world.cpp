@@ -25,9 +25,23 @@ class Reader {
                   const std::set<std::string>& allowed) const {
     if (!node.IsMap()) fail(node, what + " must be a mapping");
     for (const auto& entry : node) {
-      const std::string key = entry.first.as<std::string>();
+      const std::string key = text(entry.first, "a key in " + what);
       if (!allowed.count(key)) fail(entry.first, "unknown key '" + key + "' in " + what);
     }
+  }
+
+  // A scalar as text. Every conversion goes through here, number() and flag(): yaml-cpp's own
+  // as<>() throws a conversion error that named no file and escaped the callers.
+  std::string text(const YAML::Node& node, const std::string& what) const {
+    if (!node.IsScalar()) fail(node, what + " must be a name, not a list or a mapping");
+    return node.Scalar();
+  }
+
+  bool flag(const YAML::Node& node, const std::string& what) const {
+    bool value;
+    if (!node.IsScalar() || !YAML::convert<bool>::decode(node, value))
+      fail(node, what + " must be true or false");
+    return value;
   }
 
   double number(const YAML::Node& node, const std::string& what) const {
@@ -66,7 +80,7 @@ Material parseMaterial(const Reader& reader, const YAML::Node& node, const std::
                      "surface_return_probability", "surface_return_factor", "grazing_angle_deg"});
   Material material;
   if (node["base"]) {
-    const std::string base = node["base"].as<std::string>();
+    const std::string base = reader.text(node["base"], "base");
     const auto it = known.find(base);
     if (it == known.end()) reader.fail(node["base"], "unknown base material '" + base + "'");
     material = it->second;
@@ -74,7 +88,7 @@ Material parseMaterial(const Reader& reader, const YAML::Node& node, const std::
     material = known.at(name);
   }
   if (node["kind"]) {
-    const std::string kind = node["kind"].as<std::string>();
+    const std::string kind = reader.text(node["kind"], "kind");
     if (kind == "diffuse") {
       material.kind = MaterialKind::kDiffuse;
     } else if (kind == "metal") {
@@ -144,13 +158,13 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
 
   World world;
   world.source = source_name;
-  world.name = root["name"] ? root["name"].as<std::string>() : source_name;
+  world.name = root["name"] ? reader.text(root["name"], "name") : source_name;
 
   std::map<std::string, Material> materials = builtinMaterials();
   if (root["materials"] && !root["materials"].IsNull()) {
     if (!root["materials"].IsMap()) reader.fail(root["materials"], "materials must be a mapping");
     for (const auto& entry : root["materials"]) {
-      const std::string name = entry.first.as<std::string>();
+      const std::string name = reader.text(entry.first, "a material's name");
       materials[name] = parseMaterial(reader, entry.second, name, materials);
     }
   }
@@ -166,7 +180,7 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
     segment.from = reader.point(node["from"], "from");
     segment.to = reader.point(node["to"], "to");
     if ((segment.to - segment.from).norm() < 1e-6) reader.fail(node, "segment has zero length");
-    segment.material_name = node["material"].as<std::string>();
+    segment.material_name = reader.text(node["material"], "material");
     const auto it = materials.find(segment.material_name);
     if (it == materials.end())
       reader.fail(node["material"], "unknown material '" + segment.material_name + "'");
@@ -186,7 +200,7 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
   reader.requireMap(trajectory, "trajectory", {"speed", "waypoints", "loop"});
   if (trajectory["speed"])
     world.trajectory.speed = reader.numberInRange(trajectory["speed"], "speed", 0.001, 10.0);
-  if (trajectory["loop"]) world.trajectory.loop = trajectory["loop"].as<bool>();
+  if (trajectory["loop"]) world.trajectory.loop = reader.flag(trajectory["loop"], "loop");
   const YAML::Node waypoints = trajectory["waypoints"];
   if (!waypoints || !waypoints.IsSequence() || waypoints.size() == 0)
     reader.fail(waypoints ? waypoints : trajectory, "waypoints must be a non-empty list");

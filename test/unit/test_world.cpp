@@ -25,8 +25,9 @@ const char* kMinimal =
 }  // namespace
 
 TEST(World, ShippedWorldsLoad) {
-  for (const char* name : {"experiment1", "drive_by", "drive_by_glass_05", "drive_by_glass_16",
-                           "drive_by_mirror", "drive_by_aluminium", "drive_by_plastic", "museum"}) {
+  for (const char* name :
+       {"experiment1", "drive_by", "drive_by_glass_05", "drive_by_glass_16", "drive_by_mirror",
+        "drive_by_aluminium", "drive_by_plastic", "museum", "corridor", "hall"}) {
     const rc::World world = rc::loadWorld(std::string(WORLDS_DIR) + "/" + name + ".yaml");
     EXPECT_EQ(world.name, name);
     EXPECT_GE(world.segments.size(), 9u) << name;
@@ -75,4 +76,25 @@ TEST(World, ErrorsNameFileAndLine) {
       errorOf("segments:\n  - {from: [0, 0], to: [1, 1], material: wall}\n").find("trajectory"),
       std::string::npos);
   EXPECT_THROW(rc::loadWorld("/nonexistent/world.yaml"), rc::WorldError);
+}
+
+TEST(World, ValuesOfTheWrongShapeNameFileAndLine) {
+  // Each used to escape as yaml-cpp's conversion error, naming no file, past every caller.
+  const std::string segment = "  - {from: [0, 0], to: [4, 0], material: wall}\n";
+  const std::string trajectory = "trajectory: {waypoints: [[1, 1]]}\n";
+  const std::pair<std::string, std::string> cases[] = {
+      {"segments:\n" + segment + "trajectory: {waypoints: [[1, 1]], loop: maybe}\n",
+       "test.yaml:3: loop must be true or false"},
+      {"name: [a, b]\nsegments:\n" + segment + trajectory, "test.yaml:1: name must be a name"},
+      {"segments:\n  - {from: [0, 0], to: [4, 0], material: [wall]}\n" + trajectory,
+       "test.yaml:2: material must be a name"},
+      {"materials: {shiny: {base: {a: 1}}}\nsegments:\n" + segment + trajectory,
+       "test.yaml:1: base must be a name"},
+      {"materials: {[a]: {kind: metal}}\nsegments:\n" + segment + trajectory,
+       "test.yaml:1: a material's name must be a name"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string error = errorOf(text);
+    EXPECT_EQ(error.rfind(expected, 0), 0u) << "got '" << error << "' for:\n" << text;
+  }
 }
