@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -38,6 +39,9 @@ struct TsdCell {
 class TsdGrid {
  public:
   static constexpr int kPartitionSize = 64;  // cells per side of a partition
+  // The grid covers [-kMaxExtent, kMaxExtent] m on both axes: a scan from a pose beyond (or not
+  // finite) is rejected and counted, never allocated; cell indices stay far from overflow.
+  static constexpr double kMaxExtent = 1e5;
 
   explicit TsdGrid(const TsdOptions& options = TsdOptions()) : options_(options) {}
   TsdGrid(const TsdGrid&) = delete;
@@ -49,8 +53,14 @@ class TsdGrid {
   }
   const TsdOptions& options() const { return options_; }
 
-  // Integrates a scan taken at `sensor_pose` (map frame).
-  void integrate(const RangeScan& scan, const Pose2D& sensor_pose);
+  // Integrates a scan taken at `sensor_pose` (map frame). False, counted in rejectedScans(),
+  // for a pose whose beams could leave the grid's extent.
+  bool integrate(const RangeScan& scan, const Pose2D& sensor_pose);
+  // Whether `p` lies inside the extent with `margin` m to spare (false for NaN and inf).
+  static bool contains(const Eigen::Vector2d& p, double margin = 0.0) {
+    return std::abs(p.x()) <= kMaxExtent - margin && std::abs(p.y()) <= kMaxExtent - margin;
+  }
+  uint64_t rejectedScans() const { return rejected_scans_; }
   // Signed distance (m) at a point, bilinear; false where any of the 4 cells is unobserved.
   bool distanceAt(const Eigen::Vector2d& p, double& distance,
                   Eigen::Vector2d* gradient = nullptr) const;
@@ -97,6 +107,7 @@ class TsdGrid {
   }
 
   TsdOptions options_;
+  uint64_t rejected_scans_ = 0;
   std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;
   // The partition looked up last: beams and interpolation stay in one partition most of the
   // time. Makes concurrent reads of one grid unsafe; each thread uses its own grid.

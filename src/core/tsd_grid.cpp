@@ -77,12 +77,18 @@ void TsdGrid::updateCell(TsdCell& c, float distance) const {
   c.weight = std::min(c.weight + 1.0f, options_.max_weight);
 }
 
-void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
+bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
   constexpr double kNearFreeSpace = 1.0;   // m before a return updated on every integration
   constexpr float kNoReturnWeight = 1.0f;  // weight of the free space beams without return claim
   const double cell = options_.cell_size;
   const double band = options_.truncation_cells * cell;
   const Eigen::Vector2d origin = sensor_pose.translation();
+  // No beam may reach beyond the extent: the longest one ends a band behind max_range.
+  const double reach = std::max(options_.max_range, options_.free_range) + 2.0 * band + cell;
+  if (!contains(origin, reach) || !std::isfinite(sensor_pose.yaw)) {
+    ++rejected_scans_;
+    return false;
+  }
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
   const double spacing =
       beams > 1 ? std::abs(scan.angles.back() - scan.angles.front()) / (beams - 1) : 0.0;
@@ -152,10 +158,12 @@ void TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
       }
     }
   }
+  return true;
 }
 
 bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
                          Eigen::Vector2d* gradient) const {
+  if (!contains(p)) return false;
   const double size = options_.cell_size;
   const double fx = p.x() / size - 0.5, fy = p.y() / size - 0.5;
   const int64_t x0 = static_cast<int64_t>(std::floor(fx)),

@@ -30,10 +30,9 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   MapperUpdate update;
   if (!started_) {
     started_ = true;
-    grid_.integrate(scan, pose_);
+    update.integrated = grid_.integrate(scan, pose_);
     last_integrated_ = pose_;
     update.pose = pose_;
-    update.integrated = true;
     return update;
   }
   const Pose2D prediction = predict(odometry_delta);
@@ -52,8 +51,7 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
                      options_.integrate_distance;
   const bool turned =
       std::abs(normalizeAngle(pose.yaw - last_integrated_.yaw)) >= options_.integrate_angle;
-  if (update.registered && (moved || turned)) {
-    grid_.integrate(scan, pose);
+  if (update.registered && (moved || turned) && grid_.integrate(scan, pose)) {
     last_integrated_ = pose;
     update.integrated = true;
   }

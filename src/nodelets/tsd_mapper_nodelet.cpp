@@ -53,10 +53,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     refine_ = pnh.param("refine_from_history", true);
     std::vector<double> initial;
     pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
-    if (initial.size() != 3 || !std::isfinite(initial[0] + initial[1] + initial[2])) {
+    if (initial.size() != 3 || !std::isfinite(initial[0] + initial[1] + initial[2]) ||
+        !TsdGrid::contains({initial[0], initial[1]}, 1000.0)) {
       NODELET_ERROR(
-          "TsdMapper: initial_pose must be [x, y, yaw], three finite numbers; "
-          "starting at [0, 0, 0]");
+          "TsdMapper: initial_pose must be [x, y, yaw], three finite numbers within 99 km of "
+          "the map origin; starting at [0, 0, 0]");
       initial = {0.0, 0.0, 0.0};
     }
     initial_pose_ = {initial[0], initial[1], initial[2]};
@@ -317,6 +318,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Scans dropped: bad angles or lengths", rejected_.load());
     status.add("Scans dropped: odometry missing", without_odometry_.load());
     status.add("Scans dropped: input queue full", dropped_in_queue_.load());
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      status.add("Scans not integrated: pose outside the grid's extent",
+                 mapper_->grid().rejectedScans());
+    }
     status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
     status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);

@@ -109,6 +109,10 @@ Arguments parse(int argc, char** argv) {
       fail(
           "--initial-pose needs \"[x, y, yaw]\" (three finite numbers), not '" + initial_pose + "'",
           2);
+    if (!rc::TsdGrid::contains({xyyaw[0], xyyaw[1]}, 1000.0))
+      fail("--initial-pose must lie within 99 km of the map origin (the grid's extent), not '" +
+               initial_pose + "'",
+           2);
     a.initial_pose = {xyyaw[0], xyyaw[1], xyyaw[2]};
   }
   return a;

@@ -144,3 +144,26 @@ TEST(TsdMapper, TrajectoryWithoutOdometryAroundTheMuseum) {
   EXPECT_LE(run.largest_error, 0.04);
   EXPECT_LT(run.largest_step, 0.1);
 }
+
+TEST(TsdGrid, PosesBeyondTheExtentAreRejectedNotAllocated) {
+  const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
+  const rc::RangeScan scan = firstEchoes(model, {1, 1, 0}, 1);
+  rc::TsdGrid grid;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(grid.integrate(scan, {1e19, 0, 0}));
+  EXPECT_FALSE(grid.integrate(scan, {0, -1e16, 0}));
+  EXPECT_FALSE(grid.integrate(scan, {nan, 0, 0}));
+  EXPECT_FALSE(grid.integrate(scan, {0, 0, nan}));
+  EXPECT_EQ(grid.partitions(), 0u);
+  EXPECT_EQ(grid.rejectedScans(), 4u);
+  EXPECT_TRUE(grid.integrate(scan, {1, 1, 0}));
+  double distance;
+  EXPECT_FALSE(grid.distanceAt({1e19, 1e19}, distance));
+  EXPECT_FALSE(grid.distanceAt({nan, 0}, distance));
+  // A mapper started far out registers nothing and integrates nothing.
+  rc::TsdMapperCore mapper;
+  mapper.reset({1e19, 0, 0});
+  EXPECT_FALSE(mapper.addScan(scan).integrated);
+  EXPECT_FALSE(mapper.addScan(scan).registered);
+  EXPECT_EQ(mapper.grid().partitions(), 0u);
+}
