@@ -23,9 +23,6 @@ struct ChainOptions {
   bool refine_map = true;
 };
 
-// Every option of the chain checked; `error` names each bad value.
-bool validate(const ChainOptions& options, std::string& error);
-
 // The typed surfaces in the sensor frame of a scan taken at `sensor_pose`, as the pre-filter
 // takes them (untyped ones are left out: only the post-filter's runs decide about those).
 std::vector<SurfaceLine> surfacesInSensorFrame(const std::vector<GlobalSurface>& surfaces,
@@ -63,13 +60,8 @@ class ReflectionChain {
   PreFilterResult result_;
   SurfaceClassifier classifier_;
   TsdMapperCore mapper_;
-  TsdOptions grid_options_;
   bool mapping_, refine_map_;
   size_t runs_ = 0;
 };
-
-// The refined map: the stored scans integrated on their poses with their labels (the
-// classification run's), as the TsdMapper rebuilds it after each run.
-void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid);
 
 }  // namespace reflection_classifier

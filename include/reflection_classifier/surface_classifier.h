@@ -48,10 +48,9 @@ class SurfaceClassifier {
   ClassificationRun run(const Snapshot& snapshot);
 
   std::vector<GlobalSurface> surfaces() const;
-  // Surfaces from elsewhere (a file, another robot); the next run refines them.
-  void setSurfaces(std::vector<GlobalSurface> surfaces);
   // New thresholds: labels of new scans at once, runs from the next one.
   void setPostFilterOptions(const PostFilterOptions& options);
+  PostFilterOptions postFilterOptions() const;
 
   struct Statistics {
     size_t stored_scans = 0, bytes = 0;

@@ -3,8 +3,11 @@
 // pose moved or turned past thresholds. ROS-free.
 #pragma once
 
+#include <memory>
 #include <optional>
+#include <vector>
 
+#include "reflection_classifier/history.h"
 #include "reflection_classifier/map_files.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"
@@ -29,6 +32,10 @@ struct MapperUpdate {
 // The scan a map is built from: per beam the nearest return its labels keep for mapping
 // (mappingRanges), with the beam angles. `labels` has one entry per return of `scan`.
 RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels);
+
+// The refined map: the stored scans integrated on their poses with their labels (the
+// classification run's), as the TsdMapper rebuilds it after each run.
+void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid);
 
 class TsdMapperCore {
  public:

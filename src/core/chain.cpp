@@ -1,21 +1,6 @@
 #include "reflection_classifier/chain.h"
 
-#include "reflection_classifier/parameters.h"
-
 namespace reflection_classifier {
-
-bool validate(const ChainOptions& o, std::string& error) {
-  std::string all, one;
-  const auto add = [&](bool ok) {
-    if (!ok) all += (all.empty() ? "" : "; ") + one;
-  };
-  add(validate(o.prefilter, one));
-  add(validate(o.classifier.postfilter, one));
-  add(validate(o.classifier.history, one));
-  add(validate(o.mapper, one));
-  error = all;
-  return all.empty();
-}
 
 std::vector<SurfaceLine> surfacesInSensorFrame(const std::vector<GlobalSurface>& surfaces,
                                                const Pose2D& sensor_pose) {
@@ -43,7 +28,6 @@ ReflectionChain::ReflectionChain(const ChainOptions& options, bool mapping,
     : prefilter_(options.prefilter),
       classifier_(options.classifier),
       mapper_(options.mapper),
-      grid_options_(options.mapper.grid),
       mapping_(mapping),
       refine_map_(options.refine_map) {
   mapper_.reset(initial_pose);
@@ -76,12 +60,13 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
   step.labels = std::move(added.labels);
   step.stored = added.stored;
   if (added.run_due) {
-    classifier_.run(classifier_.snapshot());
+    const SurfaceClassifier::Snapshot snapshot = classifier_.snapshot();
+    classifier_.run(snapshot);
     ++runs_;
     step.ran = true;
     if (mapping_ && refine_map_) {
-      TsdGrid refined(grid_options_);
-      rebuildMap(classifier_.snapshot().scans, refined);
+      TsdGrid refined(mapper_.grid().options());
+      rebuildMap(snapshot.scans, refined);
       mapper_.grid().swap(refined);
     }
   }
@@ -91,12 +76,6 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
 ClassificationRun ReflectionChain::finish() {
   ++runs_;
   return classifier_.run(classifier_.snapshot());
-}
-
-void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid) {
-  grid.clear();
-  for (const auto& stored : scans)
-    grid.integrate(mappingScan(stored->toEchoScan(), stored->labels), stored->sensor_pose);
 }
 
 }  // namespace reflection_classifier

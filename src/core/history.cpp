@@ -31,9 +31,9 @@ std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
     }
     // NaN intensities (no reading) are stored as 0: a cast of NaN is undefined.
     const float intensity = scan.hasIntensities() ? scan.intensities[k] : 0.0f;
-    stored->intensity[k] = std::isfinite(intensity) || intensity > 0
-                               ? static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f))
-                               : uint16_t{0};
+    stored->intensity[k] = std::isnan(intensity)
+                               ? uint16_t{0}
+                               : static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f));
   }
   stored->prefilter_labels = labels;
   stored->labels = labels;

@@ -49,14 +49,14 @@ std::vector<GlobalSurface> SurfaceClassifier::surfaces() const {
   return surfaces_;
 }
 
-void SurfaceClassifier::setSurfaces(std::vector<GlobalSurface> surfaces) {
-  std::lock_guard<std::mutex> lock(mutex_);
-  surfaces_ = std::move(surfaces);
-}
-
 void SurfaceClassifier::setPostFilterOptions(const PostFilterOptions& options) {
   std::lock_guard<std::mutex> lock(mutex_);
   options_.postfilter = options;
+}
+
+PostFilterOptions SurfaceClassifier::postFilterOptions() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return options_.postfilter;
 }
 
 SurfaceClassifier::Statistics SurfaceClassifier::statistics() const {

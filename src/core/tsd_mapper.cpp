@@ -14,6 +14,12 @@ RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) 
   return out;
 }
 
+void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid) {
+  grid.clear();
+  for (const auto& stored : scans)
+    grid.integrate(mappingScan(stored->toEchoScan(), stored->labels), stored->sensor_pose);
+}
+
 void TsdMapperCore::reset(const Pose2D& pose) {
   grid_.clear();
   pose_ = pose;

@@ -104,19 +104,17 @@ class PostFilterNodelet : public nodelet::Nodelet {
       NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
     options.pass_by_trigger = pnh.param("pass_by_trigger", true);
-    options_ = options.postfilter;
     classifier_ = std::make_unique<SurfaceClassifier>(options);
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<PostFilterConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](PostFilterConfig& config, uint32_t) {
-      PostFilterOptions options = options_;
+      PostFilterOptions options = classifier_->postFilterOptions();
       std::vector<std::string> errors;
       if (!loadParameters(lookupIn(config), options, errors)) {
         NODELET_ERROR("PostFilter: rejected parameters: %s; keeping the previous ones",
                       joinErrors(errors).c_str());
         return;
       }
-      options_ = options;
       classifier_->setPostFilterOptions(options);
     });
     // A scan without a pose waits in this queue until tf has one at its stamp; when tf lags by
@@ -371,7 +369,6 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   std::string fixed_frame_;
-  PostFilterOptions options_;  // the last accepted thresholds (dynamic_reconfigure's thread)
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;

@@ -18,7 +18,6 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_list_macros.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <mutex>
 

@@ -22,7 +22,6 @@
 #include <thread>
 
 #include "reflection_classifier/ClassifiedScanArray.h"
-#include "reflection_classifier/chain.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"

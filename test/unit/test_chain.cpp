@@ -77,7 +77,9 @@ void expectMirrorFound(const ChainRun& run, bool known_on_the_second_pass) {
   EXPECT_LE(run.phantoms_kept, 0.01 * run.phantoms);
   // After the pass-by run the pre-filter knows the mirror: on the way back its returns come
   // typed.
-  if (known_on_the_second_pass) EXPECT_GT(run.typed_by_prefilter, 1000u);
+  if (known_on_the_second_pass) {
+    EXPECT_GT(run.typed_by_prefilter, 1000u);
+  }
 }
 
 }  // namespace
@@ -108,17 +110,4 @@ TEST(Chain, KnownSurfacesInTheSensorFrame) {
   EXPECT_NEAR(lines[0].offset, 1.0, 1e-9);
   EXPECT_NEAR(lines[0].normal.y(), -1.0, 1e-9);
   EXPECT_EQ(lines[0].behind_label, rc::kMirrorAffected);
-}
-
-TEST(Chain, ValidateNamesEveryBadValue) {
-  rc::ChainOptions options;
-  options.prefilter.echo_difference = -1.0;
-  options.mapper.integrate_distance = std::nan("");
-  options.classifier.history.keyframe_distance = -1.0;
-  std::string error;
-  EXPECT_FALSE(rc::validate(options, error));
-  EXPECT_NE(error.find("echo_difference"), std::string::npos) << error;
-  EXPECT_NE(error.find("integrate_distance"), std::string::npos) << error;
-  EXPECT_NE(error.find("keyframe_distance"), std::string::npos) << error;
-  EXPECT_TRUE(rc::validate(rc::ChainOptions(), error)) << error;
 }

@@ -139,3 +139,23 @@ TEST(Parameters, EveryBadValueIsNamed) {
   EXPECT_NE(error.find("cluster is 0"), std::string::npos) << error;
   EXPECT_NE(error.find("angle_min must be smaller"), std::string::npos) << error;
 }
+
+TEST(Parameters, ValidateNamesTheBadValueOfEachStruct) {
+  rc::PreFilterOptions prefilter;
+  prefilter.echo_difference = -1.0;
+  rc::TsdMapperOptions mapper;
+  mapper.integrate_distance = std::nan("");
+  rc::HistoryOptions history;
+  history.keyframe_distance = -1.0;
+  std::string error;
+  EXPECT_FALSE(rc::validate(prefilter, error));
+  EXPECT_NE(error.find("echo_difference"), std::string::npos) << error;
+  EXPECT_FALSE(rc::validate(mapper, error));
+  EXPECT_NE(error.find("integrate_distance"), std::string::npos) << error;
+  EXPECT_FALSE(rc::validate(history, error));
+  EXPECT_NE(error.find("keyframe_distance"), std::string::npos) << error;
+  EXPECT_TRUE(rc::validate(rc::PreFilterOptions(), error)) << error;
+  EXPECT_TRUE(rc::validate(rc::PostFilterOptions(), error)) << error;
+  EXPECT_TRUE(rc::validate(rc::HistoryOptions(), error)) << error;
+  EXPECT_TRUE(rc::validate(rc::TsdMapperOptions(), error)) << error;
+}
