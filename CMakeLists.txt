@@ -7,6 +7,23 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# Debian's PCL is built as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives PointCloud its own
+# operator new/delete (Eigen's aligned malloc/free); in C++17 Eigen leaves them out. Without
+# this, a cloud made here with the global new is freed in the library with free(): an ODR
+# violation AddressSanitizer reports as alloc-dealloc-mismatch.
+add_definitions(-DEIGEN_HAS_CXX17_OVERALIGN=0)
+
+# RC_SANITIZE (clang only; scripts/sanitize.sh builds it in a workspace of its own): everything
+# with AddressSanitizer and UndefinedBehaviorSanitizer, float-cast-overflow included, each
+# finding fatal, plus coverage for libFuzzer and the fuzz targets of fuzz/. The rviz panel, the
+# benchmarks and the rostests are left out of that build.
+option(RC_SANITIZE "ASan + UBSan build with the fuzz targets (clang)" OFF)
+if(RC_SANITIZE)
+  set(RC_SANITIZER_FLAGS -fsanitize=address,undefined,float-cast-overflow
+    -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_compile_options(${RC_SANITIZER_FLAGS} -fsanitize=fuzzer-no-link)
+  add_link_options(${RC_SANITIZER_FLAGS})
+endif()
 
 set(CATKIN_DEPS
   roscpp roslib nodelet pluginlib message_filters std_msgs std_srvs sensor_msgs geometry_msgs nav_msgs
@@ -47,7 +64,7 @@ add_library(reflection_classifier_core
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
-  src/core/parameters.cpp src/core/chain.cpp)
+  src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 
@@ -64,7 +81,7 @@ target_link_libraries(reflection_classifier_evaluation reflection_classifier_emu
 
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
-  src/nodelets/conversions.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/conversions.cpp src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
   src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
@@ -74,7 +91,9 @@ add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
 # rviz panel: built when Debian's librviz-dev is installed (the scripts install it).
-find_package(rviz QUIET)
+if(NOT RC_SANITIZE)
+  find_package(rviz QUIET)
+endif()
 if(rviz_FOUND)
   find_package(Qt5 REQUIRED COMPONENTS Widgets)
   add_library(reflection_classifier_rviz src/rviz/surfaces_panel.cpp src/rviz/surfaces_panel.h)
@@ -120,7 +139,9 @@ install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_
 install(DIRECTORY launch worlds config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelets.xml rviz_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
-find_package(benchmark QUIET)
+if(NOT RC_SANITIZE)
+  find_package(benchmark QUIET)
+endif()
 if(benchmark_FOUND)
   add_definitions(-DWORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
   add_executable(bench_scip_decode bench/bench_scip_decode.cpp)
@@ -136,6 +157,29 @@ if(benchmark_FOUND)
     benchmark::benchmark)
 endif()
 
+if(RC_SANITIZE)
+  # libFuzzer targets (scripts/fuzz.sh runs them) and the tool that writes their seeds.
+  set(RC_FUZZ_TARGETS fuzz_scip_reply fuzz_emulator_commands fuzz_world fuzz_params
+    fuzz_scan_path)
+  foreach(target ${RC_FUZZ_TARGETS})
+    add_executable(${target} fuzz/${target}.cpp)
+    target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+    target_compile_definitions(${target} PRIVATE WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds")
+  endforeach()
+  target_link_libraries(fuzz_scip_reply reflection_classifier_scip)
+  target_link_libraries(fuzz_emulator_commands reflection_classifier_emulator)
+  target_link_libraries(fuzz_world reflection_classifier_emulator)
+  target_link_libraries(fuzz_params reflection_classifier_core)
+  target_link_libraries(fuzz_scan_path reflection_classifier_nodelets)
+  add_executable(make_seeds fuzz/make_seeds.cpp)
+  target_link_libraries(make_seeds reflection_classifier_nodelets)
+  target_compile_definitions(make_seeds PRIVATE WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
+    SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_dependencies(fuzz_scan_path ${PROJECT_NAME}_generate_messages_cpp)
+  add_dependencies(make_seeds ${PROJECT_NAME}_generate_messages_cpp)
+  add_custom_target(rc_fuzz DEPENDS ${RC_FUZZ_TARGETS} make_seeds)
+endif()
+
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
@@ -146,7 +190,10 @@ if(CATKIN_ENABLE_TESTING)
   function(rc_unit_test name)
     catkin_add_gtest(${name} test/unit/${name}.cpp WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
     target_link_libraries(${name} ${ARGN} gtest_main)
+    add_dependencies(rc_unit_tests ${name})
   endfunction()
+  # Every unit test (not the rostests): what the sanitizer build runs.
+  add_custom_target(rc_unit_tests)
   rc_unit_test(test_scip_codec reflection_classifier_scip)
   rc_unit_test(test_world reflection_classifier_emulator)
   rc_unit_test(test_scanner_model reflection_classifier_emulator)
@@ -168,6 +215,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_parameters reflection_classifier_core yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rc_unit_test(test_params_file reflection_classifier_core)
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
@@ -177,6 +225,10 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_classify_bag PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  rc_unit_test(test_tool_inputs ${catkin_LIBRARIES})
+  add_dependencies(test_tool_inputs classify_bag emulate_bag)
+  target_compile_definitions(test_tool_inputs PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_real_recording reflection_classifier_nodelets ${catkin_LIBRARIES})
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -212,6 +264,9 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_online_offline classify_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_online_offline PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  add_rostest_gtest(test_bad_input test/ros/bad_input.test test/ros/test_bad_input.cpp)
+  target_link_libraries(test_bad_input ${catkin_LIBRARIES})
+  add_dependencies(test_bad_input ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_robot_launch test/ros/robot_launch.test test/ros/test_robot_launch.cpp)
   target_link_libraries(test_robot_launch ${catkin_LIBRARIES})
   add_dependencies(test_robot_launch ${PROJECT_NAME}_generate_messages_cpp)

@@ -5,6 +5,8 @@ REPO=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # The workspace lies beside the repository, not inside: a workspace inside the package it links
 # makes a directory loop that rosrun's find reports on every call.
 WS=${RC_WORKSPACE:-${REPO}_ws}
+# The clang ASan/UBSan build of the unit tests and fuzz targets (scripts/sanitize.sh, fuzz.sh).
+SANITIZE_WS=${RC_SANITIZE_WORKSPACE:-${REPO}_ws_sanitize}
 
 PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-message-generation
   ros-message-runtime libnodeletlib-dev libnodeletlib-tools libtf2-ros-dev libtf2-geometry-msgs-dev
@@ -13,7 +15,8 @@ PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-messa
   libdynamic-reconfigure-config-init-mutex-dev librosbag-dev python3-rosbag libbenchmark-dev
   libgtest-dev googletest libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash
-  ros-robot-state-publisher rviz librviz-dev xvfb python3-pil python3-yaml libtopic-tools-dev"
+  ros-robot-state-publisher rviz librviz-dev xvfb python3-pil python3-yaml libtopic-tools-dev
+  clang libclang-rt-14-dev"
 
 install_packages() {
   local missing=""
@@ -38,3 +41,17 @@ build_workspace() {
   # shellcheck disable=SC1091
   source "$WS/devel/setup.bash"
 }
+
+# The sanitizer workspace: clang, RC_SANITIZE, only the unit tests, the tools they run and the
+# fuzz targets.
+build_sanitized_workspace() {
+  mkdir -p "$SANITIZE_WS/src"
+  ln -sfn "$REPO" "$SANITIZE_WS/src/reflection_classifier"
+  echo "== building the sanitizer build in $SANITIZE_WS"
+  (cd "$SANITIZE_WS" && CC=clang CXX=clang++ catkin_make -DRC_SANITIZE=ON \
+     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPYTHON_EXECUTABLE=/usr/bin/python3 -j"$(nproc)" "$@")
+}
+
+# Every sanitizer finding ends the process with a report; leaks are findings too.
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:strict_string_checks=1:detect_stack_use_after_return=1}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <limits>
 
+#include "reflection_classifier/ros/wire_checks.h"
+#include "reflection_classifier/tsd_grid.h"
+
 namespace reflection_classifier {
 
 void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameters& device,
@@ -70,15 +73,46 @@ void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection select
   }
 }
 
+bool checkScanAngles(double angle_min, double angle_increment, size_t beams, std::string& error) {
+  constexpr double kTurn = 2.0 * M_PI + 1e-3;  // float rounding of a full turn
+  if (!std::isfinite(angle_min) || !std::isfinite(angle_increment)) {
+    error = "angle_min or angle_increment is not finite";
+  } else if (std::abs(angle_min) > kTurn) {
+    error = "angle_min " + std::to_string(angle_min) + " rad is beyond one turn";
+  } else if (beams > 1 && angle_increment == 0.0) {
+    error = "angle_increment is 0 for " + std::to_string(beams) + " beams";
+  } else if (beams > 1 && std::abs(angle_increment) * static_cast<double>(beams - 1) > kTurn) {
+    error = std::to_string(beams) + " beams of " + std::to_string(angle_increment) +
+            " rad span more than one turn";
+  } else {
+    return true;
+  }
+  return false;
+}
+
+bool checkPose(const Pose2D& pose, std::string& error) {
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    error = "the pose is not finite";
+    return false;
+  }
+  if (!TsdGrid::contains({pose.x, pose.y}, 1000.0)) {
+    error = "the pose (" + std::to_string(pose.x) + ", " + std::to_string(pose.y) +
+            ") lies beyond the map's extent";
+    return false;
+  }
+  return true;
+}
+
 bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
                        std::string& error) {
   out.clear();
-  if (!std::isfinite(in.angle_min) || !std::isfinite(in.angle_increment) ||
-      (in.angle_increment == 0.0f && in.ranges.size() > 1)) {
-    error = "angle_min or angle_increment is not a usable number";
+  const size_t beams = in.ranges.size();
+  if (!checkScanAngles(in.angle_min, in.angle_increment, beams, error)) return false;
+  if (beams > kMaxScanBeams) {
+    error = std::to_string(beams) + " beams; no scanner sends more than " +
+            std::to_string(kMaxScanBeams);
     return false;
   }
-  const size_t beams = in.ranges.size();
   const bool with_intensity = !in.intensities.empty();
   if (with_intensity && in.intensities.size() != beams) {
     error = "ranges has " + std::to_string(beams) + " beams but intensities " +
@@ -93,6 +127,12 @@ bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,
   for (size_t i = 0; i < beams; ++i) {
     out.offsets.push_back(static_cast<uint32_t>(out.ranges.size()));
     const std::vector<float>& echoes = in.ranges[i].echoes;
+    if (echoes.size() > kMaxEchoesPerBeam) {
+      error = "beam " + std::to_string(i) + " has " + std::to_string(echoes.size()) +
+              " echoes; no scanner sends more than " + std::to_string(kMaxEchoesPerBeam);
+      out.clear();
+      return false;
+    }
     if (with_intensity) {
       const std::vector<float>& intensities = in.intensities[i].echoes;
       if (intensities.size() != echoes.size()) {

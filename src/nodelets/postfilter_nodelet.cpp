@@ -189,22 +189,37 @@ class PostFilterNodelet : public nodelet::Nodelet {
     }
   }
 
+  void reject(const ClassifiedScan& msg, const std::string& reason) {
+    ++rejected_;
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      last_rejection_ = reason;
+    }
+    NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f in '%s': %s",
+                          msg.header.stamp.toSec(), msg.header.frame_id.c_str(), reason.c_str());
+  }
+
   void addScan(const ClassifiedScan::ConstPtr& msg, const Pose2D& pose,
                const geometry_msgs::Transform* transform = nullptr) {
     EchoScan scan;
     std::string error;
-    if (!fromMultiEchoScan(msg->scan, scan, error) || msg->labels.size() != scan.returns()) {
-      ++rejected_;
-      NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f: %s", msg->header.stamp.toSec(),
-                            error.empty() ? "labels and returns differ in number" : error.c_str());
+    if (!fromMultiEchoScan(msg->scan, scan, error)) {
+      reject(*msg, error);
+      return;
+    }
+    if (msg->labels.size() != scan.returns()) {
+      reject(*msg, std::to_string(msg->labels.size()) + " labels for " +
+                       std::to_string(scan.returns()) + " returns");
+      return;
+    }
+    if (!checkPose(pose, error)) {
+      reject(*msg, error);
       return;
     }
     SurfaceClassifier::Added added;
     if (!classifier_->addScan(scan, msg->labels, pose,
                               static_cast<int64_t>(msg->header.stamp.toNSec()), added)) {
-      ++rejected_;
-      NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f: more than 65535 returns",
-                            msg->header.stamp.toSec());
+      reject(*msg, "more than 65535 returns");
       return;
     }
     {
@@ -359,6 +374,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Dropped without pose", dropped_without_pose_.load());
     status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
     status.add("Rejected scans", rejected_.load());
+    {
+      std::lock_guard<std::mutex> lock(queue_mutex_);
+      status.add("Last rejection", last_rejection_);
+    }
     status.add("Classification runs", stats.runs);
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
@@ -372,7 +391,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_
+  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_, last_rejection_
   std::condition_variable queue_changed_;
   std::deque<SurfaceClassifier::Snapshot> runs_queued_;
   bool stopping_ = false;
@@ -380,6 +399,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::thread worker_;
   uint32_t last_seq_ = 0;
   std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0}, rejected_{0};
+  std::string last_rejection_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<ClassifiedScan>> tf_filter_;

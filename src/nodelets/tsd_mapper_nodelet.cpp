@@ -26,6 +26,7 @@
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/parameters.h"
+#include "reflection_classifier/ros/wire_checks.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
@@ -93,17 +94,35 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                                     [this](const ros::WallTimerEvent&) { publishMap(); });
   }
 
+  void reject(const sensor_msgs::LaserScan& msg, const std::string& reason) {
+    ++rejected_;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      last_rejection_ = reason;
+    }
+    NODELET_WARN_THROTTLE(5.0, "TsdMapper: dropped scan at %.3f in '%s': %s",
+                          msg.header.stamp.toSec(), msg.header.frame_id.c_str(), reason.c_str());
+  }
+
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
     // The pre-filter numbers its scans: a gap is what this subscriber's queue dropped.
     if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
       dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
     last_seq_ = msg->header.seq;
     if ((ros::Time::now() - msg->header.stamp).toSec() > kLateAfter) ++late_;
-    if (!std::isfinite(msg->angle_min) || !std::isfinite(msg->angle_increment) ||
-        (!msg->intensities.empty() && msg->intensities.size() != msg->ranges.size())) {
-      ++rejected_;
-      NODELET_WARN_THROTTLE(5.0, "TsdMapper: dropped scan at %.3f in '%s': bad angles or lengths",
-                            msg->header.stamp.toSec(), msg->header.frame_id.c_str());
+    std::string error;
+    if (!checkScanAngles(msg->angle_min, msg->angle_increment, msg->ranges.size(), error)) {
+      reject(*msg, error);
+      return;
+    }
+    if (msg->ranges.size() > kMaxScanBeams) {
+      reject(*msg, std::to_string(msg->ranges.size()) + " beams; no scanner sends more than " +
+                       std::to_string(kMaxScanBeams));
+      return;
+    }
+    if (!msg->intensities.empty() && msg->intensities.size() != msg->ranges.size()) {
+      reject(*msg, std::to_string(msg->ranges.size()) + " ranges but " +
+                       std::to_string(msg->intensities.size()) + " intensities");
       return;
     }
     RangeScan scan;
@@ -128,6 +147,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                 .transform));
       } catch (const tf2::TransformException& e) {
         tf_error = e.what();
+      }
+      // An odometry pose that is no pose (NaN, beyond the map) would carry the mapper with it.
+      if (odom_sensor && !checkPose(*odom_sensor, error)) {
+        reject(*msg, "odometry: " + error);
+        return;
       }
     }
     if (!odometry_seen_) ++scans_before_odometry_;
@@ -314,7 +338,11 @@ class TsdMapperNodelet : public nodelet::Nodelet {
         dropping ? "scans dropped (see the counts)" : "ok");
     status.add("Scans mapped", scans_.load());
     status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
-    status.add("Scans dropped: bad angles or lengths", rejected_.load());
+    status.add("Scans dropped: bad angles, lengths or odometry", rejected_.load());
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      status.add("Last rejection", last_rejection_);
+    }
     status.add("Scans dropped: odometry missing", without_odometry_.load());
     status.add("Scans dropped: input queue full", dropped_in_queue_.load());
     {
@@ -332,7 +360,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
-  std::mutex mutex_;     // guards mapper_ and sensor_frame_
+  std::mutex mutex_;     // guards mapper_, sensor_frame_ and last_rejection_
   std::optional<Pose2D> last_odom_;
   std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
   // The first scans wait for odometry too (a scan may overtake its odom tf); after this many
@@ -352,6 +380,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   std::thread rebuild_;
   std::atomic<uint64_t> scans_{0}, rejected_{0}, unregistered_{0}, without_odometry_{0};
   std::atomic<uint64_t> dropped_in_queue_{0}, late_{0};
+  std::string last_rejection_;
   uint32_t last_seq_ = 0;
   static constexpr double kLateAfter = 0.25;  // s between a scan's stamp and its processing
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;

@@ -23,16 +23,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
-#include <set>
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/chain.h"
-#include "reflection_classifier/parameters.h"
+#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/wire_checks.h"
 
 namespace rc = reflection_classifier;
 
@@ -118,107 +119,38 @@ Arguments parse(int argc, char** argv) {
   return a;
 }
 
-// Keys of the nodes' ROS side (frames, queues, services, timing): not the core's, ignored here.
-const std::set<std::string> kRosSideKeys = {"fixed_frame", "odom_frame",  "tf_queue_size",
-                                            "odom_wait",   "map_frame",   "base_frame",
-                                            "map_period",  "save_prefix", "initial_pose"};
-
-rc::ParameterLookup lookupIn(const YAML::Node& map, const std::string& path) {
-  return [map, path](const std::string& key) {
-    rc::ParameterValue value;
-    const YAML::Node node = map[key];
-    if (!node) return value;
-    const std::string where = path + ":" + std::to_string(node.Mark().line + 1);
-    double number = 0.0;
-    if (node.IsScalar() && YAML::convert<double>::decode(node, number)) {
-      value.state = rc::ParameterValue::State::kNumber;
-      value.number = number;
-    } else if (node.IsScalar() && (node.Scalar() == "true" || node.Scalar() == "false")) {
-      value.state = rc::ParameterValue::State::kNumber;
-      value.number = node.Scalar() == "true" ? 1.0 : 0.0;
-    } else {
-      value.state = rc::ParameterValue::State::kNotANumber;
-      value.error = (node.IsScalar() ? "'" + node.Scalar() + "'" : std::string("not a scalar")) +
-                    " at " + where;
-    }
-    return value;
-  };
-}
-
-bool hasKey(const std::vector<rc::ParameterSpec>& specs, const std::string& key) {
-  return std::any_of(specs.begin(), specs.end(),
-                     [&](const rc::ParameterSpec& s) { return key == s.key; });
-}
-
-// Applies one map of keys to the components named in `components` (pre, post, mapper), naming
-// every unknown key and bad value.
-void applyKeys(const YAML::Node& map, const std::string& path, const std::string& section,
-               rc::ChainOptions& o, std::vector<std::string>& errors) {
-  const bool all = section.empty();
-  const auto pre = rc::parameterSpecs(o.prefilter),
-             post = rc::parameterSpecs(o.classifier.postfilter),
-             history = rc::parameterSpecs(o.classifier.history),
-             mapper = rc::parameterSpecs(o.mapper);
-  for (const auto& entry : map) {
-    const std::string where = path + ":" + std::to_string(entry.first.Mark().line + 1);
-    if (!entry.first.IsScalar()) {
-      errors.push_back(where + ": a key must be a name");
-      continue;
-    }
-    const std::string key = entry.first.Scalar();
-    if (all && (key == "prefilter" || key == "postfilter" || key == "tsd_mapper")) continue;
-    const bool known = (all || section == "prefilter") && hasKey(pre, key);
-    const bool known_post = (all || section == "postfilter") &&
-                            (hasKey(post, key) || hasKey(history, key) || key == "pass_by_trigger");
-    const bool known_mapper =
-        (all || section == "tsd_mapper") && (hasKey(mapper, key) || key == "refine_from_history");
-    if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
-      errors.push_back(where + ": unknown key '" + key + "'" +
-                       (all ? "" : " in section " + section));
-  }
-  const rc::ParameterLookup lookup = lookupIn(map, path);
-  if (all || section == "prefilter") rc::loadParameters(lookup, o.prefilter, errors);
-  if (all || section == "postfilter") {
-    rc::loadParameters(lookup, o.classifier.postfilter, errors);
-    rc::loadParameters(lookup, o.classifier.history, errors);
-    const rc::ParameterValue pass_by = lookup("pass_by_trigger");
-    if (pass_by.state == rc::ParameterValue::State::kNumber)
-      o.classifier.pass_by_trigger = pass_by.number != 0.0;
-  }
-  if (all || section == "tsd_mapper") {
-    rc::loadParameters(lookup, o.mapper, errors);
-    const rc::ParameterValue refine = lookup("refine_from_history");
-    if (refine.state == rc::ParameterValue::State::kNumber) o.refine_map = refine.number != 0.0;
-  }
-}
-
-// One --params file: keys at the top apply to every component that has them (echo_difference
-// and surface_band to both filters, as the nodes' yaml files hold the same values), the
-// sections prefilter:, postfilter: and tsd_mapper: to one.
 void loadParams(const std::string& path, rc::ChainOptions& options) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const std::exception& e) {
-    fail("cannot read parameters " + path + ": " + e.what());
-  }
-  if (!root.IsMap()) fail(path + ": must hold a map of key: value (see config/*.yaml)");
   std::vector<std::string> errors;
-  applyKeys(root, path, "", options, errors);
-  for (const char* section : {"prefilter", "postfilter", "tsd_mapper"}) {
-    const YAML::Node node = root[section];
-    if (!node) continue;
-    if (!node.IsMap())
-      errors.push_back(path + ":" + std::to_string(node.Mark().line + 1) + ": section " + section +
-                       " must be a map");
-    else
-      applyKeys(node, path, section, options, errors);
+  if (rc::loadChainParams(path, options, errors)) return;
+  std::string all;
+  for (const std::string& e : errors) all += "\n  " + e;
+  fail("bad parameters:" + all);
+}
+
+// A message of the bag, its serialized lengths checked before anything is allocated for them.
+// False with the reason for a message of another type or a damaged one.
+template <class Message>
+bool readMessage(const rosbag::MessageInstance& m, uint64_t bag_bytes,
+                 bool (*check)(const uint8_t*, size_t, std::string&), Message& msg,
+                 std::string& error) {
+  if (m.getDataType() != ros::message_traits::datatype<Message>() ||
+      m.getMD5Sum() != ros::message_traits::md5sum<Message>()) {
+    error = "not a " + std::string(ros::message_traits::datatype<Message>()) + " but " +
+            m.getDataType();
+    return false;
   }
-  if (!errors.empty()) {
-    std::string all;
-    for (const std::string& e : errors) all += "\n  " + e;
-    fail(path + ": bad parameters:" + all);
+  const uint32_t size = m.size();
+  if (size > bag_bytes) {
+    error = "a record claims " + std::to_string(size) + " bytes, more than the whole bag";
+    return false;
   }
+  std::vector<uint8_t> bytes(size);
+  ros::serialization::OStream out(bytes.data(), size);
+  m.write(out);
+  if (!check(bytes.data(), size, error)) return false;
+  ros::serialization::IStream in(bytes.data(), size);
+  ros::serialization::deserialize(in, msg);
+  return true;
 }
 
 void progress(size_t done, size_t total) {
@@ -244,6 +176,9 @@ int run(const Arguments& args) {
   } catch (const rosbag::BagException& e) {
     fail("cannot read " + args.in + ": " + e.what());
   }
+  // No record of the bag can be larger than the bag (a damaged length field can claim more).
+  std::error_code size_error;
+  const uint64_t bag_bytes = std::filesystem::file_size(args.in, size_error);
   rosbag::View scan_view(in, rosbag::TopicQuery(args.echoes_topic));
   const size_t total = scan_view.size();
   if (total == 0) {
@@ -259,12 +194,20 @@ int run(const Arguments& args) {
   tf2::BufferCore tf(span + ros::Duration(60.0));
   rosbag::View tf_view(
       in, rosbag::TopicQuery(std::vector<std::string>{"/tf", "/tf_static", "tf", "tf_static"}));
+  size_t bad_tf = 0;
+  std::string tf_error;
   for (const rosbag::MessageInstance& m : tf_view) {
-    const auto msg = m.instantiate<tf2_msgs::TFMessage>();
-    if (!msg) continue;
+    tf2_msgs::TFMessage msg;
+    if (!readMessage(m, bag_bytes, rc::checkTfMessageBytes, msg, tf_error)) {
+      ++bad_tf;
+      continue;
+    }
     const bool is_static = m.getTopic().find("static") != std::string::npos;
-    for (const auto& t : msg->transforms) tf.setTransform(t, "bag", is_static);
+    for (const auto& t : msg.transforms) tf.setTransform(t, "bag", is_static);
   }
+  if (bad_tf > 0)
+    std::fprintf(stderr, "classify_bag: %zu tf messages skipped (last: %s)\n", bad_tf,
+                 tf_error.c_str());
 
   rosbag::Bag out;
   try {
@@ -284,12 +227,13 @@ int run(const Arguments& args) {
   std::optional<rc::Pose2D> last_odom;
   for (const rosbag::MessageInstance& m : scan_view) {
     progress(++done, total);
-    const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
+    sensor_msgs::MultiEchoLaserScan msg;
     rc::EchoScan scan;
     std::string error;
-    if (!msg || !rc::fromMultiEchoScan(*msg, scan, error)) {
+    if (!readMessage(m, bag_bytes, rc::checkMultiEchoScanBytes, msg, error) ||
+        !rc::fromMultiEchoScan(msg, scan, error)) {
       ++rejected;
-      last_rejection = msg ? error : "not a sensor_msgs/MultiEchoLaserScan but " + m.getDataType();
+      last_rejection = error;
       continue;
     }
     std::optional<rc::Pose2D> pose, delta;
@@ -297,7 +241,7 @@ int run(const Arguments& args) {
       if (!args.odom_frame.empty()) {
         try {
           const rc::Pose2D odom = rc::fromPoseMsg(rc::toPoseMsg(
-              tf.lookupTransform(args.odom_frame, msg->header.frame_id, msg->header.stamp)
+              tf.lookupTransform(args.odom_frame, msg.header.frame_id, msg.header.stamp)
                   .transform));
           if (last_odom) delta = last_odom->inverse().compose(odom);
           last_odom = odom;
@@ -309,18 +253,17 @@ int run(const Arguments& args) {
     } else {
       try {
         pose = rc::fromPoseMsg(rc::toPoseMsg(
-            tf.lookupTransform(args.fixed_frame, msg->header.frame_id, msg->header.stamp)
-                .transform));
+            tf.lookupTransform(args.fixed_frame, msg.header.frame_id, msg.header.stamp).transform));
       } catch (const tf2::TransformException& e) {
         ++without_pose;
         last_pose_error = e.what();
       }
     }
     const rc::ReflectionChain::Step step =
-        chain.process(scan, static_cast<int64_t>(msg->header.stamp.toNSec()), pose, delta);
+        chain.process(scan, static_cast<int64_t>(msg.header.stamp.toNSec()), pose, delta);
     rc::ClassifiedScan classified;
-    classified.header = msg->header;
-    classified.scan = *msg;
+    classified.header = msg.header;
+    classified.scan = msg;
     classified.labels = step.prefilter_labels;
     classified.sensor_pose.orientation.w = 1.0;  // the pre-filter needs and gives no pose
     out.write("/prefilter/classified", m.getTime(), classified);
@@ -329,7 +272,7 @@ int run(const Arguments& args) {
     classified.fixed_frame = args.fixed_frame;
     classified.sensor_pose = rc::toPoseMsg(step.pose);
     auto stored = rc::StoredScan::fromScan(scan, step.prefilter_labels, step.pose,
-                                           static_cast<int64_t>(msg->header.stamp.toNSec()));
+                                           static_cast<int64_t>(msg.header.stamp.toNSec()));
     if (!stored) {
       ++rejected;
       last_rejection = "more than 65535 returns";

@@ -95,8 +95,9 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
 
   size_t mirrors = 0;
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces"))) {
-    for (const auto& s : m.instantiate<rc::ReflectiveSurfaceArray>()->surfaces)
-      mirrors += s.material == rc::ReflectiveSurface::MIRROR;
+    // The message is kept: a range-for over a temporary's member would outlive it.
+    const auto surfaces = m.instantiate<rc::ReflectiveSurfaceArray>();
+    for (const auto& s : surfaces->surfaces) mirrors += s.material == rc::ReflectiveSurface::MIRROR;
   }
   EXPECT_EQ(mirrors, 1u);
   std::ifstream file(report);
@@ -162,9 +163,10 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
       phantoms_valid += msg->labels[k] == rc::kValid;
     }
   }
-  for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces")))
-    for (const auto& s : m.instantiate<rc::ReflectiveSurfaceArray>()->surfaces)
-      mirrors += s.material == rc::ReflectiveSurface::MIRROR;
+  for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces"))) {
+    const auto surfaces = m.instantiate<rc::ReflectiveSurfaceArray>();
+    for (const auto& s : surfaces->surfaces) mirrors += s.material == rc::ReflectiveSurface::MIRROR;
+  }
   ASSERT_GT(phantoms, 1000u);
   std::printf("classify_bag --map: phantoms left VALID %.4f\n", double(phantoms_valid) / phantoms);
   EXPECT_LE(double(phantoms_valid) / phantoms, 0.005);

@@ -127,9 +127,10 @@ TEST(Emulator, FaultsAreSeenByTheClient) {
 }
 
 TEST(Emulator, ServedTruthMatchesTheWire) {
-  rc::ScipEmulator emulator(model(), ephemeral());
+  // Declared before the emulator: its thread calls the observer until the emulator is gone.
   std::vector<rc::SimulatedScan> served;
   std::mutex mutex;
+  rc::ScipEmulator emulator(model(), ephemeral());
   emulator.setObserver([&](const rc::SimulatedScan& scan, const scip::DataRequest&) {
     std::lock_guard<std::mutex> lock(mutex);
     served.push_back(scan);

@@ -27,6 +27,12 @@ enum class EchoSelection { kFirst, kLast, kMostIntense };
 void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
                  sensor_msgs::LaserScan& out);
 
+// Angles a scanner can send: finite, angle_min within one turn, a non-zero increment (for more
+// than one beam) and all beams within one turn. False naming the problem otherwise.
+bool checkScanAngles(double angle_min, double angle_increment, size_t beams, std::string& error);
+// A pose the core can use: finite and inside the TSD grid's extent.
+bool checkPose(const Pose2D& pose, std::string& error);
+
 // Flattens a message for the core. Returns false, naming the cause, when ranges and
 // intensities disagree in beam count or in echoes per beam, or the angles are unusable.
 bool fromMultiEchoScan(const sensor_msgs::MultiEchoLaserScan& in, EchoScan& out,

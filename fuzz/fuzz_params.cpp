@@ -1,0 +1,25 @@
+// The --params reader: any text is options or errors; the accepted options pass validate().
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <string>
+
+#include "reflection_classifier/parameters.h"
+#include "reflection_classifier/params_file.h"
+
+namespace rc = reflection_classifier;
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  rc::ChainOptions options;
+  std::vector<std::string> errors;
+  if (!rc::parseChainParams(std::string(reinterpret_cast<const char*>(data), size), "fuzz.yaml",
+                            options, errors))
+    return 0;
+  // What the reader accepts, the components must accept too.
+  std::string error;
+  if (!rc::validate(options.prefilter, error) ||
+      !rc::validate(options.classifier.postfilter, error) ||
+      !rc::validate(options.classifier.history, error) || !rc::validate(options.mapper, error))
+    std::abort();
+  return 0;
+}
