@@ -1,6 +1,11 @@
 // One classification run over 10 000 stored scans of the museum world (keyframing off, so
-// every scan of 2.7 laps is kept), and the relabelling of one new scan with known surfaces.
+// every scan of 2.7 laps is kept), with the memory the run takes on top of the history, and the
+// relabelling of one new scan with known surfaces.
 #include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <fstream>
+#include <string>
 
 #include "../test/unit/emulated_history.h"
 #include "reflection_classifier/postfilter.h"
@@ -20,18 +25,35 @@ const rc::testing::EmulatedHistory& museum() {
   return h;
 }
 
+// A line of /proc/self/status in MB ("VmRSS", "VmHWM").
+double statusMb(const std::string& key) {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind(key + ":", 0) == 0) return std::stod(line.substr(key.size() + 1)) / 1024.0;
+  return 0.0;
+}
+
 void BM_ClassificationRun10000Scans(benchmark::State& state) {
   const auto& h = museum();
   rc::ClassificationRun run;
+  double run_peak_mb = 0.0;
   for (auto _ : state) {
+    run = rc::ClassificationRun();
+    // The peak RSS is reset to the current one (Linux clear_refs 5): the run's high-water mark
+    // above what the process holds with the history in memory.
+    std::ofstream("/proc/self/clear_refs") << "5";
+    const double before = statusMb("VmRSS");
     run = rc::classify(h.scans, {}, rc::PostFilterOptions());
     benchmark::DoNotOptimize(run.labels.data());
+    run_peak_mb = std::max(run_peak_mb, statusMb("VmHWM") - before);
   }
   size_t bytes = 0;
   for (const auto& scan : h.scans) bytes += scan->bytes();
   state.counters["scans"] = h.scans.size();
   state.counters["surfaces"] = run.surfaces.size();
   state.counters["bytes_per_scan"] = static_cast<double>(bytes) / h.scans.size();
+  state.counters["history_MB"] = bytes / 1e6;
+  state.counters["run_peak_MB"] = run_peak_mb;
 }
 
 void BM_LabelNewScanWithKnownSurfaces(benchmark::State& state) {

@@ -16,7 +16,7 @@ PACKAGES="build-essential cmake catkin python3-catkin-pkg ros-core-dev ros-messa
   libgtest-dev googletest libsensor-msgs-dev libnav-msgs-dev libvisualization-msgs-dev
   libgeometry-msgs-dev libstd-srvs-dev libyaml-cpp-dev libeigen3-dev rosbash
   ros-robot-state-publisher rviz librviz-dev xvfb python3-pil python3-yaml libtopic-tools-dev
-  clang libclang-rt-14-dev"
+  clang libclang-rt-14-dev python3-diagnostic-msgs python3-geometry-msgs"
 
 install_packages() {
   local missing=""

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs every unit test and rostest, ending with the
-# runner's summary. Exit status: non-zero if any test failed.
+# runner's summary; then the unit tests again in the ASan/UBSan build (scripts/sanitize.sh) and
+# a smoke pass of every fuzz target (scripts/fuzz.sh, RC_FUZZ_SECONDS each, default 15).
+# Exit status: non-zero if any test failed or a sanitizer or fuzzer found anything.
 set -eo pipefail
 source "$(dirname "$0")/common.sh"
 install_packages
@@ -17,7 +19,15 @@ catkin_make run_tests -j1 -DPYTHON_EXECUTABLE=/usr/bin/python3 2>&1 | tee "$WS/r
 run_status=${PIPESTATUS[0]}
 set -e
 catkin_test_results "$WS/build/test_results" --verbose | tail -40
+sanitize_status=0
+bash "$REPO/scripts/sanitize.sh" || sanitize_status=$?
+fuzz_status=0
+bash "$REPO/scripts/fuzz.sh" "${RC_FUZZ_SECONDS:-15}" || fuzz_status=$?
 if [ "$run_status" -ne 0 ]; then
   echo "== catkin_make run_tests failed (status $run_status): see $WS/run_tests.log" >&2
   exit "$run_status"
+fi
+if [ "$sanitize_status" -ne 0 ] || [ "$fuzz_status" -ne 0 ]; then
+  echo "== sanitizer build (status $sanitize_status) or fuzz smoke pass (status $fuzz_status) failed" >&2
+  exit 1
 fi

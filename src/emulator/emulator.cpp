@@ -311,7 +311,8 @@ void ScipEmulator::serve(scip::TcpConnection& connection) {
         session.scans_in_session % faults.garbage_every_scans == 0)
       bytes = "\x01\x7f#garbage that is no SCIP reply\n\n";
     applyFaults(bytes, faults.corrupt_every_lines, session);
-    if (faults.reply_delay_ms > 0)
+    if (faults.reply_delay_ms > 0 &&
+        (faults.delay_every_scans <= 0 || session.scans_in_session % faults.delay_every_scans == 0))
       std::this_thread::sleep_for(std::chrono::milliseconds(faults.reply_delay_ms));
     if (!connection.send(bytes, error)) return;
     if (request.count > 0 && remaining <= 0) session.streaming = false;

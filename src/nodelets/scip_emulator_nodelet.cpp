@@ -72,6 +72,7 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     options.faults.corrupt_every_lines = pnh.param("corrupt_every_lines", 0);
     options.faults.garbage_every_scans = pnh.param("garbage_every_scans", 0);
     options.faults.reply_delay_ms = pnh.param("reply_delay_ms", 0);
+    options.faults.delay_every_scans = pnh.param("delay_every_scans", 0);
     if (options.rate <= 0.0 || options.port < 0 || options.port > 65535) {
       NODELET_FATAL("ScipEmulator: rate must be > 0 and port in [0, 65535] (rate %.3f, port %d)",
                     options.rate, options.port);

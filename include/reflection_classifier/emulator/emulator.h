@@ -21,7 +21,8 @@ struct FaultInjection {
   int drop_after_scans = 0;     // close the connection after this many scans (0 = never)
   int corrupt_every_lines = 0;  // break the checksum of every K-th data line (0 = never)
   int garbage_every_scans = 0;  // send garbage instead of every G-th scan (0 = never)
-  int reply_delay_ms = 0;       // delay before every reply
+  int reply_delay_ms = 0;       // delay before a reply
+  int delay_every_scans = 0;    // of streamed scans, delay only every D-th (0 = every reply)
 };
 
 struct EmulatorOptions {
