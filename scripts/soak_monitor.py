@@ -19,7 +19,7 @@ TOPICS = {"served": "/ground_truth/classified", "echoes": "/echoes",
           "prefilter": "/prefilter/classified", "postfilter": "/postfilter/classified",
           "mapper": "/pose"}
 DIAGNOSTICS = {"reconnects": ("Connection", "Reconnects"),
-               "driver_dropped": ("Scans", "Scans dropped"),
+               "driver_dropped": ("Scan errors", "Scans dropped"),
                "history_scans": ("History", "Stored scans"),
                "history_mb": ("History", "Bytes"),
                "runs": ("History", "Classification runs"),

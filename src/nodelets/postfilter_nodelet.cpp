@@ -18,6 +18,8 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <malloc.h>
+
 #include <atomic>
 #include <condition_variable>
 #include <deque>
@@ -127,7 +129,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
     classified_pub_ = nh.advertise<ClassifiedScan>("postfilter/classified", 10);
     surfaces_pub_ = nh.advertise<ReflectiveSurfaceArray>(topics::kPostFilterSurfaces, 1, true);
-    history_pub_ = nh.advertise<ClassifiedScanArray>("postfilter/history", 1, true);
+    // Not latched: roscpp keeps a latched message twice, as the object and serialized, until
+    // the next one; for the whole history that held about six times the history's own memory
+    // between runs (the soak measured 949 MB at 7000 scans). The mapper subscribes from start.
+    history_pub_ = nh.advertise<ClassifiedScanArray>("postfilter/history", 1);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("postfilter/markers", 1, true);
     recovered_pub_ = nh.advertise<sensor_msgs::PointCloud2>("postfilter/recovered", 1, true);
     for (const char* layer :
@@ -264,8 +269,14 @@ class PostFilterNodelet : public nodelet::Nodelet {
         snapshot = std::move(runs_queued_.front());
         runs_queued_.pop_front();
       }
-      const ClassificationRun run = classifier_->run(snapshot);
-      publishRun(snapshot.scans, run);
+      {
+        const ClassificationRun run = classifier_->run(snapshot);
+        publishRun(snapshot.scans, run);
+      }
+      snapshot = SurfaceClassifier::Snapshot();
+      // A run's working memory, freed on this thread's malloc arena, goes back to the system
+      // instead of staying in the manager's RSS until the next run.
+      malloc_trim(0);
     }
   }
 
@@ -346,14 +357,13 @@ class PostFilterNodelet : public nodelet::Nodelet {
       out.scan.angle_max =
           scan.angle_min + scan.angle_increment * (scan.beams() ? scan.beams() - 1 : 0);
       out.scan.range_max = 60.0f;
+      // Ranges and labels, no intensities: what the map needs. Each beam's echoes are a vector
+      // of their own in this message (about 56 bytes a beam before the data), so intensities
+      // would double the largest thing a run allocates.
       out.scan.ranges.resize(scan.beams());
-      out.scan.intensities.resize(scan.beams());
-      for (size_t b = 0; b < scan.beams(); ++b) {
+      for (size_t b = 0; b < scan.beams(); ++b)
         out.scan.ranges[b].echoes.assign(scan.ranges.begin() + scan.offsets[b],
                                          scan.ranges.begin() + scan.offsets[b + 1]);
-        out.scan.intensities[b].echoes.assign(scan.intensities.begin() + scan.offsets[b],
-                                              scan.intensities.begin() + scan.offsets[b + 1]);
-      }
       out.labels = run.labels[i];
       out.fixed_frame = fixed_frame_;
       out.sensor_pose = toPoseMsg(stored.sensor_pose);

@@ -16,6 +16,8 @@
 #include <tf2_ros/transform_listener.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <malloc.h>
+
 #include <atomic>
 #include <mutex>
 #include <optional>
@@ -218,9 +220,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   void onHistory(const ClassifiedScanArray::ConstPtr& msg) {
     if (rebuilding_.exchange(true)) return;
     if (rebuild_.joinable()) rebuild_.join();
-    rebuild_ = std::thread([this, msg] {
+    rebuild_ = std::thread([this, history = msg]() mutable {
       std::vector<std::shared_ptr<const StoredScan>> scans;
-      for (const ClassifiedScan& classified : msg->scans) {
+      for (const ClassifiedScan& classified : history->scans) {
         EchoScan scan;
         std::string error;
         if (!fromMultiEchoScan(classified.scan, scan, error) ||
@@ -231,13 +233,18 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                                  static_cast<int64_t>(classified.header.stamp.toNSec()));
         if (stored) scans.push_back(std::move(stored));
       }
+      // The message is several times the compact scans: let it go before the map is built.
+      const size_t received = history->scans.size();
+      history.reset();
       TsdGrid grid(options_.grid);
       rebuildMap(scans, grid);
       {
         std::lock_guard<std::mutex> lock(mutex_);
         mapper_->grid().swap(grid);
       }
-      NODELET_INFO("TsdMapper: map refined from %zu history scans", msg->scans.size());
+      NODELET_INFO("TsdMapper: map refined from %zu history scans", received);
+      scans.clear();
+      malloc_trim(0);
       rebuilding_ = false;
     });
   }
