@@ -100,7 +100,9 @@ class PreFilterNodelet : public nodelet::Nodelet {
                             cloud_pub_.getNumSubscribers() + markers_pub_.getNumSubscribers() >
                         0;
     if (wanted && !echoes_sub_) {
-      echoes_sub_ = getNodeHandle().subscribe(topics::kEchoes, 10, &PreFilterNodelet::onScan, this);
+      // One second of scans: while a classification run takes both cores of a small machine the
+      // pre-filter falls behind for a moment (a queue of 10 lost 2 or 3 scans a run in the soak).
+      echoes_sub_ = getNodeHandle().subscribe(topics::kEchoes, 40, &PreFilterNodelet::onScan, this);
     } else if (!wanted && echoes_sub_) {
       echoes_sub_.shutdown();
     }
