@@ -34,6 +34,7 @@
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/parameters.h"
+#include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/surface_classifier.h"
 
@@ -195,11 +196,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   void reject(const ClassifiedScan& msg, const std::string& reason) {
-    ++rejected_;
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      last_rejection_ = reason;
-    }
+    rejections_.add(reason);
     NODELET_WARN_THROTTLE(5.0, "PostFilter: dropped scan at %.3f in '%s': %s",
                           msg.header.stamp.toSec(), msg.header.frame_id.c_str(), reason.c_str());
   }
@@ -373,7 +370,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const SurfaceClassifier::Statistics stats = classifier_->statistics();
-    const bool dropping = dropped_without_pose_ > 0 || dropped_in_queue_ > 0 || rejected_ > 0;
+    const bool dropping =
+        dropped_without_pose_ > 0 || dropped_in_queue_ > 0 || rejections_.count() > 0;
     status.summary(
         dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
         dropping ? "scans dropped (see the counts)" : "ok");
@@ -383,11 +381,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Evicted scans", stats.evicted);
     status.add("Dropped without pose", dropped_without_pose_.load());
     status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
-    status.add("Rejected scans", rejected_.load());
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      status.add("Last rejection", last_rejection_);
-    }
+    status.add("Rejected scans", rejections_.count());
+    status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
@@ -401,15 +396,15 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_, last_rejection_
+  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_
   std::condition_variable queue_changed_;
   std::deque<SurfaceClassifier::Snapshot> runs_queued_;
   bool stopping_ = false;
   std::string frame_id_;
   std::thread worker_;
   uint32_t last_seq_ = 0;
-  std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0}, rejected_{0};
-  std::string last_rejection_;
+  std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0};
+  RejectionLog rejections_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<ClassifiedScan>> tf_filter_;

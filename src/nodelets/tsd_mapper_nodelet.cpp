@@ -28,6 +28,7 @@
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/parameters.h"
+#include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/wire_checks.h"
 #include "reflection_classifier/tsd_mapper.h"
 
@@ -55,8 +56,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     refine_ = pnh.param("refine_from_history", true);
     std::vector<double> initial;
     pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
-    if (initial.size() != 3 || !std::isfinite(initial[0] + initial[1] + initial[2]) ||
-        !TsdGrid::contains({initial[0], initial[1]}, 1000.0)) {
+    std::string pose_error;
+    if (initial.size() != 3 || !checkPose({initial[0], initial[1], initial[2]}, pose_error)) {
       NODELET_ERROR(
           "TsdMapper: initial_pose must be [x, y, yaw], three finite numbers within 99 km of "
           "the map origin; starting at [0, 0, 0]");
@@ -97,11 +98,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void reject(const sensor_msgs::LaserScan& msg, const std::string& reason) {
-    ++rejected_;
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      last_rejection_ = reason;
-    }
+    rejections_.add(reason);
     NODELET_WARN_THROTTLE(5.0, "TsdMapper: dropped scan at %.3f in '%s': %s",
                           msg.header.stamp.toSec(), msg.header.frame_id.c_str(), reason.c_str());
   }
@@ -339,17 +336,14 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
-    const bool dropping = rejected_ > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
+    const bool dropping = rejections_.count() > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
     status.summary(
         dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
         dropping ? "scans dropped (see the counts)" : "ok");
     status.add("Scans mapped", scans_.load());
     status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
-    status.add("Scans dropped: bad angles, lengths or odometry", rejected_.load());
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      status.add("Last rejection", last_rejection_);
-    }
+    status.add("Scans dropped: bad angles, lengths or odometry", rejections_.count());
+    status.add("Last rejection", rejections_.last());
     status.add("Scans dropped: odometry missing", without_odometry_.load());
     status.add("Scans dropped: input queue full", dropped_in_queue_.load());
     {
@@ -367,7 +361,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
-  std::mutex mutex_;     // guards mapper_, sensor_frame_ and last_rejection_
+  std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
   std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
   // The first scans wait for odometry too (a scan may overtake its odom tf); after this many
@@ -385,9 +379,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   bool refine_ = true;
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
-  std::atomic<uint64_t> scans_{0}, rejected_{0}, unregistered_{0}, without_odometry_{0};
+  std::atomic<uint64_t> scans_{0}, unregistered_{0}, without_odometry_{0};
   std::atomic<uint64_t> dropped_in_queue_{0}, late_{0};
-  std::string last_rejection_;
+  RejectionLog rejections_;
   uint32_t last_seq_ = 0;
   static constexpr double kLateAfter = 0.25;  // s between a scan's stamp and its processing
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;

@@ -15,6 +15,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "malformed_worlds.h"
+
 namespace {
 
 struct Outcome {
@@ -231,18 +233,8 @@ TEST(ToolInputs, MalformedParameterFilesAreNamed) {
 }
 
 TEST(ToolInputs, MalformedWorldFilesNameFileAndLine) {
-  const std::string segment = "  - {from: [0, 0], to: [4, 0], material: wall}\n";
-  const std::string trajectory = "trajectory: {waypoints: [[1, 1]]}\n";
-  const std::pair<std::string, std::string> worlds[] = {
-      {"segments:\n" + segment + "trajectory: {waypoints: [[1, 1]], loop: maybe}\n",
-       ":3: loop must be true or false"},
-      {"name: [a, b]\nsegments:\n" + segment + trajectory, ":1: name must be a name"},
-      {"segments:\n  - {from: [0, 0], to: [4, 0], material: [wall]}\n" + trajectory,
-       ":2: material must be a name"},
-      {"materials: {shiny: {base: {a: 1}}}\nsegments:\n" + segment + trajectory,
-       ":1: base must be a name"},
-      {"segments: [\n", ":2: end of sequence flow not found"},
-  };
+  auto worlds = reflection_classifier::testing::malformedWorlds();
+  worlds.emplace_back("segments: [\n", ":2: end of sequence flow not found");
   for (const auto& [text, expected] : worlds) {
     const std::string path = kTmp + "/world.yaml";
     writeBytes(path, text);

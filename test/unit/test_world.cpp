@@ -3,6 +3,8 @@
 
 #include "reflection_classifier/emulator/world.h"
 
+#include "malformed_worlds.h"
+
 namespace rc = reflection_classifier::emulator;
 
 namespace {
@@ -80,21 +82,9 @@ TEST(World, ErrorsNameFileAndLine) {
 
 TEST(World, ValuesOfTheWrongShapeNameFileAndLine) {
   // Each used to escape as yaml-cpp's conversion error, naming no file, past every caller.
-  const std::string segment = "  - {from: [0, 0], to: [4, 0], material: wall}\n";
-  const std::string trajectory = "trajectory: {waypoints: [[1, 1]]}\n";
-  const std::pair<std::string, std::string> cases[] = {
-      {"segments:\n" + segment + "trajectory: {waypoints: [[1, 1]], loop: maybe}\n",
-       "test.yaml:3: loop must be true or false"},
-      {"name: [a, b]\nsegments:\n" + segment + trajectory, "test.yaml:1: name must be a name"},
-      {"segments:\n  - {from: [0, 0], to: [4, 0], material: [wall]}\n" + trajectory,
-       "test.yaml:2: material must be a name"},
-      {"materials: {shiny: {base: {a: 1}}}\nsegments:\n" + segment + trajectory,
-       "test.yaml:1: base must be a name"},
-      {"materials: {[a]: {kind: metal}}\nsegments:\n" + segment + trajectory,
-       "test.yaml:1: a material's name must be a name"},
-  };
-  for (const auto& [text, expected] : cases) {
+  for (const auto& [text, after_name] : reflection_classifier::testing::malformedWorlds()) {
     const std::string error = errorOf(text);
-    EXPECT_EQ(error.rfind(expected, 0), 0u) << "got '" << error << "' for:\n" << text;
+    EXPECT_EQ(error.rfind("test.yaml" + after_name, 0), 0u) << "got '" << error << "' for:\n"
+                                                            << text;
   }
 }
