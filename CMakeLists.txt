@@ -70,14 +70,16 @@ target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS}
 
 # The SCIP emulator: world files, scanner physics, the SCIP server (ROS-free).
 add_library(reflection_classifier_emulator
-  src/emulator/world.cpp src/emulator/scanner_model.cpp src/emulator/emulator.cpp)
+  src/emulator/world.cpp src/emulator/scanner_model.cpp src/emulator/emulator.cpp
+  src/emulator/scene_generator.cpp)
 target_link_libraries(reflection_classifier_emulator reflection_classifier_scip yaml-cpp)
 
 # Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
 add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
-  src/evaluation/label_scores.cpp)
+  src/evaluation/label_scores.cpp src/evaluation/layer_image.cpp src/evaluation/surface_scores.cpp
+  src/evaluation/scene_evaluation.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
-  reflection_classifier_core)
+  reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
 
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
@@ -123,6 +125,11 @@ foreach(tool classify_bag emulate_bag)
   add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
 endforeach()
 
+# Generated scenes through the offline chain, scored against their truth (ROS-free).
+add_executable(evaluate_scenes src/tools/evaluate_scenes.cpp)
+target_link_libraries(evaluate_scenes reflection_classifier_evaluation ${OpenCV_LIBS}
+  Threads::Threads)
+
 add_executable(demo_monitor src/tools/demo_monitor.cpp)
 target_link_libraries(demo_monitor reflection_classifier_nodelets reflection_classifier_evaluation
   ${OpenCV_LIBS} ${catkin_LIBRARIES})
@@ -134,6 +141,7 @@ install(TARGETS reflection_classifier_scip reflection_classifier_core reflection
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS scip_emulator urg_driver prefilter postfilter tsd_mapper demo_monitor classify_bag emulate_bag
+  evaluate_scenes
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(DIRECTORY launch worlds config rviz urdf DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
@@ -219,6 +227,8 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
+  rc_unit_test(test_surface_scores ${RC_EMULATED})
+  rc_unit_test(test_scene_generator ${RC_EMULATED})
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation

@@ -26,7 +26,6 @@ constexpr int kMaxBounces = 3;
 // Half the beam footprint: rays at this offset decide whether a beam straddles an edge.
 constexpr double kBeamHalfWidth = 0.1 * M_PI / 180.0;
 constexpr double kEdgeJump = 0.1;
-constexpr double kMixedPixelProbability = 0.35;
 constexpr double kTurnRate = 0.6;  // rad/s when turning in place between legs
 
 }  // namespace
@@ -250,7 +249,7 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
         const Eigen::Vector2d side_dir(std::cos(angle + offset), std::sin(angle + offset));
         if (!firstHit(origin, side_dir, -1, side)) continue;
         const double jump = side.t - candidates.front().range;
-        if (std::abs(jump) > kEdgeJump && uniform(rng) < kMixedPixelProbability) {
+        if (std::abs(jump) > kEdgeJump && uniform(rng) < world_.scanner.mixed_pixel_probability) {
           candidates.front().range += (0.2 + 0.6 * uniform(rng)) * jump;
           candidates.front().intensity *= 0.5;
           candidates.front().label = kNoise;
@@ -262,10 +261,11 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
     int echoes = 0;
     double last_range = -1.0;
     for (const Candidate& c : candidates) {
-      double intensity = c.intensity * (1.0 + 0.03 * gauss(rng));
+      double intensity = c.intensity * (1.0 + world_.scanner.intensity_noise * gauss(rng));
       if (intensity < kDetectionThreshold) continue;
       intensity = std::min(intensity, kSaturation);
-      const double sigma = c.range <= 10.0 ? 0.01 : 0.03;
+      const double sigma =
+          c.range <= 10.0 ? world_.scanner.range_noise : world_.scanner.range_noise_far;
       const double range = c.range + sigma * gauss(rng);
       if (echoes > 0 && range - last_range < kPulseSeparation) {
         // Merged pulses: the stronger one decides range and label.

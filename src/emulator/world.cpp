@@ -154,7 +154,7 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
   }
   if (!root.IsMap()) throw WorldError(source_name + ":1: a world must be a YAML mapping");
   reader.requireMap(root, "world",
-                    {"name", "segments", "materials", "sensor", "trajectory", "seed"});
+                    {"name", "segments", "materials", "sensor", "trajectory", "scanner", "seed"});
 
   World world;
   world.source = source_name;
@@ -195,6 +195,20 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
     if (sensor["yaw"]) world.sensor.yaw = reader.number(sensor["yaw"], "sensor yaw");
   }
 
+  if (const YAML::Node scanner = root["scanner"]) {
+    reader.requireMap(
+        scanner, "scanner",
+        {"range_noise", "range_noise_far", "mixed_pixel_probability", "intensity_noise"});
+    ScannerPhysics& physics = world.scanner;
+    const auto set = [&](const char* key, double& field, double max) {
+      if (scanner[key]) field = reader.numberInRange(scanner[key], key, 0.0, max);
+    };
+    set("range_noise", physics.range_noise, 1.0);
+    set("range_noise_far", physics.range_noise_far, 1.0);
+    set("mixed_pixel_probability", physics.mixed_pixel_probability, 1.0);
+    set("intensity_noise", physics.intensity_noise, 1.0);
+  }
+
   const YAML::Node trajectory = root["trajectory"];
   if (!trajectory) reader.fail(root, "a world needs a trajectory");
   reader.requireMap(trajectory, "trajectory", {"speed", "waypoints", "loop"});
@@ -219,6 +233,44 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
   if (root["seed"])
     world.seed = static_cast<uint32_t>(reader.numberInRange(root["seed"], "seed", 0, 4294967295.0));
   return world;
+}
+
+std::string formatWorld(const World& world) {
+  std::ostringstream out;
+  out.precision(9);
+  YAML::Emitter name;
+  name << YAML::DoubleQuoted << world.name;
+  out << "name: " << name.c_str() << "\nmaterials:\n";
+  std::map<std::string, Material> used;
+  for (const Segment& segment : world.segments) used[segment.material_name] = segment.material;
+  for (const auto& [name, m] : used) {
+    out << "  " << name << ": {kind: " << materialKindName(m.kind)
+        << ", reflectance: " << m.reflectance << ", phong_exponent: " << m.phong_exponent
+        << ", pass_on: " << m.pass_on
+        << ", surface_return_probability: " << m.surface_return_probability
+        << ", surface_return_factor: " << m.surface_return_factor
+        << ", grazing_angle_deg: " << m.grazing_angle_deg << "}\n";
+  }
+  out << "segments:\n";
+  for (const Segment& s : world.segments) {
+    out << "  - {from: [" << s.from.x() << ", " << s.from.y() << "], to: [" << s.to.x() << ", "
+        << s.to.y() << "], material: " << s.material_name << "}\n";
+  }
+  out << "sensor: {x: " << world.sensor.x << ", y: " << world.sensor.y
+      << ", yaw: " << world.sensor.yaw << "}\n";
+  const ScannerPhysics& p = world.scanner;
+  out << "scanner: {range_noise: " << p.range_noise << ", range_noise_far: " << p.range_noise_far
+      << ", mixed_pixel_probability: " << p.mixed_pixel_probability
+      << ", intensity_noise: " << p.intensity_noise << "}\n";
+  out << "trajectory:\n  speed: " << world.trajectory.speed
+      << "\n  loop: " << (world.trajectory.loop ? "true" : "false") << "\n  waypoints:\n";
+  for (const Waypoint& w : world.trajectory.waypoints) {
+    out << "    - [" << w.position.x() << ", " << w.position.y();
+    if (w.has_yaw) out << ", " << w.yaw;
+    out << "]\n";
+  }
+  out << "seed: " << world.seed << "\n";
+  return out.str();
 }
 
 World loadWorld(const std::string& path) {

@@ -14,14 +14,13 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/label_scores.h"
+#include "reflection_classifier/evaluation/layer_image.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -31,75 +30,21 @@ namespace rc = reflection_classifier;
 
 namespace {
 
-// Colours of the layers, as in the rviz config (BGR).
-cv::Scalar labelColour(uint8_t label) {
-  switch (label) {
-    case rc::kValid:
-      return {150, 150, 150};
-    case rc::kNoise:
-      return {60, 60, 60};
-    case rc::kReflective:
-    case rc::kMirror:
-      return {255, 0, 0};
-    case rc::kAffected:
-    case rc::kMirrorAffected:
-      return {0, 0, 255};
-    case rc::kTransparent:
-      return {255, 255, 0};
-    case rc::kTransparentAffected:
-      return {0, 200, 0};
-  }
-  return {255, 255, 255};
-}
-
 // What the monitor keeps of a truth scan: the whole message would be 25 KB a scan.
 struct TruthScan {
   geometry_msgs::Pose sensor_pose;
   std::vector<uint8_t> labels;
 };
 
-struct LabelledPoint {
-  double x, y;
-  uint8_t label;
-};
+using rc::evaluation::LabelledPoint;
 
 // Returns of a classified scan in the map frame of `pose`, with their labels.
 void appendPoints(const rc::ClassifiedScan& msg, const rc::Pose2D& pose,
                   std::vector<LabelledPoint>& points) {
-  size_t k = 0;
-  for (size_t i = 0; i < msg.scan.ranges.size(); ++i) {
-    const double a = msg.scan.angle_min + i * msg.scan.angle_increment;
-    for (float r : msg.scan.ranges[i].echoes) {
-      const uint8_t label = k < msg.labels.size() ? msg.labels[k] : uint8_t{rc::kValid};
-      ++k;
-      if (!std::isfinite(r) || r > 30.0f) continue;
-      const Eigen::Vector2d p = pose.apply({r * std::cos(a), r * std::sin(a)});
-      points.push_back({p.x(), p.y(), label});
-    }
-  }
-}
-
-// The points drawn in the layer colours, ordinary returns under the reflective layers.
-bool writeLayers(const std::vector<LabelledPoint>& points, double resolution,
-                 const std::string& path) {
-  if (points.empty()) return false;
-  double min_x = 1e9, min_y = 1e9, max_x = -1e9, max_y = -1e9;
-  for (const auto& p : points) {
-    min_x = std::min(min_x, p.x), max_x = std::max(max_x, p.x);
-    min_y = std::min(min_y, p.y), max_y = std::max(max_y, p.y);
-  }
-  const int width = static_cast<int>((max_x - min_x) / resolution) + 21;
-  const int height = static_cast<int>((max_y - min_y) / resolution) + 21;
-  cv::Mat image(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  for (int pass = 0; pass < 2; ++pass) {
-    for (const auto& p : points) {
-      if ((p.label == rc::kValid || p.label == rc::kNoise) != (pass == 0)) continue;
-      const cv::Point pixel(static_cast<int>((p.x - min_x) / resolution) + 10,
-                            height - 11 - static_cast<int>((p.y - min_y) / resolution));
-      cv::circle(image, pixel, 1, labelColour(p.label), cv::FILLED);
-    }
-  }
-  return cv::imwrite(path, image);
+  rc::EchoScan scan;
+  std::string error;
+  if (rc::fromMultiEchoScan(msg.scan, scan, error))
+    rc::evaluation::appendLabelledPoints(scan, msg.labels, pose, points);
 }
 
 rc::RangeScan firstEchoes(const sensor_msgs::MultiEchoLaserScan& scan) {
@@ -290,8 +235,10 @@ class Monitor {
     for (int l = 0; l < rc::kLabelCount; ++l)
       summary << "  " << rc::labelName(l) << ": " << labels_[l] << "\n";
     std::ofstream(dir + "/summary.yaml") << summary.str();
-    const bool pre = writeLayers(prefilter_points_, resolution_, dir + "/prefilter_layers.png");
-    const bool post = writeLayers(postfilter_points, resolution_, dir + "/postfilter_layers.png");
+    const bool pre = rc::evaluation::writeLayerImage(prefilter_points_, resolution_,
+                                                     dir + "/prefilter_layers.png");
+    const bool post = rc::evaluation::writeLayerImage(postfilter_points, resolution_,
+                                                      dir + "/postfilter_layers.png");
     std::printf(
         "layers (%.3f m per pixel; grey valid, blue on a reflective surface, red behind one, "
         "cyan glass, green seen through glass): %s %s\nwrote %s/summary.yaml\n",

@@ -23,6 +23,10 @@ inline std::vector<std::pair<std::string, std::string>> malformedWorlds() {
        ":1: base must be a name"},
       {"materials: {[a]: {kind: metal}}\nsegments:\n" + segment + trajectory,
        ":1: a material's name must be a name"},
+      {"segments:\n" + segment + trajectory + "scanner: {range_noise: -0.01}\n",
+       ":4: range_noise = -0.01 is outside [0, 1]"},
+      {"segments:\n" + segment + trajectory + "scanner: {noise: 0.01}\n",
+       ":4: unknown key 'noise' in scanner"},
   };
 }
 

@@ -36,6 +36,8 @@ class ScannerModel {
   void scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed, SimulatedScan& out) const;
 
   Pose2D basePoseAt(double time) const;
+  // Seconds for the trajectory once (a loop's one lap).
+  double duration() const { return cycle_time_; }
   Pose2D sensorPoseOf(const Pose2D& base_pose) const;
   const World& world() const { return world_; }
   const scip::DeviceParameters& spec() const { return spec_; }

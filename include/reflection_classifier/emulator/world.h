@@ -58,12 +58,24 @@ struct SensorMount {
   double yaw = 0.0;
 };
 
+// The scanner's own imperfections, which differ from unit to unit and with temperature: range
+// noise (1 sigma) up to 10 m and beyond, the chance that a beam straddling a jump edge returns a
+// mixed pixel, and the relative noise of intensities. The defaults are the UTM-30LX-EW's of
+// DESIGN.md section 7.
+struct ScannerPhysics {
+  double range_noise = 0.01;      // m, ranges up to 10 m
+  double range_noise_far = 0.03;  // m, beyond 10 m
+  double mixed_pixel_probability = 0.35;
+  double intensity_noise = 0.03;
+};
+
 struct World {
   std::string name;
   std::string source;  // file it was loaded from
   std::vector<Segment> segments;
   SensorMount sensor;
   Trajectory trajectory;
+  ScannerPhysics scanner;
   uint32_t seed = 1;
 };
 
@@ -75,6 +87,9 @@ class WorldError : public std::runtime_error {
 // Throws WorldError "FILE:LINE: reason" on unknown keys, bad values or unknown materials.
 World loadWorld(const std::string& path);
 World parseWorld(const std::string& yaml_text, const std::string& source_name);
+// The world in the file format, every material written out in full under its name, so that
+// parseWorld gives it back (generated scenes are written this way for the emulator node).
+std::string formatWorld(const World& world);
 
 }  // namespace emulator
 }  // namespace reflection_classifier

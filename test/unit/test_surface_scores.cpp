@@ -1,0 +1,73 @@
+// Scoring reported surfaces against the world: found whole with the right material, reported
+// but too long or of the wrong material, spurious on a wall or twice on one segment, and
+// segments that do not count.
+#include <gtest/gtest.h>
+
+#include "reflection_classifier/evaluation/surface_scores.h"
+
+namespace rc = reflection_classifier;
+namespace evaluation = reflection_classifier::evaluation;
+
+namespace {
+
+const rc::emulator::World kWorld = rc::emulator::parseWorld(
+    "segments:\n"
+    "  - {from: [0, 0], to: [4, 0], material: wall}\n"
+    "  - {from: [1, 2], to: [2, 2], material: mirror}\n"
+    "  - {from: [3, 2], to: [4, 2], material: glass}\n"
+    "  - {from: [5, 2], to: [6, 2], material: aluminium}\n"
+    "trajectory: {waypoints: [[1, 1]]}\n",
+    "scores.yaml");
+
+rc::GlobalSurface report(Eigen::Vector2d a, Eigen::Vector2d b, rc::Material material) {
+  rc::GlobalSurface s;
+  s.start = a;
+  s.end = b;
+  s.material = material;
+  return s;
+}
+
+}  // namespace
+
+TEST(SurfaceScores, FoundWholeWithTheRightMaterialEitherWayRound) {
+  const evaluation::SurfaceScore score =
+      evaluation::scoreSurfaces(kWorld, {true, true, true, false},
+                                {report({2.05, 2.0}, {0.92, 2.0}, rc::Material::kMirror),
+                                 report({3.0, 2.02}, {4.1, 2.02}, rc::Material::kGlass)});
+  ASSERT_EQ(score.real.size(), 2u);  // the wall never counts, the aluminium is not counted
+  EXPECT_EQ(score.found, 2u);
+  EXPECT_EQ(score.spurious, 0u);
+  EXPECT_EQ(score.real[0].segment, 1);
+  EXPECT_NEAR(score.real[0].end_error, 0.08, 1e-9);
+  EXPECT_NEAR(score.real[1].end_error, 0.102, 1e-3);
+  EXPECT_EQ(score.real[1].report, 1);
+}
+
+TEST(SurfaceScores, TooLongOrWrongMaterialIsReportedButNotFound) {
+  const evaluation::SurfaceScore score =
+      evaluation::scoreSurfaces(kWorld, {true, true, true, true},
+                                {report({1.0, 2.0}, {2.4, 2.0}, rc::Material::kMirror),
+                                 report({3.0, 2.0}, {4.0, 2.0}, rc::Material::kMirror)});
+  ASSERT_EQ(score.real.size(), 3u);
+  EXPECT_EQ(score.found, 0u);
+  EXPECT_TRUE(score.real[0].reported);
+  EXPECT_NEAR(score.real[0].end_error, 0.4, 1e-9);
+  EXPECT_TRUE(score.real[1].reported);
+  EXPECT_EQ(score.real[1].material, rc::Material::kMirror);
+  EXPECT_FALSE(score.real[2].reported);
+  EXPECT_EQ(score.spurious, 0u);
+}
+
+TEST(SurfaceScores, OnAWallOrASecondTimeIsSpurious) {
+  const evaluation::SurfaceScore score = evaluation::scoreSurfaces(
+      kWorld, {true, true, true, true},
+      {report({0.5, 0.0}, {1.5, 0.0}, rc::Material::kGlass),      // on the wall
+       report({1.0, 2.0}, {1.4, 2.0}, rc::Material::kMirror),     // a fragment first
+       report({1.0, 2.0}, {2.0, 2.0}, rc::Material::kMirror),     // then the whole
+       report({2.0, 3.0}, {3.0, 3.5}, rc::Material::kUnknown)});  // on nothing
+  EXPECT_EQ(score.reported, 4u);
+  EXPECT_EQ(score.spurious, 3u);
+  EXPECT_EQ(score.found, 1u);  // the whole second report replaces the fragment
+  EXPECT_TRUE(score.real[0].found);
+  EXPECT_NEAR(score.real[0].end_error, 0.0, 1e-9);
+}
