@@ -31,10 +31,18 @@ surface_band: 0.05
 angle_threshold: 0.349
 # Material decision. Share of tested scans whose reflected points fit that makes a surface
 # specular (mirror or metal). [0.05, 1].
-reflection_fit_specular: 0.5
+reflection_fit_specular: 0.15
 # I2/I1 below which a specular surface is metal (its weak diffuse return comes first), else a
 # mirror. [0, 5].
-metal_factor: 0.88
+metal_factor: 0.75
+# Interquartile range of the per-scan I2/I1 over their median above which a specular surface is
+# metal: its diffuse floor follows its own cos^n/s^2 law, so the ratio wanders with the view,
+# where a mirror's front returns a fixed share of what its back reflects. [0, 10].
+metal_factor_spread: 0.24
+# That relative spread below which a surface whose reflected points could not be tested (a
+# mirror seen only from far away) and whose I2/I1 lies between metal_factor and glass_factor is
+# a mirror. [0, 10].
+mirror_factor_spread: 0.17
 # I2/I1 above which a surface whose reflected points could not be tested is glass. [0, 10].
 glass_factor: 1.2
 # Phong exponent above which a surface without reflections is metal. [1, 100000].

@@ -25,9 +25,16 @@ struct PostFilterOptions {
   double icp_max_translation = 0.1;      // m of a good reflected-points fit
   double icp_max_rotation = 0.1745;      // rad (10 deg)
   double icp_max_rms = 0.05;             // m of a good fit
-  double reflection_fit_specular = 0.5;  // share of good fits that makes a surface specular
-  double glass_factor = 1.2;             // I2/I1 above which a non-specular surface is glass
-  double metal_factor = 0.88;            // I2/I1 below which a specular surface is metal
+  // The material thresholds were chosen on the training scenes (evaluate_scenes --seeds
+  // training): README, "Material rule".
+  double reflection_fit_specular = 0.15;  // share of good fits that makes a surface specular
+  double glass_factor = 1.2;              // I2/I1 above which a non-specular surface is glass
+  double metal_factor = 0.75;             // I2/I1 below which a specular surface is metal
+  // Interquartile range of the per-scan I2/I1 over their median: above this a specular surface
+  // is metal (its diffuse floor follows its own cos^n / s^2 law, so the ratio wanders with the
+  // view), below mirror_factor_spread an untested surface with a mirror's I2/I1 is a mirror.
+  double metal_factor_spread = 0.24;
+  double mirror_factor_spread = 0.17;
   double metal_phong_exponent = 500.0;   // n above which a surface without reflections is metal
 };
 

@@ -53,9 +53,13 @@ class TsdGrid {
   }
   const TsdOptions& options() const { return options_; }
 
-  // Integrates a scan taken at `sensor_pose` (map frame). False, counted in rejectedScans(),
-  // for a pose whose beams could leave the grid's extent.
-  bool integrate(const RangeScan& scan, const Pose2D& sensor_pose);
+  // Which beams of a scan to integrate: a map rebuilt from many scans takes every scan's
+  // returns before any beam without one, so that those stop at walls seen later on.
+  enum class Beams { kAll, kReturns, kNoReturns };
+  // Integrates a scan taken at `sensor_pose` (map frame): the beams with a return first, then
+  // those without, which clear free space only up to the first surface the grid knows along
+  // them. False, counted in rejectedScans(), for a pose whose beams could leave the extent.
+  bool integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams beams = Beams::kAll);
   // Whether `p` lies inside the extent with `margin` m to spare (false for NaN and inf).
   static bool contains(const Eigen::Vector2d& p, double margin = 0.0) {
     return std::abs(p.x()) <= kMaxExtent - margin && std::abs(p.y()) <= kMaxExtent - margin;

@@ -21,10 +21,15 @@ const char* materialName(Material material) {
   return "UNKNOWN";
 }
 
+// Scans with an I2/I1 needed before their spread says anything.
+constexpr int kMinSpreadScans = 10;
+
 MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidence& e) {
   MaterialVerdict s;
   const auto clamp01 = [](double v) { return std::clamp(v, 0.0, 1.0); };
   const bool has_factor = e.factor_scans > 0;
+  const double relative_spread =
+      e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
   // How clearly the reflected-points test decided, 0 at the threshold, 1 at 0 or 1.
   const double fit_margin =
       e.reflection_fit >= o.reflection_fit_specular
@@ -34,7 +39,8 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
     if (e.reflection_fit >= o.reflection_fit_specular) {
       // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
       // comes first and is the stronger one; a mirror's front returns about as much.
-      if (has_factor && e.intensity_factor < o.metal_factor) {
+      if (has_factor &&
+          (e.intensity_factor < o.metal_factor || relative_spread > o.metal_factor_spread)) {
         s.material = Material::kMetal;
         s.confidence =
             0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);
@@ -53,6 +59,12 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
   } else if (has_factor && e.intensity_factor > o.glass_factor) {
     s.material = Material::kGlass;
     s.confidence = 0.25 + 0.25 * clamp01((e.intensity_factor - o.glass_factor) / 0.5);
+  } else if (e.factor_scans >= kMinSpreadScans && e.intensity_factor >= o.metal_factor &&
+             relative_spread < o.mirror_factor_spread) {
+    // Seen only from afar, a mirror sends its beams where nothing comes back, so there is
+    // nothing to test; its steady I2/I1 near 1 still tells it from glass, whose varies.
+    s.material = Material::kMirror;
+    s.confidence = 0.25 + 0.25 * clamp01(1.0 - relative_spread / o.mirror_factor_spread);
   } else if (e.phong_samples >= 10 && e.phong_exponent > o.metal_phong_exponent) {
     s.material = Material::kMetal;
     s.confidence = 0.25 + 0.25 * clamp01(e.phong_exponent / (4.0 * o.metal_phong_exponent));

@@ -66,6 +66,8 @@ const std::vector<Field<PostFilterOptions>>& fields(const PostFilterOptions&) {
       real<O>("reflection_fit_specular", 0.05, 1.0, &O::reflection_fit_specular),
       real<O>("glass_factor", 0.0, 10.0, &O::glass_factor),
       real<O>("metal_factor", 0.0, 5.0, &O::metal_factor),
+      real<O>("metal_factor_spread", 0.0, 10.0, &O::metal_factor_spread),
+      real<O>("mirror_factor_spread", 0.0, 10.0, &O::mirror_factor_spread),
       real<O>("metal_phong_exponent", 1.0, 100000.0, &O::metal_phong_exponent),
   };
   return table;

@@ -77,7 +77,7 @@ void TsdGrid::updateCell(TsdCell& c, float distance) const {
   c.weight = std::min(c.weight + 1.0f, options_.max_weight);
 }
 
-bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
+bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams which) {
   constexpr double kNearFreeSpace = 1.0;   // m before a return updated on every integration
   constexpr float kNoReturnWeight = 1.0f;  // weight of the free space beams without return claim
   const double cell = options_.cell_size;
@@ -92,9 +92,15 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
   const double spacing =
       beams > 1 ? std::abs(scan.angles.back() - scan.angles.front()) / (beams - 1) : 0.0;
-  for (size_t i = 0; i < beams; ++i) {
+  for (size_t pass = 0; pass < 2 * beams; ++pass) {
+    // Returns in the first pass, beams without one in the second.
+    const bool returns_pass = pass < beams;
+    if ((returns_pass && which == Beams::kNoReturns) || (!returns_pass && which == Beams::kReturns))
+      continue;
+    const size_t i = returns_pass ? pass : pass - beams;
     const float r = scan.ranges[i];
     const bool hit = std::isfinite(r) && r > 0.0f && r <= options_.max_range;
+    if (hit != returns_pass) continue;
     if (!hit && !(std::isinf(r) && r > 0)) continue;  // NaN and errors carry no information
     const double a = sensor_pose.yaw + scan.angles[i];
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
@@ -110,8 +116,10 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
     const int level = i == 0 ? 62 : __builtin_ctzll(i);
     const double sparse_begin =
         level >= 62 || spacing <= 0 ? 0.0 : cell / (spacing * std::ldexp(1.0, level));
-    const double begin = hit ? std::min(sparse_begin, std::max(0.0, r - kNearFreeSpace))
-                             : std::min(sparse_begin, options_.free_range);
+    // A beam without a return walks from the sensor, so that it meets every surface it would
+    // have to cross, but claims cells only from where it is sparse.
+    const double begin = hit ? std::min(sparse_begin, std::max(0.0, r - kNearFreeSpace)) : 0.0;
+    const double claim_from = hit ? 0.0 : std::min(sparse_begin, options_.free_range);
     // Every cell the beam passes, once, in order (Amanatides and Woo's traversal).
     const Eigen::Vector2d start = origin + begin * d;
     int64_t x = static_cast<int64_t>(std::floor(start.x() / cell));
@@ -144,8 +152,14 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose) {
         // claims unobserved cells as free, with the weight of one look, and never outvotes a
         // return. Otherwise the space behind a far wall, cleared before the wall was seen,
         // met the wall's band and drew a second wall behind it.
-        c.distance = 1.0f;
-        c.weight = kNoReturnWeight;
+        if (t >= claim_from) {
+          c.distance = 1.0f;
+          c.weight = kNoReturnWeight;
+        }
+      } else if (c.distance < 1.0f) {
+        // A surface the grid knows: the beam cannot have crossed it. Going on cleared fans of
+        // free space behind walls seen at grazing incidence and behind mirrors.
+        break;
       }
       if (next_x < next_y) {
         t = next_x;

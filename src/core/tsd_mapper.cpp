@@ -16,8 +16,10 @@ RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) 
 
 void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid) {
   grid.clear();
-  for (const auto& stored : scans)
-    grid.integrate(mappingScan(stored->toEchoScan(), stored->labels), stored->sensor_pose);
+  for (TsdGrid::Beams beams : {TsdGrid::Beams::kReturns, TsdGrid::Beams::kNoReturns})
+    for (const auto& stored : scans)
+      grid.integrate(mappingScan(stored->toEchoScan(), stored->labels), stored->sensor_pose,
+                     beams);
 }
 
 void TsdMapperCore::reset(const Pose2D& pose) {

@@ -59,3 +59,37 @@ TEST(Material, LabelsAndNames) {
   EXPECT_EQ(rc::labelsOf(rc::Material::kUnknown).behind, rc::kAffected);
   EXPECT_STREQ(rc::materialName(rc::Material::kMirror), "MIRROR");
 }
+
+TEST(Material, SpreadOfTheFactorTellsMetalFromMirror) {
+  const rc::PostFilterOptions o;
+  // Specular with a mirror's I2/I1: steady from scan to scan is a mirror, wandering is metal
+  // (its diffuse floor follows its own law).
+  rc::MaterialEvidence e = tested(0.8, 1.0);
+  e.intensity_factor_spread = 0.1;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+  e.intensity_factor_spread = 1.01 * o.metal_factor_spread;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMetal);
+  // Below metal_factor it is metal however steady.
+  e = tested(0.8, 0.99 * o.metal_factor);
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMetal);
+}
+
+TEST(Material, UntestedSteadyFactorNearOneIsAMirror) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e;
+  e.factor_scans = 30;
+  e.intensity_factor = 0.9;
+  e.intensity_factor_spread = 0.9 * 0.5 * o.mirror_factor_spread;
+  const rc::MaterialVerdict far_mirror = rc::decideMaterial(o, e);
+  EXPECT_EQ(far_mirror.material, rc::Material::kMirror);
+  EXPECT_LE(far_mirror.confidence, 0.5);
+  // Wandering (glass's does), too few scans, or a metal's factor: not a mirror.
+  e.intensity_factor_spread = 0.9 * 1.1 * o.mirror_factor_spread;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kUnknown);
+  e.intensity_factor_spread = 0.0;
+  e.factor_scans = 9;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kUnknown);
+  e.factor_scans = 30;
+  e.intensity_factor = 0.99 * o.metal_factor;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kUnknown);
+}

@@ -2,6 +2,7 @@
 // the emulator against its truth.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -128,6 +129,40 @@ MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
       world.c_str(), run.scans, run.registered, run.rms, run.largest_error, run.largest_step,
       run.partitions);
   return run;
+}
+
+// Beams without a return (a dark wall, a mirror sending the beam away) clear free space only up
+// to the first surface the grid knows along them: none leaks past the room's walls, also where
+// a beam's share of the cells begins beyond a wall near the sensor.
+TEST(TsdGrid, BeamsWithoutAReturnStopAtKnownWalls) {
+  const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
+  // The room from its returns only (the emulator's walls give none at grazing incidence, and
+  // those beams, integrated before the walls were known, clear beyond them).
+  rc::TsdGrid grid;
+  int seed = 0;
+  for (const rc::Pose2D pose : {rc::Pose2D{1, 1, 0}, rc::Pose2D{5, 1, 1.6}, rc::Pose2D{5, 3, 3.1},
+                                rc::Pose2D{1, 3, -1.6}, rc::Pose2D{3, 0.7, 0.5}}) {
+    rc::RangeScan scan = firstEchoes(model, pose, seed++);
+    for (float& r : scan.ranges)
+      if (!std::isfinite(r)) r = std::numeric_limits<float>::quiet_NaN();
+    grid.integrate(scan, pose);
+  }
+  rc::RangeScan blind = firstEchoes(model, {3.0, 2.0, 0.4}, 7);
+  std::fill(blind.ranges.begin(), blind.ranges.end(), std::numeric_limits<float>::infinity());
+  ASSERT_TRUE(grid.integrate(blind, {3.0, 2.0, 0.4}));
+  const double cell = grid.options().cell_size;
+  int free_inside = 0, free_outside = 0;
+  for (double x = -8.0; x <= 14.0; x += cell) {
+    for (double y = -8.0; y <= 12.0; y += cell) {
+      const rc::TsdCell* c = grid.cell(static_cast<int64_t>(std::floor(x / cell)),
+                                       static_cast<int64_t>(std::floor(y / cell)));
+      if (!c || c->weight <= 0.0f || c->distance < 1.0f) continue;
+      const bool outside = x < -0.2 || x > 6.2 || y < -0.2 || y > 4.2;
+      (outside ? free_outside : free_inside)++;
+    }
+  }
+  EXPECT_GT(free_inside, 20000);  // most of the 6 x 4 m room, 1600 cells a square metre
+  EXPECT_EQ(free_outside, 0);
 }
 
 TEST(TsdMapper, TrajectoryWithoutOdometryOnTheEmulator) {
