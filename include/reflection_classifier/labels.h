@@ -38,6 +38,15 @@ constexpr int verdictRank(uint8_t label) {
                                                      : 0;
 }
 
+// The pre-filter's own verdict under a typed label it took from a known surface: REFLECTIVE on,
+// AFFECTED behind. The post-filter re-types from its current surfaces, so that a type an early
+// run gave and a later one corrected does not stay on the returns.
+constexpr uint8_t untyped(uint8_t label) {
+  return label == kMirror || label == kTransparent                   ? uint8_t{kReflective}
+         : label == kMirrorAffected || label == kTransparentAffected ? uint8_t{kAffected}
+                                                                     : label;
+}
+
 // Returns a map is built from: real objects, the reflective surfaces themselves and objects
 // seen through glass; not noise, not what lies behind an unknown or specular surface.
 constexpr bool keptForMapping(uint8_t label) {

@@ -14,17 +14,21 @@ struct PostFilterOptions {
   double corner_margin = 0.15;  // m at each end of a surface where returns are not relabelled
   double surface_band = 0.05;   // m: half width of "on the surface"
   double angle_threshold =
-      0.349;  // rad (20 deg): beams closer than this to the surface plane are left alone
+      0.349;  // rad (20 deg): beams closer than this to the surface plane see glass reflect
+  // rad (26 deg): behind glass, returns of beams closer than this to the plane are reflections
+  // when their mirror image lies on a return of the same scan (wider took real objects in the
+  // museum for reflections; chosen on the training scenes).
+  double glass_reflection_angle = 0.454;
   double merge_angle = 0.087;   // rad: a new surface this close in direction ...
   double merge_distance = 0.1;  // m: ... and this close to a known one refines it
   int max_surfaces = 32;
   // Material checks.
-  int min_factor_beams = 5;              // beams with a surface and a later echo for a scan's I2/I1
-  int min_reflected_points = 20;         // behind-surface returns for a scan's ICP test
-  int max_icp_scans = 40;                // scans tested per surface (evenly spread)
-  double icp_max_translation = 0.1;      // m of a good reflected-points fit
-  double icp_max_rotation = 0.1745;      // rad (10 deg)
-  double icp_max_rms = 0.05;             // m of a good fit
+  int min_factor_beams = 5;          // beams with a surface and a later echo for a scan's I2/I1
+  int min_reflected_points = 20;     // behind-surface returns for a scan's ICP test
+  int max_icp_scans = 40;            // scans tested per surface (evenly spread)
+  double icp_max_translation = 0.1;  // m of a good reflected-points fit
+  double icp_max_rotation = 0.1745;  // rad (10 deg)
+  double icp_max_rms = 0.05;         // m of a good fit
   // The material thresholds were chosen on the training scenes (evaluate_scenes --seeds
   // training): README, "Material rule".
   double reflection_fit_specular = 0.15;  // share of good fits that makes a surface specular
@@ -35,7 +39,7 @@ struct PostFilterOptions {
   // view), below mirror_factor_spread an untested surface with a mirror's I2/I1 is a mirror.
   double metal_factor_spread = 0.24;
   double mirror_factor_spread = 0.17;
-  double metal_phong_exponent = 500.0;   // n above which a surface without reflections is metal
+  double metal_phong_exponent = 500.0;  // n above which a surface without reflections is metal
 };
 
 }  // namespace reflection_classifier

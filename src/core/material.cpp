@@ -30,6 +30,10 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
   const bool has_factor = e.factor_scans > 0;
   const double relative_spread =
       e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
+  // A mirror's I2/I1: near 1 and steady from scan to scan (glass's surface return is erratic).
+  const bool steady_mirror_factor =
+      e.factor_scans >= kMinSpreadScans && e.intensity_factor >= o.metal_factor &&
+      e.intensity_factor <= o.glass_factor && relative_spread < o.mirror_factor_spread;
   // How clearly the reflected-points test decided, 0 at the threshold, 1 at 0 or 1.
   const double fit_margin =
       e.reflection_fit >= o.reflection_fit_specular
@@ -50,6 +54,11 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
             0.5 + 0.25 * fit_margin +
             0.25 * (has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3) : 0.0);
       }
+    } else if (steady_mirror_factor) {
+      // A mirror on a far wall reflects a room the history has not seen (or only from other
+      // sides): its reflections match nothing, but its intensities are a mirror's.
+      s.material = Material::kMirror;
+      s.confidence = 0.25 + 0.25 * clamp01(1.0 - relative_spread / o.mirror_factor_spread);
     } else {
       // Returns behind that are no reflections are real objects seen through the surface.
       s.material = Material::kGlass;
@@ -59,8 +68,7 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
   } else if (has_factor && e.intensity_factor > o.glass_factor) {
     s.material = Material::kGlass;
     s.confidence = 0.25 + 0.25 * clamp01((e.intensity_factor - o.glass_factor) / 0.5);
-  } else if (e.factor_scans >= kMinSpreadScans && e.intensity_factor >= o.metal_factor &&
-             relative_spread < o.mirror_factor_spread) {
+  } else if (steady_mirror_factor) {
     // Seen only from afar, a mirror sends its beams where nothing comes back, so there is
     // nothing to test; its steady I2/I1 near 1 still tells it from glass, whose varies.
     s.material = Material::kMirror;

@@ -36,12 +36,54 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
                     view.end);
 }
 
+// Whether a return behind glass is the pane's reflection of something the same scan sees
+// directly: its mirror image across the surface line (sensor frame, normal . x = offset) lies
+// on the first return of a beam pointing there. Glass reflects from about 62 degrees of
+// incidence on, before angle_threshold; those reflections were kept as objects seen through
+// it. A wall at right angles to the pane mirrors onto itself: where the structure at the
+// image runs on through the point, the point is that wall seen through the pane.
+bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
+                     const Eigen::Vector2d& normal, double offset, double tolerance) {
+  if (scan.angle_increment == 0.0f) return false;
+  const Eigen::Vector2d image = point - 2.0 * (normal.dot(point) - offset) * normal;
+  const double turn = 2.0 * M_PI;
+  double angle = std::atan2(image.y(), image.x()) - scan.angle_min;
+  if (scan.angle_increment > 0) angle = std::fmod(std::fmod(angle, turn) + turn, turn);
+  const long below = static_cast<long>(std::floor(angle / scan.angle_increment));
+  const long beams = static_cast<long>(scan.beams());
+  const BeamDirections& directions = directionsOf(scan);
+  // The first return of beam b as a point.
+  const auto firstReturn = [&](long b, Eigen::Vector2d& p) {
+    if (b < 0 || b >= beams) return false;
+    const uint32_t k = scan.offsets[b];
+    if (k >= scan.offsets[b + 1] || !scan.measured(k)) return false;
+    p = scan.range(k) * directions[b];
+    return true;
+  };
+  // The surface the two beams either side of the image see, where the image's ray meets it:
+  // at grazing incidence one beam's step moves the return along a wall by tens of centimetres.
+  Eigen::Vector2d p0, p1;
+  if (!firstReturn(below, p0) || !firstReturn(below + 1, p1) || (p1 - p0).norm() > 0.5)
+    return false;
+  const Eigen::Vector2d ray = image.normalized(), edge = p1 - p0;
+  const double denominator = ray.x() * edge.y() - ray.y() * edge.x();
+  if (std::abs(denominator) < 1e-9) return false;
+  const double seen_range = (p0.x() * edge.y() - p0.y() * edge.x()) / denominator;
+  if (std::abs(seen_range - image.norm()) >= tolerance) return false;
+  // That surface running on through the point: a wall at right angles to the pane.
+  const Eigen::Vector2d along = edge.normalized();
+  const Eigen::Vector2d across(-along.y(), along.x());
+  return std::abs(across.dot(point - p0)) >= 2.0 * tolerance;
+}
+
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
                std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence) {
   labels = scan.prefilter_labels;
+  for (uint8_t& label : labels) label = untyped(label);
   const BeamDirections& directions = directionsOf(scan);
   const double min_facing = std::sin(o.angle_threshold);
+  const double check_facing = std::sin(o.glass_reflection_angle);
   for (size_t s = 0; s < surfaces.size(); ++s) {
     const GlobalSurface& surface = surfaces[s];
     const double length = surface.length();
@@ -92,7 +134,10 @@ void labelScan(const StoredScan& scan, size_t scan_index,
         }
         const bool on = side == Side::kOn;
         if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
-        applyVerdict(on ? on_label : behind_here, labels[k]);
+        const bool reflected = !on && behind_here == kTransparentAffected &&
+                               facing < check_facing &&
+                               mirrorImageSeen(scan, r * d, normal, offset, o.surface_band);
+        applyVerdict(on ? on_label : reflected ? uint8_t{kMirrorAffected} : behind_here, labels[k]);
         if (!evidence) continue;
         if (on && on_return < 0) {
           on_return = static_cast<int>(k);

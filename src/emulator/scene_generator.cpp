@@ -355,6 +355,9 @@ void buildHall(SceneBuilder& b, GeneratedScene& scene) {
   // A free-standing mirror at an angle, its back diffuse.
   const double ml = b.uniform(0.8, 1.4);
   if (b.place({{Vec(-0.5 * ml, 0), Vec(0.5 * ml, 0)}}, 0.9, lo, hi, centre, yaw, 0.3, 1.3)) {
+    // The glass faces the middle of the loop, so that the robot passes in front of it.
+    const Vec middle(0.5 * (left + right), 0.5 * (bottom + top));
+    if (rotate(Vec(0, 1), yaw).dot(middle - centre) < 0) yaw += M_PI;
     const Vec d = rotate(Vec(0.5 * ml, 0), yaw), n = rotate(Vec(0, 0.02), yaw);
     b.segment(centre - d, centre + d, "mirror", "free-standing mirror");
     b.segment(centre + d - n, centre - d - n, "wall", "mirror back");

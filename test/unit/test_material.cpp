@@ -28,7 +28,7 @@ TEST(Material, ReflectedPointsDecideSpecularOrGlass) {
   // At the threshold the surface is specular; just below it is glass.
   EXPECT_EQ(rc::decideMaterial(o, tested(o.reflection_fit_specular, 1.0)).material,
             rc::Material::kMirror);
-  EXPECT_EQ(rc::decideMaterial(o, tested(o.reflection_fit_specular - 0.01, 1.0)).material,
+  EXPECT_EQ(rc::decideMaterial(o, tested(o.reflection_fit_specular - 0.01, 1.3)).material,
             rc::Material::kGlass);
   // A clear verdict is more confident than one at the threshold.
   EXPECT_GT(rc::decideMaterial(o, tested(1.0, 1.0)).confidence,
@@ -72,6 +72,18 @@ TEST(Material, SpreadOfTheFactorTellsMetalFromMirror) {
   // Below metal_factor it is metal however steady.
   e = tested(0.8, 0.99 * o.metal_factor);
   EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMetal);
+}
+
+// A far mirror's reflections may match nothing the history saw; its steady I2/I1 near 1 still
+// makes it a mirror, where glass's erratic surface return makes the ratio wander.
+TEST(Material, FailedTestWithAMirrorsSteadyFactorIsAMirror) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e = tested(0.0, 0.85);
+  e.factor_scans = 40;
+  e.intensity_factor_spread = 0.06;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+  e.intensity_factor_spread = 0.85 * 1.05 * o.mirror_factor_spread;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kGlass);
 }
 
 TEST(Material, UntestedSteadyFactorNearOneIsAMirror) {

@@ -120,3 +120,58 @@ TEST(SurfaceLabelling, NoViewFromOnTheLine) {
   EXPECT_TRUE(rc::viewSegment(*scan, {2, -1}, {2, 1}, view));
   EXPECT_NEAR(view.offset, 2.0, 1e-9);
 }
+
+// Glass reflects from about 62 degrees of incidence on, before angle_threshold: behind a pane
+// along y = 1, a return 21 to 25 degrees off its plane is a reflection when its mirror image
+// lies on what the same scan sees directly (a wall along y = -1), and seen through the pane
+// when nothing is there.
+TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheScanIsAReflection) {
+  const auto labelled = [](double behind_y) {
+    const auto scan = scanOf(-1.2, 0.8, 0.004, [&](double a) {
+      std::vector<float> r;
+      if (a < -0.08) r.push_back(static_cast<float>(1 / std::sin(-a)));  // the wall, y = -1
+      if (a > 0.37 && a < 0.44) {
+        r.push_back(static_cast<float>(1 / std::sin(a)));         // the pane
+        r.push_back(static_cast<float>(behind_y / std::sin(a)));  // behind it
+      }
+      return r;
+    });
+    std::vector<uint8_t> labels;
+    rc::labelAgainstGlobalSurfaces(*scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
+                                   rc::PostFilterOptions(), labels);
+    size_t reflections = 0, seen_through = 0;
+    for (size_t b = 0; b < scan->beams(); ++b) {
+      if (scan->offsets[b + 1] - scan->offsets[b] != 2) continue;
+      reflections += labels[scan->offsets[b] + 1] == rc::kMirrorAffected;
+      seen_through += labels[scan->offsets[b] + 1] == rc::kTransparentAffected;
+    }
+    return std::make_pair(reflections, seen_through);
+  };
+  const auto [mirrored, none] = labelled(3.0);  // the image of y = 3 is y = -1
+  EXPECT_GT(mirrored, 12u);
+  EXPECT_LE(none, mirrored / 10);
+  const auto [no_image, through] = labelled(2.5);  // y = -0.5: nothing there
+  EXPECT_EQ(no_image, 0u);
+  EXPECT_GT(through, 12u);
+}
+
+// A type the pre-filter took from an early run's surface gives way to the current surfaces.
+TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
+  auto scan = scanOf(-0.3, 0.3, 0.01, [](double a) {
+    return std::vector<float>{static_cast<float>(2 / std::cos(a)),
+                              static_cast<float>(3 / std::cos(a))};
+  });
+  // An early run took the pane for a mirror; the pre-filter typed its returns so.
+  for (size_t k = 0; k < scan->returns(); ++k)
+    scan->prefilter_labels[k] = k % 2 == 0 ? rc::kMirror : rc::kMirrorAffected;
+  std::vector<uint8_t> labels;
+  rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
+                                 rc::PostFilterOptions(), labels);
+  size_t through = 0, on = 0;
+  for (size_t k = 0; k < labels.size(); ++k) {
+    through += labels[k] == rc::kTransparentAffected;
+    on += labels[k] == rc::kTransparent;
+  }
+  EXPECT_EQ(through, scan->beams());
+  EXPECT_GE(on, scan->beams() - 4);  // all but the corners' returns
+}
