@@ -160,6 +160,9 @@ if(benchmark_FOUND)
   add_executable(bench_tsd bench/bench_tsd.cpp)
   target_link_libraries(bench_tsd reflection_classifier_core benchmark::benchmark ${catkin_LIBRARIES})
   target_compile_definitions(bench_tsd PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  add_executable(bench_scene_evaluation bench/bench_scene_evaluation.cpp)
+  target_link_libraries(bench_scene_evaluation reflection_classifier_evaluation
+    benchmark::benchmark Threads::Threads)
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
   target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_emulator
     benchmark::benchmark)
@@ -229,6 +232,10 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_label_scores ${RC_EMULATED})
   rc_unit_test(test_surface_scores ${RC_EMULATED})
   rc_unit_test(test_scene_generator ${RC_EMULATED})
+  rc_unit_test(test_scene_evaluation ${RC_EMULATED} yaml-cpp)
+  add_dependencies(test_scene_evaluation evaluate_scenes)
+  target_compile_definitions(test_scene_evaluation PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation

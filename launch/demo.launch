@@ -2,6 +2,8 @@
   <!-- The emulator with a chosen world instead of the scanner, through the same chain. -->
   <!-- world: name of a file in worlds/ (experiment1, drive_by, drive_by_mirror, museum, ...). -->
   <arg name="world" default="museum"/>
+  <!-- world_file: a world file anywhere (a generated scene's); overrides world. -->
+  <arg name="world_file" default="$(find reflection_classifier)/worlds/$(arg world).yaml"/>
   <!-- rate: simulation time scale, 1 = real time. -->
   <arg name="rate" default="1.0"/>
   <!-- seed: noise seed of the emulator; -1 takes the world's own. -->
@@ -24,7 +26,7 @@
   </include>
   <node pkg="nodelet" type="nodelet" name="scip_emulator"
         args="load reflection_classifier/ScipEmulator reflection_classifier_manager" output="screen">
-    <param name="world" value="$(find reflection_classifier)/worlds/$(arg world).yaml"/>
+    <param name="world" value="$(arg world_file)"/>
     <param name="rate" value="$(arg rate)"/>
     <param name="seed" value="$(arg seed)" if="$(eval seed >= 0)"/>
     <param name="port" value="$(arg port)"/>

@@ -5,7 +5,10 @@
 // and the worst seed of each figure.
 //
 //   evaluate_scenes [--seeds training|held-out|A-B|A,B,...] [--out DIR] [--params FILE.yaml]
-//                   [--jobs N]
+//                   [--jobs N] [--worlds-only]
+//
+// --worlds-only writes each scene's world file and prints "NAME SECONDS WORLD_FILE" (for
+// scripts/evaluate_online.sh, which drives the online chain through them).
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -20,6 +23,7 @@
 #include <sstream>
 #include <thread>
 
+#include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/evaluation/scene_evaluation.h"
 #include "reflection_classifier/params_file.h"
 
@@ -32,7 +36,7 @@ namespace {
   std::fprintf(
       stderr,
       "evaluate_scenes: %s\nusage: evaluate_scenes [--seeds training|held-out|A-B|A,B,...] "
-      "[--out DIR] [--params FILE.yaml] [--jobs N]\n",
+      "[--out DIR] [--params FILE.yaml] [--jobs N] [--worlds-only]\n",
       problem.c_str());
   std::exit(2);
 }
@@ -251,6 +255,7 @@ int main(int argc, char** argv) {
   std::vector<uint32_t> seeds = rc::emulator::heldOutSeeds();
   std::string out = "evaluation_output", params;
   int jobs = 2;
+  bool worlds_only = false;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto value = [&]() -> std::string {
@@ -263,6 +268,8 @@ int main(int argc, char** argv) {
       out = value();
     } else if (arg == "--params") {
       params = value();
+    } else if (arg == "--worlds-only") {
+      worlds_only = true;
     } else if (arg == "--jobs") {
       jobs = std::atoi(value().c_str());
       if (jobs < 1 || jobs > 64) usage("--jobs must be 1 to 64");
@@ -281,6 +288,19 @@ int main(int argc, char** argv) {
   if (::mkdir(out.c_str(), 0755) != 0 && errno != EEXIST) {
     std::fprintf(stderr, "evaluate_scenes: cannot create %s\n", out.c_str());
     return 1;
+  }
+
+  if (worlds_only) {
+    for (uint32_t seed : seeds) {
+      const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(seed);
+      const std::string dir = out + "/" + scene.world.name;
+      ::mkdir(dir.c_str(), 0755);
+      std::ofstream(dir + "/world.yaml") << rc::emulator::formatWorld(scene.world);
+      const rc::emulator::ScannerModel model(scene.world, seed);
+      std::printf("%s %.0f %s/world.yaml\n", scene.world.name.c_str(), std::ceil(model.duration()),
+                  dir.c_str());
+    }
+    return 0;
   }
 
   std::vector<ev::SceneEvaluation> results(seeds.size());
