@@ -70,10 +70,31 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   if (std::abs(denominator) < 1e-9) return false;
   const double seen_range = (p0.x() * edge.y() - p0.y() * edge.x()) / denominator;
   if (std::abs(seen_range - image.norm()) >= tolerance) return false;
-  // That surface running on through the point: a wall at right angles to the pane.
-  const Eigen::Vector2d along = edge.normalized();
-  const Eigen::Vector2d across(-along.y(), along.x());
-  return std::abs(across.dot(point - p0)) >= 2.0 * tolerance;
+  // That surface running on through the point: a wall at right angles to the pane mirrors onto
+  // itself. Its direction from returns a few beams apart (two neighbours 2 cm apart with 1 cm of
+  // noise point anywhere); when it runs along the pane's normal (within 25 degrees) and the scan
+  // also sees it past the pane's line on the point's side, the point is that wall seen through
+  // the pane. A pane's reflection in the next pane of a case lies on that pane's line too, but
+  // beyond the corner where it ends.
+  constexpr long kSideBeams = 4;
+  Eigen::Vector2d left, right;
+  const bool wide = firstReturn(below - kSideBeams, left) &&
+                    firstReturn(below + 1 + kSideBeams, right) && (left - p0).norm() < 1.0 &&
+                    (right - p1).norm() < 1.0;
+  const Eigen::Vector2d along = wide ? (right - left).normalized() : edge.normalized();
+  if (std::abs(along.dot(normal)) < 0.9) return true;
+  const Eigen::Vector2d foot = image - (normal.dot(image) - offset) * normal;
+  const Eigen::Vector2d past =
+      foot + std::min(0.3, 0.5 * (point - foot).norm()) * (point - foot).normalized();
+  double past_angle = std::atan2(past.y(), past.x()) - scan.angle_min;
+  if (scan.angle_increment > 0) past_angle = std::fmod(std::fmod(past_angle, turn) + turn, turn);
+  const long past_beam = static_cast<long>(std::floor(past_angle / scan.angle_increment));
+  for (long b = past_beam - 1; b <= past_beam + 2; ++b) {
+    if (b < 0 || b >= beams) continue;
+    for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k)
+      if (scan.measured(k) && std::abs(scan.range(k) - past.norm()) < 3.0 * tolerance) return false;
+  }
+  return true;
 }
 
 void labelScan(const StoredScan& scan, size_t scan_index,
