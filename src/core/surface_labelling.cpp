@@ -49,7 +49,11 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   const double turn = 2.0 * M_PI;
   double angle = std::atan2(image.y(), image.x()) - scan.angle_min;
   if (scan.angle_increment > 0) angle = std::fmod(std::fmod(angle, turn) + turn, turn);
-  const long below = static_cast<long>(std::floor(angle / scan.angle_increment));
+  // Beam index of the image's direction; outside the scan (or not a number) nothing sees it,
+  // and the cast is only defined for what fits.
+  const double beam_at = std::floor(angle / scan.angle_increment);
+  if (!(beam_at >= -1.0 && beam_at <= static_cast<double>(scan.beams()))) return false;
+  const long below = static_cast<long>(beam_at);
   const long beams = static_cast<long>(scan.beams());
   const BeamDirections& directions = directionsOf(scan);
   // The first return of beam b as a point.
@@ -88,7 +92,9 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
       foot + std::min(0.3, 0.5 * (point - foot).norm()) * (point - foot).normalized();
   double past_angle = std::atan2(past.y(), past.x()) - scan.angle_min;
   if (scan.angle_increment > 0) past_angle = std::fmod(std::fmod(past_angle, turn) + turn, turn);
-  const long past_beam = static_cast<long>(std::floor(past_angle / scan.angle_increment));
+  const double past_at = std::floor(past_angle / scan.angle_increment);
+  if (!(past_at >= -1.0 && past_at <= static_cast<double>(beams))) return true;
+  const long past_beam = static_cast<long>(past_at);
   for (long b = past_beam - 1; b <= past_beam + 2; ++b) {
     if (b < 0 || b >= beams) continue;
     for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k)
