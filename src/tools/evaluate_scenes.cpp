@@ -186,7 +186,7 @@ std::string format(const std::string& figure, double value) {
 // The table as a picture: a row per seed, the aggregate last, the worst value of each column
 // in red.
 bool writeTableImage(const std::vector<Row>& rows, const Row& aggregate, const std::string& path) {
-  const int column = 118, first = 190, line = 22;
+  const int column = 150, first = 190, line = 22;
   const size_t columns = aggregate.figures.size();
   cv::Mat image(line * static_cast<int>(rows.size() + 3),
                 first + column * static_cast<int>(columns), CV_8UC3, cv::Scalar(255, 255, 255));
@@ -195,7 +195,7 @@ bool writeTableImage(const std::vector<Row>& rows, const Row& aggregate, const s
   };
   for (size_t c = 0; c < columns; ++c) {
     std::string name = aggregate.figures[c].first;
-    if (name.size() > 18) name = name.substr(0, 18);
+    if (name.size() > 22) name = name.substr(0, 22);
     put(name, first + column * static_cast<int>(c), line, {0, 0, 0});
   }
   std::vector<size_t> worst(columns, 0);
