@@ -40,21 +40,25 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
 // directly: its mirror image across the surface line (sensor frame, normal . x = offset) lies
 // on the first return of a beam pointing there. Glass reflects from about 62 degrees of
 // incidence on, before angle_threshold; those reflections were kept as objects seen through
-// it. A wall at right angles to the pane mirrors onto itself: where the structure at the
-// image runs on through the point, the point is that wall seen through the pane.
+// it. A wall at right angles to the pane mirrors onto itself (below).
 bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
                      const Eigen::Vector2d& normal, double offset, double tolerance) {
   if (scan.angle_increment == 0.0f) return false;
   const Eigen::Vector2d image = point - 2.0 * (normal.dot(point) - offset) * normal;
-  const double turn = 2.0 * M_PI;
-  double angle = std::atan2(image.y(), image.x()) - scan.angle_min;
-  if (scan.angle_increment > 0) angle = std::fmod(std::fmod(angle, turn) + turn, turn);
-  // Beam index of the image's direction; outside the scan (or not a number) nothing sees it,
-  // and the cast is only defined for what fits.
-  const double beam_at = std::floor(angle / scan.angle_increment);
-  if (!(beam_at >= -1.0 && beam_at <= static_cast<double>(scan.beams()))) return false;
-  const long below = static_cast<long>(beam_at);
   const long beams = static_cast<long>(scan.beams());
+  // The beam just below the direction of p: false outside the scan (or not a number), where
+  // the cast is not defined.
+  const auto beamBelow = [&](const Eigen::Vector2d& p, long& beam) {
+    const double turn = 2.0 * M_PI;
+    double angle = std::atan2(p.y(), p.x()) - scan.angle_min;
+    if (scan.angle_increment > 0) angle = std::fmod(std::fmod(angle, turn) + turn, turn);
+    const double at = std::floor(angle / scan.angle_increment);
+    if (!(at >= -1.0 && at <= static_cast<double>(beams))) return false;
+    beam = static_cast<long>(at);
+    return true;
+  };
+  long below;
+  if (!beamBelow(image, below)) return false;
   const BeamDirections& directions = directionsOf(scan);
   // The first return of beam b as a point.
   const auto firstReturn = [&](long b, Eigen::Vector2d& p) {
@@ -90,11 +94,8 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   const Eigen::Vector2d foot = image - (normal.dot(image) - offset) * normal;
   const Eigen::Vector2d past =
       foot + std::min(0.3, 0.5 * (point - foot).norm()) * (point - foot).normalized();
-  double past_angle = std::atan2(past.y(), past.x()) - scan.angle_min;
-  if (scan.angle_increment > 0) past_angle = std::fmod(std::fmod(past_angle, turn) + turn, turn);
-  const double past_at = std::floor(past_angle / scan.angle_increment);
-  if (!(past_at >= -1.0 && past_at <= static_cast<double>(beams))) return true;
-  const long past_beam = static_cast<long>(past_at);
+  long past_beam;
+  if (!beamBelow(past, past_beam)) return true;
   for (long b = past_beam - 1; b <= past_beam + 2; ++b) {
     if (b < 0 || b >= beams) continue;
     for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k)

@@ -73,35 +73,6 @@ struct Row {
 
 double share(size_t part, size_t whole) { return whole ? static_cast<double>(part) / whole : 0.0; }
 
-Row rowOf(const ev::SceneEvaluation& e) {
-  Row row;
-  row.name = e.name;
-  row.seed = e.seed;
-  const auto kept = [](const rc::evaluation::TruthShare& s) { return s.value(); };
-  const ev::ChainEvaluation& t = e.truth_poses;
-  const ev::ChainEvaluation& m = e.mapped;
-  row.figures = {
-      {"scans", static_cast<double>(e.scans)},
-      {"phantoms_kept", 1.0 - t.labels.phantoms_removed.value()},
-      {"behind_glass_kept", kept(t.labels.behind_glass_kept)},
-      {"valid_removed", 1.0 - t.labels.valid_kept.value()},
-      {"surfaces_real", static_cast<double>(t.surfaces.real.size())},
-      {"surfaces_found", static_cast<double>(t.surfaces.found)},
-      {"surfaces_spurious", static_cast<double>(t.surfaces.spurious)},
-      {"prefilter_precision", e.prefilter_precision.value()},
-      {"prefilter_recall", e.prefilter_recall.value()},
-      {"mapped_phantoms_kept", 1.0 - m.labels.phantoms_removed.value()},
-      {"mapped_valid_removed", 1.0 - m.labels.valid_kept.value()},
-      {"mapped_surfaces_found", static_cast<double>(m.surfaces.found)},
-      {"mapped_surfaces_spurious", static_cast<double>(m.surfaces.spurious)},
-      {"trajectory_rms", m.trajectory_rms},
-      {"map_ghost_cells", share(e.map_score.off_world, e.map_score.occupied)},
-      {"map_free_outside", share(e.free_outside, e.free_cells)},
-      {"seconds", t.seconds + m.seconds},
-  };
-  return row;
-}
-
 // Which way is worse for each figure: +1 larger is worse, -1 smaller is worse, 0 not judged.
 int worseDirection(const std::string& figure) {
   if (figure == "behind_glass_kept" || figure.find("precision") != std::string::npos ||
@@ -166,6 +137,27 @@ struct Aggregate {
   }
 };
 
+// A seed's row: the pooled figures of that seed alone, and its processor time.
+Row rowOf(const ev::SceneEvaluation& e) {
+  Aggregate one;
+  one.add(e);
+  Row row;
+  row.name = e.name;
+  row.seed = e.seed;
+  row.figures = one.figures();
+  row.figures.emplace_back("seconds", e.truth_poses.seconds + e.mapped.seconds);
+  return row;
+}
+
+// The row with the worst value in column `c` (the first on ties).
+size_t worstRow(const std::vector<Row>& rows, size_t c) {
+  const int direction = worseDirection(rows.front().figures[c].first);
+  size_t worst = 0;
+  for (size_t r = 0; r < rows.size(); ++r)
+    if (direction * (rows[r].figures[c].second - rows[worst].figures[c].second) > 0) worst = r;
+  return worst;
+}
+
 std::string format(const std::string& figure, double value) {
   char text[32];
   if (figure == "trajectory_rms") {
@@ -199,12 +191,7 @@ bool writeTableImage(const std::vector<Row>& rows, const Row& aggregate, const s
     put(name, first + column * static_cast<int>(c), line, {0, 0, 0});
   }
   std::vector<size_t> worst(columns, 0);
-  for (size_t c = 0; c < columns; ++c) {
-    const int direction = worseDirection(aggregate.figures[c].first);
-    for (size_t r = 0; r < rows.size(); ++r)
-      if (direction * (rows[r].figures[c].second - rows[worst[c]].figures[c].second) > 0)
-        worst[c] = r;
-  }
+  for (size_t c = 0; c < columns; ++c) worst[c] = worstRow(rows, c);
   for (size_t r = 0; r <= rows.size(); ++r) {
     const Row& row = r < rows.size() ? rows[r] : aggregate;
     const int y = line * static_cast<int>(r + 2) + (r == rows.size() ? line / 2 : 0);
@@ -360,9 +347,7 @@ int main(int argc, char** argv) {
   for (size_t c = 0; c < total.figures.size(); ++c) {
     const std::string& name = total.figures[c].first;
     const int direction = worseDirection(name);
-    size_t worst = 0;
-    for (size_t r = 0; r < rows.size(); ++r)
-      if (direction * (rows[r].figures[c].second - rows[worst].figures[c].second) > 0) worst = r;
+    const size_t worst = worstRow(rows, c);
     if (direction != 0) {
       yaml << "  " << name << ": {seed: " << rows[worst].seed
            << ", value: " << rows[worst].figures[c].second << "}\n";
