@@ -52,7 +52,8 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
 # SCIP 2.0 codec, transport and the device client (the driver's side): ROS-free.
 add_library(reflection_classifier_scip
-  src/scip/codec.cpp src/scip/protocol.cpp src/scip/tcp.cpp src/scip/urg_client.cpp
+  src/scip/codec.cpp src/scip/protocol.cpp src/scip/connection.cpp src/scip/serial.cpp
+  src/scip/urg_client.cpp
   src/scip/device.cpp)
 target_link_libraries(reflection_classifier_scip Threads::Threads)
 
@@ -71,7 +72,7 @@ target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS}
 # The SCIP emulator: world files, scanner physics, the SCIP server (ROS-free).
 add_library(reflection_classifier_emulator
   src/emulator/world.cpp src/emulator/scanner_model.cpp src/emulator/emulator.cpp
-  src/emulator/scene_generator.cpp)
+  src/emulator/scene_generator.cpp src/emulator/device_profile.cpp src/emulator/pty_endpoint.cpp)
 target_link_libraries(reflection_classifier_emulator reflection_classifier_scip yaml-cpp)
 
 # Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
@@ -209,6 +210,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_world reflection_classifier_emulator)
   rc_unit_test(test_scanner_model reflection_classifier_emulator)
   rc_unit_test(test_emulator reflection_classifier_emulator)
+  rc_unit_test(test_serial reflection_classifier_emulator)
   set(RC_EMULATED reflection_classifier_core reflection_classifier_evaluation)
   rc_unit_test(test_prefilter ${RC_EMULATED})
   rc_unit_test(test_postfilter ${RC_EMULATED})
@@ -254,6 +256,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_driver_emulator reflection_classifier_emulator ${catkin_LIBRARIES})
   add_rostest(test/ros/driver_emulator_node.test DEPENDENCIES test_driver_emulator)
   add_dependencies(test_driver_emulator ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_driver_device test/ros/driver_serial_utm30lx.test
+    test/ros/test_driver_device.cpp)
+  target_link_libraries(test_driver_device reflection_classifier_emulator ${catkin_LIBRARIES})
+  foreach(device serial_urg04lx serial_ust10lx tcp_ust10lx)
+    add_rostest(test/ros/driver_${device}.test DEPENDENCIES test_driver_device)
+  endforeach()
   add_rostest_gtest(test_prefilter_chain test/ros/prefilter_chain.test test/ros/test_prefilter_chain.cpp)
   target_link_libraries(test_prefilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_prefilter_chain ${PROJECT_NAME}_generate_messages_cpp)

@@ -1,5 +1,10 @@
-# UrgDriver parameters (SCIP 2.0 over TCP, Hokuyo UTM-30LX-EW). ip_address, ip_port and
-# frame_id come from the launch arguments of chain.launch.
+# UrgDriver parameters (SCIP 2.0 over TCP or a serial line; UTM-30LX-EW, URG-04LX-UG01,
+# UST-10LX). ip_address, ip_port, serial_port and frame_id come from the launch arguments of
+# chain.launch.
+
+# Bit rate of an RS-232 scanner; the driver finds the device's own rate and switches it to this
+# one with SS. USB devices (CDC-ACM) ignore it.
+serial_baud: 115200
 
 # Field of view (rad), clipped to the device's steps (UTM-30LX-EW: -135 .. +135 degrees).
 angle_min: -2.356194490192345

@@ -8,8 +8,8 @@
 #include <map>
 #include <string>
 
+#include "reflection_classifier/scip/connection.h"
 #include "reflection_classifier/scip/protocol.h"
-#include "reflection_classifier/scip/tcp.h"
 
 namespace scip = reflection_classifier::scip;
 
@@ -55,7 +55,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     sent += static_cast<size_t>(n);
   }
   close(fds[1]);
-  scip::TcpConnection connection(fds[0]);
+  scip::Connection connection(fds[0]);
   std::string piece, error;
   const bool lines = size > 0 && (data[0] & 1);
   for (int i = 0; i < 10000; ++i) {

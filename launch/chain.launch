@@ -8,6 +8,8 @@
   <!-- ip_address / ip_port: the scanner (or the emulator) to connect to. -->
   <arg name="ip_address" default="192.168.0.10"/>
   <arg name="ip_port" default="10940"/>
+  <!-- serial_port: a serial or USB scanner (/dev/ttyACM0) instead of TCP; empty for TCP. -->
+  <arg name="serial_port" default=""/>
   <!-- frame_id: frame of the laser scans. -->
   <arg name="frame_id" default="laser"/>
   <!-- map_prefix: where the mapper's save_map service writes PREFIX.pgm/.yaml/.png/.tsd. -->
@@ -26,6 +28,7 @@
     <rosparam command="load" file="$(find reflection_classifier)/config/urg_driver.yaml"/>
     <param name="ip_address" value="$(arg ip_address)"/>
     <param name="ip_port" value="$(arg ip_port)"/>
+    <param name="serial_port" value="$(arg serial_port)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="prefilter"

@@ -1,10 +1,12 @@
 <launch>
-  <!-- A real UTM-30LX-EW through the chain, its mount on the robot from a URDF published by
+  <!-- A real Hokuyo scanner through the chain, its mount on the robot from a URDF published by
        robot_state_publisher (base_link->laser). -->
   <!-- ip_address: the scanner's address (factory default 192.168.0.10). -->
   <arg name="ip_address" default="192.168.0.10"/>
   <!-- ip_port: the scanner's SCIP port. -->
   <arg name="ip_port" default="10940"/>
+  <!-- serial_port: a USB or RS-232 scanner (URG-04LX-UG01: /dev/ttyACM0); empty for TCP. -->
+  <arg name="serial_port" default=""/>
   <!-- model: the robot's URDF; it must have the links base_link and laser. -->
   <arg name="model" default="$(find reflection_classifier)/urdf/utm30lx_mount.urdf"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
@@ -17,6 +19,7 @@
   <include file="$(find reflection_classifier)/launch/chain.launch">
     <arg name="ip_address" value="$(arg ip_address)"/>
     <arg name="ip_port" value="$(arg ip_port)"/>
+    <arg name="serial_port" value="$(arg serial_port)"/>
     <arg name="frame_id" value="laser"/>
     <arg name="base_frame" value="base_link"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>

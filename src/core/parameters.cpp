@@ -89,6 +89,7 @@ const std::vector<Field<UrgDriverOptions>>& fields(const UrgDriverOptions&) {
   using O = UrgDriverOptions;
   static const std::vector<Field<O>> table = {
       whole<O>("ip_port", 1, 65535, &O::ip_port),
+      whole<O>("serial_baud", 19200, 750000, &O::serial_baud),
       real<O>("angle_min", -M_PI, M_PI, &O::angle_min),
       real<O>("angle_max", -M_PI, M_PI, &O::angle_max),
       whole<O>("cluster", 1, 99, &O::cluster),

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "reflection_classifier/scip/codec.h"
+#include "reflection_classifier/scip/serial.h"
 
 namespace reflection_classifier {
 namespace emulator {
@@ -15,7 +16,27 @@ struct ScipEmulator::Session {
   int sent_in_request = 0;
   int scans_in_session = 0;
   uint64_t data_lines = 0;
+  bool hang_up = false;  // after this reply (a reboot)
 };
+
+namespace {
+
+// SS and CR statuses of the SCIP 2.0 specification; HS answers 02 for the mode it is in.
+constexpr const char* kSettingNotNumeric = "01";
+constexpr const char* kSettingInvalid = "02";
+constexpr const char* kSettingUnchanged = "03";
+constexpr const char* kSettingIncompatible = "04";
+constexpr const char* kSensitivityUnchanged = "02";
+constexpr const char* kRebootArmed = "01";
+
+bool allDigits(const std::string& text, size_t length) {
+  if (text.size() != length) return false;
+  for (char c : text)
+    if (c < '0' || c > '9') return false;
+  return true;
+}
+
+}  // namespace
 
 void selectSteps(const SimulatedScan& full, const scip::DataRequest& request, int min_step,
                  SimulatedScan& served) {
@@ -59,7 +80,14 @@ ScipEmulator::ScipEmulator(std::shared_ptr<const ScannerModel> model, EmulatorOp
 ScipEmulator::~ScipEmulator() { stop(); }
 
 bool ScipEmulator::start(std::string& error) {
-  if (!listener_.listen(options_.host, options_.port, error)) return false;
+  if (options_.serial_port.empty()) {
+    if (!listener_.listen(options_.host, options_.port, error)) return false;
+  } else {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!pty_.open(options_.serial_port, error)) return false;
+  }
+  connected_over_tcp_ = options_.serial_port.empty();
+  powerUp();
   start_ = std::chrono::steady_clock::now();
   running_ = true;
   thread_ = std::thread([this] { acceptLoop(); });
@@ -70,6 +98,22 @@ void ScipEmulator::stop() {
   running_ = false;
   if (thread_.joinable()) thread_.join();
   listener_.close();
+  std::lock_guard<std::mutex> lock(mutex_);
+  pty_.close();
+}
+
+std::string ScipEmulator::slaveName() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return pty_.slaveName();
+}
+
+void ScipEmulator::powerUp() {
+  laser_on_ = false;
+  time_adjust_ = false;
+  high_sensitivity_ = false;
+  motor_level_ = 0;
+  baud_ = options_.serial_baud;
+  reboot_armed_ = {};
 }
 
 void ScipEmulator::setObserver(ScanObserver observer) {
@@ -104,16 +148,28 @@ uint32_t ScipEmulator::sensorClockMs() const {
 
 void ScipEmulator::acceptLoop() {
   while (running_) {
-    std::unique_ptr<scip::TcpConnection> connection = listener_.accept(100);
+    std::unique_ptr<scip::Connection> connection;
+    if (connected_over_tcp_) {
+      connection = listener_.accept(100);
+    } else {
+      std::string error;
+      {
+        std::lock_guard<std::mutex> lock(mutex_);
+        connection = pty_.accept(error);
+      }
+      if (!connection) {
+        std::fprintf(stderr, "ScipEmulator: %s\n", error.c_str());
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+    }
     if (!connection) continue;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       ++stats_.sessions;
     }
     serve(*connection);
-    // A new client finds the device as after power-up.
-    laser_on_ = false;
-    time_adjust_ = false;
+    // A new client finds the device as after power-up (a serial device was unplugged).
+    powerUp();
   }
 }
 
@@ -186,12 +242,12 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
     std::vector<std::string> body;
     if (command.name == "VV") {
       body = {scip::formatParameterLine("VEND", "Hokuyo Automatic Co.,Ltd."),
-              scip::formatParameterLine("PROD", "SOKUIKI Sensor TOP-URG UTM-30LX-EW"),
+              scip::formatParameterLine("PROD", options_.device.product),
               scip::formatParameterLine("FIRM", "1.1.0(reflection_classifier emulator)"),
               scip::formatParameterLine("PROT", "SCIP 2.0"),
               scip::formatParameterLine("SERI", options_.serial)};
     } else if (command.name == "PP") {
-      body = {scip::formatParameterLine("MODL", "UTM-30LX-EW"),
+      body = {scip::formatParameterLine("MODL", spec.model),
               scip::formatParameterLine("DMIN", std::to_string(spec.min_range_mm)),
               scip::formatParameterLine("DMAX", std::to_string(spec.max_range_mm)),
               scip::formatParameterLine("ARES", std::to_string(spec.resolution)),
@@ -202,13 +258,22 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
     } else {
       char clock[16];
       std::snprintf(clock, sizeof(clock), "%06X", sensorClockMs());
-      body = {scip::formatParameterLine("MODL", "UTM-30LX-EW"),
-              scip::formatParameterLine("LASR", laser_on_ ? "ON" : "OFF"),
-              scip::formatParameterLine("SCSP", "Initial(" + std::to_string(spec.rpm) + "[rpm])"),
-              scip::formatParameterLine("MESM", "Measuring by Normal Mode"),
-              scip::formatParameterLine("SBPS", "Ethernet 100 [Mbps]"),
-              scip::formatParameterLine("TIME", clock),
-              scip::formatParameterLine("STAT", "Sensor works well.")};
+      const std::string speed = motor_level_ == 0
+                                    ? "Initial(" + std::to_string(spec.rpm) + "[rpm])"
+                                    : "Lower(level " + std::to_string(motor_level_) + ")";
+      const std::string link = connected_over_tcp_ ? "Ethernet 100 [Mbps]"
+                               : options_.serial_link == SerialLink::kRs232
+                                   ? std::to_string(baud_) + "[bps]"
+                                   : "USB Full Speed [12Mbps]";
+      body = {
+          scip::formatParameterLine("MODL", spec.model),
+          scip::formatParameterLine("LASR", laser_on_ ? "ON" : "OFF"),
+          scip::formatParameterLine("SCSP", speed),
+          scip::formatParameterLine("MESM", high_sensitivity_ ? "Measuring by High Sensitive Mode"
+                                                              : "Measuring by Normal Mode"),
+          scip::formatParameterLine("SBPS", link),
+          scip::formatParameterLine("TIME", clock),
+          scip::formatParameterLine("STAT", "Sensor works well.")};
     }
     return scip::formatStatusReply(line, scip::status::kOk, body);
   }
@@ -223,11 +288,27 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
     return scip::formatStatusReply(line, scip::status::kOk);
   }
   if (command.name == "RS") {
+    // Every setting back to power-up: laser, time adjustment, motor speed, bit rate.
     session.streaming = false;
-    laser_on_ = false;
-    time_adjust_ = false;
+    powerUp();
     return scip::formatStatusReply(line, scip::status::kOk);
   }
+  if (command.name == "RB") {
+    if (!command.arguments.empty()) return reject(scip::status::kUndefinedCommand);
+    // A reboot takes two RB within a second: the first arms it, the second reboots.
+    const auto now = std::chrono::steady_clock::now();
+    if (reboot_armed_ != std::chrono::steady_clock::time_point{} &&
+        now - reboot_armed_ <= std::chrono::seconds(1)) {
+      session.streaming = false;
+      session.hang_up = true;
+      powerUp();
+      return scip::formatStatusReply(line, scip::status::kOk);
+    }
+    reboot_armed_ = now;
+    return scip::formatStatusReply(line, kRebootArmed);
+  }
+  if (command.name == "SS" || command.name == "HS" || command.name == "CR")
+    return settingReply(line, command);
   if (command.name == "TM") {
     if (command.arguments == "0") {
       if (time_adjust_) return reject(scip::status::kTimeAlreadyAdjusting);
@@ -248,6 +329,10 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
   }
   if (scip::isDataCommand(command.name)) {
     scip::DataRequest request;
+    const bool multi_echo = command.name[0] == 'H' || command.name[0] == 'N';
+    const bool intensity = command.name[1] == 'E';
+    if ((multi_echo && !options_.device.multi_echo) || (intensity && !options_.device.intensity))
+      return reject(scip::status::kUndefinedCommand);
     std::string code;
     if (!scip::parseDataRequest(command, spec.max_step, request, code)) return reject(code.c_str());
     if (!request.continuous()) {
@@ -267,7 +352,44 @@ std::string ScipEmulator::handle(const std::string& line, Session& session) {
   return reject(scip::status::kUndefinedCommand);
 }
 
-void ScipEmulator::serve(scip::TcpConnection& connection) {
+std::string ScipEmulator::settingReply(const std::string& line, const scip::Command& command) {
+  const auto answer = [&](const char* code) {
+    if (std::string(code) != scip::status::kOk) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++stats_.rejected_commands;
+    }
+    return scip::formatStatusReply(line, code);
+  };
+  const std::string& value = command.arguments;
+  if (command.name == "SS") {
+    if (!allDigits(value, 6)) return answer(kSettingNotNumeric);
+    if (connected_over_tcp_) return answer(kSettingIncompatible);
+    const int baud = std::stoi(value);
+    if (!scip::isScipBaudRate(baud)) return answer(kSettingInvalid);
+    if (baud == baud_) return answer(kSettingUnchanged);
+    // The new rate holds from the next command on; over USB it is only remembered.
+    baud_ = baud;
+    return answer(scip::status::kOk);
+  }
+  if (command.name == "HS") {
+    if (value != "0" && value != "1") return answer(kSettingNotNumeric);
+    if (!options_.device.high_sensitivity) return answer(kSettingIncompatible);
+    if ((value == "1") == high_sensitivity_) return answer(kSensitivityUnchanged);
+    high_sensitivity_ = value == "1";
+    return answer(scip::status::kOk);
+  }
+  // CR: 00 default speed, 01..10 ten slower levels, 99 back to the initial speed.
+  if (!allDigits(value, 2)) return answer(kSettingNotNumeric);
+  if (!options_.device.motor_speed) return answer(kSettingIncompatible);
+  int level = std::stoi(value);
+  if (level == 99) level = 0;
+  if (level > 10) return answer(kSettingInvalid);
+  if (level == motor_level_) return answer(kSettingUnchanged);
+  motor_level_ = level;
+  return answer(scip::status::kOk);
+}
+
+void ScipEmulator::serve(scip::Connection& connection) {
   Session session;
   const double period = model_->spec().scanPeriod();
   std::string line;
@@ -281,6 +403,13 @@ void ScipEmulator::serve(scip::TcpConnection& connection) {
       timeout_ms = std::min(timeout_ms, 100);
     }
     if (connection.readLine(line, timeout_ms, error)) {
+      if (!connected_over_tcp_ && options_.serial_link == SerialLink::kRs232 &&
+          scip::serialBaud(connection.fd()) != baud_) {
+        // Sent at another rate, the line reaches the device as noise it does not answer.
+        std::lock_guard<std::mutex> lock(mutex_);
+        ++stats_.unheard_lines;
+        continue;
+      }
       FaultInjection faults;
       {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -290,6 +419,7 @@ void ScipEmulator::serve(scip::TcpConnection& connection) {
       if (faults.reply_delay_ms > 0)
         std::this_thread::sleep_for(std::chrono::milliseconds(faults.reply_delay_ms));
       if (!connection.send(bytes, error)) return;
+      if (session.hang_up) return;
       continue;
     }
     if (error.find("timed out") == std::string::npos) return;  // closed or failed

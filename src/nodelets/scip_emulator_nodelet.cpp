@@ -1,4 +1,5 @@
-// ScipEmulator: the SCIP 2.0 server of src/scip with the ground truth on ROS topics and tf.
+// ScipEmulator: the SCIP 2.0 device of src/emulator (TCP or a pty) with the ground truth on ROS
+// topics and tf.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/TransformStamped.h>
 #include <nodelet/nodelet.h>
@@ -16,6 +17,7 @@
 #include "reflection_classifier/emulator/emulator.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scip/serial.h"
 
 namespace reflection_classifier {
 
@@ -78,6 +80,25 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
                     options.rate, options.port);
       return;
     }
+    std::string error;
+    if (!emulator::findDeviceProfile(
+            pnh.param<std::string>("device", options.device.parameters.model), options.device,
+            error)) {
+      NODELET_FATAL("ScipEmulator: parameter device: %s", error.c_str());
+      return;
+    }
+    options.serial_port = pnh.param<std::string>("serial_port", "");
+    const std::string link = pnh.param<std::string>("serial_link", "usb");
+    options.serial_baud = pnh.param("serial_baud", options.serial_baud);
+    if ((link != "usb" && link != "rs232") || !scip::isScipBaudRate(options.serial_baud)) {
+      NODELET_FATAL(
+          "ScipEmulator: serial_link must be usb or rs232 (is '%s') and serial_baud a "
+          "SCIP rate (is %d)",
+          link.c_str(), options.serial_baud);
+      return;
+    }
+    options.serial_link =
+        link == "rs232" ? emulator::SerialLink::kRs232 : emulator::SerialLink::kUsb;
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
@@ -88,7 +109,8 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
                                                           pnh.param("odom_translation_noise", 0.02),
                                                           pnh.param("odom_rotation_noise", 0.02));
 
-    model_ = std::make_shared<emulator::ScannerModel>(world, static_cast<uint32_t>(seed));
+    model_ = std::make_shared<emulator::ScannerModel>(world, static_cast<uint32_t>(seed),
+                                                      options.device.parameters);
     device_ = model_->spec();
 
     pose_pub_ = nh.advertise<geometry_msgs::PoseStamped>(topics::kTruthPose, 10);
@@ -107,17 +129,22 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
           publishTruth(scan, request);
         });
     ros_start_ = ros::Time::now();
-    std::string error;
+    const std::string endpoint = options.serial_port.empty()
+                                     ? options.host + ":" + std::to_string(options.port)
+                                     : options.serial_port + " (" + link + ")";
     if (!emulator_->start(error)) {
-      NODELET_FATAL("ScipEmulator: cannot serve on %s:%d: %s", options.host.c_str(), options.port,
-                    error.c_str());
+      NODELET_FATAL("ScipEmulator: cannot serve on %s: %s", endpoint.c_str(), error.c_str());
       emulator_.reset();
       return;
     }
     rate_ = options.rate;
-    NODELET_INFO("ScipEmulator: world '%s' (%zu segments) on %s:%d, seed %d, rate %.2f",
-                 world.name.c_str(), world.segments.size(), options.host.c_str(), emulator_->port(),
-                 seed, options.rate);
+    NODELET_INFO("ScipEmulator: %s, world '%s' (%zu segments) on %s%s, seed %d, rate %.2f",
+                 options.device.parameters.model.c_str(), world.name.c_str(), world.segments.size(),
+                 options.serial_port.empty()
+                     ? (options.host + ":" + std::to_string(emulator_->port())).c_str()
+                     : endpoint.c_str(),
+                 options.serial_port.empty() ? "" : (" -> " + emulator_->slaveName()).c_str(), seed,
+                 options.rate);
     pose_timer_ =
         nh.createWallTimer(ros::WallDuration(0.02), &ScipEmulatorNodelet::onPoseTimer, this);
   }

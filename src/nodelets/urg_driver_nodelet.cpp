@@ -1,5 +1,6 @@
-// UrgDriver: a UTM-30LX-EW over SCIP 2.0 / TCP. All device I/O runs on the nodelet's own thread,
-// never on the manager's callback threads; the thread reconnects with back-off.
+// UrgDriver: a Hokuyo scanner over SCIP 2.0, by TCP or a serial line (RS-232, USB). All device
+// I/O runs on the nodelet's own thread, never on the manager's callback threads; the thread
+// reconnects with back-off.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <nodelet/nodelet.h>
@@ -8,6 +9,7 @@
 #include <sensor_msgs/MultiEchoLaserScan.h>
 #include <pluginlib/class_list_macros.hpp>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <mutex>
@@ -17,7 +19,9 @@
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scip/codec.h"
 #include "reflection_classifier/scip/driver_options.h"
+#include "reflection_classifier/scip/serial.h"
 #include "reflection_classifier/scip/urg_client.h"
 
 namespace reflection_classifier {
@@ -26,6 +30,7 @@ namespace reflection_classifier {
 // table; false with `error` naming every bad value.
 bool loadUrgDriverOptions(const ros::NodeHandle& pnh, UrgDriverOptions& o, std::string& error) {
   pnh.param("ip_address", o.ip_address, o.ip_address);
+  pnh.param("serial_port", o.serial_port, o.serial_port);
   pnh.param("frame_id", o.frame_id, o.frame_id);
   pnh.param("publish_intensity", o.publish_intensity, o.publish_intensity);
   pnh.param("publish_multiecho", o.publish_multiecho, o.publish_multiecho);
@@ -35,6 +40,9 @@ bool loadUrgDriverOptions(const ros::NodeHandle& pnh, UrgDriverOptions& o, std::
   loadParameters(lookupIn(pnh), o, errors);
   std::string cross;
   if (!validate(o, cross)) errors.push_back(cross);
+  if (!scip::isScipBaudRate(o.serial_baud))
+    errors.push_back("serial_baud " + std::to_string(o.serial_baud) +
+                     " is no SCIP bit rate (19200, 38400, 57600, 115200, 250000, 500000, 750000)");
   error = joinErrors(errors);
   return errors.empty();
 }
@@ -65,11 +73,11 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     }
 
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
-    diagnostics_->setHardwareID("UTM-30LX-EW " + options_.ip_address);
+    diagnostics_->setHardwareID(address());
     diagnostics_->add("Connection", this, &UrgDriverNodelet::connectionStatus);
     diagnostics_->add("Device", this, &UrgDriverNodelet::deviceStatus);
     diagnostics_->add("Scan errors", this, &UrgDriverNodelet::errorStatus);
-    expected_rate_ = 40.0 / (options_.skip + 1);
+    expected_rate_ = 1.0 / (scip::DeviceParameters().scanPeriod() * (options_.skip + 1));
     rate_diagnostic_ = std::make_unique<diagnostic_updater::HeaderlessTopicDiagnostic>(
         options_.publish_multiecho ? topics::kEchoes : topics::kSingleScan, *diagnostics_,
         diagnostic_updater::FrequencyStatusParam(&expected_rate_, &expected_rate_,
@@ -91,13 +99,54 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     }
   }
 
+  std::string address() const {
+    return options_.serial_port.empty()
+               ? options_.ip_address + ":" + std::to_string(options_.ip_port)
+               : options_.serial_port + " at " + std::to_string(options_.serial_baud) + " baud";
+  }
+
+  bool connect(scip::UrgClient& client, std::string& error) {
+    const int timeout_ms = static_cast<int>(options_.connect_timeout * 1000);
+    if (options_.serial_port.empty())
+      return client.connect(options_.ip_address, options_.ip_port, timeout_ms, error);
+    // Each bit rate is probed for at most a fifth of the connect time-out.
+    if (!client.connectSerial(options_.serial_port, options_.serial_baud,
+                              std::max(50, timeout_ms / 5), error))
+      return false;
+    if (client.detectedBaud() != options_.serial_baud)
+      NODELET_INFO("UrgDriver: %s answered at %d baud, switched to %d",
+                   options_.serial_port.c_str(), client.detectedBaud(), options_.serial_baud);
+    return true;
+  }
+
+  // Starts the stream with the richest command the device knows: a device without multi-echo
+  // (or without intensities) answers 0E to ND/NE (ME), and gets MD/ME (MD) instead.
+  bool startStreaming(scip::UrgClient& client, scip::DataRequest& request, std::string& error) {
+    std::vector<std::string> names;
+    const auto add = [&](bool multi_echo, bool intensity) {
+      const std::string name = multi_echo ? (intensity ? "NE" : "ND") : (intensity ? "ME" : "MD");
+      if (std::find(names.begin(), names.end(), name) == names.end()) names.push_back(name);
+    };
+    const bool multi = options_.publish_multiecho, intensity = options_.publish_intensity;
+    add(multi, intensity);
+    add(false, intensity);
+    add(multi, false);
+    add(false, false);
+    for (const std::string& name : names) {
+      request.name = name;
+      std::string status;
+      if (client.startStreaming(request, status, error)) return true;
+      if (status != scip::status::kUndefinedCommand) return false;
+    }
+    return false;
+  }
+
   // One connection: initialise, stream, return when it fails. True if scans were received.
   bool session() {
     scip::UrgClient client;
     client.read_timeout_ms = static_cast<int>(options_.read_timeout * 1000);
     std::string error;
-    if (!client.connect(options_.ip_address, options_.ip_port,
-                        static_cast<int>(options_.connect_timeout * 1000), error)) {
+    if (!connect(client, error)) {
       setConnection(false, error);
       NODELET_WARN_THROTTLE(10.0, "UrgDriver: %s", error.c_str());
       return false;
@@ -109,8 +158,8 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     if (!client.query("VV", vv, error) || !client.query("PP", pp, error) ||
         !toDeviceParameters(pp, device, error) || !client.query("II", ii, error)) {
       setConnection(false, "initialisation failed: " + error);
-      NODELET_ERROR_THROTTLE(5.0, "UrgDriver: initialisation of %s:%d failed: %s",
-                             options_.ip_address.c_str(), options_.ip_port, error.c_str());
+      NODELET_ERROR_THROTTLE(5.0, "UrgDriver: initialisation of %s failed: %s", address().c_str(),
+                             error.c_str());
       return false;
     }
     double clock_offset_ms = 0.0;
@@ -127,8 +176,6 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     clock_epoch_ros_ = ros::Time::now();
 
     scip::DataRequest request;
-    request.name = options_.publish_multiecho ? (options_.publish_intensity ? "NE" : "ND")
-                                              : (options_.publish_intensity ? "ME" : "MD");
     const double step = 2.0 * M_PI / device.resolution;
     request.start =
         std::max(device.min_step,
@@ -149,13 +196,25 @@ class UrgDriverNodelet : public nodelet::Nodelet {
       device_info_ = {{"VV", vv}, {"PP", pp}, {"II", ii}};
       device_ = device;
     }
-    if (!client.startStreaming(request, error)) {
+    expected_rate_ = 1.0 / (device.scanPeriod() * (options_.skip + 1));
+    diagnostics_->setHardwareID(device.model + " " + address());
+    if (!startStreaming(client, request, error)) {
       setConnection(false, "cannot start streaming: " + error);
       return false;
     }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      streaming_command_ = request.name;
+    }
+    if (request.multiEcho() != options_.publish_multiecho ||
+        request.withIntensity() != options_.publish_intensity)
+      NODELET_WARN(
+          "UrgDriver: the %s has %s; streaming %s, so every beam carries %s", device.model.c_str(),
+          request.multiEcho() == options_.publish_multiecho ? "no intensities" : "no multi-echo",
+          request.name.c_str(),
+          request.multiEcho() ? "all echoes without intensities" : "one echo");
     setConnection(true, "streaming " + scip::formatDataCommand(request));
-    NODELET_INFO("UrgDriver: %s at %s:%d streaming %s", device.model.c_str(),
-                 options_.ip_address.c_str(), options_.ip_port,
+    NODELET_INFO("UrgDriver: %s at %s streaming %s", device.model.c_str(), address().c_str(),
                  scip::formatDataCommand(request).c_str());
 
     scip::SensorClockFilter clock_filter;
@@ -173,8 +232,8 @@ class UrgDriverNodelet : public nodelet::Nodelet {
           return received_any;
         }
         countError(error);
-        NODELET_WARN_THROTTLE(1.0, "UrgDriver: dropped a scan from %s:%d: %s",
-                              options_.ip_address.c_str(), options_.ip_port, error.c_str());
+        NODELET_WARN_THROTTLE(1.0, "UrgDriver: dropped a scan from %s: %s", address().c_str(),
+                              error.c_str());
         if (++consecutive_errors >= options_.max_consecutive_errors) {
           NODELET_ERROR("UrgDriver: %d consecutive bad scans, re-initialising the device",
                         consecutive_errors);
@@ -268,15 +327,22 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     status.summary(connected_ ? diagnostic_msgs::DiagnosticStatus::OK
                               : diagnostic_msgs::DiagnosticStatus::ERROR,
                    connected_ ? "streaming" : "not connected");
-    status.add("Address", options_.ip_address + ":" + std::to_string(options_.ip_port));
+    status.add("Address", address());
     status.add("State", connection_message_);
     status.add("Reconnects", reconnects_);
   }
   void deviceStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     std::lock_guard<std::mutex> lock(mutex_);
-    status.summary(device_info_.empty() ? diagnostic_msgs::DiagnosticStatus::WARN
-                                        : diagnostic_msgs::DiagnosticStatus::OK,
-                   device_info_.empty() ? "no device information yet" : device_.model);
+    const bool one_echo = !streaming_command_.empty() && streaming_command_[0] == 'M';
+    if (device_info_.empty())
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no device information yet");
+    else if (one_echo && options_.publish_multiecho)
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     device_.model + ": no multi-echo, one echo per beam");
+    else
+      status.summary(diagnostic_msgs::DiagnosticStatus::OK, device_.model);
+    status.add("Command", streaming_command_);
+    status.add("Echoes per beam", streaming_command_.empty() ? "" : one_echo ? "1" : "up to 3");
     for (const auto& command : device_info_) {
       for (const auto& value : command.second)
         status.add(command.first + " " + value.first, value.second);
@@ -310,6 +376,7 @@ class UrgDriverNodelet : public nodelet::Nodelet {
   std::string connection_message_ = "starting";
   std::map<std::string, std::map<std::string, std::string>> device_info_;
   scip::DeviceParameters device_;
+  std::string streaming_command_;  // MD ME ND NE, as the device accepted it
   uint64_t scans_published_ = 0;
   uint64_t scan_errors_ = 0;
   uint64_t reconnects_ = 0;

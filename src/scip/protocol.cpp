@@ -54,11 +54,11 @@ std::string formatDataCommand(const DataRequest& request, int remaining) {
   char buffer[32];
   if (request.continuous()) {
     std::snprintf(buffer, sizeof(buffer), "%.2s%04d%04d%02d%01d%02d", request.name.c_str(),
-                  request.start, request.end, request.cluster, request.interval,
-                  remaining < 0 ? request.count : remaining);
+                  request.start, request.end, request.cluster_zero ? 0 : request.cluster,
+                  request.interval, remaining < 0 ? request.count : remaining);
   } else {
     std::snprintf(buffer, sizeof(buffer), "%.2s%04d%04d%02d", request.name.c_str(), request.start,
-                  request.end, request.cluster);
+                  request.end, request.cluster_zero ? 0 : request.cluster);
   }
   std::string out(buffer);
   if (!request.tag.empty()) out += ";" + request.tag;
@@ -112,7 +112,8 @@ bool parseDataRequest(const Command& command, int max_step, DataRequest& request
     status = status::kClusterNotNumeric;
     return false;
   }
-  if (request.cluster == 0) request.cluster = 1;
+  request.cluster_zero = request.cluster == 0;
+  if (request.cluster_zero) request.cluster = 1;
   if (request.end > max_step || request.start > max_step) {
     status = status::kEndOutOfRange;
     return false;

@@ -2,8 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+
+#include "reflection_classifier/scip/serial.h"
 
 namespace reflection_classifier {
 namespace scip {
@@ -46,8 +49,55 @@ bool toDeviceParameters(const std::map<std::string, std::string>& pp, DevicePara
 }
 
 bool UrgClient::connect(const std::string& host, int port, int timeout_ms, std::string& error) {
-  connection_ = TcpConnection::connect(host, port, timeout_ms, error);
+  connection_ = connectTcp(host, port, timeout_ms, error);
+  detected_baud_ = 0;
   return connection_ != nullptr;
+}
+
+bool UrgClient::connectSerial(const std::string& path, int baud, int probe_timeout_ms,
+                              std::string& error) {
+  detected_baud_ = 0;
+  connection_ = openSerial(path, baud, error);
+  if (!connection_) return false;
+  std::vector<int> rates = {baud};
+  for (int rate : scipBaudRates())
+    if (rate != baud) rates.push_back(rate);
+  const int saved_timeout = read_timeout_ms;
+  read_timeout_ms = probe_timeout_ms;
+  std::string ignored;
+  for (int rate : rates) {
+    if (!setSerialBaud(connection_->fd(), rate, ignored)) continue;
+    connection_->discardInput();
+    // QT also stops a stream a previous session left running.
+    if (command("QT", ignored)) {
+      detected_baud_ = rate;
+      break;
+    }
+    if (!connected()) break;  // the device went away, not a wrong rate
+  }
+  read_timeout_ms = saved_timeout;
+  if (detected_baud_ == 0) {
+    error = "no SCIP reply from " + path + " at any bit rate the host can set";
+    disconnect();
+    return false;
+  }
+  if (detected_baud_ == baud) return true;
+  char ss[16];
+  std::snprintf(ss, sizeof(ss), "SS%06d", baud);
+  // 03: already at that rate; 04: a device whose link has no bit rate.
+  std::string status;
+  if (!command(ss, status, error, "03") && status != "04") {
+    error = "cannot switch " + path + " from " + std::to_string(detected_baud_) + " to " +
+            std::to_string(baud) + " baud: " + error;
+    disconnect();
+    return false;
+  }
+  if (!setSerialBaud(connection_->fd(), baud, error)) {
+    disconnect();
+    return false;
+  }
+  connection_->discardInput();
+  return true;
 }
 
 void UrgClient::disconnect() { connection_.reset(); }
@@ -82,9 +132,17 @@ bool UrgClient::query(const std::string& command, std::map<std::string, std::str
 }
 
 bool UrgClient::command(const std::string& line, std::string& error, const std::string& accepted) {
+  std::string status;
+  return command(line, status, error, accepted);
+}
+
+bool UrgClient::command(const std::string& line, std::string& status, std::string& error,
+                        const std::string& accepted) {
   Reply reply;
   std::string block;
+  status.clear();
   if (!exchange(line, reply, block, error)) return false;
+  status = reply.status;
   if (reply.status != "00" && reply.status != accepted) {
     error = line + " answered status " + reply.status;
     return false;
@@ -93,8 +151,14 @@ bool UrgClient::command(const std::string& line, std::string& error, const std::
 }
 
 bool UrgClient::startStreaming(const DataRequest& request, std::string& error) {
+  std::string status;
+  return startStreaming(request, status, error);
+}
+
+bool UrgClient::startStreaming(const DataRequest& request, std::string& status,
+                               std::string& error) {
   request_ = request;
-  return command(formatDataCommand(request), error);
+  return command(formatDataCommand(request), status, error, "00");
 }
 
 bool UrgClient::readScan(EchoRecord& record, Clock::time_point& received, bool& fatal,

@@ -9,7 +9,8 @@
 #include <atomic>
 #include <mutex>
 
-#include "reflection_classifier/emulator/emulator.h"
+#include "driver_fixture.h"
+#include "rostest_main.h"
 
 namespace scip = reflection_classifier::scip;
 namespace emulator = reflection_classifier::emulator;
@@ -18,83 +19,18 @@ namespace {
 
 int g_port = 10951;
 
-class DriverTest : public ::testing::Test {
+class DriverTest : public EmulatedDriverTest {
  protected:
   void SetUp() override {
-    model_ = std::make_shared<emulator::ScannerModel>(
-        emulator::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1);
-    startEmulator();
-    sub_ = nh_.subscribe("echoes", 100, &DriverTest::onScan, this);
-    diag_sub_ = nh_.subscribe("diagnostics", 100, &DriverTest::onDiagnostics, this);
-    first_sub_ = nh_.subscribe("first", 10, &DriverTest::onFirst, this);
-  }
-  // The emulator's observer and the subscriptions end before the members they use go.
-  void TearDown() override {
-    emulator_->stop();
-    sub_.shutdown();
-    diag_sub_.shutdown();
-    first_sub_.shutdown();
-  }
-
-  void startEmulator() {
     emulator::EmulatorOptions options;
     options.port = g_port;
-    emulator_ = std::make_unique<emulator::ScipEmulator>(model_, options);
-    emulator_->setObserver([this](const emulator::SimulatedScan& scan, const scip::DataRequest&) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      served_poses_.push_back(scan.sensor_pose);
-    });
-    std::string error;
-    ASSERT_TRUE(emulator_->start(error)) << error;
+    start(options);
   }
-
-  void onScan(const sensor_msgs::MultiEchoLaserScan::ConstPtr& msg) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    scans_.push_back(msg);
-    arrivals_.push_back(ros::WallTime::now());
-  }
-  void onFirst(const sensor_msgs::LaserScan::ConstPtr&) { ++first_count_; }
-  void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
-    for (const auto& status : msg->status) {
-      for (const auto& kv : status.values) {
-        if (kv.key == "Scans dropped")
-          dropped_reported_ = std::max(dropped_reported_.load(), std::stoi(kv.value));
-      }
-    }
-  }
-
-  bool waitFor(size_t scans, double seconds) {
-    const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(seconds);
-    while (ros::WallTime::now() < end) {
-      {
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (scans_.size() >= scans) return true;
-      }
-      ros::WallDuration(0.005).sleep();
-    }
-    return false;
-  }
-
-  ros::NodeHandle nh_;
-  ros::Subscriber sub_, diag_sub_, first_sub_;
-  std::shared_ptr<emulator::ScannerModel> model_;
-  std::unique_ptr<emulator::ScipEmulator> emulator_;
-  std::mutex mutex_;
-  std::vector<sensor_msgs::MultiEchoLaserScan::ConstPtr> scans_;
-  std::vector<ros::WallTime> arrivals_;
-  std::vector<reflection_classifier::Pose2D> served_poses_;
-  std::atomic<int> dropped_reported_{0};
-  std::atomic<int> first_count_{0};
 };
 
 TEST_F(DriverTest, GeometryRateRangesAndEchoes) {
   ASSERT_TRUE(waitFor(1, 10.0)) << "no scan from the driver";
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    scans_.clear();
-    arrivals_.clear();
-    served_poses_.clear();
-  }
+  clearRecording();
   ASSERT_TRUE(waitFor(161, 10.0));
   std::lock_guard<std::mutex> lock(mutex_);
   const auto& scan = *scans_.front();
@@ -148,11 +84,7 @@ TEST_F(DriverTest, ReconnectsWithinTwoSecondsAfterRestart) {
   emulator_->stop();
   emulator_.reset();
   ros::WallDuration(1.0).sleep();
-  size_t before;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    before = scans_.size();
-  }
+  const size_t before = count();
   const ros::WallTime restarted = ros::WallTime::now();
   startEmulator();
   ASSERT_TRUE(waitFor(before + 1, 5.0)) << "driver did not come back";
@@ -170,17 +102,9 @@ TEST_F(DriverTest, CorruptedLinesAreCountedWhilePublishingGoesOn) {
   emulator::FaultInjection faults;
   faults.corrupt_every_lines = 200;  // about 100 data lines per scan here: one scan in two
   emulator_->setFaults(faults);
-  size_t before;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    before = scans_.size();
-  }
+  const size_t before = count();
   ros::WallDuration(3.0).sleep();
-  size_t after;
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    after = scans_.size();
-  }
+  const size_t after = count();
   const double published_rate = (after - before) / 3.0;
   std::printf("rate with corrupted lines %.1f Hz, dropped reported %d\n", published_rate,
               dropped_reported_.load());
@@ -198,13 +122,6 @@ TEST_F(DriverTest, DerivedScansOnlyWhenSubscribed) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  testing::InitGoogleTest(&argc, argv);
-  ros::init(argc, argv, "test_driver_emulator");
-  ros::NodeHandle pnh("~");
-  pnh.param("port", g_port, g_port);
-  ros::AsyncSpinner spinner(2);
-  spinner.start();
-  const int result = RUN_ALL_TESTS();
-  spinner.stop();
-  return result;
+  return runRosTests(argc, argv, "test_driver_emulator",
+                     [](ros::NodeHandle& pnh) { pnh.param("port", g_port, g_port); });
 }

@@ -24,6 +24,23 @@ rc::EmulatorOptions ephemeral() {
   return options;
 }
 
+// "CODE" + checksum + LF: the status line of a reply.
+std::string statusLine(const std::string& code) {
+  return code + std::string(1, scip::checksum(code)) + "\n";
+}
+
+std::shared_ptr<rc::ScannerModel> modelOf(const rc::DeviceProfile& profile) {
+  return std::make_shared<rc::ScannerModel>(
+      rc::loadWorld(std::string(WORLDS_DIR) + "/experiment1.yaml"), 1, profile.parameters);
+}
+
+rc::EmulatorOptions ephemeralAs(const std::string& model) {
+  rc::EmulatorOptions options = ephemeral();
+  std::string error;
+  EXPECT_TRUE(rc::findDeviceProfile(model, options.device, error)) << error;
+  return options;
+}
+
 scip::DataRequest fullNE() {
   scip::DataRequest request;
   request.name = "NE";
@@ -63,6 +80,65 @@ TEST(Emulator, RepliesLikeAUtm30lxEw) {
   EXPECT_EQ(pp["AMAX"], "1080");
   EXPECT_EQ(pp["AFRT"], "540");
   EXPECT_EQ(pp["SCAN"], "2400");
+}
+
+TEST(Emulator, AnswersRebootAndSettingsLikeTheDevice) {
+  rc::ScipEmulator emulator(model(), ephemeral());
+  // RB reboots on the second request within a second; the first only arms it.
+  EXPECT_EQ(emulator.reply("RB"), "RB\n" + statusLine("01") + "\n");
+  EXPECT_EQ(emulator.reply("RB"), "RB\n00P\n\n");
+  EXPECT_EQ(emulator.reply("RB"), "RB\n" + statusLine("01") + "\n");
+  // SS over Ethernet: not compatible; a rate with letters: not numeric.
+  EXPECT_EQ(emulator.reply("SS115200"), "SS115200\n" + statusLine("04") + "\n");
+  EXPECT_EQ(emulator.reply("SS11520x"), "SS11520x\n" + statusLine("01") + "\n");
+  // HS switches the mode, which II reports; the mode it is in answers 02; RS resets it.
+  EXPECT_EQ(emulator.reply("HS1"), "HS1\n00P\n\n");
+  EXPECT_EQ(emulator.reply("HS1"), "HS1\n" + statusLine("02") + "\n");
+  EXPECT_EQ(emulator.reply("HS2"), "HS2\n" + statusLine("01") + "\n");
+  EXPECT_NE(emulator.reply("II").find("MESM:Measuring by High Sensitive Mode"), std::string::npos);
+  EXPECT_EQ(emulator.reply("RS"), "RS\n00P\n\n");
+  EXPECT_EQ(emulator.reply("HS0"), "HS0\n" + statusLine("02") + "\n");
+  // The UTM-30LX has no motor speed adjustment.
+  EXPECT_EQ(emulator.reply("CR05"), "CR05\n" + statusLine("04") + "\n");
+  // Cluster 00 ("no merging") is echoed as sent, in the one-shot and the continuous form.
+  EXPECT_EQ(emulator.reply("BM"), "BM\n00P\n\n");
+  EXPECT_EQ(emulator.reply("GD0000108000").substr(0, 16), "GD0000108000\n00P");
+  EXPECT_EQ(emulator.reply("MD0000108000000"), "MD0000108000000\n00P\n\n");
+}
+
+TEST(Emulator, EachProfileReportsItsLimitsAndCommands) {
+  rc::EmulatorOptions options = ephemeralAs("URG-04LX-UG01");
+  rc::ScipEmulator urg(modelOf(options.device), options);
+  scip::Reply reply;
+  std::string error;
+  std::map<std::string, std::string> pp;
+  const std::string block = urg.reply("PP");
+  ASSERT_TRUE(scip::splitReply(block, reply, error)) << error;
+  ASSERT_TRUE(scip::parseParameters(reply, pp, error)) << error;
+  EXPECT_EQ(pp["MODL"], "URG-04LX-UG01");
+  EXPECT_EQ(pp["DMAX"], "5600");
+  EXPECT_EQ(std::stoi(pp["AMAX"]) - std::stoi(pp["AMIN"]) + 1, 682);
+  EXPECT_EQ(pp["SCAN"], "600");
+  EXPECT_NE(urg.reply("VV").find("PROD:SOKUIKI Sensor URG-04LX-UG01"), std::string::npos);
+  // One echo and no intensities: HD/ND and GE/ME are unknown commands.
+  EXPECT_EQ(urg.reply("ND0044072500000"), "ND0044072500000\n" + statusLine("0E") + "\n");
+  EXPECT_EQ(urg.reply("ME0044072500000"), "ME0044072500000\n" + statusLine("0E") + "\n");
+  EXPECT_EQ(urg.reply("MD0044072501000"), "MD0044072501000\n00P\n\n");
+  // CR: ten slower levels, 99 back to the initial speed, the speed it runs at answers 03.
+  EXPECT_EQ(urg.reply("CR05"), "CR05\n00P\n\n");
+  EXPECT_EQ(urg.reply("CR05"), "CR05\n" + statusLine("03") + "\n");
+  EXPECT_EQ(urg.reply("CR11"), "CR11\n" + statusLine("02") + "\n");
+  EXPECT_NE(urg.reply("II").find("SCSP:Lower(level 5)"), std::string::npos);
+  EXPECT_EQ(urg.reply("CR99"), "CR99\n00P\n\n");
+  EXPECT_EQ(urg.reply("HS1"), "HS1\n" + statusLine("04") + "\n");
+
+  options = ephemeralAs("UST-10LX");
+  rc::ScipEmulator ust(modelOf(options.device), options);
+  EXPECT_EQ(ust.reply("NE0000108000000"), "NE0000108000000\n" + statusLine("0E") + "\n");
+  EXPECT_EQ(ust.reply("ME0000108000000"), "ME0000108000000\n00P\n\n");
+  std::string unknown;
+  EXPECT_FALSE(rc::findDeviceProfile("UTM-31", options.device, unknown));
+  EXPECT_NE(unknown.find("URG-04LX-UG01"), std::string::npos) << unknown;
 }
 
 TEST(Emulator, StreamsMultiEchoScansAtFortyHertz) {

@@ -99,7 +99,7 @@ TEST(Parameters, ConfigFilesHoldTheDefaults) {
   EXPECT_EQ(expectYamlAgrees(config("tsd_mapper.yaml"), rc::TsdMapperOptions(), "tsd_mapper.yaml"),
             8);
   EXPECT_EQ(expectYamlAgrees(config("urg_driver.yaml"), rc::UrgDriverOptions(), "urg_driver.yaml"),
-            9);
+            10);
 }
 
 TEST(Parameters, EveryBadValueIsNamed) {

@@ -1,5 +1,6 @@
-// Options of the UrgDriver: connection, field of view, echoes and timing. Their numeric ranges
-// are in the core's table (parameters.h); the nodelet reads them through it. ROS-free.
+// Options of the UrgDriver: connection (TCP or serial), field of view, echoes and timing. Their
+// numeric ranges are in the core's table (parameters.h); the nodelet reads them through it.
+// ROS-free.
 #pragma once
 
 #include <cmath>
@@ -10,6 +11,8 @@ namespace reflection_classifier {
 struct UrgDriverOptions {
   std::string ip_address = "192.168.0.10";
   int ip_port = 10940;
+  std::string serial_port;   // a serial or USB device (/dev/ttyACM0); empty: TCP
+  int serial_baud = 115200;  // RS-232 rate; USB devices ignore it
   std::string frame_id = "laser";
   double angle_min = -3.0 * M_PI / 4.0;  // rad, clipped to the device's steps
   double angle_max = 3.0 * M_PI / 4.0;

@@ -16,7 +16,10 @@ struct DataRequest {
   std::string name = "ME";  // two letters
   int start = 0;
   int end = 1080;
-  int cluster = 1;
+  int cluster = 1;  // adjacent steps merged into one beam, at least 1
+  // The request said cluster 00 ("do not merge", as urg_c sends it): the same as 01, but a
+  // device echoes the request as it came.
+  bool cluster_zero = false;
   int interval = 0;  // scans skipped between two sent (continuous commands only)
   int count = 0;     // scans to send, 0 = until QT (continuous commands only)
   std::string tag;   // optional ";tag" echoed by the device

@@ -1,5 +1,5 @@
-// The SCIP 2.0 client side of a UTM-30LX-EW session: device queries, streaming and time
-// calibration over a TcpConnection. ROS-free; the UrgDriver nodelet runs it on its own thread.
+// The SCIP 2.0 client side of a Hokuyo session: device queries, streaming and time calibration
+// over TCP or a serial line. ROS-free; the UrgDriver nodelet runs it on its own thread.
 #pragma once
 
 #include <chrono>
@@ -9,9 +9,9 @@
 #include <memory>
 #include <string>
 
+#include "reflection_classifier/scip/connection.h"
 #include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/scip/protocol.h"
-#include "reflection_classifier/scip/tcp.h"
 
 namespace reflection_classifier {
 namespace scip {
@@ -25,6 +25,12 @@ class UrgClient {
   using Clock = std::chrono::steady_clock;
 
   bool connect(const std::string& host, int port, int timeout_ms, std::string& error);
+  // Opens a serial device (RS-232 or USB CDC-ACM) and finds the device's bit rate: `baud`
+  // first, then every SCIP rate the host can set, each probed with QT. A device found at
+  // another rate is switched to `baud` with SS; USB devices answer at any rate.
+  bool connectSerial(const std::string& path, int baud, int probe_timeout_ms, std::string& error);
+  // The rate the device answered at in connectSerial (0 over TCP).
+  int detectedBaud() const { return detected_baud_; }
   void disconnect();
   bool connected() const { return connection_ && connection_->isOpen(); }
 
@@ -33,8 +39,13 @@ class UrgClient {
              std::string& error);
   // Sends a command without data and checks the status is one of `accepted` ("00" by default).
   bool command(const std::string& line, std::string& error, const std::string& accepted = "00");
+  // As command(), and the status the device answered (empty when it did not answer).
+  bool command(const std::string& line, std::string& status, std::string& error,
+               const std::string& accepted);
 
   bool startStreaming(const DataRequest& request, std::string& error);
+  // As above; `status` is the device's answer ("0E": it does not know the command).
+  bool startStreaming(const DataRequest& request, std::string& status, std::string& error);
   // Reads the next scan. A reply that fails to parse is reported with `error` and returns
   // false with `fatal` false: the stream goes on. Time-outs and closed sockets are fatal.
   bool readScan(EchoRecord& record, Clock::time_point& received, bool& fatal, std::string& error);
@@ -50,8 +61,9 @@ class UrgClient {
  private:
   bool exchange(const std::string& line, Reply& reply, std::string& block, std::string& error);
 
-  std::unique_ptr<TcpConnection> connection_;
+  std::unique_ptr<Connection> connection_;
   DataRequest request_;
+  int detected_baud_ = 0;
   std::string block_;
 };
 

@@ -1,5 +1,6 @@
-// Blocking TCP with time-outs for SCIP: a connection that reads LF-delimited lines and
-// reply blocks (lines up to an empty line), and a listener for the emulator. POSIX only.
+// A SCIP byte stream over one file descriptor, a TCP socket or a terminal (serial port, USB
+// CDC-ACM device, pseudo-terminal): blocking I/O with time-outs that reads LF-delimited lines
+// and reply blocks (lines up to an empty line). POSIX only.
 #pragma once
 
 #include <memory>
@@ -9,24 +10,24 @@
 namespace reflection_classifier {
 namespace scip {
 
-class TcpConnection {
+class Connection {
  public:
-  explicit TcpConnection(int fd);
-  ~TcpConnection();
-  TcpConnection(const TcpConnection&) = delete;
-  TcpConnection& operator=(const TcpConnection&) = delete;
-
-  // Connects within `timeout_ms`; nullptr and `error` on failure.
-  static std::unique_ptr<TcpConnection> connect(const std::string& host, int port, int timeout_ms,
-                                                std::string& error);
+  // Takes ownership of `fd`.
+  explicit Connection(int fd);
+  ~Connection();
+  Connection(const Connection&) = delete;
+  Connection& operator=(const Connection&) = delete;
 
   bool send(std::string_view data, std::string& error);
   // Reads up to and including the next "\n\n". Returns false on time-out, close or overflow.
   bool readBlock(std::string& block, int timeout_ms, std::string& error);
   // Reads one line without its terminator (LF, CR or CRLF).
   bool readLine(std::string& line, int timeout_ms, std::string& error);
+  // Drops whatever arrived and has not been read (after a baud change, a probe).
+  void discardInput();
   void close();
   bool isOpen() const { return fd_ >= 0; }
+  int fd() const { return fd_; }
 
   // A reply larger than this is garbage, not a scan (a 3-echo HE scan is about 22 KB).
   static constexpr size_t kMaxBuffered = 256 * 1024;
@@ -35,8 +36,13 @@ class TcpConnection {
   bool fill(int timeout_ms, std::string& error);
 
   int fd_;
+  bool socket_;  // sockets are written with MSG_NOSIGNAL, terminals with write()
   std::string buffer_;
 };
+
+// Connects within `timeout_ms`; nullptr and `error` on failure.
+std::unique_ptr<Connection> connectTcp(const std::string& host, int port, int timeout_ms,
+                                       std::string& error);
 
 class TcpListener {
  public:
@@ -47,7 +53,7 @@ class TcpListener {
 
   bool listen(const std::string& host, int port, std::string& error);
   // nullptr after `timeout_ms` without a client.
-  std::unique_ptr<TcpConnection> accept(int timeout_ms);
+  std::unique_ptr<Connection> accept(int timeout_ms);
   int port() const { return port_; }
   void close();
 

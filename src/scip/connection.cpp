@@ -1,4 +1,4 @@
-#include "reflection_classifier/scip/tcp.h"
+#include "reflection_classifier/scip/connection.h"
 
 #include <arpa/inet.h>
 #include <fcntl.h>
@@ -7,6 +7,8 @@
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
+#include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -32,21 +34,34 @@ bool waitFor(int fd, short events, int timeout_ms) {
 
 }  // namespace
 
-TcpConnection::TcpConnection(int fd) : fd_(fd) {
-  const int one = 1;
-  ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+Connection::Connection(int fd) : fd_(fd) {
+  struct stat info {};
+  socket_ = ::fstat(fd_, &info) == 0 && S_ISSOCK(info.st_mode);
+  if (socket_) {
+    const int one = 1;
+    ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof(one));
+  }
 }
 
-TcpConnection::~TcpConnection() { close(); }
+Connection::~Connection() { close(); }
 
-void TcpConnection::close() {
+void Connection::discardInput() {
+  buffer_.clear();
+  if (fd_ < 0) return;
+  if (!socket_) ::tcflush(fd_, TCIFLUSH);
+  char chunk[4096];
+  while (waitFor(fd_, POLLIN, 0) && ::read(fd_, chunk, sizeof(chunk)) > 0) {
+  }
+}
+
+void Connection::close() {
   if (fd_ >= 0) ::close(fd_);
   fd_ = -1;
   buffer_.clear();
 }
 
-std::unique_ptr<TcpConnection> TcpConnection::connect(const std::string& host, int port,
-                                                      int timeout_ms, std::string& error) {
+std::unique_ptr<Connection> connectTcp(const std::string& host, int port, int timeout_ms,
+                                       std::string& error) {
   addrinfo hints{};
   hints.ai_family = AF_INET;
   hints.ai_socktype = SOCK_STREAM;
@@ -84,17 +99,18 @@ std::unique_ptr<TcpConnection> TcpConnection::connect(const std::string& host, i
     return nullptr;
   }
   ::fcntl(fd, F_SETFL, flags);
-  return std::make_unique<TcpConnection>(fd);
+  return std::make_unique<Connection>(fd);
 }
 
-bool TcpConnection::send(std::string_view data, std::string& error) {
+bool Connection::send(std::string_view data, std::string& error) {
   if (fd_ < 0) {
     error = "not connected";
     return false;
   }
   size_t sent = 0;
   while (sent < data.size()) {
-    const ssize_t n = ::send(fd_, data.data() + sent, data.size() - sent, MSG_NOSIGNAL);
+    const ssize_t n = socket_ ? ::send(fd_, data.data() + sent, data.size() - sent, MSG_NOSIGNAL)
+                              : ::write(fd_, data.data() + sent, data.size() - sent);
     if (n < 0) {
       if (errno == EINTR) continue;
       error = systemError("send");
@@ -105,7 +121,7 @@ bool TcpConnection::send(std::string_view data, std::string& error) {
   return true;
 }
 
-bool TcpConnection::fill(int timeout_ms, std::string& error) {
+bool Connection::fill(int timeout_ms, std::string& error) {
   if (fd_ < 0) {
     error = "not connected";
     return false;
@@ -122,21 +138,22 @@ bool TcpConnection::fill(int timeout_ms, std::string& error) {
   char chunk[16384];
   ssize_t n;
   do {
-    n = ::recv(fd_, chunk, sizeof(chunk), 0);
+    n = ::read(fd_, chunk, sizeof(chunk));
   } while (n < 0 && errno == EINTR);
   if (n == 0) {
     error = "connection closed by peer";
     return false;
   }
   if (n < 0) {
-    error = systemError("recv");
+    // A terminal whose other side closed (a pty's peer, an unplugged USB device) reads EIO.
+    error = systemError("read");
     return false;
   }
   buffer_.append(chunk, static_cast<size_t>(n));
   return true;
 }
 
-bool TcpConnection::readBlock(std::string& block, int timeout_ms, std::string& error) {
+bool Connection::readBlock(std::string& block, int timeout_ms, std::string& error) {
   size_t searched = 0;
   for (;;) {
     const size_t end = buffer_.find("\n\n", searched);
@@ -150,7 +167,7 @@ bool TcpConnection::readBlock(std::string& block, int timeout_ms, std::string& e
   }
 }
 
-bool TcpConnection::readLine(std::string& line, int timeout_ms, std::string& error) {
+bool Connection::readLine(std::string& line, int timeout_ms, std::string& error) {
   for (;;) {
     const size_t end = buffer_.find_first_of("\r\n");
     if (end != std::string::npos) {
@@ -201,11 +218,11 @@ bool TcpListener::listen(const std::string& host, int port, std::string& error) 
   return true;
 }
 
-std::unique_ptr<TcpConnection> TcpListener::accept(int timeout_ms) {
+std::unique_ptr<Connection> TcpListener::accept(int timeout_ms) {
   if (fd_ < 0 || !waitFor(fd_, POLLIN, timeout_ms)) return nullptr;
   const int client = ::accept4(fd_, nullptr, nullptr, SOCK_CLOEXEC);
   if (client < 0) return nullptr;
-  return std::make_unique<TcpConnection>(client);
+  return std::make_unique<Connection>(client);
 }
 
 }  // namespace scip
