@@ -65,7 +65,8 @@ add_library(reflection_classifier_core
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
-  src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp)
+  src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
+  src/core/surface_file.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
 
@@ -229,6 +230,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_params_file reflection_classifier_core)
+  rc_unit_test(test_surface_file reflection_classifier_core yaml-cpp)
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})

@@ -48,6 +48,9 @@ class SurfaceClassifier {
   ClassificationRun run(const Snapshot& snapshot);
 
   std::vector<GlobalSurface> surfaces() const;
+  // Surfaces known before any run (a saved file): new scans are labelled with them at once, and
+  // runs refine them and keep their ids.
+  void setSurfaces(std::vector<GlobalSurface> surfaces);
   // New thresholds: labels of new scans at once, runs from the next one.
   void setPostFilterOptions(const PostFilterOptions& options);
   PostFilterOptions postFilterOptions() const;

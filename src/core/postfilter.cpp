@@ -227,6 +227,17 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     const MaterialVerdict verdict = decideMaterial(o, surface.evidence);
     surface.material = verdict.material;
     surface.confidence = verdict.confidence;
+    // The verdict of more evidence stands: a surface this history has seen less often than
+    // the runs before it (or the surfaces file) did, because it is not seen again yet or its
+    // scans were evicted, keeps its material and its ends, grown by what this run found.
+    const auto before = std::find_if(previous.begin(), previous.end(),
+                                     [&](const GlobalSurface& p) { return p.id == surface.id; });
+    if (before != previous.end() && before->material != Material::kUnknown &&
+        surface.evidence.observations < before->evidence.observations) {
+      GlobalSurface kept = *before;
+      absorb(kept, surface, o);
+      surface = kept;
+    }
     if (surface.material == Material::kMirror || surface.material == Material::kMetal)
       reflections.extendSpecular(scans, o.surface_band, surface);
   }

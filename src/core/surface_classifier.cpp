@@ -49,6 +49,11 @@ std::vector<GlobalSurface> SurfaceClassifier::surfaces() const {
   return surfaces_;
 }
 
+void SurfaceClassifier::setSurfaces(std::vector<GlobalSurface> surfaces) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  surfaces_ = std::move(surfaces);
+}
+
 void SurfaceClassifier::setPostFilterOptions(const PostFilterOptions& options) {
   std::lock_guard<std::mutex> lock(mutex_);
   options_.postfilter = options;

@@ -8,7 +8,7 @@
 // PREFIX_trajectory.csv.
 //
 //   classify_bag IN.bag OUT.bag [--echoes-topic /echoes] [--fixed-frame map]
-//                [--params FILE.yaml]... [--report FILE.yaml]
+//                [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]
 //                [--map PREFIX [--initial-pose "[x, y, yaw]"] [--odom-frame odom]]
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
@@ -34,13 +34,14 @@
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/wire_checks.h"
+#include "reflection_classifier/surface_file.h"
 
 namespace rc = reflection_classifier;
 
 namespace {
 
 struct Arguments {
-  std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, map,
+  std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, surfaces, map,
                        odom_frame = "odom";
   std::vector<std::string> params;
   rc::Pose2D initial_pose;  // of the sensor in the map at the first scan, with --map
@@ -48,11 +49,13 @@ struct Arguments {
 
 const char* const kUsage =
     "usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F]\n"
-    "                    [--params FILE.yaml]... [--report FILE.yaml]\n"
+    "                    [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]\n"
     "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]]\n"
     "  --params        keys of config/{prefilter,postfilter,tsd_mapper}.yaml; repeatable. A\n"
     "                  top-level key sets every component that has it; sections prefilter:,\n"
     "                  postfilter:, tsd_mapper: set one\n"
+    "  --surfaces      known surfaces (a report or a PostFilter save_surfaces file): labels\n"
+    "                  from the first scan on; the runs refine them and keep their ids\n"
     "  --map PREFIX    poses from the TSD mapper instead of tf; writes PREFIX.pgm, .yaml, .png\n"
     "                  (the map from the final labels) and PREFIX_trajectory.csv\n"
     "  --initial-pose  the sensor's pose in the map at the first scan (default [0, 0, 0])\n"
@@ -82,6 +85,8 @@ Arguments parse(int argc, char** argv) {
       a.params.push_back(value());
     else if (arg == "--report")
       a.report = value();
+    else if (arg == "--surfaces")
+      a.surfaces = value();
     else if (arg == "--map")
       a.map = value();
     else if (arg == "--initial-pose")
@@ -127,6 +132,23 @@ void loadParams(const std::string& path, rc::ChainOptions& options) {
   fail("bad parameters:" + all);
 }
 
+// The known surfaces of `path` (none for ""); their ends must be in `fixed_frame`.
+std::vector<rc::GlobalSurface> loadSurfaces(const std::string& path,
+                                            const std::string& fixed_frame) {
+  if (path.empty()) return {};
+  rc::SurfacesFile file;
+  std::vector<std::string> errors;
+  if (!rc::readSurfacesFile(path, file, errors)) {
+    std::string all;
+    for (const std::string& e : errors) all += "\n  " + e;
+    fail("bad surfaces file:" + all);
+  }
+  if (!file.frame_id.empty() && file.frame_id != fixed_frame)
+    fail("the surfaces of " + path + " are in frame '" + file.frame_id + "', not in '" +
+         fixed_frame + "' (--fixed-frame)");
+  return file.surfaces;
+}
+
 // A message of the bag, its serialized lengths checked before anything is allocated for them.
 // False with the reason for a message of another type or a damaged one.
 template <class Message>
@@ -168,6 +190,7 @@ void progress(size_t done, size_t total) {
 int run(const Arguments& args) {
   rc::ChainOptions options;
   for (const std::string& path : args.params) loadParams(path, options);
+  const std::vector<rc::GlobalSurface> known = loadSurfaces(args.surfaces, args.fixed_frame);
   const bool mapping = !args.map.empty();
 
   rosbag::Bag in;
@@ -217,6 +240,7 @@ int run(const Arguments& args) {
   }
 
   rc::ReflectionChain chain(options, mapping, args.initial_pose);
+  chain.classifier().setSurfaces(known);
   struct Posed {
     rc::ClassifiedScan classified;
     std::shared_ptr<const rc::StoredScan> stored;  // the scan as the history holds it
@@ -335,25 +359,10 @@ int run(const Arguments& args) {
            << YAML::Value << args.map << YAML::Key << "unregistered_scans" << YAML::Value
            << unregistered << YAML::Key << "scans_with_odometry" << YAML::Value << odometry
            << YAML::EndMap;
-  report << YAML::Key << "surfaces" << YAML::Value << YAML::BeginSeq;
-  for (const rc::GlobalSurface& s : final_run.surfaces) {
-    const rc::MaterialEvidence& e = s.evidence;
-    report << YAML::BeginMap << YAML::Key << "id" << YAML::Value << s.id << YAML::Key << "material"
-           << YAML::Value << rc::materialName(s.material) << YAML::Key << "confidence"
-           << YAML::Value << s.confidence << YAML::Key << "start" << YAML::Value << YAML::Flow
-           << YAML::BeginSeq << s.start.x() << s.start.y() << YAML::EndSeq << YAML::Key << "end"
-           << YAML::Value << YAML::Flow << YAML::BeginSeq << s.end.x() << s.end.y() << YAML::EndSeq
-           << YAML::Key << "evidence" << YAML::Value << YAML::BeginMap << YAML::Key
-           << "phong_exponent" << YAML::Value << e.phong_exponent << YAML::Key << "phong_residual"
-           << YAML::Value << e.phong_residual << YAML::Key << "phong_samples" << YAML::Value
-           << e.phong_samples << YAML::Key << "intensity_factor" << YAML::Value
-           << e.intensity_factor << YAML::Key << "intensity_factor_spread" << YAML::Value
-           << e.intensity_factor_spread << YAML::Key << "factor_scans" << YAML::Value
-           << e.factor_scans << YAML::Key << "reflection_fit" << YAML::Value << e.reflection_fit
-           << YAML::Key << "reflection_tested" << YAML::Value << e.reflection_tested << YAML::Key
-           << "observations" << YAML::Value << e.observations << YAML::EndMap << YAML::EndMap;
-  }
-  report << YAML::EndSeq << YAML::EndMap;
+  report << YAML::Key << "frame_id" << YAML::Value << args.fixed_frame << YAML::Key << "surfaces"
+         << YAML::Value;
+  rc::emitSurfaces(report, final_run.surfaces);
+  report << YAML::EndMap;
   if (!args.report.empty()) {
     std::ofstream file(args.report);
     file << report.c_str() << "\n";

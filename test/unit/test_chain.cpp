@@ -2,12 +2,14 @@
 // and typed, phantoms out, and the pre-filter typing returns on the known surface after a run.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/scip/device.h"
+#include "reflection_classifier/surface_file.h"
 
 namespace rc = reflection_classifier;
 
@@ -110,4 +112,77 @@ TEST(Chain, KnownSurfacesInTheSensorFrame) {
   EXPECT_NEAR(lines[0].offset, 1.0, 1e-9);
   EXPECT_NEAR(lines[0].normal.y(), -1.0, 1e-9);
   EXPECT_EQ(lines[0].behind_label, rc::kMirrorAffected);
+}
+
+namespace {
+
+struct EarlyPhantoms {
+  size_t phantoms = 0, labelled = 0;
+};
+
+// The museum's first `scans` scans with truth poses through `chain`: how many of the returns
+// the truth puts behind the mirror wall the post-filter labels as phantoms.
+EarlyPhantoms mirrorWallPhantoms(rc::ReflectionChain& chain, uint64_t scans) {
+  const rc::emulator::World world =
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml");
+  int mirror_wall = -1;
+  for (size_t i = 0; i < world.segments.size(); ++i)
+    if (world.segments[i].material_name == "mirror") mirror_wall = static_cast<int>(i);
+  const rc::emulator::ScannerModel model(world, 3);
+  rc::scip::DataRequest full;
+  full.name = "HE";
+  EarlyPhantoms out;
+  for (uint64_t index = 0; index < scans; ++index) {
+    rc::emulator::SimulatedScan s;
+    model.scan(index, s);
+    rc::EchoScan scan;
+    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
+    const rc::ReflectionChain::Step step =
+        chain.process(scan, static_cast<int64_t>(index) * 25000000, s.sensor_pose);
+    for (size_t k = 0; k < s.labels.size() && k < step.labels.size(); ++k) {
+      if (s.labels[k] != rc::kMirrorAffected || s.surfaces[k] != mirror_wall) continue;
+      ++out.phantoms;
+      out.labelled += step.labels[k] == rc::kMirrorAffected;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+// A robot back in the museum with the surfaces of its first visit knows the mirror wall from its
+// first scan on; a fresh one has no run in its first 10 s and labels none of its phantoms.
+TEST(Chain, KnownSurfacesLabelPhantomsFromTheFirstScan) {
+  const ChainRun visit = runChain("museum.yaml", false, 3700);
+  rc::SurfacesFile saved;
+  saved.frame_id = "map";
+  saved.surfaces = visit.surfaces;
+  const std::string path = ::testing::TempDir() + "/museum_surfaces.yaml";
+  std::string error;
+  ASSERT_TRUE(rc::writeSurfacesFile(path, saved, error)) << error;
+
+  rc::SurfacesFile known;
+  std::vector<std::string> errors;
+  ASSERT_TRUE(rc::readSurfacesFile(path, known, errors)) << errors.front();
+  rc::ReflectionChain returning(rc::ChainOptions(), false);
+  returning.classifier().setSurfaces(known.surfaces);
+  const EarlyPhantoms with_file = mirrorWallPhantoms(returning, 400);
+  rc::ReflectionChain fresh(rc::ChainOptions(), false);
+  const EarlyPhantoms without = mirrorWallPhantoms(fresh, 400);
+  std::printf("first 10 s: %zu of %zu mirror wall phantoms labelled with the file, %zu without\n",
+              with_file.labelled, with_file.phantoms, without.labelled);
+  ASSERT_GT(with_file.phantoms, 500u);
+  EXPECT_GE(with_file.labelled, 0.98 * with_file.phantoms);
+  EXPECT_EQ(without.labelled, 0u);
+
+  // The runs of the second visit refine the loaded surfaces and keep their ids and materials.
+  const rc::ClassificationRun run = returning.finish();
+  for (const rc::GlobalSurface& loaded : known.surfaces) {
+    if (loaded.material != rc::Material::kMirror) continue;
+    const auto same = std::find_if(run.surfaces.begin(), run.surfaces.end(),
+                                   [&](const rc::GlobalSurface& s) { return s.id == loaded.id; });
+    ASSERT_NE(same, run.surfaces.end()) << "surface " << loaded.id << " lost its id";
+    EXPECT_EQ(same->material, rc::Material::kMirror);
+    EXPECT_LT((same->start - loaded.start).norm() + (same->end - loaded.end).norm(), 0.2);
+  }
 }

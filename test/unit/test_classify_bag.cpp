@@ -3,6 +3,7 @@
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sys/wait.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cstdio>
 #include <fstream>
@@ -105,6 +106,43 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
   text << file.rdbuf();
   EXPECT_NE(text.str().find("material: MIRROR"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("reflection_fit"), std::string::npos);
+}
+
+// Phantoms the pre-filter types in the bag's first `scans` scans.
+size_t typedEarly(const std::string& path, size_t scans) {
+  rosbag::Bag bag(path);
+  size_t typed = 0, seen = 0;
+  for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/prefilter/classified"))) {
+    if (seen++ == scans) break;
+    for (uint8_t label : m.instantiate<rc::ClassifiedScan>()->labels)
+      typed += label == rc::kMirrorAffected;
+  }
+  return typed;
+}
+
+// The report of one pass is the known surfaces of the next: the pre-filter then types the
+// mirror's phantoms from the first scan on, and the mirror keeps its id.
+TEST(ClassifyBag, KnownSurfacesFromAReport) {
+  const std::string in = emulate("drive_by_mirror", 1100);
+  const std::string first = kTmp + "/known_first.bag", second = kTmp + "/known_second.bag",
+                    report = kTmp + "/known_first.yaml", again = kTmp + "/known_second.yaml";
+  Result r = run(kTools + "/classify_bag " + in + " " + first + " --report " + report);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = run(kTools + "/classify_bag " + in + " " + second + " --surfaces " + report + " --report " +
+          again);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const size_t without = typedEarly(first, 100), with = typedEarly(second, 100);
+  std::printf(
+      "first 100 scans: %zu phantoms typed by the pre-filter with the report, %zu "
+      "without\n",
+      with, without);
+  EXPECT_EQ(without, 0u);
+  EXPECT_GT(with, 500u);
+  const YAML::Node a = YAML::LoadFile(report)["surfaces"], b = YAML::LoadFile(again)["surfaces"];
+  ASSERT_EQ(a.size(), 1u);
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0]["id"].as<int>(), a[0]["id"].as<int>());
+  EXPECT_EQ(b[0]["material"].as<std::string>(), "MIRROR");
 }
 
 // A bag without tf: the mapper's poses feed the post-filter, and the map it writes from the
@@ -242,4 +280,18 @@ TEST(ClassifyBag, ClearErrors) {
   r = run(kTools + "/classify_bag " + in + " " + kTmp + "/w.bag --params " + kTmp + "/bad.yaml");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("bad.yaml:2: unknown key 'echodiff'"), std::string::npos) << r.output;
+
+  std::ofstream(kTmp + "/bad_surfaces.yaml")
+      << "surfaces:\n  - {id: 1, material: MIRROR, start: [0, 0]}\n";
+  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/v.bag --surfaces " + kTmp +
+          "/bad_surfaces.yaml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("bad_surfaces.yaml: surfaces[0].end: missing"), std::string::npos)
+      << r.output;
+  std::ofstream(kTmp + "/odom_surfaces.yaml")
+      << "frame_id: odom\nsurfaces:\n  - {id: 1, material: MIRROR, start: [0, 0], end: [1, 0]}\n";
+  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/u.bag --surfaces " + kTmp +
+          "/odom_surfaces.yaml");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("are in frame 'odom', not in 'map'"), std::string::npos) << r.output;
 }
