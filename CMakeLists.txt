@@ -85,7 +85,7 @@ target_link_libraries(reflection_classifier_evaluation reflection_classifier_emu
 
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
-  src/nodelets/conversions.cpp src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/conversions.cpp src/nodelets/display.cpp src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
   src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
@@ -242,6 +242,7 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
+  rc_unit_test(test_display reflection_classifier_nodelets)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
     ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
@@ -272,6 +273,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_postfilter_chain test/ros/postfilter_chain.test test/ros/test_postfilter_chain.cpp)
   target_link_libraries(test_postfilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_postfilter_chain ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_known_surfaces test/ros/known_surfaces.test test/ros/test_known_surfaces.cpp)
+  target_link_libraries(test_known_surfaces reflection_classifier_nodelets ${RC_EMULATED}
+    ${catkin_LIBRARIES})
+  add_dependencies(test_known_surfaces ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
   target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
   add_rostest(test/ros/rviz_config.test)

@@ -14,6 +14,11 @@
   <arg name="frame_id" default="laser"/>
   <!-- map_prefix: where the mapper's save_map service writes PREFIX.pgm/.yaml/.png/.tsd. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- surfaces_file: the building's known surfaces (a PostFilter save_surfaces file or a
+       classify_bag report), loaded at start when it exists; empty for none. -->
+  <arg name="surfaces_file" default=""/>
+  <!-- save_surfaces_on_shutdown: write the surfaces back to surfaces_file when the chain stops. -->
+  <arg name="save_surfaces_on_shutdown" default="false"/>
   <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
   <!-- driver: start the UrgDriver; false when the echoes come from elsewhere (a bag). -->
@@ -38,6 +43,8 @@
   <node pkg="nodelet" type="nodelet" name="postfilter"
         args="load reflection_classifier/PostFilter $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/postfilter.yaml"/>
+    <param name="surfaces_file" value="$(arg surfaces_file)"/>
+    <param name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="tsd_mapper"
         args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">

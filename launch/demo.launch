@@ -17,11 +17,16 @@
   <arg name="rviz" default="false"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- surfaces_file / save_surfaces_on_shutdown: the known surfaces, see chain.launch. -->
+  <arg name="surfaces_file" default=""/>
+  <arg name="save_surfaces_on_shutdown" default="false"/>
 
   <include file="$(find reflection_classifier)/launch/chain.launch">
     <arg name="ip_address" value="127.0.0.1"/>
     <arg name="ip_port" value="$(arg port)"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>
+    <arg name="surfaces_file" value="$(arg surfaces_file)"/>
+    <arg name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
     <arg name="initial_pose" value="$(arg initial_pose)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="scip_emulator"

@@ -21,6 +21,9 @@
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- surfaces_file / save_surfaces_on_shutdown: the known surfaces, see chain.launch. -->
+  <arg name="surfaces_file" default=""/>
+  <arg name="save_surfaces_on_shutdown" default="false"/>
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
   <arg name="rviz" default="false"/>
 
@@ -38,6 +41,8 @@
     <arg name="driver" value="false"/>
     <arg name="base_frame" value="$(arg base_frame)"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>
+    <arg name="surfaces_file" value="$(arg surfaces_file)"/>
+    <arg name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
     <arg name="initial_pose" value="$(arg initial_pose)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"

@@ -11,6 +11,9 @@
   <arg name="model" default="$(find reflection_classifier)/urdf/utm30lx_mount.urdf"/>
   <!-- map_prefix: where the mapper's save_map service writes the map files. -->
   <arg name="map_prefix" default="$(env HOME)/reflection_classifier_map"/>
+  <!-- surfaces_file / save_surfaces_on_shutdown: the known surfaces, see chain.launch. -->
+  <arg name="surfaces_file" default=""/>
+  <arg name="save_surfaces_on_shutdown" default="false"/>
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
   <arg name="rviz" default="false"/>
 
@@ -23,6 +26,8 @@
     <arg name="frame_id" value="laser"/>
     <arg name="base_frame" value="base_link"/>
     <arg name="map_prefix" value="$(arg map_prefix)"/>
+    <arg name="surfaces_file" value="$(arg surfaces_file)"/>
+    <arg name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find reflection_classifier)/rviz/reflection_classifier.rviz"/>

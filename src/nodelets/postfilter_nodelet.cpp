@@ -3,13 +3,13 @@
 // without one are dropped and counted. Classification runs (service, topic, pass-by) go to a
 // worker that runs them one after the other, each on the history as it was when it was asked
 // for, so the same scans give the same surfaces as classify_bag. Publishes labels, surfaces,
-// layers and the history.
+// layers and the history. Known surfaces come from ~surfaces_file at start and go back to it
+// through postfilter/save_surfaces (and at shutdown, when asked to).
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/PointCloud2.h>
-#include <sensor_msgs/point_cloud2_iterator.h>
 #include <std_msgs/Empty.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -23,6 +23,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <filesystem>
 #include <mutex>
 #include <thread>
 
@@ -33,53 +34,14 @@
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/display.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/surface_classifier.h"
+#include "reflection_classifier/surface_file.h"
 
 namespace reflection_classifier {
-
-namespace {
-
-sensor_msgs::PointCloud2Ptr toCloud(const std::vector<Eigen::Vector2d>& points,
-                                    const std_msgs::Header& header) {
-  auto cloud = boost::make_shared<sensor_msgs::PointCloud2>();
-  cloud->header = header;
-  sensor_msgs::PointCloud2Modifier modifier(*cloud);
-  modifier.setPointCloud2FieldsByString(1, "xyz");
-  modifier.resize(points.size());
-  sensor_msgs::PointCloud2Iterator<float> x(*cloud, "x"), y(*cloud, "y"), z(*cloud, "z");
-  for (const Eigen::Vector2d& p : points) {
-    *x = static_cast<float>(p.x());
-    *y = static_cast<float>(p.y());
-    *z = 0.0f;
-    ++x, ++y, ++z;
-  }
-  return cloud;
-}
-
-std_msgs::ColorRGBA colourOf(Material m) {
-  std_msgs::ColorRGBA c;
-  c.a = 1.0;
-  switch (m) {
-    case Material::kMirror:
-      c.b = 1.0;
-      break;
-    case Material::kGlass:
-      c.g = c.b = 1.0;
-      break;
-    case Material::kMetal:
-      c.r = c.g = 0.7, c.b = 1.0;
-      break;
-    case Material::kUnknown:
-      c.r = 1.0, c.g = 0.6;
-      break;
-  }
-  return c;
-}
-
-}  // namespace
 
 class PostFilterNodelet : public nodelet::Nodelet {
  public:
@@ -90,6 +52,13 @@ class PostFilterNodelet : public nodelet::Nodelet {
     }
     queue_changed_.notify_all();
     if (worker_.joinable()) worker_.join();
+    if (save_on_shutdown_) {
+      std::string message;
+      if (saveSurfaces(message))
+        ROS_INFO("PostFilter: %s", message.c_str());
+      else
+        ROS_ERROR("PostFilter: %s", message.c_str());
+    }
   }
 
  private:
@@ -108,6 +77,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
                     joinErrors(errors).c_str());
     options.pass_by_trigger = pnh.param("pass_by_trigger", true);
     classifier_ = std::make_unique<SurfaceClassifier>(options);
+    surfaces_file_ = pnh.param<std::string>("surfaces_file", "");
+    save_on_shutdown_ = pnh.param("save_surfaces_on_shutdown", false) && !surfaces_file_.empty();
     reconfigure_ =
         std::make_unique<dynamic_reconfigure::Server<PostFilterConfig>>(config_mutex_, pnh);
     reconfigure_->setCallback([this](PostFilterConfig& config, uint32_t) {
@@ -163,6 +134,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
         nh.advertiseService("postfilter/trigger", &PostFilterNodelet::onTriggerService, this);
     trigger_sub_ = nh.subscribe<std_msgs::Empty>(
         "postfilter/trigger", 1, [this](const std_msgs::Empty::ConstPtr&) { requestRun("topic"); });
+    save_srv_ =
+        nh.advertiseService("postfilter/save_surfaces", &PostFilterNodelet::onSaveService, this);
+    loadSurfaces();
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     diagnostics_->setHardwareID("none");
     diagnostics_->add("History", this, &PostFilterNodelet::historyStatus);
@@ -237,6 +211,63 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (added.run_due) requestRun("pass-by");
   }
 
+  // The surfaces of ~surfaces_file, if it names one that exists (a first visit has none yet):
+  // labels from the first scan on, and published at once for the pre-filter and rviz.
+  void loadSurfaces() {
+    if (surfaces_file_.empty()) return;
+    std::error_code code;
+    if (!std::filesystem::exists(surfaces_file_, code)) {
+      NODELET_INFO("PostFilter: no surfaces file %s yet; starting without known surfaces",
+                   surfaces_file_.c_str());
+      return;
+    }
+    SurfacesFile file;
+    std::vector<std::string> errors;
+    if (!readSurfacesFile(surfaces_file_, file, errors)) {
+      NODELET_ERROR("PostFilter: ignoring the surfaces file: %s", joinErrors(errors).c_str());
+      return;
+    }
+    if (!file.frame_id.empty() && file.frame_id != fixed_frame_) {
+      NODELET_ERROR("PostFilter: ignoring the surfaces of %s: they are in frame '%s', not in '%s'",
+                    surfaces_file_.c_str(), file.frame_id.c_str(), fixed_frame_.c_str());
+      return;
+    }
+    classifier_->setSurfaces(file.surfaces);
+    loaded_surfaces_ = file.surfaces.size();
+    NODELET_INFO("PostFilter: %zu known surfaces from %s", file.surfaces.size(),
+                 surfaces_file_.c_str());
+    std_msgs::Header header;
+    header.stamp = ros::Time::now();
+    header.frame_id = fixed_frame_;
+    publishSurfaces(file.surfaces, header);
+  }
+
+  bool saveSurfaces(std::string& message) {
+    if (surfaces_file_.empty()) {
+      message = "no ~surfaces_file to save the surfaces to";
+      return false;
+    }
+    SurfacesFile file;
+    file.frame_id = fixed_frame_;
+    file.surfaces = classifier_->surfaces();
+    std::string error;
+    if (!writeSurfacesFile(surfaces_file_, file, error)) {
+      message = "surfaces not saved: " + error;
+      return false;
+    }
+    message = std::to_string(file.surfaces.size()) + " surfaces saved to " + surfaces_file_;
+    return true;
+  }
+
+  bool onSaveService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    response.success = saveSurfaces(response.message);
+    if (response.success)
+      NODELET_INFO("PostFilter: %s", response.message.c_str());
+    else
+      NODELET_ERROR("PostFilter: %s", response.message.c_str());
+    return true;
+  }
+
   bool onTriggerService(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     response.success = requestRun("service");
     response.message = response.success ? "classification run queued" : "the history is empty";
@@ -289,41 +320,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
     header.stamp = ros::Time::now();
     header.frame_id = fixed_frame_;
 
-    auto surfaces = boost::make_shared<ReflectiveSurfaceArray>();
-    surfaces->header = header;
-    auto markers = boost::make_shared<visualization_msgs::MarkerArray>();
-    for (const GlobalSurface& s : run.surfaces) {
-      const ReflectiveSurface msg = toSurfaceMsg(s);
-      surfaces->surfaces.push_back(msg);
-
-      visualization_msgs::Marker line;
-      line.header = header;
-      line.ns = "surfaces";
-      line.id = static_cast<int>(s.id);
-      line.type = visualization_msgs::Marker::LINE_LIST;
-      line.pose.orientation.w = 1.0;
-      line.scale.x = 0.06;
-      line.color = colourOf(s.material);
-      line.points = {msg.start, msg.end};
-      markers->markers.push_back(line);
-      visualization_msgs::Marker text = line;
-      text.ns = "surface_labels";
-      text.type = visualization_msgs::Marker::TEXT_VIEW_FACING;
-      text.points.clear();
-      text.pose.position.x = 0.5 * (s.start.x() + s.end.x());
-      text.pose.position.y = 0.5 * (s.start.y() + s.end.y());
-      text.pose.position.z = 0.3;
-      text.scale.z = 0.25;
-      char label[96];
-      std::snprintf(label, sizeof(label), "%u %s %.0f%%", s.id, materialName(s.material),
-                    100.0 * s.confidence);
-      text.text = label;
-      markers->markers.push_back(text);
-    }
-    surfaces_pub_.publish(boost::shared_ptr<const ReflectiveSurfaceArray>(surfaces));
-    markers_pub_.publish(boost::shared_ptr<const visualization_msgs::MarkerArray>(markers));
+    publishSurfaces(run.surfaces, header);
     recovered_pub_.publish(
-        boost::shared_ptr<const sensor_msgs::PointCloud2>(toCloud(run.recovered, header)));
+        boost::shared_ptr<const sensor_msgs::PointCloud2>(pointCloud(run.recovered, header)));
     const std::vector<std::vector<uint8_t>> layers = {{kValid, kReflective},
                                                       {kMirror},
                                                       {kTransparent},
@@ -331,9 +330,18 @@ class PostFilterNodelet : public nodelet::Nodelet {
                                                       {kTransparentAffected}};
     for (size_t l = 0; l < layers.size(); ++l) {
       layer_pubs_[l].publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(
-          toCloud(layerPoints(snapshot, run.labels, layers[l], 0.02), header)));
+          pointCloud(layerPoints(snapshot, run.labels, layers[l], 0.02), header)));
     }
     if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, run, header, frame_id);
+  }
+
+  void publishSurfaces(const std::vector<GlobalSurface>& list, const std_msgs::Header& header) {
+    auto surfaces = boost::make_shared<ReflectiveSurfaceArray>();
+    surfaces->header = header;
+    for (const GlobalSurface& s : list) surfaces->surfaces.push_back(toSurfaceMsg(s));
+    surfaces_pub_.publish(boost::shared_ptr<const ReflectiveSurfaceArray>(surfaces));
+    markers_pub_.publish(
+        boost::make_shared<const visualization_msgs::MarkerArray>(surfaceMarkers(list, header)));
   }
 
   void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
@@ -390,6 +398,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     }
     status.add("Last run (s)", stats.last_run_seconds);
     status.add("Surfaces", stats.surfaces);
+    status.add("Surfaces file", surfaces_file_);
+    status.add("Known surfaces loaded", loaded_surfaces_);
   }
 
   std::string fixed_frame_;
@@ -411,7 +421,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
   ros::Subscriber scan_sub_;
   ros::Publisher classified_pub_, surfaces_pub_, history_pub_, markers_pub_, recovered_pub_;
   std::vector<ros::Publisher> layer_pubs_;
-  ros::ServiceServer trigger_srv_;
+  ros::ServiceServer trigger_srv_, save_srv_;
+  std::string surfaces_file_;
+  bool save_on_shutdown_ = false;
+  size_t loaded_surfaces_ = 0;
   ros::Subscriber trigger_sub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diagnostics_timer_;
