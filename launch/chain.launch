@@ -19,6 +19,10 @@
   <arg name="surfaces_file" default=""/>
   <!-- save_surfaces_on_shutdown: write the surfaces back to surfaces_file when the chain stops. -->
   <arg name="save_surfaces_on_shutdown" default="false"/>
+  <!-- mapper_mode: mapping (build the map) or localization (register against map_file, a .tsd
+       written by save_map, and leave it unchanged). -->
+  <arg name="mapper_mode" default="mapping"/>
+  <arg name="map_file" default=""/>
   <!-- initial_pose: the sensor's pose [x, y, yaw] in the map at the first scan. -->
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
   <!-- driver: start the UrgDriver; false when the echoes come from elsewhere (a bag). -->
@@ -51,6 +55,8 @@
     <remap from="scan" to="prefilter/scan"/>
     <rosparam command="load" file="$(find reflection_classifier)/config/tsd_mapper.yaml"/>
     <param name="save_prefix" value="$(arg map_prefix)"/>
+    <param name="mode" value="$(arg mapper_mode)"/>
+    <param name="map_file" value="$(arg map_file)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
     <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
   </node>

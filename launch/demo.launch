@@ -20,6 +20,9 @@
   <!-- surfaces_file / save_surfaces_on_shutdown: the known surfaces, see chain.launch. -->
   <arg name="surfaces_file" default=""/>
   <arg name="save_surfaces_on_shutdown" default="false"/>
+  <!-- mapper_mode / map_file: mapping, or localization in a saved .tsd, see chain.launch. -->
+  <arg name="mapper_mode" default="mapping"/>
+  <arg name="map_file" default=""/>
 
   <include file="$(find reflection_classifier)/launch/chain.launch">
     <arg name="ip_address" value="127.0.0.1"/>
@@ -27,6 +30,8 @@
     <arg name="map_prefix" value="$(arg map_prefix)"/>
     <arg name="surfaces_file" value="$(arg surfaces_file)"/>
     <arg name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
+    <arg name="mapper_mode" value="$(arg mapper_mode)"/>
+    <arg name="map_file" value="$(arg map_file)"/>
     <arg name="initial_pose" value="$(arg initial_pose)"/>
   </include>
   <node pkg="nodelet" type="nodelet" name="scip_emulator"

@@ -14,6 +14,9 @@
   <!-- surfaces_file / save_surfaces_on_shutdown: the known surfaces, see chain.launch. -->
   <arg name="surfaces_file" default=""/>
   <arg name="save_surfaces_on_shutdown" default="false"/>
+  <!-- mapper_mode / map_file: mapping, or localization in a saved .tsd, see chain.launch. -->
+  <arg name="mapper_mode" default="mapping"/>
+  <arg name="map_file" default=""/>
   <!-- rviz: start rviz with rviz/reflection_classifier.rviz (needs the rviz package). -->
   <arg name="rviz" default="false"/>
 
@@ -28,6 +31,8 @@
     <arg name="map_prefix" value="$(arg map_prefix)"/>
     <arg name="surfaces_file" value="$(arg surfaces_file)"/>
     <arg name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
+    <arg name="mapper_mode" value="$(arg mapper_mode)"/>
+    <arg name="map_file" value="$(arg map_file)"/>
   </include>
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(find reflection_classifier)/rviz/reflection_classifier.rviz"/>

@@ -1,8 +1,10 @@
 // Scan-to-map SLAM on the TSD grid: prediction (odometry when given, else constant velocity),
 // registration against the field, rejection of poor or implausible fits, integration when the
-// pose moved or turned past thresholds. ROS-free.
+// pose moved or turned past thresholds. In localization mode it registers against a saved map
+// and never changes it. ROS-free.
 #pragma once
 
+#include <deque>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -26,6 +28,11 @@ struct MapperUpdate {
   Pose2D pose;
   bool registered = false;  // false: the pose is the prediction (first scan or rejected fit)
   bool integrated = false;
+  // Lost: kLostAfter registrations in a row rejected (the pose is a guess), or, localizing, the
+  // fits of the last kLostAfter scans moved the pose by more than max_jump together (a tracked
+  // robot needs millimetres; a wrong start pose or a wrong map needs that much).
+  bool lost = false;
+  double recent_correction = 0.0;  // m, summed over the last kLostAfter scans
   RegistrationResult registration;
 };
 
@@ -49,6 +56,11 @@ class TsdMapperCore {
   // motion (constant velocity).
   Pose2D predict(const std::optional<Pose2D>& odometry_delta = std::nullopt) const;
   void reset(const Pose2D& pose = Pose2D());
+  // Localization: `map` is the map from now on, every scan (the first too) registers against it
+  // starting at `pose`, and nothing is integrated.
+  void localizeIn(TsdGrid map, const Pose2D& pose);
+  bool localizing() const { return localizing_; }
+  static constexpr int kLostAfter = 10;
   const TsdGrid& grid() const { return grid_; }
   TsdGrid& grid() { return grid_; }
   const Pose2D& pose() const { return pose_; }
@@ -60,6 +72,9 @@ class TsdMapperCore {
   Pose2D velocity_;  // last motion, in the previous sensor frame
   Pose2D last_integrated_;
   bool started_ = false;
+  bool localizing_ = false;
+  int rejected_in_a_row_ = 0;
+  std::deque<double> corrections_;  // of the last kLostAfter scans
 };
 
 }  // namespace reflection_classifier

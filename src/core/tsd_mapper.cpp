@@ -26,6 +26,16 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   pose_ = pose;
   velocity_ = Pose2D();
   started_ = false;
+  localizing_ = false;
+  rejected_in_a_row_ = 0;
+  corrections_.clear();
+}
+
+void TsdMapperCore::localizeIn(TsdGrid map, const Pose2D& pose) {
+  reset(pose);
+  grid_.swap(map);
+  localizing_ = true;
+  started_ = true;
 }
 
 Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta) const {
@@ -49,10 +59,17 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   if (!odometry_delta) registration.prediction_weight = 0.0;
   update.registration = registerScan(grid_, scan, prediction, registration);
   update.registered = update.registration.accepted;
+  rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
+  corrections_.push_back(std::hypot(pose.x - prediction.x, pose.y - prediction.y));
+  if (corrections_.size() > static_cast<size_t>(kLostAfter)) corrections_.pop_front();
+  for (double c : corrections_) update.recent_correction += c;
+  update.lost = rejected_in_a_row_ >= kLostAfter ||
+                (localizing_ && update.recent_correction > options_.registration.max_jump);
   velocity_ = pose_.inverse().compose(pose);
   pose_ = pose;
   update.pose = pose;
+  if (localizing_) return update;
   // A rejected fit keeps the prediction and leaves the map alone.
   const bool moved = std::hypot(pose.x - last_integrated_.x, pose.y - last_integrated_.y) >=
                      options_.integrate_distance;

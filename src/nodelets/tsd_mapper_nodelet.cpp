@@ -54,6 +54,14 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
+    const std::string mode = pnh.param<std::string>("mode", "mapping");
+    map_file_ = pnh.param<std::string>("map_file", "");
+    if (mode != "mapping" && mode != "localization")
+      NODELET_ERROR("TsdMapper: mode must be mapping or localization, not '%s'; mapping",
+                    mode.c_str());
+    localizing_ = mode == "localization";
+    // Localization keeps the loaded map as it is: no refinement from the history either.
+    if (localizing_) refine_ = false;
     std::vector<double> initial;
     pnh.param("initial_pose", initial, std::vector<double>{0.0, 0.0, 0.0});
     std::string pose_error;
@@ -66,6 +74,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     initial_pose_ = {initial[0], initial[1], initial[2]};
     mapper_ = std::make_unique<TsdMapperCore>(options_);
     mapper_->reset(initial_pose_);
+    if (localizing_) loadMap();
     tf_buffer_ = std::make_unique<tf2_ros::Buffer>();
     tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
     broadcaster_ = std::make_unique<tf2_ros::TransformBroadcaster>();
@@ -97,6 +106,26 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                                     [this](const ros::WallTimerEvent&) { publishMap(); });
   }
 
+  // Localization: the saved grid of ~map_file is the map; without it every scan is dropped
+  // (building a new map instead is not what was asked for).
+  void loadMap() {
+    TsdGrid map(options_.grid);
+    std::string error;
+    if (map_file_.empty())
+      error = "~map_file is empty (a .tsd file written by save_map)";
+    else if (!map.load(map_file_, error))
+      error = "cannot load " + map_file_ + ": " + error;
+    std::lock_guard<std::mutex> lock(mutex_);
+    map_error_ = error;
+    if (!error.empty()) {
+      NODELET_ERROR("TsdMapper: localization mode without a map: %s", error.c_str());
+      return;
+    }
+    mapper_->localizeIn(std::move(map), initial_pose_);
+    NODELET_INFO("TsdMapper: localizing in %s from [%.2f, %.2f, %.2f]", map_file_.c_str(),
+                 initial_pose_.x, initial_pose_.y, initial_pose_.yaw);
+  }
+
   void reject(const sensor_msgs::LaserScan& msg, const std::string& reason) {
     rejections_.add(reason);
     NODELET_WARN_THROTTLE(5.0, "TsdMapper: dropped scan at %.3f in '%s': %s",
@@ -110,6 +139,14 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     last_seq_ = msg->header.seq;
     if ((ros::Time::now() - msg->header.stamp).toSec() > kLateAfter) ++late_;
     std::string error;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error = map_error_;
+    }
+    if (!error.empty()) {
+      reject(*msg, "localization mode without a map: " + error);
+      return;
+    }
     if (!checkScanAngles(msg->angle_min, msg->angle_increment, msg->ranges.size(), error)) {
       reject(*msg, error);
       return;
@@ -187,12 +224,19 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     }
     ++scans_;
     if (!update.registered) ++unregistered_;
+    if (update.lost && !lost_) {
+      ++times_lost_;
+      NODELET_WARN("TsdMapper: lost at %.3f: %s", msg->header.stamp.toSec(),
+                   lostReason(update).c_str());
+    }
+    lost_ = update.lost;
+    recent_correction_ = update.recent_correction;
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = msg->header.stamp;
     pose.header.frame_id = map_frame_;
     pose.pose = toPoseMsg(update.pose);
     pose_pub_.publish(pose);
-    if (update.integrated) {
+    if (update.integrated || (localizing_ && update.registered)) {
       std::lock_guard<std::mutex> lock(trajectory_mutex_);
       trajectory_.poses.push_back(pose);
       // Thinned to every second pose when long, so that a run of hours stays a small message.
@@ -308,7 +352,21 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  static std::string lostReason(const MapperUpdate& update) {
+    if (!update.registered)
+      return std::to_string(TsdMapperCore::kLostAfter) +
+             " registrations in a row rejected; the pose is the prediction";
+    return "the fits of the last " + std::to_string(TsdMapperCore::kLostAfter) +
+           " scans moved the pose by " + std::to_string(update.recent_correction) +
+           " m: the start pose or the map is wrong";
+  }
+
   bool onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    if (localizing_) {
+      response.success = false;
+      response.message = "localization mode: the map is " + map_file_ + " and stays as it is";
+      return true;
+    }
     OccupancyMap map;
     bool grid_saved;
     {
@@ -325,21 +383,40 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   bool onReset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    if (localizing_) {
+      loadMap();
+    } else {
+      std::lock_guard<std::mutex> lock(mutex_);
+      mapper_->reset(initial_pose_);
+    }
     std::lock_guard<std::mutex> lock(mutex_);
-    mapper_->reset(initial_pose_);
     last_odom_.reset();
     std::lock_guard<std::mutex> trajectory_lock(trajectory_mutex_);
     trajectory_.poses.clear();
     response.success = true;
-    response.message = "map cleared";
+    response.message = localizing_ ? "pose reset to the initial pose" : "map cleared";
     return true;
   }
 
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const bool dropping = rejections_.count() > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
-    status.summary(
-        dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
-        dropping ? "scans dropped (see the counts)" : "ok");
+    std::string map_error;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      map_error = map_error_;
+    }
+    if (!map_error.empty())
+      status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no map: " + map_error);
+    else if (lost_)
+      status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "lost");
+    else
+      status.summary(dropping ? diagnostic_msgs::DiagnosticStatus::WARN
+                              : diagnostic_msgs::DiagnosticStatus::OK,
+                     dropping ? "scans dropped (see the counts)" : "ok");
+    status.add("Mode", localizing_ ? "localization in " + map_file_ : std::string("mapping"));
+    status.add("Lost", lost_ ? "yes" : "no");
+    status.add("Times lost", times_lost_.load());
+    status.add("Correction over the last scans (m)", recent_correction_.load());
     status.add("Scans mapped", scans_.load());
     status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
     status.add("Scans dropped: bad angles, lengths or odometry", rejections_.count());
@@ -377,6 +454,12 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   nav_msgs::Path trajectory_;    // the poses of the integrated scans
   std::string map_frame_, odom_frame_, base_frame_, save_prefix_, sensor_frame_;
   bool refine_ = true;
+  bool localizing_ = false;
+  std::string map_file_;
+  std::string map_error_;  // guarded by mutex_
+  std::atomic<bool> lost_{false};
+  std::atomic<uint64_t> times_lost_{0};
+  std::atomic<double> recent_correction_{0.0};
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
   std::atomic<uint64_t> scans_{0}, unregistered_{0}, without_odometry_{0};

@@ -1,0 +1,127 @@
+// The mapper's localization mode: on the museum map of a first drive, a second drive (other
+// noise) is tracked against the truth without changing the map; a start pose 0.5 m off is
+// reported as lost while the fits pull it onto the map.
+#include "reflection_classifier/tsd_mapper.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+#include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/scip/device.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+constexpr uint64_t kLoop = 3700;  // scans of one museum loop (92 s)
+
+struct Drive {
+  double rms = 0.0;
+  int registered = 0, lost = 0, scans = 0;
+  int first_lost = -1;  // scan index of the first lost report
+};
+
+// `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
+Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth) {
+  const rc::emulator::ScannerModel model(
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
+  rc::PreFilter prefilter;
+  rc::PreFilterResult labels;
+  rc::scip::DataRequest full;
+  full.name = "HE";
+  Drive out;
+  double sq = 0.0;
+  for (uint64_t index = 0; index < scans; ++index) {
+    rc::emulator::SimulatedScan s;
+    model.scan(index, s);
+    rc::EchoScan scan;
+    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
+    prefilter.process(scan, labels);
+    if (index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
+    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels));
+    sq +=
+        std::pow(update.pose.x - s.sensor_pose.x, 2) + std::pow(update.pose.y - s.sensor_pose.y, 2);
+    out.registered += update.registered;
+    out.lost += update.lost;
+    if (update.lost && out.first_lost < 0) out.first_lost = static_cast<int>(index);
+    ++out.scans;
+  }
+  out.rms = std::sqrt(sq / out.scans);
+  return out;
+}
+
+std::string bytesOf(const std::string& path) {
+  std::ifstream file(path, std::ios::binary);
+  std::stringstream bytes;
+  bytes << file.rdbuf();
+  return bytes.str();
+}
+
+rc::Pose2D firstTruthPose() {
+  const rc::emulator::ScannerModel model(
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 1);
+  rc::emulator::SimulatedScan s;
+  model.scan(0, s);
+  return s.sensor_pose;
+}
+
+class Localization : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    rc::TsdMapperCore mapper;
+    const Drive first = drive(mapper, 1, kLoop, true);
+    std::printf("first drive (mapping): RMS %.4f m\n", first.rms);
+    ASSERT_TRUE(mapper.grid().save(path()));
+  }
+  static std::string path() { return ::testing::TempDir() + "/museum_localization.tsd"; }
+
+  rc::TsdGrid loadMap() {
+    rc::TsdGrid grid{rc::TsdOptions()};
+    std::string error;
+    EXPECT_TRUE(grid.load(path(), error)) << error;
+    return grid;
+  }
+};
+
+}  // namespace
+
+TEST_F(Localization, ASecondDriveIsTrackedAndTheMapStaysAsItWas) {
+  const std::string before = bytesOf(path());
+  ASSERT_FALSE(before.empty());
+  rc::TsdMapperCore mapper;
+  mapper.localizeIn(loadMap(), firstTruthPose());
+  const Drive second = drive(mapper, 5, kLoop, false);
+  std::printf("second drive (localization): RMS %.4f m, %d of %d registered, %d lost\n", second.rms,
+              second.registered, second.scans, second.lost);
+  EXPECT_LE(second.rms, 0.03);
+  EXPECT_GE(second.registered, 0.95 * second.scans);
+  EXPECT_EQ(second.lost, 0);
+  // Nothing integrated: the map is cell for cell the loaded one, and the file is untouched.
+  const rc::OccupancyMap loaded = rc::toOccupancy(loadMap()),
+                         after = rc::toOccupancy(mapper.grid());
+  EXPECT_EQ(after.width, loaded.width);
+  EXPECT_EQ(after.origin_x, loaded.origin_x);
+  EXPECT_TRUE(after.cells == loaded.cells) << "localization changed the map";
+  EXPECT_TRUE(bytesOf(path()) == before);
+}
+
+TEST_F(Localization, AStartHalfAMetreOffIsLost) {
+  rc::Pose2D start = firstTruthPose();
+  start.x += 0.5;
+  rc::TsdMapperCore mapper;
+  mapper.localizeIn(loadMap(), start);
+  const Drive off = drive(mapper, 5, 200, false);
+  std::printf("start 0.5 m off: first lost at scan %d, lost in %d of %d scans, %d registered\n",
+              off.first_lost, off.lost, off.scans, off.registered);
+  EXPECT_GE(off.first_lost, 0);
+  EXPECT_LE(off.first_lost, rc::TsdMapperCore::kLostAfter);
+  // The fits pull the pose onto the map within a few scans; the report stays for the scans
+  // whose fits moved it.
+  EXPECT_GE(off.lost, 3);
+  EXPECT_LE(off.lost, 2 * rc::TsdMapperCore::kLostAfter);
+}
