@@ -278,6 +278,11 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_known_surfaces reflection_classifier_nodelets ${RC_EMULATED}
     ${catkin_LIBRARIES})
   add_dependencies(test_known_surfaces ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest_gtest(test_localization test/ros/localization.test test/ros/test_localization.cpp)
+  target_link_libraries(test_localization reflection_classifier_nodelets ${RC_EMULATED}
+    ${catkin_LIBRARIES})
+  add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest(test/ros/localization_lost.test DEPENDENCIES test_localization)
   add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
   target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
   add_rostest(test/ros/rviz_config.test)

@@ -18,6 +18,10 @@ integrate_angle: 0.05
 max_jump: 0.3
 # Root mean square residual (m) of a fit still called good; worse fits are rejected too.
 max_rms: 0.05
+# Localization mode: when the scans of the last 10 fits have less than this share of their
+# points on the map's surfaces (0.97 to 0.99 while tracking the museum, 0.8 at 0.4 m off), the
+# mapper reports itself lost.
+lost_inlier_share: 0.9
 # Odometry frame; the mapper then publishes map->odom and predicts from odometry.
 odom_frame: odom
 # Seconds a scan waits for its odometry in tf (the first 5 scans, and all once odometry was

@@ -22,6 +22,10 @@ struct TsdMapperOptions {
   RegistrationOptions registration;
   double integrate_distance = 0.05;  // m moved since the last integrated scan
   double integrate_angle = 0.05;     // rad turned since then
+  // Localization: lost when the last kLostAfter fits had less than this share of their points
+  // on the map's surfaces on average (a fit can settle 0.4 m off where part of the scan lines
+  // up, most of all where odometry holds it there).
+  double lost_inlier_share = 0.9;
 };
 
 struct MapperUpdate {
@@ -30,9 +34,11 @@ struct MapperUpdate {
   bool integrated = false;
   // Lost: kLostAfter registrations in a row rejected (the pose is a guess), or, localizing, the
   // fits of the last kLostAfter scans moved the pose by more than max_jump together (a tracked
-  // robot needs millimetres; a wrong start pose or a wrong map needs that much).
+  // robot needs millimetres; a wrong start pose or a wrong map needs that much) or left less
+  // than lost_inlier_share of their points on the map.
   bool lost = false;
-  double recent_correction = 0.0;  // m, summed over the last kLostAfter scans
+  double recent_correction = 0.0;    // m, summed over the last kLostAfter scans
+  double recent_inlier_share = 1.0;  // mean over them
   RegistrationResult registration;
 };
 
@@ -74,7 +80,7 @@ class TsdMapperCore {
   bool started_ = false;
   bool localizing_ = false;
   int rejected_in_a_row_ = 0;
-  std::deque<double> corrections_;  // of the last kLostAfter scans
+  std::deque<double> corrections_, inlier_shares_;  // of the last kLostAfter scans
 };
 
 }  // namespace reflection_classifier

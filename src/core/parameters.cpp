@@ -124,6 +124,7 @@ const std::vector<MapperField>& mapperFields() {
       {{"integrate_angle", 0.0, M_PI, false}, [](O& o) { return &o.integrate_angle; }, nullptr},
       {{"max_jump", 0.001, 10.0, false}, [](O& o) { return &o.registration.max_jump; }, nullptr},
       {{"max_rms", 0.001, 1.0, false}, [](O& o) { return &o.registration.max_rms; }, nullptr},
+      {{"lost_inlier_share", 0.0, 1.0, false}, [](O& o) { return &o.lost_inlier_share; }, nullptr},
   };
   return table;
 }

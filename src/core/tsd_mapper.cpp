@@ -29,6 +29,7 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   localizing_ = false;
   rejected_in_a_row_ = 0;
   corrections_.clear();
+  inlier_shares_.clear();
 }
 
 void TsdMapperCore::localizeIn(TsdGrid map, const Pose2D& pose) {
@@ -62,10 +63,20 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
   corrections_.push_back(std::hypot(pose.x - prediction.x, pose.y - prediction.y));
-  if (corrections_.size() > static_cast<size_t>(kLostAfter)) corrections_.pop_front();
-  for (double c : corrections_) update.recent_correction += c;
+  inlier_shares_.push_back(update.registration.inlier_share);
+  if (corrections_.size() > static_cast<size_t>(kLostAfter)) {
+    corrections_.pop_front();
+    inlier_shares_.pop_front();
+  }
+  double shares = 0.0;
+  for (size_t i = 0; i < corrections_.size(); ++i) {
+    update.recent_correction += corrections_[i];
+    shares += inlier_shares_[i];
+  }
+  update.recent_inlier_share = shares / static_cast<double>(inlier_shares_.size());
   update.lost = rejected_in_a_row_ >= kLostAfter ||
-                (localizing_ && update.recent_correction > options_.registration.max_jump);
+                (localizing_ && (update.recent_correction > options_.registration.max_jump ||
+                                 update.recent_inlier_share < options_.lost_inlier_share));
   velocity_ = pose_.inverse().compose(pose);
   pose_ = pose;
   update.pose = pose;

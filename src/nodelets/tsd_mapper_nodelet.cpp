@@ -230,7 +230,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                    lostReason(update).c_str());
     }
     lost_ = update.lost;
+    if (update.lost) last_lost_ = ros::WallTime::now().toSec();
     recent_correction_ = update.recent_correction;
+    recent_inlier_share_ = update.recent_inlier_share;
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = msg->header.stamp;
     pose.header.frame_id = map_frame_;
@@ -357,8 +359,9 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       return std::to_string(TsdMapperCore::kLostAfter) +
              " registrations in a row rejected; the pose is the prediction";
     return "the fits of the last " + std::to_string(TsdMapperCore::kLostAfter) +
-           " scans moved the pose by " + std::to_string(update.recent_correction) +
-           " m: the start pose or the map is wrong";
+           " scans moved the pose by " + std::to_string(update.recent_correction) + " m and left " +
+           std::to_string(update.recent_inlier_share) +
+           " of their points on the map: the start pose or the map is wrong";
   }
 
   bool onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
@@ -409,6 +412,10 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no map: " + map_error);
     else if (lost_)
       status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "lost");
+    else if (times_lost_ > 0 && ros::WallTime::now().toSec() - last_lost_ < kRecentlyLost)
+      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                     "lost " + std::to_string(ros::WallTime::now().toSec() - last_lost_) +
+                         " s ago, tracking again");
     else
       status.summary(dropping ? diagnostic_msgs::DiagnosticStatus::WARN
                               : diagnostic_msgs::DiagnosticStatus::OK,
@@ -417,6 +424,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Lost", lost_ ? "yes" : "no");
     status.add("Times lost", times_lost_.load());
     status.add("Correction over the last scans (m)", recent_correction_.load());
+    status.add("Share of scan points on the map", recent_inlier_share_.load());
     status.add("Scans mapped", scans_.load());
     status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
     status.add("Scans dropped: bad angles, lengths or odometry", rejections_.count());
@@ -459,7 +467,10 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   std::string map_error_;  // guarded by mutex_
   std::atomic<bool> lost_{false};
   std::atomic<uint64_t> times_lost_{0};
-  std::atomic<double> recent_correction_{0.0};
+  std::atomic<double> recent_correction_{0.0}, recent_inlier_share_{1.0};
+  std::atomic<double> last_lost_{0.0};  // wall seconds
+  // A loss stays a warning this long, so that a diagnostics reader at 1 Hz sees a short one.
+  static constexpr double kRecentlyLost = 10.0;
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
   std::atomic<uint64_t> scans_{0}, unregistered_{0}, without_odometry_{0};

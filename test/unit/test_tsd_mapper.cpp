@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <sstream>
 
 #include "reflection_classifier/emulator/scanner_model.h"
@@ -27,7 +28,10 @@ struct Drive {
 };
 
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
-Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth) {
+// With `odometry` the mapper predicts from the true motion between scans.
+Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
+            bool odometry = false) {
+  rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
   rc::PreFilter prefilter;
@@ -43,7 +47,10 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
     rc::scip::toEchoScan(s.record, model.spec(), full, scan);
     prefilter.process(scan, labels);
     if (index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
-    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels));
+    std::optional<rc::Pose2D> delta;
+    if (odometry && index > 0) delta = previous_truth.inverse().compose(s.sensor_pose);
+    previous_truth = s.sensor_pose;
+    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
     sq +=
         std::pow(update.pose.x - s.sensor_pose.x, 2) + std::pow(update.pose.y - s.sensor_pose.y, 2);
     out.registered += update.registered;
@@ -110,18 +117,37 @@ TEST_F(Localization, ASecondDriveIsTrackedAndTheMapStaysAsItWas) {
   EXPECT_TRUE(bytesOf(path()) == before);
 }
 
+// Without odometry the fits pull the pose onto the map within a few scans and the loss is
+// reported while they move it; odometry holds it 0.38 m off where part of the scan lines up,
+// and the share of points on the map (0.8 instead of 0.97 and more) keeps it reported.
 TEST_F(Localization, AStartHalfAMetreOffIsLost) {
   rc::Pose2D start = firstTruthPose();
   start.x += 0.5;
+  for (bool odometry : {false, true}) {
+    rc::TsdMapperCore mapper;
+    mapper.localizeIn(loadMap(), start);
+    const Drive off = drive(mapper, 5, 200, false, odometry);
+    std::printf(
+        "start 0.5 m off, %s odometry: first lost at scan %d, lost in %d of %d scans, "
+        "RMS %.3f m\n",
+        odometry ? "with" : "without", off.first_lost, off.lost, off.scans, off.rms);
+    EXPECT_GE(off.first_lost, 0);
+    EXPECT_LE(off.first_lost, rc::TsdMapperCore::kLostAfter);
+    if (odometry) {
+      EXPECT_GE(off.lost, 0.9 * off.scans);
+    } else {
+      EXPECT_GE(off.lost, 3);
+      EXPECT_LE(off.lost, 2 * rc::TsdMapperCore::kLostAfter);
+    }
+  }
+}
+
+// With odometry, tracked from the right start, it is never lost.
+TEST_F(Localization, TrackedWithOdometryIsNotLost) {
   rc::TsdMapperCore mapper;
-  mapper.localizeIn(loadMap(), start);
-  const Drive off = drive(mapper, 5, 200, false);
-  std::printf("start 0.5 m off: first lost at scan %d, lost in %d of %d scans, %d registered\n",
-              off.first_lost, off.lost, off.scans, off.registered);
-  EXPECT_GE(off.first_lost, 0);
-  EXPECT_LE(off.first_lost, rc::TsdMapperCore::kLostAfter);
-  // The fits pull the pose onto the map within a few scans; the report stays for the scans
-  // whose fits moved it.
-  EXPECT_GE(off.lost, 3);
-  EXPECT_LE(off.lost, 2 * rc::TsdMapperCore::kLostAfter);
+  mapper.localizeIn(loadMap(), firstTruthPose());
+  const Drive second = drive(mapper, 5, kLoop, false, true);
+  std::printf("second drive with odometry: RMS %.4f m, %d lost\n", second.rms, second.lost);
+  EXPECT_LE(second.rms, 0.03);
+  EXPECT_EQ(second.lost, 0);
 }
