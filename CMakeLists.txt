@@ -35,6 +35,7 @@ find_package(yaml-cpp REQUIRED)
 find_package(PCL REQUIRED COMPONENTS common sample_consensus registration kdtree search)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Threads REQUIRED)
+find_package(urdfdom REQUIRED)
 
 add_message_files(FILES
   ClassifiedScan.msg ReflectiveSurface.msg ReflectiveSurfaceArray.msg ClassifiedScanArray.msg)
@@ -66,9 +67,11 @@ add_library(reflection_classifier_core
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
-  src/core/surface_file.cpp)
-target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp)
+  src/core/surface_file.cpp src/core/laser_mount.cpp)
+target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
+  ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp
+  ${urdfdom_LIBRARIES})
 
 # The SCIP emulator: world files, scanner physics, the SCIP server (ROS-free).
 add_library(reflection_classifier_emulator
@@ -232,6 +235,8 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_params_file reflection_classifier_core)
   rc_unit_test(test_surface_file reflection_classifier_core yaml-cpp)
+  rc_unit_test(test_laser_mount reflection_classifier_core)
+  target_compile_definitions(test_laser_mount PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
@@ -308,4 +313,5 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_robot_launch test/ros/robot_launch.test test/ros/test_robot_launch.cpp)
   target_link_libraries(test_robot_launch ${catkin_LIBRARIES})
   add_dependencies(test_robot_launch ${PROJECT_NAME}_generate_messages_cpp)
+  add_rostest(test/ros/robot_launch_moved_mount.test DEPENDENCIES test_robot_launch)
 endif()

@@ -41,6 +41,7 @@
   <depend>libpcl-all-dev</depend>
   <depend>yaml-cpp</depend>
   <depend>libopencv-dev</depend>
+  <depend>urdfdom</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

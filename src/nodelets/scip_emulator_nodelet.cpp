@@ -15,6 +15,7 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/emulator/emulator.h"
+#include "reflection_classifier/laser_mount.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scip/serial.h"
@@ -103,6 +104,7 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
     laser_frame_ = pnh.param<std::string>("frame_id", "laser");
+    if (!mountFromRobotDescription(pnh, world)) return;
     publish_truth_tf_ = pnh.param("publish_truth_tf", false);
     publish_odom_tf_ = pnh.param("publish_odom_tf", true);
     odometry_ = std::make_unique<emulator::OdometryModel>(seed + 1,
@@ -118,9 +120,11 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
     world_pub_ = nh.advertise<visualization_msgs::MarkerArray>(topics::kTruthWorld, 1, true);
     publishWorld(world);
     if (pnh.param("publish_sensor_tf", true)) {
-      static_broadcaster_.sendTransform(
+      geometry_msgs::TransformStamped mount =
           toTransformMsg({world.sensor.x, world.sensor.y, world.sensor.yaw}, ros::Time::now(),
-                         base_frame_, laser_frame_));
+                         base_frame_, laser_frame_);
+      mount.transform.translation.z = sensor_height_;
+      static_broadcaster_.sendTransform(mount);
     }
 
     emulator_ = std::make_unique<emulator::ScipEmulator>(model_, options);
@@ -169,6 +173,30 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
           toTransformMsg(truth.compose(odom.inverse()), stamp, map_frame_, odom_frame_));
   }
 
+  // The laser mount from the robot's URDF, found with searchParam from the node's namespace
+  // (robot1/robot_description in a fleet) under the name ~robot_description gives; without
+  // one, the world file's. False (nothing served) for a URDF the mount cannot come from.
+  bool mountFromRobotDescription(ros::NodeHandle& pnh, emulator::World& world) {
+    const std::string name = pnh.param<std::string>("robot_description", "robot_description");
+    std::string key, urdf;
+    if (!pnh.searchParam(name, key) || !pnh.getParam(key, urdf)) {
+      NODELET_INFO("ScipEmulator: no %s parameter; the laser mount is the world file's",
+                   name.c_str());
+      return true;
+    }
+    LaserMount mount;
+    std::string error;
+    if (!laserMountFromUrdf(urdf, base_frame_, laser_frame_, mount, error)) {
+      NODELET_FATAL("ScipEmulator: laser mount from %s: %s", key.c_str(), error.c_str());
+      return false;
+    }
+    world.sensor = {mount.pose.x, mount.pose.y, mount.pose.yaw};
+    sensor_height_ = mount.height;
+    NODELET_INFO("ScipEmulator: laser mount from %s: [%.3f, %.3f, %.3f] at %.3f m", key.c_str(),
+                 mount.pose.x, mount.pose.y, mount.pose.yaw, mount.height);
+    return true;
+  }
+
   void publishTruth(const emulator::SimulatedScan& scan, const scip::DataRequest& request) {
     if (truth_pub_.getNumSubscribers() == 0) return;
     auto msg = boost::make_shared<ClassifiedScan>();
@@ -215,6 +243,7 @@ class ScipEmulatorNodelet : public nodelet::Nodelet {
   tf2_ros::StaticTransformBroadcaster static_broadcaster_;
   std::string map_frame_, odom_frame_, base_frame_, laser_frame_;
   bool publish_truth_tf_ = false;
+  double sensor_height_ = 0.0;
   bool publish_odom_tf_ = true;
   ros::Time ros_start_;
   double rate_ = 1.0;

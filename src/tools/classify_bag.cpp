@@ -9,7 +9,8 @@
 //
 //   classify_bag IN.bag OUT.bag [--echoes-topic /echoes] [--fixed-frame map]
 //                [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]
-//                [--map PREFIX [--initial-pose "[x, y, yaw]"] [--odom-frame odom]]
+//                [--map PREFIX [--initial-pose "[x, y, yaw]"] [--odom-frame odom]
+//                 [--urdf ROBOT.urdf]]
 #include <rosbag/bag.h>
 #include <rosbag/view.h>
 #include <sensor_msgs/MultiEchoLaserScan.h>
@@ -31,6 +32,7 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/chain.h"
+#include "reflection_classifier/laser_mount.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/wire_checks.h"
@@ -42,7 +44,7 @@ namespace {
 
 struct Arguments {
   std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, surfaces, map,
-                       odom_frame = "odom";
+                       odom_frame = "odom", urdf;
   std::vector<std::string> params;
   rc::Pose2D initial_pose;  // of the sensor in the map at the first scan, with --map
 };
@@ -50,7 +52,8 @@ struct Arguments {
 const char* const kUsage =
     "usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F]\n"
     "                    [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]\n"
-    "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]]\n"
+    "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]\n"
+    "                     [--urdf ROBOT.urdf]]\n"
     "  --params        keys of config/{prefilter,postfilter,tsd_mapper}.yaml; repeatable. A\n"
     "                  top-level key sets every component that has it; sections prefilter:,\n"
     "                  postfilter:, tsd_mapper: set one\n"
@@ -59,6 +62,8 @@ const char* const kUsage =
     "  --map PREFIX    poses from the TSD mapper instead of tf; writes PREFIX.pgm, .yaml, .png\n"
     "                  (the map from the final labels) and PREFIX_trajectory.csv\n"
     "  --initial-pose  the sensor's pose in the map at the first scan (default [0, 0, 0])\n"
+    "  --urdf          the robot's URDF: with --map the written poses get the height of the\n"
+    "                  laser link (the scans' frame) above base_link (with tf, tf's)\n"
     "  --odom-frame    odometry frame in the bag's tf the mapper predicts from (default odom;\n"
     "                  \"\" for none)";
 
@@ -93,6 +98,8 @@ Arguments parse(int argc, char** argv) {
       initial_pose = value();
     else if (arg == "--odom-frame")
       a.odom_frame = value();
+    else if (arg == "--urdf")
+      a.urdf = value();
     else if (arg == "-h" || arg == "--help")
       fail(kUsage, 0);
     else if (!arg.empty() && arg[0] == '-')
@@ -130,6 +137,18 @@ void loadParams(const std::string& path, rc::ChainOptions& options) {
   std::string all;
   for (const std::string& e : errors) all += "\n  " + e;
   fail("bad parameters:" + all);
+}
+
+// The height of the laser link `laser` above base_link in the URDF at `path`, read once; exits
+// naming the link when the URDF cannot give it.
+double mountHeight(const std::string& path, const std::string& laser) {
+  static std::optional<double> height;
+  if (height) return *height;
+  rc::LaserMount mount;
+  std::string error;
+  if (!rc::laserMountFromUrdfFile(path, "base_link", laser, mount, error)) fail("--urdf: " + error);
+  height = mount.height;
+  return *height;
 }
 
 // The known surfaces of `path` (none for ""); their ends must be in `fixed_frame`.
@@ -261,7 +280,10 @@ int run(const Arguments& args) {
       continue;
     }
     std::optional<rc::Pose2D> pose, delta;
+    // The scan plane's height in the written poses: tf's, or with --map the URDF's mount.
+    double height = 0.0;
     if (mapping) {
+      if (!args.urdf.empty()) height = mountHeight(args.urdf, msg.header.frame_id);
       if (!args.odom_frame.empty()) {
         try {
           const rc::Pose2D odom = rc::fromPoseMsg(rc::toPoseMsg(
@@ -276,8 +298,10 @@ int run(const Arguments& args) {
       }
     } else {
       try {
-        pose = rc::fromPoseMsg(rc::toPoseMsg(
-            tf.lookupTransform(args.fixed_frame, msg.header.frame_id, msg.header.stamp).transform));
+        const geometry_msgs::Transform transform =
+            tf.lookupTransform(args.fixed_frame, msg.header.frame_id, msg.header.stamp).transform;
+        pose = rc::fromPoseMsg(rc::toPoseMsg(transform));
+        height = transform.translation.z;
       } catch (const tf2::TransformException& e) {
         ++without_pose;
         last_pose_error = e.what();
@@ -295,6 +319,7 @@ int run(const Arguments& args) {
     if (mapping && ++mapped > 1 && !step.registered) ++unregistered;
     classified.fixed_frame = args.fixed_frame;
     classified.sensor_pose = rc::toPoseMsg(step.pose);
+    classified.sensor_pose.position.z = height;
     auto stored = rc::StoredScan::fromScan(scan, step.prefilter_labels, step.pose,
                                            static_cast<int64_t>(msg.header.stamp.toNSec()));
     if (!stored) {

@@ -5,6 +5,8 @@
 #include <sys/wait.h>
 #include <yaml-cpp/yaml.h>
 
+#include <cctype>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -40,7 +42,11 @@ const std::string kTools = TOOLS_DIR;
 const std::string kTmp = ::testing::TempDir();
 
 std::string emulate(const std::string& world, int scans, const std::string& extra = "") {
-  const std::string bag = kTmp + "/" + world + extra.substr(extra.empty() ? 0 : 2) + ".bag";
+  // One bag per world and options, named by both (options that hold paths included).
+  std::string suffix = extra;
+  for (char& c : suffix)
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  const std::string bag = kTmp + "/" + world + suffix + ".bag";
   const Result r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/" + world + ".yaml " + bag +
                        " --scans " + std::to_string(scans) + " " + extra);
   EXPECT_EQ(r.status, 0) << r.output;
@@ -143,6 +149,75 @@ TEST(ClassifyBag, KnownSurfacesFromAReport) {
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b[0]["id"].as<int>(), a[0]["id"].as<int>());
   EXPECT_EQ(b[0]["material"].as<std::string>(), "MIRROR");
+}
+
+// Sensor poses of /postfilter/classified against the bag's truth: RMS in the plane, the height.
+struct PoseCheck {
+  size_t compared = 0;
+  double rms = 0.0, lowest = 1e9, highest = -1e9;
+};
+PoseCheck posesAgainstTruth(const std::string& in, const std::string& out) {
+  const std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth = readTruth(in);
+  rosbag::Bag bag(out);
+  PoseCheck check;
+  double sq = 0.0;
+  for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/postfilter/classified"))) {
+    const auto msg = m.instantiate<rc::ClassifiedScan>();
+    const auto it = truth.find(msg->header.stamp.toNSec());
+    if (it == truth.end()) continue;
+    const auto &p = msg->sensor_pose.position, &t = it->second->sensor_pose.position;
+    sq += std::pow(p.x - t.x, 2) + std::pow(p.y - t.y, 2);
+    check.lowest = std::min(check.lowest, p.z);
+    check.highest = std::max(check.highest, p.z);
+    ++check.compared;
+  }
+  check.rms = check.compared ? std::sqrt(sq / check.compared) : 1e9;
+  return check;
+}
+
+// The laser moved in the URDF: the emulated bag, classify_bag's poses with tf and with --map
+// follow it, at its height; a URDF without the laser link is refused with the link's name.
+TEST(ClassifyBag, PosesFollowTheUrdfMount) {
+  const std::string urdf = std::string(WORLDS_DIR) + "/../test/ros/moved_mount.urdf";
+  const std::string with_tf = emulate("drive_by_mirror", 400, "--urdf " + urdf);
+  const std::string out = kTmp + "/urdf_tf_out.bag";
+  Result r = run(kTools + "/classify_bag " + with_tf + " " + out);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const PoseCheck tf_poses = posesAgainstTruth(with_tf, out);
+  const std::string without_tf = emulate("drive_by_mirror", 400, "--no-tf --urdf " + urdf);
+  r = run(kTools + "/emulate_bag --initial-pose " + WORLDS_DIR + "/drive_by_mirror.yaml --urdf " +
+          urdf);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string start = r.output.substr(0, r.output.find('\n'));
+  const std::string mapped = kTmp + "/urdf_map_out.bag";
+  r = run(kTools + "/classify_bag " + without_tf + " " + mapped + " --map " + kTmp +
+          "/urdf_map --urdf " + urdf + " --initial-pose \"" + start + "\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const PoseCheck map_poses = posesAgainstTruth(without_tf, mapped);
+  std::printf(
+      "moved mount: with tf %zu poses, RMS %.4f m, height %.3f..%.3f; with --map %zu "
+      "poses, RMS %.4f m, height %.3f..%.3f\n",
+      tf_poses.compared, tf_poses.rms, tf_poses.lowest, tf_poses.highest, map_poses.compared,
+      map_poses.rms, map_poses.lowest, map_poses.highest);
+  EXPECT_GT(tf_poses.compared, 100u);
+  EXPECT_LT(tf_poses.rms, 1e-3);
+  EXPECT_NEAR(tf_poses.lowest, 0.42, 1e-6);
+  EXPECT_NEAR(tf_poses.highest, 0.42, 1e-6);
+  EXPECT_GT(map_poses.compared, 100u);
+  EXPECT_LT(map_poses.rms, 0.03);
+  EXPECT_NEAR(map_poses.lowest, 0.42, 1e-6);
+  EXPECT_NEAR(map_poses.highest, 0.42, 1e-6);
+
+  std::ofstream(kTmp + "/no_laser.urdf")
+      << "<robot name=\"bare\"><link name=\"base_link\"/></robot>\n";
+  r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/drive_by_mirror.yaml " + kTmp +
+          "/no_laser.bag --scans 5 --urdf " + kTmp + "/no_laser.urdf");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("has no link 'laser'"), std::string::npos) << r.output;
+  r = run(kTools + "/classify_bag " + without_tf + " " + kTmp + "/t.bag --map " + kTmp +
+          "/t_map --urdf " + kTmp + "/no_laser.urdf");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("has no link 'laser'"), std::string::npos) << r.output;
 }
 
 // A bag without tf: the mapper's poses feed the post-filter, and the map it writes from the
