@@ -291,6 +291,15 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
   target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
   add_rostest(test/ros/rviz_config.test)
+  if(TARGET reflection_classifier_rviz)
+    add_rostest_gtest(test_surfaces_panel test/ros/surfaces_panel.test
+      test/ros/test_surfaces_panel.cpp)
+    target_include_directories(test_surfaces_panel SYSTEM PRIVATE ${rviz_INCLUDE_DIRS}
+      ${PROJECT_SOURCE_DIR}/src/rviz)
+    target_link_libraries(test_surfaces_panel reflection_classifier_rviz ${rviz_LIBRARIES}
+      Qt5::Widgets ${catkin_LIBRARIES})
+    add_dependencies(test_surfaces_panel ${PROJECT_NAME}_generate_messages_cpp)
+  endif()
   add_rostest_gtest(test_chain_rates test/ros/chain_rates.test test/ros/test_chain_rates.cpp)
   find_package(topic_tools REQUIRED)
   target_include_directories(test_chain_rates PRIVATE ${topic_tools_INCLUDE_DIRS})

@@ -2,6 +2,7 @@
 
 #include <std_srvs/Trigger.h>
 
+#include <QDateTime>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
@@ -25,6 +26,11 @@ QTableWidgetItem* cell(const QString& text) {
 }
 
 }  // namespace
+
+QString localTime(const ros::Time& stamp) {
+  return QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(stamp.toNSec() / 1000000))
+      .toString("yyyy-MM-dd HH:mm:ss");
+}
 
 SurfacesPanel::SurfacesPanel(QWidget* parent) : rviz::Panel(parent) {
   qRegisterMetaType<ReflectiveSurfaceArrayConstPtr>(
@@ -99,10 +105,10 @@ void SurfacesPanel::showSurfaces(const ReflectiveSurfaceArrayConstPtr& msg) {
     table_->setItem(row, 6, cell(QString::number(length, 'f', 2)));
     ++row;
   }
-  status_label_->setText(QString("%1 surfaces in %2 at %3 s")
+  status_label_->setText(QString("%1 surfaces in %2, run of %3")
                              .arg(msg->surfaces.size())
                              .arg(QString::fromStdString(msg->header.frame_id))
-                             .arg(msg->header.stamp.toSec(), 0, 'f', 1));
+                             .arg(localTime(msg->header.stamp)));
 }
 
 void SurfacesPanel::load(const rviz::Config& config) {

@@ -11,11 +11,15 @@
 #endif
 
 class QLabel;
+class QString;
 class QLineEdit;
 class QPushButton;
 class QTableWidget;
 
 namespace reflection_classifier {
+
+// A stamp as the local date and time the panel shows ("2026-12-17 21:04:05").
+QString localTime(const ros::Time& stamp);
 
 class SurfacesPanel : public rviz::Panel {
   Q_OBJECT
