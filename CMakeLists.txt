@@ -67,7 +67,7 @@ add_library(reflection_classifier_core
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
-  src/core/surface_file.cpp src/core/laser_mount.cpp)
+  src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
   ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp
@@ -236,6 +236,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_params_file reflection_classifier_core)
   rc_unit_test(test_surface_file reflection_classifier_core yaml-cpp)
   rc_unit_test(test_laser_mount reflection_classifier_core)
+  rc_unit_test(test_surface_sharing reflection_classifier_core)
   target_compile_definitions(test_laser_mount PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_chain ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
@@ -288,6 +289,9 @@ if(CATKIN_ENABLE_TESTING)
     ${catkin_LIBRARIES})
   add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/localization_lost.test DEPENDENCIES test_localization)
+  add_rostest_gtest(test_two_robots test/ros/two_robots.test test/ros/test_two_robots.cpp)
+  target_link_libraries(test_two_robots ${catkin_LIBRARIES})
+  add_dependencies(test_two_robots ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_replay_recording test/ros/replay_recording.test test/ros/test_replay_recording.cpp)
   target_link_libraries(test_replay_recording ${catkin_LIBRARIES})
   add_rostest(test/ros/rviz_config.test)

@@ -5,6 +5,8 @@
        robot.launch, demo.launch and replay.launch; not meant to be started on its own. -->
   <!-- manager: name of the nodelet manager to start and load into. -->
   <arg name="manager" default="reflection_classifier_manager"/>
+  <!-- manager_prefix: launch-prefix of the manager (fleet_robot.launch delays a robot with it). -->
+  <arg name="manager_prefix" default=""/>
   <!-- ip_address / ip_port: the scanner (or the emulator) to connect to. -->
   <arg name="ip_address" default="192.168.0.10"/>
   <arg name="ip_port" default="10940"/>
@@ -27,11 +29,17 @@
   <arg name="initial_pose" default="[0.0, 0.0, 0.0]"/>
   <!-- driver: start the UrgDriver; false when the echoes come from elsewhere (a bag). -->
   <arg name="driver" default="true"/>
+  <!-- odom_frame: the odometry frame (robot1/odom in a fleet). -->
+  <arg name="odom_frame" default="odom"/>
+  <!-- shared_surfaces_topic: the topic a fleet's post-filters share their surfaces on; empty for
+       a robot on its own. -->
+  <arg name="shared_surfaces_topic" default=""/>
   <!-- base_frame: the frame the laser is mounted on; without odometry the mapper publishes
        map->base_frame when tf has base_frame->laser, else map->laser. -->
   <arg name="base_frame" default="base_link"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+        launch-prefix="$(arg manager_prefix)"/>
   <node if="$(arg driver)" pkg="nodelet" type="nodelet" name="urg_driver"
         args="load reflection_classifier/UrgDriver $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/urg_driver.yaml"/>
@@ -43,12 +51,14 @@
   <node pkg="nodelet" type="nodelet" name="prefilter"
         args="load reflection_classifier/PreFilter $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/prefilter.yaml"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="postfilter"
         args="load reflection_classifier/PostFilter $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/postfilter.yaml"/>
     <param name="surfaces_file" value="$(arg surfaces_file)"/>
     <param name="save_surfaces_on_shutdown" value="$(arg save_surfaces_on_shutdown)"/>
+    <param name="shared_surfaces_topic" value="$(arg shared_surfaces_topic)"/>
   </node>
   <node pkg="nodelet" type="nodelet" name="tsd_mapper"
         args="load reflection_classifier/TsdMapper $(arg manager)" output="screen">
@@ -58,6 +68,7 @@
     <param name="mode" value="$(arg mapper_mode)"/>
     <param name="map_file" value="$(arg map_file)"/>
     <param name="base_frame" value="$(arg base_frame)"/>
+    <param name="odom_frame" value="$(arg odom_frame)"/>
     <rosparam param="initial_pose" subst_value="true">$(arg initial_pose)</rosparam>
   </node>
 </launch>

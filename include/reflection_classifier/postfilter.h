@@ -24,6 +24,11 @@ struct ClassificationRun {
   double seconds = 0.0;
 };
 
+// Extends `into` by `other` when both lie on one line (merge_angle, merge_distance) and their
+// extents overlap or come within segment_gap; false, `into` unchanged, when they are different
+// surfaces.
+bool absorbSurface(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o);
+
 // One classification run over `scans`, refining `previous` surfaces (ids are kept).
 ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                            const std::vector<GlobalSurface>& previous,

@@ -6,13 +6,16 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <vector>
 
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/pass_by_trigger.h"
 #include "reflection_classifier/postfilter.h"
+#include "reflection_classifier/surface_sharing.h"
 
 namespace reflection_classifier {
 
@@ -51,6 +54,10 @@ class SurfaceClassifier {
   // Surfaces known before any run (a saved file): new scans are labelled with them at once, and
   // runs refine them and keep their ids.
   void setSurfaces(std::vector<GlobalSurface> surfaces);
+  // The surfaces another robot of the fleet sent, merged into the own ones (SharedSurfaces);
+  // the latest set of each robot is merged again after every run, whose surfaces replace the
+  // ones it started from.
+  void mergeShared(const std::string& robot, const std::vector<GlobalSurface>& theirs);
   // New thresholds: labels of new scans at once, runs from the next one.
   void setPostFilterOptions(const PostFilterOptions& options);
   PostFilterOptions postFilterOptions() const;
@@ -69,6 +76,8 @@ class SurfaceClassifier {
   ScanHistory history_;
   PassByTrigger pass_by_;
   std::vector<GlobalSurface> surfaces_;
+  SharedSurfaces shared_;
+  std::map<std::string, std::vector<GlobalSurface>> latest_shared_;  // by robot
   Statistics statistics_;
 };
 

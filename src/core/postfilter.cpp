@@ -37,24 +37,6 @@ std::vector<GlobalSurface> findSurfaces(const std::vector<Eigen::Vector2d>& cell
   return found;
 }
 
-// Extends `into` by `other` when both lie on one line and their extents overlap or nearly
-// touch; false when they are different surfaces.
-bool absorb(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o) {
-  const Eigen::Vector2d d = into.direction();
-  const Eigen::Vector2d od = other.direction();
-  if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
-  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance)
-    return false;
-  const double a = d.dot(other.start - into.start), b = d.dot(other.end - into.start);
-  const double lo = std::min(a, b), hi = std::max(a, b);
-  if (hi < -o.segment_gap || lo > into.length() + o.segment_gap) return false;
-  const Eigen::Vector2d origin = into.start;
-  const double length = into.length();
-  into.start = origin + std::min(0.0, lo) * d;
-  into.end = origin + std::max(length, hi) * d;
-  return true;
-}
-
 // Each run finds the surfaces anew from the whole history: a found surface on the line of a
 // known one replaces its geometry and keeps its id (a second piece of it joins it), others get
 // new ids; known surfaces no piece was found for stay as they were (their scans may have left
@@ -72,7 +54,7 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
     bool placed = false;
     for (size_t m = 0; m < merged.size() && !placed; ++m) {
       GlobalSurface candidate = merged[m];
-      if (!absorb(candidate, f, o)) continue;
+      if (!absorbSurface(candidate, f, o)) continue;
       if (refreshed[m]) {
         merged[m] = candidate;  // a second piece of a surface this run found already
       } else {
@@ -91,7 +73,7 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
   }
   for (size_t i = 0; i < merged.size(); ++i) {
     for (size_t j = i + 1; j < merged.size();) {
-      if (absorb(merged[i], merged[j], o)) {
+      if (absorbSurface(merged[i], merged[j], o)) {
         merged[i].id = std::min(merged[i].id, merged[j].id);
         merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(j));
       } else {
@@ -189,6 +171,22 @@ MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int 
 
 }  // namespace
 
+bool absorbSurface(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o) {
+  const Eigen::Vector2d d = into.direction();
+  const Eigen::Vector2d od = other.direction();
+  if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
+  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance)
+    return false;
+  const double a = d.dot(other.start - into.start), b = d.dot(other.end - into.start);
+  const double lo = std::min(a, b), hi = std::max(a, b);
+  if (hi < -o.segment_gap || lo > into.length() + o.segment_gap) return false;
+  const Eigen::Vector2d origin = into.start;
+  const double length = into.length();
+  into.start = origin + std::min(0.0, lo) * d;
+  into.end = origin + std::max(length, hi) * d;
+  return true;
+}
+
 ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                            const std::vector<GlobalSurface>& previous, const PostFilterOptions& o) {
   const auto started = std::chrono::steady_clock::now();
@@ -235,7 +233,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     if (before != previous.end() && before->material != Material::kUnknown &&
         surface.evidence.observations < before->evidence.observations) {
       GlobalSurface kept = *before;
-      absorb(kept, surface, o);
+      absorbSurface(kept, surface, o);
       surface = kept;
     }
     if (surface.material == Material::kMirror || surface.material == Material::kMetal)

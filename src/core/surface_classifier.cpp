@@ -35,6 +35,9 @@ ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
   ClassificationRun run = classify(snapshot.scans, previous, snapshot.options);
   std::lock_guard<std::mutex> lock(mutex_);
   surfaces_ = run.surfaces;
+  for (const auto& [robot, theirs] : latest_shared_)
+    surfaces_ = shared_.merge(robot, theirs, std::move(surfaces_), options_.postfilter);
+  run.surfaces = surfaces_;
   // The snapshot's scans take the run's labels (those still in the history keep them); the
   // history only shares them, and only this class writes labels.
   for (size_t i = 0; i < snapshot.scans.size(); ++i)
@@ -52,6 +55,13 @@ std::vector<GlobalSurface> SurfaceClassifier::surfaces() const {
 void SurfaceClassifier::setSurfaces(std::vector<GlobalSurface> surfaces) {
   std::lock_guard<std::mutex> lock(mutex_);
   surfaces_ = std::move(surfaces);
+}
+
+void SurfaceClassifier::mergeShared(const std::string& robot,
+                                    const std::vector<GlobalSurface>& theirs) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  latest_shared_[robot] = theirs;
+  surfaces_ = shared_.merge(robot, theirs, std::move(surfaces_), options_.postfilter);
 }
 
 void SurfaceClassifier::setPostFilterOptions(const PostFilterOptions& options) {

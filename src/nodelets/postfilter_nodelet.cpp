@@ -4,7 +4,8 @@
 // worker that runs them one after the other, each on the history as it was when it was asked
 // for, so the same scans give the same surfaces as classify_bag. Publishes labels, surfaces,
 // layers and the history. Known surfaces come from ~surfaces_file at start and go back to it
-// through postfilter/save_surfaces (and at shutdown, when asked to).
+// through postfilter/save_surfaces (and at shutdown, when asked to). In a fleet the surfaces of
+// every run also go to ~shared_surfaces_topic, and the other robots' from there are merged in.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
@@ -136,6 +137,12 @@ class PostFilterNodelet : public nodelet::Nodelet {
         "postfilter/trigger", 1, [this](const std_msgs::Empty::ConstPtr&) { requestRun("topic"); });
     save_srv_ =
         nh.advertiseService("postfilter/save_surfaces", &PostFilterNodelet::onSaveService, this);
+    const std::string shared_topic = pnh.param<std::string>("shared_surfaces_topic", "");
+    if (!shared_topic.empty()) {
+      // Latched: a robot that starts later gets every other robot's latest surfaces at once.
+      shared_pub_ = nh.advertise<ReflectiveSurfaceArray>(shared_topic, 1, true);
+      shared_sub_ = nh.subscribe(shared_topic, 10, &PostFilterNodelet::onSharedSurfaces, this);
+    }
     loadSurfaces();
     diagnostics_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh);
     diagnostics_->setHardwareID("none");
@@ -239,7 +246,25 @@ class PostFilterNodelet : public nodelet::Nodelet {
     std_msgs::Header header;
     header.stamp = ros::Time::now();
     header.frame_id = fixed_frame_;
-    publishSurfaces(file.surfaces, header);
+    publishSurfaces(file.surfaces, header, true);
+  }
+
+  // Another robot's surfaces (told apart by the publishing node: one manager per robot).
+  void onSharedSurfaces(const ros::MessageEvent<const ReflectiveSurfaceArray>& event) {
+    const std::string robot = event.getPublisherName();
+    if (robot == ros::this_node::getName()) return;
+    const ReflectiveSurfaceArray& msg = *event.getConstMessage();
+    if (msg.header.frame_id != fixed_frame_) {
+      ++shared_rejected_;
+      NODELET_WARN_THROTTLE(5.0, "PostFilter: ignoring the surfaces of %s: in frame '%s', not '%s'",
+                            robot.c_str(), msg.header.frame_id.c_str(), fixed_frame_.c_str());
+      return;
+    }
+    std::vector<GlobalSurface> theirs;
+    for (const ReflectiveSurface& s : msg.surfaces) theirs.push_back(fromSurfaceMsg(s));
+    classifier_->mergeShared(robot, theirs);
+    ++shared_received_;
+    publishSurfaces(classifier_->surfaces(), msg.header, false);
   }
 
   bool saveSurfaces(std::string& message) {
@@ -320,7 +345,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     header.stamp = ros::Time::now();
     header.frame_id = fixed_frame_;
 
-    publishSurfaces(run.surfaces, header);
+    publishSurfaces(run.surfaces, header, true);
     recovered_pub_.publish(
         boost::shared_ptr<const sensor_msgs::PointCloud2>(pointCloud(run.recovered, header)));
     const std::vector<std::vector<uint8_t>> layers = {{kValid, kReflective},
@@ -335,11 +360,15 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, run, header, frame_id);
   }
 
-  void publishSurfaces(const std::vector<GlobalSurface>& list, const std_msgs::Header& header) {
+  // `share`: also to the fleet (the surfaces of a run or a file, not the echo of a merge).
+  void publishSurfaces(const std::vector<GlobalSurface>& list, const std_msgs::Header& header,
+                       bool share) {
     auto surfaces = boost::make_shared<ReflectiveSurfaceArray>();
     surfaces->header = header;
     for (const GlobalSurface& s : list) surfaces->surfaces.push_back(toSurfaceMsg(s));
     surfaces_pub_.publish(boost::shared_ptr<const ReflectiveSurfaceArray>(surfaces));
+    if (share && shared_pub_)
+      shared_pub_.publish(boost::shared_ptr<const ReflectiveSurfaceArray>(surfaces));
     markers_pub_.publish(
         boost::make_shared<const visualization_msgs::MarkerArray>(surfaceMarkers(list, header)));
   }
@@ -400,6 +429,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Surfaces", stats.surfaces);
     status.add("Surfaces file", surfaces_file_);
     status.add("Known surfaces loaded", loaded_surfaces_);
+    status.add("Surface sets from other robots", shared_received_.load());
+    status.add("Surface sets from other robots ignored (frame)", shared_rejected_.load());
   }
 
   std::string fixed_frame_;
@@ -425,6 +456,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::string surfaces_file_;
   bool save_on_shutdown_ = false;
   size_t loaded_surfaces_ = 0;
+  ros::Publisher shared_pub_;
+  ros::Subscriber shared_sub_;
+  std::atomic<uint64_t> shared_received_{0}, shared_rejected_{0};
   ros::Subscriber trigger_sub_;
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diagnostics_timer_;

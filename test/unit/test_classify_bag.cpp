@@ -120,8 +120,9 @@ size_t typedEarly(const std::string& path, size_t scans) {
   size_t typed = 0, seen = 0;
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/prefilter/classified"))) {
     if (seen++ == scans) break;
-    for (uint8_t label : m.instantiate<rc::ClassifiedScan>()->labels)
-      typed += label == rc::kMirrorAffected;
+    // The message is kept: a range-for over a temporary's member would outlive it.
+    const auto msg = m.instantiate<rc::ClassifiedScan>();
+    for (uint8_t label : msg->labels) typed += label == rc::kMirrorAffected;
   }
   return typed;
 }
