@@ -4,7 +4,7 @@
        and name/laser below the shared map frame. Its post-filter shares its surfaces with the
        fleet on /shared_surfaces and labels with theirs. Included once per robot by
        fleet.launch; on several machines, once per machine (README, "Several robots"). -->
-  <arg name="name"/>
+  <arg name="name" default="robot1"/>
   <!-- The robot's scanner (or its emulator's port). -->
   <arg name="ip_address" default="127.0.0.1"/>
   <arg name="ip_port" default="10940"/>

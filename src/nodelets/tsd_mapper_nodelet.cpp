@@ -51,6 +51,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
+    std::string description_key;
+    expect_mount_ = pnh.searchParam("robot_description", description_key);
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
@@ -215,6 +217,18 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       } catch (const tf2::TransformException&) {
         base_sensor.reset();
       }
+      // With a robot_description, a mount that tf does not have yet (robot_state_publisher still
+      // starting) is waited for for kMountWait after the first scan, the scans dropped and
+      // counted: map->sensor first and map->base_frame later would give the sensor two parents
+      // in tf's buffer.
+      if (!base_sensor && !mount_seen_ && expect_mount_) {
+        if (mount_wait_start_.isZero()) mount_wait_start_ = ros::WallTime::now();
+        if ((ros::WallTime::now() - mount_wait_start_).toSec() < kMountWait) {
+          ++waiting_for_mount_;
+          return;
+        }
+      }
+      if (base_sensor) mount_seen_ = true;
     }
     MapperUpdate update;
     {
@@ -430,6 +444,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Scans dropped: bad angles, lengths or odometry", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Scans dropped: odometry missing", without_odometry_.load());
+    status.add("Scans dropped: waiting for the base_frame mount in tf", waiting_for_mount_.load());
     status.add("Scans dropped: input queue full", dropped_in_queue_.load());
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -478,6 +493,10 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   RejectionLog rejections_;
   uint32_t last_seq_ = 0;
   static constexpr double kLateAfter = 0.25;  // s between a scan's stamp and its processing
+  static constexpr double kMountWait = 2.0;   // s the first scans wait for base_frame->sensor
+  ros::WallTime mount_wait_start_;
+  bool mount_seen_ = false, expect_mount_ = false;
+  std::atomic<uint64_t> waiting_for_mount_{0};
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diagnostics_timer_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

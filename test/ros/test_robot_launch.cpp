@@ -3,6 +3,8 @@
 // scans carry map poses at the mount height. The expected mount comes from the .test file.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 
@@ -10,6 +12,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 
@@ -20,6 +23,7 @@ namespace {
 
 // The laser mount the .test file's URDF gives.
 double mount_x = 0.2, mount_y = 0.0, mount_z = 0.3, mount_yaw = 0.0;
+std::string urdf, world;  // the .test file's URDF and the emulator's world
 
 double yawOf(const geometry_msgs::Quaternion& q) {
   return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
@@ -110,6 +114,50 @@ TEST(RobotLaunch, UrdfMountAndMapperShareOneTfTree) {
               last.sensor_pose.position.z);
 }
 
+// classify_bag on a bag that emulate_bag recorded with the same URDF: its poses follow the
+// mount, the height included (tf gives them; the bag's base_link->laser is the URDF's).
+TEST(RobotLaunch, ClassifyBagPosesFollowTheSameUrdf) {
+  ASSERT_FALSE(urdf.empty() || world.empty());
+  const std::string bag = "/tmp/reflection_classifier_robot_launch_" +
+                          std::to_string(static_cast<int>(1000 * mount_z)) + ".bag";
+  const std::string out = bag + ".out.bag";
+  ASSERT_EQ(std::system(("rosrun reflection_classifier emulate_bag " + world + " " + bag +
+                         " --scans 200 --urdf " + urdf + " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  ASSERT_EQ(std::system(("rosrun reflection_classifier classify_bag " + bag + " " + out +
+                         " > /dev/null 2>&1")
+                            .c_str()),
+            0);
+  std::map<uint64_t, geometry_msgs::Pose> truth;
+  {
+    rosbag::Bag in(bag);
+    for (const auto& m : rosbag::View(in, rosbag::TopicQuery("/ground_truth/classified"))) {
+      const auto msg = m.instantiate<reflection_classifier::ClassifiedScan>();
+      truth[msg->header.stamp.toNSec()] = msg->sensor_pose;
+    }
+  }
+  rosbag::Bag classified(out);
+  size_t compared = 0;
+  double worst = 0.0, worst_height = 0.0;
+  for (const auto& m : rosbag::View(classified, rosbag::TopicQuery("/postfilter/classified"))) {
+    const auto msg = m.instantiate<reflection_classifier::ClassifiedScan>();
+    const auto it = truth.find(msg->header.stamp.toNSec());
+    if (it == truth.end()) continue;
+    worst = std::max(worst, std::hypot(msg->sensor_pose.position.x - it->second.position.x,
+                                       msg->sensor_pose.position.y - it->second.position.y));
+    worst_height = std::max(worst_height, std::abs(msg->sensor_pose.position.z - mount_z));
+    ++compared;
+  }
+  std::printf(
+      "classify_bag with the URDF: %zu poses, worst %.6f m from the truth, height off by "
+      "%.6f m\n",
+      compared, worst, worst_height);
+  EXPECT_EQ(compared, 200u);
+  EXPECT_LT(worst, 1e-3);
+  EXPECT_LT(worst_height, 1e-6);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -118,5 +166,7 @@ int main(int argc, char** argv) {
     pnh.param("mount_y", mount_y, mount_y);
     pnh.param("mount_z", mount_z, mount_z);
     pnh.param("mount_yaw", mount_yaw, mount_yaw);
+    urdf = pnh.param<std::string>("urdf", "");
+    world = pnh.param<std::string>("world", "");
   });
 }
