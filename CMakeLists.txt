@@ -88,7 +88,8 @@ target_link_libraries(reflection_classifier_evaluation reflection_classifier_emu
 
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
-  src/nodelets/conversions.cpp src/nodelets/display.cpp src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/conversions.cpp src/nodelets/display.cpp src/nodelets/map_messages.cpp
+  src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
   src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
@@ -250,6 +251,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_display reflection_classifier_nodelets)
+  rc_unit_test(test_map_messages reflection_classifier_nodelets)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
     ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)

@@ -27,6 +27,7 @@
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/map_messages.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/wire_checks.h"
@@ -312,18 +313,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(mutex_);
       map = toOccupancy(mapper_->grid());
     }
-    nav_msgs::OccupancyGrid grid;
-    grid.header.stamp = ros::Time::now();
-    grid.header.frame_id = map_frame_;
-    grid.info.map_load_time = grid.header.stamp;
-    grid.info.resolution = static_cast<float>(map.resolution);
-    grid.info.width = map.width;
-    grid.info.height = map.height;
-    grid.info.origin.position.x = map.origin_x;
-    grid.info.origin.position.y = map.origin_y;
-    grid.info.origin.orientation.w = 1.0;
-    grid.data = map.cells;
-    return grid;
+    return toOccupancyGridMsg(map, map_frame_, ros::Time::now());
   }
 
   void publishMap() {
@@ -338,29 +328,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       trajectory_pub_.publish(trajectory_);
     }
     if (tsd_pub_.getNumSubscribers() == 0) return;
-    sensor_msgs::Image image;
-    image.header = grid.header;
-    image.width = grid.info.width;
-    image.height = grid.info.height;
-    image.encoding = "mono8";
-    image.step = image.width;
-    image.data.assign(static_cast<size_t>(image.width) * image.height, 0);
     std::lock_guard<std::mutex> lock(mutex_);
-    const TsdGrid& tsd = mapper_->grid();
-    const int64_t x0 =
-        static_cast<int64_t>(std::lround(grid.info.origin.position.x / grid.info.resolution));
-    const int64_t y0 =
-        static_cast<int64_t>(std::lround(grid.info.origin.position.y / grid.info.resolution));
-    for (uint32_t y = 0; y < image.height; ++y) {
-      for (uint32_t x = 0; x < image.width; ++x) {
-        const TsdCell* c = tsd.cell(x0 + x, y0 + y);
-        // Unobserved black, the band from dark (behind) to bright (in front).
-        if (c && c->weight > 0)
-          image.data[(image.height - 1 - y) * image.step + x] =
-              static_cast<uint8_t>(127.5 + 127 * c->distance);
-      }
-    }
-    tsd_pub_.publish(image);
+    tsd_pub_.publish(tsdImage(mapper_->grid(), grid.info, grid.header));
   }
 
   bool onGetMap(nav_msgs::GetMap::Request&, nav_msgs::GetMap::Response& response) {
