@@ -80,7 +80,10 @@ class TsdMapperCore {
   bool started_ = false;
   bool localizing_ = false;
   int rejected_in_a_row_ = 0;
-  std::deque<double> corrections_, inlier_shares_;  // of the last kLostAfter scans
+  struct Fit {
+    double correction, inlier_share;
+  };
+  std::deque<Fit> recent_fits_;  // of the last kLostAfter scans
 };
 
 }  // namespace reflection_classifier

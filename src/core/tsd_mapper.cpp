@@ -28,8 +28,7 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   started_ = false;
   localizing_ = false;
   rejected_in_a_row_ = 0;
-  corrections_.clear();
-  inlier_shares_.clear();
+  recent_fits_.clear();
 }
 
 void TsdMapperCore::localizeIn(TsdGrid map, const Pose2D& pose) {
@@ -62,18 +61,15 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
-  corrections_.push_back(std::hypot(pose.x - prediction.x, pose.y - prediction.y));
-  inlier_shares_.push_back(update.registration.inlier_share);
-  if (corrections_.size() > static_cast<size_t>(kLostAfter)) {
-    corrections_.pop_front();
-    inlier_shares_.pop_front();
-  }
+  recent_fits_.push_back(
+      {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
+  if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();
   double shares = 0.0;
-  for (size_t i = 0; i < corrections_.size(); ++i) {
-    update.recent_correction += corrections_[i];
-    shares += inlier_shares_[i];
+  for (const Fit& fit : recent_fits_) {
+    update.recent_correction += fit.correction;
+    shares += fit.inlier_share;
   }
-  update.recent_inlier_share = shares / static_cast<double>(inlier_shares_.size());
+  update.recent_inlier_share = shares / static_cast<double>(recent_fits_.size());
   update.lost = rejected_in_a_row_ >= kLostAfter ||
                 (localizing_ && (update.recent_correction > options_.registration.max_jump ||
                                  update.recent_inlier_share < options_.lost_inlier_share));
