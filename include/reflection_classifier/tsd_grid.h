@@ -31,6 +31,15 @@ struct RangeScan {
   std::vector<float> ranges;
 };
 
+// How far each beam of `scan` without a return (+inf) may clear free space: half a metre past
+// the nearer of the nearest returns on either side of it, at most `free_range`; a beam with no
+// return on either side clears `free_range`. Other beams keep their range. A beam that came
+// back empty went into a mirror, a dark or grazing wall or open space; it can have crossed
+// little more than its neighbours did, and clearing `free_range` through walls the grid had not
+// seen yet (corners seen only at grazing incidence) drew fans of free space outside the
+// building (generated scenes 1-20: 4.2 % of free cells outside the walls, 2.0 % since).
+std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double free_range);
+
 struct TsdCell {
   float distance = 1.0f;  // truncated signed distance, in units of the truncation band
   float weight = 0.0f;

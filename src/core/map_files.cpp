@@ -12,6 +12,9 @@ namespace reflection_classifier {
 
 OccupancyMap toOccupancy(const TsdGrid& grid) {
   constexpr float kMaxCrossingStep = 1.0f;  // band units between neighbours across a surface
+  // Returns that met both cells of a crossing: a mixed pixel or a noise return seen once or
+  // twice is no wall (a fifth of the generated scenes' off-world cells were such specks).
+  constexpr float kMinCrossingLooks = 3.0f;
   OccupancyMap map;
   int64_t min_x, min_y, max_x, max_y;
   map.resolution = grid.options().cell_size;
@@ -42,7 +45,8 @@ OccupancyMap toOccupancy(const TsdGrid& grid) {
         const int64_t nx = x + offset.first, ny = y + offset.second;
         if (nx >= max_x || ny >= max_y) continue;
         const TsdCell* n = grid.cell(nx, ny);
-        if (!n || n->weight <= 0 || (c->distance > 0) == (n->distance > 0) ||
+        if (!n || n->weight < kMinCrossingLooks || c->weight < kMinCrossingLooks ||
+            (c->distance > 0) == (n->distance > 0) ||
             std::abs(c->distance - n->distance) > kMaxCrossingStep)
           continue;
         if (std::abs(c->distance) <= std::abs(n->distance)) {

@@ -42,6 +42,33 @@ double incidenceCosine(const RangeScan& scan, size_t i) {
 
 }  // namespace
 
+std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double free_range) {
+  const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
+  const auto isHit = [&](float r) { return std::isfinite(r) && r > 0.0f && r <= max_range; };
+  // Half a metre past the nearer neighbour: a mirror or a dark pane in a wall lies about where
+  // the wall does, and the beam meets it there. Stopping at the neighbour's range itself left
+  // the museum's mirror wall without free cells in front of it (1.7 instead of 0.8 cm RMS).
+  constexpr float kPastNeighbours = 0.5f;
+  const float unlimited = static_cast<float>(free_range);
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> reach(scan.ranges.begin(), scan.ranges.begin() + beams);
+  // The nearest return on the left of each beam, then on its right.
+  std::vector<float> left(beams, inf);
+  float last = inf;
+  for (size_t i = 0; i < beams; ++i) {
+    left[i] = last;
+    if (isHit(scan.ranges[i])) last = scan.ranges[i];
+  }
+  last = inf;
+  for (size_t i = beams; i-- > 0;) {
+    const float right = last;
+    if (isHit(scan.ranges[i])) last = scan.ranges[i];
+    if (isHit(scan.ranges[i]) || !(std::isinf(scan.ranges[i]) && scan.ranges[i] > 0)) continue;
+    reach[i] = std::min(std::min(left[i], right) + kPastNeighbours, unlimited);
+  }
+  return reach;
+}
+
 TsdGrid::Partition* TsdGrid::find(int64_t px, int64_t py) const {
   const uint64_t k = key(px, py);
   if (k == cached_key_) return cached_partition_;
@@ -84,14 +111,17 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
   const double band = options_.truncation_cells * cell;
   const Eigen::Vector2d origin = sensor_pose.translation();
   // No beam may reach beyond the extent: the longest one ends a band behind max_range.
-  const double reach = std::max(options_.max_range, options_.free_range) + 2.0 * band + cell;
-  if (!contains(origin, reach) || !std::isfinite(sensor_pose.yaw)) {
+  const double longest = std::max(options_.max_range, options_.free_range) + 2.0 * band + cell;
+  if (!contains(origin, longest) || !std::isfinite(sensor_pose.yaw)) {
     ++rejected_scans_;
     return false;
   }
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
   const double spacing =
       beams > 1 ? std::abs(scan.angles.back() - scan.angles.front()) / (beams - 1) : 0.0;
+  const std::vector<float> clear_to =
+      which == Beams::kReturns ? std::vector<float>()
+                               : noReturnReach(scan, options_.max_range, options_.free_range);
   for (size_t pass = 0; pass < 2 * beams; ++pass) {
     // Returns in the first pass, beams without one in the second.
     const bool returns_pass = pass < beams;
@@ -109,7 +139,7 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
     // field differently on each side of a surface and from each viewpoint, which shifted the
     // zero crossings and made the museum trajectory drift twice as much (6.6 vs 3.1 cm RMS).
     const double incidence = hit ? incidenceCosine(scan, i) : 1.0;
-    const double end = hit ? r + band / incidence : options_.free_range;
+    const double end = hit ? r + band / incidence : clear_to[i];
     // Near the sensor the beams are denser than the cells: beam i (i = 2^k * odd) clears free
     // space only from where beams 2^k apart are one cell apart, so each cell is crossed about
     // once per scan. The last metre before a return is cleared by every beam.
@@ -146,7 +176,15 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
       }
       TsdCell& c = cells[localIndex(x, y)];
       if (hit) {
-        updateCell(c, static_cast<float>(std::min(sdf * incidence, band) / band));
+        // A beam crossing a cell says it is free, not how far it lies from a surface: it
+        // outvotes a cell the field puts behind or inside one, and leaves alone a cell it puts
+        // in front of one. A beam passing a wall at grazing incidence, on its way to a
+        // farther point of it, crosses the wall's near band; averaging those cells toward
+        // free moved the zero crossing and bent the corridors (generated scenes 1-20, with
+        // noReturnReach: 2.8 cm RMS, worst 7.9 cm; 2.0 and 5.9 cm since).
+        const double value = std::min(sdf * incidence, band) / band;
+        if (value < 1.0 || !(c.weight > 0.0f && c.distance >= 0.0f && c.distance < 1.0f))
+          updateCell(c, static_cast<float>(value));
       } else if (c.weight < kNoReturnWeight) {
         // A beam without a return may have died on a dark or grazing wall it crossed: it
         // claims unobserved cells as free, with the weight of one look, and never outvotes a

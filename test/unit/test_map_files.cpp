@@ -46,3 +46,25 @@ TEST(MapFiles, AnEmptyGridGivesAnEmptyMapAndAnUnwritablePathAnError) {
   EXPECT_FALSE(rc::saveMapFiles(rc::toOccupancy(roomGrid(model)), "/nonexistent/dir/map", error));
   EXPECT_NE(error.find("/nonexistent/dir/map"), std::string::npos) << error;
 }
+
+// A crossing is occupied once returns met it three times: a speck seen once or twice (a mixed
+// pixel, a noise return) is not drawn as a wall.
+TEST(MapFiles, ASpeckSeenOnceOrTwiceIsNoWall) {
+  rc::TsdGrid grid;
+  rc::RangeScan speck;
+  speck.angles = {0.0f};
+  speck.ranges = {2.0f};
+  const auto occupied = [&]() {
+    size_t n = 0;
+    for (int8_t v : rc::toOccupancy(grid).cells) n += v == 100;
+    return n;
+  };
+  for (int look = 1; look <= 3; ++look) {
+    grid.integrate(speck, rc::Pose2D());
+    if (look < 3) {
+      EXPECT_EQ(occupied(), 0u) << "seen " << look << " times";
+    } else {
+      EXPECT_GT(occupied(), 0u);
+    }
+  }
+}

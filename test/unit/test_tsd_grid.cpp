@@ -202,3 +202,72 @@ TEST(TsdGrid, PosesBeyondTheExtentAreRejectedNotAllocated) {
   EXPECT_FALSE(mapper.addScan(scan).registered);
   EXPECT_EQ(mapper.grid().partitions(), 0u);
 }
+
+// A beam without a return clears at most half a metre past the nearer of its neighbours'
+// returns, free_range where no neighbour has one; NaN stays NaN and returns keep their range.
+TEST(TsdGrid, NoReturnReachEndsHalfAMetrePastTheNearerNeighbour) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  rc::RangeScan scan;
+  scan.ranges = {inf, 2.0f, inf, inf, 5.0f, nan, inf, 40.0f, inf};
+  for (size_t i = 0; i < scan.ranges.size(); ++i) scan.angles.push_back(0.01f * i);
+  const std::vector<float> reach = rc::noReturnReach(scan, 30.0, 10.0);
+  ASSERT_EQ(reach.size(), scan.ranges.size());
+  EXPECT_FLOAT_EQ(reach[0], 2.5f);  // only a neighbour on the right
+  EXPECT_FLOAT_EQ(reach[1], 2.0f);
+  EXPECT_FLOAT_EQ(reach[2], 2.5f);  // 2 m on the left, 5 m on the right
+  EXPECT_FLOAT_EQ(reach[3], 2.5f);
+  EXPECT_TRUE(std::isnan(reach[5]));
+  EXPECT_FLOAT_EQ(reach[6], 5.5f);  // 40 m is beyond max_range: no neighbour there
+  EXPECT_FLOAT_EQ(reach[8], 5.5f);
+  rc::RangeScan empty;
+  empty.ranges.assign(4, inf);
+  empty.angles = {0.0f, 0.1f, 0.2f, 0.3f};
+  for (float r : rc::noReturnReach(empty, 30.0, 10.0)) EXPECT_FLOAT_EQ(r, 10.0f);
+}
+
+namespace {
+
+// A scan of `beams` beams fanning around `centre` rad, each with the range to the line y = 0
+// from a sensor at height `height` (all beams point below the horizon).
+rc::RangeScan floorBeams(double centre, double height, int beams) {
+  rc::RangeScan scan;
+  for (int i = 0; i < beams; ++i) {
+    const double a = centre + 0.005 * (i - beams / 2);
+    scan.angles.push_back(static_cast<float>(a));
+    scan.ranges.push_back(static_cast<float>(height / -std::sin(a)));
+  }
+  return scan;
+}
+
+}  // namespace
+
+// A beam passing a wall at grazing incidence, on its way to a farther point, leaves the wall's
+// near band as it was: it is free there, and says nothing of how far the wall is. A speck a
+// beam later passes through is carved away.
+TEST(TsdGrid, PassingBeamsCarveSpecksButNotTheNearBandOfAWall) {
+  rc::TsdGrid grid;
+  const rc::Pose2D above{0.0, 1.0, 0.0};
+  for (int look = 0; look < 3; ++look) grid.integrate(floorBeams(-M_PI / 2, 1.0, 61), above);
+  double before, after;
+  ASSERT_TRUE(grid.distanceAt({0.0, 0.03}, before));
+  EXPECT_NEAR(before, 0.03, 0.01);
+  rc::RangeScan grazing;
+  grazing.angles = {0.0f};
+  grazing.ranges = {6.0f};
+  grid.integrate(grazing, {-3.0, 0.03, 0.0});
+  ASSERT_TRUE(grid.distanceAt({0.0, 0.03}, after));
+  EXPECT_NEAR(after, before, 1e-6);
+
+  // A speck seen before anything behind it, then beams through it to the wall.
+  rc::TsdGrid specked;
+  for (int look = 0; look < 3; ++look) specked.integrate(floorBeams(-M_PI / 2, 0.5, 15), above);
+  double inside;
+  ASSERT_TRUE(specked.distanceAt({0.0, 0.48}, inside));
+  EXPECT_LT(inside, 0.0);
+  for (int look = 0; look < 5; ++look) specked.integrate(floorBeams(-M_PI / 2, 1.0, 61), above);
+  ASSERT_TRUE(specked.distanceAt({0.0, 0.48}, inside));
+  EXPECT_GT(inside, 0.0);
+  ASSERT_TRUE(specked.distanceAt({0.0, 0.0}, after));
+  EXPECT_NEAR(after, 0.0, 0.01);
+}

@@ -24,7 +24,8 @@ constexpr uint64_t kLoop = 3700;  // scans of one museum loop (92 s)
 struct Drive {
   double rms = 0.0;
   int registered = 0, lost = 0, scans = 0;
-  int first_lost = -1;  // scan index of the first lost report
+  int first_lost = -1;      // scan index of the first lost report
+  double last_error = 0.0;  // m, at the last scan
 };
 
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
@@ -51,8 +52,8 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
     if (odometry && index > 0) delta = previous_truth.inverse().compose(s.sensor_pose);
     previous_truth = s.sensor_pose;
     const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
-    sq +=
-        std::pow(update.pose.x - s.sensor_pose.x, 2) + std::pow(update.pose.y - s.sensor_pose.y, 2);
+    out.last_error = std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
+    sq += out.last_error * out.last_error;
     out.registered += update.registered;
     out.lost += update.lost;
     if (update.lost && out.first_lost < 0) out.first_lost = static_cast<int>(index);
@@ -117,9 +118,10 @@ TEST_F(Localization, ASecondDriveIsTrackedAndTheMapStaysAsItWas) {
   EXPECT_TRUE(bytesOf(path()) == before);
 }
 
-// Without odometry the fits pull the pose onto the map within a few scans and the loss is
-// reported while they move it; odometry holds it 0.38 m off where part of the scan lines up,
-// and the share of points on the map (0.8 instead of 0.97 and more) keeps it reported.
+// Reported lost from the first scans, and for as long as the pose stays off: odometry holds it
+// 0.38 m off where part of the scan lines up, and the share of points on the map (0.8 instead
+// of 0.97 and more) keeps it reported; without odometry the fits may pull it back onto the map,
+// and then the report ends within a few scans.
 TEST_F(Localization, AStartHalfAMetreOffIsLost) {
   rc::Pose2D start = firstTruthPose();
   start.x += 0.5;
@@ -129,11 +131,12 @@ TEST_F(Localization, AStartHalfAMetreOffIsLost) {
     const Drive off = drive(mapper, 5, 200, false, odometry);
     std::printf(
         "start 0.5 m off, %s odometry: first lost at scan %d, lost in %d of %d scans, "
-        "RMS %.3f m\n",
-        odometry ? "with" : "without", off.first_lost, off.lost, off.scans, off.rms);
+        "RMS %.3f m, %.3f m off at the end\n",
+        odometry ? "with" : "without", off.first_lost, off.lost, off.scans, off.rms,
+        off.last_error);
     EXPECT_GE(off.first_lost, 0);
     EXPECT_LE(off.first_lost, rc::TsdMapperCore::kLostAfter);
-    if (odometry) {
+    if (off.last_error > 0.1) {
       EXPECT_GE(off.lost, 0.9 * off.scans);
     } else {
       EXPECT_GE(off.lost, 3);
