@@ -30,9 +30,9 @@ surface_band: 0.05
 # Beams closer than this (rad) to the surface plane see it as a mirror, also glass. [0, pi/2).
 angle_threshold: 0.349
 # Behind glass, returns of beams closer than this (rad) to the surface plane are reflections
-# when their mirror image across the pane lies on a return of the same scan (glass reflects
-# well before angle_threshold). [0, 1.5].
-glass_reflection_angle: 0.454
+# when their mirror image across the pane lies on a return of the same scan or on the real
+# returns of the history (glass reflects well before angle_threshold). [0, 1.5].
+glass_reflection_angle: 0.524
 # Material decision. Share of tested scans whose reflected points fit that makes a surface
 # specular (mirror or metal). [0.05, 1].
 reflection_fit_specular: 0.15

@@ -12,6 +12,7 @@
 
 #include "reflection_classifier/global_surface.h"
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -21,6 +22,9 @@ struct ClassificationRun {
   std::vector<GlobalSurface> surfaces;
   std::vector<std::vector<uint8_t>> labels;  // per scan of the input, per return
   std::vector<Eigen::Vector2d> recovered;    // reflections mapped back to where the object is
+  // The real returns of the history (ReflectionTest's target): labelling against the run's
+  // surfaces asks them whether a return behind glass is the pane's reflection.
+  std::shared_ptr<const PointDensity> real_returns;
   double seconds = 0.0;
 };
 

@@ -15,10 +15,10 @@ struct PostFilterOptions {
   double surface_band = 0.05;   // m: half width of "on the surface"
   double angle_threshold =
       0.349;  // rad (20 deg): beams closer than this to the surface plane see glass reflect
-  // rad (26 deg): behind glass, returns of beams closer than this to the plane are reflections
-  // when their mirror image lies on a return of the same scan (wider took real objects in the
-  // museum for reflections; chosen on the training scenes).
-  double glass_reflection_angle = 0.454;
+  // rad (30 deg): behind glass, returns of beams closer than this to the plane are reflections
+  // when their mirror image lies on a return of the same scan or on the history's real returns
+  // (chosen on the training scenes: 26 deg kept 0.35 % of the phantoms, 30 deg 0.32 %).
+  double glass_reflection_angle = 0.524;
   double merge_angle = 0.087;   // rad: a new surface this close in direction ...
   double merge_distance = 0.1;  // m: ... and this close to a known one refines it
   int max_surfaces = 32;

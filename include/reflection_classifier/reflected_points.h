@@ -11,6 +11,7 @@
 
 #include "reflection_classifier/global_surface.h"
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/postfilter_options.h"
 
 namespace reflection_classifier {
@@ -28,6 +29,8 @@ class ReflectionTest {
                  const std::vector<std::vector<uint8_t>>& labels);
   ~ReflectionTest();
   bool empty() const;
+  // The target's returns counted in 5 cm cells.
+  std::shared_ptr<const PointDensity> realReturns() const;
 
   // Tests up to max_icp_scans of the per-scan behind points (scan index, fixed-frame points).
   ReflectionFit test(const GlobalSurface& surface,

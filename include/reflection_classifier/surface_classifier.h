@@ -76,6 +76,7 @@ class SurfaceClassifier {
   ScanHistory history_;
   PassByTrigger pass_by_;
   std::vector<GlobalSurface> surfaces_;
+  std::shared_ptr<const PointDensity> real_returns_;  // of the last run
   SharedSurfaces shared_;
   std::map<std::string, std::vector<GlobalSurface>> latest_shared_;  // by robot
   Statistics statistics_;

@@ -11,6 +11,7 @@
 
 #include "reflection_classifier/global_surface.h"
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/prefilter.h"
 
@@ -41,14 +42,19 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
                  SegmentView& view);
 
 // Labels one scan (from its pre-filter labels) against the surfaces; with `evidence` (one per
-// surface) also collects the material evidence, `scan_index` naming the scan in it.
+// surface) also collects the material evidence, `scan_index` naming the scan in it. With
+// `real_returns` (a run's, fixed frame) a return behind glass whose mirror image across the
+// pane lands on them is a reflection (within glass_reflection_angle of the plane).
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& options,
-               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence);
+               const PointDensity* real_returns, std::vector<uint8_t>& labels,
+               std::vector<SurfaceEvidence>* evidence);
 
-// Labels of one scan against known surfaces (typed ones give their final labels).
+// Labels of one scan against known surfaces (typed ones give their final labels) and the real
+// returns of the run that typed them (may be null).
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
-                                const PostFilterOptions& options, std::vector<uint8_t>& labels);
+                                const PostFilterOptions& options, const PointDensity* real_returns,
+                                std::vector<uint8_t>& labels);
 
 // The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
 // more than `band` behind it, in the fixed frame.

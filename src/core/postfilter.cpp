@@ -212,11 +212,12 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   std::vector<SurfaceEvidence> evidence(run.surfaces.size());
   run.labels.resize(scans.size());
   for (size_t i = 0; i < scans.size(); ++i)
-    labelScan(*scans[i], i, run.surfaces, o, run.labels[i], &evidence);
+    labelScan(*scans[i], i, run.surfaces, o, nullptr, run.labels[i], &evidence);
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered
   //    with ICP against the real returns of the history.
   const ReflectionTest reflections(scans, run.labels);
+  run.real_returns = reflections.realReturns();
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     GlobalSurface& surface = run.surfaces[s];
     const ReflectionFit fit = reflections.test(surface, evidence[s].behind, o);
@@ -243,7 +244,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.
   std::vector<Eigen::Vector2d> recovered;
   for (size_t i = 0; i < scans.size(); ++i) {
-    labelScan(*scans[i], i, run.surfaces, o, run.labels[i], nullptr);
+    labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), run.labels[i], nullptr);
   }
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     const GlobalSurface& surface = run.surfaces[s];

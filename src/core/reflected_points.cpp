@@ -18,14 +18,15 @@ namespace reflection_classifier {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 struct ReflectionTest::Target {
-  explicit Target(const std::vector<Eigen::Vector2d>& real) : density(real, 0.05) {
+  explicit Target(const std::vector<Eigen::Vector2d>& real)
+      : density(std::make_shared<const PointDensity>(real, 0.05)) {
     for (const auto& p : thin(real, 0.05)) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
     if (cloud->empty()) return;
     tree.setInputCloud(cloud);
     search->setInputCloud(cloud);
   }
   Cloud::Ptr cloud{new Cloud};
-  PointDensity density;
+  std::shared_ptr<const PointDensity> density;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   pcl::search::KdTree<pcl::PointXYZ>::Ptr search{new pcl::search::KdTree<pcl::PointXYZ>};
 };
@@ -54,6 +55,8 @@ ReflectionTest::~ReflectionTest() = default;
 
 bool ReflectionTest::empty() const { return target_->cloud->empty(); }
 
+std::shared_ptr<const PointDensity> ReflectionTest::realReturns() const { return target_->density; }
+
 ReflectionFit ReflectionTest::test(
     const GlobalSurface& surface,
     const std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>>& behind,
@@ -64,7 +67,7 @@ ReflectionFit ReflectionTest::test(
   int& good = fit.good;
   const Cloud::Ptr& target = target_->cloud;
   const pcl::KdTreeFLANN<pcl::PointXYZ>* tree = &target_->tree;
-  const PointDensity& real_density = target_->density;
+  const PointDensity& real_density = *target_->density;
   const auto& search = target_->search;
   const size_t step = std::max<size_t>(1, behind.size() / o.max_icp_scans);
   for (size_t j = 0; j < behind.size() && tested < o.max_icp_scans; j += step) {

@@ -18,7 +18,8 @@ bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>
     ++statistics_.rejected;
     return false;
   }
-  labelAgainstGlobalSurfaces(*stored, surfaces_, options_.postfilter, stored->labels);
+  labelAgainstGlobalSurfaces(*stored, surfaces_, options_.postfilter, real_returns_.get(),
+                             stored->labels);
   added.labels = stored->labels;
   added.run_due = options_.pass_by_trigger && pass_by_.update(*stored);
   added.stored = history_.add(std::move(stored));
@@ -35,6 +36,7 @@ ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
   ClassificationRun run = classify(snapshot.scans, previous, snapshot.options);
   std::lock_guard<std::mutex> lock(mutex_);
   surfaces_ = run.surfaces;
+  real_returns_ = run.real_returns;
   for (const auto& [robot, theirs] : latest_shared_)
     surfaces_ = shared_.merge(robot, theirs, std::move(surfaces_), options_.postfilter);
   run.surfaces = surfaces_;

@@ -104,9 +104,26 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   return true;
 }
 
+// Whether the mirror image of `point` (sensor frame) across the surface line lands on the real
+// returns of the history while the point itself does not: a reflection of something seen
+// elsewhere, also where this scan does not see it (behind the sensor, occluded, between two
+// beams' returns). On the training scenes 96 % of the reflections behind glass within 30
+// degrees of the plane have their image there, 3 % of the objects seen through it. A point on
+// solidly real returns is a wall seen through the pane that also runs on in front of it, where
+// it is its own mirror image (the museum's glass cases against walls).
+bool imageOnRealReturns(const StoredScan& scan, const Eigen::Vector2d& point,
+                        const Eigen::Vector2d& normal, double offset, const PointDensity& real) {
+  constexpr int kImageReturns = 3;   // within 7.5 cm
+  constexpr int kSolidReturns = 10;  // as in the reflected-points test
+  if (real.around(scan.sensor_pose.apply(point)) >= kSolidReturns) return false;
+  const Eigen::Vector2d image = point - 2.0 * (normal.dot(point) - offset) * normal;
+  return real.around(scan.sensor_pose.apply(image)) >= kImageReturns;
+}
+
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
-               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence) {
+               const PointDensity* real_returns, std::vector<uint8_t>& labels,
+               std::vector<SurfaceEvidence>* evidence) {
   labels = scan.prefilter_labels;
   for (uint8_t& label : labels) label = untyped(label);
   const BeamDirections& directions = directionsOf(scan);
@@ -162,9 +179,10 @@ void labelScan(const StoredScan& scan, size_t scan_index,
         }
         const bool on = side == Side::kOn;
         if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
-        const bool reflected = !on && behind_here == kTransparentAffected &&
-                               facing < check_facing &&
-                               mirrorImageSeen(scan, r * d, normal, offset, o.surface_band);
+        const bool reflected =
+            !on && behind_here == kTransparentAffected && facing < check_facing &&
+            ((real_returns && imageOnRealReturns(scan, r * d, normal, offset, *real_returns)) ||
+             mirrorImageSeen(scan, r * d, normal, offset, o.surface_band));
         applyVerdict(on ? on_label : reflected ? uint8_t{kMirrorAffected} : behind_here, labels[k]);
         if (!evidence) continue;
         if (on && on_return < 0) {
@@ -208,8 +226,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
 }
 
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
-                                const PostFilterOptions& options, std::vector<uint8_t>& labels) {
-  labelScan(scan, 0, surfaces, options, labels, nullptr);
+                                const PostFilterOptions& options, const PointDensity* real_returns,
+                                std::vector<uint8_t>& labels) {
+  labelScan(scan, 0, surfaces, options, real_returns, labels, nullptr);
 }
 
 void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,

@@ -60,7 +60,7 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
     if (!posed[i]) continue;
     std::vector<uint8_t> labels = posed[i]->labels;
     labelAgainstGlobalSurfaces(*posed[i], run.surfaces, options.chain.classifier.postfilter,
-                               labels);
+                               run.real_returns.get(), labels);
     result.labels.add(scans[i].truth, labels, scans[i].scan.ranges);
     if (!mapping && i % 4 == 0)
       appendLabelledPoints(scans[i].scan, labels, scans[i].sensor_pose, out.layer_points);

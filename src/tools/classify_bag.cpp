@@ -339,7 +339,7 @@ int run(const Arguments& args) {
   const rc::PostFilterOptions& post = options.classifier.postfilter;
   for (Posed& entry : posed) {
     rc::labelAgainstGlobalSurfaces(*entry.stored, final_run.surfaces, post,
-                                   entry.classified.labels);
+                                   final_run.real_returns.get(), entry.classified.labels);
     out.write("/postfilter/classified", entry.classified.header.stamp, entry.classified);
   }
   rc::ReflectiveSurfaceArray surfaces_msg;

@@ -185,7 +185,8 @@ TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   // A scan after the run is labelled with the known surfaces straight away.
   std::vector<uint8_t> labels;
   const size_t last = h.scans.size() - 1;
-  rc::labelAgainstGlobalSurfaces(*h.scans[last], second.surfaces, options, labels);
+  rc::labelAgainstGlobalSurfaces(*h.scans[last], second.surfaces, options,
+                                 second.real_returns.get(), labels);
   EXPECT_EQ(labels, second.labels[last]);
 }
 

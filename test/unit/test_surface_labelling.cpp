@@ -52,7 +52,7 @@ TEST(SurfaceLabelling, GlassPaneOnAndBehindAndBeside) {
   });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), labels);
+                                 rc::PostFilterOptions(), nullptr, labels);
   size_t on = 0, behind = 0, beside_valid = 0, beside = 0;
   for (size_t b = 0; b < scan->beams(); ++b) {
     const double a = scan->angle(b);
@@ -84,7 +84,7 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
   });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), labels);
+                                 rc::PostFilterOptions(), nullptr, labels);
   const auto behindAt = [&](double angle) {
     const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
     return labels[scan->offsets[b] + 1];
@@ -101,7 +101,7 @@ TEST(SurfaceLabelling, EvidenceOfAPass) {
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<uint8_t> labels;
   rc::labelScan(*scan, 7, {surface({2, -1}, {2, 1}, rc::Material::kUnknown)},
-                rc::PostFilterOptions(), labels, &evidence);
+                rc::PostFilterOptions(), nullptr, labels, &evidence);
   EXPECT_EQ(evidence[0].observations, 1);
   EXPECT_GT(evidence[0].log_cos.size(), 100u);
   ASSERT_EQ(evidence[0].factors.size(), 1u);
@@ -138,7 +138,7 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheScanIsAReflection) {
     });
     std::vector<uint8_t> labels;
     rc::labelAgainstGlobalSurfaces(*scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
-                                   rc::PostFilterOptions(), labels);
+                                   rc::PostFilterOptions(), nullptr, labels);
     size_t reflections = 0, seen_through = 0;
     for (size_t b = 0; b < scan->beams(); ++b) {
       if (scan->offsets[b + 1] - scan->offsets[b] != 2) continue;
@@ -166,7 +166,7 @@ TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
     scan->prefilter_labels[k] = k % 2 == 0 ? rc::kMirror : rc::kMirrorAffected;
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), labels);
+                                 rc::PostFilterOptions(), nullptr, labels);
   size_t through = 0, on = 0;
   for (size_t k = 0; k < labels.size(); ++k) {
     through += labels[k] == rc::kTransparentAffected;
@@ -174,4 +174,46 @@ TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
   }
   EXPECT_EQ(through, scan->beams());
   EXPECT_GE(on, scan->beams() - 4);  // all but the corners' returns
+}
+
+// The same reflections when this scan does not see what they mirror (the wall along y = -1 lies
+// outside its beams): the history's real returns hold the image. A point that itself lies on
+// solidly real returns is a wall seen through the pane, also where its image is real.
+TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
+  const auto scan = scanOf(0.3, 0.5, 0.004, [&](double a) {
+    std::vector<float> r;
+    if (a > 0.37 && a < 0.44) {
+      r.push_back(static_cast<float>(1 / std::sin(a)));  // the pane, y = 1
+      r.push_back(static_cast<float>(3 / std::sin(a)));  // behind it, y = 3
+    }
+    return r;
+  });
+  const auto reflectionsWith = [&](const rc::PointDensity* real) {
+    std::vector<uint8_t> labels;
+    rc::labelAgainstGlobalSurfaces(*scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
+                                   rc::PostFilterOptions(), real, labels);
+    size_t reflections = 0, seen_through = 0;
+    for (size_t b = 0; b < scan->beams(); ++b) {
+      if (scan->offsets[b + 1] - scan->offsets[b] != 2) continue;
+      reflections += labels[scan->offsets[b] + 1] == rc::kMirrorAffected;
+      seen_through += labels[scan->offsets[b] + 1] == rc::kTransparentAffected;
+    }
+    return std::make_pair(reflections, seen_through);
+  };
+  // Real returns every centimetre along y = -1, and then also along y = 3.
+  std::vector<Eigen::Vector2d> wall;
+  for (double x = 0.0; x < 12.0; x += 0.01) wall.emplace_back(x, -1.0);
+  const rc::PointDensity below(wall, 0.05);
+  for (double x = 0.0; x < 12.0; x += 0.01) wall.emplace_back(x, 3.0);
+  const rc::PointDensity both(wall, 0.05);
+
+  const auto [alone, through_alone] = reflectionsWith(nullptr);
+  EXPECT_EQ(alone, 0u);
+  EXPECT_GT(through_alone, 12u);
+  const auto [mirrored, through] = reflectionsWith(&below);
+  EXPECT_GT(mirrored, 12u);
+  EXPECT_EQ(through, 0u);
+  const auto [on_real, through_real] = reflectionsWith(&both);
+  EXPECT_EQ(on_real, 0u);
+  EXPECT_GT(through_real, 12u);
 }
