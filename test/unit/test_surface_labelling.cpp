@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/surface_labelling.h"
@@ -38,6 +39,22 @@ rc::GlobalSurface surface(Eigen::Vector2d a, Eigen::Vector2d b, rc::Material m) 
   s.end = b;
   s.material = m;
   return s;
+}
+
+// Second returns of two-return beams behind the pane along y = 1 (x from 0.5 to 12): how many
+// are labelled reflections and how many seen through the glass.
+std::pair<size_t, size_t> behindPaneAtY1(const rc::StoredScan& scan,
+                                         const rc::PointDensity* real_returns) {
+  std::vector<uint8_t> labels;
+  rc::labelAgainstGlobalSurfaces(scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
+                                 rc::PostFilterOptions(), real_returns, labels);
+  size_t reflections = 0, seen_through = 0;
+  for (size_t b = 0; b < scan.beams(); ++b) {
+    if (scan.offsets[b + 1] - scan.offsets[b] != 2) continue;
+    reflections += labels[scan.offsets[b] + 1] == rc::kMirrorAffected;
+    seen_through += labels[scan.offsets[b] + 1] == rc::kTransparentAffected;
+  }
+  return {reflections, seen_through};
 }
 
 }  // namespace
@@ -136,16 +153,7 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheScanIsAReflection) {
       }
       return r;
     });
-    std::vector<uint8_t> labels;
-    rc::labelAgainstGlobalSurfaces(*scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
-                                   rc::PostFilterOptions(), nullptr, labels);
-    size_t reflections = 0, seen_through = 0;
-    for (size_t b = 0; b < scan->beams(); ++b) {
-      if (scan->offsets[b + 1] - scan->offsets[b] != 2) continue;
-      reflections += labels[scan->offsets[b] + 1] == rc::kMirrorAffected;
-      seen_through += labels[scan->offsets[b] + 1] == rc::kTransparentAffected;
-    }
-    return std::make_pair(reflections, seen_through);
+    return behindPaneAtY1(*scan, nullptr);
   };
   const auto [mirrored, none] = labelled(3.0);  // the image of y = 3 is y = -1
   EXPECT_GT(mirrored, 12u);
@@ -189,16 +197,7 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
     return r;
   });
   const auto reflectionsWith = [&](const rc::PointDensity* real) {
-    std::vector<uint8_t> labels;
-    rc::labelAgainstGlobalSurfaces(*scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
-                                   rc::PostFilterOptions(), real, labels);
-    size_t reflections = 0, seen_through = 0;
-    for (size_t b = 0; b < scan->beams(); ++b) {
-      if (scan->offsets[b + 1] - scan->offsets[b] != 2) continue;
-      reflections += labels[scan->offsets[b] + 1] == rc::kMirrorAffected;
-      seen_through += labels[scan->offsets[b] + 1] == rc::kTransparentAffected;
-    }
-    return std::make_pair(reflections, seen_through);
+    return behindPaneAtY1(*scan, real);
   };
   // Real returns every centimetre along y = -1, and then also along y = 3.
   std::vector<Eigen::Vector2d> wall;
