@@ -176,15 +176,7 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
       }
       TsdCell& c = cells[localIndex(x, y)];
       if (hit) {
-        // A beam crossing a cell says it is free, not how far it lies from a surface: it
-        // outvotes a cell the field puts behind or inside one, and leaves alone a cell it puts
-        // in front of one. A beam passing a wall at grazing incidence, on its way to a
-        // farther point of it, crosses the wall's near band; averaging those cells toward
-        // free moved the zero crossing and bent the corridors (generated scenes 1-20, with
-        // noReturnReach: 2.8 cm RMS, worst 7.9 cm; 2.0 and 5.9 cm since).
-        const double value = std::min(sdf * incidence, band) / band;
-        if (value < 1.0 || !(c.weight > 0.0f && c.distance >= 0.0f && c.distance < 1.0f))
-          updateCell(c, static_cast<float>(value));
+        updateCell(c, static_cast<float>(std::min(sdf * incidence, band) / band));
       } else if (c.weight < kNoReturnWeight) {
         // A beam without a return may have died on a dark or grazing wall it crossed: it
         // claims unobserved cells as free, with the weight of one look, and never outvotes a

@@ -242,23 +242,11 @@ rc::RangeScan floorBeams(double centre, double height, int beams) {
 
 }  // namespace
 
-// A beam passing a wall at grazing incidence, on its way to a farther point, leaves the wall's
-// near band as it was: it is free there, and says nothing of how far the wall is. A speck a
-// beam later passes through is carved away.
-TEST(TsdGrid, PassingBeamsCarveSpecksButNotTheNearBandOfAWall) {
-  rc::TsdGrid grid;
+// A speck a beam later passes through on its way to the wall behind is carved away, and the
+// wall stays where it is.
+TEST(TsdGrid, PassingBeamsCarveSpecks) {
   const rc::Pose2D above{0.0, 1.0, 0.0};
-  for (int look = 0; look < 3; ++look) grid.integrate(floorBeams(-M_PI / 2, 1.0, 61), above);
-  double before, after;
-  ASSERT_TRUE(grid.distanceAt({0.0, 0.03}, before));
-  EXPECT_NEAR(before, 0.03, 0.01);
-  rc::RangeScan grazing;
-  grazing.angles = {0.0f};
-  grazing.ranges = {6.0f};
-  grid.integrate(grazing, {-3.0, 0.03, 0.0});
-  ASSERT_TRUE(grid.distanceAt({0.0, 0.03}, after));
-  EXPECT_NEAR(after, before, 1e-6);
-
+  double after;
   // A speck seen before anything behind it, then beams through it to the wall.
   rc::TsdGrid specked;
   for (int look = 0; look < 3; ++look) specked.integrate(floorBeams(-M_PI / 2, 0.5, 15), above);
