@@ -37,7 +37,7 @@ struct RangeScan {
 // back empty went into a mirror, a dark or grazing wall or open space; it can have crossed
 // little more than its neighbours did, and clearing `free_range` through walls the grid had not
 // seen yet (corners seen only at grazing incidence) drew fans of free space outside the
-// building (generated scenes 1-20: 4.2 % of free cells outside the walls, 2.0 % since).
+// building (generated scene 12: 16 % of its free cells outside the walls).
 std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double free_range);
 
 struct TsdCell {

@@ -47,7 +47,7 @@ std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double
   const auto isHit = [&](float r) { return std::isfinite(r) && r > 0.0f && r <= max_range; };
   // Half a metre past the nearer neighbour: a mirror or a dark pane in a wall lies about where
   // the wall does, and the beam meets it there. Stopping at the neighbour's range itself left
-  // the museum's mirror wall without free cells in front of it (1.7 instead of 0.8 cm RMS).
+  // the museum's mirror wall without free cells in front of it (4.1 instead of 0.8 cm RMS).
   constexpr float kPastNeighbours = 0.5f;
   const float unlimited = static_cast<float>(free_range);
   const float inf = std::numeric_limits<float>::infinity();
