@@ -62,7 +62,8 @@ target_link_libraries(reflection_classifier_scip Threads::Threads)
 # grid with registration and map files, and the chain that composes them.
 add_library(reflection_classifier_core
   src/core/labels.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
-  src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp src/core/material.cpp
+  src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp
+  src/core/nearest_points.cpp src/core/material.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
@@ -223,6 +224,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_surface_geometry reflection_classifier_core)
   rc_unit_test(test_ransac_lines reflection_classifier_core)
   rc_unit_test(test_point_cells reflection_classifier_core)
+  rc_unit_test(test_nearest_points reflection_classifier_core)
   rc_unit_test(test_material reflection_classifier_core)
   rc_unit_test(test_surface_labelling ${RC_EMULATED})
   rc_unit_test(test_reflected_points ${RC_EMULATED})

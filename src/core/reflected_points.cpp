@@ -1,6 +1,5 @@
 #include "reflection_classifier/reflected_points.h"
 
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -10,6 +9,7 @@
 #include <cmath>
 
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/nearest_points.h"
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -17,18 +17,68 @@ namespace reflection_classifier {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+namespace {
+
+// Cells of the target's nearest-point grid: a tenth of the ICP's correspondence distance.
+constexpr float kTargetCell = 0.1f;
+
+Eigen::Vector2f planar(const pcl::PointXYZ& p) { return {p.x, p.y}; }
+
+std::vector<Eigen::Vector2f> planarPoints(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<Eigen::Vector2f> out;
+  out.reserve(points.size());
+  for (const auto& p : points) out.push_back(p.cast<float>());
+  return out;
+}
+
+// PCL's ICP with correspondences from the target's cells instead of its k-d tree: the same
+// nearest points (the search is exact), without FLANN's per-query OpenMP region, which took a
+// third of a classification run.
+class CellCorrespondences
+    : public pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ> {
+ public:
+  explicit CellCorrespondences(const NearestPoints& target) : target_points_(target) {
+    corr_name_ = "CellCorrespondences";
+  }
+  void determineCorrespondences(pcl::Correspondences& correspondences,
+                                double max_distance) override {
+    correspondences.clear();
+    if (!input_) return;
+    const float reach = static_cast<float>(std::min(max_distance, 1e3));
+    for (size_t i = 0; i < input_->size(); ++i) {
+      const NearestPoints::Hit hit = target_points_.nearest(planar((*input_)[i]), reach);
+      if (hit.index >= 0)
+        correspondences.emplace_back(static_cast<int>(i), hit.index, hit.squared_distance);
+    }
+  }
+  // Not used by IterativeClosestPoint unless asked for; one-way correspondences stand in.
+  void determineReciprocalCorrespondences(pcl::Correspondences& correspondences,
+                                          double max_distance) override {
+    determineCorrespondences(correspondences, max_distance);
+  }
+  Ptr clone() const override { return Ptr(new CellCorrespondences(*this)); }
+
+ private:
+  const NearestPoints& target_points_;
+};
+
+}  // namespace
+
 struct ReflectionTest::Target {
-  explicit Target(const std::vector<Eigen::Vector2d>& real)
-      : density(std::make_shared<const PointDensity>(real, 0.05)) {
-    for (const auto& p : thin(real, 0.05)) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
-    if (cloud->empty()) return;
-    tree.setInputCloud(cloud);
-    search->setInputCloud(cloud);
+  explicit Target(const std::vector<Eigen::Vector2d>& real) : Target(real, thin(real, 0.05)) {}
+  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& thinned)
+      : density(std::make_shared<const PointDensity>(real, 0.05)),
+        points(planarPoints(thinned), kTargetCell) {
+    for (const auto& p : thinned) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
+  }
+  // Whether a real return lies within `distance` of p.
+  bool near(const Eigen::Vector2f& p, float distance) const {
+    return points.nearest(p, distance).index >= 0;
   }
   Cloud::Ptr cloud{new Cloud};
   std::shared_ptr<const PointDensity> density;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  pcl::search::KdTree<pcl::PointXYZ>::Ptr search{new pcl::search::KdTree<pcl::PointXYZ>};
+  NearestPoints points;
+  pcl::search::KdTree<pcl::PointXYZ>::Ptr unused_tree{new pcl::search::KdTree<pcl::PointXYZ>};
 };
 
 ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
@@ -66,14 +116,10 @@ ReflectionFit ReflectionTest::test(
   int& tested = fit.tested;
   int& good = fit.good;
   const Cloud::Ptr& target = target_->cloud;
-  const pcl::KdTreeFLANN<pcl::PointXYZ>* tree = &target_->tree;
   const PointDensity& real_density = *target_->density;
-  const auto& search = target_->search;
   const size_t step = std::max<size_t>(1, behind.size() / o.max_icp_scans);
   for (size_t j = 0; j < behind.size() && tested < o.max_icp_scans; j += step) {
     Cloud::Ptr source(new Cloud);
-    std::vector<int> nearest(1);
-    std::vector<float> nearest_sq(1);
     // Behind points that lie on real returns as they are were seen through the surface:
     // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
     // and made glass look specular. A scan is evidence of a reflection only where the
@@ -91,13 +137,14 @@ ReflectionFit ReflectionTest::test(
     ++tested;
     // Mirrored points far from every real return cannot fit: no ICP needed.
     int near = 0;
-    for (const auto& p : *source)
-      near += tree->nearestKSearch(p, 1, nearest, nearest_sq) == 1 && nearest_sq[0] <= 0.09f;
+    for (const auto& p : *source) near += target_->near(planar(p), 0.3f);
     if (near < 0.6 * source->size()) continue;
     pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
     icp.setInputSource(source);
     icp.setInputTarget(target);
-    icp.setSearchMethodTarget(search, true);
+    icp.setCorrespondenceEstimation(pcl::make_shared<CellCorrespondences>(target_->points));
+    // Unbuilt and never searched: without a tree of its own ICP would build one per align.
+    icp.setSearchMethodTarget(target_->unused_tree, true);
     icp.setMaxCorrespondenceDistance(0.3);
     icp.setMaximumIterations(15);
     icp.setTransformationEpsilon(1e-8);
@@ -116,12 +163,11 @@ ReflectionFit ReflectionTest::test(
     // A good fit: most mirrored points land on real returns, after a small correction.
     int inliers = 0;
     double sq = 0.0;
-    std::vector<int> index(1);
-    std::vector<float> distance(1);
     for (const auto& p : aligned) {
-      if (tree->nearestKSearch(p, 1, index, distance) == 1 && distance[0] <= 0.01f) {
+      const NearestPoints::Hit hit = target_->points.nearest(planar(p), 0.1f);
+      if (hit.index >= 0) {
         ++inliers;
-        sq += distance[0];
+        sq += hit.squared_distance;
       }
     }
     const bool fits = inliers >= 0.6 * aligned.size() &&
@@ -139,8 +185,6 @@ void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const Stor
   constexpr double kMaxExtension = 2.0;
   constexpr double kBehindMargin = 0.3;
   std::vector<Eigen::Vector2d> behind;
-  std::vector<int> index(1);
-  std::vector<float> distance(1);
   for (int side = 0; side < 2; ++side) {
     for (double grown = 0.0; grown < kMaxExtension; grown += kStep) {
       const Eigen::Vector2d outward = side == 0 ? -surface.direction() : surface.direction();
@@ -159,9 +203,7 @@ void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const Stor
       size_t reflections = 0;
       for (const Eigen::Vector2d& p : behind) {
         const Eigen::Vector2d q = surface.reflect(p);
-        reflections += target_->tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), 0.0f), 1, index,
-                                                    distance) == 1 &&
-                       distance[0] <= 0.01f;
+        reflections += target_->near(q.cast<float>(), 0.1f);
       }
       if (reflections < 0.7 * behind.size()) break;
       end += kStep * outward;
