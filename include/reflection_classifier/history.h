@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "reflection_classifier/geometry.h"
@@ -12,34 +13,52 @@
 
 namespace reflection_classifier {
 
-// One scan in 5 bytes per return and 1 per beam: range in mm (0 = no object, 1 = error),
-// intensity saturated at 65535, the pre-filter's label and the current one.
+// One scan in 5 bytes per return and about 1 per beam: range in mm (0 = no object, 1 = error),
+// intensity saturated at 65535, and the pre-filter's label and the current one in one byte.
+// A history holds up to 10 000 of these, so every byte a return costs is 10 MB at the cap.
 struct StoredScan {
   int64_t stamp_ns = 0;
   Pose2D sensor_pose;  // in the fixed frame
   float angle_min = 0.0f;
   float angle_increment = 0.0f;
-  std::vector<uint8_t> echoes;    // returns per beam
-  std::vector<uint16_t> offsets;  // first return of each beam, beams + 1 (at most 65535 returns)
+  std::vector<uint8_t> echoes;  // returns per beam
+  // First return of every kBlock-th beam: the start of any beam is a few additions away, where
+  // a full offset table would cost 2 bytes a beam.
+  std::vector<uint16_t> block_first;
   std::vector<uint16_t> range_mm;
   std::vector<uint16_t> intensity;
-  std::vector<uint8_t> prefilter_labels;
-  std::vector<uint8_t> labels;  // after the last classification run
+  std::vector<uint8_t> label_pair;  // low nibble: the pre-filter's label; high: the current one
 
   static constexpr uint16_t kNoObject = 0;
   static constexpr uint16_t kError = 1;
+  static constexpr size_t kBlock = 16;
 
-  // nullptr for a scan of more than 65535 returns.
+  // Why the scan cannot be stored ("" when it can): more than 65535 returns, more than 255 on
+  // one beam, a label count that is not the return count, or a label that is no Label.
+  static std::string unstorable(const EchoScan& scan, const std::vector<uint8_t>& labels);
+  // nullptr for an unstorable scan.
   static std::shared_ptr<StoredScan> fromScan(const EchoScan& scan,
                                               const std::vector<uint8_t>& labels,
                                               const Pose2D& pose, int64_t stamp_ns);
   size_t beams() const { return echoes.size(); }
   size_t returns() const { return range_mm.size(); }
+  // Returns of beam b are [firstReturn(b), firstReturn(b) + echoes[b]).
+  uint32_t firstReturn(size_t beam) const {
+    uint32_t k = block_first[beam / kBlock];
+    for (size_t b = beam - beam % kBlock; b < beam; ++b) k += echoes[b];
+    return k;
+  }
   bool measured(size_t k) const { return range_mm[k] > kError; }
   double range(size_t k) const { return range_mm[k] * 0.001; }
   double angle(size_t beam) const {
     return angle_min + angle_increment * static_cast<double>(beam);
   }
+  uint8_t prefilterLabel(size_t k) const { return label_pair[k] & 0x0F; }
+  uint8_t label(size_t k) const { return label_pair[k] >> 4; }
+  std::vector<uint8_t> prefilterLabels() const;
+  std::vector<uint8_t> labels() const;
+  // The current labels (one per return, each a Label; others are ignored).
+  void setLabels(const std::vector<uint8_t>& labels);
   // Return k as a point in the fixed frame.
   Eigen::Vector2d point(size_t beam, size_t k) const;
   // The scan back in the core's form (ranges +inf / NaN for the codes).

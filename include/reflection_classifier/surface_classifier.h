@@ -34,9 +34,10 @@ class SurfaceClassifier {
     std::vector<uint8_t> labels;  // against the current surfaces
     bool stored = false;          // kept in the history (a keyframe)
     bool run_due = false;         // the pass-by trigger fired
+    std::string rejected;         // why the scan was not taken, when it was not
   };
   // A pre-filtered scan with its sensor pose in the fixed frame. False (nothing changed) for a
-  // scan the history cannot hold (more than 65535 returns) or labels that do not match it.
+  // scan the history cannot hold (StoredScan::unstorable says why, in `rejected`).
   bool addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
                const Pose2D& sensor_pose, int64_t stamp_ns, Added& added);
 

@@ -4,24 +4,43 @@
 #include <cmath>
 #include <limits>
 
+#include "reflection_classifier/labels.h"
+
 namespace reflection_classifier {
+
+std::string StoredScan::unstorable(const EchoScan& scan, const std::vector<uint8_t>& labels) {
+  if (scan.returns() > 65535)
+    return std::to_string(scan.returns()) + " returns (at most 65535 can be stored)";
+  if (labels.size() != scan.returns())
+    return std::to_string(labels.size()) + " labels for " + std::to_string(scan.returns()) +
+           " returns";
+  for (size_t i = 0; i < scan.beams(); ++i)
+    if (scan.offsets[i + 1] - scan.offsets[i] > 255)
+      return "beam " + std::to_string(i) + " has " +
+             std::to_string(scan.offsets[i + 1] - scan.offsets[i]) + " returns (at most 255)";
+  for (uint8_t label : labels)
+    if (label >= kLabelCount) return "label " + std::to_string(label) + " is no label";
+  return "";
+}
 
 std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
                                                  const std::vector<uint8_t>& labels,
                                                  const Pose2D& pose, int64_t stamp_ns) {
+  if (!unstorable(scan, labels).empty()) return nullptr;
   auto stored = std::make_shared<StoredScan>();
-  if (scan.returns() > 65535) return nullptr;
   stored->stamp_ns = stamp_ns;
   stored->sensor_pose = pose;
   stored->angle_min = static_cast<float>(scan.angle_min);
   stored->angle_increment = static_cast<float>(scan.angle_increment);
   stored->echoes.resize(scan.beams());
-  stored->offsets.assign(scan.offsets.begin(), scan.offsets.end());
+  stored->block_first.resize((scan.beams() + kBlock - 1) / kBlock);
+  for (size_t i = 0; i < scan.beams(); ++i) {
+    stored->echoes[i] = static_cast<uint8_t>(scan.offsets[i + 1] - scan.offsets[i]);
+    if (i % kBlock == 0) stored->block_first[i / kBlock] = static_cast<uint16_t>(scan.offsets[i]);
+  }
   stored->range_mm.resize(scan.returns());
   stored->intensity.resize(scan.returns());
-  for (size_t i = 0; i < scan.beams(); ++i)
-    stored->echoes[i] =
-        static_cast<uint8_t>(std::min<uint32_t>(255, scan.offsets[i + 1] - scan.offsets[i]));
+  stored->label_pair.resize(scan.returns());
   for (size_t k = 0; k < scan.returns(); ++k) {
     const float r = scan.ranges[k];
     if (scan.measured(k) && r < 65.0f) {
@@ -34,10 +53,27 @@ std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
     stored->intensity[k] = std::isnan(intensity)
                                ? uint16_t{0}
                                : static_cast<uint16_t>(std::clamp(intensity, 0.0f, 65535.0f));
+    stored->label_pair[k] = static_cast<uint8_t>(labels[k] | labels[k] << 4);
   }
-  stored->prefilter_labels = labels;
-  stored->labels = labels;
   return stored;
+}
+
+std::vector<uint8_t> StoredScan::prefilterLabels() const {
+  std::vector<uint8_t> out(returns());
+  for (size_t k = 0; k < out.size(); ++k) out[k] = prefilterLabel(k);
+  return out;
+}
+
+std::vector<uint8_t> StoredScan::labels() const {
+  std::vector<uint8_t> out(returns());
+  for (size_t k = 0; k < out.size(); ++k) out[k] = label(k);
+  return out;
+}
+
+void StoredScan::setLabels(const std::vector<uint8_t>& labels) {
+  for (size_t k = 0; k < returns() && k < labels.size(); ++k)
+    if (labels[k] < kLabelCount)
+      label_pair[k] = static_cast<uint8_t>((label_pair[k] & 0x0F) | labels[k] << 4);
 }
 
 Eigen::Vector2d StoredScan::point(size_t beam, size_t k) const {
@@ -51,7 +87,8 @@ EchoScan StoredScan::toEchoScan() const {
   scan.angle_min = angle_min;
   scan.angle_increment = angle_increment;
   scan.range_min = 0.002;
-  scan.offsets.assign(offsets.begin(), offsets.end());
+  scan.offsets.resize(beams() + 1);
+  for (size_t b = 0; b < beams(); ++b) scan.offsets[b + 1] = scan.offsets[b] + echoes[b];
   scan.ranges.resize(returns());
   scan.intensities.assign(intensity.begin(), intensity.end());
   for (size_t k = 0; k < returns(); ++k) {
@@ -63,9 +100,9 @@ EchoScan StoredScan::toEchoScan() const {
 }
 
 size_t StoredScan::bytes() const {
-  return sizeof(StoredScan) + echoes.capacity() + offsets.capacity() * sizeof(uint16_t) +
+  return sizeof(StoredScan) + echoes.capacity() + block_first.capacity() * sizeof(uint16_t) +
          range_mm.capacity() * sizeof(uint16_t) + intensity.capacity() * sizeof(uint16_t) +
-         prefilter_labels.capacity() + labels.capacity();
+         label_pair.capacity();
 }
 
 void ScanHistory::setOptions(const HistoryOptions& options) {

@@ -12,9 +12,12 @@ bool PassByTrigger::update(const StoredScan& scan) {
   if (candidates_ > 0) travelled_ += (position - last_position_).norm();
   last_position_ = position;
   int seen = 0;
+  uint32_t next = 0;
   for (size_t i = 0; i < scan.beams(); ++i) {
-    for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
-      if (!scan.measured(k) || !isSurfaceLabel(scan.prefilter_labels[k])) continue;
+    const uint32_t begin = next;
+    next += scan.echoes[i];
+    for (uint32_t k = begin; k < next; ++k) {
+      if (!scan.measured(k) || !isSurfaceLabel(scan.prefilterLabel(k))) continue;
       const Eigen::Vector2d view = scan.point(i, k) - position;
       const double direction = std::atan2(view.y(), view.x());
       if (candidates_ == 0 && seen == 0) {

@@ -96,11 +96,14 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
   std::vector<Candidate> candidates;
   for (const auto& scan : scans) {
     const Eigen::Vector2d sensor = scan->sensor_pose.translation();
+    uint32_t next = 0;
     for (size_t i = 0; i < scan->beams(); ++i) {
+      const uint32_t begin = next;
+      next += scan->echoes[i];
       int first = -1, last = -1;
-      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
-        if (!scan->measured(k) || scan->prefilter_labels[k] == kNoise) continue;
-        if (isSurfaceLabel(scan->prefilter_labels[k])) {
+      for (uint32_t k = begin; k < next; ++k) {
+        if (!scan->measured(k) || scan->prefilterLabel(k) == kNoise) continue;
+        if (isSurfaceLabel(scan->prefilterLabel(k))) {
           candidates.push_back({scan->point(i, k), sensor});
           continue;
         }
@@ -264,8 +267,11 @@ std::vector<Eigen::Vector2d> layerPoints(
     double cell) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
+    uint32_t next = 0;
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
-      for (uint32_t k = scans[i]->offsets[b]; k < scans[i]->offsets[b + 1]; ++k) {
+      const uint32_t begin = next;
+      next += scans[i]->echoes[b];
+      for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
         if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
           points.push_back(scans[i]->point(b, k));

@@ -90,11 +90,11 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
     const StoredScan& scan = *scans[i];
     const BeamDirections& directions = directionsOf(scan);
-    for (size_t b = 0; b < scan.beams(); ++b) {
+    uint32_t k = 0;
+    for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
       // Only beams with one return: a phantom beyond the end of a found surface (or moved there
       // by a pose error) keeps its VALID label but comes after the surface's own return.
-      const uint32_t k = scan.offsets[b];
-      if (scan.offsets[b + 1] == k + 1 && scan.measured(k) && labels[i][k] == kValid)
+      if (scan.echoes[b] == 1 && scan.measured(k) && labels[i][k] == kValid)
         real.push_back(scan.sensor_pose.apply(scan.range(k) * directions[b]));
     }
   }

@@ -10,8 +10,9 @@ SurfaceClassifier::SurfaceClassifier(const SurfaceClassifierOptions& options)
 bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
                                 const Pose2D& sensor_pose, int64_t stamp_ns, Added& added) {
   added = Added();
+  added.rejected = StoredScan::unstorable(scan, prefilter_labels);
   std::shared_ptr<StoredScan> stored;
-  if (prefilter_labels.size() == scan.returns())
+  if (added.rejected.empty())
     stored = StoredScan::fromScan(scan, prefilter_labels, sensor_pose, stamp_ns);
   std::lock_guard<std::mutex> lock(mutex_);
   if (!stored) {
@@ -19,8 +20,8 @@ bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>
     return false;
   }
   labelAgainstGlobalSurfaces(*stored, surfaces_, options_.postfilter, real_returns_.get(),
-                             stored->labels);
-  added.labels = stored->labels;
+                             added.labels);
+  stored->setLabels(added.labels);
   added.run_due = options_.pass_by_trigger && pass_by_.update(*stored);
   added.stored = history_.add(std::move(stored));
   return true;
@@ -43,7 +44,7 @@ ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
   // The snapshot's scans take the run's labels (those still in the history keep them); the
   // history only shares them, and only this class writes labels.
   for (size_t i = 0; i < snapshot.scans.size(); ++i)
-    const_cast<StoredScan&>(*snapshot.scans[i]).labels = run.labels[i];
+    const_cast<StoredScan&>(*snapshot.scans[i]).setLabels(run.labels[i]);
   ++statistics_.runs;
   statistics_.last_run_seconds = run.seconds;
   return run;

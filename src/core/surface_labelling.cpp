@@ -63,8 +63,8 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   // The first return of beam b as a point.
   const auto firstReturn = [&](long b, Eigen::Vector2d& p) {
     if (b < 0 || b >= beams) return false;
-    const uint32_t k = scan.offsets[b];
-    if (k >= scan.offsets[b + 1] || !scan.measured(k)) return false;
+    const uint32_t k = scan.firstReturn(static_cast<size_t>(b));
+    if (scan.echoes[b] == 0 || !scan.measured(k)) return false;
     p = scan.range(k) * directions[b];
     return true;
   };
@@ -98,7 +98,8 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   if (!beamBelow(past, past_beam)) return true;
   for (long b = past_beam - 1; b <= past_beam + 2; ++b) {
     if (b < 0 || b >= beams) continue;
-    for (uint32_t k = scan.offsets[b]; k < scan.offsets[b + 1]; ++k)
+    const uint32_t first = scan.firstReturn(static_cast<size_t>(b));
+    for (uint32_t k = first; k < first + scan.echoes[b]; ++k)
       if (scan.measured(k) && std::abs(scan.range(k) - past.norm()) < 3.0 * tolerance) return false;
   }
   return true;
@@ -124,8 +125,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
                const PointDensity* real_returns, std::vector<uint8_t>& labels,
                std::vector<SurfaceEvidence>* evidence) {
-  labels = scan.prefilter_labels;
-  for (uint8_t& label : labels) label = untyped(label);
+  labels.resize(scan.returns());
+  for (size_t k = 0; k < labels.size(); ++k) labels[k] = untyped(scan.prefilterLabel(k));
   const BeamDirections& directions = directionsOf(scan);
   const double min_facing = std::sin(o.angle_threshold);
   const double check_facing = std::sin(o.glass_reflection_angle);
@@ -144,7 +145,10 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     int factor_beams = 0;
     bool observed = false;
     std::vector<Eigen::Vector2d> behind_points;
+    uint32_t next = scan.firstReturn(static_cast<size_t>(begin));
     for (int64_t i = begin; i <= end; ++i) {
+      const uint32_t first = next;
+      next += scan.echoes[i];
       const Eigen::Vector2d& d = directions[i];
       const double facing = normal.dot(d);
       if (facing < 1e-3) continue;
@@ -163,7 +167,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
       // Whether the next return behind the surface goes to the reflected-points test: while the
       // beam has met nothing in front of the surface and given no return behind it yet.
       bool takes_next_behind = true;
-      for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+      for (uint32_t k = first; k < next; ++k) {
         if (!scan.measured(k)) {
           // No return through a specular surface: the beam went into the reflection and never
           // came back; it says nothing about the space behind the surface.
@@ -242,11 +246,14 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
     const double offset = view.offset;
     const int64_t begin = view.begin, end = view.end;
     const BeamDirections& directions = directionsOf(*scan);
+    uint32_t next = scan->firstReturn(static_cast<size_t>(begin));
     for (int64_t i = begin; i <= end; ++i) {
+      const uint32_t first = next;
+      next += scan->echoes[i];
       const double facing = normal.dot(directions[i]);
       if (facing < 1e-3) continue;
       const double crossing = offset / facing;
-      for (uint32_t k = scan->offsets[i]; k < scan->offsets[i + 1]; ++k) {
+      for (uint32_t k = first; k < next; ++k) {
         if (!scan->measured(k)) continue;
         const double r = scan->range(k);
         if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * directions[i]));

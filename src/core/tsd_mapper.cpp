@@ -18,7 +18,8 @@ void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, Tsd
   grid.clear();
   for (TsdGrid::Beams beams : {TsdGrid::Beams::kReturns, TsdGrid::Beams::kNoReturns})
     for (const auto& stored : scans)
-      grid.integrate(mappingScan(stored->toEchoScan(), stored->labels), stored->sensor_pose, beams);
+      grid.integrate(mappingScan(stored->toEchoScan(), stored->labels()), stored->sensor_pose,
+                     beams);
 }
 
 void TsdMapperCore::reset(const Pose2D& pose) {

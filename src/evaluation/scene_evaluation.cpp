@@ -58,7 +58,7 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
   // Every scan's final labels, as classify_bag writes them to /postfilter/classified.
   for (size_t i = 0; i < scans.size(); ++i) {
     if (!posed[i]) continue;
-    std::vector<uint8_t> labels = posed[i]->labels;
+    std::vector<uint8_t> labels;
     labelAgainstGlobalSurfaces(*posed[i], run.surfaces, options.chain.classifier.postfilter,
                                run.real_returns.get(), labels);
     result.labels.add(scans[i].truth, labels, scans[i].scan.ranges);

@@ -202,7 +202,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     SurfaceClassifier::Added added;
     if (!classifier_->addScan(scan, msg->labels, pose,
                               static_cast<int64_t>(msg->header.stamp.toNSec()), added)) {
-      reject(*msg, "more than 65535 returns");
+      reject(*msg, added.rejected);
       return;
     }
     {

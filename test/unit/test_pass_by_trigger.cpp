@@ -29,8 +29,9 @@ TEST(PassByTrigger, StandingStillNeverFires) {
   rc::PassByTrigger trigger;
   // The same scan with reflective returns again and again, then quiet scans at the same place.
   const auto& seen = *h.scans[h.scans.size() / 2];
-  rc::StoredScan quiet = seen;
-  for (uint8_t& l : quiet.prefilter_labels) l = rc::kValid;
+  const rc::StoredScan quiet =
+      *rc::StoredScan::fromScan(seen.toEchoScan(), std::vector<uint8_t>(seen.returns(), rc::kValid),
+                                seen.sensor_pose, seen.stamp_ns);
   bool fired = false;
   for (int i = 0; i < 100; ++i) fired |= trigger.update(seen);
   for (int i = 0; i < 100; ++i) fired |= trigger.update(quiet);

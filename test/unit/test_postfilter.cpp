@@ -1,5 +1,5 @@
 // The Reflection Classifier over emulator histories: every surface's material, phantoms
-// removed, objects behind glass kept, valid returns untouched; history bounds; pass-by trigger.
+// removed, objects behind glass kept, valid returns untouched, the refined map.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -198,38 +198,6 @@ TEST(PostFilter, RecoveredReflectionsLieWhereTheObjectIs) {
   size_t inside = 0;
   for (const Eigen::Vector2d& p : run.recovered) inside += p.y() > -0.05 && p.y() < 3.05;
   EXPECT_GE(static_cast<double>(inside) / run.recovered.size(), 0.98);
-}
-
-TEST(ScanHistory, StaysWithinItsMemoryBudget) {
-  rc::HistoryOptions options;
-  options.memory_budget_mb = 2.0;
-  options.keyframe_distance = 0.0;
-  options.keyframe_angle = 0.0;
-  const EmulatedHistory h = recordHistory(
-      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 2000, 1, options);
-  rc::ScanHistory history(options);
-  for (const auto& scan : h.scans) {
-    history.add(std::make_shared<rc::StoredScan>(*scan));
-    EXPECT_LE(history.bytes(), 2u << 20);
-  }
-  std::printf("history: %zu scans in %zu bytes (%.0f bytes per scan), %lu evicted\n",
-              history.size(), history.bytes(),
-              static_cast<double>(history.bytes()) / history.size(),
-              static_cast<unsigned long>(history.evicted()));
-  EXPECT_GT(history.evicted(), 0u);
-  EXPECT_LT(history.bytes() / history.size(), 12000u);
-}
-
-TEST(ScanHistory, KeyframesByMotion) {
-  rc::ScanHistory history;  // 5 cm, 0.05 rad
-  rc::EchoScan scan;
-  scan.offsets = {0, 1};
-  scan.ranges = {1.0f};
-  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0, 0, 0}, 0)));
-  EXPECT_FALSE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.02, 0, 0.01}, 1)));
-  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0}, 2)));
-  EXPECT_TRUE(history.add(rc::StoredScan::fromScan(scan, {rc::kValid}, {0.06, 0, 0.06}, 3)));
-  EXPECT_EQ(history.size(), 3u);
 }
 
 TEST(RefinedMap, PhantomCellsBehindTheMirrorOnlyInTheRawMap) {

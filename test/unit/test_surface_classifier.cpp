@@ -15,7 +15,7 @@ TEST(SurfaceClassifier, PassByRunsThenAFinalRunFindTheMirror) {
   int due = 0;
   for (const auto& stored : h.scans) {
     rc::SurfaceClassifier::Added added;
-    ASSERT_TRUE(classifier.addScan(stored->toEchoScan(), stored->prefilter_labels,
+    ASSERT_TRUE(classifier.addScan(stored->toEchoScan(), stored->prefilterLabels(),
                                    stored->sensor_pose, stored->stamp_ns, added));
     EXPECT_EQ(added.labels.size(), stored->returns());
     if (added.run_due) {
@@ -37,7 +37,7 @@ TEST(SurfaceClassifier, PassByRunsThenAFinalRunFindTheMirror) {
   EXPECT_EQ(stats.stored_scans, h.scans.size());
   EXPECT_EQ(stats.runs, static_cast<uint64_t>(due) + 1);
   // The history took the last run's labels.
-  EXPECT_EQ(classifier.snapshot().scans.back()->labels, last.labels.back());
+  EXPECT_EQ(classifier.snapshot().scans.back()->labels(), last.labels.back());
 }
 
 TEST(SurfaceClassifier, OneRunEqualsClassifyOnTheSameHistory) {
@@ -47,7 +47,7 @@ TEST(SurfaceClassifier, OneRunEqualsClassifyOnTheSameHistory) {
   rc::SurfaceClassifier classifier(options);
   for (const auto& stored : h.scans) {
     rc::SurfaceClassifier::Added added;
-    classifier.addScan(stored->toEchoScan(), stored->prefilter_labels, stored->sensor_pose,
+    classifier.addScan(stored->toEchoScan(), stored->prefilterLabels(), stored->sensor_pose,
                        stored->stamp_ns, added);
     EXPECT_FALSE(added.run_due);
   }

@@ -15,8 +15,10 @@ namespace {
 
 // A scan from the origin facing +x: beams from `from` to `to` (rad); each beam's returns from
 // `ranges(angle)` with intensities 1000, 2000, ...
+// `prefilter_label(k)` gives the pre-filter's label of return k (VALID when not given).
 template <typename Ranges>
-std::shared_ptr<rc::StoredScan> scanOf(double from, double to, double step, Ranges ranges) {
+std::shared_ptr<rc::StoredScan> scanOf(double from, double to, double step, Ranges ranges,
+                                       uint8_t (*prefilter_label)(size_t) = nullptr) {
   rc::EchoScan scan;
   scan.angle_min = from;
   scan.angle_increment = step;
@@ -29,7 +31,8 @@ std::shared_ptr<rc::StoredScan> scanOf(double from, double to, double step, Rang
     }
     scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
   }
-  const std::vector<uint8_t> labels(scan.returns(), rc::kValid);
+  std::vector<uint8_t> labels(scan.returns(), rc::kValid);
+  for (size_t k = 0; prefilter_label && k < labels.size(); ++k) labels[k] = prefilter_label(k);
   return rc::StoredScan::fromScan(scan, labels, rc::Pose2D(), 0);
 }
 
@@ -50,9 +53,9 @@ std::pair<size_t, size_t> behindPaneAtY1(const rc::StoredScan& scan,
                                  rc::PostFilterOptions(), real_returns, labels);
   size_t reflections = 0, seen_through = 0;
   for (size_t b = 0; b < scan.beams(); ++b) {
-    if (scan.offsets[b + 1] - scan.offsets[b] != 2) continue;
-    reflections += labels[scan.offsets[b] + 1] == rc::kMirrorAffected;
-    seen_through += labels[scan.offsets[b] + 1] == rc::kTransparentAffected;
+    if (scan.echoes[b] != 2) continue;
+    reflections += labels[scan.firstReturn(b) + 1] == rc::kMirrorAffected;
+    seen_through += labels[scan.firstReturn(b) + 1] == rc::kTransparentAffected;
   }
   return {reflections, seen_through};
 }
@@ -73,7 +76,7 @@ TEST(SurfaceLabelling, GlassPaneOnAndBehindAndBeside) {
   size_t on = 0, behind = 0, beside_valid = 0, beside = 0;
   for (size_t b = 0; b < scan->beams(); ++b) {
     const double a = scan->angle(b);
-    const uint32_t k = scan->offsets[b];
+    const uint32_t k = scan->firstReturn(b);
     if (std::abs(std::tan(a)) * 2 < 0.8) {  // away from the pane's corners
       on += labels[k] == rc::kTransparent;
       behind += labels[k + 1] == rc::kTransparentAffected;
@@ -104,7 +107,7 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
                                  rc::PostFilterOptions(), nullptr, labels);
   const auto behindAt = [&](double angle) {
     const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
-    return labels[scan->offsets[b] + 1];
+    return labels[scan->firstReturn(b) + 1];
   };
   EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
   EXPECT_EQ(behindAt(0.70), rc::kTransparentAffected);
@@ -126,8 +129,8 @@ TEST(SurfaceLabelling, EvidenceOfAPass) {
   ASSERT_EQ(evidence[0].behind.size(), 1u);
   EXPECT_EQ(evidence[0].behind[0].first, 7u);
   EXPECT_NEAR(evidence[0].behind[0].second.front().x(), 3.0, 0.01);
-  EXPECT_EQ(labels[scan->offsets[60]], rc::kReflective);
-  EXPECT_EQ(labels[scan->offsets[60] + 1], rc::kAffected);
+  EXPECT_EQ(labels[scan->firstReturn(60)], rc::kReflective);
+  EXPECT_EQ(labels[scan->firstReturn(60) + 1], rc::kAffected);
 }
 
 TEST(SurfaceLabelling, NoViewFromOnTheLine) {
@@ -165,13 +168,14 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheScanIsAReflection) {
 
 // A type the pre-filter took from an early run's surface gives way to the current surfaces.
 TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
-  auto scan = scanOf(-0.3, 0.3, 0.01, [](double a) {
-    return std::vector<float>{static_cast<float>(2 / std::cos(a)),
-                              static_cast<float>(3 / std::cos(a))};
-  });
   // An early run took the pane for a mirror; the pre-filter typed its returns so.
-  for (size_t k = 0; k < scan->returns(); ++k)
-    scan->prefilter_labels[k] = k % 2 == 0 ? rc::kMirror : rc::kMirrorAffected;
+  auto scan = scanOf(
+      -0.3, 0.3, 0.01,
+      [](double a) {
+        return std::vector<float>{static_cast<float>(2 / std::cos(a)),
+                                  static_cast<float>(3 / std::cos(a))};
+      },
+      [](size_t k) { return k % 2 == 0 ? uint8_t{rc::kMirror} : uint8_t{rc::kMirrorAffected}; });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
                                  rc::PostFilterOptions(), nullptr, labels);
