@@ -1,11 +1,22 @@
-// One 1081-beam multi-echo scan through the PreFilter, whole stage and step by step.
-// "Typical": the emulator's view of the experiment1 room with the glass pane and the mirror in
-// sight (1 to 3 echoes per beam as the physics gives them). "Worst": every beam with three
-// echoes far apart, so every beam is a candidate.
+// The PreFilter per scan. "BenchmarkScans": the per-scan median, 99th percentile and largest
+// time over every 10th scan of one lap of each shipped world and of the 20 training scenes,
+// and every scan of the real recording (../shared/data, when present). Then one 1081-beam scan,
+// whole stage and step by step. "Typical": the emulator's view of the experiment1 room with the
+// glass pane and the mirror in sight (1 to 3 echoes per beam as the physics gives them).
+// "Worst": every beam with three echoes far apart, so every beam is a candidate.
 #include <benchmark/benchmark.h>
+#include <rosbag/bag.h>
+#include <rosbag/view.h>
+#include <sensor_msgs/MultiEchoLaserScan.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/emulator/scene_generator.h"
 #include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/ros/conversions.h"
 
 namespace rc = reflection_classifier;
 namespace scip = reflection_classifier::scip;
@@ -58,6 +69,75 @@ void wholeStage(benchmark::State& state, const rc::EchoScan& scan) {
   state.counters["returns"] = scan.returns();
   state.counters["surfaces"] = result.surfaces.size();
   state.counters["candidates"] = result.candidates;
+}
+
+struct BenchmarkScans {
+  std::vector<rc::EchoScan> scans;
+  size_t recorded = 0;  // of them from the real recording
+};
+
+const BenchmarkScans& benchmarkScans() {
+  static const BenchmarkScans set = [] {
+    BenchmarkScans out;
+    const auto lapOf = [&](const emulator::World& world) {
+      const emulator::ScannerModel model(world, 3);
+      scip::DataRequest full;
+      full.name = "HE";
+      const auto scans = static_cast<uint64_t>(model.duration() * 40.0);
+      for (uint64_t index = 0; index < scans; index += 10) {
+        emulator::SimulatedScan simulated;
+        model.scan(index, simulated);
+        out.scans.emplace_back();
+        scip::toEchoScan(simulated.record, model.spec(), full, out.scans.back());
+      }
+    };
+    for (const char* name : {"museum", "experiment1", "drive_by", "corridor", "hall"})
+      lapOf(emulator::loadWorld(std::string(WORLDS_DIR) + "/" + name + ".yaml"));
+    for (uint32_t seed : emulator::trainingSeeds()) lapOf(emulator::generateScene(seed).world);
+    const std::string path =
+        std::string(SOURCE_DIR) + "/../shared/data/b0_deutsches_museum_tiny.bag";
+    if (std::ifstream(path).good()) {
+      rosbag::Bag bag(path, rosbag::bagmode::Read);
+      for (const rosbag::MessageInstance& m :
+           rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
+        rc::EchoScan scan;
+        std::string error;
+        if (!rc::fromMultiEchoScan(*m.instantiate<sensor_msgs::MultiEchoLaserScan>(), scan, error))
+          continue;
+        out.scans.push_back(std::move(scan));
+        ++out.recorded;
+      }
+    }
+    return out;
+  }();
+  return set;
+}
+
+// Each scan's fastest time over the iterations: the figure of the code, not of the scheduler.
+void BM_WholeStageBenchmarkScans(benchmark::State& state) {
+  const BenchmarkScans& set = benchmarkScans();
+  std::vector<double> fastest_us(set.scans.size(), 1e300);
+  rc::PreFilter filter;
+  rc::PreFilterResult result;
+  for (auto _ : state) {
+    for (size_t i = 0; i < set.scans.size(); ++i) {
+      const auto start = std::chrono::steady_clock::now();
+      filter.process(set.scans[i], result);
+      benchmark::DoNotOptimize(result.labels.data());
+      fastest_us[i] = std::min(fastest_us[i], std::chrono::duration<double, std::micro>(
+                                                  std::chrono::steady_clock::now() - start)
+                                                  .count());
+    }
+  }
+  std::sort(fastest_us.begin(), fastest_us.end());
+  const auto at = [&](double q) {
+    return fastest_us[std::min(fastest_us.size() - 1, static_cast<size_t>(q * fastest_us.size()))];
+  };
+  state.counters["scans"] = set.scans.size();
+  state.counters["recorded"] = set.recorded;
+  state.counters["median_us"] = at(0.5);
+  state.counters["p99_us"] = at(0.99);
+  state.counters["max_us"] = fastest_us.back();
 }
 
 void BM_WholeStageTypical(benchmark::State& state) { wholeStage(state, typicalScan()); }
@@ -125,6 +205,7 @@ void BM_Step5Label(benchmark::State& state) {
 
 }  // namespace
 
+BENCHMARK(BM_WholeStageBenchmarkScans)->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_WholeStageTypical);
 BENCHMARK(BM_WholeStageWorst);
 BENCHMARK(BM_Step1Points);

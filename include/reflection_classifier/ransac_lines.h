@@ -17,6 +17,10 @@ struct RansacLineOptions {
   double threshold = 0.04;  // m: inlier distance
   int iterations = 100;     // RANSAC iterations per line
   int min_inliers = 20;     // a line with fewer inliers ends the search
+  // At most this many of the remaining points (every n-th) score each hypothesis; 0: all.
+  // Bounds the time of a round on a crowded set; the line is then refined and its inliers
+  // taken from every remaining point.
+  int max_scored_points = 0;
 };
 
 struct LineGroup {

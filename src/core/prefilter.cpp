@@ -142,8 +142,12 @@ std::vector<SurfaceLine> fitSurfaces(const EchoScan& scan, const BeamDirections&
   std::vector<Eigen::Vector2d> candidate_points;
   candidate_points.reserve(candidates.size());
   for (uint32_t k : candidates) candidate_points.push_back(points[k].cast<double>());
+  // A scan where nearly every beam is a candidate (three echoes far apart on each) took 0.96 ms
+  // with every candidate scoring each hypothesis; scored on at most kScoredCandidates the
+  // rounds stay bounded. Emulated scans of the worlds and scenes have at most about 350.
+  constexpr int kScoredCandidates = 256;
   RansacLines lines(candidate_points, {options.ransac_threshold, options.ransac_iterations,
-                                       options.ransac_min_points});
+                                       options.ransac_min_points, kScoredCandidates});
   LineGroup group;
   const auto beamOf = [&](int index) {
     return static_cast<size_t>(

@@ -29,14 +29,23 @@ RansacLines::~RansacLines() = default;
 
 bool RansacLines::next(LineGroup& group) {
   if (static_cast<int>(remaining_.size()) < std::max(2, options_.min_inliers)) return false;
+  const size_t cap = static_cast<size_t>(std::max(0, options_.max_scored_points));
+  const size_t stride = cap > 0 ? (remaining_.size() + cap - 1) / cap : 1;
+  std::vector<int> scored;
+  for (size_t i = 0; stride > 1 && i < remaining_.size(); i += stride)
+    scored.push_back(remaining_[i]);
   pcl::SampleConsensusModelLine<pcl::PointXYZ>::Ptr model(
-      new pcl::SampleConsensusModelLine<pcl::PointXYZ>(cloud_->points, remaining_));
+      new pcl::SampleConsensusModelLine<pcl::PointXYZ>(cloud_->points,
+                                                       stride > 1 ? scored : remaining_));
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options_.threshold);
   ransac.setMaxIterations(options_.iterations);
   std::vector<int> inliers;
   if (!ransac.computeModel()) return false;
   ransac.getInliers(inliers);
-  if (static_cast<int>(inliers.size()) < options_.min_inliers) return false;
+  // Scored on a sample, the line's size is known only once every point has been tested.
+  if (inliers.size() < 2 ||
+      (stride == 1 && static_cast<int>(inliers.size()) < options_.min_inliers))
+    return false;
   group.fit = fitLine(points_, inliers);
   group.along.clear();
   std::vector<int> rest;
@@ -48,6 +57,7 @@ bool RansacLines::next(LineGroup& group) {
       rest.push_back(i);
     }
   }
+  if (stride > 1 && static_cast<int>(group.along.size()) < options_.min_inliers) return false;
   remaining_.swap(rest);
   std::sort(group.along.begin(), group.along.end());
   return true;

@@ -56,3 +56,27 @@ TEST(RansacLines, SplitRunsAtGapsAndDropsShortOnes) {
   EXPECT_EQ(runs[1].size(), 25u);
   EXPECT_EQ(runs[1].front(), 35);
 }
+
+// Scored on a sample of a crowded set, the same walls come out whole: the sample picks the
+// line, every remaining point within the threshold joins it, and a line that the sample
+// overrates but the full set does not hold ends the search.
+TEST(RansacLines, ScoredOnASampleTheWallsComeOutWhole) {
+  std::mt19937 random(5);
+  std::normal_distribution<double> noise(0.0, 0.005);
+  std::uniform_real_distribution<double> anywhere(-5.0, 5.0);
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 600; ++i) points.emplace_back(0.005 * i, 2.0 + noise(random));  // y = 2
+  for (int i = 0; i < 400; ++i) points.emplace_back(3.5 + noise(random), 0.003 * i);  // x = 3.5
+  for (int i = 0; i < 100; ++i) points.emplace_back(anywhere(random), anywhere(random));
+  rc::RansacLines lines(points, {0.03, 100, 20, 128});
+  rc::LineGroup first, second, third;
+  ASSERT_TRUE(lines.next(first));
+  ASSERT_TRUE(lines.next(second));
+  EXPECT_FALSE(lines.next(third));
+  EXPECT_NEAR(first.fit.offset, 2.0, 0.01);
+  EXPECT_GE(first.along.size(), 600u);  // and the scattered points that fall within 3 cm
+  EXPECT_LE(first.along.size(), 610u);
+  EXPECT_NEAR(second.fit.offset, 3.5, 0.01);
+  EXPECT_GE(second.along.size(), 400u);
+  EXPECT_LE(second.along.size(), 410u);
+}
