@@ -22,6 +22,13 @@ inline int64_t localIndex(int64_t x, int64_t y) {
 
 constexpr char kMagic[4] = {'T', 'S', 'D', '1'};
 
+// A return the grid integrates, and a beam that went out and met nothing (+inf); NaN and the
+// other error codes carry no information.
+inline bool isHit(float r, double max_range) {
+  return std::isfinite(r) && r > 0.0f && r <= max_range;
+}
+inline bool isNoReturn(float r) { return std::isinf(r) && r > 0.0f; }
+
 // Cosine between beam i and the surface it hit, from the line through its neighbours' returns;
 // 1 where a neighbour is missing or on another surface (a jump), at least 0.3 so that grazing
 // views keep a band of at most 3.3 times the truncation along the beam.
@@ -44,7 +51,6 @@ double incidenceCosine(const RangeScan& scan, size_t i) {
 
 std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double free_range) {
   const size_t beams = std::min(scan.angles.size(), scan.ranges.size());
-  const auto isHit = [&](float r) { return std::isfinite(r) && r > 0.0f && r <= max_range; };
   // Half a metre past the nearer neighbour: a mirror or a dark pane in a wall lies about where
   // the wall does, and the beam meets it there. Stopping at the neighbour's range itself left
   // the museum's mirror wall without free cells in front of it (4.1 instead of 0.8 cm RMS).
@@ -52,19 +58,18 @@ std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double
   const float unlimited = static_cast<float>(free_range);
   const float inf = std::numeric_limits<float>::infinity();
   std::vector<float> reach(scan.ranges.begin(), scan.ranges.begin() + beams);
-  // The nearest return on the left of each beam, then on its right.
-  std::vector<float> left(beams, inf);
+  // A beam without a return holds the nearest return on its left after the first pass, and
+  // the nearer of both sides after the second.
   float last = inf;
   for (size_t i = 0; i < beams; ++i) {
-    left[i] = last;
-    if (isHit(scan.ranges[i])) last = scan.ranges[i];
+    if (isNoReturn(scan.ranges[i])) reach[i] = last;
+    if (isHit(scan.ranges[i], max_range)) last = scan.ranges[i];
   }
   last = inf;
   for (size_t i = beams; i-- > 0;) {
-    const float right = last;
-    if (isHit(scan.ranges[i])) last = scan.ranges[i];
-    if (isHit(scan.ranges[i]) || !(std::isinf(scan.ranges[i]) && scan.ranges[i] > 0)) continue;
-    reach[i] = std::min(std::min(left[i], right) + kPastNeighbours, unlimited);
+    if (isNoReturn(scan.ranges[i]))
+      reach[i] = std::min(std::min(reach[i], last) + kPastNeighbours, unlimited);
+    if (isHit(scan.ranges[i], max_range)) last = scan.ranges[i];
   }
   return reach;
 }
@@ -129,9 +134,8 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
       continue;
     const size_t i = returns_pass ? pass : pass - beams;
     const float r = scan.ranges[i];
-    const bool hit = std::isfinite(r) && r > 0.0f && r <= options_.max_range;
-    if (hit != returns_pass) continue;
-    if (!hit && !(std::isinf(r) && r > 0)) continue;  // NaN and errors carry no information
+    const bool hit = isHit(r, options_.max_range);
+    if (hit != returns_pass || (!hit && !isNoReturn(r))) continue;
     const double a = sensor_pose.yaw + scan.angles[i];
     const Eigen::Vector2d d(std::cos(a), std::sin(a));
     // The field stores the distance to the surface, not along the beam: the beam's distance
