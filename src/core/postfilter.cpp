@@ -40,14 +40,14 @@ std::vector<GlobalSurface> findSurfaces(const std::vector<Eigen::Vector2d>& cell
 // Each run finds the surfaces anew from the whole history: a found surface on the line of a
 // known one replaces its geometry and keeps its id (a second piece of it joins it), others get
 // new ids; known surfaces no piece was found for stay as they were (their scans may have left
-// the history). Then surfaces that have grown into each other are joined (the lower id stays).
-// Taking the union instead kept a pane's ends where an early run, with fewer scans, had put
-// them.
+// the history; classify decides). Then surfaces that have grown into each other are joined (the
+// lower id stays). Taking the union instead kept a pane's ends where an early run, with fewer
+// scans, had put them. `refreshed`: per merged surface, whether this run found it.
 std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previous,
                                          const std::vector<GlobalSurface>& found,
-                                         const PostFilterOptions& o) {
+                                         const PostFilterOptions& o, std::vector<bool>& refreshed) {
   std::vector<GlobalSurface> merged = previous;
-  std::vector<bool> refreshed(merged.size(), false);
+  refreshed.assign(merged.size(), false);
   uint32_t next_id = 1;
   for (const GlobalSurface& s : previous) next_id = std::max(next_id, s.id + 1);
   for (const GlobalSurface& f : found) {
@@ -71,14 +71,26 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
       refreshed.push_back(true);
     }
   }
+  // Overlapping surfaces become one. Where this run re-found one of them and not the other, its
+  // geometry stands: the union with an older surface's ends kept every over-extension a run
+  // ever made, and with a run every few metres the ends only grew.
   for (size_t i = 0; i < merged.size(); ++i) {
     for (size_t j = i + 1; j < merged.size();) {
-      if (absorbSurface(merged[i], merged[j], o)) {
-        merged[i].id = std::min(merged[i].id, merged[j].id);
-        merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(j));
-      } else {
+      GlobalSurface joined = merged[i];
+      if (!absorbSurface(joined, merged[j], o)) {
         ++j;
+        continue;
       }
+      const uint32_t id = std::min(merged[i].id, merged[j].id);
+      if (refreshed[i] == refreshed[j]) {
+        merged[i] = joined;
+      } else if (refreshed[j]) {
+        merged[i] = merged[j];
+        refreshed[i] = true;
+      }
+      merged[i].id = id;
+      merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(j));
+      refreshed.erase(refreshed.begin() + static_cast<std::ptrdiff_t>(j));
     }
   }
   return merged;
@@ -208,7 +220,8 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   points.clear();
   for (const Candidate& c : candidates)
     if (!behindASurface(c, first, o.surface_band)) points.push_back(c.point);
-  run.surfaces = mergeSurfaces(previous, findSurfaces(thin(points, o.cell_size), o), o);
+  std::vector<bool> refreshed;
+  run.surfaces = mergeSurfaces(previous, findSurfaces(thin(points, o.cell_size), o), o, refreshed);
   for (GlobalSurface& s : run.surfaces) s.material = Material::kUnknown;
 
   // 2. Every stored return against the untyped surfaces, collecting the evidence.
@@ -221,6 +234,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   //    with ICP against the real returns of the history.
   const ReflectionTest reflections(scans, run.labels);
   run.real_returns = reflections.realReturns();
+  std::vector<bool> unsupported(run.surfaces.size(), false);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     GlobalSurface& surface = run.surfaces[s];
     const ReflectionFit fit = reflections.test(surface, evidence[s].behind, o);
@@ -239,9 +253,21 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       GlobalSurface kept = *before;
       absorbSurface(kept, surface, o);
       surface = kept;
+    } else if (!refreshed[s] && before != previous.end()) {
+      // Not found again although this history has seen it as often as the runs before did:
+      // a fragment an early run made of partial evidence (a glass case's corners seen from a
+      // few poses), which more scans do not bear out.
+      unsupported[s] = true;
+      continue;
     }
     if (surface.material == Material::kMirror || surface.material == Material::kMetal)
       reflections.extendSpecular(scans, o.surface_band, surface);
+  }
+
+  for (size_t s = run.surfaces.size(); s-- > 0;) {
+    if (!unsupported[s]) continue;
+    run.surfaces.erase(run.surfaces.begin() + static_cast<std::ptrdiff_t>(s));
+    evidence.erase(evidence.begin() + static_cast<std::ptrdiff_t>(s));
   }
 
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.

@@ -2,6 +2,7 @@
 // removed, objects behind glass kept, valid returns untouched, the refined map.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -188,6 +189,36 @@ TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   rc::labelAgainstGlobalSurfaces(*h.scans[last], second.surfaces, options,
                                  second.real_returns.get(), labels);
   EXPECT_EQ(labels, second.labels[last]);
+}
+
+// Surfaces of an earlier run that this history does not bear out go; one it finds again takes
+// the new ends, however far the old ones reached.
+TEST(PostFilter, EarlierSurfacesGiveWayToWhatTheHistoryShows) {
+  const EmulatedHistory h = recordHistory("drive_by_mirror.yaml", 1400);
+  rc::GlobalSurface overgrown;  // the mirror (5 .. 6.2 m), grown 0.8 m along the wall
+  overgrown.id = 5;
+  overgrown.start = {4.2, 0.0};
+  overgrown.end = {6.2, 0.0};
+  overgrown.material = rc::Material::kMirror;
+  overgrown.evidence.observations = 1;
+  rc::GlobalSurface fragment;  // glass where the far wall is plain
+  fragment.id = 9;
+  fragment.start = {2.0, 3.0};
+  fragment.end = {2.6, 3.0};
+  fragment.material = rc::Material::kGlass;
+  fragment.evidence.observations = 1;
+  const rc::ClassificationRun run =
+      rc::classify(h.scans, {overgrown, fragment}, rc::PostFilterOptions());
+  const auto withId = [&](uint32_t id) {
+    return std::find_if(run.surfaces.begin(), run.surfaces.end(),
+                        [&](const rc::GlobalSurface& s) { return s.id == id; });
+  };
+  EXPECT_EQ(withId(9), run.surfaces.end()) << "the fragment stayed";
+  const auto mirror = withId(5);
+  ASSERT_NE(mirror, run.surfaces.end());
+  EXPECT_EQ(mirror->material, rc::Material::kMirror);
+  EXPECT_NEAR(std::min(mirror->start.x(), mirror->end.x()), 5.0, 0.15);
+  EXPECT_NEAR(std::max(mirror->start.x(), mirror->end.x()), 6.2, 0.15);
 }
 
 TEST(PostFilter, RecoveredReflectionsLieWhereTheObjectIs) {
