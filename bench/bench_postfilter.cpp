@@ -65,7 +65,8 @@ void BM_LabelNewScanWithKnownSurfaces(benchmark::State& state) {
   size_t i = 0;
   for (auto _ : state) {
     rc::labelAgainstGlobalSurfaces(*h.scans[i++ % h.scans.size()], run.surfaces,
-                                   rc::PostFilterOptions(), run.real_returns.get(), labels);
+                                   rc::PostFilterOptions(), run.real_returns.get(),
+                                   rc::PrefilterVerdicts::kKept, labels);
     benchmark::DoNotOptimize(labels.data());
   }
   state.counters["surfaces"] = run.surfaces.size();

@@ -41,20 +41,28 @@ const BeamDirections& directionsOf(const StoredScan& scan);
 bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                  SegmentView& view);
 
-// Labels one scan (from its pre-filter labels) against the surfaces; with `evidence` (one per
-// surface) also collects the material evidence, `scan_index` naming the scan in it. With
-// `real_returns` (a run's, fixed frame) a return behind glass whose mirror image across the
-// pane lands on them is a reflection (within glass_reflection_angle of the plane).
+// What the pre-filter's own verdicts (REFLECTIVE, AFFECTED) count for on returns that no global
+// surface judges. A scan no run has covered yet keeps them: the pre-filter may have seen a
+// surface before any run found it. A run drops them: a surface the whole history does not bear
+// out was one scan's misfit (on the training scenes this took valid returns removed from 0.54 to
+// 0.10 %, phantoms kept from 0.32 to 0.35 %). NOISE stays either way.
+enum class PrefilterVerdicts { kKept, kDropped };
+
+// Labels one scan (from its pre-filter labels, as `verdicts` says) against the surfaces; with
+// `evidence` (one per surface) also collects the material evidence, `scan_index` naming the
+// scan in it. With `real_returns` (a run's, fixed frame) a return behind glass whose mirror
+// image across the pane lands on them is a reflection (within glass_reflection_angle of the
+// plane).
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& options,
-               const PointDensity* real_returns, std::vector<uint8_t>& labels,
-               std::vector<SurfaceEvidence>* evidence);
+               const PointDensity* real_returns, PrefilterVerdicts verdicts,
+               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence);
 
 // Labels of one scan against known surfaces (typed ones give their final labels) and the real
 // returns of the run that typed them (may be null).
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
                                 const PostFilterOptions& options, const PointDensity* real_returns,
-                                std::vector<uint8_t>& labels);
+                                PrefilterVerdicts verdicts, std::vector<uint8_t>& labels);
 
 // The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
 // more than `band` behind it, in the fixed frame.

@@ -224,11 +224,15 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   run.surfaces = mergeSurfaces(previous, findSurfaces(thin(points, o.cell_size), o), o, refreshed);
   for (GlobalSurface& s : run.surfaces) s.material = Material::kUnknown;
 
-  // 2. Every stored return against the untyped surfaces, collecting the evidence.
+  // 2. Every stored return against the untyped surfaces, collecting the evidence. The
+  //    pre-filter's verdicts stay here: what it took for a reflection does not join the real
+  //    returns the reflected-points test aims at (with them, pose errors made a museum pane
+  //    look specular). The final labels (4.) drop those no surface bears out.
   std::vector<SurfaceEvidence> evidence(run.surfaces.size());
   run.labels.resize(scans.size());
   for (size_t i = 0; i < scans.size(); ++i)
-    labelScan(*scans[i], i, run.surfaces, o, nullptr, run.labels[i], &evidence);
+    labelScan(*scans[i], i, run.surfaces, o, nullptr, PrefilterVerdicts::kKept, run.labels[i],
+              &evidence);
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered
   //    with ICP against the real returns of the history.
@@ -273,7 +277,8 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.
   std::vector<Eigen::Vector2d> recovered;
   for (size_t i = 0; i < scans.size(); ++i) {
-    labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), run.labels[i], nullptr);
+    labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), PrefilterVerdicts::kDropped,
+              run.labels[i], nullptr);
   }
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     const GlobalSurface& surface = run.surfaces[s];

@@ -20,7 +20,7 @@ bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>
     return false;
   }
   labelAgainstGlobalSurfaces(*stored, surfaces_, options_.postfilter, real_returns_.get(),
-                             added.labels);
+                             PrefilterVerdicts::kKept, added.labels);
   stored->setLabels(added.labels);
   added.run_due = options_.pass_by_trigger && pass_by_.update(*stored);
   added.stored = history_.add(std::move(stored));

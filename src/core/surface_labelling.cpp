@@ -123,10 +123,14 @@ bool imageOnRealReturns(const StoredScan& scan, const Eigen::Vector2d& point,
 
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& o,
-               const PointDensity* real_returns, std::vector<uint8_t>& labels,
-               std::vector<SurfaceEvidence>* evidence) {
+               const PointDensity* real_returns, PrefilterVerdicts verdicts,
+               std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence) {
   labels.resize(scan.returns());
-  for (size_t k = 0; k < labels.size(); ++k) labels[k] = untyped(scan.prefilterLabel(k));
+  for (size_t k = 0; k < labels.size(); ++k) {
+    const uint8_t prefilter = scan.prefilterLabel(k);
+    labels[k] = verdicts == PrefilterVerdicts::kKept || prefilter == kNoise ? untyped(prefilter)
+                                                                            : uint8_t{kValid};
+  }
   const BeamDirections& directions = directionsOf(scan);
   const double min_facing = std::sin(o.angle_threshold);
   const double check_facing = std::sin(o.glass_reflection_angle);
@@ -231,8 +235,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
 
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
                                 const PostFilterOptions& options, const PointDensity* real_returns,
-                                std::vector<uint8_t>& labels) {
-  labelScan(scan, 0, surfaces, options, real_returns, labels, nullptr);
+                                PrefilterVerdicts verdicts, std::vector<uint8_t>& labels) {
+  labelScan(scan, 0, surfaces, options, real_returns, verdicts, labels, nullptr);
 }
 
 void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,

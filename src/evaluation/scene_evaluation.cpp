@@ -59,8 +59,9 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
   for (size_t i = 0; i < scans.size(); ++i) {
     if (!posed[i]) continue;
     std::vector<uint8_t> labels;
+    // The final run covered every scan.
     labelAgainstGlobalSurfaces(*posed[i], run.surfaces, options.chain.classifier.postfilter,
-                               run.real_returns.get(), labels);
+                               run.real_returns.get(), PrefilterVerdicts::kDropped, labels);
     result.labels.add(scans[i].truth, labels, scans[i].scan.ranges);
     if (!mapping && i % 4 == 0)
       appendLabelledPoints(scans[i].scan, labels, scans[i].sensor_pose, out.layer_points);

@@ -338,8 +338,10 @@ int run(const Arguments& args) {
   const rc::ClassificationRun final_run = chain.finish();
   const rc::PostFilterOptions& post = options.classifier.postfilter;
   for (Posed& entry : posed) {
+    // The final run covered every scan.
     rc::labelAgainstGlobalSurfaces(*entry.stored, final_run.surfaces, post,
-                                   final_run.real_returns.get(), entry.classified.labels);
+                                   final_run.real_returns.get(), rc::PrefilterVerdicts::kDropped,
+                                   entry.classified.labels);
     out.write("/postfilter/classified", entry.classified.header.stamp, entry.classified);
   }
   rc::ReflectiveSurfaceArray surfaces_msg;

@@ -187,7 +187,8 @@ TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   std::vector<uint8_t> labels;
   const size_t last = h.scans.size() - 1;
   rc::labelAgainstGlobalSurfaces(*h.scans[last], second.surfaces, options,
-                                 second.real_returns.get(), labels);
+                                 second.real_returns.get(), rc::PrefilterVerdicts::kDropped,
+                                 labels);
   EXPECT_EQ(labels, second.labels[last]);
 }
 

@@ -24,7 +24,8 @@ rc::ReflectionFit fitOfTheSample(const char* world) {
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<std::vector<uint8_t>> labels(h.scans.size());
   for (size_t i = 0; i < h.scans.size(); ++i)
-    rc::labelScan(*h.scans[i], i, {sample}, rc::PostFilterOptions(), nullptr, labels[i], &evidence);
+    rc::labelScan(*h.scans[i], i, {sample}, rc::PostFilterOptions(), nullptr,
+                  rc::PrefilterVerdicts::kDropped, labels[i], &evidence);
   const rc::ReflectionTest test(h.scans, labels);
   EXPECT_FALSE(test.empty());
   const rc::ReflectionFit fit = test.test(sample, evidence[0].behind, rc::PostFilterOptions());

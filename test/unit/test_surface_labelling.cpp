@@ -50,7 +50,8 @@ std::pair<size_t, size_t> behindPaneAtY1(const rc::StoredScan& scan,
                                          const rc::PointDensity* real_returns) {
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), real_returns, labels);
+                                 rc::PostFilterOptions(), real_returns,
+                                 rc::PrefilterVerdicts::kKept, labels);
   size_t reflections = 0, seen_through = 0;
   for (size_t b = 0; b < scan.beams(); ++b) {
     if (scan.echoes[b] != 2) continue;
@@ -72,7 +73,8 @@ TEST(SurfaceLabelling, GlassPaneOnAndBehindAndBeside) {
   });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), nullptr, labels);
+                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
+                                 labels);
   size_t on = 0, behind = 0, beside_valid = 0, beside = 0;
   for (size_t b = 0; b < scan->beams(); ++b) {
     const double a = scan->angle(b);
@@ -104,7 +106,8 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
   });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), nullptr, labels);
+                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
+                                 labels);
   const auto behindAt = [&](double angle) {
     const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
     return labels[scan->firstReturn(b) + 1];
@@ -121,7 +124,8 @@ TEST(SurfaceLabelling, EvidenceOfAPass) {
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<uint8_t> labels;
   rc::labelScan(*scan, 7, {surface({2, -1}, {2, 1}, rc::Material::kUnknown)},
-                rc::PostFilterOptions(), nullptr, labels, &evidence);
+                rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kDropped, labels,
+                &evidence);
   EXPECT_EQ(evidence[0].observations, 1);
   EXPECT_GT(evidence[0].log_cos.size(), 100u);
   ASSERT_EQ(evidence[0].factors.size(), 1u);
@@ -178,7 +182,8 @@ TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
       [](size_t k) { return k % 2 == 0 ? uint8_t{rc::kMirror} : uint8_t{rc::kMirrorAffected}; });
   std::vector<uint8_t> labels;
   rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), nullptr, labels);
+                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
+                                 labels);
   size_t through = 0, on = 0;
   for (size_t k = 0; k < labels.size(); ++k) {
     through += labels[k] == rc::kTransparentAffected;
@@ -219,4 +224,28 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
   const auto [on_real, through_real] = reflectionsWith(&both);
   EXPECT_EQ(on_real, 0u);
   EXPECT_GT(through_real, 12u);
+}
+
+// Where no global surface lies, a run drops the pre-filter's verdicts of one scan; a scan no run
+// has covered keeps them. NOISE stays either way.
+TEST(SurfaceLabelling, PrefilterVerdictsGoInARunAndStayBeforeIt) {
+  auto scan = scanOf(
+      -0.3, 0.3, 0.01,
+      [](double a) {
+        return std::vector<float>{static_cast<float>(2 / std::cos(a)),
+                                  static_cast<float>(3 / std::cos(a))};
+      },
+      [](size_t k) {
+        return k == 0       ? uint8_t{rc::kNoise}
+               : k % 2 == 0 ? uint8_t{rc::kReflective}
+                            : uint8_t{rc::kAffected};
+      });
+  std::vector<uint8_t> kept, dropped;
+  rc::labelAgainstGlobalSurfaces(*scan, {}, rc::PostFilterOptions(), nullptr,
+                                 rc::PrefilterVerdicts::kKept, kept);
+  rc::labelAgainstGlobalSurfaces(*scan, {}, rc::PostFilterOptions(), nullptr,
+                                 rc::PrefilterVerdicts::kDropped, dropped);
+  EXPECT_EQ(kept, scan->prefilterLabels());
+  EXPECT_EQ(dropped[0], rc::kNoise);
+  for (size_t k = 1; k < dropped.size(); ++k) EXPECT_EQ(dropped[k], rc::kValid) << k;
 }
