@@ -41,11 +41,16 @@ double overlapOnSegment(const emulator::Segment& segment, const Eigen::Vector2d&
 const emulator::Segment* segmentUnder(const emulator::World& world, const Eigen::Vector2d& start,
                                       const Eigen::Vector2d& end, double max_distance,
                                       double max_direction) {
+  constexpr double kFaceMargin = 0.05;  // m
+  const auto score = [](const emulator::Segment& segment, double overlap) {
+    return truthMaterial(segment) == SurfaceMaterial::kUnknown ? overlap - kFaceMargin : overlap;
+  };
   const emulator::Segment* best = nullptr;
   double best_overlap = 0.0;
   for (const emulator::Segment& segment : world.segments) {
     const double overlap = overlapOnSegment(segment, start, end, max_distance, max_direction);
-    if (overlap > best_overlap) best_overlap = overlap, best = &segment;
+    if (overlap > 0.0 && (!best || score(segment, overlap) > score(*best, best_overlap)))
+      best_overlap = overlap, best = &segment;
   }
   return best;
 }

@@ -33,6 +33,17 @@ TEST(WorldTruth, OverlapsAndDistances) {
   ASSERT_NE(under, nullptr);
   EXPECT_EQ(under->material_name, "glass");
   EXPECT_EQ(evaluation::segmentUnder(kWorld, {0, 1}, {1, 1}), nullptr);
+  // A free-standing mirror's two faces: the mirror, though the back overlaps 2 cm more.
+  const rc::emulator::World faces = rc::emulator::parseWorld(
+      "segments:\n"
+      "  - {from: [0, 0], to: [1, 0], material: mirror}\n"
+      "  - {from: [-0.02, -0.03], to: [1.0, -0.03], material: wall}\n"
+      "trajectory: {waypoints: [[1, 1]]}\n",
+      "faces.yaml");
+  const rc::emulator::Segment* face =
+      evaluation::segmentUnder(faces, {-0.05, -0.01}, {1.0, -0.01}, 0.1, 0.1);
+  ASSERT_NE(face, nullptr);
+  EXPECT_EQ(face->material_name, "mirror");
   EXPECT_NEAR(evaluation::distanceToWorld(kWorld, {2.0, 0.3}), 0.3, 1e-9);
 }
 

@@ -22,7 +22,10 @@ double overlapOnSegment(const emulator::Segment& segment, const Eigen::Vector2d&
                         const Eigen::Vector2d& end, double max_distance = 0.05,
                         double max_direction = 0.05);
 
-// The segment the line lies on with the largest overlap, nullptr when none.
+// The segment the line lies on with the largest overlap, nullptr when none. A reflective segment
+// wins over a diffuse one unless the diffuse one overlaps kFaceMargin more: the two faces of a
+// free-standing mirror (its diffuse back 3 cm behind) both lie under a surface found on it, and
+// which overlapped more was chance.
 const emulator::Segment* segmentUnder(const emulator::World& world, const Eigen::Vector2d& start,
                                       const Eigen::Vector2d& end, double max_distance = 0.05,
                                       double max_direction = 0.05);
