@@ -258,9 +258,9 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       absorbSurface(kept, surface, o);
       surface = kept;
     } else if (!refreshed[s] && before != previous.end()) {
-      // Not found again although this history has seen it as often as the runs before did:
-      // a fragment an early run made of partial evidence (a glass case's corners seen from a
-      // few poses), which more scans do not bear out.
+      // Not found again although this history has seen it as often as the runs before did, or
+      // found before without a material: a fragment an early run made of partial evidence (a
+      // glass case's corners seen from a few poses), which more scans do not bear out.
       unsupported[s] = true;
       continue;
     }
