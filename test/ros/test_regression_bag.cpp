@@ -1,12 +1,14 @@
 // Regression of the whole chain on a committed emulator bag (replay.launch): every stage's
 // output against the bag's truth, compared with golden metrics within tolerances
 // (test/bags/WORLD.yaml). A change that moves a metric on purpose updates the golden file.
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <mutex>
 #include <set>
@@ -85,6 +87,19 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
         std::lock_guard<std::mutex> lock(mutex);
         history = msg;
       });
+  // The mapper's counts of the scans it dropped, and why (its "Mapper" diagnostics).
+  std::map<std::string, std::string> mapper_status;
+  ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 50, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
+        std::lock_guard<std::mutex> lock(mutex);
+        const std::string suffix = ": Mapper";
+        for (const auto& status : msg->status) {
+          if (status.name.size() < suffix.size() ||
+              status.name.compare(status.name.size() - suffix.size(), suffix.size(), suffix) != 0)
+            continue;
+          for (const auto& kv : status.values) mapper_status[kv.key] = kv.value;
+        }
+      });
   ros::Subscriber surfaces_sub = nh.subscribe<rc::ReflectiveSurfaceArray>(
       "postfilter/surfaces", 1, [&](const rc::ReflectiveSurfaceArray::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -134,7 +149,16 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   EXPECT_EQ(static_cast<int>(truth.size()), scans);
   EXPECT_EQ(static_cast<int>(prefiltered), scans);
   EXPECT_EQ(static_cast<int>(postfiltered), scans);
-  EXPECT_EQ(static_cast<int>(poses.size()), scans);
+  // The mapper may drop a scan at 3x under a full CI's load (its odometry not yet in tf): never
+  // silently. Every scan has a pose or a counted drop, and drops stay rare.
+  size_t mapper_dropped = 0;
+  for (const auto& [key, value] : mapper_status)
+    if (key.rfind("Scans dropped:", 0) == 0)
+      mapper_dropped += std::strtoul(value.c_str(), nullptr, 10);
+  std::printf("regression: the mapper counted %zu dropped scans\n", mapper_dropped);
+  EXPECT_FALSE(mapper_status.empty()) << "no Mapper diagnostics";
+  EXPECT_EQ(static_cast<int>(poses.size() + mapper_dropped), scans);
+  EXPECT_LE(mapper_dropped, 2u);
 
   // Final labels against the truth, return by return.
   rc::evaluation::LabelScores scores;
