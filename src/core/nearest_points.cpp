@@ -16,9 +16,14 @@ NearestPoints::NearestPoints(const std::vector<Eigen::Vector2f>& points, float c
     any = true;
   }
   if (!any) return;
-  const double area = static_cast<double>(hi.x() - lo.x() + cell_) * (hi.y() - lo.y() + cell_);
-  if (area / (static_cast<double>(cell_) * cell_) > static_cast<double>(kMaxCells))
-    cell_ = static_cast<float>(std::sqrt(area / static_cast<double>(kMaxCells))) * 1.01f;
+  // Columns and rows counted in double: a set 1e9 m long but 1 mm wide has a small area and
+  // more columns than any grid can hold.
+  const auto cells = [&](float size) {
+    return (std::floor((static_cast<double>(hi.x()) - lo.x()) / size) + 1.0) *
+           (std::floor((static_cast<double>(hi.y()) - lo.y()) / size) + 1.0);
+  };
+  if (!(cell_ > 0.0f)) cell_ = 0.1f;
+  while (cells(cell_) > static_cast<double>(kMaxCells)) cell_ *= 2.0f;
   origin_ = lo;
   columns_ = static_cast<int64_t>((hi.x() - lo.x()) / cell_) + 1;
   rows_ = static_cast<int64_t>((hi.y() - lo.y()) / cell_) + 1;

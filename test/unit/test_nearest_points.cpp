@@ -73,4 +73,8 @@ TEST(NearestPoints, FarSpreadAndNonFinitePointsStayExact) {
   EXPECT_EQ(cells.nearest({0.05f, 0.0f}, 0.1f).index, 0);
   EXPECT_EQ(cells.nearest({nan, 0.0f}, 1.0f).index, -1);
   EXPECT_EQ(rc::NearestPoints({}, 0.1f).nearest({0.0f, 0.0f}, 1.0f).index, -1);
+  // Long and thin (the fuzzer's 5 GB grid): a small area, but 1e10 columns at 10 cm.
+  const rc::NearestPoints line({{0.0f, 0.0f}, {1e9f, 0.001f}}, 0.1f);
+  EXPECT_EQ(line.nearest({1e9f, 0.0f}, 1000.0f).index, 1);
+  EXPECT_EQ(line.nearest({1.0f, 0.0f}, 2.0f).index, 0);
 }
