@@ -35,7 +35,7 @@ angle_threshold: 0.349
 glass_reflection_angle: 0.524
 # Material decision. Share of tested scans whose reflected points fit that makes a surface
 # specular (mirror or metal). [0.05, 1].
-reflection_fit_specular: 0.15
+reflection_fit_specular: 0.2
 # I2/I1 below which a specular surface is metal (its weak diffuse return comes first), else a
 # mirror. [0, 5].
 metal_factor: 0.75

@@ -101,8 +101,11 @@ struct Candidate {
   Eigen::Vector2d point, sensor;
 };
 
-// Pooled: the returns the pre-filter put on a surface, and every first echo with a later one
-// more than echo_difference behind, also where one scan had too few for a surface.
+// Pooled: every first echo with a later one more than echo_difference behind, the evidence
+// the pre-filter starts from, also where one scan had too few for a surface. Not the returns
+// the pre-filter put on a surface: those include a known surface's line running on along the
+// wall, so each run's over-extension became the next run's evidence (glass partitions grew by
+// 0.4 to 1.2 m).
 std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                       const PostFilterOptions& o) {
   std::vector<Candidate> candidates;
@@ -115,10 +118,6 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
       int first = -1, last = -1;
       for (uint32_t k = begin; k < next; ++k) {
         if (!scan->measured(k) || scan->prefilterLabel(k) == kNoise) continue;
-        if (isSurfaceLabel(scan->prefilterLabel(k))) {
-          candidates.push_back({scan->point(i, k), sensor});
-          continue;
-        }
         if (first < 0) first = static_cast<int>(k);
         last = static_cast<int>(k);
       }

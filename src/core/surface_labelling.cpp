@@ -163,7 +163,10 @@ void labelScan(const StoredScan& scan, size_t scan_index,
       const uint8_t behind_here =
           grazing && surface.material == Material::kGlass ? uint8_t{kMirrorAffected} : behind_label;
       const double u = along.dot(crossing * d - a);
-      if (u < 0.0 || u > length) continue;
+      // A beam whose centre passes beside an end still met the surface with part of its
+      // angular cell (the sector is half a beam wider on each side): behind verdicts only, and
+      // no evidence. Without them a mirror with exact ends left the phantoms of its edge beams.
+      const bool beside = u < 0.0 || u > length;
       // Near the ends the band may hold the adjoining wall: no "on" verdicts there.
       const bool in_corner = u < o.corner_margin || u > length - o.corner_margin;
       int on_return = -1;
@@ -186,13 +189,13 @@ void labelScan(const StoredScan& scan, size_t scan_index,
           continue;
         }
         const bool on = side == Side::kOn;
-        if (on && in_corner && !isSurfaceLabel(labels[k])) continue;
+        if (on && (beside || (in_corner && !isSurfaceLabel(labels[k])))) continue;
         const bool reflected =
             !on && behind_here == kTransparentAffected && facing < check_facing &&
             ((real_returns && imageOnRealReturns(scan, r * d, normal, offset, *real_returns)) ||
              mirrorImageSeen(scan, r * d, normal, offset, o.surface_band));
         applyVerdict(on ? on_label : reflected ? uint8_t{kMirrorAffected} : behind_here, labels[k]);
-        if (!evidence) continue;
+        if (!evidence || beside) continue;
         if (on && on_return < 0) {
           on_return = static_cast<int>(k);
           observed = true;
@@ -243,6 +246,7 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
                      const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
                      std::vector<Eigen::Vector2d>& behind) {
   behind.clear();
+  const double length = (b - a).norm();
   for (const auto& scan : scans) {
     SegmentView view;
     if (!viewSegment(*scan, a, b, view)) continue;
@@ -257,6 +261,10 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
       const double facing = normal.dot(directions[i]);
       if (facing < 1e-3) continue;
       const double crossing = offset / facing;
+      // The sector is half a beam wider on each side than the piece: beams that cross the line
+      // beside it (on the surface next to a short piece) say nothing about the piece.
+      const double u = view.along.dot(crossing * directions[i] - view.a);
+      if (u < 0.0 || u > length) continue;
       for (uint32_t k = first; k < next; ++k) {
         if (!scan->measured(k)) continue;
         const double r = scan->range(k);

@@ -5,7 +5,7 @@ scans: 125
 golden:
   prefilter_precision: [0.9998, 0.01]
   prefilter_recall: [0.8823, 0.05]
-  phantoms_removed: [0.9534, 0.01]
+  phantoms_removed: [0.9938, 0.01]
   behind_glass_kept: [0.9818, 0.01]
   valid_kept: [0.9997, 0.01]
   surfaces_kept: [0.9955, 0.01]

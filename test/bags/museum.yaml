@@ -7,7 +7,7 @@ scans: 463
 golden:
   prefilter_precision: [0.9974, 0.01]
   prefilter_recall: [0.5912, 0.05]
-  phantoms_removed: [0.9855, 0.01]
+  phantoms_removed: [0.9945, 0.01]
   # 0.9772 until the history's real returns joined the glass-reflection test (session 9)
   behind_glass_kept: [0.9660, 0.01]
   valid_kept: [0.9993, 0.01]

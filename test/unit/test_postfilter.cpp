@@ -54,8 +54,17 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
           share(valid_removed, valid)};
 }
 
+// The larger of the two ends' distances from the segment's ends.
+double endError(const rc::GlobalSurface& s, const rc::emulator::Segment& segment) {
+  return std::min(std::max((s.start - segment.from).norm(), (s.end - segment.to).norm()),
+                  std::max((s.start - segment.to).norm(), (s.end - segment.from).norm()));
+}
+
+// `max_end_error`: m, what the surface ends may be off. Without pose errors the ends come from
+// where the echo differences end: the pre-filter's surface labels, pooled as well, had let a
+// known surface's line run on along the wall from run to run.
 void expectWorldClassified(const EmulatedHistory& h, const char* name,
-                           double max_phantoms_valid = 0.005) {
+                           double max_phantoms_valid = 0.005, double max_end_error = 0.06) {
   const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
   for (const rc::emulator::Segment& segment : h.world.segments) {
     const rc::Material expected = rc::evaluation::truthMaterial(segment);
@@ -69,6 +78,10 @@ void expectWorldClassified(const EmulatedHistory& h, const char* name,
         << ") classified " << rc::materialName(found->material) << " (f "
         << found->evidence.intensity_factor << ", fit " << found->evidence.reflection_fit << ")";
     EXPECT_GT(found->confidence, 0.5) << name << " " << segment.material_name;
+    EXPECT_LE(endError(*found, segment), max_end_error)
+        << name << ": " << segment.material_name << " from (" << segment.from.transpose()
+        << ") to (" << segment.to.transpose() << ") found from (" << found->start.transpose()
+        << ") to (" << found->end.transpose() << ")";
   }
   const Shares shares = evaluate(h, run);
   std::printf(
@@ -128,17 +141,21 @@ TEST(PostFilter, Museum) { expectWorldClassified(recordHistory("museum.yaml", 80
 // origin: 25 m away, a rotation of 0.3 degrees moves the origin by 13 cm. (Judged at the origin,
 // the mirror and the aluminium panel here were taken for glass.) Glass stays glass; of its
 // reflections at grazing incidence, 4.7 % stay VALID with 1 cm of pose noise (none without).
+// Per-scan pose noise spreads the evidence along the line: the ends within the evaluation's
+// tolerance.
+constexpr double kPoseErrorEnds = 0.15;
+
 TEST(PostFilter, MaterialsHoldWithPoseErrorsFarFromTheOrigin) {
   const rc::Pose2D where{25.0, -18.0, 0.6};
   expectWorldClassified(
       movedWithPoseErrors(recordHistory("drive_by_mirror.yaml", 1400), where, 0.01, 0.004),
-      "drive_by_mirror moved, pose errors");
+      "drive_by_mirror moved, pose errors", 0.005, kPoseErrorEnds);
   expectWorldClassified(
       movedWithPoseErrors(recordHistory("drive_by_aluminium.yaml", 1400), where, 0.01, 0.004),
-      "drive_by_aluminium moved, pose errors");
+      "drive_by_aluminium moved, pose errors", 0.005, kPoseErrorEnds);
   expectWorldClassified(
       movedWithPoseErrors(recordHistory("drive_by.yaml", 1400), where, 0.01, 0.004),
-      "drive_by moved, pose errors", 0.06);
+      "drive_by moved, pose errors", 0.06, kPoseErrorEnds);
 }
 
 // The museum with 2 cm and 0.23 degrees of pose noise per scan: the aluminium panels' phantoms
@@ -147,7 +164,7 @@ TEST(PostFilter, MaterialsHoldWithPoseErrorsFarFromTheOrigin) {
 TEST(PostFilter, MuseumWithPoseErrors) {
   expectWorldClassified(
       movedWithPoseErrors(recordHistory("museum.yaml", 8000), rc::Pose2D(), 0.02, 0.004),
-      "museum, pose errors");
+      "museum, pose errors", 0.005, kPoseErrorEnds);
 }
 
 TEST(PostFilter, MirrorAndGlassOnTheSameWall) {

@@ -45,8 +45,8 @@ TEST(SceneEvaluation, CorridorWithMirrorsGlassAndMetal) {
   EXPECT_GE(t.labels.behind_glass_kept.value(), 0.93);
   EXPECT_LE(1 - t.labels.valid_kept.value(), 0.01);
   EXPECT_EQ(t.surfaces.real.size(), 6u);
-  EXPECT_GE(t.surfaces.found, 2u);
-  EXPECT_LE(t.surfaces.spurious, 4u);
+  EXPECT_GE(t.surfaces.found, 5u);
+  EXPECT_LE(t.surfaces.spurious, 1u);
   EXPECT_GE(e.prefilter_precision.value(), 0.93);
   EXPECT_GE(e.prefilter_recall.value(), 0.93);
   EXPECT_LE(e.mapped.trajectory_rms, 0.035);
@@ -78,7 +78,7 @@ TEST(SceneEvaluation, ToolWritesTableImagesAndWorldForAHall) {
   EXPECT_GE(a["behind_glass_kept"].as<double>(), 0.97);
   EXPECT_LE(a["valid_removed"].as<double>(), 0.006);
   EXPECT_EQ(a["surfaces_real"].as<int>(), 11);
-  EXPECT_GE(a["surfaces_found"].as<int>(), 8);
+  EXPECT_GE(a["surfaces_found"].as<int>(), 10);
   EXPECT_LE(a["surfaces_spurious"].as<int>(), 2);
   EXPECT_LE(a["trajectory_rms"].as<double>(), 0.025);
   EXPECT_LE(a["map_ghost_cells"].as<double>(), 0.08);

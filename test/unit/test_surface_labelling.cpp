@@ -116,6 +116,37 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
   EXPECT_EQ(behindAt(0.70), rc::kTransparentAffected);
 }
 
+// A mirror flush in a wall along y = 1, its ends found exactly (x = 1 and 3), seen from the
+// origin with beams 0.02 rad apart. The beam at 0.32 rad crosses the line 1.9 cm past the end,
+// with half of its angular cell on the mirror: its return behind is a phantom, while its return
+// on the line is the wall and no evidence. The beam at 0.30 rad passes 23 cm beside the end:
+// the surface says nothing about it.
+TEST(SurfaceLabelling, BeamsMeetingAnEndWithPartOfTheirCell) {
+  const auto crossing = [](double a) { return 1.0 / std::sin(a); };
+  const auto scan = scanOf(0.1, 0.9, 0.02, [&](double a) {
+    const float on = static_cast<float>(crossing(a)), behind = static_cast<float>(crossing(a) + 1);
+    if (std::abs(a - 0.32) < 1e-6) return std::vector<float>{on, behind};
+    if (std::abs(a - 0.30) < 1e-6) return std::vector<float>{behind};
+    const double x = 1.0 / std::tan(a);
+    return x >= 1.0 && x <= 3.0 ? std::vector<float>{behind} : std::vector<float>{on};
+  });
+  std::vector<rc::SurfaceEvidence> evidence(1);
+  std::vector<uint8_t> labels;
+  rc::labelScan(*scan, 0, {surface({1, 1}, {3, 1}, rc::Material::kMirror)}, rc::PostFilterOptions(),
+                nullptr, rc::PrefilterVerdicts::kDropped, labels, &evidence);
+  const auto firstAt = [&](double angle) {
+    return scan->firstReturn(static_cast<size_t>(std::lround((angle - 0.1) / 0.02)));
+  };
+  EXPECT_EQ(labels[firstAt(0.32)], rc::kValid);
+  EXPECT_EQ(labels[firstAt(0.32) + 1], rc::kMirrorAffected);
+  EXPECT_EQ(labels[firstAt(0.30)], rc::kValid);
+  EXPECT_EQ(labels[firstAt(0.34)], rc::kMirrorAffected);
+  // The behind points of the beams whose centre meets the mirror only.
+  ASSERT_EQ(evidence[0].behind.size(), 1u);
+  for (const Eigen::Vector2d& p : evidence[0].behind[0].second)
+    EXPECT_LE(p.x() / p.y(), 3.0 + 1e-6) << p.transpose();
+}
+
 TEST(SurfaceLabelling, EvidenceOfAPass) {
   const auto scan = scanOf(-0.3, 0.3, 0.005, [](double a) {
     return std::vector<float>{static_cast<float>(2 / std::cos(a)),
