@@ -40,8 +40,9 @@ class ReflectionTest {
   // A specular surface goes on where no candidate showed it (metal far from what it reflects
   // gives no weak first echo): grows it along its line while the returns behind the next piece,
   // mirrored across the line, land on real returns, i.e. are reflections too.
+  // Beams closer than asin(min_facing) to the plane do not count.
   void extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
-                      GlobalSurface& surface) const;
+                      double min_facing, GlobalSurface& surface) const;
 
  private:
   struct Target;

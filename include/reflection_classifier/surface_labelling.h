@@ -64,10 +64,12 @@ void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<Global
                                 const PostFilterOptions& options, const PointDensity* real_returns,
                                 PrefilterVerdicts verdicts, std::vector<uint8_t>& labels);
 
-// The returns of all scans whose beams cross the piece [a, b] of a surface line and that lie
-// more than `band` behind it, in the fixed frame.
+// The returns of all scans whose beams cross the piece [a, b] of a surface line, not closer
+// than asin(min_facing) to its plane, and that lie more than `band` behind it, in the fixed
+// frame. Where a beam crosses the line moves along it by a pose error over the tangent of its
+// incidence: at grazing incidence phantoms of the surface itself land beside its end.
 void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                      const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
-                     std::vector<Eigen::Vector2d>& behind);
+                     double min_facing, std::vector<Eigen::Vector2d>& behind);
 
 }  // namespace reflection_classifier

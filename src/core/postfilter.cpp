@@ -264,7 +264,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       continue;
     }
     if (surface.material == Material::kMirror || surface.material == Material::kMetal)
-      reflections.extendSpecular(scans, o.surface_band, surface);
+      reflections.extendSpecular(scans, o.surface_band, std::sin(o.angle_threshold), surface);
   }
 
   for (size_t s = run.surfaces.size(); s-- > 0;) {

@@ -179,7 +179,7 @@ ReflectionFit ReflectionTest::test(
 }
 
 void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                                    double band, GlobalSurface& surface) const {
+                                    double band, double min_facing, GlobalSurface& surface) const {
   if (empty()) return;
   constexpr double kStep = 0.05;
   constexpr double kMaxExtension = 2.0;
@@ -189,7 +189,7 @@ void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const Stor
     for (double grown = 0.0; grown < kMaxExtension; grown += kStep) {
       const Eigen::Vector2d outward = side == 0 ? -surface.direction() : surface.direction();
       Eigen::Vector2d& end = side == 0 ? surface.start : surface.end;
-      crossingReturns(scans, end, end + kStep * outward, band, behind);
+      crossingReturns(scans, end, end + kStep * outward, band, min_facing, behind);
       // Only returns well behind the line: range noise puts wall returns just behind it, and
       // those mirror onto the wall itself. Returns on the line say nothing here: metal's weak
       // diffuse ones lie there as well.

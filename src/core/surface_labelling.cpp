@@ -244,7 +244,7 @@ void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<Global
 
 void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                      const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
-                     std::vector<Eigen::Vector2d>& behind) {
+                     double min_facing, std::vector<Eigen::Vector2d>& behind) {
   behind.clear();
   const double length = (b - a).norm();
   for (const auto& scan : scans) {
@@ -259,7 +259,7 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
       const uint32_t first = next;
       next += scan->echoes[i];
       const double facing = normal.dot(directions[i]);
-      if (facing < 1e-3) continue;
+      if (facing < std::max(min_facing, 1e-3)) continue;
       const double crossing = offset / facing;
       // The sector is half a beam wider on each side than the piece: beams that cross the line
       // beside it (on the surface next to a short piece) say nothing about the piece.
