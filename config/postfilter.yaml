@@ -17,6 +17,16 @@ memory_budget_mb: 256
 # Start a run by itself when candidates were seen from a wide range of directions and the
 # robot has moved on (the pass-by trigger). Runs also start on service/topic postfilter/trigger.
 pass_by_trigger: true
+# The pass-by: at least min_candidates reflective returns (>= 1) seen over min_view_span rad of
+# viewing directions [0, 2 pi], min_travel m driven since the first [0, 1000], then quiet_scans
+# scans (>= 1) without one.
+min_candidates: 200
+min_view_span: 0.6
+min_travel: 1.0
+quiet_scans: 40
+# While reflective returns keep coming (a glass corridor) the same evidence also starts a run
+# this long (s) after the last one; 0 waits for the pass-by alone. [0, 3600].
+refresh_interval: 5.0
 # A first echo this far (m) before the last one of its beam is a surface candidate. > 0.
 echo_difference: 0.05
 # RANSAC inlier distance (m) of the global line fit over the pooled candidates. (0, 1].

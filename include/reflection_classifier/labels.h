@@ -47,11 +47,18 @@ constexpr uint8_t untyped(uint8_t label) {
                                                                      : label;
 }
 
-// Returns a map is built from: real objects, the reflective surfaces themselves and objects
+// Returns the chain keeps as real: real objects, the reflective surfaces themselves and objects
 // seen through glass; not noise, not what lies behind an unknown or specular surface.
-constexpr bool keptForMapping(uint8_t label) {
+constexpr bool keptAsReal(uint8_t label) {
   return label == kValid || isSurfaceLabel(label) || label == kTransparentAffected;
 }
+
+// Returns a map is built from: those the beam hit directly, real objects and the surfaces. Seen
+// through glass a beam carves the cells of the pane, which its neighbours mark where the pane
+// echoes and drops out where it does not: a flickering pane the mapper registered against (with
+// a run every 5 s, corridor training scenes drifted 3.8 and 5.5 cm RMS; without those returns
+// 2.0 and 1.8 cm). A pane is an obstacle; what lies behind it is seen from its own side.
+constexpr bool keptForMapping(uint8_t label) { return label == kValid || isSurfaceLabel(label); }
 
 const char* labelName(uint8_t label);
 

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/pass_by_trigger.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/scip/driver_options.h"
@@ -36,6 +37,7 @@ using ParameterLookup = std::function<ParameterValue(const std::string& key)>;
 std::vector<ParameterSpec> parameterSpecs(const PreFilterOptions&);
 std::vector<ParameterSpec> parameterSpecs(const PostFilterOptions&);
 std::vector<ParameterSpec> parameterSpecs(const HistoryOptions&);
+std::vector<ParameterSpec> parameterSpecs(const PassByOptions&);
 std::vector<ParameterSpec> parameterSpecs(const TsdMapperOptions&);
 std::vector<ParameterSpec> parameterSpecs(const UrgDriverOptions&);
 
@@ -48,6 +50,8 @@ bool loadParameters(const ParameterLookup& lookup, PostFilterOptions& options,
                     std::vector<std::string>& errors);
 bool loadParameters(const ParameterLookup& lookup, HistoryOptions& options,
                     std::vector<std::string>& errors);
+bool loadParameters(const ParameterLookup& lookup, PassByOptions& options,
+                    std::vector<std::string>& errors);
 bool loadParameters(const ParameterLookup& lookup, TsdMapperOptions& options,
                     std::vector<std::string>& errors);
 bool loadParameters(const ParameterLookup& lookup, UrgDriverOptions& options,
@@ -58,6 +62,7 @@ bool loadParameters(const ParameterLookup& lookup, UrgDriverOptions& options,
 bool validate(const PreFilterOptions& options, std::string& error);
 bool validate(const PostFilterOptions& options, std::string& error);
 bool validate(const HistoryOptions& options, std::string& error);
+bool validate(const PassByOptions& options, std::string& error);
 bool validate(const TsdMapperOptions& options, std::string& error);
 // Also angle_min < angle_max.
 bool validate(const UrgDriverOptions& options, std::string& error);
@@ -67,6 +72,7 @@ bool validate(const UrgDriverOptions& options, std::string& error);
 bool parameterValue(const PreFilterOptions& options, const std::string& key, double& value);
 bool parameterValue(const PostFilterOptions& options, const std::string& key, double& value);
 bool parameterValue(const HistoryOptions& options, const std::string& key, double& value);
+bool parameterValue(const PassByOptions& options, const std::string& key, double& value);
 bool parameterValue(const TsdMapperOptions& options, const std::string& key, double& value);
 bool parameterValue(const UrgDriverOptions& options, const std::string& key, double& value);
 

@@ -1,9 +1,11 @@
 // The pass-by trigger: starts a classification run by itself when reflective returns were seen
 // over a wide enough range of viewing directions and the robot has since moved on (none seen
-// for a while, far enough). ROS-free.
+// for a while, far enough). Where reflective returns never stop, as along a glass corridor, the
+// same evidence starts a run once `refresh_interval` has passed since the last one. ROS-free.
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "reflection_classifier/history.h"
 
@@ -14,6 +16,9 @@ struct PassByOptions {
   int quiet_scans = 40;        // scans without reflective returns after them
   double min_travel = 1.0;     // m travelled since the first candidate
   int min_candidates = 200;    // reflective returns pooled since the last run
+  // s: a run also starts this long after the last one while reflective returns keep coming;
+  // 0 waits for the pass-by alone.
+  double refresh_interval = 5.0;
 };
 
 class PassByTrigger {
@@ -31,6 +36,8 @@ class PassByTrigger {
   Eigen::Vector2d first_position_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   double travelled_ = 0.0;
+  bool started_ = false;
+  int64_t last_run_ns_ = 0;  // stamp of the last run, or of the first scan
 };
 
 }  // namespace reflection_classifier

@@ -82,9 +82,10 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
                           std::vector<uint8_t>& labels);
 
 // Per beam the nearest measured return kept for mapping (keptForMapping): the scan a mapper
-// is given. NaN where the beam measured only returns that are not kept, or where its
-// "no return" is labelled as gone into a mirror (a reflection says nothing about the free space
-// along the straight beam beyond the surface); +inf where it measured nothing.
+// is given. NaN where the beam measured only returns that are not kept (a reflection says
+// nothing about the free space along the straight beam beyond the surface, a drop-out of a pane
+// nothing about the pane), or where its "no return" is labelled as gone into a mirror; +inf
+// where it measured nothing.
 void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
                    std::vector<float>& ranges);
 

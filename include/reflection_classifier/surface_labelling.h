@@ -45,8 +45,11 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
 // surface judges. A scan no run has covered yet keeps them: the pre-filter may have seen a
 // surface before any run found it. A run drops them: a surface the whole history does not bear
 // out was one scan's misfit (on the training scenes this took valid returns removed from 0.54 to
-// 0.10 %, phantoms kept from 0.32 to 0.35 %). NOISE stays either way.
-enum class PrefilterVerdicts { kKept, kDropped };
+// 0.10 %, phantoms kept from 0.32 to 0.35 %). A run's evidence keeps only those the pre-filter
+// drew from the scan's own echoes: its typed verdicts came from the known surfaces, an earlier
+// run's output, and fed back each run's misfits and stale ends into the next (with a run every
+// 5 s a hall's aluminium panel became glass). NOISE stays either way.
+enum class PrefilterVerdicts { kKept, kScanOwn, kDropped };
 
 // Labels one scan (from its pre-filter labels, as `verdicts` says) against the surfaces; with
 // `evidence` (one per surface) also collects the material evidence, `scan_index` naming the

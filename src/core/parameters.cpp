@@ -85,6 +85,18 @@ const std::vector<Field<HistoryOptions>>& fields(const HistoryOptions&) {
   return table;
 }
 
+const std::vector<Field<PassByOptions>>& fields(const PassByOptions&) {
+  using O = PassByOptions;
+  static const std::vector<Field<O>> table = {
+      real<O>("min_view_span", 0.0, 2.0 * M_PI, &O::min_view_span),
+      whole<O>("quiet_scans", 1, 100000, &O::quiet_scans),
+      real<O>("min_travel", 0.0, 1000.0, &O::min_travel),
+      whole<O>("min_candidates", 1, 10000000, &O::min_candidates),
+      real<O>("refresh_interval", 0.0, 3600.0, &O::refresh_interval),
+  };
+  return table;
+}
+
 const std::vector<Field<UrgDriverOptions>>& fields(const UrgDriverOptions&) {
   using O = UrgDriverOptions;
   static const std::vector<Field<O>> table = {
@@ -214,6 +226,7 @@ bool validateBy(const Options& options, std::string& error) {
 std::vector<ParameterSpec> parameterSpecs(const PreFilterOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const PostFilterOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const HistoryOptions& o) { return specsOf(o); }
+std::vector<ParameterSpec> parameterSpecs(const PassByOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const UrgDriverOptions& o) { return specsOf(o); }
 std::vector<ParameterSpec> parameterSpecs(const TsdMapperOptions&) {
   std::vector<ParameterSpec> specs;
@@ -230,6 +243,10 @@ bool loadParameters(const ParameterLookup& lookup, PostFilterOptions& options,
   return loadTable(lookup, options, errors);
 }
 bool loadParameters(const ParameterLookup& lookup, HistoryOptions& options,
+                    std::vector<std::string>& errors) {
+  return loadTable(lookup, options, errors);
+}
+bool loadParameters(const ParameterLookup& lookup, PassByOptions& options,
                     std::vector<std::string>& errors) {
   return loadTable(lookup, options, errors);
 }
@@ -255,6 +272,9 @@ bool parameterValue(const PostFilterOptions& o, const std::string& key, double& 
 bool parameterValue(const HistoryOptions& o, const std::string& key, double& value) {
   return valueOf(o, key, value);
 }
+bool parameterValue(const PassByOptions& o, const std::string& key, double& value) {
+  return valueOf(o, key, value);
+}
 bool parameterValue(const UrgDriverOptions& o, const std::string& key, double& value) {
   return valueOf(o, key, value);
 }
@@ -271,6 +291,7 @@ bool parameterValue(const TsdMapperOptions& o, const std::string& key, double& v
 bool validate(const PreFilterOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const PostFilterOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const HistoryOptions& o, std::string& error) { return validateBy(o, error); }
+bool validate(const PassByOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const TsdMapperOptions& o, std::string& error) { return validateBy(o, error); }
 bool validate(const UrgDriverOptions& o, std::string& error) {
   validateBy(o, error);

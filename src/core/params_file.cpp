@@ -54,7 +54,8 @@ void applyKeys(const YAML::Node& map, const std::string& source, const std::stri
                ChainOptions& o, std::vector<std::string>& errors) {
   const bool all = section.empty();
   const auto pre = parameterSpecs(o.prefilter), post = parameterSpecs(o.classifier.postfilter),
-             history = parameterSpecs(o.classifier.history), mapper = parameterSpecs(o.mapper);
+             history = parameterSpecs(o.classifier.history),
+             pass_by = parameterSpecs(o.classifier.pass_by), mapper = parameterSpecs(o.mapper);
   for (const auto& entry : map) {
     if (!entry.first.IsScalar()) {
       errors.push_back(at(source, entry.first) + ": a key must be a name");
@@ -63,8 +64,9 @@ void applyKeys(const YAML::Node& map, const std::string& source, const std::stri
     const std::string key = entry.first.Scalar();
     if (all && (key == "prefilter" || key == "postfilter" || key == "tsd_mapper")) continue;
     const bool known = (all || section == "prefilter") && hasKey(pre, key);
-    const bool known_post = (all || section == "postfilter") &&
-                            (hasKey(post, key) || hasKey(history, key) || key == "pass_by_trigger");
+    const bool known_post =
+        (all || section == "postfilter") && (hasKey(post, key) || hasKey(history, key) ||
+                                             hasKey(pass_by, key) || key == "pass_by_trigger");
     const bool known_mapper =
         (all || section == "tsd_mapper") && (hasKey(mapper, key) || key == "refine_from_history");
     if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
@@ -76,6 +78,7 @@ void applyKeys(const YAML::Node& map, const std::string& source, const std::stri
   if (all || section == "postfilter") {
     loadParameters(lookup, o.classifier.postfilter, errors);
     loadParameters(lookup, o.classifier.history, errors);
+    loadParameters(lookup, o.classifier.pass_by, errors);
     const ParameterValue pass_by = lookup("pass_by_trigger");
     if (pass_by.state == ParameterValue::State::kNumber)
       o.classifier.pass_by_trigger = pass_by.number != 0.0;

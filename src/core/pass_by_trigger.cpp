@@ -8,6 +8,10 @@
 namespace reflection_classifier {
 
 bool PassByTrigger::update(const StoredScan& scan) {
+  if (!started_) {
+    started_ = true;
+    last_run_ns_ = scan.stamp_ns;
+  }
   const Eigen::Vector2d position = scan.sensor_pose.translation();
   if (candidates_ > 0) travelled_ += (position - last_position_).norm();
   last_position_ = position;
@@ -32,17 +36,19 @@ bool PassByTrigger::update(const StoredScan& scan) {
       ++seen;
     }
   }
-  if (seen > 0) {
-    candidates_ += seen;
-    quiet_ = 0;
-    return false;
-  }
+  candidates_ += seen;
   if (candidates_ == 0) return false;
-  ++quiet_;
-  const bool due = candidates_ >= options_.min_candidates &&
-                   view_max_ - view_min_ >= options_.min_view_span &&
-                   quiet_ >= options_.quiet_scans && travelled_ >= options_.min_travel;
-  if (due) reset();
+  quiet_ = seen > 0 ? 0 : quiet_ + 1;
+  const bool evidence = candidates_ >= options_.min_candidates &&
+                        view_max_ - view_min_ >= options_.min_view_span &&
+                        travelled_ >= options_.min_travel;
+  const bool refresh = options_.refresh_interval > 0.0 &&
+                       (scan.stamp_ns - last_run_ns_) * 1e-9 >= options_.refresh_interval;
+  const bool due = evidence && (quiet_ >= options_.quiet_scans || refresh);
+  if (due) {
+    reset();
+    last_run_ns_ = scan.stamp_ns;
+  }
   return due;
 }
 

@@ -224,13 +224,14 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   for (GlobalSurface& s : run.surfaces) s.material = Material::kUnknown;
 
   // 2. Every stored return against the untyped surfaces, collecting the evidence. The
-  //    pre-filter's verdicts stay here: what it took for a reflection does not join the real
-  //    returns the reflected-points test aims at (with them, pose errors made a museum pane
-  //    look specular). The final labels (4.) drop those no surface bears out.
+  //    pre-filter's own verdicts stay here: what it took for a reflection does not join the
+  //    real returns the reflected-points test aims at (with them, pose errors made a museum
+  //    pane look specular). Those it took from known surfaces do not (see PrefilterVerdicts).
+  //    The final labels (4.) drop those no surface bears out.
   std::vector<SurfaceEvidence> evidence(run.surfaces.size());
   run.labels.resize(scans.size());
   for (size_t i = 0; i < scans.size(); ++i)
-    labelScan(*scans[i], i, run.surfaces, o, nullptr, PrefilterVerdicts::kKept, run.labels[i],
+    labelScan(*scans[i], i, run.surfaces, o, nullptr, PrefilterVerdicts::kScanOwn, run.labels[i],
               &evidence);
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered

@@ -128,8 +128,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
   labels.resize(scan.returns());
   for (size_t k = 0; k < labels.size(); ++k) {
     const uint8_t prefilter = scan.prefilterLabel(k);
-    labels[k] = verdicts == PrefilterVerdicts::kKept || prefilter == kNoise ? untyped(prefilter)
-                                                                            : uint8_t{kValid};
+    const bool kept = prefilter == kNoise || verdicts == PrefilterVerdicts::kKept ||
+                      (verdicts == PrefilterVerdicts::kScanOwn && untyped(prefilter) == prefilter);
+    labels[k] = kept ? untyped(prefilter) : uint8_t{kValid};
   }
   const BeamDirections& directions = directionsOf(scan);
   const double min_facing = std::sin(o.angle_threshold);

@@ -13,7 +13,7 @@ bool LabelScores::add(const std::vector<uint8_t>& truth, const std::vector<uint8
   for (size_t k = 0; k < truth.size(); ++k) {
     if (!std::isfinite(ranges[k])) continue;
     const uint8_t t = truth[k];
-    const bool kept = keptForMapping(labels[k]);
+    const bool kept = keptAsReal(labels[k]);
     if (t == kMirrorAffected) phantoms_removed.add(!kept);
     if (t == kTransparentAffected) behind_glass_kept.add(kept);
     if (t == kValid) valid_kept.add(kept);

@@ -73,6 +73,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     std::vector<std::string> errors;
     loadParameters(lookupIn(pnh), options.postfilter, errors);
     loadParameters(lookupIn(pnh), options.history, errors);
+    loadParameters(lookupIn(pnh), options.pass_by, errors);
     if (!errors.empty())
       NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
@@ -299,14 +300,21 @@ class PostFilterNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // Queues a run on the history as it is now; the worker runs them in order.
+  // Queues a run on the history as it is now; the worker runs them in order. A run still waiting
+  // is superseded: the newer snapshot holds its scans and more (under load, with a run every
+  // refresh_interval, the queue would otherwise grow while each run got longer).
   bool requestRun(const char* why) {
     SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
     if (snapshot.scans.empty()) return false;
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
-      runs_queued_.push_back(std::move(snapshot));
+      if (runs_queued_.empty()) {
+        runs_queued_.push_back(std::move(snapshot));
+      } else {
+        runs_queued_.back() = std::move(snapshot);
+        ++runs_superseded_;
+      }
     }
     queue_changed_.notify_one();
     return true;
@@ -421,6 +429,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
+    status.add("Runs superseded while waiting", runs_superseded_.load());
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
       status.add("Runs waiting", runs_queued_.size());
@@ -440,6 +449,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_
   std::condition_variable queue_changed_;
   std::deque<SurfaceClassifier::Snapshot> runs_queued_;
+  std::atomic<uint64_t> runs_superseded_{0};
   bool stopping_ = false;
   std::string frame_id_;
   std::thread worker_;

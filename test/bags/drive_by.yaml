@@ -3,14 +3,14 @@
 # the post-filter's surfaces reach it at timing-dependent moments); the counts are exact.
 scans: 125
 golden:
-  prefilter_precision: [0.9998, 0.01]
-  prefilter_recall: [0.8823, 0.05]
-  phantoms_removed: [0.9938, 0.01]
-  behind_glass_kept: [0.9818, 0.01]
+  prefilter_precision: [0.9963, 0.01]
+  prefilter_recall: [0.9074, 0.05]
+  phantoms_removed: [0.9969, 0.01]
+  behind_glass_kept: [0.9813, 0.01]
   valid_kept: [0.9997, 0.01]
-  surfaces_kept: [0.9955, 0.01]
-  trajectory_rms: [0.0074, 0.005]
-  trajectory_largest_error: [0.0105, 0.01]
+  surfaces_kept: [0.9969, 0.01]
+  trajectory_rms: [0.0064, 0.005]
+  trajectory_largest_error: [0.0101, 0.01]
   mirror_surfaces: [0.0000, 0.5]
   glass_surfaces: [1.0000, 0.5]
   metal_surfaces: [0.0000, 0.5]

@@ -3,14 +3,14 @@
 # the post-filter's surfaces reach it at timing-dependent moments); the counts are exact.
 scans: 125
 golden:
-  prefilter_precision: [0.9992, 0.01]
-  prefilter_recall: [0.8707, 0.05]
+  prefilter_precision: [0.9950, 0.01]
+  prefilter_recall: [0.8900, 0.05]
   phantoms_removed: [1.0000, 0.01]
   behind_glass_kept: [1.0000, 0.01]
   valid_kept: [0.9997, 0.01]
-  surfaces_kept: [0.9975, 0.01]
-  trajectory_rms: [0.0087, 0.005]
-  trajectory_largest_error: [0.0121, 0.01]
+  surfaces_kept: [0.9964, 0.01]
+  trajectory_rms: [0.0058, 0.005]
+  trajectory_largest_error: [0.0087, 0.01]
   mirror_surfaces: [1.0000, 0.5]
   glass_surfaces: [0.0000, 0.5]
   metal_surfaces: [0.0000, 0.5]

@@ -5,15 +5,15 @@
 # count measured returns only (evaluation/label_scores.h).
 scans: 463
 golden:
-  prefilter_precision: [0.9974, 0.01]
-  prefilter_recall: [0.5912, 0.05]
-  phantoms_removed: [0.9945, 0.01]
+  prefilter_precision: [0.9949, 0.01]
+  prefilter_recall: [0.8194, 0.05]
+  phantoms_removed: [0.9960, 0.01]
   # 0.9772 until the history's real returns joined the glass-reflection test (session 9)
-  behind_glass_kept: [0.9660, 0.01]
-  valid_kept: [0.9993, 0.01]
-  surfaces_kept: [0.9852, 0.01]
-  trajectory_rms: [0.0163, 0.005]
-  trajectory_largest_error: [0.0331, 0.01]
+  behind_glass_kept: [0.9706, 0.01]
+  valid_kept: [0.9995, 0.01]
+  surfaces_kept: [0.9951, 0.01]
+  trajectory_rms: [0.0171, 0.005]
+  trajectory_largest_error: [0.0330, 0.01]
   mirror_surfaces: [2.0000, 1.5]
   glass_surfaces: [8.0000, 1.5]
   metal_surfaces: [1.0000, 1.5]

@@ -58,7 +58,7 @@ ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 
     for (size_t k = 0; k < truth[i].size(); ++k) {
       if (truth[i][k] != rc::kMirrorAffected) continue;
       ++out.phantoms;
-      out.phantoms_kept += rc::keptForMapping(run.labels[i][k]);
+      out.phantoms_kept += rc::keptAsReal(run.labels[i][k]);
     }
   }
   std::printf(

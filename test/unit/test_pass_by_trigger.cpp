@@ -2,6 +2,7 @@
 // and not for a handful of candidates seen from one place.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
 
 #include "emulated_history.h"
@@ -13,7 +14,9 @@ using rc::testing::recordHistory;
 
 TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
   const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
-  rc::PassByTrigger trigger;
+  rc::PassByOptions pass_by_alone;
+  pass_by_alone.refresh_interval = 0.0;
+  rc::PassByTrigger trigger(pass_by_alone);
   int fired_at = -1;
   for (size_t i = 0; i < h.scans.size(); ++i) {
     if (trigger.update(*h.scans[i]) && fired_at < 0) fired_at = static_cast<int>(i);
@@ -36,4 +39,42 @@ TEST(PassByTrigger, StandingStillNeverFires) {
   for (int i = 0; i < 100; ++i) fired |= trigger.update(seen);
   for (int i = 0; i < 100; ++i) fired |= trigger.update(quiet);
   EXPECT_FALSE(fired) << "fired without the robot moving on";
+}
+
+// Along a glass corridor reflective returns never stop: runs come every refresh_interval while
+// the robot moves on, and never without it.
+TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
+  const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
+  size_t busiest = 0;
+  for (size_t i = 0; i < h.scans.size(); ++i) {
+    const auto count = [&](size_t s) {
+      const std::vector<uint8_t> labels = h.scans[s]->prefilterLabels();
+      return std::count_if(labels.begin(), labels.end(), rc::isSurfaceLabel);
+    };
+    if (count(i) > count(busiest)) busiest = i;
+  }
+  const rc::StoredScan& seen = *h.scans[busiest];
+  const rc::EchoScan echoes = seen.toEchoScan();
+  const std::vector<uint8_t> labels = seen.prefilterLabels();
+  const auto fired = [&](double interval, double speed) {
+    rc::PassByOptions options;
+    options.refresh_interval = interval;
+    rc::PassByTrigger trigger(options);
+    std::vector<double> at;
+    for (int i = 0; i < 800; ++i) {  // 20 s at 40 Hz, turning 0.16 rad/s
+      rc::Pose2D pose = seen.sensor_pose;
+      pose.x += speed * i * 0.025;
+      pose.yaw += 0.004 * i;
+      const int64_t stamp = seen.stamp_ns + int64_t{25000000} * i;
+      if (trigger.update(*rc::StoredScan::fromScan(echoes, labels, pose, stamp)))
+        at.push_back(i * 0.025);
+    }
+    return at;
+  };
+  const std::vector<double> refreshed = fired(5.0, 0.5);
+  ASSERT_EQ(refreshed.size(), 3u);  // at 5, 10 and 15 s; 20 s is the end
+  EXPECT_NEAR(refreshed[0], 5.0, 0.05);
+  EXPECT_NEAR(refreshed[2] - refreshed[1], 5.0, 0.05);
+  EXPECT_TRUE(fired(0.0, 0.5).empty()) << "the pass-by alone never fires without quiet scans";
+  EXPECT_TRUE(fired(5.0, 0.0).empty()) << "refreshed without the robot moving on";
 }

@@ -203,6 +203,37 @@ TEST(PreFilter, NaNInfAndOutOfRangeReturns) {
   EXPECT_EQ(result.labels[0], rc::kNoise);  // a single return has no neighbour
 }
 
+// A map holds what the beams hit directly. Neither a drop-out of a pane nor a beam that went
+// into a mirror clears space along it.
+TEST(PreFilter, MappingRangesHoldWhatTheBeamsHit) {
+  rc::EchoScan scan;
+  scan.angle_increment = 0.01;
+  scan.range_max = 30.0;
+  scan.offsets = {0, 2, 3, 4, 5, 7};
+  scan.ranges = {1.0f,
+                 3.0f,  // a pane, the object behind it
+                 3.0f,  // a drop-out of the pane: only the object behind it
+                 std::numeric_limits<float>::infinity(),  // no return, gone into a mirror
+                 2.0f,                                    // a wall
+                 0.5f,
+                 2.5f};  // a phantom behind a mirror
+  const std::vector<uint8_t> labels = {rc::kTransparent,
+                                       rc::kTransparentAffected,
+                                       rc::kTransparentAffected,
+                                       rc::kMirrorAffected,
+                                       rc::kValid,
+                                       rc::kMirror,
+                                       rc::kMirrorAffected};
+  std::vector<float> ranges;
+  rc::mappingRanges(scan, labels, ranges);
+  ASSERT_EQ(ranges.size(), 5u);
+  EXPECT_FLOAT_EQ(ranges[0], 1.0f);
+  EXPECT_TRUE(std::isnan(ranges[1]));
+  EXPECT_TRUE(std::isnan(ranges[2]));
+  EXPECT_FLOAT_EQ(ranges[3], 2.0f);
+  EXPECT_FLOAT_EQ(ranges[4], 0.5f);
+}
+
 TEST(PreFilter, DeterministicLabels) {
   const emulator::ScannerModel model = fileModel("experiment1.yaml");
   const TruthScan s = simulate(model, {4.5, 3.0, M_PI / 2}, 9);

@@ -49,9 +49,9 @@ TEST(SceneEvaluation, CorridorWithMirrorsGlassAndMetal) {
   EXPECT_LE(t.surfaces.spurious, 1u);
   EXPECT_GE(e.prefilter_precision.value(), 0.93);
   EXPECT_GE(e.prefilter_recall.value(), 0.93);
-  EXPECT_LE(e.mapped.trajectory_rms, 0.035);
-  EXPECT_LE(share(e.map_score.off_world, e.map_score.occupied), 0.05);
-  EXPECT_LE(share(e.free_outside, e.free_cells), 0.06);
+  EXPECT_LE(e.mapped.trajectory_rms, 0.025);
+  EXPECT_LE(share(e.map_score.off_world, e.map_score.occupied), 0.01);
+  EXPECT_LE(share(e.free_outside, e.free_cells), 0.01);
   EXPECT_EQ(e.truth_poses.trajectory_rms, 0.0);
 }
 
@@ -81,8 +81,9 @@ TEST(SceneEvaluation, ToolWritesTableImagesAndWorldForAHall) {
   EXPECT_GE(a["surfaces_found"].as<int>(), 10);
   EXPECT_LE(a["surfaces_spurious"].as<int>(), 2);
   EXPECT_LE(a["trajectory_rms"].as<double>(), 0.025);
-  EXPECT_LE(a["map_ghost_cells"].as<double>(), 0.08);
-  EXPECT_LE(a["map_free_outside"].as<double>(), 0.05);
+  EXPECT_GE(a["prefilter_recall"].as<double>(), 0.8);
+  EXPECT_LE(a["map_ghost_cells"].as<double>(), 0.03);
+  EXPECT_LE(a["map_free_outside"].as<double>(), 0.01);
   // The world file the online chain would load gives the same scene back.
   const rc::emulator::World world = rc::emulator::loadWorld(out + "/scene_3_hall/world.yaml");
   EXPECT_EQ(world.segments.size(), rc::emulator::generateScene(3).world.segments.size());
