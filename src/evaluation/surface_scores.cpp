@@ -8,6 +8,14 @@
 namespace reflection_classifier {
 namespace evaluation {
 
+double endError(const GlobalSurface& report, const emulator::Segment& segment) {
+  const double straight =
+      std::max((report.start - segment.from).norm(), (report.end - segment.to).norm());
+  const double swapped =
+      std::max((report.start - segment.to).norm(), (report.end - segment.from).norm());
+  return std::min(straight, swapped);
+}
+
 SurfaceScore scoreSurfaces(const emulator::World& world, const std::vector<bool>& counted,
                            const std::vector<GlobalSurface>& reports, double end_tolerance) {
   SurfaceScore score;
@@ -40,11 +48,7 @@ SurfaceScore scoreSurfaces(const emulator::World& world, const std::vector<bool>
       continue;
     }
     SurfaceOutcome& outcome = score.real[outcome_of[index]];
-    const double straight =
-        std::max((report.start - under->from).norm(), (report.end - under->to).norm());
-    const double swapped =
-        std::max((report.start - under->to).norm(), (report.end - under->from).norm());
-    const double error = std::min(straight, swapped);
+    const double error = endError(report, *under);
     const bool found = report.material == outcome.truth && error <= end_tolerance;
     if (second) {
       ++score.spurious;

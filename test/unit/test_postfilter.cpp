@@ -7,6 +7,7 @@
 #include <random>
 
 #include "emulated_history.h"
+#include "reflection_classifier/evaluation/surface_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/postfilter.h"
 #include "reflection_classifier/tsd_grid.h"
@@ -29,10 +30,6 @@ const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surface
   return best;
 }
 
-bool removedForMapping(uint8_t label) {
-  return label == rc::kNoise || label == rc::kAffected || label == rc::kMirrorAffected;
-}
-
 struct Shares {
   double phantoms_valid, behind_glass_kept, valid_removed;
 };
@@ -45,8 +42,8 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
       if (!h.scans[i]->measured(k)) continue;
       const uint8_t t = h.truth[i][k], l = run.labels[i][k];
       if (t == rc::kMirrorAffected) ++phantoms, phantoms_valid += l == rc::kValid;
-      if (t == rc::kTransparentAffected) ++behind, behind_kept += !removedForMapping(l);
-      if (t == rc::kValid) ++valid, valid_removed += removedForMapping(l);
+      if (t == rc::kTransparentAffected) ++behind, behind_kept += rc::keptAsReal(l);
+      if (t == rc::kValid) ++valid, valid_removed += !rc::keptAsReal(l);
     }
   }
   const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / b : 0.0; };
@@ -55,11 +52,6 @@ Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
 }
 
 // The larger of the two ends' distances from the segment's ends.
-double endError(const rc::GlobalSurface& s, const rc::emulator::Segment& segment) {
-  return std::min(std::max((s.start - segment.from).norm(), (s.end - segment.to).norm()),
-                  std::max((s.start - segment.to).norm(), (s.end - segment.from).norm()));
-}
-
 // `max_end_error`: m, what the surface ends may be off. Without pose errors the ends come from
 // where the echo differences end: the pre-filter's surface labels, pooled as well, had let a
 // known surface's line run on along the wall from run to run.
@@ -78,7 +70,7 @@ void expectWorldClassified(const EmulatedHistory& h, const char* name,
         << ") classified " << rc::materialName(found->material) << " (f "
         << found->evidence.intensity_factor << ", fit " << found->evidence.reflection_fit << ")";
     EXPECT_GT(found->confidence, 0.5) << name << " " << segment.material_name;
-    EXPECT_LE(endError(*found, segment), max_end_error)
+    EXPECT_LE(rc::evaluation::endError(*found, segment), max_end_error)
         << name << ": " << segment.material_name << " from (" << segment.from.transpose()
         << ") to (" << segment.to.transpose() << ") found from (" << found->start.transpose()
         << ") to (" << found->end.transpose() << ")";

@@ -71,3 +71,11 @@ TEST(SurfaceScores, OnAWallOrASecondTimeIsSpurious) {
   EXPECT_TRUE(score.real[0].found);
   EXPECT_NEAR(score.real[0].end_error, 0.0, 1e-9);
 }
+
+TEST(SurfaceScores, EndErrorIsTheWorseEndPairedEitherWayRound) {
+  const rc::emulator::Segment& mirror = kWorld.segments[1];  // (1, 2) to (2, 2)
+  const rc::GlobalSurface reversed = report({2.05, 2.0}, {0.98, 2.0}, rc::Material::kMirror);
+  EXPECT_NEAR(evaluation::endError(reversed, mirror), 0.05, 1e-12);
+  const rc::GlobalSurface straight = report({1.0, 2.03}, {2.0, 2.0}, rc::Material::kMirror);
+  EXPECT_NEAR(evaluation::endError(straight, mirror), 0.03, 1e-12);
+}

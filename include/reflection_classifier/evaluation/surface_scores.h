@@ -29,6 +29,9 @@ struct SurfaceScore {
   size_t reported = 0;
 };
 
+// m: the larger of the two ends' distances from the segment's ends, paired either way round.
+double endError(const GlobalSurface& report, const emulator::Segment& segment);
+
 // `counted`: per segment of the world, whether it counts (a segment the robot never saw well
 // enough cannot be asked for); segments that are not reflective never count. A report lies on a
 // segment when parallel within 0.1 (sine) and its middle within 0.1 m of the line and overlaps
