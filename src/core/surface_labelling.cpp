@@ -36,6 +36,30 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
                     view.end);
 }
 
+namespace {
+
+// Where each beam of the view's sector that faces the line (facing >= min_facing) crosses it:
+// visit(beam, first return, end of its returns, direction, facing, crossing range, u), u the
+// distance along the segment from its start (outside [0, length] for a beam that passes beside
+// an end: the sector is half a beam wider on each side than the segment).
+template <typename Visit>
+void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min_facing,
+                     Visit&& visit) {
+  const BeamDirections& directions = directionsOf(scan);
+  uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
+  for (int64_t i = view.begin; i <= view.end; ++i) {
+    const uint32_t first = next;
+    next += scan.echoes[i];
+    const Eigen::Vector2d& d = directions[i];
+    const double facing = view.normal.dot(d);
+    if (facing < min_facing) continue;
+    const double crossing = view.offset / facing;
+    visit(i, first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
+  }
+}
+
+}  // namespace
+
 // Whether a return behind glass is the pane's reflection of something the same scan sees
 // directly: its mirror image across the surface line (sensor frame, normal . x = offset) lies
 // on the first return of a beam pointing there. Glass reflects from about 62 degrees of
@@ -132,7 +156,6 @@ void labelScan(const StoredScan& scan, size_t scan_index,
                       (verdicts == PrefilterVerdicts::kScanOwn && untyped(prefilter) == prefilter);
     labels[k] = kept ? untyped(prefilter) : uint8_t{kValid};
   }
-  const BeamDirections& directions = directionsOf(scan);
   const double min_facing = std::sin(o.angle_threshold);
   const double check_facing = std::sin(o.glass_reflection_angle);
   for (size_t s = 0; s < surfaces.size(); ++s) {
@@ -140,93 +163,89 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     const double length = surface.length();
     SegmentView view;
     if (!viewSegment(scan, surface.start, surface.end, view)) continue;
-    const Eigen::Vector2d& a = view.a;
-    const Eigen::Vector2d& along = view.along;
     const Eigen::Vector2d& normal = view.normal;
     const double offset = view.offset;
-    const int64_t begin = view.begin, end = view.end;
     const auto [on_label, behind_label] = labelsOf(surface.material);
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
     bool observed = false;
     std::vector<Eigen::Vector2d> behind_points;
-    uint32_t next = scan.firstReturn(static_cast<size_t>(begin));
-    for (int64_t i = begin; i <= end; ++i) {
-      const uint32_t first = next;
-      next += scan.echoes[i];
-      const Eigen::Vector2d& d = directions[i];
-      const double facing = normal.dot(d);
-      if (facing < 1e-3) continue;
-      const double crossing = offset / facing;
-      // Within angle_threshold of the surface plane even glass reflects: what lies behind
-      // is a reflection.
-      const bool grazing = facing < min_facing;
-      const uint8_t behind_here =
-          grazing && surface.material == Material::kGlass ? uint8_t{kMirrorAffected} : behind_label;
-      const double u = along.dot(crossing * d - a);
-      // A beam whose centre passes beside an end still met the surface with part of its
-      // angular cell (the sector is half a beam wider on each side): behind verdicts only, and
-      // no evidence. Without them a mirror with exact ends left the phantoms of its edge beams.
-      const bool beside = u < 0.0 || u > length;
-      // Near the ends the band may hold the adjoining wall: no "on" verdicts there.
-      const bool in_corner = u < o.corner_margin || u > length - o.corner_margin;
-      int on_return = -1;
-      int strongest_behind = -1;
-      // Whether the next return behind the surface goes to the reflected-points test: while the
-      // beam has met nothing in front of the surface and given no return behind it yet.
-      bool takes_next_behind = true;
-      for (uint32_t k = first; k < next; ++k) {
-        if (!scan.measured(k)) {
-          // No return through a specular surface: the beam went into the reflection and never
-          // came back; it says nothing about the space behind the surface.
-          if (scan.range_mm[k] == StoredScan::kNoObject && behind_here == kMirrorAffected)
-            labels[k] = kMirrorAffected;
-          continue;
-        }
-        const double r = scan.range(k);
-        const Side side = sideOf(r, crossing, o.surface_band);
-        if (side == Side::kInFront) {
-          takes_next_behind = false;
-          continue;
-        }
-        const bool on = side == Side::kOn;
-        if (on && (beside || (in_corner && !isSurfaceLabel(labels[k])))) continue;
-        const bool reflected =
-            !on && behind_here == kTransparentAffected && facing < check_facing &&
-            ((real_returns && imageOnRealReturns(scan, r * d, normal, offset, *real_returns)) ||
-             mirrorImageSeen(scan, r * d, normal, offset, o.surface_band));
-        applyVerdict(on ? on_label : reflected ? uint8_t{kMirrorAffected} : behind_here, labels[k]);
-        if (!evidence || beside) continue;
-        if (on && on_return < 0) {
-          on_return = static_cast<int>(k);
-          observed = true;
-          if (scan.intensity[k] > 0) {
-            const double s_eff = std::max(r, 0.7);
-            (*evidence)[s].log_cos.push_back(std::log(facing));
-            (*evidence)[s].log_intensity.push_back(std::log(scan.intensity[k] * s_eff * s_eff));
+    forEachCrossing(
+        scan, view, 1e-3,
+        [&](int64_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing,
+            double crossing, double u) {
+          // Within angle_threshold of the surface plane even glass reflects: what lies behind
+          // is a reflection.
+          const bool grazing = facing < min_facing;
+          const uint8_t behind_here = grazing && surface.material == Material::kGlass
+                                          ? uint8_t{kMirrorAffected}
+                                          : behind_label;
+          // A beam whose centre passes beside an end still met the surface with part of its
+          // angular cell: behind verdicts only, and no evidence. Without them a mirror with exact
+          // ends left the phantoms of its edge beams.
+          const bool beside = u < 0.0 || u > length;
+          // Near the ends the band may hold the adjoining wall: no "on" verdicts there.
+          const bool in_corner = u < o.corner_margin || u > length - o.corner_margin;
+          int on_return = -1;
+          int strongest_behind = -1;
+          // Whether the next return behind the surface goes to the reflected-points test: while the
+          // beam has met nothing in front of the surface and given no return behind it yet.
+          bool takes_next_behind = true;
+          for (uint32_t k = first; k < next; ++k) {
+            if (!scan.measured(k)) {
+              // No return through a specular surface: the beam went into the reflection and never
+              // came back; it says nothing about the space behind the surface.
+              if (scan.range_mm[k] == StoredScan::kNoObject && behind_here == kMirrorAffected)
+                labels[k] = kMirrorAffected;
+              continue;
+            }
+            const double r = scan.range(k);
+            const Side side = sideOf(r, crossing, o.surface_band);
+            if (side == Side::kInFront) {
+              takes_next_behind = false;
+              continue;
+            }
+            const bool on = side == Side::kOn;
+            if (on && (beside || (in_corner && !isSurfaceLabel(labels[k])))) continue;
+            const bool reflected =
+                !on && behind_here == kTransparentAffected && facing < check_facing &&
+                ((real_returns && imageOnRealReturns(scan, r * d, normal, offset, *real_returns)) ||
+                 mirrorImageSeen(scan, r * d, normal, offset, o.surface_band));
+            applyVerdict(on          ? on_label
+                         : reflected ? uint8_t{kMirrorAffected}
+                                     : behind_here,
+                         labels[k]);
+            if (!evidence || beside) continue;
+            if (on && on_return < 0) {
+              on_return = static_cast<int>(k);
+              observed = true;
+              if (scan.intensity[k] > 0) {
+                const double s_eff = std::max(r, 0.7);
+                (*evidence)[s].log_cos.push_back(std::log(facing));
+                (*evidence)[s].log_intensity.push_back(std::log(scan.intensity[k] * s_eff * s_eff));
+              }
+            } else if (!on) {
+              strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
+              // The reflected-points test takes the first return behind the surface of beams that
+              // met it first and not at grazing incidence. Grazing beams see a reflection behind
+              // any surface, glass too; through another pane, before or after this one, a beam may
+              // bring back a reflection from beyond both (a pane facing a metal panel across a
+              // glass case: mirrored twice, the room's walls line up again). Each made glass look
+              // specular.
+              if (!grazing && takes_next_behind) {
+                behind_points.push_back(scan.sensor_pose.apply(r * d));
+                takes_next_behind = false;
+              }
+            }
           }
-        } else if (!on) {
-          strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
-          // The reflected-points test takes the first return behind the surface of beams that
-          // met it first and not at grazing incidence. Grazing beams see a reflection behind
-          // any surface, glass too; through another pane, before or after this one, a beam may
-          // bring back a reflection from beyond both (a pane facing a metal panel across a
-          // glass case: mirrored twice, the room's walls line up again). Each made glass look
-          // specular.
-          if (!grazing && takes_next_behind) {
-            behind_points.push_back(scan.sensor_pose.apply(r * d));
-            takes_next_behind = false;
+          // I2 is the strongest return behind the surface: behind a glass pane the next echo may
+          // be another pane, the object comes after it.
+          if (evidence && on_return >= 0 && strongest_behind >= 0 && !grazing) {
+            sum_first += scan.intensity[on_return];
+            sum_second += strongest_behind;
+            ++factor_beams;
           }
-        }
-      }
-      // I2 is the strongest return behind the surface: behind a glass pane the next echo may
-      // be another pane, the object comes after it.
-      if (evidence && on_return >= 0 && strongest_behind >= 0 && !grazing) {
-        sum_first += scan.intensity[on_return];
-        sum_second += strongest_behind;
-        ++factor_beams;
-      }
-    }
+        });
     if (!evidence) continue;
     SurfaceEvidence& e = (*evidence)[s];
     e.observations += observed;
@@ -251,27 +270,18 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
   for (const auto& scan : scans) {
     SegmentView view;
     if (!viewSegment(*scan, a, b, view)) continue;
-    const Eigen::Vector2d& normal = view.normal;
-    const double offset = view.offset;
-    const int64_t begin = view.begin, end = view.end;
-    const BeamDirections& directions = directionsOf(*scan);
-    uint32_t next = scan->firstReturn(static_cast<size_t>(begin));
-    for (int64_t i = begin; i <= end; ++i) {
-      const uint32_t first = next;
-      next += scan->echoes[i];
-      const double facing = normal.dot(directions[i]);
-      if (facing < std::max(min_facing, 1e-3)) continue;
-      const double crossing = offset / facing;
-      // The sector is half a beam wider on each side than the piece: beams that cross the line
-      // beside it (on the surface next to a short piece) say nothing about the piece.
-      const double u = view.along.dot(crossing * directions[i] - view.a);
-      if (u < 0.0 || u > length) continue;
-      for (uint32_t k = first; k < next; ++k) {
-        if (!scan->measured(k)) continue;
-        const double r = scan->range(k);
-        if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * directions[i]));
-      }
-    }
+    forEachCrossing(*scan, view, std::max(min_facing, 1e-3),
+                    [&](int64_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
+                        double crossing, double u) {
+                      // Beams that cross the line beside the piece (on the surface next to a
+                      // short piece) say nothing about the piece.
+                      if (u < 0.0 || u > length) return;
+                      for (uint32_t k = first; k < next; ++k) {
+                        if (!scan->measured(k)) continue;
+                        const double r = scan->range(k);
+                        if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * d));
+                      }
+                    });
   }
 }
 
