@@ -165,7 +165,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     if (!viewSegment(scan, surface.start, surface.end, view)) continue;
     const Eigen::Vector2d& normal = view.normal;
     const double offset = view.offset;
-    const auto [on_label, behind_label] = labelsOf(surface.material);
+    // Named fields, not a structured binding: the crossing lambda below captures them.
+    const MaterialLabels typed = labelsOf(surface.material);
+    const uint8_t on_label = typed.on, behind_label = typed.behind;
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
     bool observed = false;
