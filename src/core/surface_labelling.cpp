@@ -38,13 +38,16 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
 
 namespace {
 
-// Where each beam of the view's sector that faces the line (facing >= min_facing) crosses it:
-// visit(beam, first return, end of its returns, direction, facing, crossing range, u), u the
-// distance along the segment from its start (outside [0, length] for a beam that passes beside
-// an end: the sector is half a beam wider on each side than the segment).
+// Where each beam of the view's sector that faces the line (facing >= min_facing, and never
+// parallel to it) crosses it: visit(first return, end of its returns, direction, facing,
+// crossing range, u), u the distance along the segment from its start (outside [0, length] for
+// a beam that passes beside an end: the sector is half a beam wider on each side than the
+// segment).
 template <typename Visit>
 void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min_facing,
                      Visit&& visit) {
+  constexpr double kParallel = 1e-3;  // facing below which the crossing range is meaningless
+  min_facing = std::max(min_facing, kParallel);
   const BeamDirections& directions = directionsOf(scan);
   uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
   for (int64_t i = view.begin; i <= view.end; ++i) {
@@ -54,7 +57,7 @@ void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min
     const double facing = view.normal.dot(d);
     if (facing < min_facing) continue;
     const double crossing = view.offset / facing;
-    visit(i, first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
+    visit(first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
   }
 }
 
@@ -173,9 +176,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     bool observed = false;
     std::vector<Eigen::Vector2d> behind_points;
     forEachCrossing(
-        scan, view, 1e-3,
-        [&](int64_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing,
-            double crossing, double u) {
+        scan, view, 0.0,
+        [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing, double crossing,
+            double u) {
           // Within angle_threshold of the surface plane even glass reflects: what lies behind
           // is a reflection.
           const bool grazing = facing < min_facing;
@@ -272,8 +275,8 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
   for (const auto& scan : scans) {
     SegmentView view;
     if (!viewSegment(*scan, a, b, view)) continue;
-    forEachCrossing(*scan, view, std::max(min_facing, 1e-3),
-                    [&](int64_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
+    forEachCrossing(*scan, view, min_facing,
+                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
                         double crossing, double u) {
                       // Beams that cross the line beside the piece (on the surface next to a
                       // short piece) say nothing about the piece.
