@@ -23,9 +23,9 @@
 
 #include <atomic>
 #include <condition_variable>
-#include <deque>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "reflection_classifier/ClassifiedScan.h"
@@ -300,21 +300,17 @@ class PostFilterNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // Queues a run on the history as it is now; the worker runs them in order. A run still waiting
-  // is superseded: the newer snapshot holds its scans and more (under load, with a run every
-  // refresh_interval, the queue would otherwise grow while each run got longer).
+  // Hands the worker a run on the history as it is now. At most one run waits: a newer request
+  // supersedes it, as its snapshot holds the waiting one's scans and more (under load, with a run
+  // every refresh_interval, a queue would otherwise grow while each run got longer).
   bool requestRun(const char* why) {
     SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
     if (snapshot.scans.empty()) return false;
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
-      if (runs_queued_.empty()) {
-        runs_queued_.push_back(std::move(snapshot));
-      } else {
-        runs_queued_.back() = std::move(snapshot);
-        ++runs_superseded_;
-      }
+      runs_superseded_ += run_waiting_.has_value();
+      run_waiting_ = std::move(snapshot);
     }
     queue_changed_.notify_one();
     return true;
@@ -325,10 +321,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
       SurfaceClassifier::Snapshot snapshot;
       {
         std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_changed_.wait(lock, [this] { return stopping_ || !runs_queued_.empty(); });
+        queue_changed_.wait(lock, [this] { return stopping_ || run_waiting_.has_value(); });
         if (stopping_) return;
-        snapshot = std::move(runs_queued_.front());
-        runs_queued_.pop_front();
+        snapshot = std::move(*run_waiting_);
+        run_waiting_.reset();
       }
       {
         const ClassificationRun run = classifier_->run(snapshot);
@@ -429,10 +425,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
-    status.add("Runs superseded while waiting", runs_superseded_.load());
     {
       std::lock_guard<std::mutex> lock(queue_mutex_);
-      status.add("Runs waiting", runs_queued_.size());
+      status.add("Runs waiting", run_waiting_.has_value() ? 1 : 0);
+      status.add("Runs superseded while waiting", runs_superseded_);
     }
     status.add("Last run (s)", stats.last_run_seconds);
     status.add("Surfaces", stats.surfaces);
@@ -446,10 +442,10 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  std::mutex queue_mutex_;  // guards runs_queued_, stopping_, frame_id_
+  std::mutex queue_mutex_;  // guards run_waiting_, runs_superseded_, stopping_, frame_id_
   std::condition_variable queue_changed_;
-  std::deque<SurfaceClassifier::Snapshot> runs_queued_;
-  std::atomic<uint64_t> runs_superseded_{0};
+  std::optional<SurfaceClassifier::Snapshot> run_waiting_;
+  uint64_t runs_superseded_ = 0;
   bool stopping_ = false;
   std::string frame_id_;
   std::thread worker_;
