@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 
 #include "reflection_classifier/history.h"
 
@@ -33,11 +34,9 @@ class PassByTrigger {
   int candidates_ = 0;
   int quiet_ = 0;
   double view_min_ = 0.0, view_max_ = 0.0;
-  Eigen::Vector2d first_position_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   double travelled_ = 0.0;
-  bool started_ = false;
-  int64_t last_run_ns_ = 0;  // stamp of the last run, or of the first scan
+  std::optional<int64_t> last_run_ns_;  // stamp of the last run, or of the first scan
 };
 
 }  // namespace reflection_classifier

@@ -8,10 +8,7 @@
 namespace reflection_classifier {
 
 bool PassByTrigger::update(const StoredScan& scan) {
-  if (!started_) {
-    started_ = true;
-    last_run_ns_ = scan.stamp_ns;
-  }
+  if (!last_run_ns_) last_run_ns_ = scan.stamp_ns;
   const Eigen::Vector2d position = scan.sensor_pose.translation();
   if (candidates_ > 0) travelled_ += (position - last_position_).norm();
   last_position_ = position;
@@ -25,7 +22,6 @@ bool PassByTrigger::update(const StoredScan& scan) {
       const Eigen::Vector2d view = scan.point(i, k) - position;
       const double direction = std::atan2(view.y(), view.x());
       if (candidates_ == 0 && seen == 0) {
-        first_position_ = position;
         view_min_ = view_max_ = direction;
         travelled_ = 0.0;
       }
@@ -43,7 +39,7 @@ bool PassByTrigger::update(const StoredScan& scan) {
                         view_max_ - view_min_ >= options_.min_view_span &&
                         travelled_ >= options_.min_travel;
   const bool refresh = options_.refresh_interval > 0.0 &&
-                       (scan.stamp_ns - last_run_ns_) * 1e-9 >= options_.refresh_interval;
+                       (scan.stamp_ns - *last_run_ns_) * 1e-9 >= options_.refresh_interval;
   const bool due = evidence && (quiet_ >= options_.quiet_scans || refresh);
   if (due) {
     reset();

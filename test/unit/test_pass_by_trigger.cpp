@@ -46,12 +46,11 @@ TEST(PassByTrigger, StandingStillNeverFires) {
 TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
   const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
   size_t busiest = 0;
+  std::ptrdiff_t most = -1;
   for (size_t i = 0; i < h.scans.size(); ++i) {
-    const auto count = [&](size_t s) {
-      const std::vector<uint8_t> labels = h.scans[s]->prefilterLabels();
-      return std::count_if(labels.begin(), labels.end(), rc::isSurfaceLabel);
-    };
-    if (count(i) > count(busiest)) busiest = i;
+    const std::vector<uint8_t> labels = h.scans[i]->prefilterLabels();
+    const std::ptrdiff_t count = std::count_if(labels.begin(), labels.end(), rc::isSurfaceLabel);
+    if (count > most) busiest = i, most = count;
   }
   const rc::StoredScan& seen = *h.scans[busiest];
   const rc::EchoScan echoes = seen.toEchoScan();
