@@ -77,7 +77,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (!errors.empty())
       NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
-    options.pass_by_trigger = pnh.param("pass_by_trigger", true);
+    options.pass_by_trigger = pnh.param("pass_by_trigger", options.pass_by_trigger);
     classifier_ = std::make_unique<SurfaceClassifier>(options);
     surfaces_file_ = pnh.param<std::string>("surfaces_file", "");
     save_on_shutdown_ = pnh.param("save_surfaces_on_shutdown", false) && !surfaces_file_.empty();
