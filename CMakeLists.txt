@@ -65,6 +65,7 @@ add_library(reflection_classifier_core
   src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp
   src/core/nearest_points.cpp src/core/material.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
+  src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
@@ -228,6 +229,9 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_point_cells reflection_classifier_core)
   rc_unit_test(test_nearest_points reflection_classifier_core)
   rc_unit_test(test_material reflection_classifier_core)
+  rc_unit_test(test_global_surface reflection_classifier_core)
+  rc_unit_test(test_hole_crossings reflection_classifier_core)
+  rc_unit_test(test_hole_surfaces reflection_classifier_core)
   rc_unit_test(test_surface_labelling ${RC_EMULATED})
   rc_unit_test(test_reflected_points ${RC_EMULATED})
   rc_unit_test(test_pass_by_trigger ${RC_EMULATED})

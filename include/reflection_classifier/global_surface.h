@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <vector>
 
 #include "reflection_classifier/material.h"
 
@@ -26,5 +27,13 @@ struct GlobalSurface {
     return p - 2.0 * n.dot(p - start) * n;
   }
 };
+
+// Whether p lies on one of the surfaces: within `band` of its line and between its ends.
+bool onASurface(const Eigen::Vector2d& p, const std::vector<GlobalSurface>& surfaces, double band);
+
+// Whether the straight beam from `sensor` to `point` passes through one of the surfaces more
+// than `band` before reaching the point.
+bool behindASurface(const Eigen::Vector2d& point, const Eigen::Vector2d& sensor,
+                    const std::vector<GlobalSurface>& surfaces, double band);
 
 }  // namespace reflection_classifier

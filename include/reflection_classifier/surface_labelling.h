@@ -75,4 +75,15 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
                      const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
                      double min_facing, std::vector<Eigen::Vector2d>& behind);
 
+// Per bin of `bin` m along [a, b]: the beams that cross it at least asin(min_facing) off its
+// plane, those whose first return lies on the line (within `band`) and those that pass it open
+// (no return, or the first more than `band` behind); beams stopped in front count for neither.
+// At most about `max_scans` scans, evenly spread, are asked.
+struct LineCrossings {
+  std::vector<int> on, open;
+};
+LineCrossings countCrossings(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                             const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                             double min_facing, double bin, size_t max_scans);
+
 }  // namespace reflection_classifier

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "reflection_classifier/hole_surfaces.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
 #include "reflection_classifier/point_cells.h"
@@ -128,22 +129,32 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
   return candidates;
 }
 
-// Whether the straight beam from the candidate's sensor passes through one of the surfaces
-// more than `band` before reaching it.
-bool behindASurface(const Candidate& c, const std::vector<GlobalSurface>& surfaces, double band) {
-  const Eigen::Vector2d beam = c.point - c.sensor;
-  const double length = beam.norm();
-  if (!(length > band)) return false;
-  for (const GlobalSurface& s : surfaces) {
-    const Eigen::Vector2d e = s.end - s.start;
-    const double denom = beam.x() * e.y() - beam.y() * e.x();
-    if (std::abs(denom) < 1e-12) continue;
-    const Eigen::Vector2d w = s.start - c.sensor;
-    const double t = (w.x() * e.y() - w.y() * e.x()) / denom;        // along the beam, 0..1
-    const double u = (w.x() * beam.y() - w.y() * beam.x()) / denom;  // along the surface
-    if (u >= 0.0 && u <= 1.0 && t > 0.0 && t * length < length - band) return true;
+// Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
+// from the found surfaces and the known ones that are no specular (a known mirror may grow by
+// its hole). A hole on the line of a found surface is kept only when mostly silent: the echoes
+// found part of a far mirror, its silence shows the rest. Other holes on found lines add only
+// their own mistakes (a phantom wall behind a mirror has gaps too).
+std::vector<HoleSurface> findHoleSurfaces(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans,
+    const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
+    const PostFilterOptions& o) {
+  const std::vector<PooledCrossing> pooled =
+      poolHoleCrossings(scans, found, previous, o.angle_threshold, o.surface_band);
+  std::vector<Eigen::Vector2d> points;
+  for (const PooledCrossing& c : pooled)
+    if (silentFromNearNormal(c.crossing)) points.push_back(c.crossing.point);
+  std::vector<HoleSurface> holes;
+  for (GlobalSurface s : findSurfaces(thin(points, o.cell_size), o)) {
+    if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band)) continue;
+    HoleSurface hole = describeHole(s, pooled, o.surface_band);
+    hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {
+      GlobalSurface joined = f;
+      return absorbSurface(joined, s, o);
+    });
+    if (!hole.extends_found || hole.silent_share >= kSilentMirrorShare)
+      holes.push_back(std::move(hole));
   }
-  return false;
+  return holes;
 }
 
 MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int tested) {
@@ -218,9 +229,30 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   const std::vector<GlobalSurface> first = findSurfaces(thin(points, o.cell_size), o);
   points.clear();
   for (const Candidate& c : candidates)
-    if (!behindASurface(c, first, o.surface_band)) points.push_back(c.point);
+    if (!behindASurface(c.point, c.sensor, first, o.surface_band)) points.push_back(c.point);
+  std::vector<GlobalSurface> found = findSurfaces(thin(points, o.cell_size), o);
+  //    Then the holes in walls: a mirror seen only from afar leaves no echo difference.
+  const size_t echo_found = found.size();
+  const std::vector<HoleSurface> holes = findHoleSurfaces(scans, found, previous, o);
+  for (const HoleSurface& h : holes) found.push_back(h.surface);
   std::vector<bool> refreshed;
-  run.surfaces = mergeSurfaces(previous, findSurfaces(thin(points, o.cell_size), o), o, refreshed);
+  run.surfaces = mergeSurfaces(previous, found, o, refreshed);
+  // Per merged surface: the most silent hole piece that went into it (-1: none), and whether
+  // the echoes back it (a piece of theirs, or a hole extending one, went into it). Holes alone
+  // are on probation (3.).
+  std::vector<int> hole_piece(run.surfaces.size(), -1);
+  std::vector<bool> echo_backed(run.surfaces.size(), false);
+  for (size_t s = 0; s < run.surfaces.size(); ++s) {
+    for (size_t f = 0; f < found.size(); ++f) {
+      GlobalSurface joined = run.surfaces[s];
+      if (!absorbSurface(joined, found[f], o)) continue;
+      const int piece = static_cast<int>(f) - static_cast<int>(echo_found);
+      echo_backed[s] = echo_backed[s] || piece < 0 || holes[piece].extends_found;
+      if (piece >= 0 &&
+          (hole_piece[s] < 0 || holes[piece].silent_share > holes[hole_piece[s]].silent_share))
+        hole_piece[s] = piece;
+    }
+  }
   for (GlobalSurface& s : run.surfaces) s.material = Material::kUnknown;
 
   // 2. Every stored return against the untyped surfaces, collecting the evidence. The
@@ -264,7 +296,24 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       unsupported[s] = true;
       continue;
     }
-    if (surface.material == Material::kMirror || surface.material == Material::kMetal)
+    bool specular = surface.material == Material::kMirror || surface.material == Material::kMetal;
+    // A silent mirror (hole_surfaces.h) is one the reflected-points test could not try: it
+    // overrides UNKNOWN, and METAL from the cos^n fit alone (a mirror's front is as specular).
+    // Holes alone stay only where the room behind them is a reflection, or where they are silent.
+    const bool tested = surface.evidence.reflection_tested >= 3;
+    const bool silent =
+        hole_piece[s] >= 0 && !tested && silentMirror(holes[hole_piece[s]], *run.real_returns);
+    if (silent && (!echo_backed[s] || surface.material == Material::kUnknown ||
+                   surface.material == Material::kMetal)) {
+      surface.material = Material::kMirror;
+      surface.confidence = 0.25;
+      specular = true;
+    } else if (hole_piece[s] >= 0 && !echo_backed[s] &&
+               !(tested && surface.evidence.reflection_fit >= o.reflection_fit_specular)) {
+      unsupported[s] = true;
+      continue;
+    }
+    if (specular)
       reflections.extendSpecular(scans, o.surface_band, std::sin(o.angle_threshold), surface);
   }
 

@@ -290,4 +290,36 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
   }
 }
 
+LineCrossings countCrossings(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                             const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                             double min_facing, double bin, size_t max_scans) {
+  LineCrossings counts;
+  const double length = (b - a).norm();
+  if (!(bin > 0.0) || !(length > 0.0)) return counts;
+  const size_t bins = static_cast<size_t>(std::ceil(length / bin));
+  counts.on.assign(bins, 0);
+  counts.open.assign(bins, 0);
+  const size_t stride = std::max<size_t>(1, scans.size() / std::max<size_t>(1, max_scans));
+  for (size_t i = 0; i < scans.size(); i += stride) {
+    const StoredScan& scan = *scans[i];
+    SegmentView view;
+    if (!viewSegment(scan, a, b, view)) continue;
+    forEachCrossing(scan, view, min_facing,
+                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
+                        double crossing, double u) {
+                      if (u < 0.0 || u >= length) return;
+                      const size_t at = std::min(bins - 1, static_cast<size_t>(u / bin));
+                      for (uint32_t k = first; k < next; ++k) {
+                        if (!scan.measured(k)) continue;
+                        const Side side = sideOf(scan.range(k), crossing, band);
+                        if (side == Side::kOn) ++counts.on[at];
+                        if (side == Side::kBehind) ++counts.open[at];
+                        return;  // the first return decides; one in front hides the line
+                      }
+                      ++counts.open[at];
+                    });
+  }
+  return counts;
+}
+
 }  // namespace reflection_classifier

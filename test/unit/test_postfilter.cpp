@@ -178,6 +178,34 @@ TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
   expectWorldClassified(recordHistory(world, 1100), "mirror and glass on one wall");
 }
 
+// A mirror at the end of a corridor, seen only from 11 m or more: near its normal it answers
+// like a wall, a few degrees off it sends the beam back down the corridor, too far to return.
+// No echo difference marks it; its silent hole in the end wall does. The doorway into the room
+// beside the corridor is a hole too, with a real room behind it: no surface.
+TEST(PostFilter, MirrorSeenOnlyFromAfarIsFoundByItsHole) {
+  const rc::emulator::World world = rc::emulator::parseWorld(
+      "segments:\n"
+      "  - {from: [0, 0], to: [20, 0], material: wall}\n"
+      "  - {from: [0, 3], to: [4, 3], material: wall}\n"
+      "  - {from: [5, 3], to: [20, 3], material: wall}\n"
+      "  - {from: [4, 3], to: [4, 6], material: wall}\n"
+      "  - {from: [4, 6], to: [7, 6], material: wall}\n"
+      "  - {from: [7, 6], to: [7, 3], material: wall}\n"
+      "  - {from: [0, 0], to: [0, 3], material: wall}\n"
+      "  - {from: [20, 0], to: [20, 1], material: wall}\n"
+      "  - {from: [20, 1], to: [20, 2], material: mirror}\n"
+      "  - {from: [20, 2], to: [20, 3], material: wall}\n"
+      "trajectory: {speed: 0.4, waypoints: [[1, 1.3], [9, 1.7]]}\n",
+      "far_mirror.yaml");
+  const EmulatedHistory h = recordHistory(world, 800);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  ASSERT_EQ(run.surfaces.size(), 1u);
+  const rc::GlobalSurface& mirror = run.surfaces.front();
+  EXPECT_EQ(mirror.material, rc::Material::kMirror);
+  EXPECT_LE(rc::evaluation::endError(mirror, world.segments[8]), 0.15)
+      << "found from (" << mirror.start.transpose() << ") to (" << mirror.end.transpose() << ")";
+}
+
 TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   const EmulatedHistory h = recordHistory("experiment1.yaml", 2000);
   const rc::PostFilterOptions options;

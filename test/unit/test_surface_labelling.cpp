@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "reflection_classifier/labels.h"
@@ -279,4 +280,31 @@ TEST(SurfaceLabelling, PrefilterVerdictsGoInARunAndStayBeforeIt) {
   EXPECT_EQ(kept, scan->prefilterLabels());
   EXPECT_EQ(dropped[0], rc::kNoise);
   for (size_t k = 1; k < dropped.size(); ++k) EXPECT_EQ(dropped[k], rc::kValid) << k;
+}
+
+TEST(CountCrossings, BeamsThatMeetTheLineAndBeamsThatPassItOpen) {
+  // The wall along x = 4 answers except for |y| < 0.3, where beams bring nothing back or a
+  // return 2 m behind; beams toward |y| > 0.55 meet a box 1 m in front.
+  const auto scan = scanOf(-0.3, 0.3, 0.25 * M_PI / 180.0, [](double a) {
+    const double wall = 4.0 / std::cos(a), y = 4.0 * std::tan(a);
+    if (std::abs(y) > 0.55) return std::vector<float>{static_cast<float>(wall - 1.0)};
+    if (std::abs(y) >= 0.3) return std::vector<float>{static_cast<float>(wall)};
+    return y < 0 ? std::vector<float>{std::numeric_limits<float>::infinity()}
+                 : std::vector<float>{static_cast<float>(wall + 2.0)};
+  });
+  const rc::LineCrossings counts =
+      rc::countCrossings({scan}, {4, -0.8}, {4, 0.8}, 0.05, 0.5, 0.1, 100);
+  ASSERT_EQ(counts.on.size(), 16u);
+  for (size_t i = 0; i < 16; ++i) {
+    const double y = -0.8 + 0.1 * (i + 0.5);
+    if (std::abs(y) > 0.6) {
+      EXPECT_EQ(counts.on[i] + counts.open[i], 0) << "bin at y " << y;
+    } else if (std::abs(y) < 0.25) {
+      EXPECT_EQ(counts.on[i], 0) << "bin at y " << y;
+      EXPECT_GT(counts.open[i], 4) << "bin at y " << y;
+    } else if (std::abs(y) > 0.35 && std::abs(y) < 0.5) {
+      EXPECT_EQ(counts.open[i], 0) << "bin at y " << y;
+      EXPECT_GT(counts.on[i], 4) << "bin at y " << y;
+    }
+  }
 }

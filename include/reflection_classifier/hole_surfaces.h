@@ -1,0 +1,75 @@
+// Surfaces from holes in walls (hole_crossings.h), pooled over the history, and the test that
+// makes one of them a mirror. A hole is no proof, a doorway is one too: classify keeps a hole
+// surface only where the reflected-points test finds the room behind it a reflection, or where
+// it is a silent mirror (silentMirror). ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <memory>
+#include <vector>
+
+#include "reflection_classifier/global_surface.h"
+#include "reflection_classifier/history.h"
+#include "reflection_classifier/hole_crossings.h"
+#include "reflection_classifier/point_cells.h"
+
+namespace reflection_classifier {
+
+// A hole crossing and the sensor position of the scan it came from.
+struct PooledCrossing {
+  HoleCrossing crossing;
+  Eigen::Vector2d sensor = Eigen::Vector2d::Zero();
+};
+
+// The hole crossings of every stored scan (beams seen at least `min_facing` rad off grazing),
+// apart from those on `found` surfaces or on `previous` ones that are no specular (a known
+// mirror may grow by its hole), and those seen, or with a flank seen, through any of them.
+std::vector<PooledCrossing> poolHoleCrossings(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans,
+    const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
+    double min_facing, double band);
+
+// Of the crossings on a far mirror, at least this share are silent (silentMirror).
+constexpr double kSilentMirrorShare = 0.9;
+
+// A silent crossing seen within 45 degrees of the wall's normal: what a far mirror gives and a
+// wall at grazing incidence does not. Hole surfaces are fitted through these.
+bool silentFromNearNormal(const HoleCrossing& crossing);
+
+struct HoleSurface {
+  GlobalSurface surface;
+  double silent_share = 0.0;   // of the crossings within `band` of it, those that are silent
+  double silent_facing = 0.0;  // median |cos| of incidence of the silent ones
+  std::vector<PooledCrossing> silent_sample;  // up to kSilentSample of them, evenly spread
+  // On the line of a surface the echoes found, which it extends (classify).
+  bool extends_found = false;
+  static constexpr size_t kSilentSample = 64;
+};
+
+// Whether the sensor went through the surface between two consecutive stored scans: then it is
+// no surface at all (beams through a doorway and a pane beyond it line up with the rooms' walls
+// behind, and a corridor's far mirror makes the beams between them silent).
+bool sensorPassedThrough(const GlobalSurface& surface,
+                         const std::vector<std::shared_ptr<const StoredScan>>& scans);
+
+// Trims a hole surface to where beams from within 45 degrees of its normal pass it open at
+// least as often as they meet a return on it: a weak far wall drops returns at random, and
+// its gaps join a mirror's hole beside it, but there the wall still answers most beams. False
+// when less than 0.3 m remains.
+bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                double band);
+
+// The crossings' evidence on a surface fitted through them.
+HoleSurface describeHole(const GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
+                         double band);
+
+// Whether a hole surface is a mirror whose image lies beyond the scanner's reach: nine in ten of
+// its crossing beams bring nothing back, seen within 45 degrees of the normal, and they reach
+// it through open space. A metal panel's weak diffuse returns fill its hole; a wall loses its
+// returns only at grazing incidence (wall holes in the training scenes were seen 62 degrees or
+// more off the normal, far-wall mirrors within 21); beams that pass a wall the history saw
+// again and again (`real_returns`) before reaching the line, beyond a corner or through a
+// pane, run where the hole's line is no wall.
+bool silentMirror(const HoleSurface& hole, const PointDensity& real_returns);
+
+}  // namespace reflection_classifier

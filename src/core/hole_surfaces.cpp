@@ -1,0 +1,136 @@
+#include "reflection_classifier/hole_surfaces.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "reflection_classifier/surface_labelling.h"
+
+namespace reflection_classifier {
+
+namespace {
+
+constexpr double kSilentMirrorFacing = 0.707;  // cos 45 degrees
+// A silent beam is blocked when it passes this many real returns' worth of wall (3 x 3 cells of
+// 5 cm, the ReflectionTest's density) on its way, short of the last kClearance before the line.
+constexpr int kSolidReturns = 10;
+constexpr double kClearance = 0.2;
+constexpr double kStep = 0.05;
+// More than this share of blocked beams: no mirror.
+constexpr double kMaxBlockedShare = 0.2;
+
+// trimToOpen: bins along the surface, the beams a bin needs before it counts as open, and how
+// many scans are asked.
+constexpr double kOpenBin = 0.05;
+constexpr int kOpenBinBeams = 4;
+constexpr size_t kOpenScans = 2000;
+constexpr double kMinHoleLength = 0.3;
+
+bool blocked(const PooledCrossing& c, const PointDensity& real_returns) {
+  const Eigen::Vector2d beam = c.crossing.point - c.sensor;
+  const double length = beam.norm();
+  const Eigen::Vector2d d = beam / std::max(length, 1e-9);
+  for (double t = kStep; t < length - kClearance; t += kStep)
+    if (real_returns.around(c.sensor + t * d) >= kSolidReturns) return true;
+  return false;
+}
+
+}  // namespace
+
+bool silentFromNearNormal(const HoleCrossing& crossing) {
+  return crossing.silent && crossing.facing >= kSilentMirrorFacing;
+}
+
+std::vector<PooledCrossing> poolHoleCrossings(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans,
+    const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
+    double min_facing, double band) {
+  std::vector<GlobalSurface> surfaces = found, excluded = found;
+  for (const GlobalSurface& s : previous) {
+    surfaces.push_back(s);
+    if (s.material != Material::kMirror && s.material != Material::kMetal) excluded.push_back(s);
+  }
+  std::vector<PooledCrossing> pooled;
+  for (const auto& scan : scans) {
+    const Eigen::Vector2d sensor = scan->sensor_pose.translation();
+    for (const HoleCrossing& c : holeCrossings(*scan, min_facing)) {
+      // Behind a pane a beam may be silent because the pane reflected it away, and walls seen
+      // through panes make no flank: the rooms behind two panes of a corridor line up across it.
+      if (onASurface(c.point, excluded, band) || behindASurface(c.point, sensor, surfaces, band) ||
+          behindASurface(c.left_flank, sensor, surfaces, band) ||
+          behindASurface(c.right_flank, sensor, surfaces, band))
+        continue;
+      pooled.push_back({c, sensor});
+    }
+  }
+  return pooled;
+}
+
+bool sensorPassedThrough(const GlobalSurface& surface,
+                         const std::vector<std::shared_ptr<const StoredScan>>& scans) {
+  const Eigen::Vector2d normal = surface.normal(), direction = surface.direction();
+  const double length = surface.length();
+  for (size_t i = 1; i < scans.size(); ++i) {
+    const Eigen::Vector2d a = scans[i - 1]->sensor_pose.translation();
+    const Eigen::Vector2d b = scans[i]->sensor_pose.translation();
+    const double side_a = normal.dot(a - surface.start), side_b = normal.dot(b - surface.start);
+    if ((side_a > 0.0) == (side_b > 0.0) || side_a == side_b) continue;
+    const Eigen::Vector2d at = a + side_a / (side_a - side_b) * (b - a);
+    const double along = direction.dot(at - surface.start);
+    if (along >= 0.0 && along <= length) return true;
+  }
+  return false;
+}
+
+bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                double band) {
+  const LineCrossings counts = countCrossings(scans, surface.start, surface.end, band,
+                                              kSilentMirrorFacing, kOpenBin, kOpenScans);
+  const auto open = [&](size_t i) {
+    return counts.open[i] + counts.on[i] >= kOpenBinBeams && counts.open[i] >= counts.on[i];
+  };
+  size_t lo = 0, hi = counts.open.size();
+  while (lo < hi && !open(lo)) ++lo;
+  while (hi > lo && !open(hi - 1)) --hi;
+  const double length = surface.length();
+  const Eigen::Vector2d origin = surface.start, direction = surface.direction();
+  const double from = lo * kOpenBin, to = std::min(length, hi * kOpenBin);
+  if (to - from < kMinHoleLength) return false;
+  surface.start = origin + from * direction;
+  surface.end = origin + to * direction;
+  return true;
+}
+
+HoleSurface describeHole(const GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
+                         double band) {
+  HoleSurface hole;
+  hole.surface = surface;
+  size_t on = 0;
+  std::vector<const PooledCrossing*> silent;
+  for (const PooledCrossing& c : pooled) {
+    if (!onASurface(c.crossing.point, {surface}, band)) continue;
+    ++on;
+    if (c.crossing.silent) silent.push_back(&c);
+  }
+  if (on == 0) return hole;
+  hole.silent_share = static_cast<double>(silent.size()) / on;
+  if (silent.empty()) return hole;
+  std::vector<double> facing;
+  for (const PooledCrossing* c : silent) facing.push_back(c->crossing.facing);
+  std::nth_element(facing.begin(), facing.begin() + facing.size() / 2, facing.end());
+  hole.silent_facing = facing[facing.size() / 2];
+  const size_t stride = std::max<size_t>(1, silent.size() / HoleSurface::kSilentSample);
+  for (size_t i = 0; i < silent.size() && hole.silent_sample.size() < HoleSurface::kSilentSample;
+       i += stride)
+    hole.silent_sample.push_back(*silent[i]);
+  return hole;
+}
+
+bool silentMirror(const HoleSurface& hole, const PointDensity& real_returns) {
+  if (hole.silent_share < kSilentMirrorShare || hole.silent_facing < kSilentMirrorFacing)
+    return false;
+  size_t blocked_beams = 0;
+  for (const PooledCrossing& c : hole.silent_sample) blocked_beams += blocked(c, real_returns);
+  return blocked_beams <= kMaxBlockedShare * hole.silent_sample.size();
+}
+
+}  // namespace reflection_classifier

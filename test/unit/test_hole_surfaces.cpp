@@ -1,0 +1,111 @@
+// Hole surfaces over a history: the sensor passing through one, trimming one to where beams
+// pass it open, the silent share and facing of its crossings, and the silent-mirror verdict.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "reflection_classifier/hole_surfaces.h"
+#include "reflection_classifier/labels.h"
+
+namespace rc = reflection_classifier;
+
+namespace {
+
+constexpr double kStep = 0.25 * M_PI / 180.0;
+
+rc::GlobalSurface along(Eigen::Vector2d a, Eigen::Vector2d b) {
+  rc::GlobalSurface s;
+  s.start = a;
+  s.end = b;
+  return s;
+}
+
+// A scan from (x, y) facing +x over +-0.6 rad of the wall along x = 4: no return where
+// |wall y| < half_gap (a mirror whose image lies out of reach), the wall everywhere else.
+std::shared_ptr<const rc::StoredScan> wallScan(double x, double y, double half_gap) {
+  rc::EchoScan scan;
+  scan.angle_min = -0.6;
+  scan.angle_increment = kStep;
+  scan.offsets.push_back(0);
+  for (double a = -0.6; a <= 0.6 + 1e-9; a += kStep) {
+    const double wall_y = y + (4.0 - x) * std::tan(a);
+    scan.ranges.push_back(std::abs(wall_y) < half_gap
+                              ? std::numeric_limits<float>::infinity()
+                              : static_cast<float>((4.0 - x) / std::cos(a)));
+    scan.intensities.push_back(1000.0f);
+    scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+  }
+  return rc::StoredScan::fromScan(scan, std::vector<uint8_t>(scan.returns(), rc::kValid),
+                                  rc::Pose2D{x, y, 0.0}, 0);
+}
+
+std::vector<std::shared_ptr<const rc::StoredScan>> drive(double half_gap) {
+  std::vector<std::shared_ptr<const rc::StoredScan>> scans;
+  for (int i = 0; i < 20; ++i) scans.push_back(wallScan(0.05 * i, -0.5 + 0.05 * i, half_gap));
+  return scans;
+}
+
+}  // namespace
+
+TEST(HoleSurfaces, TheSensorCannotPassThroughASurface) {
+  const auto scans = drive(0.4);  // the sensor moves from (0, -0.5) to (0.95, 0.45)
+  EXPECT_TRUE(rc::sensorPassedThrough(along({0.5, -1}, {0.5, 1}), scans));
+  EXPECT_FALSE(rc::sensorPassedThrough(along({0.5, 0.2}, {0.5, 1}), scans));
+  EXPECT_FALSE(rc::sensorPassedThrough(along({4, -1}, {4, 1}), scans));
+}
+
+TEST(HoleSurfaces, TrimmedToWhereBeamsPassOpen) {
+  const auto scans = drive(0.4);
+  rc::GlobalSurface hole = along({4, -0.9}, {4, 0.9});
+  ASSERT_TRUE(rc::trimToOpen(hole, scans, 0.05));
+  EXPECT_NEAR(hole.start.y(), -0.4, 0.06);
+  EXPECT_NEAR(hole.end.y(), 0.4, 0.06);
+  // A stretch of the wall that answers every beam is no hole.
+  rc::GlobalSurface wall = along({4, 0.5}, {4, 1.2});
+  EXPECT_FALSE(rc::trimToOpen(wall, scans, 0.05));
+}
+
+TEST(HoleSurfaces, PooledCrossingsDescribeTheHole) {
+  const auto scans = drive(0.4);
+  const std::vector<rc::PooledCrossing> pooled = rc::poolHoleCrossings(scans, {}, {}, 0.349, 0.05);
+  ASSERT_GT(pooled.size(), 500u);
+  for (const rc::PooledCrossing& c : pooled) {
+    EXPECT_NEAR(c.crossing.point.x(), 4.0, 0.01);
+    EXPECT_TRUE(rc::silentFromNearNormal(c.crossing));
+  }
+  const rc::HoleSurface hole = rc::describeHole(along({4, -0.4}, {4, 0.4}), pooled, 0.05);
+  EXPECT_DOUBLE_EQ(hole.silent_share, 1.0);
+  EXPECT_GT(hole.silent_facing, 0.95);
+  EXPECT_EQ(hole.silent_sample.size(), rc::HoleSurface::kSilentSample);
+  // Crossings on a found surface, or behind one, are not pooled.
+  EXPECT_TRUE(rc::poolHoleCrossings(scans, {along({4, -0.5}, {4, 0.5})}, {}, 0.349, 0.05).empty());
+  EXPECT_TRUE(rc::poolHoleCrossings(scans, {along({2, -3}, {2, 3})}, {}, 0.349, 0.05).empty());
+  // A known glass pane there excludes them too; a known mirror may grow by its hole.
+  rc::GlobalSurface pane = along({4, -0.5}, {4, 0.5}), mirror = pane;
+  pane.material = rc::Material::kGlass;
+  mirror.material = rc::Material::kMirror;
+  EXPECT_TRUE(rc::poolHoleCrossings(scans, {}, {pane}, 0.349, 0.05).empty());
+  EXPECT_EQ(rc::poolHoleCrossings(scans, {}, {mirror}, 0.349, 0.05).size(), pooled.size());
+}
+
+TEST(HoleSurfaces, SilentMirrorNeedsSilenceNearTheNormalThroughOpenSpace) {
+  const auto scans = drive(0.4);
+  const auto pooled = rc::poolHoleCrossings(scans, {}, {}, 0.349, 0.05);
+  const rc::HoleSurface hole = rc::describeHole(along({4, -0.4}, {4, 0.4}), pooled, 0.05);
+  const rc::PointDensity open_space({}, 0.05);
+  EXPECT_TRUE(rc::silentMirror(hole, open_space));
+
+  // A wall the history saw again and again across the beams' way: they ran beyond a corner.
+  std::vector<Eigen::Vector2d> wall;
+  for (int i = 0; i < 20; ++i)
+    for (double y = -2.0; y <= 2.0; y += 0.02) wall.push_back({2.5, y});
+  EXPECT_FALSE(rc::silentMirror(hole, rc::PointDensity(wall, 0.05)));
+
+  rc::HoleSurface grazing = hole;
+  grazing.silent_facing = 0.5;
+  EXPECT_FALSE(rc::silentMirror(grazing, open_space));
+  rc::HoleSurface answered = hole;
+  answered.silent_share = 0.6;
+  EXPECT_FALSE(rc::silentMirror(answered, open_space));
+}
