@@ -70,11 +70,16 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
     const double crossing = rangeToLine(line, direction[b]);
     return crossing > 0.0 && (!has[b] || front[b].norm() > crossing + kBehindDepth);
   };
+  const double range_step = std::abs(scan.angle_increment) / std::tan(min_facing);
   std::vector<int> left_indices, flanks;
   for (size_t p = kFlankBeams - 1; p + 1 < n;) {
     const size_t left = p + 1 - kFlankBeams;
-    // A gap opens after p only where the next beam has no return or one behind p's.
-    if ((has[p + 1] && front[p + 1].norm() < front[p].norm()) || !flankOk(left)) {
+    // A gap opens after p only where the next beam has no return or one well behind p's: along
+    // a wall seen at least min_facing off grazing the range changes by at most r * increment
+    // / tan(min_facing) from beam to beam.
+    const double range = front[p].norm();
+    const double step = range * range_step;
+    if ((has[p + 1] && front[p + 1].norm() <= range + kBehindDepth - step) || !flankOk(left)) {
       ++p;
       continue;
     }
