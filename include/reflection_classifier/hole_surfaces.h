@@ -19,11 +19,13 @@ namespace reflection_classifier {
 struct PooledCrossing {
   HoleCrossing crossing;
   Eigen::Vector2d sensor = Eigen::Vector2d::Zero();
+  bool on_found = false;  // on a surface the echoes found: no evidence of the hole's own
 };
 
 // The hole crossings of every stored scan (beams seen at least `min_facing` rad off grazing),
-// apart from those on `found` surfaces or on `previous` ones that are no specular (a known
-// mirror may grow by its hole), and those seen, or with a flank seen, through any of them.
+// apart from those on `previous` surfaces that are no specular (a known mirror may grow by its
+// hole), and those whose beam or flank the scan saw through a found or previous surface. Those
+// on a `found` surface are marked: they place a hole's line, and the rest tell what it is.
 std::vector<PooledCrossing> poolHoleCrossings(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
@@ -38,8 +40,9 @@ bool silentFromNearNormal(const HoleCrossing& crossing);
 
 struct HoleSurface {
   GlobalSurface surface;
-  double silent_share = 0.0;   // of the crossings within `band` of it, those that are silent
-  double silent_facing = 0.0;  // median |cos| of incidence of the silent ones
+  // Of the crossings within `band` of it and on no found surface, those that are silent.
+  double silent_share = 0.0;
+  double silent_facing = 0.0;                 // median |cos| of incidence of the silent ones
   std::vector<PooledCrossing> silent_sample;  // up to kSilentSample of them, evenly spread
   // On the line of a surface the echoes found, which it extends (classify).
   bool extends_found = false;

@@ -44,7 +44,7 @@ std::vector<PooledCrossing> poolHoleCrossings(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
     double min_facing, double band) {
-  std::vector<GlobalSurface> surfaces = found, excluded = found;
+  std::vector<GlobalSurface> surfaces = found, excluded;
   for (const GlobalSurface& s : previous) {
     surfaces.push_back(s);
     if (s.material != Material::kMirror && s.material != Material::kMetal) excluded.push_back(s);
@@ -59,7 +59,7 @@ std::vector<PooledCrossing> poolHoleCrossings(
           behindASurface(c.left_flank, sensor, surfaces, band) ||
           behindASurface(c.right_flank, sensor, surfaces, band))
         continue;
-      pooled.push_back({c, sensor});
+      pooled.push_back({c, sensor, onASurface(c.point, found, band)});
     }
   }
   return pooled;
@@ -107,7 +107,7 @@ HoleSurface describeHole(const GlobalSurface& surface, const std::vector<PooledC
   size_t on = 0;
   std::vector<const PooledCrossing*> silent;
   for (const PooledCrossing& c : pooled) {
-    if (!onASurface(c.crossing.point, {surface}, band)) continue;
+    if (c.on_found || !onASurface(c.crossing.point, {surface}, band)) continue;
     ++on;
     if (c.crossing.silent) silent.push_back(&c);
   }

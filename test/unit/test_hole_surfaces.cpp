@@ -78,8 +78,13 @@ TEST(HoleSurfaces, PooledCrossingsDescribeTheHole) {
   EXPECT_DOUBLE_EQ(hole.silent_share, 1.0);
   EXPECT_GT(hole.silent_facing, 0.95);
   EXPECT_EQ(hole.silent_sample.size(), rc::HoleSurface::kSilentSample);
-  // Crossings on a found surface, or behind one, are not pooled.
-  EXPECT_TRUE(rc::poolHoleCrossings(scans, {along({4, -0.5}, {4, 0.5})}, {}, 0.349, 0.05).empty());
+  // Crossings on a found surface are pooled but marked, and tell nothing of the hole; those
+  // behind one are not pooled.
+  const rc::GlobalSurface found = along({4, -0.5}, {4, 0.5});
+  const auto on_found = rc::poolHoleCrossings(scans, {found}, {}, 0.349, 0.05);
+  ASSERT_EQ(on_found.size(), pooled.size());
+  for (const rc::PooledCrossing& c : on_found) EXPECT_TRUE(c.on_found);
+  EXPECT_DOUBLE_EQ(rc::describeHole(along({4, -0.4}, {4, 0.4}), on_found, 0.05).silent_share, 0.0);
   EXPECT_TRUE(rc::poolHoleCrossings(scans, {along({2, -3}, {2, 3})}, {}, 0.349, 0.05).empty());
   // A known glass pane there excludes them too; a known mirror may grow by its hole.
   rc::GlobalSurface pane = along({4, -0.5}, {4, 0.5}), mirror = pane;
