@@ -41,19 +41,28 @@ double rangeToLine(const LineFit& line, const Eigen::Vector2d& d) {
 std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facing) {
   std::vector<HoleCrossing> crossings;
   const size_t n = scan.beams();
-  // The front return of each beam in the sensor frame, if any.
-  std::vector<Eigen::Vector2d> front(n);
-  std::vector<bool> has(n, false), wall(n, false), silent(n, true);
+  // The front return of each beam in the sensor frame, if any (range 0 without). Reused per
+  // thread: a run asks this of every stored scan.
+  thread_local std::vector<Eigen::Vector2d> front;
+  thread_local std::vector<double> range;
+  thread_local std::vector<uint8_t> has, wall, silent;
+  front.assign(n, Eigen::Vector2d::Zero());
+  range.assign(n, 0.0);
+  has.assign(n, 0);
+  wall.assign(n, 0);
+  silent.assign(n, 1);
   const BeamDirections& direction = directionsOf(scan);
   uint32_t next = 0;
   for (size_t b = 0; b < n; ++b) {
     const uint32_t begin = next;
     next += scan.echoes[b];
     for (uint32_t k = begin; k < next; ++k) {
-      if (scan.measured(k)) silent[b] = false;
-      if (!scan.measured(k) || scan.prefilterLabel(k) == kNoise) continue;
-      front[b] = scan.range(k) * direction[b];
-      has[b] = true;
+      if (!scan.measured(k)) continue;
+      silent[b] = 0;
+      if (scan.prefilterLabel(k) == kNoise) continue;
+      range[b] = scan.range(k);
+      front[b] = range[b] * direction[b];
+      has[b] = 1;
       // Phantoms the pre-filter knows, and surfaces, make no flank: a phantom wall behind a
       // mirror has gaps too.
       wall[b] = scan.prefilterLabel(k) == kValid;
@@ -68,7 +77,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
   };
   const auto deep = [&](const LineFit& line, size_t b) {
     const double crossing = rangeToLine(line, direction[b]);
-    return crossing > 0.0 && (!has[b] || front[b].norm() > crossing + kBehindDepth);
+    return crossing > 0.0 && (!has[b] || range[b] > crossing + kBehindDepth);
   };
   const double range_step = std::abs(scan.angle_increment) / std::tan(min_facing);
   std::vector<int> left_indices, flanks;
@@ -77,9 +86,8 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
     // A gap opens after p only where the next beam has no return or one well behind p's: along
     // a wall seen at least min_facing off grazing the range changes by at most r * increment
     // / tan(min_facing) from beam to beam.
-    const double range = front[p].norm();
-    const double step = range * range_step;
-    if ((has[p + 1] && front[p + 1].norm() <= range + kBehindDepth - step) || !flankOk(left)) {
+    if ((has[p + 1] && range[p + 1] <= range[p] * (1.0 - range_step) + kBehindDepth) ||
+        !flankOk(left)) {
       ++p;
       continue;
     }
