@@ -45,7 +45,7 @@ TEST(SceneEvaluation, CorridorWithMirrorsGlassAndMetal) {
   EXPECT_GE(t.labels.behind_glass_kept.value(), 0.93);
   EXPECT_LE(1 - t.labels.valid_kept.value(), 0.01);
   EXPECT_EQ(t.surfaces.real.size(), 6u);
-  EXPECT_GE(t.surfaces.found, 5u);
+  EXPECT_EQ(t.surfaces.found, 6u);  // the far-wall mirror too, by its hole
   EXPECT_LE(t.surfaces.spurious, 1u);
   EXPECT_GE(e.prefilter_precision.value(), 0.93);
   EXPECT_GE(e.prefilter_recall.value(), 0.93);
@@ -78,7 +78,7 @@ TEST(SceneEvaluation, ToolWritesTableImagesAndWorldForAHall) {
   EXPECT_GE(a["behind_glass_kept"].as<double>(), 0.97);
   EXPECT_LE(a["valid_removed"].as<double>(), 0.006);
   EXPECT_EQ(a["surfaces_real"].as<int>(), 11);
-  EXPECT_GE(a["surfaces_found"].as<int>(), 10);
+  EXPECT_EQ(a["surfaces_found"].as<int>(), 11);
   EXPECT_LE(a["surfaces_spurious"].as<int>(), 2);
   EXPECT_LE(a["trajectory_rms"].as<double>(), 0.025);
   EXPECT_GE(a["prefilter_recall"].as<double>(), 0.8);
