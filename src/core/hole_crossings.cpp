@@ -123,7 +123,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
     const Eigen::Vector2d right_flank = scan.sensor_pose.apply(front[q]);
     for (size_t b = p + 1; b < q; ++b)
       crossings.push_back({scan.sensor_pose.apply(rangeToLine(line, direction[b]) * direction[b]),
-                           silent[b], std::abs(line.normal.dot(direction[b])), left_flank,
+                           silent[b] != 0, std::abs(line.normal.dot(direction[b])), left_flank,
                            right_flank});
     p = q;
   }
