@@ -28,7 +28,9 @@ struct GlobalSurface {
   }
 };
 
-// Whether p lies on one of the surfaces: within `band` of its line and between its ends.
+// Whether p lies on the surface: within `band` of its line and between its ends.
+bool onSurface(const Eigen::Vector2d& p, const GlobalSurface& surface, double band);
+// Whether p lies on one of the surfaces.
 bool onASurface(const Eigen::Vector2d& p, const std::vector<GlobalSurface>& surfaces, double band);
 
 // Whether the straight beam from `sensor` to `point` passes through one of the surfaces more

@@ -4,12 +4,15 @@
 
 namespace reflection_classifier {
 
+bool onSurface(const Eigen::Vector2d& p, const GlobalSurface& surface, double band) {
+  const double along = surface.direction().dot(p - surface.start);
+  return along >= 0.0 && along <= surface.length() &&
+         std::abs(surface.normal().dot(p - surface.start)) <= band;
+}
+
 bool onASurface(const Eigen::Vector2d& p, const std::vector<GlobalSurface>& surfaces, double band) {
-  for (const GlobalSurface& s : surfaces) {
-    const double along = s.direction().dot(p - s.start);
-    if (along >= 0.0 && along <= s.length() && std::abs(s.normal().dot(p - s.start)) <= band)
-      return true;
-  }
+  for (const GlobalSurface& s : surfaces)
+    if (onSurface(p, s, band)) return true;
   return false;
 }
 

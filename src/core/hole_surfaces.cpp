@@ -107,7 +107,7 @@ HoleSurface describeHole(const GlobalSurface& surface, const std::vector<PooledC
   size_t on = 0;
   std::vector<const PooledCrossing*> silent;
   for (const PooledCrossing& c : pooled) {
-    if (c.on_found || !onASurface(c.crossing.point, {surface}, band)) continue;
+    if (c.on_found || !onSurface(c.crossing.point, surface, band)) continue;
     ++on;
     if (c.crossing.silent) silent.push_back(&c);
   }

@@ -25,6 +25,8 @@ TEST(GlobalSurface, OnASurfaceMeansWithinTheBandAndBetweenTheEnds) {
   EXPECT_FALSE(rc::onASurface({0.98, 0}, surfaces, 0.05));
   EXPECT_FALSE(rc::onASurface({3.02, 0}, surfaces, 0.05));
   EXPECT_FALSE(rc::onASurface({2, 0}, {}, 0.05));
+  EXPECT_TRUE(rc::onSurface({2, 0.04}, surfaces.front(), 0.05));
+  EXPECT_FALSE(rc::onSurface({2, 0.06}, surfaces.front(), 0.05));
 }
 
 TEST(GlobalSurface, BehindMeansTheBeamCrossesASurfaceFirst) {
