@@ -35,6 +35,12 @@ struct MaterialVerdict {
 // exponent above metal_phong_exponent METAL (lower confidence); otherwise UNKNOWN.
 MaterialVerdict decideMaterial(const PostFilterOptions& options, const MaterialEvidence& evidence);
 
+// Whether the intensities of a specular surface are metal's rather than a mirror's: metal's
+// weak diffuse return comes first and is the stronger one (I2/I1 < metal_factor), or its
+// factor swings from scan to scan (relative spread > metal_factor_spread). False with fewer
+// than 10 scans with an I2/I1. For specular surfaces the reflected-points test could not try.
+bool metalIntensities(const PostFilterOptions& options, const MaterialEvidence& evidence);
+
 // Labels for returns on and behind a surface of this material (REFLECTIVE / AFFECTED while
 // unknown).
 struct MaterialLabels {

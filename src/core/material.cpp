@@ -24,6 +24,21 @@ const char* materialName(Material material) {
 // Scans with an I2/I1 needed before their spread says anything.
 constexpr int kMinSpreadScans = 10;
 
+namespace {
+
+bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e, int min_scans) {
+  if (e.factor_scans < std::max(min_scans, 1)) return false;
+  const double relative_spread =
+      e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
+  return e.intensity_factor < o.metal_factor || relative_spread > o.metal_factor_spread;
+}
+
+}  // namespace
+
+bool metalIntensities(const PostFilterOptions& o, const MaterialEvidence& e) {
+  return metalIntensitiesFrom(o, e, kMinSpreadScans);
+}
+
 MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidence& e) {
   MaterialVerdict s;
   const auto clamp01 = [](double v) { return std::clamp(v, 0.0, 1.0); };
@@ -43,8 +58,7 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
     if (e.reflection_fit >= o.reflection_fit_specular) {
       // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
       // comes first and is the stronger one; a mirror's front returns about as much.
-      if (has_factor &&
-          (e.intensity_factor < o.metal_factor || relative_spread > o.metal_factor_spread)) {
+      if (metalIntensitiesFrom(o, e, 1)) {
         s.material = Material::kMetal;
         s.confidence =
             0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);

@@ -299,13 +299,15 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     bool specular = surface.material == Material::kMirror || surface.material == Material::kMetal;
     // A silent mirror (hole_surfaces.h) is one the reflected-points test could not try: it
     // overrides UNKNOWN, and METAL from the cos^n fit alone (a mirror's front is as specular).
+    // Its intensities still tell polished metal, which leaves the same silent hole, from it.
     // Holes alone stay only where the room behind them is a reflection, or where they are silent.
     const bool tested = surface.evidence.reflection_tested >= 3;
     const bool silent =
         hole_piece[s] >= 0 && !tested && silentMirror(holes[hole_piece[s]], *run.real_returns);
     if (silent && (!echo_backed[s] || surface.material == Material::kUnknown ||
                    surface.material == Material::kMetal)) {
-      surface.material = Material::kMirror;
+      surface.material =
+          metalIntensities(o, surface.evidence) ? Material::kMetal : Material::kMirror;
       surface.confidence = 0.25;
       specular = true;
     } else if (hole_piece[s] >= 0 && !echo_backed[s] &&

@@ -105,3 +105,23 @@ TEST(Material, UntestedSteadyFactorNearOneIsAMirror) {
   e.intensity_factor = 0.99 * o.metal_factor;
   EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kUnknown);
 }
+
+// For a specular surface the reflected-points test could not try (a silent hole): metal's
+// intensities, from enough scans, against a mirror's.
+TEST(Material, MetalIntensitiesNeedEnoughScans) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e;
+  e.factor_scans = 40;
+  e.intensity_factor = 0.95 * o.metal_factor;
+  EXPECT_TRUE(rc::metalIntensities(o, e));
+  e.intensity_factor = 0.9;
+  e.intensity_factor_spread = 0.9 * 0.5 * o.metal_factor_spread;
+  EXPECT_FALSE(rc::metalIntensities(o, e));
+  e.intensity_factor_spread = 0.9 * 1.1 * o.metal_factor_spread;
+  EXPECT_TRUE(rc::metalIntensities(o, e));
+  e.factor_scans = 9;
+  EXPECT_FALSE(rc::metalIntensities(o, e));
+  e.factor_scans = 0;
+  e.intensity_factor = 0.0;
+  EXPECT_FALSE(rc::metalIntensities(o, e));
+}

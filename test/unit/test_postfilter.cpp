@@ -206,6 +206,27 @@ TEST(PostFilter, MirrorSeenOnlyFromAfarIsFoundByItsHole) {
       << "found from (" << mirror.start.transpose() << ") to (" << mirror.end.transpose() << ")";
 }
 
+// Polished metal leaves the same silent hole as a mirror where its specular beams go out of
+// reach, but its weak diffuse first echo is the stronger one: the hall's aluminium panel on the
+// west wall, which the reflected-points test cannot try, is metal by its intensities.
+TEST(PostFilter, SilentAluminiumPanelIsMetal) {
+  const EmulatedHistory h = recordHistory("hall.yaml", 2600);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  const rc::emulator::Segment& panel_segment = h.world.segments[6];
+  ASSERT_EQ(panel_segment.material_name, "aluminium");
+  const rc::GlobalSurface* panel = surfaceOn(run.surfaces, panel_segment);
+  ASSERT_NE(panel, nullptr);
+  EXPECT_EQ(panel->material, rc::Material::kMetal)
+      << "I2/I1 " << panel->evidence.intensity_factor << " over " << panel->evidence.factor_scans
+      << " scans";
+  EXPECT_LE(rc::evaluation::endError(*panel, panel_segment), 0.15)
+      << "found from (" << panel->start.transpose() << ") to (" << panel->end.transpose() << ")";
+  // The mirror on the far north wall, silent as well, stays a mirror.
+  const rc::GlobalSurface* mirror = surfaceOn(run.surfaces, h.world.segments[3]);
+  ASSERT_NE(mirror, nullptr);
+  EXPECT_EQ(mirror->material, rc::Material::kMirror);
+}
+
 TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   const EmulatedHistory h = recordHistory("experiment1.yaml", 2000);
   const rc::PostFilterOptions options;
