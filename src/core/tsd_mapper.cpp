@@ -65,8 +65,8 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
   // The held pose follows the registration where the scan constrains the pose and odometry
-  // alone elsewhere. Held to the last pose moved by odometry instead, each scan's small bias
-  // along a featureless corridor added up: 21 cm along it after 20 m (test_tsd_mapper).
+  // alone elsewhere. Held to the last pose moved by odometry, a corridor's direction took up
+  // each scan's small bias along it: 6 cm RMS on the corridor world.
   if (update.registered) {
     const Eigen::Matrix3d& poor = update.registration.poorly_constrained;
     const Eigen::Vector3d kept = poor * Eigen::Vector3d(held_.x - pose.x, held_.y - pose.y,
