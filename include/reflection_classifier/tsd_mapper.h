@@ -76,9 +76,6 @@ class TsdMapperCore {
   TsdGrid grid_;
   Pose2D pose_;
   Pose2D velocity_;  // last motion, in the previous sensor frame
-  // What the poorly constrained directions are held to: the pose where scans constrain it,
-  // moved by odometry alone where they do not (see addScan).
-  Pose2D held_;
   Pose2D last_integrated_;
   bool started_ = false;
   bool localizing_ = false;

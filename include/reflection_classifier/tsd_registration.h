@@ -3,8 +3,6 @@
 // ROS-free (Eigen).
 #pragma once
 
-#include <Eigen/Core>
-
 #include "reflection_classifier/tsd_grid.h"
 
 namespace reflection_classifier {
@@ -16,11 +14,11 @@ struct RegistrationOptions {
   double max_turn = 0.35;         // rad
   double min_inlier_share = 0.3;  // share of points with a valid field value
   double max_rms = 0.05;          // m of a good fit
-  // Pull toward the prior along directions the scan constrains poorly (less than a tenth of
-  // the best-constrained one), in scan points' worth of information (per metre, per radian
-  // over a metre of lever): along a corridor odometry holds the pose instead of letting it
-  // slide; across it, and in a room, the scan alone decides. TsdMapperCore uses it only with
-  // odometry.
+  // Pull toward the prediction along directions the scan constrains poorly (less than a tenth
+  // of the best-constrained one), in scan points' worth of information (per metre, per radian
+  // over a metre of lever): along a corridor the prediction (odometry) holds the pose instead
+  // of letting it slide; across it, and in a room, the scan alone decides. TsdMapperCore
+  // uses it only with odometry.
   double prediction_weight = 100.0;
 };
 
@@ -30,18 +28,10 @@ struct RegistrationResult {
   double rms = 0.0;
   double inlier_share = 0.0;
   int iterations = 0;
-  // Projector onto the poorly constrained directions of (x, y, yaw) at the finest level (zero
-  // where the scan constrains every direction).
-  Eigen::Matrix3d poorly_constrained = Eigen::Matrix3d::Zero();
 };
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
-// every 4th, 2nd and every point. Along poorly constrained directions the pose is pulled
-// toward `prior`.
-RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
-                                const Pose2D& prediction, const Pose2D& prior,
-                                const RegistrationOptions& options = RegistrationOptions());
-// The same with the prediction as the prior.
+// every 4th, 2nd and every point.
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction,
                                 const RegistrationOptions& options = RegistrationOptions());

@@ -25,7 +25,6 @@ void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, Tsd
 void TsdMapperCore::reset(const Pose2D& pose) {
   grid_.clear();
   pose_ = pose;
-  held_ = pose;
   velocity_ = Pose2D();
   started_ = false;
   localizing_ = false;
@@ -59,20 +58,10 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   // velocity is not (without odometry the museum loop went from 9.5 to 16.7 mm RMS).
   RegistrationOptions registration = options_.registration;
   if (!odometry_delta) registration.prediction_weight = 0.0;
-  held_ = odometry_delta ? held_.compose(*odometry_delta) : prediction;
-  update.registration = registerScan(grid_, scan, prediction, held_, registration);
+  update.registration = registerScan(grid_, scan, prediction, registration);
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
-  // The held pose follows the registration where the scan constrains the pose and odometry
-  // alone elsewhere. Held to the last pose moved by odometry, a corridor's direction took up
-  // each scan's small bias along it: 6 cm RMS on the corridor world.
-  if (update.registered) {
-    const Eigen::Matrix3d& poor = update.registration.poorly_constrained;
-    const Eigen::Vector3d kept = poor * Eigen::Vector3d(held_.x - pose.x, held_.y - pose.y,
-                                                        normalizeAngle(held_.yaw - pose.yaw));
-    held_ = {pose.x + kept.x(), pose.y + kept.y(), normalizeAngle(pose.yaw + kept.z())};
-  }
   recent_fits_.push_back(
       {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
   if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();

@@ -9,12 +9,6 @@ namespace reflection_classifier {
 
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction, const RegistrationOptions& o) {
-  return registerScan(grid, scan, prediction, prediction, o);
-}
-
-RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
-                                const Pose2D& prediction, const Pose2D& prior,
-                                const RegistrationOptions& o) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
     const float r = scan.ranges[i];
@@ -52,20 +46,20 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       }
       ++result.iterations;
       if (valid < 10) break;
-      // The pull toward the prior, only along directions the scan constrains poorly (less
-      // than a tenth of the best one): along a corridor, not across it, and not at all in a
-      // room, where the scan alone recovers large offsets.
+      // The pull toward the prediction, only along directions the scan constrains poorly
+      // (less than a tenth of the best one): along a corridor, not across it, and not at all
+      // in a room, where the scan alone recovers large offsets.
+      const double prior = o.prediction_weight / stride;
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> directions(h);
       const Eigen::Vector3d& strength = directions.eigenvalues();
-      Eigen::Matrix3d poor = Eigen::Matrix3d::Zero();
+      Eigen::Matrix3d pull = Eigen::Matrix3d::Zero();
       for (int d = 0; d < 3; ++d) {
         if (strength(d) < 0.1 * strength(2))
-          poor += directions.eigenvectors().col(d) * directions.eigenvectors().col(d).transpose();
+          pull += prior * directions.eigenvectors().col(d) *
+                  directions.eigenvectors().col(d).transpose();
       }
-      if (stride == 1) result.poorly_constrained = poor;
-      const Eigen::Matrix3d pull = (o.prediction_weight / stride) * poor;
-      const Eigen::Vector3d offset(xi.x() - prior.x, xi.y() - prior.y,
-                                   normalizeAngle(xi.z() - prior.yaw));
+      const Eigen::Vector3d offset(xi.x() - prediction.x, xi.y() - prediction.y,
+                                   normalizeAngle(xi.z() - prediction.yaw));
       h += pull;
       g += pull * offset;
       const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);

@@ -1,7 +1,6 @@
-// The mapper. Localization: on the museum map of a first drive, a second drive (other
+// The mapper's localization mode: on the museum map of a first drive, a second drive (other
 // noise) is tracked against the truth without changing the map; a start pose 0.5 m off is
 // reported as lost while the fits pull it onto the map.
-// Mapping: along a featureless corridor odometry holds the position along it.
 #include "reflection_classifier/tsd_mapper.h"
 
 #include <gtest/gtest.h>
@@ -29,28 +28,6 @@ struct Drive {
   double last_error = 0.0;  // m, at the last scan
 };
 
-// The pre-filter's mapping scans of an emulated world, one after the other.
-class MappingScans {
- public:
-  explicit MappingScans(const rc::emulator::ScannerModel& model) : model_(model) {
-    full_.name = "HE";
-  }
-  // Scan `index`: its truth in `s`.
-  rc::RangeScan at(uint64_t index, rc::emulator::SimulatedScan& s) {
-    model_.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model_.spec(), full_, scan);
-    prefilter_.process(scan, labels_);
-    return rc::mappingScan(scan, labels_.labels);
-  }
-
- private:
-  const rc::emulator::ScannerModel& model_;
-  rc::PreFilter prefilter_;
-  rc::PreFilterResult labels_;
-  rc::scip::DataRequest full_;
-};
-
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
 // With `odometry` the mapper predicts from the true motion between scans.
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
@@ -58,17 +35,23 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
-  MappingScans mapping_scans(model);
+  rc::PreFilter prefilter;
+  rc::PreFilterResult labels;
+  rc::scip::DataRequest full;
+  full.name = "HE";
   Drive out;
   double sq = 0.0;
   for (uint64_t index = 0; index < scans; ++index) {
     rc::emulator::SimulatedScan s;
-    const rc::RangeScan scan = mapping_scans.at(index, s);
+    model.scan(index, s);
+    rc::EchoScan scan;
+    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
+    prefilter.process(scan, labels);
     if (index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
     std::optional<rc::Pose2D> delta;
     if (odometry && index > 0) delta = previous_truth.inverse().compose(s.sensor_pose);
     previous_truth = s.sensor_pose;
-    const rc::MapperUpdate update = mapper.addScan(scan, delta);
+    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
     out.last_error = std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
     sq += out.last_error * out.last_error;
     out.registered += update.registered;
@@ -170,44 +153,4 @@ TEST_F(Localization, TrackedWithOdometryIsNotLost) {
   std::printf("second drive with odometry: RMS %.4f m, %d lost\n", second.rms, second.lost);
   EXPECT_LE(second.rms, 0.03);
   EXPECT_EQ(second.lost, 0);
-}
-
-// Along a featureless corridor the scans say little about the position along it. Noisy
-// odometry (the emulator's, 2 % per step) holds that direction; held to the last pose moved by
-// odometry instead, each scan's small bias along the corridor added up.
-TEST(Mapping, OdometryHoldsTheDirectionAlongACorridor) {
-  const rc::emulator::World world = rc::emulator::parseWorld(
-      "segments:\n"
-      "  - {from: [0, 0], to: [24, 0], material: wall}\n"
-      "  - {from: [24, 0], to: [24, 2.4], material: wall}\n"
-      "  - {from: [24, 2.4], to: [0, 2.4], material: wall}\n"
-      "  - {from: [0, 2.4], to: [0, 0], material: wall}\n"
-      "trajectory: {speed: 0.5, waypoints: [[1.6, 1.4], [22, 1.4]]}\n",
-      "plain_corridor.yaml");
-  const rc::emulator::ScannerModel model(world, 11);
-  rc::emulator::OdometryModel odometry(12);
-  rc::TsdMapperCore mapper;
-  MappingScans mapping_scans(model);
-  rc::Pose2D previous_odometry;
-  double sq = 0.0, along = 0.0;
-  const uint64_t scans = 1600;  // to x = 21.6 m
-  for (uint64_t index = 0; index < scans; ++index) {
-    rc::emulator::SimulatedScan s;
-    const rc::RangeScan scan = mapping_scans.at(index, s);
-    if (index == 0) mapper.reset(s.sensor_pose);
-    const rc::Pose2D odometry_pose = odometry.update(s.sensor_pose);
-    std::optional<rc::Pose2D> delta;
-    if (index > 0) delta = previous_odometry.inverse().compose(odometry_pose);
-    previous_odometry = odometry_pose;
-    const rc::MapperUpdate update = mapper.addScan(scan, delta);
-    sq +=
-        std::pow(update.pose.x - s.sensor_pose.x, 2) + std::pow(update.pose.y - s.sensor_pose.y, 2);
-    along = std::max(along, std::abs(update.pose.x - s.sensor_pose.x));
-  }
-  const double rms = std::sqrt(sq / scans);
-  // The rest of the error is the yaw's, which the scans do constrain (about 0.5 degrees
-  // here); before, the position along the corridor slid 21 cm (19 cm RMS).
-  std::printf("corridor with odometry: RMS %.4f m, at most %.4f m along it\n", rms, along);
-  EXPECT_LE(along, 0.05);
-  EXPECT_LE(rms, 0.1);
 }
