@@ -26,11 +26,14 @@ constexpr int kMinSpreadScans = 10;
 
 namespace {
 
+// The interquartile range of the per-scan I2/I1 over its median (0 without a factor).
+double relativeSpread(const MaterialEvidence& e) {
+  return e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
+}
+
 bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e, int min_scans) {
   if (e.factor_scans < std::max(min_scans, 1)) return false;
-  const double relative_spread =
-      e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
-  return e.intensity_factor < o.metal_factor || relative_spread > o.metal_factor_spread;
+  return e.intensity_factor < o.metal_factor || relativeSpread(e) > o.metal_factor_spread;
 }
 
 }  // namespace
@@ -43,8 +46,7 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
   MaterialVerdict s;
   const auto clamp01 = [](double v) { return std::clamp(v, 0.0, 1.0); };
   const bool has_factor = e.factor_scans > 0;
-  const double relative_spread =
-      e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
+  const double relative_spread = relativeSpread(e);
   // A mirror's I2/I1: near 1 and steady from scan to scan (glass's surface return is erratic).
   const bool steady_mirror_factor =
       e.factor_scans >= kMinSpreadScans && e.intensity_factor >= o.metal_factor &&
