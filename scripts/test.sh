@@ -17,15 +17,23 @@ set +e
 catkin_make run_tests -j1 -DPYTHON_EXECUTABLE=/usr/bin/python3 2>&1 | tee "$WS/run_tests.log" | \
   grep -E "^\[ *(RUN|OK|FAILED|PASSED) |^\[ROSTEST\]|Summary|SUMMARY|Ran [0-9]+ test|FAILURE|ERROR|precision|rate|error|f: "
 run_status=${PIPESTATUS[0]}
-set -e
+# catkin_test_results exits non-zero on any failure; its status is kept, not acted on, so that
+# the sanitizer and fuzz stages still run and report what they find.
 catkin_test_results "$WS/build/test_results" --verbose | tail -40
+results_status=${PIPESTATUS[0]}
+set -e
 sanitize_status=0
 bash "$REPO/scripts/sanitize.sh" || sanitize_status=$?
 fuzz_status=0
 bash "$REPO/scripts/fuzz.sh" "${RC_FUZZ_SECONDS:-15}" || fuzz_status=$?
+echo "== status: run_tests $run_status, test results $results_status, sanitizer $sanitize_status, fuzz $fuzz_status"
 if [ "$run_status" -ne 0 ]; then
   echo "== catkin_make run_tests failed (status $run_status): see $WS/run_tests.log" >&2
   exit "$run_status"
+fi
+if [ "$results_status" -ne 0 ]; then
+  echo "== catkin_test_results found failing tests (status $results_status)" >&2
+  exit "$results_status"
 fi
 if [ "$sanitize_status" -ne 0 ] || [ "$fuzz_status" -ne 0 ]; then
   echo "== sanitizer build (status $sanitize_status) or fuzz smoke pass (status $fuzz_status) failed" >&2
