@@ -43,33 +43,44 @@ std::vector<GlobalSurface> findSurfaces(const std::vector<Eigen::Vector2d>& cell
 // new ids; known surfaces no piece was found for stay as they were (their scans may have left
 // the history; classify decides). Then surfaces that have grown into each other are joined (the
 // lower id stays). Taking the union instead kept a pane's ends where an early run, with fewer
-// scans, had put them. `refreshed`: per merged surface, whether this run found it.
-std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previous,
-                                         const std::vector<GlobalSurface>& found,
-                                         const PostFilterOptions& o, std::vector<bool>& refreshed) {
-  std::vector<GlobalSurface> merged = previous;
+// scans, had put them.
+struct MergedSurfaces {
+  std::vector<GlobalSurface> surfaces;
+  std::vector<bool> refreshed;              // per surface: whether this run found it
+  std::vector<std::vector<size_t>> pieces;  // per surface: the indices in `found` it holds
+};
+
+MergedSurfaces mergeSurfaces(const std::vector<GlobalSurface>& previous,
+                             const std::vector<GlobalSurface>& found, const PostFilterOptions& o) {
+  MergedSurfaces out;
+  std::vector<GlobalSurface>& merged = out.surfaces;
+  std::vector<bool>& refreshed = out.refreshed;
+  merged = previous;
   refreshed.assign(merged.size(), false);
+  out.pieces.resize(merged.size());
   uint32_t next_id = 1;
   for (const GlobalSurface& s : previous) next_id = std::max(next_id, s.id + 1);
-  for (const GlobalSurface& f : found) {
+  for (size_t f = 0; f < found.size(); ++f) {
     bool placed = false;
     for (size_t m = 0; m < merged.size() && !placed; ++m) {
       GlobalSurface candidate = merged[m];
-      if (!absorbSurface(candidate, f, o)) continue;
+      if (!absorbSurface(candidate, found[f], o)) continue;
       if (refreshed[m]) {
         merged[m] = candidate;  // a second piece of a surface this run found already
       } else {
-        merged[m].start = f.start;
-        merged[m].end = f.end;
+        merged[m].start = found[f].start;
+        merged[m].end = found[f].end;
         refreshed[m] = true;
       }
+      out.pieces[m].push_back(f);
       placed = true;
     }
     if (!placed) {
-      GlobalSurface added = f;
+      GlobalSurface added = found[f];
       added.id = next_id++;
       merged.push_back(added);
       refreshed.push_back(true);
+      out.pieces.push_back({f});
     }
   }
   // Overlapping surfaces become one. Where this run re-found one of them and not the other, its
@@ -90,11 +101,13 @@ std::vector<GlobalSurface> mergeSurfaces(const std::vector<GlobalSurface>& previ
         refreshed[i] = true;
       }
       merged[i].id = id;
+      out.pieces[i].insert(out.pieces[i].end(), out.pieces[j].begin(), out.pieces[j].end());
       merged.erase(merged.begin() + static_cast<std::ptrdiff_t>(j));
       refreshed.erase(refreshed.begin() + static_cast<std::ptrdiff_t>(j));
+      out.pieces.erase(out.pieces.begin() + static_cast<std::ptrdiff_t>(j));
     }
   }
-  return merged;
+  return out;
 }
 
 // A surface candidate and the sensor position of the scan that saw it.
@@ -235,17 +248,16 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   const size_t echo_found = found.size();
   const std::vector<HoleSurface> holes = findHoleSurfaces(scans, found, previous, o);
   for (const HoleSurface& h : holes) found.push_back(h.surface);
-  std::vector<bool> refreshed;
-  run.surfaces = mergeSurfaces(previous, found, o, refreshed);
+  MergedSurfaces merged = mergeSurfaces(previous, found, o);
+  run.surfaces = std::move(merged.surfaces);
+  const std::vector<bool>& refreshed = merged.refreshed;
   // Per merged surface: the most silent hole piece that went into it (-1: none), and whether
   // the echoes back it (a piece of theirs, or a hole extending one, went into it). Holes alone
   // are on probation (3.).
   std::vector<int> hole_piece(run.surfaces.size(), -1);
   std::vector<bool> echo_backed(run.surfaces.size(), false);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
-    for (size_t f = 0; f < found.size(); ++f) {
-      GlobalSurface joined = run.surfaces[s];
-      if (!absorbSurface(joined, found[f], o)) continue;
+    for (size_t f : merged.pieces[s]) {
       const int piece = static_cast<int>(f) - static_cast<int>(echo_found);
       echo_backed[s] = echo_backed[s] || piece < 0 || holes[piece].extends_found;
       if (piece >= 0 &&
