@@ -14,6 +14,7 @@
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/material.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/surface_file.h"
@@ -160,7 +161,17 @@ TEST_F(KnownSurfaces, LabelledFromTheFirstScanAndSavedWithTheirIds) {
                                  [&](const rc::GlobalSurface& s) { return s.id == mirror->id; });
   ASSERT_NE(same, saved.surfaces.end()) << "the mirror lost its id " << mirror->id;
   EXPECT_EQ(same->material, rc::Material::kMirror);
+  // A second visit adds no surface: every saved one is one of the first visit's. Those it did
+  // add are named, to tell a duplicate from a spurious one.
   EXPECT_EQ(saved.surfaces.size(), first_visit.surfaces.size());
+  for (const rc::GlobalSurface& s : saved.surfaces) {
+    const bool known = std::any_of(first_visit.surfaces.begin(), first_visit.surfaces.end(),
+                                   [&](const rc::GlobalSurface& f) { return f.id == s.id; });
+    if (!known)
+      std::printf("added: surface %u (%s) from (%.2f, %.2f) to (%.2f, %.2f), %d observations\n",
+                  s.id, rc::materialName(s.material), s.start.x(), s.start.y(), s.end.x(),
+                  s.end.y(), s.evidence.observations);
+  }
 }
 
 }  // namespace
