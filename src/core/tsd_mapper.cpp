@@ -6,6 +6,18 @@
 
 namespace reflection_classifier {
 
+namespace {
+
+// rad per scan (2.3 deg/s at 40 Hz): a constant-velocity prediction turning faster is also tried
+// without its turn (addScan).
+constexpr double kTurningPerScan = 0.001;
+// The fit without the turn replaces the other only with an rms below this share of the other's:
+// between two fits of about equal quality, choosing only adds noise (so the museum loops of
+// seeds 1 to 6 stay as they were, to the tenth of a millimetre).
+constexpr double kClearlyBetterRms = 0.8;
+
+}  // namespace
+
 RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) {
   RangeScan out;
   mappingRanges(scan, labels, out.ranges);
@@ -59,6 +71,19 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   RegistrationOptions registration = options_.registration;
   if (!odometry_delta) registration.prediction_weight = 0.0;
   update.registration = registerScan(grid_, scan, prediction, registration);
+  // Constant velocity takes a fit's correction of the yaw for a turn, and each prediction then
+  // turns further. Once the yaw is off by the field's band over the range of the far walls that
+  // fix it (0.01 rad at 20 m), the fit stays near where it started, and the mapper was lost (a
+  // generated hall: 10.7 m RMS). So a turning prediction is also tried without its turn, and that
+  // fit taken when it is clearly better.
+  if (!odometry_delta && std::abs(velocity_.yaw) > kTurningPerScan) {
+    const RegistrationResult straight =
+        registerScan(grid_, scan, pose_.compose({velocity_.x, velocity_.y, 0.0}), registration);
+    if ((straight.accepted && !update.registration.accepted) ||
+        (straight.accepted == update.registration.accepted &&
+         straight.rms < kClearlyBetterRms * update.registration.rms))
+      update.registration = straight;
+  }
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;

@@ -8,6 +8,7 @@
 
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/emulator/scene_generator.h"
 #include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/surface_file.h"
 
@@ -96,6 +97,36 @@ TEST(Chain, DriveByMirrorWithMapperPoses) {
   const ChainRun run = runChain("drive_by_mirror.yaml", true, 1400);
   EXPECT_LT(run.trajectory_rms, 0.02);
   expectMirrorFound(run, false);
+}
+
+// Development scene 57 (a generated hall, not a held-out seed), without odometry: along the
+// east wall a fit's yaw correction was carried on as a turn until the mapper was lost (2.6 m off
+// at scan 1800, 10.7 m RMS over the drive).
+TEST(Chain, MapperDoesNotTakeACorrectionForATurn) {
+  const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(57);
+  const rc::emulator::ScannerModel model(scene.world, 57);
+  rc::emulator::SimulatedScan s;
+  model.scan(0, s);
+  rc::ReflectionChain chain(rc::ChainOptions(), true, s.sensor_pose);
+  rc::scip::DataRequest full;
+  full.name = "HE";
+  double sq = 0.0, worst = 0.0;
+  constexpr uint64_t kScans = 1800;
+  for (uint64_t index = 0; index < kScans; ++index) {
+    model.scan(index, s);
+    rc::EchoScan scan;
+    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
+    const rc::ReflectionChain::Step step =
+        chain.process(scan, static_cast<int64_t>(index) * 25000000, std::nullopt);
+    const double error = (step.pose.translation() - s.sensor_pose.translation()).norm();
+    sq += error * error;
+    worst = std::max(worst, error);
+  }
+  const double rms = std::sqrt(sq / kScans);
+  std::printf("generated scene 57, mapper poses: trajectory RMS %.4f m, largest error %.4f m\n",
+              rms, worst);
+  EXPECT_LE(rms, 0.03);
+  EXPECT_LE(worst, 0.06);
 }
 
 TEST(Chain, KnownSurfacesInTheSensorFrame) {
