@@ -18,16 +18,15 @@ namespace {
 
 struct ChainRun {
   std::vector<rc::GlobalSurface> surfaces;
-  double trajectory_rms = 0.0;
+  double trajectory_rms = 0.0, largest_error = 0.0;
   size_t phantoms = 0, phantoms_kept = 0;
   size_t typed_by_prefilter = 0;  // returns the pre-filter labelled MIRROR(_AFFECTED)
 };
 
-// The world's first `scans` scans; with truth poses `passes` times over (the robot drives by
-// again: the pre-filter then knows the surfaces of the first pass's runs).
-ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 1) {
-  const rc::emulator::ScannerModel model(
-      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/" + world), 3);
+// Every `stride`th of the model's first `scans` scans; with truth poses `passes` times over
+// (the robot drives by again: the pre-filter then knows the surfaces of the first pass's runs).
+ChainRun runChain(const rc::emulator::ScannerModel& model, const std::string& world, bool mapping,
+                  uint64_t scans, int passes, uint64_t stride) {
   rc::emulator::SimulatedScan first;
   model.scan(0, first);
   rc::ReflectionChain chain(rc::ChainOptions(), mapping, first.sensor_pose);
@@ -35,8 +34,9 @@ ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 
   full.name = "HE";
   ChainRun out;
   double sq = 0.0;
+  uint64_t processed = 0;
   std::vector<std::vector<uint8_t>> truth;
-  for (uint64_t n = 0; n < passes * scans; n += 2) {
+  for (uint64_t n = 0; n < passes * scans; n += stride) {
     const uint64_t index = n % scans;
     const bool later_pass = n >= scans;
     rc::emulator::SimulatedScan s;
@@ -47,14 +47,17 @@ ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 
         chain.process(scan, static_cast<int64_t>(index) * 25000000,
                       mapping ? std::nullopt : std::optional<rc::Pose2D>(s.sensor_pose));
     EXPECT_TRUE(step.posed);
-    sq += std::pow(step.pose.x - s.sensor_pose.x, 2) + std::pow(step.pose.y - s.sensor_pose.y, 2);
+    const double error = (step.pose.translation() - s.sensor_pose.translation()).norm();
+    sq += error * error;
+    out.largest_error = std::max(out.largest_error, error);
+    ++processed;
     for (uint8_t l : step.prefilter_labels)
       out.typed_by_prefilter += later_pass && (l == rc::kMirror || l == rc::kMirrorAffected);
     if (step.stored) truth.push_back(s.labels);
   }
   const rc::ClassificationRun run = chain.finish();
   out.surfaces = run.surfaces;
-  out.trajectory_rms = std::sqrt(sq / (passes * scans / 2));
+  out.trajectory_rms = std::sqrt(sq / processed);
   for (size_t i = 0; i < run.labels.size() && i < truth.size(); ++i) {
     for (size_t k = 0; k < truth[i].size(); ++k) {
       if (truth[i][k] != rc::kMirrorAffected) continue;
@@ -63,11 +66,18 @@ ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 
     }
   }
   std::printf(
-      "%s (%s poses): %zu surfaces, trajectory RMS %.4f m, phantoms kept %zu of %zu, "
-      "%zu returns typed by the pre-filter\n",
-      world, mapping ? "mapper" : "truth", out.surfaces.size(), out.trajectory_rms,
-      out.phantoms_kept, out.phantoms, out.typed_by_prefilter);
+      "%s (%s poses): %zu surfaces, trajectory RMS %.4f m (largest %.4f m), phantoms kept %zu "
+      "of %zu, %zu returns typed by the pre-filter\n",
+      world.c_str(), mapping ? "mapper" : "truth", out.surfaces.size(), out.trajectory_rms,
+      out.largest_error, out.phantoms_kept, out.phantoms, out.typed_by_prefilter);
   return out;
+}
+
+// A world of worlds/, every second scan, seed 3.
+ChainRun runChain(const char* world, bool mapping, uint64_t scans, int passes = 1) {
+  const rc::emulator::ScannerModel model(
+      rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/" + world), 3);
+  return runChain(model, world, mapping, scans, passes, 2);
 }
 
 void expectMirrorFound(const ChainRun& run, bool known_on_the_second_pass) {
@@ -103,30 +113,10 @@ TEST(Chain, DriveByMirrorWithMapperPoses) {
 // east wall a fit's yaw correction was carried on as a turn until the mapper was lost (2.6 m off
 // at scan 1800, 10.7 m RMS over the drive).
 TEST(Chain, MapperDoesNotTakeACorrectionForATurn) {
-  const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(57);
-  const rc::emulator::ScannerModel model(scene.world, 57);
-  rc::emulator::SimulatedScan s;
-  model.scan(0, s);
-  rc::ReflectionChain chain(rc::ChainOptions(), true, s.sensor_pose);
-  rc::scip::DataRequest full;
-  full.name = "HE";
-  double sq = 0.0, worst = 0.0;
-  constexpr uint64_t kScans = 1800;
-  for (uint64_t index = 0; index < kScans; ++index) {
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    const rc::ReflectionChain::Step step =
-        chain.process(scan, static_cast<int64_t>(index) * 25000000, std::nullopt);
-    const double error = (step.pose.translation() - s.sensor_pose.translation()).norm();
-    sq += error * error;
-    worst = std::max(worst, error);
-  }
-  const double rms = std::sqrt(sq / kScans);
-  std::printf("generated scene 57, mapper poses: trajectory RMS %.4f m, largest error %.4f m\n",
-              rms, worst);
-  EXPECT_LE(rms, 0.03);
-  EXPECT_LE(worst, 0.06);
+  const rc::emulator::ScannerModel model(rc::emulator::generateScene(57).world, 57);
+  const ChainRun run = runChain(model, "generated scene 57", true, 1800, 1, 1);
+  EXPECT_LE(run.trajectory_rms, 0.03);
+  EXPECT_LE(run.largest_error, 0.06);
 }
 
 TEST(Chain, KnownSurfacesInTheSensorFrame) {
