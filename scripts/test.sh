@@ -5,6 +5,25 @@
 # Exit status: non-zero if any test failed or a sanitizer or fuzzer found anything.
 set -eo pipefail
 source "$(dirname "$0")/common.sh"
+
+# Prints each failing or erroring test case under $1 with the first lines of its message.
+report_failing_results() {
+  /usr/bin/python3 - "$1" <<'PY'
+import pathlib, sys, xml.etree.ElementTree as ET
+for path in sorted(pathlib.Path(sys.argv[1]).rglob("*.xml")):
+    try:
+        root = ET.parse(path).getroot()
+    except ET.ParseError as error:
+        print(f"== unreadable result {path}: {error}")
+        continue
+    for case in root.iter("testcase"):
+        for problem in list(case.findall("failure")) + list(case.findall("error")):
+            text = (problem.get("message") or "") + "\n" + (problem.text or "")
+            lines = [line for line in text.splitlines() if line.strip()][:12]
+            print(f"== FAILED {path.parent.name}/{path.name}: {case.get('classname')}.{case.get('name')}")
+            print("\n".join("   " + line for line in lines))
+PY
+}
 install_packages
 build_workspace
 cd "$WS"
@@ -19,8 +38,9 @@ catkin_make run_tests -j1 -DPYTHON_EXECUTABLE=/usr/bin/python3 2>&1 | tee "$WS/r
 run_status=${PIPESTATUS[0]}
 # catkin_test_results exits non-zero on any failure; its status is kept, not acted on, so that
 # the sanitizer and fuzz stages still run and report what they find.
-catkin_test_results "$WS/build/test_results" --verbose | tail -40
-results_status=${PIPESTATUS[0]}
+catkin_test_results "$WS/build/test_results" --verbose > "$WS/test_results.txt" 2>&1
+results_status=$?
+tail -40 "$WS/test_results.txt"
 set -e
 sanitize_status=0
 bash "$REPO/scripts/sanitize.sh" || sanitize_status=$?
@@ -32,6 +52,8 @@ if [ "$run_status" -ne 0 ]; then
   exit "$run_status"
 fi
 if [ "$results_status" -ne 0 ]; then
+  # Named again here because a CI log is often read from its end, after the sanitizer output.
+  report_failing_results "$WS/build/test_results"
   echo "== catkin_test_results found failing tests (status $results_status)" >&2
   exit "$results_status"
 fi

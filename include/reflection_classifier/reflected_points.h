@@ -23,8 +23,9 @@ struct ReflectionFit {
 
 class ReflectionTest {
  public:
-  // The target: real returns (VALID under `labels`, beams with one return) of at most 1000
-  // evenly spread scans.
+  // The target, from at most 1000 evenly spread scans: real returns (VALID under `labels`,
+  // beams with one return) and returns seen behind a surface (AFFECTED); mirrored points fit
+  // only to those on their side of the tested surface.
   ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                  const std::vector<std::vector<uint8_t>>& labels);
   ~ReflectionTest();

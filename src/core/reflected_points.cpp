@@ -31,13 +31,25 @@ std::vector<Eigen::Vector2f> planarPoints(const std::vector<Eigen::Vector2d>& po
   return out;
 }
 
+// The side of a surface's line that a scan's mirrored points lie on, beyond `band`: a
+// reflection shows what is in front of the surface, so only target points there may take
+// the mirrored points. Behind it lie what the surface's own scans saw through it, and its
+// own returns seen from elsewhere through something else.
+struct FrontSide {
+  Eigen::Vector2f origin, normal;  // normal points to the mirrored points' side
+  float band;
+  bool contains(const pcl::PointXYZ& p) const { return normal.dot(planar(p) - origin) > band; }
+};
+
 // PCL's ICP with correspondences from the target's cells instead of its k-d tree: the same
 // nearest points (the search is exact), without FLANN's per-query OpenMP region, which took a
-// third of a classification run.
+// third of a classification run. A nearest point outside `front` gives no correspondence.
 class CellCorrespondences
     : public pcl::registration::CorrespondenceEstimationBase<pcl::PointXYZ, pcl::PointXYZ> {
  public:
-  explicit CellCorrespondences(const NearestPoints& target) : target_points_(target) {
+  CellCorrespondences(const NearestPoints& target, const Cloud& target_cloud,
+                      const FrontSide& front)
+      : target_points_(target), target_cloud_(target_cloud), front_(front) {
     corr_name_ = "CellCorrespondences";
   }
   void determineCorrespondences(pcl::Correspondences& correspondences,
@@ -47,7 +59,7 @@ class CellCorrespondences
     const float reach = static_cast<float>(std::min(max_distance, 1e3));
     for (size_t i = 0; i < input_->size(); ++i) {
       const NearestPoints::Hit hit = target_points_.nearest(planar((*input_)[i]), reach);
-      if (hit.index >= 0)
+      if (hit.index >= 0 && front_.contains(target_cloud_[hit.index]))
         correspondences.emplace_back(static_cast<int>(i), hit.index, hit.squared_distance);
     }
   }
@@ -60,24 +72,29 @@ class CellCorrespondences
 
  private:
   const NearestPoints& target_points_;
+  const Cloud& target_cloud_;
+  FrontSide front_;
 };
 
 }  // namespace
 
 struct ReflectionTest::Target {
-  explicit Target(const std::vector<Eigen::Vector2d>& real) : Target(real, thin(real, 0.05)) {}
-  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& thinned)
+  // `fitted`: the thinned points mirrored points are fitted to.
+  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& fitted)
       : density(std::make_shared<const PointDensity>(real, 0.05)),
-        points(planarPoints(thinned), kTargetCell) {
-    for (const auto& p : thinned) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
+        real_points(planarPoints(thin(real, 0.05)), kTargetCell),
+        fit_points(planarPoints(fitted), kTargetCell) {
+    for (const auto& p : fitted) fit_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
   }
   // Whether a real return lies within `distance` of p.
-  bool near(const Eigen::Vector2f& p, float distance) const {
-    return points.nearest(p, distance).index >= 0;
+  bool nearReal(const Eigen::Vector2f& p, float distance) const {
+    return real_points.nearest(p, distance).index >= 0;
   }
-  Cloud::Ptr cloud{new Cloud};
   std::shared_ptr<const PointDensity> density;
-  NearestPoints points;
+  NearestPoints real_points;
+  // What mirrored points are fitted to: the real returns and those behind a surface.
+  NearestPoints fit_points;
+  Cloud::Ptr fit_cloud{new Cloud};
   pcl::search::KdTree<pcl::PointXYZ>::Ptr unused_tree{new pcl::search::KdTree<pcl::PointXYZ>};
 };
 
@@ -85,25 +102,37 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
                                const std::vector<std::vector<uint8_t>>& labels) {
   // The target needs coverage, not every scan: at most kTargetScans, evenly spread.
   constexpr size_t kTargetScans = 1000;
-  std::vector<Eigen::Vector2d> real;
+  std::vector<Eigen::Vector2d> real, seen_behind;
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
   for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
     const StoredScan& scan = *scans[i];
     const BeamDirections& directions = directionsOf(scan);
     uint32_t k = 0;
     for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
-      // Only beams with one return: a phantom beyond the end of a found surface (or moved there
-      // by a pose error) keeps its VALID label but comes after the surface's own return.
-      if (scan.echoes[b] == 1 && scan.measured(k) && labels[i][k] == kValid)
-        real.push_back(scan.sensor_pose.apply(scan.range(k) * directions[b]));
+      for (uint32_t e = k; e < k + scan.echoes[b]; ++e) {
+        if (!scan.measured(e)) continue;
+        const Eigen::Vector2d point = scan.sensor_pose.apply(scan.range(e) * directions[b]);
+        // Real: VALID returns of beams with one return. A phantom beyond the end of a found
+        // surface (or moved there by a pose error) keeps its VALID label but comes after the
+        // surface's own return.
+        if (scan.echoes[b] == 1 && labels[i][e] == kValid) real.push_back(point);
+        // A surface's reflection also shows what is seen only through another one: a panel
+        // facing a glass case reflects what stands inside, whose returns lie behind the case's
+        // panes (fitted to the real returns alone, development seed 41's aluminium panel fitted
+        // 1 scan in 21 and was taken for glass). The phantoms among them lie behind their own
+        // surface, where no mirror image of that surface falls. Not the returns on surfaces: a
+        // pane's own behind points mirror onto them (seed 12's glass partition fitted 1 in 5).
+        if (labels[i][e] == kAffected) seen_behind.push_back(point);
+      }
     }
   }
-  target_ = std::make_unique<Target>(real);
+  seen_behind.insert(seen_behind.end(), real.begin(), real.end());
+  target_ = std::make_unique<Target>(real, thin(seen_behind, 0.05));
 }
 
 ReflectionTest::~ReflectionTest() = default;
 
-bool ReflectionTest::empty() const { return target_->cloud->empty(); }
+bool ReflectionTest::empty() const { return target_->fit_cloud->empty(); }
 
 std::shared_ptr<const PointDensity> ReflectionTest::realReturns() const { return target_->density; }
 
@@ -115,7 +144,7 @@ ReflectionFit ReflectionTest::test(
   if (empty() || behind.empty() || o.max_icp_scans <= 0) return fit;
   int& tested = fit.tested;
   int& good = fit.good;
-  const Cloud::Ptr& target = target_->cloud;
+  const Cloud::Ptr& target = target_->fit_cloud;
   const PointDensity& real_density = *target_->density;
   const size_t step = std::max<size_t>(1, behind.size() / o.max_icp_scans);
   for (size_t j = 0; j < behind.size() && tested < o.max_icp_scans; j += step) {
@@ -135,14 +164,26 @@ ReflectionFit ReflectionTest::test(
     }
     if (static_cast<int>(source->size()) < o.min_reflected_points / 2) continue;
     ++tested;
-    // Mirrored points far from every real return cannot fit: no ICP needed.
+    Eigen::Vector2f mirrored_centroid = Eigen::Vector2f::Zero();
+    for (const auto& p : *source) mirrored_centroid += planar(p);
+    mirrored_centroid /= static_cast<float>(source->size());
+    FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
+                    static_cast<float>(o.surface_band)};
+    if (front.normal.dot(mirrored_centroid - front.origin) < 0) front.normal = -front.normal;
+    // A target point in front of the surface within `distance` of p.
+    const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
+      const NearestPoints::Hit hit = target_->fit_points.nearest(planar(p), distance);
+      return hit.index >= 0 && front.contains((*target)[hit.index]) ? hit : NearestPoints::Hit();
+    };
+    // Mirrored points far from every target point in front cannot fit: no ICP needed.
     int near = 0;
-    for (const auto& p : *source) near += target_->near(planar(p), 0.3f);
+    for (const auto& p : *source) near += hitInFront(p, 0.3f).index >= 0;
     if (near < 0.6 * source->size()) continue;
     pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
     icp.setInputSource(source);
     icp.setInputTarget(target);
-    icp.setCorrespondenceEstimation(pcl::make_shared<CellCorrespondences>(target_->points));
+    icp.setCorrespondenceEstimation(
+        pcl::make_shared<CellCorrespondences>(target_->fit_points, *target, front));
     // Unbuilt and never searched: without a tree of its own ICP would build one per align.
     icp.setSearchMethodTarget(target_->unused_tree, true);
     icp.setMaxCorrespondenceDistance(0.3);
@@ -154,9 +195,7 @@ ReflectionFit ReflectionTest::test(
     const Eigen::Matrix4f t = icp.getFinalTransformation();
     // The correction is judged where the points are, at their centroid: taken at the map
     // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
-    Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
-    for (const auto& p : *source) centroid += Eigen::Vector2f(p.x, p.y);
-    centroid /= static_cast<float>(source->size());
+    const Eigen::Vector2f& centroid = mirrored_centroid;
     const double translation =
         (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
     const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
@@ -164,7 +203,7 @@ ReflectionFit ReflectionTest::test(
     int inliers = 0;
     double sq = 0.0;
     for (const auto& p : aligned) {
-      const NearestPoints::Hit hit = target_->points.nearest(planar(p), 0.1f);
+      const NearestPoints::Hit hit = hitInFront(p, 0.1f);
       if (hit.index >= 0) {
         ++inliers;
         sq += hit.squared_distance;
@@ -203,7 +242,9 @@ void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const Stor
       size_t reflections = 0;
       for (const Eigen::Vector2d& p : behind) {
         const Eigen::Vector2d q = surface.reflect(p);
-        reflections += target_->near(q.cast<float>(), 0.1f);
+        // Real returns only: with those seen behind surfaces as well, training seed 19's
+        // free-standing mirror grew by 1 m.
+        reflections += target_->nearReal(q.cast<float>(), 0.1f);
       }
       if (reflections < 0.7 * behind.size()) break;
       end += kStep * outward;

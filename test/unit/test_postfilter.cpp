@@ -7,6 +7,7 @@
 #include <random>
 
 #include "emulated_history.h"
+#include "reflection_classifier/emulator/scene_generator.h"
 #include "reflection_classifier/evaluation/surface_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/postfilter.h"
@@ -225,6 +226,46 @@ TEST(PostFilter, SilentAluminiumPanelIsMetal) {
   const rc::GlobalSurface* mirror = surfaceOn(run.surfaces, h.world.segments[3]);
   ASSERT_NE(mirror, nullptr);
   EXPECT_EQ(mirror->material, rc::Material::kMirror);
+}
+
+// An aluminium panel facing a glass case (development scene 41): its reflection shows the case
+// and the exhibit inside, which the history sees only through the panes. Fitted to the real
+// returns alone, its mirrored points fitted 1 scan in 21 and the panel was taken for glass,
+// leaving 9.6 % of the scene's phantoms.
+TEST(PostFilter, MetalFacingAGlassCaseIsMetal) {
+  const rc::emulator::World world = rc::emulator::generateScene(41).world;
+  const EmulatedHistory h = recordHistory(world, 3264);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  const auto panel_segment =
+      std::find_if(world.segments.begin(), world.segments.end(),
+                   [](const rc::emulator::Segment& s) { return s.material_name == "aluminium"; });
+  ASSERT_NE(panel_segment, world.segments.end());
+  const rc::GlobalSurface* panel = surfaceOn(run.surfaces, *panel_segment);
+  ASSERT_NE(panel, nullptr);
+  // Phantoms kept as real: behind a surface taken for glass they are not VALID, but stay.
+  size_t phantoms = 0, kept = 0;
+  for (size_t i = 0; i < h.scans.size(); ++i)
+    for (size_t k = 0; k < h.truth[i].size(); ++k)
+      if (h.scans[i]->measured(k) && h.truth[i][k] == rc::kMirrorAffected)
+        ++phantoms, kept += rc::keptAsReal(run.labels[i][k]);
+  const Shares shares = evaluate(h, run);
+  std::printf(
+      "scene 41: panel %s, fit %.2f of %d scans; phantoms kept %zu of %zu, behind glass "
+      "kept %.4f\n",
+      rc::materialName(panel->material), panel->evidence.reflection_fit,
+      panel->evidence.reflection_tested, kept, phantoms, shares.behind_glass_kept);
+  EXPECT_EQ(panel->material, rc::Material::kMetal) << rc::materialName(panel->material);
+  EXPECT_LE(kept, 0.01 * phantoms);
+  EXPECT_GE(shares.behind_glass_kept, 0.98);
+  // The case's panes stay glass.
+  for (const rc::emulator::Segment& segment : world.segments) {
+    if (segment.material_name != "glass") continue;
+    const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
+    if (found)
+      EXPECT_EQ(found->material, rc::Material::kGlass)
+          << "glass from (" << segment.from.transpose() << ") is "
+          << rc::materialName(found->material) << ", fit " << found->evidence.reflection_fit;
+  }
 }
 
 TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
