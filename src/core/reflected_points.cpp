@@ -41,6 +41,13 @@ struct FrontSide {
   bool contains(const pcl::PointXYZ& p) const { return normal.dot(planar(p) - origin) > band; }
 };
 
+// The nearest of `points` (whose cloud is `cloud`) within `distance` of p, if it lies in `front`.
+NearestPoints::Hit nearestInFront(const NearestPoints& points, const Cloud& cloud,
+                                  const FrontSide& front, const pcl::PointXYZ& p, float distance) {
+  const NearestPoints::Hit hit = points.nearest(planar(p), distance);
+  return hit.index >= 0 && front.contains(cloud[hit.index]) ? hit : NearestPoints::Hit();
+}
+
 // PCL's ICP with correspondences from the target's cells instead of its k-d tree: the same
 // nearest points (the search is exact), without FLANN's per-query OpenMP region, which took a
 // third of a classification run. A nearest point outside `front` gives no correspondence.
@@ -58,8 +65,9 @@ class CellCorrespondences
     if (!input_) return;
     const float reach = static_cast<float>(std::min(max_distance, 1e3));
     for (size_t i = 0; i < input_->size(); ++i) {
-      const NearestPoints::Hit hit = target_points_.nearest(planar((*input_)[i]), reach);
-      if (hit.index >= 0 && front_.contains(target_cloud_[hit.index]))
+      const NearestPoints::Hit hit =
+          nearestInFront(target_points_, target_cloud_, front_, (*input_)[i], reach);
+      if (hit.index >= 0)
         correspondences.emplace_back(static_cast<int>(i), hit.index, hit.squared_distance);
     }
   }
@@ -164,16 +172,14 @@ ReflectionFit ReflectionTest::test(
     }
     if (static_cast<int>(source->size()) < o.min_reflected_points / 2) continue;
     ++tested;
-    Eigen::Vector2f mirrored_centroid = Eigen::Vector2f::Zero();
-    for (const auto& p : *source) mirrored_centroid += planar(p);
-    mirrored_centroid /= static_cast<float>(source->size());
+    Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
+    for (const auto& p : *source) centroid += planar(p);
+    centroid /= static_cast<float>(source->size());
     FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
                     static_cast<float>(o.surface_band)};
-    if (front.normal.dot(mirrored_centroid - front.origin) < 0) front.normal = -front.normal;
-    // A target point in front of the surface within `distance` of p.
+    if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
     const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
-      const NearestPoints::Hit hit = target_->fit_points.nearest(planar(p), distance);
-      return hit.index >= 0 && front.contains((*target)[hit.index]) ? hit : NearestPoints::Hit();
+      return nearestInFront(target_->fit_points, *target, front, p, distance);
     };
     // Mirrored points far from every target point in front cannot fit: no ICP needed.
     int near = 0;
@@ -195,7 +201,6 @@ ReflectionFit ReflectionTest::test(
     const Eigen::Matrix4f t = icp.getFinalTransformation();
     // The correction is judged where the points are, at their centroid: taken at the map
     // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
-    const Eigen::Vector2f& centroid = mirrored_centroid;
     const double translation =
         (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
     const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));

@@ -32,24 +32,26 @@ const rc::GlobalSurface* surfaceOn(const std::vector<rc::GlobalSurface>& surface
 }
 
 struct Shares {
-  double phantoms_valid, behind_glass_kept, valid_removed;
+  // phantoms_kept: kept as real, VALID or not (behind a surface taken for glass they stay).
+  double phantoms_valid, phantoms_kept, behind_glass_kept, valid_removed;
 };
 
 Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
-  size_t phantoms = 0, phantoms_valid = 0, behind = 0, behind_kept = 0, valid = 0,
-         valid_removed = 0;
+  size_t phantoms = 0, phantoms_valid = 0, phantoms_kept = 0, behind = 0, behind_kept = 0,
+         valid = 0, valid_removed = 0;
   for (size_t i = 0; i < h.scans.size(); ++i) {
     for (size_t k = 0; k < h.truth[i].size(); ++k) {
       if (!h.scans[i]->measured(k)) continue;
       const uint8_t t = h.truth[i][k], l = run.labels[i][k];
-      if (t == rc::kMirrorAffected) ++phantoms, phantoms_valid += l == rc::kValid;
+      if (t == rc::kMirrorAffected)
+        ++phantoms, phantoms_valid += l == rc::kValid, phantoms_kept += rc::keptAsReal(l);
       if (t == rc::kTransparentAffected) ++behind, behind_kept += rc::keptAsReal(l);
       if (t == rc::kValid) ++valid, valid_removed += !rc::keptAsReal(l);
     }
   }
   const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / b : 0.0; };
-  return {share(phantoms_valid, phantoms), behind ? share(behind_kept, behind) : 1.0,
-          share(valid_removed, valid)};
+  return {share(phantoms_valid, phantoms), share(phantoms_kept, phantoms),
+          behind ? share(behind_kept, behind) : 1.0, share(valid_removed, valid)};
 }
 
 // The larger of the two ends' distances from the segment's ends.
@@ -242,29 +244,23 @@ TEST(PostFilter, MetalFacingAGlassCaseIsMetal) {
   ASSERT_NE(panel_segment, world.segments.end());
   const rc::GlobalSurface* panel = surfaceOn(run.surfaces, *panel_segment);
   ASSERT_NE(panel, nullptr);
-  // Phantoms kept as real: behind a surface taken for glass they are not VALID, but stay.
-  size_t phantoms = 0, kept = 0;
-  for (size_t i = 0; i < h.scans.size(); ++i)
-    for (size_t k = 0; k < h.truth[i].size(); ++k)
-      if (h.scans[i]->measured(k) && h.truth[i][k] == rc::kMirrorAffected)
-        ++phantoms, kept += rc::keptAsReal(run.labels[i][k]);
   const Shares shares = evaluate(h, run);
   std::printf(
-      "scene 41: panel %s, fit %.2f of %d scans; phantoms kept %zu of %zu, behind glass "
-      "kept %.4f\n",
+      "scene 41: panel %s, fit %.2f of %d scans; phantoms kept %.4f, behind glass kept %.4f\n",
       rc::materialName(panel->material), panel->evidence.reflection_fit,
-      panel->evidence.reflection_tested, kept, phantoms, shares.behind_glass_kept);
+      panel->evidence.reflection_tested, shares.phantoms_kept, shares.behind_glass_kept);
   EXPECT_EQ(panel->material, rc::Material::kMetal) << rc::materialName(panel->material);
-  EXPECT_LE(kept, 0.01 * phantoms);
+  EXPECT_LE(shares.phantoms_kept, 0.01);
   EXPECT_GE(shares.behind_glass_kept, 0.98);
   // The case's panes stay glass.
   for (const rc::emulator::Segment& segment : world.segments) {
     if (segment.material_name != "glass") continue;
     const rc::GlobalSurface* found = surfaceOn(run.surfaces, segment);
-    if (found)
+    if (found) {
       EXPECT_EQ(found->material, rc::Material::kGlass)
           << "glass from (" << segment.from.transpose() << ") is "
           << rc::materialName(found->material) << ", fit " << found->evidence.reflection_fit;
+    }
   }
 }
 
