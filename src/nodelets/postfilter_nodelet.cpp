@@ -123,6 +123,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
         [this](const ClassifiedScan::ConstPtr& msg,
                tf2_ros::filter_failure_reasons::FilterFailureReason reason) {
           ++dropped_without_pose_;
+          ++left_tf_;
           NODELET_WARN_THROTTLE(
               5.0, "PostFilter: dropped scan at %.3f in '%s': no pose in '%s' (%s)",
               msg->header.stamp.toSec(), msg->header.frame_id.c_str(), fixed_frame_.c_str(),
@@ -161,11 +162,13 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (msg->fixed_frame == fixed_frame_) {
       addScan(msg, fromPoseMsg(msg->sensor_pose));
     } else {
+      ++sent_to_tf_;
       tf_filter_->add(msg);
     }
   }
 
   void onPosedByTf(const ClassifiedScan::ConstPtr& msg) {
+    ++left_tf_;
     try {
       const geometry_msgs::TransformStamped pose =
           tf_buffer_->lookupTransform(fixed_frame_, msg->header.frame_id, msg->header.stamp);
@@ -422,6 +425,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Evicted scans", stats.evicted);
     status.add("Dropped without pose", dropped_without_pose_.load());
     status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
+    status.add("Waiting for a pose in tf", sent_to_tf_.load() - left_tf_.load());
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
@@ -451,6 +455,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::thread worker_;
   uint32_t last_seq_ = 0;
   std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0};
+  std::atomic<uint64_t> sent_to_tf_{0}, left_tf_{0};  // scans into and out of tf_filter_
   RejectionLog rejections_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;

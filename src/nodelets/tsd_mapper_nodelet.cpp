@@ -205,6 +205,12 @@ class TsdMapperNodelet : public nodelet::Nodelet {
                             "%.2f s: %s",
                             msg->header.stamp.toSec(), odom_frame_.c_str(),
                             msg->header.frame_id.c_str(), odom_wait_.toSec(), tf_error.c_str());
+      // The last correction at this stamp too: once the scan's odometry arrives, tf has its pose
+      // in the map, and the post-filter, which waits for that pose, keeps the scan (at the end
+      // of a run no later correction would cover it).
+      if (last_correction_)
+        broadcaster_->sendTransform(
+            toTransformMsg(*last_correction_, msg->header.stamp, map_frame_, odom_frame_));
       return;
     }
     // Without odometry the map frame becomes the parent of the sensor's tree: base_frame when
@@ -271,6 +277,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     const std::string& child =
         odom_sensor ? odom_frame_ : (base_sensor ? base_frame_ : msg->header.frame_id);
     broadcaster_->sendTransform(toTransformMsg(correction, msg->header.stamp, map_frame_, child));
+    if (odom_sensor) last_correction_ = correction;
   }
 
   // The refined map: the grid rebuilt from the history's poses and labels, in the background,
@@ -377,6 +384,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     }
     std::lock_guard<std::mutex> lock(mutex_);
     last_odom_.reset();
+    last_correction_.reset();
     std::lock_guard<std::mutex> trajectory_lock(trajectory_mutex_);
     trajectory_.poses.clear();
     response.success = true;
@@ -432,6 +440,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
   std::mutex mutex_;     // guards mapper_ and sensor_frame_
   std::optional<Pose2D> last_odom_;
+  std::optional<Pose2D> last_correction_;   // map->odom at the last registered scan
   std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
   // The first scans wait for odometry too (a scan may overtake its odom tf); after this many
   // without, the mapper runs without odometry and stops waiting.

@@ -17,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <set>
 
 #include "reflection_classifier/ClassifiedScan.h"
 
@@ -38,8 +39,12 @@ class BadInput : public ::testing::Test {
         "prefilter/classified", 50, [this](const ros::MessageEvent<rc::ClassifiedScan const>& e) {
           pre_out_ += e.getPublisherName() != ros::this_node::getName();
         });
-    post_sub_ = nh_.subscribe<rc::ClassifiedScan>(
-        "postfilter/classified", 50, [this](const rc::ClassifiedScan::ConstPtr&) { ++post_out_; });
+    post_sub_ = nh_.subscribe<rc::ClassifiedScan>("postfilter/classified", 50,
+                                                  [this](const rc::ClassifiedScan::ConstPtr& msg) {
+                                                    std::lock_guard<std::mutex> lock(mutex_);
+                                                    post_stamps_.insert(msg->header.stamp);
+                                                    ++post_out_;
+                                                  });
     pose_sub_ = nh_.subscribe<geometry_msgs::PoseStamped>(
         "pose", 50, [this](const geometry_msgs::PoseStamped::ConstPtr&) { ++mapper_out_; });
     diagnostics_sub_ = nh_.subscribe<diagnostic_msgs::DiagnosticArray>(
@@ -154,6 +159,7 @@ class BadInput : public ::testing::Test {
   std::atomic<int> pre_out_{0}, post_out_{0}, mapper_out_{0};
   std::mutex mutex_;
   std::map<std::string, std::string> values_;
+  std::set<ros::Time> post_stamps_;  // of the post-filter's scans
   ros::Time start_ = ros::Time::now(), stamp_ = ros::Time::now();
 };
 
@@ -223,6 +229,7 @@ TEST_F(BadInput, EachBadMessageIsDroppedCountedAndTheNextGoodScanPasses) {
     const ros::Time stamp = next();
     sendTf(stamp);
     rc::ClassifiedScan bad = classified(goodScan(stamp));
+    bad.fixed_frame = "map";  // this scan reaches no mapper, so tf would have no pose for it
     bad.labels.resize(10);
     classified_pub_.publish(bad);
     EXPECT_TRUE(counted("History", "Rejected scans", before)) << "labels of the wrong length";
@@ -235,7 +242,7 @@ TEST_F(BadInput, EachBadMessageIsDroppedCountedAndTheNextGoodScanPasses) {
     // A pose beyond the map's extent, carried by the message in the fixed frame.
     const long before = count("History", "Rejected scans");
     rc::ClassifiedScan bad = classified(goodScan(next()));
-    bad.fixed_frame = "odom";
+    bad.fixed_frame = "map";
     bad.sensor_pose.position.x = 1e18;
     classified_pub_.publish(bad);
     EXPECT_TRUE(counted("History", "Rejected scans", before)) << "pose at 1e18 m";
@@ -302,6 +309,24 @@ TEST_F(BadInput, EachBadMessageIsDroppedCountedAndTheNextGoodScanPasses) {
     EXPECT_TRUE(counted("History", "Dropped without pose", post_before));
     stamp_ += ros::Duration(100.0);
     expectGoodScanPasses("tf missing");
+  }
+  {
+    // Odometry later than the mapper's odom_wait: the mapper drops the scan and counts it, but
+    // still gives map->odom at its stamp, so that the post-filter poses the scan once its
+    // odometry comes, with no later scan's correction to bridge the gap (the last scan of a bag).
+    const long before = count("Mapper", "Scans dropped: odometry missing");
+    const ros::Time stamp = next();
+    echoes_pub_.publish(goodScan(stamp));
+    EXPECT_TRUE(counted("Mapper", "Scans dropped: odometry missing", before));
+    sendTf(stamp);
+    EXPECT_TRUE(waitFor(
+        [&] {
+          std::lock_guard<std::mutex> lock(mutex_);
+          return post_stamps_.count(stamp) > 0;
+        },
+        3.0))
+        << "late odometry";
+    expectGoodScanPasses("late odometry");
   }
 }
 

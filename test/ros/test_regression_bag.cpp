@@ -87,17 +87,22 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
         std::lock_guard<std::mutex> lock(mutex);
         history = msg;
       });
-  // The mapper's counts of the scans it dropped, and why (its "Mapper" diagnostics).
-  std::map<std::string, std::string> mapper_status;
+  // The mapper's counts of the scans it dropped, and why (its "Mapper" diagnostics), and the
+  // post-filter's ("History"), printed so that a failing run names where a scan was lost.
+  std::map<std::string, std::string> mapper_status, history_status;
   ros::Subscriber diagnostics_sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
       "/diagnostics", 50, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
-        const std::string suffix = ": Mapper";
+        const auto endsWith = [](const std::string& name, const std::string& suffix) {
+          return name.size() >= suffix.size() &&
+                 name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0;
+        };
         for (const auto& status : msg->status) {
-          if (status.name.size() < suffix.size() ||
-              status.name.compare(status.name.size() - suffix.size(), suffix.size(), suffix) != 0)
-            continue;
-          for (const auto& kv : status.values) mapper_status[kv.key] = kv.value;
+          auto* values = endsWith(status.name, ": Mapper")    ? &mapper_status
+                         : endsWith(status.name, ": History") ? &history_status
+                                                              : nullptr;
+          if (values)
+            for (const auto& kv : status.values) (*values)[kv.key] = kv.value;
         }
       });
   ros::Subscriber surfaces_sub = nh.subscribe<rc::ReflectiveSurfaceArray>(
@@ -146,6 +151,10 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
                   entry.first * 1e-9);
     ++index;
   }
+  for (const auto* values : {&mapper_status, &history_status})
+    for (const auto& [key, value] : *values)
+      std::printf("regression: %s: %s: %s\n", values == &mapper_status ? "mapper" : "post-filter",
+                  key.c_str(), value.c_str());
   EXPECT_EQ(static_cast<int>(truth.size()), scans);
   EXPECT_EQ(static_cast<int>(prefiltered), scans);
   EXPECT_EQ(static_cast<int>(postfiltered), scans);
