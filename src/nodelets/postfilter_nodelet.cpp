@@ -132,7 +132,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
                   ? "empty frame id"
                   : "tf did not have it before the queue overflowed");
         });
-    scan_sub_ = nh.subscribe(topics::kPreFilterClassified, 20, &PostFilterNodelet::onScan, this);
+    // Every scan belongs in the history: the queue rides out a busy manager as the mapper's does.
+    scan_sub_ = nh.subscribe(topics::kPreFilterClassified, 50, &PostFilterNodelet::onScan, this);
     trigger_srv_ =
         nh.advertiseService("postfilter/trigger", &PostFilterNodelet::onTriggerService, this);
     trigger_sub_ = nh.subscribe<std_msgs::Empty>(
