@@ -56,7 +56,7 @@ metal_factor_spread: 0.24
 # That relative spread below which a surface whose reflected points could not be tested (a
 # mirror seen only from far away) and whose I2/I1 lies between metal_factor and glass_factor is
 # a mirror. [0, 10].
-mirror_factor_spread: 0.17
+mirror_factor_spread: 0.22
 # I2/I1 above which a surface whose reflected points could not be tested is glass. [0, 10].
 glass_factor: 1.2
 # Phong exponent above which a surface without reflections is metal. [1, 100000].

@@ -38,7 +38,7 @@ struct PostFilterOptions {
   // is metal (its diffuse floor follows its own cos^n / s^2 law, so the ratio wanders with the
   // view), below mirror_factor_spread an untested surface with a mirror's I2/I1 is a mirror.
   double metal_factor_spread = 0.24;
-  double mirror_factor_spread = 0.17;
+  double mirror_factor_spread = 0.22;
   double metal_phong_exponent = 500.0;  // n above which a surface without reflections is metal
 };
 

@@ -1,5 +1,6 @@
-// A smoke run of the generalization evaluation on two training scenes: the offline chain with
-// truth poses and with the mapper's, scored against each scene's truth, and the tool's files.
+// A smoke run of the generalization evaluation on two training scenes and a development scene:
+// the offline chain with truth poses and with the mapper's, scored against each scene's truth,
+// and the tool's files.
 // The bounds are a little outside what the final commit measures on these seeds (README,
 // "Generated scenes"), so that a regression in any figure fails.
 #include <gtest/gtest.h>
@@ -53,6 +54,19 @@ TEST(SceneEvaluation, CorridorWithMirrorsGlassAndMetal) {
   EXPECT_LE(share(e.map_score.off_world, e.map_score.occupied), 0.01);
   EXPECT_LE(share(e.free_outside, e.free_cells), 0.01);
   EXPECT_EQ(e.truth_poses.trajectory_rms, 0.0);
+}
+
+// Development scene 61: a mirror on a far wall reflects a room the history never sees, so none
+// of its tested scans fits and only its steady I2/I1 (1.10, relative spread 0.172) tells it
+// from glass. With mirror_factor_spread 0.17 it was glass: 10 of 11 surfaces, 9.9 % of the
+// phantoms kept.
+TEST(SceneEvaluation, HallWithAFarWallMirrorBeforeAnUnseenRoom) {
+  const ev::SceneEvaluation e = ev::evaluateScene(rc::emulator::generateScene(61), {});
+  print(e);
+  const ev::ChainEvaluation& t = e.truth_poses;
+  EXPECT_LE(1 - t.labels.phantoms_removed.value(), 0.02);
+  EXPECT_EQ(t.surfaces.real.size(), 11u);
+  EXPECT_EQ(t.surfaces.found, 11u);
 }
 
 TEST(SceneEvaluation, ToolWritesTableImagesAndWorldForAHall) {
