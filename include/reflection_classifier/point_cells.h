@@ -17,15 +17,20 @@ uint64_t cellKey(const Eigen::Vector2d& p, double cell);
 std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, double cell);
 
 // How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
-// again from a few stray returns.
+// again from a few stray returns. A second set (the returns seen behind a surface) counts only
+// where asked for.
 class PointDensity {
  public:
-  PointDensity(const std::vector<Eigen::Vector2d>& points, double cell);
+  PointDensity(const std::vector<Eigen::Vector2d>& points, double cell,
+               const std::vector<Eigen::Vector2d>& second = {});
   int around(const Eigen::Vector2d& p) const;
+  // around() with the second set's points.
+  int aroundWithSecond(const Eigen::Vector2d& p) const;
 
  private:
+  int sumAround(const std::unordered_map<uint64_t, int>& counts, const Eigen::Vector2d& p) const;
   double cell_;
-  std::unordered_map<uint64_t, int> counts_;
+  std::unordered_map<uint64_t, int> counts_, second_counts_;
 };
 
 }  // namespace reflection_classifier

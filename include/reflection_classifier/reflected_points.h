@@ -30,7 +30,8 @@ class ReflectionTest {
                  const std::vector<std::vector<uint8_t>>& labels);
   ~ReflectionTest();
   bool empty() const;
-  // The target's returns counted in 5 cm cells.
+  // The target's real returns counted in 5 cm cells, and as the second set the returns seen
+  // behind a surface.
   std::shared_ptr<const PointDensity> realReturns() const;
 
   // Tests up to max_icp_scans of the per-scan behind points (scan index, fixed-frame points).

@@ -54,8 +54,8 @@ enum class PrefilterVerdicts { kKept, kScanOwn, kDropped };
 // Labels one scan (from its pre-filter labels, as `verdicts` says) against the surfaces; with
 // `evidence` (one per surface) also collects the material evidence, `scan_index` naming the
 // scan in it. With `real_returns` (a run's, fixed frame) a return behind glass whose mirror
-// image across the pane lands on them is a reflection (within glass_reflection_angle of the
-// plane).
+// image across the pane lands on them, or on their second set (the returns seen behind a
+// surface), is a reflection (within glass_reflection_angle of the plane).
 void labelScan(const StoredScan& scan, size_t scan_index,
                const std::vector<GlobalSurface>& surfaces, const PostFilterOptions& options,
                const PointDensity* real_returns, PrefilterVerdicts verdicts,

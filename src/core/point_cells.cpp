@@ -44,19 +44,31 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
   return out;
 }
 
-PointDensity::PointDensity(const std::vector<Eigen::Vector2d>& points, double cell) : cell_(cell) {
+PointDensity::PointDensity(const std::vector<Eigen::Vector2d>& points, double cell,
+                           const std::vector<Eigen::Vector2d>& second)
+    : cell_(cell) {
   counts_.reserve(points.size() / 4 + 1);
   for (const Eigen::Vector2d& p : points) ++counts_[cellKey(p, cell_)];
+  second_counts_.reserve(second.size() / 4 + 1);
+  for (const Eigen::Vector2d& p : second) ++second_counts_[cellKey(p, cell_)];
 }
 
-int PointDensity::around(const Eigen::Vector2d& p) const {
+int PointDensity::around(const Eigen::Vector2d& p) const { return sumAround(counts_, p); }
+
+int PointDensity::aroundWithSecond(const Eigen::Vector2d& p) const {
+  return sumAround(counts_, p) + sumAround(second_counts_, p);
+}
+
+int PointDensity::sumAround(const std::unordered_map<uint64_t, int>& counts,
+                            const Eigen::Vector2d& p) const {
+  if (counts.empty()) return 0;
   // By cell index: probing at p +- one cell counted a cell twice where p lies on a border.
   const int64_t x = cellIndex(p.x(), cell_), y = cellIndex(p.y(), cell_);
   int sum = 0;
   for (int64_t dx = -1; dx <= 1; ++dx)
     for (int64_t dy = -1; dy <= 1; ++dy) {
-      const auto it = counts_.find(keyOf(x + dx, y + dy));
-      if (it != counts_.end()) sum += it->second;
+      const auto it = counts.find(keyOf(x + dx, y + dy));
+      if (it != counts.end()) sum += it->second;
     }
   return sum;
 }

@@ -88,8 +88,9 @@ class CellCorrespondences
 
 struct ReflectionTest::Target {
   // `fitted`: the thinned points mirrored points are fitted to.
-  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& fitted)
-      : density(std::make_shared<const PointDensity>(real, 0.05)),
+  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& seen_behind,
+         const std::vector<Eigen::Vector2d>& fitted)
+      : density(std::make_shared<const PointDensity>(real, 0.05, seen_behind)),
         real_points(planarPoints(thin(real, 0.05)), kTargetCell),
         fit_points(planarPoints(fitted), kTargetCell) {
     for (const auto& p : fitted) fit_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
@@ -134,8 +135,9 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
       }
     }
   }
-  seen_behind.insert(seen_behind.end(), real.begin(), real.end());
-  target_ = std::make_unique<Target>(real, thin(seen_behind, 0.05));
+  std::vector<Eigen::Vector2d> fitted = seen_behind;
+  fitted.insert(fitted.end(), real.begin(), real.end());
+  target_ = std::make_unique<Target>(real, seen_behind, thin(fitted, 0.05));
 }
 
 ReflectionTest::~ReflectionTest() = default;

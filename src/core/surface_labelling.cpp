@@ -136,16 +136,18 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
 // returns of the history while the point itself does not: a reflection of something seen
 // elsewhere, also where this scan does not see it (behind the sensor, occluded, between two
 // beams' returns). On the training scenes 96 % of the reflections behind glass within 30
-// degrees of the plane have their image there, 3 % of the objects seen through it. A point on
-// solidly real returns is a wall seen through the pane that also runs on in front of it, where
-// it is its own mirror image (the museum's glass cases against walls).
+// degrees of the plane have their image there, 3 % of the objects seen through it. The image
+// may also land on returns seen behind another surface: a plastic screen reflects the room
+// behind a glass partition (development seed 91). A point on solidly real returns is a wall seen
+// through the pane that also runs on in front of it, where it is its own mirror image (the
+// museum's glass cases against walls).
 bool imageOnRealReturns(const StoredScan& scan, const Eigen::Vector2d& point,
                         const Eigen::Vector2d& normal, double offset, const PointDensity& real) {
   constexpr int kImageReturns = 3;   // within 7.5 cm
   constexpr int kSolidReturns = 10;  // as in the reflected-points test
   if (real.around(scan.sensor_pose.apply(point)) >= kSolidReturns) return false;
   const Eigen::Vector2d image = point - 2.0 * (normal.dot(point) - offset) * normal;
-  return real.around(scan.sensor_pose.apply(image)) >= kImageReturns;
+  return real.aroundWithSecond(scan.sensor_pose.apply(image)) >= kImageReturns;
 }
 
 void labelScan(const StoredScan& scan, size_t scan_index,
@@ -180,11 +182,9 @@ void labelScan(const StoredScan& scan, size_t scan_index,
         [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing, double crossing,
             double u) {
           // Within angle_threshold of the surface plane even glass reflects: what lies behind
-          // is a reflection.
+          // is a reflection, whatever the surface is made of (untyped too).
           const bool grazing = facing < min_facing;
-          const uint8_t behind_here = grazing && surface.material == Material::kGlass
-                                          ? uint8_t{kMirrorAffected}
-                                          : behind_label;
+          const uint8_t behind_here = grazing ? uint8_t{kMirrorAffected} : behind_label;
           // A beam whose centre passes beside an end still met the surface with part of its
           // angular cell: behind verdicts only, and no evidence. Without them a mirror with exact
           // ends left the phantoms of its edge beams.

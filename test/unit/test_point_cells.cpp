@@ -22,6 +22,13 @@ TEST(PointCells, DensityCountsTheNeighbouringCells) {
   EXPECT_EQ(density.around({1.06, 1.02}), 12);  // the next cell
   EXPECT_EQ(density.around({1.2, 1.2}), 0);
   EXPECT_EQ(density.around({5.0, 5.0}), 1);
+  EXPECT_EQ(density.aroundWithSecond({5.0, 5.0}), 1);
+  // A second set counts only where asked for.
+  const rc::PointDensity with_second(points, 0.05, {{5.01, 5.0}, {5.02, 5.0}, {7.0, 7.0}});
+  EXPECT_EQ(with_second.around({5.0, 5.0}), 1);
+  EXPECT_EQ(with_second.aroundWithSecond({5.0, 5.0}), 3);
+  EXPECT_EQ(with_second.aroundWithSecond({7.0, 7.0}), 1);
+  EXPECT_EQ(with_second.aroundWithSecond({1.06, 1.02}), 12);
 }
 
 TEST(PointCells, FarAndNonFinitePointsKeyWithoutOverflow) {

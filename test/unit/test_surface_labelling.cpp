@@ -106,15 +106,22 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
     return r;
   });
   std::vector<uint8_t> labels;
-  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
-                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
-                                 labels);
   const auto behindAt = [&](double angle) {
     const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
     return labels[scan->firstReturn(b) + 1];
   };
+  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
+                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
+                                 labels);
   EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
   EXPECT_EQ(behindAt(0.70), rc::kTransparentAffected);
+  // Untyped (a display case's pane with no I2/I1 measured), a surface reflects there all the
+  // same.
+  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kUnknown)},
+                                 rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
+                                 labels);
+  EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
+  EXPECT_EQ(behindAt(0.70), rc::kAffected);
 }
 
 // A mirror flush in a wall along y = 1, its ends found exactly (x = 1 and 3), seen from the
@@ -244,6 +251,8 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
   std::vector<Eigen::Vector2d> wall;
   for (double x = 0.0; x < 12.0; x += 0.01) wall.emplace_back(x, -1.0);
   const rc::PointDensity below(wall, 0.05);
+  // The same wall seen only behind another surface (through a glass partition): still there.
+  const rc::PointDensity below_seen_behind({}, 0.05, wall);
   for (double x = 0.0; x < 12.0; x += 0.01) wall.emplace_back(x, 3.0);
   const rc::PointDensity both(wall, 0.05);
 
@@ -253,6 +262,9 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
   const auto [mirrored, through] = reflectionsWith(&below);
   EXPECT_GT(mirrored, 12u);
   EXPECT_EQ(through, 0u);
+  const auto [mirrored_behind, through_behind] = reflectionsWith(&below_seen_behind);
+  EXPECT_GT(mirrored_behind, 12u);
+  EXPECT_EQ(through_behind, 0u);
   const auto [on_real, through_real] = reflectionsWith(&both);
   EXPECT_EQ(on_real, 0u);
   EXPECT_GT(through_real, 12u);
