@@ -87,10 +87,11 @@ class CellCorrespondences
 }  // namespace
 
 struct ReflectionTest::Target {
-  // `fitted`: the thinned points mirrored points are fitted to.
-  Target(const std::vector<Eigen::Vector2d>& real, const std::vector<Eigen::Vector2d>& seen_behind,
+  // `counted`: the real returns in 5 cm cells, the returns seen behind a surface as its second
+  // set; `fitted`: the thinned points mirrored points are fitted to.
+  Target(std::shared_ptr<const PointDensity> counted, const std::vector<Eigen::Vector2d>& real,
          const std::vector<Eigen::Vector2d>& fitted)
-      : density(std::make_shared<const PointDensity>(real, 0.05, seen_behind)),
+      : density(std::move(counted)),
         real_points(planarPoints(thin(real, 0.05)), kTargetCell),
         fit_points(planarPoints(fitted), kTargetCell) {
     for (const auto& p : fitted) fit_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
@@ -135,9 +136,9 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
       }
     }
   }
-  std::vector<Eigen::Vector2d> fitted = seen_behind;
-  fitted.insert(fitted.end(), real.begin(), real.end());
-  target_ = std::make_unique<Target>(real, seen_behind, thin(fitted, 0.05));
+  auto density = std::make_shared<const PointDensity>(real, 0.05, seen_behind);
+  seen_behind.insert(seen_behind.end(), real.begin(), real.end());
+  target_ = std::make_unique<Target>(std::move(density), real, thin(seen_behind, 0.05));
 }
 
 ReflectionTest::~ReflectionTest() = default;
