@@ -3,6 +3,8 @@
 // ROS-free (Eigen).
 #pragma once
 
+#include <limits>
+
 #include "reflection_classifier/tsd_grid.h"
 
 namespace reflection_classifier {
@@ -31,9 +33,12 @@ struct RegistrationResult {
 };
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
-// every 4th, 2nd and every point.
+// every 4th, 2nd and every point. A fit whose rms after the coarsest level is above
+// `give_up_rms` stops there, not accepted: a second candidate that cannot win costs a quarter
+// of a fit.
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction,
-                                const RegistrationOptions& options = RegistrationOptions());
+                                const RegistrationOptions& options = RegistrationOptions(),
+                                double give_up_rms = std::numeric_limits<double>::infinity());
 
 }  // namespace reflection_classifier

@@ -1,6 +1,7 @@
 #include "reflection_classifier/tsd_mapper.h"
 
 #include <cmath>
+#include <limits>
 
 #include "reflection_classifier/prefilter.h"
 
@@ -75,10 +76,15 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   // turns further. Once the yaw is off by the field's band over the range of the far walls that
   // fix it (0.01 rad at 20 m), the fit stays near where it started, and the mapper was lost (a
   // generated hall: 10.7 m RMS). So a turning prediction is also tried without its turn, and that
-  // fit taken when it is clearly better.
+  // fit taken when it is clearly better. Most turns are real, and such a fit stops at its
+  // coarsest level once it cannot be clearly better (the real recording: median 0.55 -> 0.42 ms a
+  // scan).
   if (!odometry_delta && std::abs(velocity_.yaw) > kTurningPerScan) {
-    const RegistrationResult straight =
-        registerScan(grid_, scan, pose_.compose({velocity_.x, velocity_.y, 0.0}), registration);
+    const double give_up = update.registration.accepted
+                               ? kClearlyBetterRms * update.registration.rms
+                               : std::numeric_limits<double>::infinity();
+    const RegistrationResult straight = registerScan(
+        grid_, scan, pose_.compose({velocity_.x, velocity_.y, 0.0}), registration, give_up);
     if ((straight.accepted && !update.registration.accepted) ||
         (straight.accepted == update.registration.accepted &&
          straight.rms < kClearlyBetterRms * update.registration.rms))

@@ -8,7 +8,8 @@
 namespace reflection_classifier {
 
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
-                                const Pose2D& prediction, const RegistrationOptions& o) {
+                                const Pose2D& prediction, const RegistrationOptions& o,
+                                double give_up_rms) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
     const float r = scan.ranges[i];
@@ -65,6 +66,11 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
       xi += delta;
       if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
+    }
+    if (stride == 4 && valid > 0 && std::sqrt(sq / valid) > give_up_rms) {
+      result.pose = {xi.x(), xi.y(), normalizeAngle(xi.z())};
+      result.rms = std::sqrt(sq / valid);
+      return result;
     }
   }
   const size_t considered = points.size();
