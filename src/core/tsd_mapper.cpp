@@ -77,7 +77,7 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   // fix it (0.01 rad at 20 m), the fit stays near where it started, and the mapper was lost (a
   // generated hall: 10.7 m RMS). So a turning prediction is also tried without its turn, and that
   // fit taken when it is clearly better. Most turns are real, and such a fit stops at its
-  // coarsest level once it cannot be clearly better (the real recording: median 0.55 -> 0.42 ms a
+  // coarsest level once it cannot be clearly better (the real recording: median 0.55 -> 0.43 ms a
   // scan).
   if (!odometry_delta && std::abs(velocity_.yaw) > kTurningPerScan) {
     const double give_up = update.registration.accepted
