@@ -34,8 +34,8 @@ struct RegistrationResult {
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over
 // every 4th, 2nd and every point. A fit whose rms after the coarsest level is above
-// `give_up_rms` stops there, not accepted, with that level's pose and rms: a second candidate
-// that cannot win then costs only the coarsest level.
+// `give_up_rms` stops there, not accepted, with that level's pose, rms and inliers: a second
+// candidate that cannot win then costs only the coarsest level.
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction,
                                 const RegistrationOptions& options = RegistrationOptions(),

@@ -23,6 +23,7 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   const double band = grid.options().truncation_cells * grid.options().cell_size;
   size_t valid = 0;
   double sq = 0.0;
+  bool gave_up = false;
   for (int stride : {4, 2, 1}) {
     for (int iteration = 0; iteration < o.iterations; ++iteration) {
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -67,11 +68,8 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       xi += delta;
       if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
     }
-    if (stride == 4 && valid > 0 && std::sqrt(sq / valid) > give_up_rms) {
-      result.pose = {xi.x(), xi.y(), normalizeAngle(xi.z())};
-      result.rms = std::sqrt(sq / valid);
-      return result;
-    }
+    gave_up = stride == 4 && valid > 0 && std::sqrt(sq / valid) > give_up_rms;
+    if (gave_up) break;
   }
   const size_t considered = points.size();
   result.pose = {xi.x(), xi.y(), normalizeAngle(xi.z())};
@@ -79,8 +77,8 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   result.rms = valid ? std::sqrt(sq / valid) : std::numeric_limits<double>::infinity();
   const double jump = std::hypot(result.pose.x - prediction.x, result.pose.y - prediction.y);
   const double turn = std::abs(normalizeAngle(result.pose.yaw - prediction.yaw));
-  result.accepted = result.inlier_share >= o.min_inlier_share && result.rms <= o.max_rms &&
-                    jump <= o.max_jump && turn <= o.max_turn;
+  result.accepted = !gave_up && result.inlier_share >= o.min_inlier_share &&
+                    result.rms <= o.max_rms && jump <= o.max_jump && turn <= o.max_turn;
   return result;
 }
 
