@@ -24,6 +24,16 @@ max_rms: 0.05
 lost_inlier_share: 0.9
 # Odometry frame; the mapper then publishes map->odom and predicts from odometry.
 odom_frame: odom
+# Correct the odometry by its scale, turn scale and turn per metre, measured while the scan alone
+# fixes the pose (rooms, not corridors); shown in the Mapper diagnostic.
+calibrate_odometry: true
+# The calibrated odometry's noise per step (standard deviations, like amcl's odom_alpha): how
+# firmly its prediction holds the fit, most of all along corridors. Position: share of the
+# metres driven; yaw: share of the radians turned plus rad per metre driven. The defaults are
+# the emulator's odometry; a robot whose odometry slips needs larger ones. Each in [0, 1].
+odom_translation_noise: 0.02
+odom_turn_noise: 0.02
+odom_turn_per_metre_noise: 0.002
 # Seconds a scan waits for its odometry in tf (the first 5 scans, and all once odometry was
 # seen; after that a scan without odometry is dropped and counted).
 odom_wait: 0.1

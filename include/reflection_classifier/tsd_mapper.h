@@ -11,6 +11,7 @@
 
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/map_files.h"
+#include "reflection_classifier/odometry_calibration.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"
 #include "reflection_classifier/tsd_registration.h"
@@ -26,7 +27,22 @@ struct TsdMapperOptions {
   // on the map's surfaces on average (a fit can settle 0.4 m off where part of the scan lines
   // up, most of all where odometry holds it there).
   double lost_inlier_share = 0.9;
+  // Odometry is corrected by the systematic errors estimated where the scan alone fixes the
+  // pose (OdometryCalibration); false: taken as it comes.
+  bool calibrate_odometry = true;
+  // The (calibrated) odometry's noise per step, in the spirit of amcl's odom_alpha: how firmly
+  // its prediction holds the fit. Standard deviations: of the position, a share of the metres
+  // driven; of the yaw, a share of the radians turned plus rad per metre driven. The defaults
+  // are the emulator's odometry.
+  double odom_translation_noise = 0.02;
+  double odom_turn_noise = 0.02;
+  double odom_turn_per_metre_noise = 0.002;
 };
+
+// The registration's pull toward an odometry prediction of `step` (RegistrationOptions'
+// prediction weights) for the odometry noise of `options`.
+void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
+                          RegistrationOptions& registration);
 
 struct MapperUpdate {
   Pose2D pose;
@@ -58,8 +74,8 @@ class TsdMapperCore {
   // One scan (sensor frame). `odometry_delta`: sensor motion since the previous scan, if known.
   MapperUpdate addScan(const RangeScan& scan,
                        const std::optional<Pose2D>& odometry_delta = std::nullopt);
-  // Where the next scan is expected: the last pose moved by the odometry, else by the last
-  // motion (constant velocity).
+  // Where the next scan is expected: the last pose moved by the (calibrated) odometry, else by
+  // the last motion (constant velocity).
   Pose2D predict(const std::optional<Pose2D>& odometry_delta = std::nullopt) const;
   void reset(const Pose2D& pose = Pose2D());
   // Localization: `map` is the map from now on, every scan (the first too) registers against it
@@ -70,6 +86,7 @@ class TsdMapperCore {
   const TsdGrid& grid() const { return grid_; }
   TsdGrid& grid() { return grid_; }
   const Pose2D& pose() const { return pose_; }
+  const OdometryCalibration& odometryCalibration() const { return calibration_; }
 
  private:
   TsdMapperOptions options_;
@@ -80,6 +97,9 @@ class TsdMapperCore {
   bool started_ = false;
   bool localizing_ = false;
   int rejected_in_a_row_ = 0;
+  OdometryCalibration calibration_;
+  // The previous scan's pose as its scan alone put it, when that fixed it.
+  std::optional<Pose2D> last_scan_pose_;
   struct Fit {
     double correction, inlier_share;
   };

@@ -16,12 +16,11 @@ struct RegistrationOptions {
   double max_turn = 0.35;         // rad
   double min_inlier_share = 0.3;  // share of points with a valid field value
   double max_rms = 0.05;          // m of a good fit
-  // Pull toward the prediction along directions the scan constrains poorly (less than a tenth
-  // of the best-constrained one), in scan points' worth of information (per metre, per radian
-  // over a metre of lever): along a corridor the prediction (odometry) holds the pose instead
-  // of letting it slide; across it, and in a room, the scan alone decides. TsdMapperCore
-  // uses it only with odometry.
-  double prediction_weight = 100.0;
+  // Pull toward the prediction, in scan points' worth of information: on the position (per
+  // metre) and on the yaw (per radian, over a metre of lever). Zero (the default): the scan
+  // alone decides. TsdMapperCore sets them from the odometry's noise for each scan.
+  double prediction_weight_position = 0.0;
+  double prediction_weight_yaw = 0.0;
 };
 
 struct RegistrationResult {
@@ -30,6 +29,12 @@ struct RegistrationResult {
   double rms = 0.0;
   double inlier_share = 0.0;
   int iterations = 0;
+  // The scan alone fixes the position (its weakest direction has at least 0.4 of the
+  // information of its strongest): a room, not a corridor.
+  bool constrained = false;
+  // Where the scan alone puts the sensor: `pose` without the pull toward the prediction (one
+  // Gauss-Newton step back from it). Meaningful when `constrained`.
+  Pose2D scan_pose;
 };
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over

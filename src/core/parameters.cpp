@@ -137,6 +137,13 @@ const std::vector<MapperField>& mapperFields() {
       {{"max_jump", 0.001, 10.0, false}, [](O& o) { return &o.registration.max_jump; }, nullptr},
       {{"max_rms", 0.001, 1.0, false}, [](O& o) { return &o.registration.max_rms; }, nullptr},
       {{"lost_inlier_share", 0.0, 1.0, false}, [](O& o) { return &o.lost_inlier_share; }, nullptr},
+      {{"odom_translation_noise", 0.0, 1.0, false},
+       [](O& o) { return &o.odom_translation_noise; },
+       nullptr},
+      {{"odom_turn_noise", 0.0, 1.0, false}, [](O& o) { return &o.odom_turn_noise; }, nullptr},
+      {{"odom_turn_per_metre_noise", 0.0, 1.0, false},
+       [](O& o) { return &o.odom_turn_per_metre_noise; },
+       nullptr},
   };
   return table;
 }

@@ -68,7 +68,8 @@ void applyKeys(const YAML::Node& map, const std::string& source, const std::stri
         (all || section == "postfilter") && (hasKey(post, key) || hasKey(history, key) ||
                                              hasKey(pass_by, key) || key == "pass_by_trigger");
     const bool known_mapper =
-        (all || section == "tsd_mapper") && (hasKey(mapper, key) || key == "refine_from_history");
+        (all || section == "tsd_mapper") &&
+        (hasKey(mapper, key) || key == "refine_from_history" || key == "calibrate_odometry");
     if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
       errors.push_back(at(source, entry.first) + ": unknown key '" + key + "'" +
                        (all ? "" : " in section " + section));
@@ -87,6 +88,9 @@ void applyKeys(const YAML::Node& map, const std::string& source, const std::stri
     loadParameters(lookup, o.mapper, errors);
     const ParameterValue refine = lookup("refine_from_history");
     if (refine.state == ParameterValue::State::kNumber) o.refine_map = refine.number != 0.0;
+    const ParameterValue calibrate = lookup("calibrate_odometry");
+    if (calibrate.state == ParameterValue::State::kNumber)
+      o.mapper.calibrate_odometry = calibrate.number != 0.0;
   }
 }
 

@@ -16,8 +16,27 @@ constexpr double kTurningPerScan = 0.001;
 // between two fits of about equal quality, choosing only adds noise (so the museum loops of
 // seeds 1 to 6 stay as they were, to the tenth of a millimetre).
 constexpr double kClearlyBetterRms = 0.8;
+// What a scan point's residual is worth against the odometry: a standard deviation of 1 cm, the
+// scanner's range noise. With 2 cm (the odometry held firmer) a perfect odometry did better
+// along corridors (development seeds 48 to 72: 0.6 to 5.7 cm RMS, against 1.1 to 7.5), but one
+// 2 % long and turning 0.01 rad/m did far worse (15 to 27 cm, against 2.9 to 12), and so did
+// the museum with an odometry 3 % long (7.4 cm, against 2.4).
+constexpr double kPointNoise = 0.01;
+// m and rad: the odometry's noise when it stands still, so that its weight stays finite.
+constexpr double kStillTranslationNoise = 1e-4;
+constexpr double kStillTurnNoise = 1e-4;
 
 }  // namespace
+
+void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
+                          RegistrationOptions& registration) {
+  const double driven = std::hypot(step.x, step.y);
+  const double position = kStillTranslationNoise + options.odom_translation_noise * driven;
+  const double yaw = kStillTurnNoise + options.odom_turn_noise * std::abs(step.yaw) +
+                     options.odom_turn_per_metre_noise * driven;
+  registration.prediction_weight_position = std::pow(kPointNoise / position, 2);
+  registration.prediction_weight_yaw = std::pow(kPointNoise / yaw, 2);
+}
 
 RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) {
   RangeScan out;
@@ -42,6 +61,8 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   started_ = false;
   localizing_ = false;
   rejected_in_a_row_ = 0;
+  calibration_.reset();
+  last_scan_pose_.reset();
   recent_fits_.clear();
 }
 
@@ -53,7 +74,9 @@ void TsdMapperCore::localizeIn(TsdGrid map, const Pose2D& pose) {
 }
 
 Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta) const {
-  return pose_.compose(odometry_delta ? *odometry_delta : velocity_);
+  if (!odometry_delta) return pose_.compose(velocity_);
+  return pose_.compose(options_.calibrate_odometry ? calibration_.correct(*odometry_delta)
+                                                   : *odometry_delta);
 }
 
 MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
@@ -67,10 +90,10 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
     return update;
   }
   const Pose2D prediction = predict(odometry_delta);
-  // Only odometry is a prediction worth holding a poorly constrained direction to; constant
-  // velocity is not (without odometry the museum loop went from 9.5 to 16.7 mm RMS).
+  // Only odometry is a prediction worth holding the fit to; constant velocity is not (without
+  // odometry the museum loop went from 9.5 to 16.7 mm RMS).
   RegistrationOptions registration = options_.registration;
-  if (!odometry_delta) registration.prediction_weight = 0.0;
+  if (odometry_delta) setPredictionWeights(options_, *odometry_delta, registration);
   update.registration = registerScan(grid_, scan, prediction, registration);
   // Constant velocity takes a fit's correction of the yaw for a turn, and each prediction then
   // turns further. Once the yaw is off by the field's band over the range of the far walls that
@@ -93,6 +116,14 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
+  // Only a step between two poses the scans fixed alone, without the odometry's pull, measures
+  // the odometry's error: a pose held by the odometry would measure it against itself.
+  const bool constrained = update.registered && update.registration.constrained;
+  if (odometry_delta && constrained && last_scan_pose_)
+    calibration_.observe(*odometry_delta,
+                         last_scan_pose_->inverse().compose(update.registration.scan_pose));
+  last_scan_pose_.reset();
+  if (constrained) last_scan_pose_ = update.registration.scan_pose;
   recent_fits_.push_back(
       {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
   if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();

@@ -7,6 +7,28 @@
 
 namespace reflection_classifier {
 
+namespace {
+
+// A scan fixes the position when its weakest direction has at least this share of the
+// strongest's information: a room. With a tenth, stretches of corridor counted too, and the
+// odometry calibration learnt the fits' own slide there (0.6 to 1 % of scale against a perfect
+// odometry, development seed 72).
+constexpr double kRoomShare = 0.4;
+
+// Whether the scan's information `h` fixes the position. The position's information is taken
+// with the yaw left free (the Schur complement): the yaw's, in m^2 of lever, dwarfs it and is
+// not comparable.
+bool positionConstrained(const Eigen::Matrix3d& h) {
+  if (!(h(2, 2) > 0.0)) return false;
+  const Eigen::Matrix2d position =
+      h.topLeftCorner<2, 2>() - h.topRightCorner<2, 1>() * h.bottomLeftCorner<1, 2>() / h(2, 2);
+  const Eigen::Vector2d strength =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(position).eigenvalues();
+  return strength(0) >= kRoomShare * strength(1);
+}
+
+}  // namespace
+
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction, const RegistrationOptions& o,
                                 double give_up_rms) {
@@ -24,6 +46,8 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   size_t valid = 0;
   double sq = 0.0;
   bool gave_up = false;
+  Eigen::Matrix3d scan_information = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d pulled = Eigen::Vector3d::Zero();  // the prior's share of the last gradient
   for (int stride : {4, 2, 1}) {
     for (int iteration = 0; iteration < o.iterations; ++iteration) {
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -48,22 +72,17 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       }
       ++result.iterations;
       if (valid < 10) break;
-      // The pull toward the prediction, only along directions the scan constrains poorly
-      // (less than a tenth of the best one): along a corridor, not across it, and not at all
-      // in a room, where the scan alone recovers large offsets.
-      const double prior = o.prediction_weight / stride;
-      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> directions(h);
-      const Eigen::Vector3d& strength = directions.eigenvalues();
-      Eigen::Matrix3d pull = Eigen::Matrix3d::Zero();
-      for (int d = 0; d < 3; ++d) {
-        if (strength(d) < 0.1 * strength(2))
-          pull += prior * directions.eigenvectors().col(d) *
-                  directions.eigenvectors().col(d).transpose();
-      }
+      // The pull toward the prediction: the odometry's information against the scan's.
+      const Eigen::Vector3d pull =
+          Eigen::Vector3d(o.prediction_weight_position, o.prediction_weight_position,
+                          o.prediction_weight_yaw) /
+          stride;
       const Eigen::Vector3d offset(xi.x() - prediction.x, xi.y() - prediction.y,
                                    normalizeAngle(xi.z() - prediction.yaw));
-      h += pull;
-      g += pull * offset;
+      scan_information = h;
+      pulled = pull.cwiseProduct(offset);
+      h.diagonal() += pull;
+      g += pulled;
       const Eigen::Vector3d delta = -(h + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(g);
       xi += delta;
       if (delta.head<2>().norm() < 1e-5 && std::abs(delta.z()) < 1e-6) break;
@@ -73,6 +92,12 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   }
   const size_t considered = points.size();
   result.pose = {xi.x(), xi.y(), normalizeAngle(xi.z())};
+  // At the fit's minimum the scan's gradient balances the pull; a step on the scan's own
+  // information undoes the pull.
+  result.constrained = positionConstrained(scan_information);
+  const Eigen::Vector3d scan_only =
+      xi + (scan_information + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(pulled);
+  result.scan_pose = {scan_only.x(), scan_only.y(), normalizeAngle(scan_only.z())};
   result.inlier_share = static_cast<double>(valid) / considered;
   result.rms = valid ? std::sqrt(sq / valid) : std::numeric_limits<double>::infinity();
   const double jump = std::hypot(result.pose.x - prediction.x, result.pose.y - prediction.y);

@@ -25,6 +25,16 @@ double processorSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PE
 
 bool reflectiveLabel(uint8_t label) { return isSurfaceLabel(label) || isAffectedLabel(label); }
 
+// The odometry's motion between two readings, with the systematic error asked for.
+Pose2D odometryStep(const Pose2D& from, const Pose2D& to, const SceneEvaluationOptions& options) {
+  Pose2D step = from.inverse().compose(to);
+  const double driven = std::hypot(step.x, step.y);
+  step.x *= 1.0 + options.odometry_scale_error;
+  step.y *= 1.0 + options.odometry_scale_error;
+  step.yaw = normalizeAngle(step.yaw + options.odometry_turn_per_metre * driven);
+  return step;
+}
+
 // One pass of the chain over the scans; `mapping`: poses from the mapper, else the truth.
 ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator::World& world,
                          const std::vector<bool>& counted, const SceneEvaluationOptions& options,
@@ -35,10 +45,19 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
   std::vector<std::shared_ptr<const StoredScan>> posed(scans.size());
   double squared = 0.0;
   const char* stage = mapping ? "chain, mapper poses" : "chain, truth poses";
+  emulator::OdometryModel wheels(world.seed + 1);
+  Pose2D last_odometry;
   for (size_t i = 0; i < scans.size(); ++i) {
     const EmulatedScan& s = scans[i];
-    const ReflectionChain::Step step = chain.process(
-        s.scan, s.stamp_ns, mapping ? std::nullopt : std::optional<Pose2D>(s.sensor_pose));
+    std::optional<Pose2D> odometry;
+    if (mapping && options.odometry) {
+      const Pose2D reading = wheels.update(s.sensor_pose);
+      if (i > 0) odometry = odometryStep(last_odometry, reading, options);
+      last_odometry = reading;
+    }
+    const ReflectionChain::Step step =
+        chain.process(s.scan, s.stamp_ns,
+                      mapping ? std::nullopt : std::optional<Pose2D>(s.sensor_pose), odometry);
     if (!mapping) {
       for (size_t k = 0; k < s.truth.size() && k < step.prefilter_labels.size(); ++k) {
         if (!s.scan.measured(k)) continue;

@@ -14,6 +14,7 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
+#include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <malloc.h>
@@ -57,6 +58,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     refine_ = pnh.param("refine_from_history", true);
+    options_.calibrate_odometry = pnh.param("calibrate_odometry", options_.calibrate_odometry);
     const std::string mode = pnh.param<std::string>("mode", "mapping");
     map_file_ = pnh.param<std::string>("map_file", "");
     if (mode != "mapping" && mode != "localization")
@@ -392,6 +394,23 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  // Under mutex_.
+  std::string calibrationText() const {
+    const OdometryCalibration& c = mapper_->odometryCalibration();
+    char text[160];
+    if (!options_.calibrate_odometry)
+      std::snprintf(text, sizeof(text), "off");
+    else if (c.calibrated())
+      std::snprintf(text, sizeof(text),
+                    "translation x %.4f, turn x %.4f, %+.4f rad per metre (from %.1f m)", c.scale(),
+                    c.turnScale(), c.turnPerMetre(), c.observedDistance());
+    else
+      std::snprintf(text, sizeof(text),
+                    "measuring: %.1f of %.1f m driven where the scan fixes the pose",
+                    c.observedDistance(), c.minDistance());
+    return text;
+  }
+
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const bool dropping = rejections_.count() > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
     std::string map_error;
@@ -431,6 +450,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
     status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);
+    if (odometry_seen_) status.add("Odometry calibration", calibrationText());
     status.add("Partitions", mapper_->grid().partitions());
     status.add("Bytes", mapper_->grid().bytes());
   }

@@ -5,8 +5,12 @@
 // and the worst seed of each figure.
 //
 //   evaluate_scenes [--seeds training|held-out|A-B|A,B,...] [--out DIR] [--params FILE.yaml]
-//                   [--jobs N] [--worlds-only]
+//                   [--jobs N] [--odometry [--odometry-bias SCALE_ERROR,TURN_PER_METRE]]
+//                   [--worlds-only]
 //
+// --odometry gives the mapped run wheel odometry (the emulator's, 2 % white noise, as
+// scripts/demo.sh's robot has); --odometry-bias adds a systematic error: a share of each step's
+// translation and rad of yaw per metre driven.
 // --worlds-only writes each scene's world file and prints "NAME SECONDS WORLD_FILE" (for
 // scripts/evaluate_online.sh, which drives the online chain through them).
 #include <sys/stat.h>
@@ -14,7 +18,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <functional>
 #include <mutex>
@@ -36,7 +42,9 @@ namespace {
   std::fprintf(
       stderr,
       "evaluate_scenes: %s\nusage: evaluate_scenes [--seeds training|held-out|A-B|A,B,...] "
-      "[--out DIR] [--params FILE.yaml] [--jobs N] [--worlds-only]\n",
+      "[--out DIR] [--params FILE.yaml] [--jobs N]\n"
+      "                       [--odometry [--odometry-bias SCALE_ERROR,TURN_PER_METRE]] "
+      "[--worlds-only]\n",
       problem.c_str());
   std::exit(2);
 }
@@ -243,6 +251,7 @@ int main(int argc, char** argv) {
   std::string out = "evaluation_output", params;
   int jobs = 2;
   bool worlds_only = false;
+  ev::SceneEvaluationOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto value = [&]() -> std::string {
@@ -255,6 +264,18 @@ int main(int argc, char** argv) {
       out = value();
     } else if (arg == "--params") {
       params = value();
+    } else if (arg == "--odometry") {
+      options.odometry = true;
+    } else if (arg == "--odometry-bias") {
+      const std::string bias = value();
+      char* end = nullptr;
+      options.odometry_scale_error = std::strtod(bias.c_str(), &end);
+      if (*end != ',') usage("--odometry-bias needs SCALE_ERROR,TURN_PER_METRE");
+      const char* turn = end + 1;
+      options.odometry_turn_per_metre = std::strtod(turn, &end);
+      if (end == turn || *end != '\0' || std::abs(options.odometry_scale_error) > 0.5 ||
+          std::abs(options.odometry_turn_per_metre) > 0.5)
+        usage("--odometry-bias needs SCALE_ERROR,TURN_PER_METRE, each within +-0.5");
     } else if (arg == "--worlds-only") {
       worlds_only = true;
     } else if (arg == "--jobs") {
@@ -264,7 +285,9 @@ int main(int argc, char** argv) {
       usage("unknown argument '" + arg + "'");
     }
   }
-  ev::SceneEvaluationOptions options;
+  if (!options.odometry &&
+      (options.odometry_scale_error != 0.0 || options.odometry_turn_per_metre != 0.0))
+    usage("--odometry-bias needs --odometry");
   if (!params.empty()) {
     std::vector<std::string> errors;
     if (!rc::loadChainParams(params, options.chain, errors)) {

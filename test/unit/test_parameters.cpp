@@ -98,7 +98,7 @@ TEST(Parameters, ConfigFilesHoldTheDefaults) {
   EXPECT_EQ(expectYamlAgrees(post, rc::HistoryOptions(), "postfilter.yaml"), 4);
   EXPECT_EQ(expectYamlAgrees(post, rc::PassByOptions(), "postfilter.yaml"), 5);
   EXPECT_EQ(expectYamlAgrees(config("tsd_mapper.yaml"), rc::TsdMapperOptions(), "tsd_mapper.yaml"),
-            9);
+            12);
   EXPECT_EQ(expectYamlAgrees(config("urg_driver.yaml"), rc::UrgDriverOptions(), "urg_driver.yaml"),
             10);
 }

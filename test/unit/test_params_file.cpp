@@ -31,7 +31,7 @@ TEST(ParamsFile, TopLevelKeysReachEveryComponentSectionsOne) {
   EXPECT_EQ(errorsOf("echo_difference: 0.07\nprefilter:\n  surface_band: 0.04\n"
                      "postfilter:\n  surface_band: 0.09\n  pass_by_trigger: false\n"
                      "tsd_mapper:\n  refine_from_history: false\n  integrate_distance: 0.2\n"
-                     "fixed_frame: odom\n",
+                     "  calibrate_odometry: false\n  odom_turn_noise: 0.05\nfixed_frame: odom\n",
                      o),
             "");
   EXPECT_DOUBLE_EQ(o.prefilter.echo_difference, 0.07);
@@ -41,6 +41,8 @@ TEST(ParamsFile, TopLevelKeysReachEveryComponentSectionsOne) {
   EXPECT_FALSE(o.classifier.pass_by_trigger);
   EXPECT_FALSE(o.refine_map);
   EXPECT_DOUBLE_EQ(o.mapper.integrate_distance, 0.2);
+  EXPECT_FALSE(o.mapper.calibrate_odometry);
+  EXPECT_DOUBLE_EQ(o.mapper.odom_turn_noise, 0.05);
 }
 
 TEST(ParamsFile, UnknownKeysAndBadValuesNamedByLine) {

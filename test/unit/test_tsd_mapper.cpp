@@ -29,9 +29,10 @@ struct Drive {
 };
 
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
-// With `odometry` the mapper predicts from the true motion between scans.
+// With `odometry` the mapper predicts from the true motion between scans, its translation
+// `odometry_scale_error` too long.
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
-            bool odometry = false) {
+            bool odometry = false, double odometry_scale_error = 0.0) {
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
@@ -49,7 +50,11 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
     prefilter.process(scan, labels);
     if (index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
     std::optional<rc::Pose2D> delta;
-    if (odometry && index > 0) delta = previous_truth.inverse().compose(s.sensor_pose);
+    if (odometry && index > 0) {
+      delta = previous_truth.inverse().compose(s.sensor_pose);
+      delta->x *= 1.0 + odometry_scale_error;
+      delta->y *= 1.0 + odometry_scale_error;
+    }
     previous_truth = s.sensor_pose;
     const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
     out.last_error = std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
@@ -153,4 +158,23 @@ TEST_F(Localization, TrackedWithOdometryIsNotLost) {
   std::printf("second drive with odometry: RMS %.4f m, %d lost\n", second.rms, second.lost);
   EXPECT_LE(second.rms, 0.03);
   EXPECT_EQ(second.lost, 0);
+}
+
+// Mapping the museum with an odometry 3 % long: the mapper measures the error where the scan
+// alone fixes the pose, to 0.5 %, and tracks the loop within 3 cm RMS, closer to the truth than
+// when the odometry is taken as it comes (2.4 against 2.7 cm; the scan corrects most of it
+// anyway).
+TEST(OdometryCalibration, TheMapperMeasuresAnOdometryThreePercentLong) {
+  rc::TsdMapperOptions calibrating, trusting;
+  trusting.calibrate_odometry = false;
+  rc::TsdMapperCore calibrated(calibrating), uncorrected(trusting);
+  const Drive with = drive(calibrated, 3, kLoop, true, true, 0.03);
+  const Drive without = drive(uncorrected, 3, kLoop, true, true, 0.03);
+  const rc::OdometryCalibration& c = calibrated.odometryCalibration();
+  std::printf("odometry 3 %% long: scale %.4f from %.1f m; RMS %.4f m calibrated, %.4f m not\n",
+              c.scale(), c.observedDistance(), with.rms, without.rms);
+  ASSERT_TRUE(c.calibrated());
+  EXPECT_NEAR(c.scale(), 1.0 / 1.03, 0.005);
+  EXPECT_LE(with.rms, 0.03);
+  EXPECT_LT(with.rms, without.rms);
 }

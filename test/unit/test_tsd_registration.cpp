@@ -77,3 +77,59 @@ TEST_F(RoomOffset, GivesUpAfterTheCoarsestLevelOnlyAboveTheGivenRms) {
   EXPECT_LT(given_up.iterations, full.iterations);
   EXPECT_GT(given_up.rms, 0.5 * full.rms);
 }
+
+// Pulled toward a prediction 5 mm and 0.1 degrees off, with the weights of the emulator's
+// odometry at walking speed (which outweigh one scan): the fit stays near the prediction, the
+// room fixes the position (constrained), and the scan's own pose, the pull taken back out, is
+// the unpulled fit's.
+TEST_F(RoomOffset, TheScanPoseTakesThePullBackOut) {
+  const rc::RegistrationResult alone = rc::registerScan(grid, scan, truth);
+  rc::RegistrationOptions options;
+  options.prediction_weight_position = 3000.0;
+  options.prediction_weight_yaw = 26000.0;
+  const rc::Pose2D prediction{truth.x + 0.005, truth.y, truth.yaw + 0.002};
+  const rc::RegistrationResult pulled = rc::registerScan(grid, scan, prediction, options);
+  std::printf("pulled: %.4f m, %.4f rad from the unpulled fit; its scan pose %.5f m, %.5f rad\n",
+              std::hypot(pulled.pose.x - alone.pose.x, pulled.pose.y - alone.pose.y),
+              pulled.pose.yaw - alone.pose.yaw,
+              std::hypot(pulled.scan_pose.x - alone.pose.x, pulled.scan_pose.y - alone.pose.y),
+              pulled.scan_pose.yaw - alone.pose.yaw);
+  ASSERT_TRUE(alone.accepted && pulled.accepted);
+  EXPECT_TRUE(alone.constrained);
+  EXPECT_TRUE(pulled.constrained);
+  EXPECT_GT(std::abs(pulled.pose.yaw - alone.pose.yaw), 0.001);  // the pull is felt
+  EXPECT_LT(std::hypot(pulled.scan_pose.x - alone.pose.x, pulled.scan_pose.y - alone.pose.y),
+            0.001);
+  EXPECT_LT(std::abs(pulled.scan_pose.yaw - alone.pose.yaw), 0.0003);
+  // Without a pull the scan's pose is the pose.
+  EXPECT_EQ(alone.scan_pose.x, alone.pose.x);
+  EXPECT_EQ(alone.scan_pose.yaw, alone.pose.yaw);
+}
+
+// An 80 m corridor, its ends beyond the grid's 30 m range, and a prediction 5 cm off along it and
+// 3 cm across: across, the scan's walls outweigh an odometry a tenth as firm as the emulator's
+// and fix the position; along it nothing does (not constrained), and the prediction holds.
+TEST(TsdRegistration, AlongACorridorThePredictionHoldsThePosition) {
+  const emulator::ScannerModel model(
+      emulator::parseWorld("segments:\n"
+                           "  - {from: [0, 0], to: [80, 0], material: wall}\n"
+                           "  - {from: [80, 2], to: [0, 2], material: wall}\n"
+                           "trajectory: {waypoints: [[40, 1]]}\n",
+                           "corridor.yaml"),
+      1);
+  rc::TsdGrid grid;
+  for (double x : {36.0, 38.0, 40.0, 42.0, 44.0})
+    grid.integrate(firstEchoes(model, {x, 1.0, 0.0}, static_cast<uint64_t>(x)), {x, 1.0, 0.0});
+  const rc::RangeScan scan = firstEchoes(model, {40.0, 1.0, 0.0}, 99);
+  const rc::Pose2D prediction{40.05, 1.03, 0.0};
+  rc::RegistrationOptions options;
+  options.prediction_weight_position = 100.0;
+  options.prediction_weight_yaw = 1000.0;
+  const rc::RegistrationResult r = rc::registerScan(grid, scan, prediction, options);
+  std::printf("corridor: along %.4f m, across %.4f m from the truth\n", r.pose.x - 40.0,
+              r.pose.y - 1.0);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_FALSE(r.constrained);
+  EXPECT_NEAR(r.pose.x, prediction.x, 0.005);
+  EXPECT_NEAR(r.pose.y, 1.0, 0.005);
+}

@@ -25,6 +25,11 @@ struct SceneEvaluationOptions {
   size_t min_surface_returns = 150;
   double surface_end_tolerance = 0.15;  // m
   double map_tolerance = 0.15;          // m, occupied cells farther from the world are ghosts
+  // The mapped run given wheel odometry, as the robot of scripts/demo.sh has it: the emulator's
+  // OdometryModel along the sensor's path (white noise), plus a systematic error.
+  bool odometry = false;
+  double odometry_scale_error = 0.0;     // share of each step's translation
+  double odometry_turn_per_metre = 0.0;  // rad of yaw error per metre driven
 };
 
 struct ChainEvaluation {

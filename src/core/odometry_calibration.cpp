@@ -1,0 +1,79 @@
+#include "reflection_classifier/odometry_calibration.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace reflection_classifier {
+
+namespace {
+
+// A registered step may differ from the odometry's by the largest calibration error plus this
+// much of registration noise (m, rad); beyond, it is a fault (slip, a jump), not calibration.
+constexpr double kStepTranslationSlack = 0.005;
+constexpr double kStepTurnSlack = 0.01;
+
+}  // namespace
+
+bool OdometryCalibration::observe(const Pose2D& odometry_delta, const Pose2D& registered_delta) {
+  const Eigen::Vector2d odometry = odometry_delta.translation();
+  const double d = odometry.norm(), a = odometry_delta.yaw;
+  const double y = normalizeAngle(registered_delta.yaw - odometry_delta.yaw);
+  if ((registered_delta.translation() - odometry).norm() >
+          kMaxScaleError * d + kStepTranslationSlack ||
+      std::abs(y) > kMaxScaleError * std::abs(a) + kMaxTurnPerMetre * d + kStepTurnSlack)
+    return false;
+  distance_ += d;
+  turned_ += std::abs(a);
+  odometry_sq_ += odometry.squaredNorm();
+  cross_ += registered_delta.translation().dot(odometry);
+  aa_ += a * a;
+  ad_ += a * d;
+  dd_ += d * d;
+  ay_ += a * y;
+  dy_ += d * y;
+  return true;
+}
+
+double OdometryCalibration::scale() const {
+  if (!calibrated() || !(odometry_sq_ > 0.0)) return 1.0;
+  return std::clamp(cross_ / odometry_sq_, 1.0 - kMaxScaleError, 1.0 + kMaxScaleError);
+}
+
+void OdometryCalibration::turnModel(double& turn_scale_error, double& per_metre) const {
+  turn_scale_error = 0.0;
+  per_metre = 0.0;
+  if (!calibrated() || !(dd_ > 0.0)) return;
+  const double det = aa_ * dd_ - ad_ * ad_;
+  // Turning and driving together, never apart, cannot be told apart: then per metre only.
+  if (turned_ >= kMinTurned && det > 1e-3 * aa_ * dd_) {
+    turn_scale_error = (dd_ * ay_ - ad_ * dy_) / det;
+    per_metre = (aa_ * dy_ - ad_ * ay_) / det;
+  } else {
+    per_metre = dy_ / dd_;
+  }
+  turn_scale_error = std::clamp(turn_scale_error, -kMaxScaleError, kMaxScaleError);
+  per_metre = std::clamp(per_metre, -kMaxTurnPerMetre, kMaxTurnPerMetre);
+}
+
+double OdometryCalibration::turnScale() const {
+  double error, per_metre;
+  turnModel(error, per_metre);
+  return 1.0 + error;
+}
+
+double OdometryCalibration::turnPerMetre() const {
+  double error, per_metre;
+  turnModel(error, per_metre);
+  return per_metre;
+}
+
+Pose2D OdometryCalibration::correct(const Pose2D& odometry_delta) const {
+  double turn_error, per_metre;
+  turnModel(turn_error, per_metre);
+  const double s = scale();
+  const double driven = odometry_delta.translation().norm();
+  return {s * odometry_delta.x, s * odometry_delta.y,
+          normalizeAngle((1.0 + turn_error) * odometry_delta.yaw + per_metre * driven)};
+}
+
+}  // namespace reflection_classifier
