@@ -6,6 +6,8 @@
 // odometry then holds it. ROS-free.
 #pragma once
 
+#include <string>
+
 #include "reflection_classifier/geometry.h"
 
 namespace reflection_classifier {
@@ -28,6 +30,8 @@ class OdometryCalibration {
   double turnScale() const;     // of the turn; 1 until kMinTurned was observed
   double turnPerMetre() const;  // rad the odometry misses per metre driven
   void reset() { *this = OdometryCalibration(min_distance_); }
+  // For people: the estimate and what it rests on, or how far it has to go.
+  std::string summary() const;
 
   // Estimates beyond these are taken for a fault, not for calibration, and held at them.
   static constexpr double kMaxScaleError = 0.2;

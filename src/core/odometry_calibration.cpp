@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace reflection_classifier {
 
@@ -74,6 +75,19 @@ Pose2D OdometryCalibration::correct(const Pose2D& odometry_delta) const {
   const double driven = odometry_delta.translation().norm();
   return {s * odometry_delta.x, s * odometry_delta.y,
           normalizeAngle((1.0 + turn_error) * odometry_delta.yaw + per_metre * driven)};
+}
+
+std::string OdometryCalibration::summary() const {
+  char text[160];
+  if (calibrated())
+    std::snprintf(text, sizeof(text),
+                  "translation x %.4f, turn x %.4f, %+.4f rad per metre (from %.1f m)", scale(),
+                  turnScale(), turnPerMetre(), distance_);
+  else
+    std::snprintf(text, sizeof(text),
+                  "measuring: %.2f of %.2f m driven where the scan fixes the pose", distance_,
+                  min_distance_);
+  return text;
 }
 
 }  // namespace reflection_classifier

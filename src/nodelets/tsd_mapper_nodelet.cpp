@@ -394,23 +394,6 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // Under mutex_.
-  std::string calibrationText() const {
-    const OdometryCalibration& c = mapper_->odometryCalibration();
-    char text[160];
-    if (!options_.calibrate_odometry)
-      std::snprintf(text, sizeof(text), "off");
-    else if (c.calibrated())
-      std::snprintf(text, sizeof(text),
-                    "translation x %.4f, turn x %.4f, %+.4f rad per metre (from %.1f m)", c.scale(),
-                    c.turnScale(), c.turnPerMetre(), c.observedDistance());
-    else
-      std::snprintf(text, sizeof(text),
-                    "measuring: %.1f of %.1f m driven where the scan fixes the pose",
-                    c.observedDistance(), c.minDistance());
-    return text;
-  }
-
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const bool dropping = rejections_.count() > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
     std::string map_error;
@@ -450,7 +433,10 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
     status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);
-    if (odometry_seen_) status.add("Odometry calibration", calibrationText());
+    if (odometry_seen_)
+      status.add("Odometry calibration", options_.calibrate_odometry
+                                             ? mapper_->odometryCalibration().summary()
+                                             : std::string("off"));
     status.add("Partitions", mapper_->grid().partitions());
     status.add("Bytes", mapper_->grid().bytes());
   }

@@ -82,6 +82,8 @@ TEST(OdometryCalibration, LeavesOdometryAloneUntilEnoughIsDrivenAndBoundsTheEsti
   const rc::Pose2D too_long_and_turning{0.0135, 0.0, 0.0105};
   for (int i = 0; i < 199; ++i) ASSERT_TRUE(calibration.observe(odometry, too_long_and_turning));
   EXPECT_FALSE(calibration.calibrated());
+  EXPECT_EQ(calibration.summary(),
+            "measuring: 1.99 of 2.00 m driven where the scan fixes the pose");
   const rc::Pose2D unchanged = calibration.correct(odometry);
   EXPECT_EQ(unchanged.x, odometry.x);
   EXPECT_EQ(unchanged.yaw, odometry.yaw);
@@ -93,6 +95,8 @@ TEST(OdometryCalibration, LeavesOdometryAloneUntilEnoughIsDrivenAndBoundsTheEsti
   ASSERT_TRUE(calibration.calibrated());
   EXPECT_DOUBLE_EQ(calibration.scale(), 1.0 + rc::OdometryCalibration::kMaxScaleError);
   EXPECT_DOUBLE_EQ(calibration.turnPerMetre(), rc::OdometryCalibration::kMaxTurnPerMetre);
+  EXPECT_EQ(calibration.summary(),
+            "translation x 1.2000, turn x 1.0000, +0.1000 rad per metre (from 2.0 m)");
   calibration.reset();
   EXPECT_FALSE(calibration.calibrated());
   EXPECT_DOUBLE_EQ(calibration.scale(), 1.0);
