@@ -25,8 +25,7 @@ class OdometryCalibration {
   Pose2D correct(const Pose2D& odometry_delta) const;
   bool calibrated() const { return distance_ >= min_distance_; }
   double observedDistance() const { return distance_; }  // m
-  double minDistance() const { return min_distance_; }
-  double scale() const;         // of the translation
+  double scale() const;                                  // of the translation
   double turnScale() const;     // of the turn; 1 until kMinTurned was observed
   double turnPerMetre() const;  // rad the odometry misses per metre driven
   void reset() { *this = OdometryCalibration(min_distance_); }
@@ -49,7 +48,10 @@ class OdometryCalibration {
   // Least squares of the missed yaw y = yaw_registered - yaw_odometry on the odometry's turn
   // a and distance d: sums of a^2, a d, d^2, a y, d y.
   double aa_ = 0.0, ad_ = 0.0, dd_ = 0.0, ay_ = 0.0, dy_ = 0.0;
-  void turnModel(double& turn_scale_error, double& per_metre) const;
+  struct TurnModel {
+    double scale_error = 0.0, per_metre = 0.0;
+  };
+  TurnModel turnModel() const;
 };
 
 }  // namespace reflection_classifier

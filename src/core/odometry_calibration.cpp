@@ -40,41 +40,32 @@ double OdometryCalibration::scale() const {
   return std::clamp(cross_ / odometry_sq_, 1.0 - kMaxScaleError, 1.0 + kMaxScaleError);
 }
 
-void OdometryCalibration::turnModel(double& turn_scale_error, double& per_metre) const {
-  turn_scale_error = 0.0;
-  per_metre = 0.0;
-  if (!calibrated() || !(dd_ > 0.0)) return;
+OdometryCalibration::TurnModel OdometryCalibration::turnModel() const {
+  TurnModel m;
+  if (!calibrated() || !(dd_ > 0.0)) return m;
   const double det = aa_ * dd_ - ad_ * ad_;
   // Turning and driving together, never apart, cannot be told apart: then per metre only.
   if (turned_ >= kMinTurned && det > 1e-3 * aa_ * dd_) {
-    turn_scale_error = (dd_ * ay_ - ad_ * dy_) / det;
-    per_metre = (aa_ * dy_ - ad_ * ay_) / det;
+    m.scale_error = (dd_ * ay_ - ad_ * dy_) / det;
+    m.per_metre = (aa_ * dy_ - ad_ * ay_) / det;
   } else {
-    per_metre = dy_ / dd_;
+    m.per_metre = dy_ / dd_;
   }
-  turn_scale_error = std::clamp(turn_scale_error, -kMaxScaleError, kMaxScaleError);
-  per_metre = std::clamp(per_metre, -kMaxTurnPerMetre, kMaxTurnPerMetre);
+  m.scale_error = std::clamp(m.scale_error, -kMaxScaleError, kMaxScaleError);
+  m.per_metre = std::clamp(m.per_metre, -kMaxTurnPerMetre, kMaxTurnPerMetre);
+  return m;
 }
 
-double OdometryCalibration::turnScale() const {
-  double error, per_metre;
-  turnModel(error, per_metre);
-  return 1.0 + error;
-}
+double OdometryCalibration::turnScale() const { return 1.0 + turnModel().scale_error; }
 
-double OdometryCalibration::turnPerMetre() const {
-  double error, per_metre;
-  turnModel(error, per_metre);
-  return per_metre;
-}
+double OdometryCalibration::turnPerMetre() const { return turnModel().per_metre; }
 
 Pose2D OdometryCalibration::correct(const Pose2D& odometry_delta) const {
-  double turn_error, per_metre;
-  turnModel(turn_error, per_metre);
+  const TurnModel turn = turnModel();
   const double s = scale();
   const double driven = odometry_delta.translation().norm();
   return {s * odometry_delta.x, s * odometry_delta.y,
-          normalizeAngle((1.0 + turn_error) * odometry_delta.yaw + per_metre * driven)};
+          normalizeAngle((1.0 + turn.scale_error) * odometry_delta.yaw + turn.per_metre * driven)};
 }
 
 std::string OdometryCalibration::summary() const {

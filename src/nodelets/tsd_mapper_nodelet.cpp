@@ -14,7 +14,6 @@
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_broadcaster.h>
 #include <tf2_ros/transform_listener.h>
-#include <cstdio>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <malloc.h>
