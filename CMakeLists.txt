@@ -68,7 +68,7 @@ add_library(reflection_classifier_core
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
-  src/core/odometry_calibration.cpp
+  src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
   src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
@@ -240,6 +240,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_tsd_registration ${RC_EMULATED})
   rc_unit_test(test_tsd_mapper ${RC_EMULATED})
   rc_unit_test(test_odometry_calibration reflection_classifier_core)
+  rc_unit_test(test_unexplained_turn reflection_classifier_core)
   rc_unit_test(test_map_files ${RC_EMULATED})
   rc_unit_test(test_parameters reflection_classifier_core yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)

@@ -30,7 +30,9 @@ calibrate_odometry: true
 # The calibrated odometry's noise per step (standard deviations, like amcl's odom_alpha): how
 # firmly its prediction holds the fit, most of all along corridors. Position: share of the
 # metres driven; yaw: share of the radians turned plus rad per metre driven. The defaults are
-# the emulator's odometry; a robot whose odometry slips needs larger ones. Each in [0, 1].
+# the emulator's odometry; a robot whose odometry slips needs larger ones. A turn per metre the
+# fits see the odometry miss beyond odom_turn_per_metre_noise widens the yaw's noise by twice
+# that excess (diagnostics: "Odometry turn missed lately"). Each in [0, 1].
 odom_translation_noise: 0.02
 odom_turn_noise: 0.02
 odom_turn_per_metre_noise: 0.002

@@ -15,6 +15,7 @@
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"
 #include "reflection_classifier/tsd_registration.h"
+#include "reflection_classifier/unexplained_turn.h"
 
 namespace reflection_classifier {
 
@@ -40,9 +41,11 @@ struct TsdMapperOptions {
 };
 
 // The registration's pull toward an odometry prediction of `step` (RegistrationOptions'
-// prediction weights) for the odometry noise of `options`.
+// prediction weights) for the odometry noise of `options`, its yaw's widened by twice the
+// turn per metre the odometry lately missed beyond odom_turn_per_metre_noise
+// (UnexplainedTurn::perMetre).
 void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
-                          RegistrationOptions& registration);
+                          double missed_turn_per_metre, RegistrationOptions& registration);
 
 struct MapperUpdate {
   Pose2D pose;
@@ -87,6 +90,7 @@ class TsdMapperCore {
   TsdGrid& grid() { return grid_; }
   const Pose2D& pose() const { return pose_; }
   const OdometryCalibration& odometryCalibration() const { return calibration_; }
+  const UnexplainedTurn& unexplainedTurn() const { return unexplained_turn_; }
 
  private:
   TsdMapperOptions options_;
@@ -100,6 +104,9 @@ class TsdMapperCore {
   OdometryCalibration calibration_;
   // The previous scan's pose as its scan alone put it, when that fixed it.
   std::optional<Pose2D> last_scan_pose_;
+  UnexplainedTurn unexplained_turn_;
+  std::optional<double> last_scan_yaw_;  // of the previous scan, when its fit was accepted
+  Pose2D correctedOdometry(const Pose2D& odometry_delta) const;
   struct Fit {
     double correction, inlier_share;
   };

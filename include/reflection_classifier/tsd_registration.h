@@ -35,6 +35,9 @@ struct RegistrationResult {
   // Where the scan alone puts the sensor: `pose` without the pull toward the prediction (one
   // Gauss-Newton step back from it). Meaningful when `constrained`.
   Pose2D scan_pose;
+  // The yaw the scan alone gives at the fit's position: the yaw's pull undone by a step on the
+  // yaw's own information, which walls fix anywhere (in a corridor too).
+  double scan_yaw = 0.0;
 };
 
 // Aligns the scan's points to the field, starting from `prediction`; coarse to fine over

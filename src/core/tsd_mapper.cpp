@@ -1,5 +1,6 @@
 #include "reflection_classifier/tsd_mapper.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -22,18 +23,31 @@ constexpr double kClearlyBetterRms = 0.8;
 // 2 % long and turning 0.01 rad/m did far worse (15 to 27 cm, against 2.9 to 12), and so did
 // the museum with an odometry 3 % long (7.4 cm, against 2.4).
 constexpr double kPointNoise = 0.01;
-// m and rad: the odometry's noise when it stands still, so that its weight stays finite.
+// m and rad: the odometry's noise when it stands still, so that its weight stays finite. The
+// yaw's floor is under the stated noise of a step at walking speed (0.002 rad/m of 1.25 cm is
+// 2.5e-5): with 1e-4 the odometry's yaw held 16 times less than it states, and a young map
+// turned the fit by 6 to 10 mrad in a corridor's first metres (the corridor world 5.3 cm RMS
+// offline, 3.0 with 1e-5; development seeds 58 and 10 7.5 and 6.2 cm, 3.1 and 4.5).
 constexpr double kStillTranslationNoise = 1e-4;
-constexpr double kStillTurnNoise = 1e-4;
+constexpr double kStillTurnNoise = 1e-5;
+// An odometry turning 0.01 rad/m it does not state, held that firmly, drove the corridors of the
+// ten tuning seeds 29 to 52 cm RMS off. Its yaw noise is widened by twice the turn per metre it
+// lately missed beyond the stated one: 3.3 to 9.8 cm (widened once: 2.9 to 19 cm), while an
+// odometry as good as it states, whose misses the fits' yaw noise makes look like 1 to 2
+// mrad/m, keeps its hold (the same to 1 mm on those seeds).
+constexpr double kMissedTurnWidening = 2.0;
 
 }  // namespace
 
 void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
-                          RegistrationOptions& registration) {
+                          double missed_turn_per_metre, RegistrationOptions& registration) {
   const double driven = std::hypot(step.x, step.y);
   const double position = kStillTranslationNoise + options.odom_translation_noise * driven;
+  const double widening =
+      kMissedTurnWidening *
+      std::max(0.0, std::abs(missed_turn_per_metre) - options.odom_turn_per_metre_noise);
   const double yaw = kStillTurnNoise + options.odom_turn_noise * std::abs(step.yaw) +
-                     options.odom_turn_per_metre_noise * driven;
+                     (options.odom_turn_per_metre_noise + widening) * driven;
   registration.prediction_weight_position = std::pow(kPointNoise / position, 2);
   registration.prediction_weight_yaw = std::pow(kPointNoise / yaw, 2);
 }
@@ -63,6 +77,8 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   rejected_in_a_row_ = 0;
   calibration_.reset();
   last_scan_pose_.reset();
+  unexplained_turn_.reset();
+  last_scan_yaw_.reset();
   recent_fits_.clear();
 }
 
@@ -73,10 +89,12 @@ void TsdMapperCore::localizeIn(TsdGrid map, const Pose2D& pose) {
   started_ = true;
 }
 
+Pose2D TsdMapperCore::correctedOdometry(const Pose2D& odometry_delta) const {
+  return options_.calibrate_odometry ? calibration_.correct(odometry_delta) : odometry_delta;
+}
+
 Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta) const {
-  if (!odometry_delta) return pose_.compose(velocity_);
-  return pose_.compose(options_.calibrate_odometry ? calibration_.correct(*odometry_delta)
-                                                   : *odometry_delta);
+  return pose_.compose(odometry_delta ? correctedOdometry(*odometry_delta) : velocity_);
 }
 
 MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
@@ -89,11 +107,14 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
     update.pose = pose_;
     return update;
   }
-  const Pose2D prediction = predict(odometry_delta);
+  const std::optional<Pose2D> odometry =
+      odometry_delta ? std::optional<Pose2D>(correctedOdometry(*odometry_delta)) : std::nullopt;
+  const Pose2D prediction = pose_.compose(odometry ? *odometry : velocity_);
   // Only odometry is a prediction worth holding the fit to; constant velocity is not (without
   // odometry the museum loop went from 9.5 to 16.7 mm RMS).
   RegistrationOptions registration = options_.registration;
-  if (odometry_delta) setPredictionWeights(options_, *odometry_delta, registration);
+  if (odometry_delta)
+    setPredictionWeights(options_, *odometry_delta, unexplained_turn_.perMetre(), registration);
   update.registration = registerScan(grid_, scan, prediction, registration);
   // Constant velocity takes a fit's correction of the yaw for a turn, and each prediction then
   // turns further. Once the yaw is off by the field's band over the range of the far walls that
@@ -124,6 +145,14 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
                          last_scan_pose_->inverse().compose(update.registration.scan_pose));
   last_scan_pose_.reset();
   if (constrained) last_scan_pose_ = update.registration.scan_pose;
+  // Every accepted step measures the turn the odometry misses: walls fix the yaw in corridors
+  // too, where nothing calibrates the odometry.
+  if (odometry && update.registered && last_scan_yaw_)
+    unexplained_turn_.observe(
+        odometry->translation().norm(),
+        normalizeAngle(update.registration.scan_yaw - *last_scan_yaw_ - odometry->yaw));
+  last_scan_yaw_.reset();
+  if (update.registered) last_scan_yaw_ = update.registration.scan_yaw;
   recent_fits_.push_back(
       {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
   if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();

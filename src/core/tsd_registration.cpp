@@ -98,6 +98,8 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   const Eigen::Vector3d scan_only =
       xi + (scan_information + 1e-6 * Eigen::Matrix3d::Identity()).ldlt().solve(pulled);
   result.scan_pose = {scan_only.x(), scan_only.y(), normalizeAngle(scan_only.z())};
+  result.scan_yaw = normalizeAngle(
+      xi.z() + (scan_information(2, 2) > 0.0 ? pulled.z() / scan_information(2, 2) : 0.0));
   result.inlier_share = static_cast<double>(valid) / considered;
   result.rms = valid ? std::sqrt(sq / valid) : std::numeric_limits<double>::infinity();
   const double jump = std::hypot(result.pose.x - prediction.x, result.pose.y - prediction.y);

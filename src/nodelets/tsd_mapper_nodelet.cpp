@@ -432,10 +432,13 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
     status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);
-    if (odometry_seen_)
+    if (odometry_seen_) {
       status.add("Odometry calibration", options_.calibrate_odometry
                                              ? mapper_->odometryCalibration().summary()
                                              : std::string("off"));
+      status.addf("Odometry turn missed lately (rad/m)", "%+.4f",
+                  mapper_->unexplainedTurn().perMetre());
+    }
     status.add("Partitions", mapper_->grid().partitions());
     status.add("Bytes", mapper_->grid().bytes());
   }

@@ -30,9 +30,10 @@ struct Drive {
 
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
 // With `odometry` the mapper predicts from the true motion between scans, its translation
-// `odometry_scale_error` too long.
+// `odometry_scale_error` too long and turning `odometry_turn_per_metre` rad less per metre.
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
-            bool odometry = false, double odometry_scale_error = 0.0) {
+            bool odometry = false, double odometry_scale_error = 0.0,
+            double odometry_turn_per_metre = 0.0) {
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
@@ -54,6 +55,7 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
       delta = previous_truth.inverse().compose(s.sensor_pose);
       delta->x *= 1.0 + odometry_scale_error;
       delta->y *= 1.0 + odometry_scale_error;
+      delta->yaw -= odometry_turn_per_metre * delta->translation().norm();
     }
     previous_truth = s.sensor_pose;
     const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
@@ -162,7 +164,7 @@ TEST_F(Localization, TrackedWithOdometryIsNotLost) {
 
 // Mapping the museum with an odometry 3 % long: the mapper measures the error where the scan
 // alone fixes the pose, to 0.5 %, and tracks the loop within 3 cm RMS, closer to the truth than
-// when the odometry is taken as it comes (2.4 against 2.7 cm; the scan corrects most of it
+// when the odometry is taken as it comes (2.1 against 2.4 cm; the scan corrects most of it
 // anyway).
 TEST(OdometryCalibration, TheMapperMeasuresAnOdometryThreePercentLong) {
   rc::TsdMapperOptions calibrating, trusting;
@@ -177,4 +179,18 @@ TEST(OdometryCalibration, TheMapperMeasuresAnOdometryThreePercentLong) {
   EXPECT_NEAR(c.scale(), 1.0 / 1.03, 0.005);
   EXPECT_LE(with.rms, 0.03);
   EXPECT_LT(with.rms, without.rms);
+}
+
+// An odometry that turns 0.01 rad/m less than the truth, five times its stated noise, and is not
+// calibrated: the mapper reads the missed turn from its fits, widens the odometry's yaw noise by
+// it, and tracks the loop within 3 cm RMS.
+TEST(UnexplainedTurn, TheMapperMeasuresAnOdometryTurningTooLittle) {
+  rc::TsdMapperOptions trusting;
+  trusting.calibrate_odometry = false;
+  rc::TsdMapperCore mapper(trusting);
+  const Drive biased = drive(mapper, 3, kLoop, true, true, 0.0, 0.01);
+  std::printf("odometry missing 0.01 rad/m: %.4f rad/m read; RMS %.4f m\n",
+              mapper.unexplainedTurn().perMetre(), biased.rms);
+  EXPECT_NEAR(mapper.unexplainedTurn().perMetre(), 0.01, 0.003);
+  EXPECT_LE(biased.rms, 0.03);
 }

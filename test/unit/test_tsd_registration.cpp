@@ -101,6 +101,7 @@ TEST_F(RoomOffset, TheScanPoseTakesThePullBackOut) {
   EXPECT_LT(std::hypot(pulled.scan_pose.x - alone.pose.x, pulled.scan_pose.y - alone.pose.y),
             0.001);
   EXPECT_LT(std::abs(pulled.scan_pose.yaw - alone.pose.yaw), 0.0003);
+  EXPECT_LT(std::abs(pulled.scan_yaw - alone.pose.yaw), 0.0003);
   // Without a pull the scan's pose is the pose.
   EXPECT_EQ(alone.scan_pose.x, alone.pose.x);
   EXPECT_EQ(alone.scan_pose.yaw, alone.pose.yaw);
@@ -132,4 +133,15 @@ TEST(TsdRegistration, AlongACorridorThePredictionHoldsThePosition) {
   EXPECT_FALSE(r.constrained);
   EXPECT_NEAR(r.pose.x, prediction.x, 0.005);
   EXPECT_NEAR(r.pose.y, 1.0, 0.005);
+  // The walls fix the yaw there: a prediction 0.5 mrad off, held with the emulator's odometry's
+  // weight, pulls the fit, and the scan's own yaw, the pull taken out, is the unpulled fit's.
+  const rc::Pose2D turned_prediction{40.0, 1.0, 0.0005};
+  const rc::RegistrationResult alone = rc::registerScan(grid, scan, turned_prediction);
+  options.prediction_weight_yaw = 80000.0;
+  const rc::RegistrationResult turned = rc::registerScan(grid, scan, turned_prediction, options);
+  std::printf("corridor: yaw %.5f rad held, %.5f the scan's own, %.5f unpulled\n", turned.pose.yaw,
+              turned.scan_yaw, alone.pose.yaw);
+  ASSERT_TRUE(turned.accepted && alone.accepted);
+  EXPECT_GT(std::abs(turned.pose.yaw - alone.pose.yaw), 0.0002);
+  EXPECT_LT(std::abs(turned.scan_yaw - alone.pose.yaw), 0.0001);
 }
