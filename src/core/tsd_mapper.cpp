@@ -26,8 +26,8 @@ constexpr double kPointNoise = 0.01;
 // m and rad: the odometry's noise when it stands still, so that its weight stays finite. The
 // yaw's floor is under the stated noise of a step at walking speed (0.002 rad/m of 1.25 cm is
 // 2.5e-5): with 1e-4 the odometry's yaw held 16 times less than it states, and a young map
-// turned the fit by 6 to 10 mrad in a corridor's first metres (the corridor world 5.3 cm RMS
-// offline, 3.0 with 1e-5; development seeds 58 and 10 7.5 and 6.2 cm, 3.1 and 4.5).
+// turned the fit by 4 to 10 mrad along a corridor (the corridor world 5.3 cm RMS offline, 3.0
+// with 1e-5; tuning seeds 58 and 10: 7.5 -> 3.2 and 6.2 -> 4.5 cm).
 constexpr double kStillTranslationNoise = 1e-4;
 constexpr double kStillTurnNoise = 1e-5;
 // An odometry turning 0.01 rad/m it does not state, held that firmly, drove the corridors of the
