@@ -12,8 +12,11 @@ golden:
   behind_glass_kept: [0.9706, 0.01]
   valid_kept: [0.9995, 0.01]
   surfaces_kept: [0.9951, 0.01]
-  trajectory_rms: [0.0171, 0.005]
-  trajectory_largest_error: [0.0330, 0.01]
+  # 0.0171 and 0.0330 until session 20 held the odometry's yaw as firmly as its noise states
+  # (a standing floor of 1e-5 rad, not 1e-4): this bag's 10 cm steps do worse by it, the
+  # corridors of the generated scenes and the corridor world better (see the README).
+  trajectory_rms: [0.0229, 0.005]
+  trajectory_largest_error: [0.0394, 0.01]
   mirror_surfaces: [2.0000, 1.5]
   glass_surfaces: [8.0000, 1.5]
   metal_surfaces: [1.0000, 1.5]
