@@ -87,8 +87,12 @@ int main(int argc, char** argv) {
   const char* world_files[] = {"drive_by",    "drive_by_mirror", "museum",
                                "experiment1", "corridor",        "hall"};
   for (const char* w : world_files) write(out + "/world", w, readFile(worlds + "/" + w + ".yaml"));
-  for (const char* p : {"prefilter", "postfilter", "tsd_mapper"})
-    write(out + "/params", p, readFile(config + "/" + p + ".yaml"));
+  // fuzz_params' first byte names the file (1, 2, 3: the components' own).
+  const char* components[] = {"prefilter", "postfilter", "tsd_mapper"};
+  for (int c = 0; c < 3; ++c)
+    write(out + "/params", components[c],
+          std::string(1, static_cast<char>(c + 1)) +
+              readFile(config + "/" + components[c] + ".yaml"));
 
   // Scans along the drive-by: with tf poses, with odometry for the mapper, thinned and full.
   const std::vector<std::pair<int, int>> shapes = {{16, 4}, {8, 2}, {2, 1}};

@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -48,53 +50,107 @@ bool hasKey(const std::vector<ParameterSpec>& specs, const std::string& key) {
                      [&](const ParameterSpec& s) { return key == s.key; });
 }
 
-// Applies one map of keys to the components `section` names ("" for all), naming every unknown
-// key and bad value.
-void applyKeys(const YAML::Node& map, const std::string& source, const std::string& section,
+// Keys a component reads besides its options tables.
+bool isComponentFlag(ChainComponent component, const std::string& key) {
+  switch (component) {
+    case ChainComponent::kPreFilter:
+      return false;
+    case ChainComponent::kPostFilter:
+      return key == "pass_by_trigger";
+    case ChainComponent::kTsdMapper:
+      return key == "refine_from_history" || key == "calibrate_odometry";
+  }
+  return false;
+}
+
+bool isComponentKey(ChainComponent component, const std::string& key) {
+  const ChainOptions o;
+  switch (component) {
+    case ChainComponent::kPreFilter:
+      return hasKey(parameterSpecs(o.prefilter), key);
+    case ChainComponent::kPostFilter:
+      return hasKey(parameterSpecs(o.classifier.postfilter), key) ||
+             hasKey(parameterSpecs(o.classifier.history), key) ||
+             hasKey(parameterSpecs(o.classifier.pass_by), key) || isComponentFlag(component, key);
+    case ChainComponent::kTsdMapper:
+      return hasKey(parameterSpecs(o.mapper), key) || isComponentFlag(component, key);
+  }
+  return false;
+}
+
+const char* sectionName(ChainComponent component) {
+  switch (component) {
+    case ChainComponent::kPreFilter:
+      return "prefilter";
+    case ChainComponent::kPostFilter:
+      return "postfilter";
+    case ChainComponent::kTsdMapper:
+      return "tsd_mapper";
+  }
+  return "";
+}
+
+constexpr ChainComponent kComponents[] = {ChainComponent::kPreFilter, ChainComponent::kPostFilter,
+                                          ChainComponent::kTsdMapper};
+
+bool isSectionName(const std::string& key) {
+  return std::any_of(std::begin(kComponents), std::end(kComponents),
+                     [&](ChainComponent c) { return key == sectionName(c); });
+}
+
+// Applies one map of keys to one component, naming every unknown key and bad value.
+void applyKeys(const YAML::Node& map, const std::string& source, ChainComponent component,
                ChainOptions& o, std::vector<std::string>& errors) {
-  const bool all = section.empty();
-  const auto pre = parameterSpecs(o.prefilter), post = parameterSpecs(o.classifier.postfilter),
-             history = parameterSpecs(o.classifier.history),
-             pass_by = parameterSpecs(o.classifier.pass_by), mapper = parameterSpecs(o.mapper);
   for (const auto& entry : map) {
     if (!entry.first.IsScalar()) {
       errors.push_back(at(source, entry.first) + ": a key must be a name");
       continue;
     }
     const std::string key = entry.first.Scalar();
-    if (all && (key == "prefilter" || key == "postfilter" || key == "tsd_mapper")) continue;
-    const bool known = (all || section == "prefilter") && hasKey(pre, key);
-    const bool known_post =
-        (all || section == "postfilter") && (hasKey(post, key) || hasKey(history, key) ||
-                                             hasKey(pass_by, key) || key == "pass_by_trigger");
-    const bool known_mapper =
-        (all || section == "tsd_mapper") &&
-        (hasKey(mapper, key) || key == "refine_from_history" || key == "calibrate_odometry");
-    if (!known && !known_post && !known_mapper && !kRosSideKeys.count(key))
-      errors.push_back(at(source, entry.first) + ": unknown key '" + key + "'" +
-                       (all ? "" : " in section " + section));
+    if (isSectionName(key)) continue;  // read by parseChainParams as a section of its own
+    if (!isComponentKey(component, key) && !kRosSideKeys.count(key))
+      errors.push_back(at(source, entry.first) + ": unknown key '" + key + "' in section " +
+                       sectionName(component));
   }
-  const ParameterLookup lookup = lookupIn(map, source);
-  if (all || section == "prefilter") loadParameters(lookup, o.prefilter, errors);
-  if (all || section == "postfilter") {
-    loadParameters(lookup, o.classifier.postfilter, errors);
-    loadParameters(lookup, o.classifier.history, errors);
-    loadParameters(lookup, o.classifier.pass_by, errors);
-    const ParameterValue pass_by = lookup("pass_by_trigger");
-    if (pass_by.state == ParameterValue::State::kNumber)
-      o.classifier.pass_by_trigger = pass_by.number != 0.0;
-  }
-  if (all || section == "tsd_mapper") {
-    loadParameters(lookup, o.mapper, errors);
-    const ParameterValue refine = lookup("refine_from_history");
-    if (refine.state == ParameterValue::State::kNumber) o.refine_map = refine.number != 0.0;
-    const ParameterValue calibrate = lookup("calibrate_odometry");
-    if (calibrate.state == ParameterValue::State::kNumber)
-      o.mapper.calibrate_odometry = calibrate.number != 0.0;
-  }
+  loadComponentParameters(component, lookupIn(map, source), o, errors);
+}
+
+// The component a file's top-level keys belong to: the one the file is named after, as
+// chain.launch loads config/prefilter.yaml into the pre-filter's namespace only.
+std::optional<ChainComponent> componentOfFile(const std::string& source) {
+  const std::string stem = std::filesystem::path(source).stem().string();
+  for (const ChainComponent c : kComponents)
+    if (stem == sectionName(c)) return c;
+  return std::nullopt;
 }
 
 }  // namespace
+
+void loadComponentParameters(ChainComponent component, const ParameterLookup& lookup,
+                             ChainOptions& o, std::vector<std::string>& errors) {
+  const auto flag = [&](const char* key, bool& field) {
+    const ParameterValue value = lookup(key);
+    if (value.state == ParameterValue::State::kNumber) field = value.number != 0.0;
+    if (value.state == ParameterValue::State::kNotANumber)
+      errors.push_back(std::string(key) + ": must be true or false, not " + value.error);
+  };
+  switch (component) {
+    case ChainComponent::kPreFilter:
+      loadParameters(lookup, o.prefilter, errors);
+      break;
+    case ChainComponent::kPostFilter:
+      loadParameters(lookup, o.classifier.postfilter, errors);
+      loadParameters(lookup, o.classifier.history, errors);
+      loadParameters(lookup, o.classifier.pass_by, errors);
+      flag("pass_by_trigger", o.classifier.pass_by_trigger);
+      break;
+    case ChainComponent::kTsdMapper:
+      loadParameters(lookup, o.mapper, errors);
+      flag("refine_from_history", o.refine_map);
+      flag("calibrate_odometry", o.mapper.calibrate_odometry);
+      break;
+  }
+}
 
 bool parseChainParams(const std::string& yaml_text, const std::string& source,
                       ChainOptions& options, std::vector<std::string>& errors) {
@@ -113,14 +169,30 @@ bool parseChainParams(const std::string& yaml_text, const std::string& source,
       errors.push_back(source + ": must hold a map of key: value (see config/*.yaml)");
       return false;
     }
-    applyKeys(root, source, "", options, errors);
-    for (const char* section : {"prefilter", "postfilter", "tsd_mapper"}) {
-      const YAML::Node node = root[section];
+    const std::optional<ChainComponent> own = componentOfFile(source);
+    if (own) {
+      applyKeys(root, source, *own, options, errors);
+    } else {
+      for (const auto& entry : root) {
+        if (!entry.first.IsScalar()) {
+          errors.push_back(at(source, entry.first) + ": a key must be a name");
+        } else if (!isSectionName(entry.first.Scalar()) &&
+                   !kRosSideKeys.count(entry.first.Scalar())) {
+          errors.push_back(at(source, entry.first) + ": key '" + entry.first.Scalar() +
+                           "' outside a section: name the file after its component "
+                           "(prefilter.yaml, postfilter.yaml, tsd_mapper.yaml) or put the key "
+                           "under prefilter:, postfilter: or tsd_mapper:");
+        }
+      }
+    }
+    for (const ChainComponent component : kComponents) {
+      const YAML::Node node = root[sectionName(component)];
       if (!node) continue;
       if (!node.IsMap())
-        errors.push_back(at(source, node) + ": section " + section + " must be a map");
+        errors.push_back(at(source, node) + ": section " + sectionName(component) +
+                         " must be a map");
       else
-        applyKeys(node, source, section, options, errors);
+        applyKeys(node, source, component, options, errors);
     }
   } catch (const YAML::Exception& e) {
     errors.push_back(source + ":" + std::to_string(e.mark.line + 1) + ": " + e.msg);

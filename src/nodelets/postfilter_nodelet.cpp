@@ -34,6 +34,7 @@
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
+#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
 #include "reflection_classifier/ros/parameters.h"
@@ -69,16 +70,14 @@ class PostFilterNodelet : public nodelet::Nodelet {
     fixed_frame_ = pnh.param<std::string>("fixed_frame", "map");
     // Every threshold from the parameter server, checked by the core's table; the live-tunable
     // ones then come through dynamic_reconfigure (which clamps them to cfg/PostFilter.cfg).
-    SurfaceClassifierOptions options;
+    // The same routine as classify_bag's --params: the node and the tool read alike.
+    ChainOptions chain;
     std::vector<std::string> errors;
-    loadParameters(lookupIn(pnh), options.postfilter, errors);
-    loadParameters(lookupIn(pnh), options.history, errors);
-    loadParameters(lookupIn(pnh), options.pass_by, errors);
+    loadComponentParameters(ChainComponent::kPostFilter, lookupIn(pnh), chain, errors);
     if (!errors.empty())
       NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
-    options.pass_by_trigger = pnh.param("pass_by_trigger", options.pass_by_trigger);
-    classifier_ = std::make_unique<SurfaceClassifier>(options);
+    classifier_ = std::make_unique<SurfaceClassifier>(chain.classifier);
     surfaces_file_ = pnh.param<std::string>("surfaces_file", "");
     save_on_shutdown_ = pnh.param("save_surfaces_on_shutdown", false) && !surfaces_file_.empty();
     reconfigure_ =

@@ -26,6 +26,7 @@
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
+#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/map_messages.h"
 #include "reflection_classifier/ros/parameters.h"
@@ -45,10 +46,15 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
+    // The same routine as classify_bag's --params: the node and the tool read alike.
+    ChainOptions chain;
     std::vector<std::string> errors;
-    if (!loadParameters(lookupIn(pnh), options_, errors))
+    loadComponentParameters(ChainComponent::kTsdMapper, lookupIn(pnh), chain, errors);
+    if (!errors.empty())
       NODELET_ERROR("TsdMapper: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
+    options_ = chain.mapper;
+    refine_ = chain.refine_map;
     map_frame_ = pnh.param<std::string>("map_frame", "map");
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
@@ -56,8 +62,6 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     expect_mount_ = pnh.searchParam("robot_description", description_key);
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
-    refine_ = pnh.param("refine_from_history", true);
-    options_.calibrate_odometry = pnh.param("calibrate_odometry", options_.calibrate_odometry);
     const std::string mode = pnh.param<std::string>("mode", "mapping");
     map_file_ = pnh.param<std::string>("map_file", "");
     if (mode != "mapping" && mode != "localization")

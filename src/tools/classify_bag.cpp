@@ -1,4 +1,4 @@
-// The chain offline over a bag (DESIGN.md section 5): the core's ReflectionChain, the same code
+// The chain offline on a bag (docs/DESIGN.md section 5): the core's ReflectionChain, the same code
 // the nodelets run, in the same order. Reads MultiEchoLaserScan and tf, writes
 // /prefilter/classified, /postfilter/classified (final labels, one per input scan, same stamps)
 // and /postfilter/surfaces, and a YAML report of the surfaces with their evidence. With --map
@@ -54,9 +54,10 @@ const char* const kUsage =
     "                    [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]\n"
     "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]\n"
     "                     [--urdf ROBOT.urdf]]\n"
-    "  --params        keys of config/{prefilter,postfilter,tsd_mapper}.yaml; repeatable. A\n"
-    "                  top-level key sets every component that has it; sections prefilter:,\n"
-    "                  postfilter:, tsd_mapper: set one\n"
+    "  --params        parameters; repeatable. A file named after a component (as\n"
+    "                  config/prefilter.yaml, postfilter.yaml, tsd_mapper.yaml) sets that\n"
+    "                  component with its keys; sections prefilter:, postfilter:, tsd_mapper:\n"
+    "                  in any file set one each\n"
     "  --surfaces      known surfaces (a report or a PostFilter save_surfaces file): labels\n"
     "                  from the first scan on; the runs refine them and keep their ids\n"
     "  --map PREFIX    poses from the TSD mapper instead of tf; writes PREFIX.pgm, .yaml, .png\n"

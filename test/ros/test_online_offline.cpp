@@ -1,6 +1,7 @@
 // One chain online and offline: the same bag through replay.launch (the nodelets) and through
 // classify_bag (the core's ReflectionChain) gives the same surfaces (material, ends within
-// 5 cm) and, for the stored scans after the last run, the same labels on >= 99.5 % of returns.
+// 5 cm), as many as the bag's world holds, and, for the stored scans after the last run, the same
+// labels on >= 99.5 % of returns.
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <rosbag/bag.h>
@@ -100,6 +101,7 @@ TEST(OnlineOffline, ReplayAndClassifyBagAgree) {
   ros::NodeHandle pnh("~");
   const std::string bag = pnh.param<std::string>("bag", "");
   const std::string initial_pose = pnh.param<std::string>("initial_pose", "[0, 0, 0]");
+  const int expected_surfaces = pnh.param("surfaces", 0);
   const Online online = runOnline();
   ASSERT_TRUE(online.history) << "no history from the online chain";
   ASSERT_TRUE(online.surfaces) << "no surfaces from the online chain";
@@ -128,6 +130,7 @@ TEST(OnlineOffline, ReplayAndClassifyBagAgree) {
 
   // Every online surface has an offline twin of the same material with both ends within 5 cm,
   // and no offline surface is left over.
+  EXPECT_EQ(online.surfaces->surfaces.size(), static_cast<size_t>(expected_surfaces));
   ASSERT_EQ(online.surfaces->surfaces.size(), surfaces->surfaces.size());
   for (const rc::ReflectiveSurface& s : online.surfaces->surfaces) {
     double best = 1e9;

@@ -352,10 +352,12 @@ TEST(ClassifyBag, ClearErrors) {
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("needs --map"), std::string::npos) << r.output;
 
-  std::ofstream(kTmp + "/bad.yaml") << "echo_difference: 0.05\nechodiff: 3\n";
-  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/w.bag --params " + kTmp + "/bad.yaml");
+  std::ofstream(kTmp + "/prefilter.yaml") << "echo_difference: 0.05\nechodiff: 3\n";
+  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/w.bag --params " + kTmp +
+          "/prefilter.yaml");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("bad.yaml:2: unknown key 'echodiff'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("prefilter.yaml:2: unknown key 'echodiff'"), std::string::npos)
+      << r.output;
 
   std::ofstream(kTmp + "/bad_surfaces.yaml")
       << "surfaces:\n  - {id: 1, material: MIRROR, start: [0, 0]}\n";
