@@ -85,7 +85,7 @@ target_link_libraries(reflection_classifier_emulator reflection_classifier_scip 
 # Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
 add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
   src/evaluation/label_scores.cpp src/evaluation/layer_image.cpp src/evaluation/surface_scores.cpp
-  src/evaluation/scene_evaluation.cpp)
+  src/evaluation/scene_evaluation.cpp src/evaluation/continuity_noise.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
   reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
 
@@ -246,6 +246,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_params_file reflection_classifier_core)
+  rc_unit_test(test_readme_parameters reflection_classifier_core)
   rc_unit_test(test_surface_file reflection_classifier_core yaml-cpp)
   rc_unit_test(test_laser_mount reflection_classifier_core)
   rc_unit_test(test_surface_sharing reflection_classifier_core)
@@ -272,7 +273,8 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tool_inputs classify_bag emulate_bag)
   target_compile_definitions(test_tool_inputs PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
-  rc_unit_test(test_real_recording reflection_classifier_nodelets ${catkin_LIBRARIES})
+  rc_unit_test(test_real_recording reflection_classifier_nodelets
+    reflection_classifier_evaluation ${catkin_LIBRARIES})
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)

@@ -16,6 +16,10 @@ echo_difference: 0.05
 sparse_threshold: 0.05
 # Beams searched on each side for such a neighbour. Range 1 .. 10.
 sparse_window: 3
+# A return without such a neighbour is kept when it continues the line through returns of the
+# neighbouring beams and that line meets its beam at this angle (rad) or more: a wall at grazing
+# incidence. A depth jump, its mixed pixels included, meets the beam at less. Range 0 .. 1.5.
+continuity_angle: 0.07
 # RANSAC line inlier distance (m). Range 0.005 .. 1.0.
 ransac_threshold: 0.04
 # RANSAC iterations per line. Range 1 .. 100000.

@@ -15,6 +15,10 @@ struct PreFilterOptions {
   double echo_difference = 0.05;   // m: last minus first echo that marks a reflective surface
   double sparse_threshold = 0.05;  // m: a return without a neighbour this close is NOISE
   int sparse_window = 3;           // beams on each side searched for a neighbour
+  // rad: a return without such a neighbour is kept when it continues the line through returns
+  // of the neighbouring beams and that line meets its beam at this angle or more (a wall at
+  // grazing incidence); a depth jump, mixed pixels on it included, meets the beam at less.
+  double continuity_angle = 0.07;
   double ransac_threshold = 0.04;  // m: inlier distance of the line model
   int ransac_iterations = 100;
   int ransac_min_points = 20;   // candidate inliers a line needs (the paper's "points to fit")

@@ -30,6 +30,7 @@ const std::vector<Field<PreFilterOptions>>& fields(const PreFilterOptions&) {
       real<O>("echo_difference", 0.005, 5.0, &O::echo_difference),
       real<O>("sparse_threshold", 0.005, 1.0, &O::sparse_threshold),
       whole<O>("sparse_window", 1, 10, &O::sparse_window),
+      real<O>("continuity_angle", 0.0, 1.5, &O::continuity_angle),
       real<O>("ransac_threshold", 0.005, 1.0, &O::ransac_threshold),
       whole<O>("ransac_iterations", 1, 100000, &O::ransac_iterations),
       whole<O>("ransac_min_points", 2, 10000, &O::ransac_min_points),

@@ -42,6 +42,43 @@ void computePoints(const EchoScan& scan, const BeamDirections& directions,
   }
 }
 
+namespace {
+
+// Whether `p` lies within `tolerance` of the line through `a` and `b`, and that line meets p's
+// beam at `sin_min` (the sine of the smallest angle) or more: three returns of one surface, not
+// a depth jump, which a beam sees at a far smaller angle.
+bool continuesLine(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& p,
+                   float tolerance, float sin_min) {
+  const Eigen::Vector2f d = b - a;
+  const float length = d.norm();
+  if (!(length > 0.0f)) return false;  // also false for NaN points
+  const Eigen::Vector2f u = d / length;
+  const Eigen::Vector2f ap = p - a;
+  if (std::abs(u.x() * ap.y() - u.y() * ap.x()) > tolerance) return false;
+  const float p_range = p.norm();
+  return std::abs(u.x() * p.y() - u.y() * p.x()) >= sin_min * p_range;
+}
+
+// A return far from every neighbour can still be a surface: a wall seen at grazing incidence
+// spaces its returns r * increment / sin(angle) apart. It is, when it continues the line
+// through returns of the beams on both sides, or of the two beams on one side.
+bool continuesSurface(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points, int i,
+                      const Eigen::Vector2f& p, const PreFilterOptions& options) {
+  const int beams = static_cast<int>(scan.beams());
+  const float tolerance = static_cast<float>(options.sparse_threshold);
+  const float sin_min = static_cast<float>(std::sin(options.continuity_angle));
+  const auto anyPair = [&](int j, int l) {
+    if (j < 0 || l < 0 || j >= beams || l >= beams) return false;
+    for (uint32_t a = scan.offsets[j]; a < scan.offsets[j + 1]; ++a)
+      for (uint32_t b = scan.offsets[l]; b < scan.offsets[l + 1]; ++b)
+        if (continuesLine(points[a], points[b], p, tolerance, sin_min)) return true;
+    return false;
+  };
+  return anyPair(i - 1, i + 1) || anyPair(i - 2, i - 1) || anyPair(i + 1, i + 2);
+}
+
+}  // namespace
+
 size_t markIsolated(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points,
                     const PreFilterOptions& options, std::vector<uint8_t>& labels) {
   labels.assign(scan.returns(), kValid);
@@ -76,7 +113,7 @@ size_t markIsolated(const EchoScan& scan, const std::vector<Eigen::Vector2f>& po
           if (has_neighbour) break;
         }
       }
-      if (!has_neighbour) {
+      if (!has_neighbour && !continuesSurface(scan, points, i, p, options)) {
         labels[k] = kNoise;
         ++noise;
       }

@@ -92,7 +92,7 @@ TEST(Parameters, CfgDefaultsAndRangesAreTheCoresOwn) {
 
 TEST(Parameters, ConfigFilesHoldTheDefaults) {
   EXPECT_EQ(expectYamlAgrees(config("prefilter.yaml"), rc::PreFilterOptions(), "prefilter.yaml"),
-            11);
+            12);
   const YAML::Node post = config("postfilter.yaml");
   EXPECT_GE(expectYamlAgrees(post, rc::PostFilterOptions(), "postfilter.yaml"), 10);
   EXPECT_EQ(expectYamlAgrees(post, rc::HistoryOptions(), "postfilter.yaml"), 4);

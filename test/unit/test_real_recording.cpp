@@ -8,6 +8,7 @@
 #include <chrono>
 #include <fstream>
 
+#include "reflection_classifier/evaluation/continuity_noise.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"
@@ -32,6 +33,7 @@ TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
   size_t scans = 0, rejected = 0, surfaces = 0;
   size_t echo_histogram[4] = {0, 0, 0, 0};
   size_t label_counts[rc::kLabelCount] = {};
+  rc::evaluation::ContinuityNoise continuity;
   double seconds = 0.0;
   ros::Time first, last;
   for (const rosbag::MessageInstance& m : view) {
@@ -51,6 +53,7 @@ TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
     seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ASSERT_EQ(result.labels.size(), scan.returns());
     for (uint8_t label : result.labels) ++label_counts[label];
+    continuity.add(scan, result.labels);
     surfaces += result.surfaces.size();
   }
   const double recorded_rate = (scans - 1) / (last - first).toSec();
@@ -67,6 +70,12 @@ TEST(RealRecording, PreFilterRunsThroughTheMuseumBag) {
   EXPECT_EQ(echo_histogram[2], 16797u);
   EXPECT_EQ(echo_histogram[3], 185u);
   EXPECT_GT(label_counts[rc::kValid], label_counts[rc::kNoise] * 10);
+  // Walls keep returning at grazing incidence, their returns spaced far along the beam: they
+  // are not noise.
+  std::printf("  NOISE %zu of %zu measured returns, %zu (%.3f %%) on a continuous surface\n",
+              continuity.noise, continuity.returns, continuity.noise_on_continuous,
+              100.0 * continuity.share());
+  EXPECT_LE(continuity.share(), 0.002);
 }
 
 TEST(RealRecording, TsdMapperWithoutOdometry) {
