@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs every unit test and rostest, ending with the
-# runner's summary; then the unit tests again in the ASan/UBSan build (scripts/sanitize.sh) and
-# a smoke pass of every fuzz target (scripts/fuzz.sh, RC_FUZZ_SECONDS each, default 15).
-# Exit status: non-zero if any test failed or a sanitizer or fuzzer found anything.
+# Installs what is missing; checks that docs/EVALUATION.md is what scripts/make_evaluation.py
+# makes of its inputs and that no file tells the project's history (scripts/check_history_words.sh);
+# builds, and runs every unit test and rostest, ending with the runner's summary; then the unit
+# tests again in the ASan/UBSan build (scripts/sanitize.sh) and a smoke pass of every fuzz target
+# (scripts/fuzz.sh, RC_FUZZ_SECONDS each, default 15).
+# Exit status: non-zero if a check or any test failed or a sanitizer or fuzzer found anything.
 set -eo pipefail
 source "$(dirname "$0")/common.sh"
 
@@ -25,6 +27,14 @@ for path in sorted(pathlib.Path(sys.argv[1]).rglob("*.xml")):
 PY
 }
 install_packages
+/usr/bin/python3 "$REPO/scripts/make_evaluation.py" --check || evaluation_status=$?
+bash "$REPO/scripts/check_history_words.sh" || history_status=$?
+# Neither check needs the build: both report first, then either fails the run.
+if [ "${evaluation_status:-0}" -ne 0 ] || [ "${history_status:-0}" -ne 0 ]; then
+  echo "== docs/EVALUATION.md check (status ${evaluation_status:-0}) or history words check" \
+    "(status ${history_status:-0}) failed" >&2
+  exit 1
+fi
 build_workspace
 cd "$WS"
 # ROS_HOME and logs stay inside the workspace; tests talk only to 127.0.0.1.

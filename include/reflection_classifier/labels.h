@@ -1,4 +1,4 @@
-// Return labels, identical in value to the constants of ClassifiedScan.msg (DESIGN.md section 3).
+// Return labels, equal in value to the constants of ClassifiedScan.msg (docs/DESIGN.md section 3).
 #pragma once
 
 #include <cstdint>

@@ -1,6 +1,6 @@
 // The material of a reflective surface from its evidence: the reflected-points test (ICP), the
-// intensity factor I2/I1 and the Phong exponent, combined by one rule (README, "Material
-// rule"). ROS-free.
+// intensity factor I2/I1 and the Phong exponent, combined by one rule (docs/DESIGN.md section
+// 9.6, "The material rule"). ROS-free.
 #pragma once
 
 #include <cstdint>

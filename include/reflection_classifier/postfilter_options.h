@@ -30,7 +30,7 @@ struct PostFilterOptions {
   double icp_max_rotation = 0.1745;  // rad (10 deg)
   double icp_max_rms = 0.05;         // m of a good fit
   // The material thresholds were chosen on the training scenes (evaluate_scenes --seeds
-  // training): README, "Material rule".
+  // training): docs/DESIGN.md section 9.6, "The material rule".
   double reflection_fit_specular = 0.2;   // share of good fits that makes a surface specular
   double glass_factor = 1.2;              // I2/I1 above which a non-specular surface is glass
   double metal_factor = 0.75;             // I2/I1 below which a specular surface is metal

@@ -44,11 +44,12 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
 // What the pre-filter's own verdicts (REFLECTIVE, AFFECTED) count for on returns that no global
 // surface judges. A scan no run has covered yet keeps them: the pre-filter may have seen a
 // surface before any run found it. A run drops them: a surface the whole history does not bear
-// out was one scan's misfit (on the training scenes this took valid returns removed from 0.54 to
-// 0.10 %, phantoms kept from 0.32 to 0.35 %). A run's evidence keeps only those the pre-filter
-// drew from the scan's own echoes: its typed verdicts came from the known surfaces, an earlier
-// run's output, and fed back each run's misfits and stale ends into the next (with a run every
-// 5 s a hall's aluminium panel became glass). NOISE stays either way.
+// out was one scan's misfit (on the training scenes dropping them leaves 0.10 % of the valid
+// returns removed, not 0.54 %, and 0.35 % of the phantoms kept, not 0.32 %). A run's evidence
+// keeps only those the pre-filter drew from the scan's own echoes: its typed verdicts come from
+// the known surfaces, an earlier run's output, and would feed back each run's misfits and stale
+// ends into the next (with a run every 5 s a hall's aluminium panel becomes glass). NOISE stays
+// either way.
 enum class PrefilterVerdicts { kKept, kScanOwn, kDropped };
 
 // Labels one scan (from its pre-filter labels, as `verdicts` says) against the surfaces; with

@@ -15,7 +15,8 @@ namespace {
 constexpr double kTurningPerScan = 0.001;
 // The fit without the turn replaces the other only with an rms below this share of the other's:
 // between two fits of about equal quality, choosing only adds noise (so the museum loops of
-// seeds 1 to 6 stay as they were, to the tenth of a millimetre).
+// seeds 1 to 6 come out the same with or without the straight fit, to the tenth of a
+// millimetre).
 constexpr double kClearlyBetterRms = 0.8;
 // What a scan point's residual is worth against the odometry: a standard deviation of 1 cm, the
 // scanner's range noise. With 2 cm (the odometry held firmer) a perfect odometry did better
@@ -111,14 +112,14 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
       odometry_delta ? std::optional<Pose2D>(correctedOdometry(*odometry_delta)) : std::nullopt;
   const Pose2D prediction = pose_.compose(odometry ? *odometry : velocity_);
   // Only odometry is a prediction worth holding the fit to; constant velocity is not (without
-  // odometry the museum loop went from 9.5 to 16.7 mm RMS).
+  // odometry, a fit held to constant velocity puts the museum loop at 16.7 mm RMS, not 9.5).
   RegistrationOptions registration = options_.registration;
   if (odometry_delta)
     setPredictionWeights(options_, *odometry_delta, unexplained_turn_.perMetre(), registration);
   update.registration = registerScan(grid_, scan, prediction, registration);
   // Constant velocity takes a fit's correction of the yaw for a turn, and each prediction then
   // turns further. Once the yaw is off by the field's band over the range of the far walls that
-  // fix it (0.01 rad at 20 m), the fit stays near where it started, and the mapper was lost (a
+  // fix it (0.01 rad at 20 m), the fit stays near where it started, and the mapper is lost (a
   // generated hall: 10.7 m RMS). So a turning prediction is also tried without its turn, and that
   // fit taken when it is clearly better. Most turns are real, and such a fit stops at its
   // coarsest level once it cannot be clearly better (the real recording: median 0.55 -> 0.43 ms a

@@ -36,7 +36,7 @@ double distanceSegmentSegment(const Vec& a, const Vec& b, const Vec& c, const Ve
 Vec rotate(const Vec& v, double yaw) { return Eigen::Rotation2Dd(yaw) * v; }
 
 // The physics of one seed, each value drawn within the range the paper's measurements allow
-// (DESIGN.md section 7): glass drop-outs and strength, the mirror's mix of front and back, the
+// (docs/DESIGN.md section 7): glass drop-outs and strength, the mirror's mix of front and back, the
 // metal's lobe width and diffuse floor, diffuse reflectances, noise and mixed pixels.
 std::map<std::string, Material> drawMaterials(std::mt19937& rng, ScannerPhysics& scanner) {
   const auto u = [&](double lo, double hi) {

@@ -1,4 +1,4 @@
-// Generated scenes through the offline chain, scored against their truth (issue 11): for each
+// Generated scenes through the offline chain, scored against their truth: for each
 // seed the scene is generated and emulated, classified with the truth poses and again with the
 // mapper's (classify_bag --map, no tf), and scored. Writes a table (YAML, CSV and a PNG of it)
 // and per seed the world file, the classified layers and the map as PNGs; prints the aggregate

@@ -105,7 +105,7 @@ TEST_F(ChainTest, LabelsMatchTheTruth) {
   EXPECT_GT(matched, classified_.size() * 9 / 10);
   EXPECT_GE(precision, 0.95);
   // Recall here counts every surface of a scan in which one surface was seen with 40 points;
-  // the per-surface criterion of the issue (90 %) needs the emulator's surface ids and is
+  // the per-surface recall criterion (90 %) needs the emulator's surface ids and is
   // asserted in test/unit/test_prefilter.cpp.
   EXPECT_GE(recall, 0.85);
   EXPECT_GT(mapping_scans_.load(), 200);

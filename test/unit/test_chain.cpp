@@ -110,8 +110,8 @@ TEST(Chain, DriveByMirrorWithMapperPoses) {
 }
 
 // Development scene 57 (a generated hall, not a held-out seed), without odometry: along the
-// east wall a fit's yaw correction was carried on as a turn until the mapper was lost (2.6 m off
-// at scan 1800, 10.7 m RMS over the drive).
+// east wall a mapper that carries a fit's yaw correction on as a turn is lost (2.6 m off at
+// scan 1800, 10.7 m RMS over the drive).
 TEST(Chain, MapperDoesNotTakeACorrectionForATurn) {
   const rc::emulator::ScannerModel model(rc::emulator::generateScene(57).world, 57);
   const ChainRun run = runChain(model, "generated scene 57", true, 1800, 1, 1);

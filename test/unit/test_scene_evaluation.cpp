@@ -1,7 +1,7 @@
 // A smoke run of the generalization evaluation on two training scenes and a development scene:
 // the offline chain with truth poses and with the mapper's, scored against each scene's truth,
 // and the tool's files.
-// The bounds are a little outside what the final commit measures on these seeds (README,
+// The bounds are a little outside what the chain measures on these seeds (README,
 // "Generated scenes"), so that a regression in any figure fails.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -58,8 +58,8 @@ TEST(SceneEvaluation, CorridorWithMirrorsGlassAndMetal) {
 
 // Development scene 61: a mirror on a far wall reflects a room the history never sees, so none
 // of its tested scans fits and only its steady I2/I1 (1.10, relative spread 0.172) tells it
-// from glass. With mirror_factor_spread 0.17 it was glass: 10 of 11 surfaces, 9.9 % of the
-// phantoms kept.
+// from glass. With mirror_factor_spread 0.17 it is taken for glass: 10 of 11 surfaces, 9.9 % of
+// the phantoms kept.
 TEST(SceneEvaluation, HallWithAFarWallMirrorBeforeAnUnseenRoom) {
   const ev::SceneEvaluation e = ev::evaluateScene(rc::emulator::generateScene(61), {});
   print(e);

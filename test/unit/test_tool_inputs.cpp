@@ -1,6 +1,6 @@
-// The hostile inputs of the hardening issue, each fed to the tool that reads it: damaged bags,
-// absurd poses, malformed parameter and world files. Each must end in a clear error or a clean
-// result that counts what it rejected: no abort, no signal, and peak memory under 500 MB.
+// Hostile inputs, each fed to the tool that reads it: damaged bags, absurd poses, malformed
+// parameter and world files. Each must end in a clear error or a clean result that counts what
+// it rejected: no abort, no signal, and peak memory under 500 MB.
 #include <gtest/gtest.h>
 #include <rosbag/bag.h>
 #include <sensor_msgs/LaserScan.h>

@@ -81,7 +81,8 @@ TEST(World, ErrorsNameFileAndLine) {
 }
 
 TEST(World, ValuesOfTheWrongShapeNameFileAndLine) {
-  // Each used to escape as yaml-cpp's conversion error, naming no file, past every caller.
+  // Each names the file and line; none escapes past every caller as yaml-cpp's conversion
+  // error, which names no file.
   for (const auto& [text, after_name] : reflection_classifier::testing::malformedWorlds()) {
     const std::string error = errorOf(text);
     EXPECT_EQ(error.rfind("test.yaml" + after_name, 0), 0u) << "got '" << error << "' for:\n"

@@ -1,5 +1,5 @@
 // The UTM-30LX-EW as the emulator shows it: ray tracing a World with the material physics of
-// DESIGN.md section 7, multi-echo, mixed pixels, noise, and the truth label of every return.
+// docs/DESIGN.md section 7, multi-echo, mixed pixels, noise, and the truth label of every return.
 #pragma once
 
 #include <cstdint>

@@ -1,4 +1,4 @@
-// Emulator worlds (DESIGN.md section 6): straight segments with materials, the laser mount and a
+// Emulator worlds (docs/DESIGN.md section 6): segments with materials, the laser mount and a
 // trajectory. Loading validates every key and value and names file and line on error.
 #pragma once
 
@@ -13,7 +13,7 @@ namespace emulator {
 
 enum class MaterialKind { kDiffuse, kMetal, kMirror, kTransparent };
 
-// How a surface answers a laser pulse (DESIGN.md section 7). Intensities follow
+// How a surface answers a laser pulse (docs/DESIGN.md section 7). Intensities follow
 // I = I_ref * reflectance * cos^n(theta) / s^2.
 struct Material {
   MaterialKind kind = MaterialKind::kDiffuse;
@@ -61,7 +61,7 @@ struct SensorMount {
 // The scanner's own imperfections, which differ from unit to unit and with temperature: range
 // noise (1 sigma) up to 10 m and beyond, the chance that a beam straddling a jump edge returns a
 // mixed pixel, and the relative noise of intensities. The defaults are the UTM-30LX-EW's of
-// DESIGN.md section 7.
+// docs/DESIGN.md section 7.
 struct ScannerPhysics {
   double range_noise = 0.01;      // m, ranges up to 10 m
   double range_noise_far = 0.03;  // m, beyond 10 m

@@ -1,4 +1,4 @@
-// Topic and service names of every nodelet (DESIGN.md section 4), relative and remappable.
+// Topic and service names of every nodelet (docs/DESIGN.md section 4), relative and remappable.
 #pragma once
 
 namespace reflection_classifier {
