@@ -70,7 +70,8 @@ add_library(reflection_classifier_core
   src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
-  src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp)
+  src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp
+  src/core/navigation_scan.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
   ${urdfdom_INCLUDE_DIRS})
 target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp
@@ -85,7 +86,11 @@ target_link_libraries(reflection_classifier_emulator reflection_classifier_scip 
 # Evaluation against an emulated world's truth: materials, overlaps, map scores (ROS-free).
 add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
   src/evaluation/label_scores.cpp src/evaluation/layer_image.cpp src/evaluation/surface_scores.cpp
-  src/evaluation/scene_evaluation.cpp src/evaluation/continuity_noise.cpp)
+  src/evaluation/sensor_statistics.cpp src/evaluation/statistics_report.cpp
+  src/evaluation/statistics_plot.cpp
+  src/evaluation/scene_evaluation.cpp src/evaluation/continuity_noise.cpp
+  src/evaluation/map_coverage.cpp
+  src/evaluation/navigation_truth.cpp src/evaluation/obstacle_grid.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
   reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
 
@@ -133,6 +138,11 @@ foreach(tool classify_bag emulate_bag)
   target_link_libraries(${tool} reflection_classifier_nodelets yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
 endforeach()
+add_executable(sensor_statistics src/tools/sensor_statistics.cpp)
+target_link_libraries(sensor_statistics reflection_classifier_nodelets
+  reflection_classifier_evaluation ${catkin_LIBRARIES})
+add_dependencies(sensor_statistics ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS sensor_statistics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Generated scenes through the offline chain, scored against their truth (ROS-free).
 add_executable(evaluate_scenes src/tools/evaluate_scenes.cpp)
@@ -176,6 +186,14 @@ if(benchmark_FOUND)
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
   target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_emulator
     benchmark::benchmark)
+  add_executable(bench_chain bench/bench_chain.cpp)
+  target_link_libraries(bench_chain reflection_classifier_core reflection_classifier_scip
+    reflection_classifier_emulator benchmark::benchmark ${catkin_LIBRARIES})
+  target_compile_definitions(bench_chain PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # First echoes as a LaserScan for bench/hector_side_by_side.sh (a helper, not a benchmark).
+  add_executable(first_echo_relay bench/first_echo_relay.cpp)
+  target_link_libraries(first_echo_relay reflection_classifier_nodelets ${catkin_LIBRARIES})
+  add_dependencies(first_echo_relay ${PROJECT_NAME}_generate_messages_cpp)
 endif()
 
 if(RC_SANITIZE)
@@ -252,6 +270,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_surface_sharing reflection_classifier_core)
   target_compile_definitions(test_laser_mount PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_chain ${RC_EMULATED})
+  rc_unit_test(test_navigation_scan ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
   rc_unit_test(test_surface_scores ${RC_EMULATED})
@@ -269,6 +288,12 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_classify_bag PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
+  rc_unit_test(test_classify_bag_navigation reflection_classifier_nodelets
+    reflection_classifier_evaluation ${catkin_LIBRARIES})
+  add_dependencies(test_classify_bag_navigation classify_bag emulate_bag
+    ${PROJECT_NAME}_generate_messages_cpp)
+  target_compile_definitions(test_classify_bag_navigation PRIVATE
+    TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_tool_inputs ${catkin_LIBRARIES})
   add_dependencies(test_tool_inputs classify_bag emulate_bag)
   target_compile_definitions(test_tool_inputs PRIVATE
@@ -276,6 +301,8 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_real_recording reflection_classifier_nodelets
     reflection_classifier_evaluation ${catkin_LIBRARIES})
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  rc_unit_test(test_sensor_statistics reflection_classifier_nodelets ${RC_EMULATED} ${catkin_LIBRARIES})
+  target_compile_definitions(test_sensor_statistics PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
   target_link_libraries(test_driver_emulator reflection_classifier_emulator ${catkin_LIBRARIES})
@@ -329,6 +356,11 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_regression_bag ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/regression_drive_by.test DEPENDENCIES test_regression_bag)
   add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)
+  add_rostest_gtest(test_navigation_scan_ros test/ros/navigation_scan.test
+    test/ros/test_navigation_scan.cpp)
+  target_link_libraries(test_navigation_scan_ros reflection_classifier_nodelets
+    reflection_classifier_evaluation ${catkin_LIBRARIES})
+  add_dependencies(test_navigation_scan_ros ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_online_offline test/ros/online_offline.test
     test/ros/test_online_offline.cpp)
   target_link_libraries(test_online_offline ${catkin_LIBRARIES})

@@ -245,6 +245,9 @@ def regression_bags():
     for path in sorted((REPO / "test" / "bags").glob("*.yaml")):
         text = read_text(path)
         data = yaml.safe_load(text) or {}
+        # Other files beside the bags (a surfaces file a test loads) hold no golden metrics.
+        if not isinstance(data, dict) or "golden" not in data:
+            continue
         # Comments: those before the first key describe the file, those above a golden entry
         # that entry.
         header, notes, pending = [], {}, []

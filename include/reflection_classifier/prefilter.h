@@ -92,6 +92,13 @@ void labelAgainstSurfaces(const EchoScan& scan, const BeamDirections& directions
 // where it measured nothing.
 void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
                    std::vector<float>& ranges);
+// Per beam the nearest return seen through glass (TRANSPARENT_AFFECTED; +inf where none, and
+// where the beam met the pane at less than the post-filter's glass_reflection_angle, whose
+// returns may be reflections, or where the pane's angle is unknown: no pane echo within 4 beams
+// on either side) and the nearest return on the glass before it (TRANSPARENT; NaN where the
+// pane gave no echo).
+void throughGlassRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                        std::vector<float>& through_glass, std::vector<float>& pane);
 
 class PreFilter {
  public:

@@ -25,10 +25,16 @@ struct TsdOptions {
   double free_range = 10.0;  // m cleared along beams without a return
 };
 
-// Beams of one scan in its sensor frame: direction angle and range (+inf: no return).
+// Beams of one scan in its sensor frame: direction angle and range (+inf: no return). What a
+// beam saw through a glass pane comes besides (empty, or one entry per beam): the range of that
+// object (+inf: none) and of the pane in that beam (NaN where it gave no echo). A map holds
+// those objects, but registration takes only `ranges`: a flickering pane in front of them
+// moves.
 struct RangeScan {
   std::vector<float> angles;
   std::vector<float> ranges;
+  std::vector<float> through_glass;
+  std::vector<float> pane;
 };
 
 // How far each beam of `scan` without a return (+inf) may clear free space: half a metre past

@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/ransac_lines.h"
 #include "reflection_classifier/surface_geometry.h"
 
@@ -44,37 +45,61 @@ void computePoints(const EchoScan& scan, const BeamDirections& directions,
 
 namespace {
 
-// Whether `p` lies within `tolerance` of the line through `a` and `b`, and that line meets p's
-// beam at `sin_min` (the sine of the smallest angle) or more: three returns of one surface, not
-// a depth jump, which a beam sees at a far smaller angle.
-bool continuesLine(const Eigen::Vector2f& a, const Eigen::Vector2f& b, const Eigen::Vector2f& p,
-                   float tolerance, float sin_min) {
-  const Eigen::Vector2f d = b - a;
-  const float length = d.norm();
-  if (!(length > 0.0f)) return false;  // also false for NaN points
-  const Eigen::Vector2f u = d / length;
-  const Eigen::Vector2f ap = p - a;
-  if (std::abs(u.x() * ap.y() - u.y() * ap.x()) > tolerance) return false;
-  const float p_range = p.norm();
-  return std::abs(u.x() * p.y() - u.y() * p.x()) >= sin_min * p_range;
-}
+// The line through two returns, tested against others: whether a point lies on it within
+// `tolerance`, and whether it meets a beam at `sin_min` (the sine of the smallest angle) or more.
+struct ReturnLine {
+  Eigen::Vector2f origin, direction;
+  bool valid = false;
+
+  ReturnLine(const Eigen::Vector2f& a, const Eigen::Vector2f& b) : origin(a) {
+    const Eigen::Vector2f d = b - a;
+    const float length = d.norm();
+    valid = length > 0.0f;  // also false for NaN points
+    direction = valid ? Eigen::Vector2f(d / length) : Eigen::Vector2f::Zero();
+  }
+  bool holds(const Eigen::Vector2f& p, float tolerance) const {
+    const Eigen::Vector2f ap = p - origin;
+    return std::abs(direction.x() * ap.y() - direction.y() * ap.x()) <= tolerance;
+  }
+  bool meetsBeamSteeply(const Eigen::Vector2f& p, float sin_min) const {
+    return std::abs(direction.x() * p.y() - direction.y() * p.x()) >= sin_min * p.norm();
+  }
+};
 
 // A return far from every neighbour can still be a surface: a wall seen at grazing incidence
-// spaces its returns r * increment / sin(angle) apart. It is, when it continues the line
-// through returns of the beams on both sides, or of the two beams on one side.
+// spaces its returns r * increment / sin(angle) apart. It is one when it lies on the line
+// through returns of two neighbouring beams (one on each side, or the two on one side), that
+// line meets its beam at continuity_angle or more, and a third beam beyond them has a return
+// on the line too. A mixed pixel between two depths lies on the steep line joining them, but
+// the beams beyond lie on the one depth or the other, not on that line.
 bool continuesSurface(const EchoScan& scan, const std::vector<Eigen::Vector2f>& points, int i,
                       const Eigen::Vector2f& p, const PreFilterOptions& options) {
   const int beams = static_cast<int>(scan.beams());
-  const float tolerance = static_cast<float>(options.sparse_threshold);
+  // Half the spacing test's distance: three returns of one wall lie on a line within a few
+  // range-noise sigmas; wider, returns beside a glass case's corner joined the pane's line.
+  const float tolerance = 0.5f * static_cast<float>(options.sparse_threshold);
   const float sin_min = static_cast<float>(std::sin(options.continuity_angle));
-  const auto anyPair = [&](int j, int l) {
-    if (j < 0 || l < 0 || j >= beams || l >= beams) return false;
-    for (uint32_t a = scan.offsets[j]; a < scan.offsets[j + 1]; ++a)
-      for (uint32_t b = scan.offsets[l]; b < scan.offsets[l + 1]; ++b)
-        if (continuesLine(points[a], points[b], p, tolerance, sin_min)) return true;
+  const auto inside = [&](int j) { return j >= 0 && j < beams; };
+  const auto anyOn = [&](const ReturnLine& line, int j) {
+    if (!inside(j)) return false;
+    for (uint32_t c = scan.offsets[j]; c < scan.offsets[j + 1]; ++c)
+      if (line.holds(points[c], tolerance)) return true;
     return false;
   };
-  return anyPair(i - 1, i + 1) || anyPair(i - 2, i - 1) || anyPair(i + 1, i + 2);
+  // Beams j and l define the line; `beyond` are the beams one of which must confirm it.
+  const auto supported = [&](int j, int l, int beyond_a, int beyond_b) {
+    if (!inside(j) || !inside(l)) return false;
+    for (uint32_t a = scan.offsets[j]; a < scan.offsets[j + 1]; ++a)
+      for (uint32_t b = scan.offsets[l]; b < scan.offsets[l + 1]; ++b) {
+        const ReturnLine line(points[a], points[b]);
+        if (line.valid && line.holds(p, tolerance) && line.meetsBeamSteeply(p, sin_min) &&
+            (anyOn(line, beyond_a) || anyOn(line, beyond_b)))
+          return true;
+      }
+    return false;
+  };
+  return supported(i - 1, i + 1, i - 2, i + 2) || supported(i - 2, i - 1, i - 3, i - 3) ||
+         supported(i + 1, i + 2, i + 3, i + 3);
 }
 
 }  // namespace
@@ -280,6 +305,51 @@ void mappingRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
       }
     }
     if (dropped && std::isinf(ranges[i])) ranges[i] = std::numeric_limits<float>::quiet_NaN();
+  }
+}
+
+void throughGlassRanges(const EchoScan& scan, const std::vector<uint8_t>& labels,
+                        std::vector<float>& through_glass, std::vector<float>& pane) {
+  const size_t beams = scan.beams();
+  through_glass.assign(beams, std::numeric_limits<float>::infinity());
+  pane.assign(beams, kNaN);
+  std::vector<float> seen(beams, std::numeric_limits<float>::infinity());
+  for (size_t i = 0; i < beams; ++i) {
+    for (uint32_t k = scan.offsets[i]; k < scan.offsets[i + 1]; ++k) {
+      if (!scan.measured(k)) continue;
+      if (labels[k] == kTransparentAffected)
+        seen[i] = std::min(seen[i], scan.ranges[k]);
+      else if (labels[k] == kTransparent && !(pane[i] <= scan.ranges[k]))
+        pane[i] = scan.ranges[k];  // the first comparison is false for NaN
+    }
+    if (std::isfinite(pane[i]) && !(pane[i] < seen[i])) pane[i] = kNaN;
+  }
+  // Glass reflects what a beam meets at less than glass_reflection_angle to its plane: only
+  // beams steeper than that show what lies behind it. The pane's angle comes from its echoes
+  // in the nearest beams on either side (a pane drops out in some); without them it is unknown
+  // and the return stays out.
+  constexpr int kPaneReach = 4;
+  const double min_sine = std::sin(PostFilterOptions().glass_reflection_angle);
+  const auto paneEcho = [&](size_t i, int step) -> int64_t {
+    for (int d = 0; d <= kPaneReach; ++d) {
+      const int64_t j = static_cast<int64_t>(i) + step * d;
+      if (j < 0 || j >= static_cast<int64_t>(beams)) return -1;
+      if (std::isfinite(pane[j]) && (d > 0 || step > 0)) return j;
+    }
+    return -1;
+  };
+  for (size_t i = 0; i < beams; ++i) {
+    if (!std::isfinite(seen[i])) continue;
+    const int64_t a = paneEcho(i, -1), b = paneEcho(i, 1);
+    if (a < 0 || b < 0 || a == b) continue;
+    const Eigen::Vector2d pa =
+        pane[a] * Eigen::Vector2d(std::cos(scan.angle(a)), std::sin(scan.angle(a)));
+    const Eigen::Vector2d pb =
+        pane[b] * Eigen::Vector2d(std::cos(scan.angle(b)), std::sin(scan.angle(b)));
+    const Eigen::Vector2d along = (pb - pa).normalized();
+    const Eigen::Vector2d beam(std::cos(scan.angle(i)), std::sin(scan.angle(i)));
+    if (std::abs(along.x() * beam.y() - along.y() * beam.x()) >= min_sine)
+      through_glass[i] = seen[i];
   }
 }
 

@@ -29,22 +29,29 @@ inline bool isHit(float r, double max_range) {
 }
 inline bool isNoReturn(float r) { return std::isinf(r) && r > 0.0f; }
 
-// Cosine between beam i and the surface it hit, from the line through its neighbours' returns;
-// 1 where a neighbour is missing or on another surface (a jump), at least 0.3 so that grazing
-// views keep a band of at most 3.3 times the truncation along the beam.
-double incidenceCosine(const RangeScan& scan, size_t i) {
+// Cosine between beam i and the surface its return `ranges[i]` lies on (one range per beam of
+// `scan`), from the line through its neighbours' returns; -1 where a neighbour is missing or on
+// another surface (a jump).
+double surfaceCosine(const RangeScan& scan, const std::vector<float>& ranges, size_t i) {
   constexpr float kMaxJump = 0.2f;  // m between neighbouring returns on one surface
-  constexpr double kMinCosine = 0.3;
-  if (i == 0 || i + 1 >= scan.ranges.size()) return 1.0;
-  const float r = scan.ranges[i], r0 = scan.ranges[i - 1], r1 = scan.ranges[i + 1];
+  if (i == 0 || i + 1 >= ranges.size()) return -1.0;
+  const float r = ranges[i], r0 = ranges[i - 1], r1 = ranges[i + 1];
   if (!std::isfinite(r0) || !std::isfinite(r1) || std::abs(r0 - r) > kMaxJump ||
       std::abs(r1 - r) > kMaxJump)
-    return 1.0;
+    return -1.0;
   const Eigen::Vector2d p0(r0 * std::cos(scan.angles[i - 1]), r0 * std::sin(scan.angles[i - 1]));
   const Eigen::Vector2d p1(r1 * std::cos(scan.angles[i + 1]), r1 * std::sin(scan.angles[i + 1]));
   const Eigen::Vector2d tangent = (p1 - p0).normalized();
   const Eigen::Vector2d beam(std::cos(scan.angles[i]), std::sin(scan.angles[i]));
-  return std::max(kMinCosine, std::abs(beam.x() * tangent.y() - beam.y() * tangent.x()));
+  return std::abs(beam.x() * tangent.y() - beam.y() * tangent.x());
+}
+
+// The incidence a return's field is stretched by: 1 where unknown, at least 0.3 so that grazing
+// views keep a band of at most 3.3 times the truncation along the beam.
+double incidenceCosine(const RangeScan& scan, size_t i) {
+  constexpr double kMinCosine = 0.3;
+  const double c = surfaceCosine(scan, scan.ranges, i);
+  return c >= 0.0 ? std::max(kMinCosine, c) : 1.0;
 }
 
 }  // namespace
@@ -127,13 +134,17 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
   const std::vector<float> clear_to =
       which == Beams::kReturns ? std::vector<float>()
                                : noReturnReach(scan, options_.max_range, options_.free_range);
-  for (size_t pass = 0; pass < 2 * beams; ++pass) {
-    // Returns in the first pass, beams without one in the second.
-    const bool returns_pass = pass < beams;
+  const bool has_through_glass = scan.through_glass.size() >= beams && scan.pane.size() >= beams;
+  for (size_t pass = 0; pass < 3 * beams; ++pass) {
+    // Returns in the first pass, what was seen through glass in the second, beams without a
+    // return in the third.
+    const bool returns_pass = pass < 2 * beams;
+    const bool through = pass >= beams && returns_pass;
     if ((returns_pass && which == Beams::kNoReturns) || (!returns_pass && which == Beams::kReturns))
       continue;
-    const size_t i = returns_pass ? pass : pass - beams;
-    const float r = scan.ranges[i];
+    if (through && !has_through_glass) continue;
+    const size_t i = pass % beams;
+    const float r = through ? scan.through_glass[i] : scan.ranges[i];
     const bool hit = isHit(r, options_.max_range);
     if (hit != returns_pass || (!hit && !isNoReturn(r))) continue;
     const double a = sensor_pose.yaw + scan.angles[i];
@@ -142,7 +153,8 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
     // times the cosine of its incidence. Along-beam distances of oblique views stretch the
     // field differently on each side of a surface and from each viewpoint, which shifted the
     // zero crossings and made the museum trajectory drift twice as much (6.6 vs 3.1 cm RMS).
-    const double incidence = hit ? incidenceCosine(scan, i) : 1.0;
+    // The neighbours of a return seen through glass are the pane's: along the beam for those.
+    const double incidence = hit && !through ? incidenceCosine(scan, i) : 1.0;
     const double end = hit ? r + band / incidence : clear_to[i];
     // Near the sensor the beams are denser than the cells: beam i (i = 2^k * odd) clears free
     // space only from where beams 2^k apart are one cell apart, so each cell is crossed about
@@ -152,7 +164,18 @@ bool TsdGrid::integrate(const RangeScan& scan, const Pose2D& sensor_pose, Beams 
         level >= 62 || spacing <= 0 ? 0.0 : cell / (spacing * std::ldexp(1.0, level));
     // A beam without a return walks from the sensor, so that it meets every surface it would
     // have to cross, but claims cells only from where it is sparse.
-    const double begin = hit ? std::min(sparse_begin, std::max(0.0, r - kNearFreeSpace)) : 0.0;
+    double begin = hit ? std::min(sparse_begin, std::max(0.0, r - kNearFreeSpace)) : 0.0;
+    // Seen through glass a beam marks the object with a band of free space before it and
+    // clears nothing else: never the pane's cells, so the pane stays an obstacle, nor the room
+    // behind it. Free space cleared from the pane onward meets the pane's own band behind it,
+    // seen from other poses at other angles, and draws a second surface 15 to 30 cm behind
+    // every pane.
+    if (through) {
+      const float pane = scan.pane[i];
+      begin = std::max(
+          begin,
+          std::min<double>(r, std::max<double>(r - band, std::isfinite(pane) ? pane + band : 0.0)));
+    }
     const double claim_from = hit ? 0.0 : std::min(sparse_begin, options_.free_range);
     // Every cell the beam passes, once, in order (Amanatides and Woo's traversal).
     const Eigen::Vector2d start = origin + begin * d;

@@ -56,6 +56,7 @@ void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
 RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) {
   RangeScan out;
   mappingRanges(scan, labels, out.ranges);
+  throughGlassRanges(scan, labels, out.through_glass, out.pane);
   out.angles.resize(scan.beams());
   for (size_t i = 0; i < scan.beams(); ++i) out.angles[i] = static_cast<float>(scan.angle(i));
   return out;

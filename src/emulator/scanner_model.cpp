@@ -17,6 +17,9 @@ constexpr double kReferenceIntensity = 8000.0;
 constexpr double kNearFlatRange = 0.7;
 constexpr double kSaturation = 21500.0;
 constexpr double kDetectionThreshold = 30.0;
+// With grazing_returns a diffuse surface is seen while k cos(theta) / s^2, in the intensity's
+// units, reaches this: a head-on white wall out to the UTM-30LX-EW's 60 m.
+constexpr double kGrazingDetectionPower = 2.0;
 // A specular surface answers on its own only while its cos^n lobe is this strong.
 constexpr double kSpecularThreshold = 400.0;
 // Two returns closer than this along one beam merge into one pulse.
@@ -165,24 +168,31 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
       } else {
         intensity = energy * diffuseIntensity(m.surface_return_factor, 1.0, hit.cos_theta, s);
       }
-      out.push_back({s, intensity, surface_label, surface});
+      out.push_back({s, intensity, surface_label, surface, intensity});
     }
     out.insert(out.end(), behind.begin(), behind.end());
   };
 
   switch (m.kind) {
-    case MaterialKind::kDiffuse:
-      out.push_back({s,
-                     energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s),
-                     inherited, surface});
+    case MaterialKind::kDiffuse: {
+      // The paper's cos^n describes the intensity a wall reports; with grazing_returns the
+      // received power, falling as cos, decides whether it is seen at all.
+      const double reported =
+          energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s);
+      out.push_back({s, reported, inherited, surface,
+                     world_.scanner.grazing_returns
+                         ? energy * diffuseIntensity(m.reflectance, 1.0, hit.cos_theta, s) *
+                               (kDetectionThreshold / kGrazingDetectionPower)
+                         : reported});
       return;
+    }
     case MaterialKind::kMetal:
     case MaterialKind::kMirror: {
       const uint8_t surface_label = inherited == kValid ? uint8_t{kMirror} : inherited;
       const double specular =
           energy * diffuseIntensity(m.reflectance, m.phong_exponent, hit.cos_theta, s);
       if (specular >= kSpecularThreshold) {
-        out.push_back({s, specular, surface_label, surface});
+        out.push_back({s, specular, surface_label, surface, specular});
         return;
       }
       reflect(surface_label, false);
@@ -196,9 +206,9 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
         return;
       }
       if (uniform(rng) < m.surface_return_probability) {
-        out.push_back(
-            {s, energy * diffuseIntensity(m.reflectance, 0.0, 1.0, s) * (0.2 + 1.6 * uniform(rng)),
-             surface_label, surface});
+        const double intensity =
+            energy * diffuseIntensity(m.reflectance, 0.0, 1.0, s) * (0.2 + 1.6 * uniform(rng));
+        out.push_back({s, intensity, surface_label, surface, intensity});
       }
       const uint8_t through =
           inherited == kMirrorAffected ? uint8_t{kMirrorAffected} : uint8_t{kTransparentAffected};
@@ -243,15 +253,23 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
                      [](const Candidate& a, const Candidate& b) { return a.range < b.range; });
 
     // Beams straddling a jump edge return a mixed pixel between the two ranges.
+    // With grazing_returns a wall seen at grazing incidence spreads the beam's footprint along
+    // itself: one surface, no edge, however far apart its ranges lie.
     if (!candidates.empty() && candidates.front().label == kValid) {
+      Hit centre;
+      const bool one_surface =
+          world_.scanner.grazing_returns && firstHit(origin, direction, -1, centre);
       for (double offset : {-kBeamHalfWidth, kBeamHalfWidth}) {
         Hit side;
         const Eigen::Vector2d side_dir(std::cos(angle + offset), std::sin(angle + offset));
-        if (!firstHit(origin, side_dir, -1, side)) continue;
+        if (!firstHit(origin, side_dir, -1, side) ||
+            (one_surface && side.segment == centre.segment))
+          continue;
         const double jump = side.t - candidates.front().range;
         if (std::abs(jump) > kEdgeJump && uniform(rng) < world_.scanner.mixed_pixel_probability) {
           candidates.front().range += (0.2 + 0.6 * uniform(rng)) * jump;
           candidates.front().intensity *= 0.5;
+          candidates.front().detection *= 0.5;
           candidates.front().label = kNoise;
           break;
         }
@@ -261,9 +279,9 @@ void ScannerModel::scanFrom(const Pose2D& sensor_pose, uint64_t noise_seed,
     int echoes = 0;
     double last_range = -1.0;
     for (const Candidate& c : candidates) {
-      double intensity = c.intensity * (1.0 + world_.scanner.intensity_noise * gauss(rng));
-      if (intensity < kDetectionThreshold) continue;
-      intensity = std::min(intensity, kSaturation);
+      const double noise = 1.0 + world_.scanner.intensity_noise * gauss(rng);
+      if (c.detection * noise < kDetectionThreshold) continue;
+      double intensity = std::clamp(c.intensity * noise, 1.0, kSaturation);
       const double sigma =
           c.range <= 10.0 ? world_.scanner.range_noise : world_.scanner.range_noise_far;
       const double range = c.range + sigma * gauss(rng);

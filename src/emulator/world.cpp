@@ -196,9 +196,9 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
   }
 
   if (const YAML::Node scanner = root["scanner"]) {
-    reader.requireMap(
-        scanner, "scanner",
-        {"range_noise", "range_noise_far", "mixed_pixel_probability", "intensity_noise"});
+    reader.requireMap(scanner, "scanner",
+                      {"range_noise", "range_noise_far", "mixed_pixel_probability",
+                       "intensity_noise", "grazing_returns"});
     ScannerPhysics& physics = world.scanner;
     const auto set = [&](const char* key, double& field, double max) {
       if (scanner[key]) field = reader.numberInRange(scanner[key], key, 0.0, max);
@@ -207,6 +207,8 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
     set("range_noise_far", physics.range_noise_far, 1.0);
     set("mixed_pixel_probability", physics.mixed_pixel_probability, 1.0);
     set("intensity_noise", physics.intensity_noise, 1.0);
+    if (scanner["grazing_returns"])
+      physics.grazing_returns = reader.flag(scanner["grazing_returns"], "grazing_returns");
   }
 
   const YAML::Node trajectory = root["trajectory"];
@@ -261,7 +263,8 @@ std::string formatWorld(const World& world) {
   const ScannerPhysics& p = world.scanner;
   out << "scanner: {range_noise: " << p.range_noise << ", range_noise_far: " << p.range_noise_far
       << ", mixed_pixel_probability: " << p.mixed_pixel_probability
-      << ", intensity_noise: " << p.intensity_noise << "}\n";
+      << ", intensity_noise: " << p.intensity_noise
+      << ", grazing_returns: " << (p.grazing_returns ? "true" : "false") << "}\n";
   out << "trajectory:\n  speed: " << world.trajectory.speed
       << "\n  loop: " << (world.trajectory.loop ? "true" : "false") << "\n  waypoints:\n";
   for (const Waypoint& w : world.trajectory.waypoints) {

@@ -1,5 +1,7 @@
 #include "reflection_classifier/evaluation/scene_evaluation.h"
 
+#include "reflection_classifier/evaluation/map_coverage.h"
+
 #include <cmath>
 #include <ctime>
 #include <memory>
@@ -137,6 +139,9 @@ SceneEvaluation evaluateScene(const emulator::GeneratedScene& scene,
                                    out.map.origin_y + (y + 0.5) * out.map.resolution);
       out.free_outside += !emulator::onFloor(scene, centre);
     }
+  MapCoverage coverage;
+  for (const EmulatedScan& s : scans) coverage.add(s.scan, s.truth, s.sensor_pose);
+  coverage.score(out.map, out.coverage, out.coverage_through_glass);
   return out;
 }
 

@@ -40,8 +40,7 @@ void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameter
   }
 }
 
-void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
-                 sensor_msgs::LaserScan& out) {
+void copyScanGeometry(const sensor_msgs::MultiEchoLaserScan& in, sensor_msgs::LaserScan& out) {
   out.header = in.header;
   out.angle_min = in.angle_min;
   out.angle_max = in.angle_max;
@@ -50,6 +49,11 @@ void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection select
   out.scan_time = in.scan_time;
   out.range_min = in.range_min;
   out.range_max = in.range_max;
+}
+
+void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
+                 sensor_msgs::LaserScan& out) {
+  copyScanGeometry(in, out);
   const size_t beams = in.ranges.size();
   const bool with_intensity = in.intensities.size() == beams;
   out.ranges.assign(beams, std::numeric_limits<float>::infinity());

@@ -6,10 +6,13 @@
 // layers and the history. Known surfaces come from ~surfaces_file at start and go back to it
 // through postfilter/save_surfaces (and at shutdown, when asked to). In a fleet the surfaces of
 // every run also go to ~shared_surfaces_topic, and the other robots' from there are merged in.
+// postfilter/scan gives a navigation stack each scan's nearest real obstacles, the known glass
+// and mirrors among them, while someone listens.
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <dynamic_reconfigure/server.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Empty.h>
 #include <std_srvs/Trigger.h>
@@ -33,10 +36,12 @@
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
+#include "reflection_classifier/ros/navigation_scan_msg.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
@@ -101,6 +106,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     }
 
     classified_pub_ = nh.advertise<ClassifiedScan>("postfilter/classified", 10);
+    navigation_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kPostFilterScan, 10);
     surfaces_pub_ = nh.advertise<ReflectiveSurfaceArray>(topics::kPostFilterSurfaces, 1, true);
     // Not latched: roscpp keeps a latched message twice, as the object and serialized, until
     // the next one; for the whole history that held about six times the history's own memory
@@ -213,6 +219,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
       std::lock_guard<std::mutex> lock(queue_mutex_);
       frame_id_ = msg->header.frame_id;
     }
+    // First: a costmap waits for it, nothing waits for the labels.
+    if (navigation_pub_.getNumSubscribers() > 0)
+      publishNavigationScan(*msg, scan, added.labels, pose);
     auto out = boost::make_shared<ClassifiedScan>(*msg);
     out->labels = std::move(added.labels);
     out->fixed_frame = fixed_frame_;
@@ -220,6 +229,18 @@ class PostFilterNodelet : public nodelet::Nodelet {
     out->sensor_pose = transform ? toPoseMsg(*transform) : msg->sensor_pose;
     classified_pub_.publish(boost::shared_ptr<const ClassifiedScan>(out));
     if (added.run_due) requestRun("pass-by");
+  }
+
+  // The scan's nearest real obstacles with the known glass and specular surfaces as obstacles
+  // (navigation_scan.h), on the pose the scan was labelled on.
+  void publishNavigationScan(const ClassifiedScan& msg, const EchoScan& scan,
+                             const std::vector<uint8_t>& labels, const Pose2D& pose) {
+    NavigationScan navigation;
+    navigationScan(scan, labels, classifier_->surfaces(), pose,
+                   navigationScanOptions(classifier_->postFilterOptions()), navigation);
+    auto out = boost::make_shared<sensor_msgs::LaserScan>();
+    toNavigationScanMsg(msg.header, msg.scan, navigation, *out);
+    navigation_pub_.publish(boost::shared_ptr<const sensor_msgs::LaserScan>(out));
   }
 
   // The surfaces of ~surfaces_file, if it names one that exists (a first visit has none yet):
@@ -461,7 +482,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unique_ptr<tf2_ros::MessageFilter<ClassifiedScan>> tf_filter_;
   ros::Subscriber scan_sub_;
-  ros::Publisher classified_pub_, surfaces_pub_, history_pub_, markers_pub_, recovered_pub_;
+  ros::Publisher classified_pub_, navigation_pub_, surfaces_pub_, history_pub_, markers_pub_,
+      recovered_pub_;
   std::vector<ros::Publisher> layer_pubs_;
   ros::ServiceServer trigger_srv_, save_srv_;
   std::string surfaces_file_;

@@ -5,10 +5,13 @@
 // the TSD mapper estimates the poses from the pre-filtered scans (the map pose of tf is not
 // used; odometry in tf, odom -> sensor, is, as on the robot) and the map rebuilt from the
 // history's final labels is written as PREFIX.pgm/.yaml/.png, the poses as
-// PREFIX_trajectory.csv.
+// PREFIX_trajectory.csv. With --navigation-scan each classified scan also goes out as the
+// PostFilter's postfilter/scan LaserScan, from the final labels and surfaces: a bag cleaned for
+// a SLAM package that reads one range per beam.
 //
 //   classify_bag IN.bag OUT.bag [--echoes-topic /echoes] [--fixed-frame map]
 //                [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]
+//                [--navigation-scan] [--navigation-topic /postfilter/scan]
 //                [--map PREFIX [--initial-pose "[x, y, yaw]"] [--odom-frame odom]
 //                 [--urdf ROBOT.urdf]]
 #include <rosbag/bag.h>
@@ -33,8 +36,10 @@
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/navigation_scan_msg.h"
 #include "reflection_classifier/ros/wire_checks.h"
 #include "reflection_classifier/surface_file.h"
 
@@ -44,7 +49,8 @@ namespace {
 
 struct Arguments {
   std::string in, out, echoes_topic = "/echoes", fixed_frame = "map", report, surfaces, map,
-                       odom_frame = "odom", urdf;
+                       odom_frame = "odom", urdf, navigation_topic = "/postfilter/scan";
+  bool navigation_scan = false;
   std::vector<std::string> params;
   rc::Pose2D initial_pose;  // of the sensor in the map at the first scan, with --map
 };
@@ -52,6 +58,7 @@ struct Arguments {
 const char* const kUsage =
     "usage: classify_bag IN.bag OUT.bag [--echoes-topic T] [--fixed-frame F]\n"
     "                    [--params FILE.yaml]... [--report FILE.yaml] [--surfaces FILE.yaml]\n"
+    "                    [--navigation-scan] [--navigation-topic T]\n"
     "                    [--map PREFIX [--initial-pose \"[x, y, yaw]\"] [--odom-frame F]\n"
     "                     [--urdf ROBOT.urdf]]\n"
     "  --params        parameters; repeatable. A file named after a component (as\n"
@@ -60,6 +67,9 @@ const char* const kUsage =
     "                  in any file set one each\n"
     "  --surfaces      known surfaces (a report or a PostFilter save_surfaces file): labels\n"
     "                  from the first scan on; the runs refine them and keep their ids\n"
+    "  --navigation-scan  also write each classified scan as the PostFilter's navigation\n"
+    "                  LaserScan (nearest real obstacle per beam, glass and mirrors as\n"
+    "                  obstacles) on /postfilter/scan, or on --navigation-topic T\n"
     "  --map PREFIX    poses from the TSD mapper instead of tf; writes PREFIX.pgm, .yaml, .png\n"
     "                  (the map from the final labels) and PREFIX_trajectory.csv\n"
     "  --initial-pose  the sensor's pose in the map at the first scan (default [0, 0, 0])\n"
@@ -101,6 +111,10 @@ Arguments parse(int argc, char** argv) {
       a.odom_frame = value();
     else if (arg == "--urdf")
       a.urdf = value();
+    else if (arg == "--navigation-scan")
+      a.navigation_scan = true;
+    else if (arg == "--navigation-topic")
+      a.navigation_topic = value(), a.navigation_scan = true;
     else if (arg == "-h" || arg == "--help")
       fail(kUsage, 0);
     else if (!arg.empty() && arg[0] == '-')
@@ -111,6 +125,7 @@ Arguments parse(int argc, char** argv) {
   if (positional.size() != 2) fail(kUsage, 2);
   a.in = positional[0];
   a.out = positional[1];
+  if (a.navigation_topic.empty()) fail("--navigation-topic needs a topic name", 2);
   if (!initial_pose.empty()) {
     if (a.map.empty()) fail("--initial-pose needs --map (with tf the bag gives the poses)", 2);
     std::vector<double> xyyaw;
@@ -202,6 +217,23 @@ void progress(size_t done, size_t total) {
   std::fprintf(stderr, "\r[%.*s%*s] %3zu%% %zu/%zu scans", filled, "##############################",
                width - filled, "", total ? 100 * done / total : 100, done, total);
   if (done == total) std::fprintf(stderr, "\n");
+}
+
+// The scan's navigation LaserScan on the final surfaces, as the PostFilter publishes it.
+void writeNavigationScan(const rc::ClassifiedScan& classified,
+                         const std::vector<rc::GlobalSurface>& surfaces,
+                         const rc::PostFilterOptions& options, rosbag::Bag& out,
+                         const std::string& topic) {
+  rc::EchoScan scan;
+  std::string error;
+  // The scan was read from this message once already.
+  if (!rc::fromMultiEchoScan(classified.scan, scan, error)) fail("navigation scan: " + error);
+  rc::NavigationScan navigation;
+  rc::navigationScan(scan, classified.labels, surfaces, rc::fromPoseMsg(classified.sensor_pose),
+                     rc::navigationScanOptions(options), navigation);
+  sensor_msgs::LaserScan msg;
+  rc::toNavigationScanMsg(classified.header, classified.scan, navigation, msg);
+  out.write(topic, classified.header.stamp, msg);
 }
 
 }  // namespace
@@ -344,6 +376,8 @@ int run(const Arguments& args) {
                                    final_run.real_returns.get(), rc::PrefilterVerdicts::kDropped,
                                    entry.classified.labels);
     out.write("/postfilter/classified", entry.classified.header.stamp, entry.classified);
+    if (args.navigation_scan)
+      writeNavigationScan(entry.classified, final_run.surfaces, post, out, args.navigation_topic);
   }
   rc::ReflectiveSurfaceArray surfaces_msg;
   surfaces_msg.header.stamp = posed.back().classified.header.stamp;

@@ -21,6 +21,7 @@
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/layer_image.h"
+#include "reflection_classifier/evaluation/map_coverage.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -182,6 +183,7 @@ class Monitor {
     rc::evaluation::LabelScores scores;
     std::vector<LabelledPoint> postfilter_points;
     rc::TsdGrid postfilter_grid(grid_options_);
+    rc::evaluation::MapCoverage coverage;
     size_t drawn = 0;
     if (history) {
       for (const rc::ClassifiedScan& scan : history->scans) {
@@ -193,6 +195,10 @@ class Monitor {
         scores.add(truth->labels, scan.labels, ranges);
         const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
         postfilter_grid.integrate(keptReturns(scan), pose);
+        rc::EchoScan echoes;
+        std::string error;
+        if (rc::fromMultiEchoScan(scan.scan, echoes, error))
+          coverage.add(echoes, truth->labels, pose);
         if (drawn++ % 2 == 0) appendPoints(scan, pose, postfilter_points);
       }
       std::printf(
@@ -230,6 +236,16 @@ class Monitor {
       summary << "  " << entry.first << ": {occupied: " << score.occupied
               << ", off_world: " << score.off_world << "}\n";
     }
+    // What of the real surfaces the post-filter's stored scans saw its map holds.
+    rc::evaluation::TruthShare covered, covered_through_glass;
+    coverage.score(rc::toOccupancy(postfilter_grid), covered, covered_through_glass);
+    std::printf(
+        "  postfilter map holds %.1f %% of the %zu 5 cm cells of real surfaces seen, %.1f %% of "
+        "the %zu seen through glass\n",
+        100 * covered.value(), covered.total, 100 * covered_through_glass.value(),
+        covered_through_glass.total);
+    summary << "map_coverage: " << covered.value()
+            << "\nmap_coverage_through_glass: " << covered_through_glass.value() << "\n";
 
     summary << "labels:\n";
     for (int l = 0; l < rc::kLabelCount; ++l)

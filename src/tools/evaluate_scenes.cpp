@@ -83,8 +83,8 @@ double share(size_t part, size_t whole) { return whole ? static_cast<double>(par
 
 // Which way is worse for each figure: +1 larger is worse, -1 smaller is worse, 0 not judged.
 int worseDirection(const std::string& figure) {
-  if (figure == "behind_glass_kept" || figure.find("precision") != std::string::npos ||
-      figure.find("recall") != std::string::npos)
+  if (figure == "behind_glass_kept" || figure.find("coverage") != std::string::npos ||
+      figure.find("precision") != std::string::npos || figure.find("recall") != std::string::npos)
     return -1;
   if (figure == "scans" || figure == "surfaces_real" || figure == "surfaces_found" ||
       figure == "mapped_surfaces_found" || figure == "seconds")
@@ -98,6 +98,7 @@ struct Aggregate {
   rc::evaluation::TruthShare mapped_phantoms_removed, mapped_valid_kept;
   size_t real = 0, found = 0, spurious = 0, mapped_found = 0, mapped_spurious = 0;
   size_t occupied = 0, ghosts = 0, free_cells = 0, free_outside = 0;
+  rc::evaluation::TruthShare coverage, coverage_through_glass;
   double squared_rms = 0.0;
   size_t scans = 0;
 
@@ -122,6 +123,8 @@ struct Aggregate {
     ghosts += e.map_score.off_world;
     free_cells += e.free_cells;
     free_outside += e.free_outside;
+    pool(coverage, e.coverage);
+    pool(coverage_through_glass, e.coverage_through_glass);
     squared_rms += e.mapped.trajectory_rms * e.mapped.trajectory_rms * e.scans;
     scans += e.scans;
   }
@@ -141,7 +144,9 @@ struct Aggregate {
             {"mapped_surfaces_spurious", static_cast<double>(mapped_spurious)},
             {"trajectory_rms", scans ? std::sqrt(squared_rms / scans) : 0.0},
             {"map_ghost_cells", share(ghosts, occupied)},
-            {"map_free_outside", share(free_outside, free_cells)}};
+            {"map_free_outside", share(free_outside, free_cells)},
+            {"map_coverage", coverage.value()},
+            {"map_coverage_through_glass", coverage_through_glass.value()}};
   }
 };
 

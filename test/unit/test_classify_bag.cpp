@@ -18,25 +18,15 @@
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"
+#include "tool_run.h"
 
 namespace rc = reflection_classifier;
 
 namespace {
 
-struct Result {
-  int status;
-  std::string output;
-};
+using Result = rc::testing::ToolResult;
 
-Result run(const std::string& command) {
-  Result r;
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  char buffer[512];
-  while (pipe && fgets(buffer, sizeof(buffer), pipe)) r.output += buffer;
-  const int status = pipe ? pclose(pipe) : -1;
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result run(const std::string& command) { return rc::testing::runTool(command); }
 
 const std::string kTools = TOOLS_DIR;
 const std::string kTmp = ::testing::TempDir();

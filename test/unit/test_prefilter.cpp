@@ -234,6 +234,46 @@ TEST(PreFilter, MappingRangesHoldWhatTheBeamsHit) {
   EXPECT_FLOAT_EQ(ranges[4], 0.5f);
 }
 
+// A pane along y = 1 seen from the origin: every other beam echoes on it, all see an exhibit
+// 0.5 m behind. Steep beams (around the pane's normal) bring the exhibit, with the pane's range
+// where it echoed; beams under 30 degrees to the pane (where glass reflects) bring nothing.
+TEST(PreFilter, ThroughGlassRangesOnlyFromBeamsSteeperThanTheGlassReflectionAngle) {
+  rc::EchoScan scan;
+  scan.angle_min = 0.05;
+  scan.angle_increment = 0.05;
+  scan.range_max = 30.0;
+  std::vector<uint8_t> labels;
+  for (int i = 0; i < 60; ++i) {
+    const double a = scan.angle(i);
+    scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+    if (i % 2 == 0) {
+      scan.ranges.push_back(static_cast<float>(1.0 / std::sin(a)));
+      labels.push_back(rc::kTransparent);
+    }
+    scan.ranges.push_back(static_cast<float>(1.5 / std::sin(a)));
+    labels.push_back(rc::kTransparentAffected);
+  }
+  scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+  std::vector<float> through, pane;
+  rc::throughGlassRanges(scan, labels, through, pane);
+  ASSERT_EQ(through.size(), 60u);
+  int steep = 0, grazing = 0;
+  for (size_t i = 0; i < 60; ++i) {
+    const double to_pane = std::min(scan.angle(i), M_PI - scan.angle(i));  // beam to the plane
+    if (to_pane > 0.6) {
+      ++steep;
+      EXPECT_NEAR(through[i], 1.5 / std::sin(scan.angle(i)), 1e-4) << "beam " << i;
+      if (i % 2 == 0) EXPECT_NEAR(pane[i], 1.0 / std::sin(scan.angle(i)), 1e-4) << "beam " << i;
+      if (i % 2 == 1) EXPECT_TRUE(std::isnan(pane[i])) << "beam " << i;
+    } else if (to_pane < 0.45) {
+      ++grazing;
+      EXPECT_TRUE(std::isinf(through[i])) << "beam " << i;
+    }
+  }
+  EXPECT_GT(steep, 20);
+  EXPECT_GT(grazing, 10);
+}
+
 TEST(PreFilter, DeterministicLabels) {
   const emulator::ScannerModel model = fileModel("experiment1.yaml");
   const TruthScan s = simulate(model, {4.5, 3.0, M_PI / 2}, 9);

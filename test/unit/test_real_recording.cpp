@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "reflection_classifier/evaluation/continuity_noise.h"
+#include "reflection_classifier/evaluation/layer_image.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"
@@ -88,6 +89,7 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
   size_t scans = 0, registered = 0;
   double largest_step = 0.0, seconds = 0.0;
   rc::Pose2D previous;
+  std::vector<rc::evaluation::LabelledPoint> layers;
   for (const rosbag::MessageInstance& m :
        rosbag::View(bag, rosbag::TopicQuery("horizontal_laser_2d"))) {
     const auto msg = m.instantiate<sensor_msgs::MultiEchoLaserScan>();
@@ -109,8 +111,18 @@ TEST(RealRecording, TsdMapperWithoutOdometry) {
       largest_step = std::max(largest_step,
                               std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
     previous = update.pose;
+    // The pre-filter's layers on the mapper's poses, every other scan: the real recording has
+    // no truth to draw them on.
+    if (scans % 2 == 0)
+      rc::evaluation::appendLabelledPoints(scan, result.labels, update.pose, layers);
     ++scans;
   }
+  const std::string layer_image = ::testing::TempDir() + "/deutsches_museum_layers.png";
+  EXPECT_TRUE(rc::evaluation::writeLayerImage(layers, 0.02, layer_image));
+  std::printf(
+      "real recording layers (grey valid, dark grey noise, blue on a surface, red behind "
+      "one): %s\n",
+      layer_image.c_str());
   const rc::OccupancyMap map = rc::toOccupancy(mapper.grid());
   const std::string prefix = ::testing::TempDir() + "/deutsches_museum_map";
   std::string error;

@@ -83,6 +83,38 @@ TEST(ScannerModel, PhongExponentOfAluminiumInTheThousands) {
   EXPECT_LT(n, 10000.0);
 }
 
+// A paper wall 2 m away, seen along its normal: with grazing_returns its returns reach beyond
+// 75 degrees of incidence (7.5 m along the wall), where k cos / s^2 meets the detection
+// threshold; detected by the cos^5 of the reported intensity they end before 60 degrees. The
+// intensities it reports follow the same law either way.
+TEST(ScannerModel, GrazingReturnsOfDiffuseWalls) {
+  const auto widestReturn = [](bool lambert, double& intensity_at_30deg) {
+    rc::World world = wallWorld("paper");
+    world.scanner.grazing_returns = lambert;
+    world.scanner.intensity_noise = 0.0;
+    const rc::ScannerModel model(world, 3);
+    rc::SimulatedScan scan;
+    model.scanFrom({0.0, 2.0, -M_PI / 2}, 0, scan);
+    double widest = 0.0;
+    for (size_t step = 0; step < scan.record.steps(); ++step) {
+      const uint32_t k = scan.record.offsets[step];
+      if (scan.record.distance_mm[k] < 23) continue;
+      const double theta = std::abs(model.spec().stepAngle(static_cast<int>(step)));
+      widest = std::max(widest, theta);
+      if (std::abs(theta - M_PI / 6) < 0.003) intensity_at_30deg = scan.record.intensity[k];
+    }
+    return widest;
+  };
+  double lobe_intensity = 0.0, lambert_intensity = 0.0;
+  const double lobe = widestReturn(false, lobe_intensity);
+  const double lambert = widestReturn(true, lambert_intensity);
+  std::printf("widest return: %.1f deg detected by the lobe, %.1f deg by the received power\n",
+              lobe * 180 / M_PI, lambert * 180 / M_PI);
+  EXPECT_LT(lobe, 60.0 * M_PI / 180);
+  EXPECT_GT(lambert, 75.0 * M_PI / 180);
+  EXPECT_NEAR(lambert_intensity, lobe_intensity, 0.02 * lobe_intensity);
+}
+
 TEST(ScannerModel, IntensityFactorsAsMeasured) {
   using reflection_classifier::kMirror;
   using reflection_classifier::kTransparent;

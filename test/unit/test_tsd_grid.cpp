@@ -244,6 +244,46 @@ rc::RangeScan floorBeams(double centre, double height, int beams) {
 
 // A speck a beam later passes through on its way to the wall behind is carved away, and the
 // wall stays where it is.
+// A glass pane across y = 1 and an exhibit at y = 1.4 behind it, seen through it by 61 beams
+// fanning up from the origin; the pane echoes in every other beam. The exhibit enters the map,
+// the pane's cells stay surface (no beam seen through it clears them), and a scan without the
+// through-glass ranges leaves the exhibit out.
+TEST(TsdGrid, ObjectsSeenThroughGlassEnterTheMapAndThePaneStays) {
+  const auto build = [](bool through_glass) {
+    rc::TsdGrid grid;
+    rc::RangeScan scan;
+    for (int i = -30; i <= 30; ++i) {
+      const double a = M_PI / 2 + 0.004 * i;
+      scan.angles.push_back(static_cast<float>(a));
+      const float pane = static_cast<float>(1.0 / std::sin(a));
+      const bool echo = i % 2 == 0;
+      scan.ranges.push_back(echo ? pane : std::numeric_limits<float>::quiet_NaN());
+      scan.through_glass.push_back(through_glass ? static_cast<float>(1.4 / std::sin(a))
+                                                 : std::numeric_limits<float>::infinity());
+      scan.pane.push_back(echo ? pane : std::numeric_limits<float>::quiet_NaN());
+    }
+    for (int k = 0; k < 5; ++k) grid.integrate(scan, {0.0, 0.0, 0.0});
+    return grid;
+  };
+  const rc::TsdGrid with = build(true), without = build(false);
+  for (double x : {-0.08, 0.0, 0.08}) {
+    double pane = 1.0, exhibit = 1.0;
+    ASSERT_TRUE(with.distanceAt({x, 1.0}, pane));
+    EXPECT_LT(std::abs(pane), 0.015) << "pane at x " << x;
+    ASSERT_TRUE(with.distanceAt({x, 1.4}, exhibit));
+    EXPECT_LT(std::abs(exhibit), 0.015) << "exhibit at x " << x;
+    // A band of free space before the exhibit, none between it and the pane's own band.
+    double before = 0.0, between = 0.0;
+    ASSERT_TRUE(with.distanceAt({x, 1.34}, before));
+    EXPECT_GT(before, 0.04) << "before the exhibit at x " << x;
+    EXPECT_FALSE(with.distanceAt({x, 1.2}, between) && between < 0.09)
+        << "between pane and exhibit at x " << x << ": " << between;
+    double unseen = 0.0;
+    EXPECT_FALSE(without.distanceAt({x, 1.4}, unseen) && std::abs(unseen) < 0.05)
+        << "exhibit without through-glass ranges at x " << x;
+  }
+}
+
 TEST(TsdGrid, PassingBeamsCarveSpecks) {
   const rc::Pose2D above{0.0, 1.0, 0.0};
   double after;

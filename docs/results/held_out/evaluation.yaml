@@ -1,411 +1,455 @@
 aggregate:
   scans: 61516
-  phantoms_kept: 0.00138354
-  behind_glass_kept: 0.988955
-  valid_removed: 0.000808319
+  phantoms_kept: 0.00136667
+  behind_glass_kept: 0.989276
+  valid_removed: 0.000830679
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 7
-  prefilter_precision: 0.95134
-  prefilter_recall: 0.9192
-  mapped_phantoms_kept: 0.00152106
-  mapped_valid_removed: 0.000892685
+  surfaces_spurious: 6
+  prefilter_precision: 0.951464
+  prefilter_recall: 0.919392
+  mapped_phantoms_kept: 0.00166496
+  mapped_valid_removed: 0.00101442
   mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 8
-  trajectory_rms: 0.0218458
-  map_ghost_cells: 0.00215898
-  map_free_outside: 0.00230687
+  mapped_surfaces_spurious: 10
+  trajectory_rms: 0.0232247
+  map_ghost_cells: 0.00224677
+  map_free_outside: 0.00297866
+  map_coverage: 0.982464
+  map_coverage_through_glass: 0.984488
 worst:
-  phantoms_kept: {seed: 1019, value: 0.0141049}
-  behind_glass_kept: {seed: 1001, value: 0.926788}
-  valid_removed: {seed: 1005, value: 0.00183009}
+  phantoms_kept: {seed: 1019, value: 0.0137236}
+  behind_glass_kept: {seed: 1001, value: 0.926746}
+  valid_removed: {seed: 1005, value: 0.00181243}
   surfaces_spurious: {seed: 1006, value: 3}
-  prefilter_precision: {seed: 1005, value: 0.785004}
-  prefilter_recall: {seed: 1017, value: 0.765509}
-  mapped_phantoms_kept: {seed: 1019, value: 0.0142252}
-  mapped_valid_removed: {seed: 1005, value: 0.00221357}
+  prefilter_precision: {seed: 1005, value: 0.785202}
+  prefilter_recall: {seed: 1017, value: 0.765622}
+  mapped_phantoms_kept: {seed: 1019, value: 0.0156096}
+  mapped_valid_removed: {seed: 1008, value: 0.00275081}
   mapped_surfaces_spurious: {seed: 1006, value: 3}
-  trajectory_rms: {seed: 1006, value: 0.0444406}
-  map_ghost_cells: {seed: 1010, value: 0.0101523}
-  map_free_outside: {seed: 1010, value: 0.0181358}
+  trajectory_rms: {seed: 1006, value: 0.0471238}
+  map_ghost_cells: {seed: 1008, value: 0.0117828}
+  map_free_outside: {seed: 1002, value: 0.0229209}
+  map_coverage: {seed: 1017, value: 0.940022}
+  map_coverage_through_glass: {seed: 1016, value: 0.965567}
 scenes:
   - name: scene_1001_hall
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.00370579
-    behind_glass_kept: 0.926788
-    valid_removed: 0.001204
+    phantoms_kept: 0.0039113
+    behind_glass_kept: 0.926746
+    valid_removed: 0.00126353
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.887521
-    prefilter_recall: 0.857577
-    mapped_phantoms_kept: 0.0042494
-    mapped_valid_removed: 0.00132973
+    prefilter_precision: 0.887935
+    prefilter_recall: 0.855421
+    mapped_phantoms_kept: 0.00365276
+    mapped_valid_removed: 0.00141403
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00872608
-    map_ghost_cells: 0.0042796
-    map_free_outside: 1.10108e-05
-    seconds: 17.4724
+    trajectory_rms: 0.00715547
+    map_ghost_cells: 0.00353565
+    map_free_outside: 3.65442e-06
+    map_coverage: 0.985121
+    map_coverage_through_glass: 0.983627
+    seconds: 17.3721
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
     phantoms_kept: 0
     behind_glass_kept: 0.994171
-    valid_removed: 0.000143995
+    valid_removed: 0.000171204
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.984541
-    prefilter_recall: 0.978809
-    mapped_phantoms_kept: 7.39186e-05
-    mapped_valid_removed: 0.000138135
+    prefilter_precision: 0.984538
+    prefilter_recall: 0.978731
+    mapped_phantoms_kept: 0.00112849
+    mapped_valid_removed: 0.000211807
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.035209
-    map_ghost_cells: 0
-    map_free_outside: 0.00931671
-    seconds: 13.8648
+    trajectory_rms: 0.0442826
+    map_ghost_cells: 0.00469043
+    map_free_outside: 0.0229209
+    map_coverage: 0.949663
+    map_coverage_through_glass: 0.976763
+    seconds: 14.1602
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
     phantoms_kept: 0.00416044
     behind_glass_kept: 0.982977
-    valid_removed: 0.00115655
+    valid_removed: 0.00117062
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.938526
-    prefilter_recall: 0.843409
-    mapped_phantoms_kept: 0.00385333
-    mapped_valid_removed: 0.00155661
+    prefilter_precision: 0.938519
+    prefilter_recall: 0.843358
+    mapped_phantoms_kept: 0.0039866
+    mapped_valid_removed: 0.00154887
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00660506
-    map_ghost_cells: 0.00335696
-    map_free_outside: 0
-    seconds: 19.6463
+    trajectory_rms: 0.00728918
+    map_ghost_cells: 0.00218273
+    map_free_outside: 2.00779e-05
+    map_coverage: 0.995073
+    map_coverage_through_glass: 0.993325
+    seconds: 22.4459
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
     phantoms_kept: 0
     behind_glass_kept: 0.991937
-    valid_removed: 0.000409014
+    valid_removed: 0.000537533
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.987245
-    prefilter_recall: 0.977316
-    mapped_phantoms_kept: 1.62201e-05
-    mapped_valid_removed: 0.000475653
+    prefilter_precision: 0.987255
+    prefilter_recall: 0.977309
+    mapped_phantoms_kept: 3.64952e-05
+    mapped_valid_removed: 0.000549432
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00976911
+    trajectory_rms: 0.0132036
     map_ghost_cells: 0
-    map_free_outside: 0.00104213
-    seconds: 14.9368
+    map_free_outside: 0.00148742
+    map_coverage: 0.992533
+    map_coverage_through_glass: 0.975881
+    seconds: 18.5666
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
-    phantoms_kept: 0.000463592
-    behind_glass_kept: 0.969746
-    valid_removed: 0.00183009
+    phantoms_kept: 0.000452554
+    behind_glass_kept: 0.969555
+    valid_removed: 0.00181243
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.785004
-    prefilter_recall: 0.86144
-    mapped_phantoms_kept: 0.00124728
-    mapped_valid_removed: 0.00221357
+    prefilter_precision: 0.785202
+    prefilter_recall: 0.861469
+    mapped_phantoms_kept: 0.00120313
+    mapped_valid_removed: 0.0018311
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0268932
-    map_ghost_cells: 0.000369686
-    map_free_outside: 0.00181056
-    seconds: 15.7601
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0286847
+    map_ghost_cells: 0.000300661
+    map_free_outside: 0.00266659
+    map_coverage: 0.974947
+    map_coverage_through_glass: 0.988024
+    seconds: 18.3633
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.00143665
+    valid_removed: 0.00144306
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 3
     prefilter_precision: 0.992928
-    prefilter_recall: 0.978048
-    mapped_phantoms_kept: 6.57117e-06
-    mapped_valid_removed: 0.00152083
+    prefilter_recall: 0.978044
+    mapped_phantoms_kept: 0
+    mapped_valid_removed: 0.00157374
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 3
-    trajectory_rms: 0.0444406
+    trajectory_rms: 0.0471238
     map_ghost_cells: 0
-    map_free_outside: 0.0086307
-    seconds: 10.3006
+    map_free_outside: 0.0103501
+    map_coverage: 0.971778
+    map_coverage_through_glass: 0.989899
+    seconds: 12.4453
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
     phantoms_kept: 0.00142601
     behind_glass_kept: 0.996342
-    valid_removed: 0.00143697
+    valid_removed: 0.00145015
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.956676
-    prefilter_recall: 0.841064
-    mapped_phantoms_kept: 0.00162323
-    mapped_valid_removed: 0.00150038
+    prefilter_precision: 0.956622
+    prefilter_recall: 0.841079
+    mapped_phantoms_kept: 0.00159794
+    mapped_valid_removed: 0.00159297
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0108785
-    map_ghost_cells: 0.000361011
-    map_free_outside: 0
-    seconds: 27.7426
+    trajectory_rms: 0.0106599
+    map_ghost_cells: 0.000620925
+    map_free_outside: 1.2457e-05
+    map_coverage: 0.993929
+    map_coverage_through_glass: 0.987667
+    seconds: 28.5897
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 9.13891e-05
+    valid_removed: 0.000110276
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.958524
-    prefilter_recall: 0.982264
-    mapped_phantoms_kept: 7.12375e-05
-    mapped_valid_removed: 8.77336e-05
+    prefilter_precision: 0.958748
+    prefilter_recall: 0.982266
+    mapped_phantoms_kept: 0.000779655
+    mapped_valid_removed: 0.00275081
     mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0243218
-    map_ghost_cells: 0
-    map_free_outside: 0.0142804
-    seconds: 7.05214
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0235625
+    map_ghost_cells: 0.0117828
+    map_free_outside: 0.0136404
+    map_coverage: 0.991896
+    map_coverage_through_glass: 0.978428
+    seconds: 7.96909
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.00289361
-    behind_glass_kept: 0.998195
-    valid_removed: 0.000895286
+    phantoms_kept: 0.00329899
+    behind_glass_kept: 0.998183
+    valid_removed: 0.000939035
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.92548
-    prefilter_recall: 0.864038
-    mapped_phantoms_kept: 0.0057313
-    mapped_valid_removed: 0.00105278
+    prefilter_precision: 0.925469
+    prefilter_recall: 0.871444
+    mapped_phantoms_kept: 0.00560549
+    mapped_valid_removed: 0.00100028
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00423302
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.00661085
     map_ghost_cells: 0
-    map_free_outside: 0
-    seconds: 22.3135
+    map_free_outside: 0.00151985
+    map_coverage: 0.997889
+    map_coverage_through_glass: 0.996206
+    seconds: 23.163
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
     phantoms_kept: 0
     behind_glass_kept: 0.991428
-    valid_removed: 0.000185723
+    valid_removed: 0.000233315
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.989461
-    prefilter_recall: 0.983935
-    mapped_phantoms_kept: 0.00079364
-    mapped_valid_removed: 0.000191527
+    prefilter_precision: 0.989459
+    prefilter_recall: 0.983932
+    mapped_phantoms_kept: 0.000340132
+    mapped_valid_removed: 0.000235056
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0416786
-    map_ghost_cells: 0.0101523
-    map_free_outside: 0.0181358
-    seconds: 7.34529
+    trajectory_rms: 0.0415037
+    map_ghost_cells: 0.00614844
+    map_free_outside: 0.0160164
+    map_coverage: 0.94856
+    map_coverage_through_glass: 0.966725
+    seconds: 8.24464
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.00860763
-    behind_glass_kept: 0.988484
-    valid_removed: 0.00116171
+    phantoms_kept: 0.00821569
+    behind_glass_kept: 0.996529
+    valid_removed: 0.000884753
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 1
-    prefilter_precision: 0.884362
-    prefilter_recall: 0.905327
-    mapped_phantoms_kept: 0.00718307
-    mapped_valid_removed: 0.0012871
+    surfaces_spurious: 0
+    prefilter_precision: 0.884581
+    prefilter_recall: 0.905842
+    mapped_phantoms_kept: 0.00846442
+    mapped_valid_removed: 0.00128508
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0119413
-    map_ghost_cells: 0.00821444
-    map_free_outside: 0.000105215
-    seconds: 13.057
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0118146
+    map_ghost_cells: 0.00611071
+    map_free_outside: 5.96923e-05
+    map_coverage: 0.989496
+    map_coverage_through_glass: 0.995446
+    seconds: 13.6207
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
     phantoms_kept: 0
     behind_glass_kept: 0.98885
-    valid_removed: 0.000127511
+    valid_removed: 0.000185595
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.985047
-    prefilter_recall: 0.982541
+    prefilter_precision: 0.985049
+    prefilter_recall: 0.982526
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.00012252
+    mapped_valid_removed: 0.00019104
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0159117
+    trajectory_rms: 0.0198446
     map_ghost_cells: 0
-    map_free_outside: 0.000215428
-    seconds: 12.2085
+    map_free_outside: 0.00118034
+    map_coverage: 0.989558
+    map_coverage_through_glass: 0.976384
+    seconds: 12.9211
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.0044052
-    behind_glass_kept: 0.996933
-    valid_removed: 0.00114517
+    phantoms_kept: 0.00439516
+    behind_glass_kept: 0.996927
+    valid_removed: 0.00117596
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.838486
-    prefilter_recall: 0.779815
-    mapped_phantoms_kept: 0.00418444
-    mapped_valid_removed: 0.00112856
+    prefilter_precision: 0.839293
+    prefilter_recall: 0.778776
+    mapped_phantoms_kept: 0.00463599
+    mapped_valid_removed: 0.00135552
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0126961
-    map_ghost_cells: 0.00765585
-    map_free_outside: 0
-    seconds: 20.8014
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0132713
+    map_ghost_cells: 0.00673105
+    map_free_outside: 2.24177e-05
+    map_coverage: 0.988091
+    map_coverage_through_glass: 0.979396
+    seconds: 21.82
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
     phantoms_kept: 0
     behind_glass_kept: 0.99226
-    valid_removed: 0.000267728
+    valid_removed: 0.000304053
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
     prefilter_precision: 0.9894
-    prefilter_recall: 0.974546
-    mapped_phantoms_kept: 4.63051e-06
-    mapped_valid_removed: 0.000289254
+    prefilter_recall: 0.974542
+    mapped_phantoms_kept: 1.38915e-05
+    mapped_valid_removed: 0.000318179
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00546751
-    map_ghost_cells: 0.000614251
+    trajectory_rms: 0.00771379
+    map_ghost_cells: 0.000428449
     map_free_outside: 0
-    seconds: 6.69105
+    map_coverage: 0.996305
+    map_coverage_through_glass: 0.986343
+    seconds: 7.38007
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.00098565
-    behind_glass_kept: 0.990265
-    valid_removed: 0.000799598
+    phantoms_kept: 0.000405856
+    behind_glass_kept: 0.990054
+    valid_removed: 0.000840767
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.931336
-    prefilter_recall: 0.85522
-    mapped_phantoms_kept: 0.0016814
-    mapped_valid_removed: 0.000923103
-    mapped_surfaces_found: 10
+    prefilter_precision: 0.931292
+    prefilter_recall: 0.855351
+    mapped_phantoms_kept: 0.000840702
+    mapped_valid_removed: 0.000910795
+    mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00607766
+    trajectory_rms: 0.00516101
     map_ghost_cells: 0
-    map_free_outside: 0.000553584
-    seconds: 18.961
+    map_free_outside: 0.00303369
+    map_coverage: 0.987209
+    map_coverage_through_glass: 0.988198
+    seconds: 18.7653
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
     phantoms_kept: 0
     behind_glass_kept: 0.983956
-    valid_removed: 0.000144254
+    valid_removed: 0.000209512
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.974252
-    prefilter_recall: 0.972184
-    mapped_phantoms_kept: 1.82188e-05
-    mapped_valid_removed: 0.000222269
+    prefilter_precision: 0.974476
+    prefilter_recall: 0.972183
+    mapped_phantoms_kept: 1.13867e-05
+    mapped_valid_removed: 0.000217363
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00555679
-    map_ghost_cells: 0.00123839
-    map_free_outside: 0.00343202
-    seconds: 10.554
+    trajectory_rms: 0.00641412
+    map_ghost_cells: 0.00136364
+    map_free_outside: 0.00335935
+    map_coverage: 0.990699
+    map_coverage_through_glass: 0.965567
+    seconds: 11.5572
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
     phantoms_kept: 0.00270585
     behind_glass_kept: 0.998085
-    valid_removed: 0.000621455
+    valid_removed: 0.000625932
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.963371
-    prefilter_recall: 0.765509
-    mapped_phantoms_kept: 0.00336049
-    mapped_valid_removed: 0.000642946
+    prefilter_precision: 0.963528
+    prefilter_recall: 0.765622
+    mapped_phantoms_kept: 0.0033023
+    mapped_valid_removed: 0.000716374
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0395441
-    map_ghost_cells: 0.0018031
-    map_free_outside: 0.00275315
-    seconds: 19.6435
+    trajectory_rms: 0.0392833
+    map_ghost_cells: 0.00123457
+    map_free_outside: 0.00335187
+    map_coverage: 0.940022
+    map_coverage_through_glass: 0.968085
+    seconds: 20.4419
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
     phantoms_kept: 0
     behind_glass_kept: 0.988406
-    valid_removed: 7.2247e-05
+    valid_removed: 0.000121702
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.989327
-    prefilter_recall: 0.984948
-    mapped_phantoms_kept: 0.000202346
-    mapped_valid_removed: 8.55783e-05
+    prefilter_recall: 0.984946
+    mapped_phantoms_kept: 0.000115626
+    mapped_valid_removed: 0.000140194
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0283126
-    map_ghost_cells: 0.00195027
-    map_free_outside: 0.0141625
-    seconds: 8.96732
+    trajectory_rms: 0.026898
+    map_ghost_cells: 0
+    map_free_outside: 0.0123885
+    map_coverage: 0.986496
+    map_coverage_through_glass: 0.969027
+    seconds: 9.68252
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.0141049
-    behind_glass_kept: 0.998243
-    valid_removed: 0.00173064
+    phantoms_kept: 0.0137236
+    behind_glass_kept: 0.998442
+    valid_removed: 0.0017519
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.976653
-    prefilter_recall: 0.83218
-    mapped_phantoms_kept: 0.0142252
-    mapped_valid_removed: 0.00170904
-    mapped_surfaces_found: 10
+    prefilter_precision: 0.976774
+    prefilter_recall: 0.83229
+    mapped_phantoms_kept: 0.0156096
+    mapped_valid_removed: 0.00173994
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0191019
-    map_ghost_cells: 0.00196786
-    map_free_outside: 0.00233405
-    seconds: 18.6072
+    trajectory_rms: 0.0196917
+    map_ghost_cells: 0.0030137
+    map_free_outside: 0.000718918
+    map_coverage: 0.984901
+    map_coverage_through_glass: 0.994482
+    seconds: 18.6229
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000104435
+    valid_removed: 0.000117688
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.988774
     prefilter_recall: 0.985383
-    mapped_phantoms_kept: 9.78962e-06
-    mapped_valid_removed: 0.000109206
+    mapped_phantoms_kept: 2.93689e-05
+    mapped_valid_removed: 0.000122459
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00848513
+    trajectory_rms: 0.00621821
     map_ghost_cells: 0
-    map_free_outside: 0.00161812
-    seconds: 8.1482
+    map_free_outside: 0.00161577
+    map_coverage: 0.993563
+    map_coverage_through_glass: 0.979616
+    seconds: 8.88637

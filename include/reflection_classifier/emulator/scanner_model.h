@@ -55,9 +55,13 @@ class ScannerModel {
   static std::vector<Piece> buildPieces(const Trajectory& trajectory);
   struct Candidate {
     double range;
-    double intensity;
+    double intensity;  // what the device reports
     uint8_t label;
     int surface;
+    // What decides whether the receiver sees the pulse at all; the reported intensity for all
+    // but diffuse surfaces, whose detection follows the received power (Lambert, cos theta)
+    // while their reported intensity follows the narrower cos^n lobe.
+    double detection;
   };
   bool firstHit(const Eigen::Vector2d& origin, const Eigen::Vector2d& direction, int skip,
                 Hit& hit) const;

@@ -67,6 +67,14 @@ struct ScannerPhysics {
   double range_noise_far = 0.03;  // m, beyond 10 m
   double mixed_pixel_probability = 0.35;
   double intensity_noise = 0.03;
+  // The real UTM-30LX-EW keeps returning painted walls at grazing incidence. With this on, a
+  // diffuse surface is detected by its received power, which falls as cos(theta) (the reported
+  // intensity follows the material's cos^n either way), out to 60 m head-on; and a wall seen at
+  // grazing incidence is no depth edge for mixed pixels. Off, detection follows the reported
+  // intensity: walls beyond about 50 degrees of incidence at 10 m return nothing. Off by default
+  // while the classifier's material rule is held to the physics it was chosen under
+  // (docs/DESIGN.md section 7).
+  bool grazing_returns = false;
 };
 
 struct World {

@@ -53,6 +53,8 @@ struct SceneEvaluation {
   OccupancyMap map;
   MapScore map_score;
   size_t free_cells = 0, free_outside = 0;
+  // The real surfaces the drive saw that the refined map holds (map_coverage.h).
+  TruthShare coverage, coverage_through_glass;
   std::vector<LabelledPoint> layer_points;  // truth-pose run's final labels, every 4th scan
 };
 

@@ -24,6 +24,9 @@ void toMultiEchoScan(const scip::EchoRecord& record, const scip::DeviceParameter
 
 enum class EchoSelection { kFirst, kLast, kMostIntense };
 // One return per beam of a multi-echo scan; beams without echoes become +inf.
+// The header, angles, timing and limits of `in` into `out` (REP-138: a LaserScan of the same
+// beams).
+void copyScanGeometry(const sensor_msgs::MultiEchoLaserScan& in, sensor_msgs::LaserScan& out);
 void toLaserScan(const sensor_msgs::MultiEchoLaserScan& in, EchoSelection selection,
                  sensor_msgs::LaserScan& out);
 

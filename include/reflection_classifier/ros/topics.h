@@ -15,6 +15,8 @@ constexpr const char* kPreFilterScan = "prefilter/scan";
 constexpr const char* kPreFilterCloud = "prefilter/cloud";
 constexpr const char* kPreFilterMarkers = "prefilter/markers";
 constexpr const char* kPostFilterSurfaces = "postfilter/surfaces";
+// Per beam the nearest real obstacle, known glass and mirrors included (navigation_scan.h).
+constexpr const char* kPostFilterScan = "postfilter/scan";
 
 constexpr const char* kTruthPose = "ground_truth/pose";
 constexpr const char* kTruthClassified = "ground_truth/classified";

@@ -1,0 +1,71 @@
+// A navigation scan (navigation_scan.h) scored against an emulated world: do beams stop at the
+// glass and specular surfaces the post-filter knows, does any range lie behind a mirror, and is
+// any beam cut short by a surface where the world has none. ROS-free.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <vector>
+
+#include "reflection_classifier/emulator/world.h"
+#include "reflection_classifier/evaluation/world_truth.h"
+#include "reflection_classifier/geometry.h"
+#include "reflection_classifier/global_surface.h"
+
+namespace reflection_classifier {
+namespace evaluation {
+
+// The nearest segment a ray from `origin` along the unit `direction` meets: its index and the
+// range, -1 and +inf when none.
+struct WorldHit {
+  int segment = -1;
+  double range = 0.0;
+};
+WorldHit firstWorldHit(const emulator::World& world, const Eigen::Vector2d& origin,
+                       const Eigen::Vector2d& direction);
+
+// The world's segments of one material class (truthMaterial) as surfaces, for behindASurface.
+std::vector<GlobalSurface> worldSurfaces(const emulator::World& world, bool specular, bool glass);
+
+struct NavigationScore {
+  // Beams whose first segment in the world is glass or specular where a known typed surface
+  // lies on it: hit when the beam ends within the tolerance of that segment.
+  TruthShare stopped_at_surface;
+  // Finite ranges: hit when the point lies behind a specular segment (a phantom).
+  TruthShare behind_specular;
+  // Beams the surfaces shortened (the range is less than the scan's first real return), and
+  // those of them ending farther than the tolerance from every glass or specular segment.
+  size_t shortened = 0, shortened_off_surface = 0;
+};
+
+// Scores one scan. `sensor`: the true sensor pose in the world; `ranges`: the navigation scan;
+// `unshortened`: the same scan without surfaces (its first real returns); `known`: the
+// post-filter's surfaces in a fixed frame lined up with the world (untyped ones are skipped).
+void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, double angle_min,
+                         double angle_increment, const std::vector<float>& ranges,
+                         const std::vector<float>& unshortened,
+                         const std::vector<GlobalSurface>& known, double tolerance,
+                         NavigationScore& score);
+
+// Points every `step` m along the world's glass (`glass`) or specular segments, `margin` m from
+// their ends (where the next segment's cells begin).
+struct SurfacePoint {
+  int segment = -1;
+  Eigen::Vector2d point = Eigen::Vector2d::Zero(), normal = Eigen::Vector2d::UnitY();
+};
+std::vector<SurfacePoint> surfacePoints(const emulator::World& world, bool specular, bool glass,
+                                        double margin, double step);
+
+// Whether a scanner at `sensor`, its beams from angle_min to angle_max, sees the point
+// directly: within `max_range`, the first segment its beam meets, and at least
+// acos(min_facing) away from grazing (closer to grazing its beams fall cells apart on it).
+bool seesDirectly(const emulator::World& world, const Pose2D& sensor, double angle_min,
+                  double angle_max, const SurfacePoint& p, double max_range, double min_facing);
+
+// Phantoms among `cells` (an occupancy grid's): farther than `max_distance` from every segment
+// of the world, and behind a specular segment as seen from one of the `sensors` positions.
+size_t phantomCells(const std::vector<Eigen::Vector2d>& cells, const emulator::World& world,
+                    const std::vector<Eigen::Vector2d>& sensors, double max_distance);
+
+}  // namespace evaluation
+}  // namespace reflection_classifier
