@@ -29,29 +29,22 @@ inline bool isHit(float r, double max_range) {
 }
 inline bool isNoReturn(float r) { return std::isinf(r) && r > 0.0f; }
 
-// Cosine between beam i and the surface its return `ranges[i]` lies on (one range per beam of
-// `scan`), from the line through its neighbours' returns; -1 where a neighbour is missing or on
-// another surface (a jump).
-double surfaceCosine(const RangeScan& scan, const std::vector<float>& ranges, size_t i) {
+// Cosine between beam i and the surface it hit, from the line through its neighbours' returns;
+// 1 where a neighbour is missing or on another surface (a jump), at least 0.3 so that grazing
+// views keep a band of at most 3.3 times the truncation along the beam.
+double incidenceCosine(const RangeScan& scan, size_t i) {
   constexpr float kMaxJump = 0.2f;  // m between neighbouring returns on one surface
-  if (i == 0 || i + 1 >= ranges.size()) return -1.0;
-  const float r = ranges[i], r0 = ranges[i - 1], r1 = ranges[i + 1];
+  constexpr double kMinCosine = 0.3;
+  if (i == 0 || i + 1 >= scan.ranges.size()) return 1.0;
+  const float r = scan.ranges[i], r0 = scan.ranges[i - 1], r1 = scan.ranges[i + 1];
   if (!std::isfinite(r0) || !std::isfinite(r1) || std::abs(r0 - r) > kMaxJump ||
       std::abs(r1 - r) > kMaxJump)
-    return -1.0;
+    return 1.0;
   const Eigen::Vector2d p0(r0 * std::cos(scan.angles[i - 1]), r0 * std::sin(scan.angles[i - 1]));
   const Eigen::Vector2d p1(r1 * std::cos(scan.angles[i + 1]), r1 * std::sin(scan.angles[i + 1]));
   const Eigen::Vector2d tangent = (p1 - p0).normalized();
   const Eigen::Vector2d beam(std::cos(scan.angles[i]), std::sin(scan.angles[i]));
-  return std::abs(beam.x() * tangent.y() - beam.y() * tangent.x());
-}
-
-// The incidence a return's field is stretched by: 1 where unknown, at least 0.3 so that grazing
-// views keep a band of at most 3.3 times the truncation along the beam.
-double incidenceCosine(const RangeScan& scan, size_t i) {
-  constexpr double kMinCosine = 0.3;
-  const double c = surfaceCosine(scan, scan.ranges, i);
-  return c >= 0.0 ? std::max(kMinCosine, c) : 1.0;
+  return std::max(kMinCosine, std::abs(beam.x() * tangent.y() - beam.y() * tangent.x()));
 }
 
 }  // namespace
