@@ -38,7 +38,7 @@ find_package(Threads REQUIRED)
 find_package(urdfdom REQUIRED)
 
 add_message_files(FILES
-  ClassifiedScan.msg ReflectiveSurface.msg ReflectiveSurfaceArray.msg ClassifiedScanArray.msg)
+  ClassifiedScan.msg ClassifiedHistory.msg ReflectiveSurface.msg ReflectiveSurfaceArray.msg)
 generate_messages(DEPENDENCIES std_msgs sensor_msgs geometry_msgs)
 generate_dynamic_reconfigure_options(cfg/PreFilter.cfg cfg/PostFilter.cfg)
 
@@ -97,7 +97,8 @@ target_link_libraries(reflection_classifier_evaluation reflection_classifier_emu
 # Thin nodelets: parameters, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
   src/nodelets/conversions.cpp src/nodelets/display.cpp src/nodelets/map_messages.cpp
-  src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
+  src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/ros/history_msg.cpp
+  src/nodelets/scip_emulator_nodelet.cpp
   src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
   src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
 target_link_libraries(reflection_classifier_nodelets
@@ -281,6 +282,8 @@ if(CATKIN_ENABLE_TESTING)
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
   rc_unit_test(test_conversions reflection_classifier_nodelets)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
+  rc_unit_test(test_history_msg reflection_classifier_nodelets)
+  add_dependencies(test_history_msg ${PROJECT_NAME}_generate_messages_cpp)
   rc_unit_test(test_display reflection_classifier_nodelets)
   rc_unit_test(test_map_messages reflection_classifier_nodelets)
   rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
@@ -352,7 +355,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_chain_rates ${topic_tools_LIBRARIES} ${catkin_LIBRARIES})
   add_rostest_gtest(test_regression_bag test/ros/regression_drive_by_mirror.test
     test/ros/test_regression_bag.cpp)
-  target_link_libraries(test_regression_bag reflection_classifier_evaluation ${catkin_LIBRARIES})
+  target_link_libraries(test_regression_bag reflection_classifier_nodelets reflection_classifier_evaluation
+    ${catkin_LIBRARIES})
   add_dependencies(test_regression_bag ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/regression_drive_by.test DEPENDENCIES test_regression_bag)
   add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)
@@ -363,7 +367,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_navigation_scan_ros ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_online_offline test/ros/online_offline.test
     test/ros/test_online_offline.cpp)
-  target_link_libraries(test_online_offline ${catkin_LIBRARIES})
+  target_link_libraries(test_online_offline reflection_classifier_nodelets ${catkin_LIBRARIES})
   add_dependencies(test_online_offline classify_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_online_offline PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")

@@ -32,7 +32,6 @@
 #include <thread>
 
 #include "reflection_classifier/ClassifiedScan.h"
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
@@ -41,6 +40,7 @@
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
+#include "reflection_classifier/ros/history_msg.h"
 #include "reflection_classifier/ros/navigation_scan_msg.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
@@ -109,9 +109,9 @@ class PostFilterNodelet : public nodelet::Nodelet {
     navigation_pub_ = nh.advertise<sensor_msgs::LaserScan>(topics::kPostFilterScan, 10);
     surfaces_pub_ = nh.advertise<ReflectiveSurfaceArray>(topics::kPostFilterSurfaces, 1, true);
     // Not latched: roscpp keeps a latched message twice, as the object and serialized, until
-    // the next one; for the whole history that held about six times the history's own memory
-    // between runs (the soak measured 949 MB at 7000 scans). The mapper subscribes from start.
-    history_pub_ = nh.advertise<ClassifiedScanArray>("postfilter/history", 1);
+    // the next one, which for the whole history is held between runs for nobody. The mapper
+    // subscribes from start.
+    history_pub_ = nh.advertise<ClassifiedHistory>("postfilter/history", 1);
     markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("postfilter/markers", 1, true);
     recovered_pub_ = nh.advertise<sensor_msgs::PointCloud2>("postfilter/recovered", 1, true);
     for (const char* layer :
@@ -404,33 +404,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
   void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
                       const ClassificationRun& run, const std_msgs::Header& header,
                       const std::string& frame_id) {
-    auto history = boost::make_shared<ClassifiedScanArray>();
-    history->header = header;
-    history->scans.resize(snapshot.size());
-    for (size_t i = 0; i < snapshot.size(); ++i) {
-      const StoredScan& stored = *snapshot[i];
-      ClassifiedScan& out = history->scans[i];
-      out.header.stamp.fromNSec(static_cast<uint64_t>(stored.stamp_ns));
-      out.header.frame_id = frame_id;
-      out.scan.header = out.header;
-      const EchoScan scan = stored.toEchoScan();
-      out.scan.angle_min = scan.angle_min;
-      out.scan.angle_increment = scan.angle_increment;
-      out.scan.angle_max =
-          scan.angle_min + scan.angle_increment * (scan.beams() ? scan.beams() - 1 : 0);
-      out.scan.range_max = 60.0f;
-      // Ranges and labels, no intensities: what the map needs. Each beam's echoes are a vector
-      // of their own in this message (about 56 bytes a beam before the data), so intensities
-      // would double the largest thing a run allocates.
-      out.scan.ranges.resize(scan.beams());
-      for (size_t b = 0; b < scan.beams(); ++b)
-        out.scan.ranges[b].echoes.assign(scan.ranges.begin() + scan.offsets[b],
-                                         scan.ranges.begin() + scan.offsets[b + 1]);
-      out.labels = run.labels[i];
-      out.fixed_frame = fixed_frame_;
-      out.sensor_pose = toPoseMsg(stored.sensor_pose);
-    }
-    history_pub_.publish(boost::shared_ptr<const ClassifiedScanArray>(history));
+    history_pub_.publish(boost::make_shared<const ClassifiedHistory>(
+        toHistoryMsg(snapshot, run.labels, header, frame_id)));
   }
 
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {

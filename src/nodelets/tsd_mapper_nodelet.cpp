@@ -23,11 +23,11 @@
 #include <optional>
 #include <thread>
 
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/history_msg.h"
 #include "reflection_classifier/ros/map_messages.h"
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
@@ -287,24 +287,25 @@ class TsdMapperNodelet : public nodelet::Nodelet {
 
   // The refined map: the grid rebuilt from the history's poses and labels, in the background,
   // then swapped in.
-  void onHistory(const ClassifiedScanArray::ConstPtr& msg) {
+  void onHistory(const ClassifiedHistory::ConstPtr& msg) {
+    const std::string error = historyMsgError(*msg);
+    if (!error.empty()) {
+      rejections_.add("postfilter/history: " + error);
+      NODELET_ERROR("TsdMapper: postfilter/history dropped: %s", error.c_str());
+      return;
+    }
     if (rebuilding_.exchange(true)) return;
     if (rebuild_.joinable()) rebuild_.join();
     rebuild_ = std::thread([this, history = msg]() mutable {
       std::vector<std::shared_ptr<const StoredScan>> scans;
-      for (const ClassifiedScan& classified : history->scans) {
-        EchoScan scan;
-        std::string error;
-        if (!fromMultiEchoScan(classified.scan, scan, error) ||
-            classified.labels.size() != scan.returns())
-          continue;
+      for (size_t i = 0; i < historyScans(*history); ++i) {
+        const HistoryEntry entry = historyEntry(*history, i);
         auto stored =
-            StoredScan::fromScan(scan, classified.labels, fromPoseMsg(classified.sensor_pose),
-                                 static_cast<int64_t>(classified.header.stamp.toNSec()));
+            StoredScan::fromScan(entry.scan, entry.labels, entry.sensor_pose, entry.stamp_ns);
         if (stored) scans.push_back(std::move(stored));
       }
       // The message is several times the compact scans: let it go before the map is built.
-      const size_t received = history->scans.size();
+      const size_t received = historyScans(*history);
       history.reset();
       TsdGrid grid(options_.grid);
       rebuildMap(scans, grid);

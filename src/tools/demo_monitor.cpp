@@ -16,8 +16,8 @@
 #include <mutex>
 #include <sstream>
 
+#include "reflection_classifier/ClassifiedHistory.h"
 #include "reflection_classifier/ClassifiedScan.h"
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/layer_image.h"
@@ -25,6 +25,7 @@
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
+#include "reflection_classifier/ros/history_msg.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace rc = reflection_classifier;
@@ -39,15 +40,6 @@ struct TruthScan {
 
 using rc::evaluation::LabelledPoint;
 
-// Returns of a classified scan in the map frame of `pose`, with their labels.
-void appendPoints(const rc::ClassifiedScan& msg, const rc::Pose2D& pose,
-                  std::vector<LabelledPoint>& points) {
-  rc::EchoScan scan;
-  std::string error;
-  if (rc::fromMultiEchoScan(msg.scan, scan, error))
-    rc::evaluation::appendLabelledPoints(scan, msg.labels, pose, points);
-}
-
 rc::RangeScan firstEchoes(const sensor_msgs::MultiEchoLaserScan& scan) {
   rc::RangeScan out;
   for (size_t i = 0; i < scan.ranges.size(); ++i) {
@@ -56,14 +48,6 @@ rc::RangeScan firstEchoes(const sensor_msgs::MultiEchoLaserScan& scan) {
                                                        : scan.ranges[i].echoes.front());
   }
   return out;
-}
-
-rc::RangeScan keptReturns(const rc::ClassifiedScan& msg) {
-  rc::EchoScan scan;
-  std::string error;
-  if (!rc::fromMultiEchoScan(msg.scan, scan, error) || scan.returns() != msg.labels.size())
-    return rc::RangeScan();
-  return rc::mappingScan(scan, msg.labels);
 }
 
 class Monitor {
@@ -132,9 +116,13 @@ class Monitor {
     // Every 4th scan into the pictures and the raw and pre-filter maps.
     if (matched_ % 4 != 0) return;
     const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
-    appendPoints(*msg, pose, prefilter_points_);
+    rc::EchoScan scan;
+    std::string error;
+    if (!rc::fromMultiEchoScan(msg->scan, scan, error) || scan.returns() != msg->labels.size())
+      return;
+    rc::evaluation::appendLabelledPoints(scan, msg->labels, pose, prefilter_points_);
     raw_grid_.integrate(firstEchoes(msg->scan), pose);
-    prefilter_grid_.integrate(keptReturns(*msg), pose);
+    prefilter_grid_.integrate(rc::mappingScan(scan, msg->labels), pose);
   }
 
   void report(double elapsed, double duration) {
@@ -156,7 +144,7 @@ class Monitor {
   }
 
   // The post-filter's final labels (its history after the last run) against the truth.
-  void finish(const rc::ClassifiedScanArray::ConstPtr& history,
+  void finish(const rc::ClassifiedHistory::ConstPtr& history,
               const rc::ReflectiveSurfaceArray::ConstPtr& surfaces,
               const rc::emulator::World& world, const std::string& dir) {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -186,25 +174,23 @@ class Monitor {
     rc::evaluation::MapCoverage coverage;
     size_t drawn = 0;
     if (history) {
-      for (const rc::ClassifiedScan& scan : history->scans) {
-        const TruthScan* truth = truthAt(scan.header.stamp);
-        if (!truth || truth->labels.size() != scan.labels.size()) continue;
-        std::vector<float> ranges;
-        for (const auto& beam : scan.scan.ranges)
-          ranges.insert(ranges.end(), beam.echoes.begin(), beam.echoes.end());
-        scores.add(truth->labels, scan.labels, ranges);
+      for (size_t i = 0; i < rc::historyScans(*history); ++i) {
+        const rc::HistoryEntry entry = rc::historyEntry(*history, i);
+        ros::Time stamp;
+        stamp.fromNSec(static_cast<uint64_t>(entry.stamp_ns));
+        const TruthScan* truth = truthAt(stamp);
+        if (!truth || truth->labels.size() != entry.labels.size()) continue;
+        scores.add(truth->labels, entry.labels, entry.scan.ranges);
         const rc::Pose2D pose = rc::fromPoseMsg(truth->sensor_pose);
-        postfilter_grid.integrate(keptReturns(scan), pose);
-        rc::EchoScan echoes;
-        std::string error;
-        if (rc::fromMultiEchoScan(scan.scan, echoes, error))
-          coverage.add(echoes, truth->labels, pose);
-        if (drawn++ % 2 == 0) appendPoints(scan, pose, postfilter_points);
+        postfilter_grid.integrate(rc::mappingScan(entry.scan, entry.labels), pose);
+        coverage.add(entry.scan, truth->labels, pose);
+        if (drawn++ % 2 == 0)
+          rc::evaluation::appendLabelledPoints(entry.scan, entry.labels, pose, postfilter_points);
       }
       std::printf(
           "post-filter, %zu stored scans: phantoms removed %.2f %%, seen through glass kept "
           "%.2f %%, valid kept %.2f %%\n",
-          history->scans.size(), 100 * scores.phantoms_removed.value(),
+          rc::historyScans(*history), 100 * scores.phantoms_removed.value(),
           100 * scores.behind_glass_kept.value(), 100 * scores.valid_kept.value());
       summary << "postfilter_phantoms_removed: " << scores.phantoms_removed.value()
               << "\npostfilter_behind_glass_kept: " << scores.behind_glass_kept.value()
@@ -356,16 +342,20 @@ int main(int argc, char** argv) {
   // A last classification run over the whole history: the final labels and surfaces.
   std::mutex results_mutex;
   reflection_classifier::ReflectiveSurfaceArray::ConstPtr surfaces;
-  reflection_classifier::ClassifiedScanArray::ConstPtr history;
+  reflection_classifier::ClassifiedHistory::ConstPtr history;
   ros::Subscriber surfaces_sub = nh.subscribe<reflection_classifier::ReflectiveSurfaceArray>(
       "postfilter/surfaces", 1,
       [&](const reflection_classifier::ReflectiveSurfaceArray::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(results_mutex);
         surfaces = msg;
       });
-  ros::Subscriber history_sub = nh.subscribe<reflection_classifier::ClassifiedScanArray>(
-      "postfilter/history", 1,
-      [&](const reflection_classifier::ClassifiedScanArray::ConstPtr& msg) {
+  ros::Subscriber history_sub = nh.subscribe<reflection_classifier::ClassifiedHistory>(
+      "postfilter/history", 1, [&](const reflection_classifier::ClassifiedHistory::ConstPtr& msg) {
+        const std::string error = rc::historyMsgError(*msg);
+        if (!error.empty()) {
+          std::fprintf(stderr, "demo_monitor: postfilter/history ignored: %s\n", error.c_str());
+          return;
+        }
         std::lock_guard<std::mutex> lock(results_mutex);
         history = msg;
       });

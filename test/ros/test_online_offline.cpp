@@ -13,9 +13,10 @@
 #include <map>
 #include <mutex>
 
+#include "reflection_classifier/ClassifiedHistory.h"
 #include "reflection_classifier/ClassifiedScan.h"
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/ros/history_msg.h"
 #include "replay_start.h"
 #include "rostest_main.h"
 
@@ -34,7 +35,7 @@ double endDistance(const rc::ReflectiveSurface& a, const rc::ReflectiveSurface& 
 
 // The online chain's final history and surfaces: the bag played to its end, then a last run.
 struct Online {
-  rc::ClassifiedScanArray::ConstPtr history;
+  rc::ClassifiedHistory::ConstPtr history;
   rc::ReflectiveSurfaceArray::ConstPtr surfaces;
 };
 
@@ -53,8 +54,8 @@ Online runOnline() {
         ++classified;
         last_message = ros::WallTime::now();
       });
-  ros::Subscriber history_sub = nh.subscribe<rc::ClassifiedScanArray>(
-      "postfilter/history", 1, [&](const rc::ClassifiedScanArray::ConstPtr& msg) {
+  ros::Subscriber history_sub = nh.subscribe<rc::ClassifiedHistory>(
+      "postfilter/history", 1, [&](const rc::ClassifiedHistory::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
         online.history = msg;
         last_history = ros::WallTime::now();
@@ -85,7 +86,7 @@ Online runOnline() {
   }
   std::lock_guard<std::mutex> lock(mutex);
   std::printf("online: %zu scans classified, %zu in the history, %zu surfaces\n", classified,
-              online.history ? online.history->scans.size() : 0,
+              online.history ? rc::historyScans(*online.history) : 0,
               online.surfaces ? online.surfaces->surfaces.size() : 0);
   return online;
 }
@@ -128,8 +129,9 @@ TEST(OnlineOffline, ReplayAndClassifyBagAgree) {
   }
   ASSERT_TRUE(surfaces);
 
-  // Every online surface has an offline twin of the same material with both ends within 10 cm (an end is the outermost return taken onto the surface, so runs at other moments move it by a beam spacing or two at the range it was seen),
-  // and no offline surface is left over.
+  // Every online surface has an offline twin of the same material with both ends within 10 cm (an
+  // end is the outermost return taken onto the surface, so runs at other moments move it by a beam
+  // spacing or two at the range it was seen), and no offline surface is left over.
   EXPECT_EQ(online.surfaces->surfaces.size(), static_cast<size_t>(expected_surfaces));
   ASSERT_EQ(online.surfaces->surfaces.size(), surfaces->surfaces.size());
   for (const rc::ReflectiveSurface& s : online.surfaces->surfaces) {
@@ -146,19 +148,21 @@ TEST(OnlineOffline, ReplayAndClassifyBagAgree) {
   }
 
   size_t returns = 0, same = 0, matched_scans = 0;
-  for (const rc::ClassifiedScan& scan : online.history->scans) {
-    const auto it = labelled.find(scan.header.stamp.toNSec());
-    if (it == labelled.end() || it->second->labels.size() != scan.labels.size()) continue;
+  ASSERT_EQ(rc::historyMsgError(*online.history), "");
+  for (size_t i = 0; i < rc::historyScans(*online.history); ++i) {
+    const rc::HistoryEntry entry = rc::historyEntry(*online.history, i);
+    const auto it = labelled.find(static_cast<uint64_t>(entry.stamp_ns));
+    if (it == labelled.end() || it->second->labels.size() != entry.labels.size()) continue;
     ++matched_scans;
-    for (size_t k = 0; k < scan.labels.size(); ++k) {
+    for (size_t k = 0; k < entry.labels.size(); ++k) {
       ++returns;
-      same += scan.labels[k] == it->second->labels[k];
+      same += entry.labels[k] == it->second->labels[k];
     }
   }
   const double agreement = returns ? static_cast<double>(same) / returns : 0.0;
   std::printf("labels: %zu of %zu stored scans matched by stamp, %.4f of %zu returns agree\n",
-              matched_scans, online.history->scans.size(), agreement, returns);
-  EXPECT_GE(matched_scans, online.history->scans.size() * 95 / 100);
+              matched_scans, rc::historyScans(*online.history), agreement, returns);
+  EXPECT_GE(matched_scans, rc::historyScans(*online.history) * 95 / 100);
   EXPECT_GE(agreement, 0.995);
 }
 

@@ -12,8 +12,8 @@
 #include <atomic>
 #include <mutex>
 
+#include "reflection_classifier/ClassifiedHistory.h"
 #include "reflection_classifier/ClassifiedScan.h"
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
 
@@ -35,9 +35,9 @@ class PostFilterChain : public ::testing::Test {
           ++classified_;
           for (uint8_t l : msg->labels) mirror_affected_ += l == rc::kMirrorAffected;
         });
-    history_sub_ = nh_.subscribe<rc::ClassifiedScanArray>(
-        "postfilter/history", 1, [this](const rc::ClassifiedScanArray::ConstPtr& msg) {
-          history_scans_ = static_cast<int>(msg->scans.size());
+    history_sub_ = nh_.subscribe<rc::ClassifiedHistory>(
+        "postfilter/history", 1, [this](const rc::ClassifiedHistory::ConstPtr& msg) {
+          history_scans_ = static_cast<int>(msg->stamps.size());
         });
     layer_sub_ = nh_.subscribe<sensor_msgs::PointCloud2>(
         "postfilter/mirror_affected", 1, [this](const sensor_msgs::PointCloud2::ConstPtr& msg) {

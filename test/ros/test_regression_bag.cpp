@@ -14,12 +14,13 @@
 #include <set>
 #include <string>
 
+#include "reflection_classifier/ClassifiedHistory.h"
 #include "reflection_classifier/ClassifiedScan.h"
-#include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/ros/history_msg.h"
 #include "replay_start.h"
 #include "rostest_main.h"
 
@@ -45,7 +46,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   rc::evaluation::TruthShare precision, recall;
   size_t prefiltered = 0, postfiltered = 0;
   std::set<uint64_t> prefiltered_stamps;
-  rc::ClassifiedScanArray::ConstPtr history;
+  rc::ClassifiedHistory::ConstPtr history;
   rc::ReflectiveSurfaceArray::ConstPtr surfaces;
   ros::WallTime last_message = ros::WallTime::now();
   ros::Subscriber truth_sub = nh.subscribe<rc::ClassifiedScan>(
@@ -82,8 +83,8 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
         std::lock_guard<std::mutex> lock(mutex);
         poses[msg->header.stamp.toNSec()] = msg->pose;
       });
-  ros::Subscriber history_sub = nh.subscribe<rc::ClassifiedScanArray>(
-      "postfilter/history", 1, [&](const rc::ClassifiedScanArray::ConstPtr& msg) {
+  ros::Subscriber history_sub = nh.subscribe<rc::ClassifiedHistory>(
+      "postfilter/history", 1, [&](const rc::ClassifiedHistory::ConstPtr& msg) {
         std::lock_guard<std::mutex> lock(mutex);
         history = msg;
       });
@@ -142,7 +143,7 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   std::printf(
       "regression: %zu truth scans, %zu pre-filtered, %zu post-filtered, %zu poses, "
       "%zu in the history\n",
-      truth.size(), prefiltered, postfiltered, poses.size(), history->scans.size());
+      truth.size(), prefiltered, postfiltered, poses.size(), rc::historyScans(*history));
   // Every stage saw every scan of the bag.
   size_t index = 0;
   for (const auto& entry : truth) {
@@ -172,15 +173,14 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   // Final labels against the truth, return by return.
   rc::evaluation::LabelScores scores;
   size_t compared = 0;
-  for (const rc::ClassifiedScan& scan : history->scans) {
-    const auto it = truth.find(scan.header.stamp.toNSec());
+  ASSERT_EQ(rc::historyMsgError(*history), "");
+  for (size_t i = 0; i < rc::historyScans(*history); ++i) {
+    const rc::HistoryEntry entry = rc::historyEntry(*history, i);
+    const auto it = truth.find(static_cast<uint64_t>(entry.stamp_ns));
     if (it == truth.end()) continue;
-    std::vector<float> ranges;
-    for (const auto& beam : scan.scan.ranges)
-      ranges.insert(ranges.end(), beam.echoes.begin(), beam.echoes.end());
-    compared += scores.add(it->second->labels, scan.labels, ranges);
+    compared += scores.add(it->second->labels, entry.labels, entry.scan.ranges);
   }
-  EXPECT_GE(compared, history->scans.size() * 9 / 10);
+  EXPECT_GE(compared, rc::historyScans(*history) * 9 / 10);
 
   // The mapper's sensor pose against the truth (the launch aligns the map with the world).
   double sq = 0.0, largest = 0.0;
