@@ -53,7 +53,8 @@ struct PreFilterResult {
 // Unit direction of every beam, recomputed only when the scan geometry changes.
 class BeamDirections {
  public:
-  void update(const EchoScan& scan);
+  void update(const EchoScan& scan) { update(scan.angle_min, scan.angle_increment, scan.beams()); }
+  void update(double angle_min, double angle_increment, size_t beams);
   const Eigen::Vector2d& operator[](size_t beam) const { return directions_[beam]; }
 
  private:

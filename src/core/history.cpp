@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
 
@@ -77,9 +78,8 @@ void StoredScan::setLabels(const std::vector<uint8_t>& labels) {
 }
 
 Eigen::Vector2d StoredScan::point(size_t beam, size_t k) const {
-  const double a = angle(beam);
-  const double r = range(k);
-  return sensor_pose.apply({r * std::cos(a), r * std::sin(a)});
+  // The directions of the scan's beams are shared: nearly every scan of a history has the same.
+  return sensor_pose.apply(range(k) * directionsOf(*this)[beam]);
 }
 
 EchoScan StoredScan::toEchoScan() const {

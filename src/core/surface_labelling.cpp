@@ -11,11 +11,7 @@ namespace reflection_classifier {
 
 const BeamDirections& directionsOf(const StoredScan& scan) {
   thread_local BeamDirections directions;
-  EchoScan geometry;
-  geometry.angle_min = scan.angle_min;
-  geometry.angle_increment = scan.angle_increment;
-  geometry.offsets.resize(scan.beams() + 1);
-  directions.update(geometry);
+  directions.update(scan.angle_min, scan.angle_increment, scan.beams());
   return directions;
 }
 
