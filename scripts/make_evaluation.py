@@ -35,11 +35,13 @@ OUTPUT = REPO / "docs" / "EVALUATION.md"
 RESULTS = REPO / "docs" / "results"
 COMMAND = "scripts/make_evaluation.py"
 
-# The seed sets of evaluate_scenes --seeds, their result folders and the C++ functions that list
-# them.
+# The seed sets of evaluate_scenes --seeds, the physics range of --physics, their result folders
+# and the C++ functions that list the seeds.
 SEED_SETS = [
-    ("training", "Training seeds", "training", "trainingSeeds"),
-    ("held-out", "Held-out seeds", "held_out", "heldOutSeeds"),
+    ("training", "training", "Training seeds", "training", "trainingSeeds"),
+    ("held-out", "training", "Held-out seeds", "held_out", "heldOutSeeds"),
+    ("held-out", "held-out", "Held-out seeds under held-out physics", "held_out_physics",
+     "heldOutSeeds"),
 ]
 
 # What each golden metric of a regression bag is (test/ros/test_regression_bag.cpp).
@@ -353,17 +355,18 @@ def golden_section(bags):
     return out
 
 
-def scene_set_section(label, title, folder, function, defaults):
+def scene_set_section(label, physics, title, folder, function, defaults):
     span = seed_range(function)
     seeds = list(range(span[0], span[1] + 1)) if span else None
     heading = "### %s (%s)" % (title, "%d to %d" % span if span else "see scene_generator.cpp")
     out = [heading, ""]
     directory = RESULTS / folder
     summary = directory / "evaluation.yaml"
-    command = ("`rosrun reflection_classifier evaluate_scenes --seeds %s --jobs 1 --out "
+    command = ("`rosrun reflection_classifier evaluate_scenes --seeds %s%s --jobs 1 --out "
                "/tmp/eval_%s`, then copy `evaluation.yaml`, `evaluation.csv` and "
                "`evaluation.png` from there to `%s/`, write the command line to `command.txt` "
-               "there and run `%s`" % (label, folder, rel(directory), COMMAND))
+               "there and run `%s`" % (label, " --physics held-out" if physics == "held-out"
+                                       else "", folder, rel(directory), COMMAND))
     if not summary.exists():
         out.append("**Not measured**: `%s` is absent%s. To measure: %s." % (
             rel(summary),
@@ -449,8 +452,8 @@ def scenes_section(defaults):
     if description:
         out += ["", "The scenes: %s" % description]
     out.append("")
-    for label, title, folder, function in SEED_SETS:
-        out += scene_set_section(label, title, folder, function, defaults)
+    for label, physics, title, folder, function in SEED_SETS:
+        out += scene_set_section(label, physics, title, folder, function, defaults)
     return out
 
 

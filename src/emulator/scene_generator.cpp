@@ -35,54 +35,83 @@ double distanceSegmentSegment(const Vec& a, const Vec& b, const Vec& c, const Ve
 
 Vec rotate(const Vec& v, double yaw) { return Eigen::Rotation2Dd(yaw) * v; }
 
-// The physics of one seed, each value drawn within the range the paper's measurements allow
-// (docs/DESIGN.md section 7): glass drop-outs and strength, the mirror's mix of front and back, the
-// metal's lobe width and diffuse floor, diffuse reflectances, noise and mixed pixels.
-std::map<std::string, Material> drawMaterials(std::mt19937& rng, ScannerPhysics& scanner) {
+// One physics value's span. The thresholds were chosen under [lo, hi], the range the paper's
+// measurements give (docs/DESIGN.md section 7); [outer_lo, outer_hi] is what real surfaces and
+// scanners also do. Training physics draws from the inner part, held-out physics from the outer
+// parts on either side, which no threshold saw.
+struct PhysicsSpan {
+  double outer_lo, lo, hi, outer_hi;
+};
+
+double draw(std::mt19937& rng, const PhysicsSpan& span, PhysicsRange range) {
   const auto u = [&](double lo, double hi) {
     return std::uniform_real_distribution<double>(lo, hi)(rng);
   };
+  if (range == PhysicsRange::kTraining) return u(span.lo, span.hi);
+  const double below = span.lo - span.outer_lo, above = span.outer_hi - span.hi;
+  const double t = u(0.0, below + above);
+  return t < below ? span.outer_lo + t : span.hi + (t - below);
+}
+
+// The physics of one seed: glass drop-outs and strength, the mirror's mix of front and back, the
+// metal's lobe width and diffuse floor, diffuse reflectances, noise and mixed pixels. The outer
+// parts hold glass without a surface echo, mirrors without a diffuse front return, lobes of a few
+// hundred, and I2/I1 of mirror, glass and metal overlapping.
+std::map<std::string, Material> drawMaterials(std::mt19937& rng, ScannerPhysics& scanner,
+                                              PhysicsRange range) {
+  const auto d = [&](double outer_lo, double lo, double hi, double outer_hi) {
+    return draw(rng, {outer_lo, lo, hi, outer_hi}, range);
+  };
   std::map<std::string, Material> m = builtinMaterials();
-  m["wall"].reflectance = u(0.6, 1.4);
-  m["wall"].phong_exponent = u(1.5, 3.0);
-  m["paper"].reflectance = u(0.8, 1.3);
-  m["paper"].phong_exponent = u(4.0, 6.0);
+  m["wall"].reflectance = d(0.3, 0.6, 1.4, 2.0);
+  m["wall"].phong_exponent = d(0.5, 1.5, 3.0, 6.0);
+  m["paper"].reflectance = d(0.4, 0.8, 1.3, 2.0);
+  m["paper"].phong_exponent = d(2.0, 4.0, 6.0, 10.0);
   Material& mirror = m["mirror"];
-  mirror.reflectance = u(2.0, 3.0);
-  mirror.phong_exponent = u(2000.0, 5000.0);
-  mirror.pass_on = u(0.85, 0.95);
-  mirror.surface_return_probability = u(0.7, 0.95);
-  mirror.surface_return_factor = u(0.8, 1.2);
+  mirror.reflectance = d(1.2, 2.0, 3.0, 4.0);
+  mirror.phong_exponent = d(300.0, 2000.0, 5000.0, 10000.0);
+  mirror.pass_on = d(0.7, 0.85, 0.95, 0.99);
+  mirror.surface_return_probability = d(0.0, 0.7, 0.95, 1.0);
+  mirror.surface_return_factor = d(0.3, 0.8, 1.2, 2.0);
   Material& metal = m["aluminium"];
-  metal.reflectance = u(2.0, 3.0);
-  metal.phong_exponent = u(2500.0, 6000.0);
-  metal.pass_on = u(0.65, 0.85);
-  metal.surface_return_probability = u(0.6, 0.9);
-  metal.surface_return_factor = u(0.05, 0.2);
+  metal.reflectance = d(1.2, 2.0, 3.0, 4.0);
+  metal.phong_exponent = d(300.0, 2500.0, 6000.0, 10000.0);
+  metal.pass_on = d(0.5, 0.65, 0.85, 0.95);
+  metal.surface_return_probability = d(0.3, 0.6, 0.9, 1.0);
+  metal.surface_return_factor = d(0.02, 0.05, 0.2, 0.6);
   Material& glass = m["glass"];
-  glass.reflectance = u(0.05, 0.12);
-  glass.pass_on = u(0.85, 0.95);
-  glass.surface_return_probability = u(0.3, 0.7);
-  glass.surface_return_factor = u(0.05, 0.12);
-  glass.grazing_angle_deg = u(65.0, 78.0);
+  glass.reflectance = d(0.02, 0.05, 0.12, 0.25);
+  glass.pass_on = d(0.7, 0.85, 0.95, 0.99);
+  glass.surface_return_probability = d(0.0, 0.3, 0.7, 1.0);
+  glass.surface_return_factor = d(0.02, 0.05, 0.12, 0.4);
+  glass.grazing_angle_deg = d(55.0, 65.0, 78.0, 85.0);
   Material& plastic = m["plastic"];
-  plastic.reflectance = u(0.07, 0.14);
-  plastic.pass_on = u(0.8, 0.92);
-  plastic.surface_return_probability = u(0.4, 0.8);
-  plastic.surface_return_factor = u(0.07, 0.14);
-  plastic.grazing_angle_deg = u(62.0, 75.0);
-  scanner.range_noise = u(0.008, 0.015);
-  scanner.range_noise_far = u(0.02, 0.035);
-  scanner.mixed_pixel_probability = u(0.2, 0.5);
-  scanner.intensity_noise = u(0.02, 0.05);
+  plastic.reflectance = d(0.03, 0.07, 0.14, 0.3);
+  plastic.pass_on = d(0.65, 0.8, 0.92, 0.98);
+  plastic.surface_return_probability = d(0.0, 0.4, 0.8, 1.0);
+  plastic.surface_return_factor = d(0.02, 0.07, 0.14, 0.4);
+  plastic.grazing_angle_deg = d(55.0, 62.0, 75.0, 85.0);
+  scanner.range_noise = d(0.004, 0.008, 0.015, 0.03);
+  scanner.range_noise_far = d(0.01, 0.02, 0.035, 0.06);
+  scanner.mixed_pixel_probability = d(0.05, 0.2, 0.5, 0.8);
+  scanner.intensity_noise = d(0.01, 0.02, 0.05, 0.12);
+  // The real sensor's detection at grazing incidence (sensor_statistics) is physics the material
+  // rule was not chosen under: held-out physics has it on every other seed.
+  if (range == PhysicsRange::kHeldOut)
+    scanner.grazing_returns = std::uniform_int_distribution<int>(0, 1)(rng) == 1;
   return m;
 }
 
 class SceneBuilder {
  public:
-  SceneBuilder(uint32_t seed, GeneratedScene& scene)
+  SceneBuilder(uint32_t seed, PhysicsRange physics, GeneratedScene& scene)
       : rng_(seed * 2654435761u + 17u), scene_(scene) {
-    materials_ = drawMaterials(rng_, scene_.world.scanner);
+    materials_ = drawMaterials(rng_, scene_.world.scanner, PhysicsRange::kTraining);
+    // Held-out physics from a generator of its own: the building stays the seed's.
+    if (physics == PhysicsRange::kHeldOut) {
+      std::mt19937 physics_rng(seed * 2246822519u + 3266489917u);
+      materials_ = drawMaterials(physics_rng, scene_.world.scanner, physics);
+    }
   }
 
   double uniform(double lo, double hi) {
@@ -385,11 +414,13 @@ void buildHall(SceneBuilder& b, GeneratedScene& scene) {
 
 }  // namespace
 
-GeneratedScene generateScene(uint32_t seed) {
+GeneratedScene generateScene(uint32_t seed, PhysicsRange physics) {
   GeneratedScene scene;
-  SceneBuilder builder(seed, scene);
+  SceneBuilder builder(seed, physics, scene);
   scene.layout = seed % 2 == 0 ? "corridor" : "hall";
-  scene.world.name = "scene_" + std::to_string(seed) + "_" + scene.layout;
+  scene.physics = physics;
+  scene.world.name = "scene_" + std::to_string(seed) + "_" + scene.layout +
+                     (physics == PhysicsRange::kHeldOut ? "_outer_physics" : "");
   scene.world.source = scene.world.name;
   scene.world.seed = seed;
   scene.world.sensor = {0.1, 0.0, 0.0};

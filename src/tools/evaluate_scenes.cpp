@@ -4,10 +4,12 @@
 // and per seed the world file, the classified layers and the map as PNGs; prints the aggregate
 // and the worst seed of each figure.
 //
-//   evaluate_scenes [--seeds training|held-out|A-B|A,B,...] [--out DIR] [--params FILE.yaml]
-//                   [--jobs N] [--odometry [--odometry-bias SCALE_ERROR,TURN_PER_METRE]]
-//                   [--worlds-only]
+//   evaluate_scenes [--seeds training|held-out|A-B|A,B,...] [--physics training|held-out]
+//                   [--out DIR] [--params FILE.yaml] [--jobs N]
+//                   [--odometry [--odometry-bias SCALE_ERROR,TURN_PER_METRE]] [--worlds-only]
 //
+// --physics held-out draws each scene's material and scanner physics from outside the ranges
+// the thresholds were chosen under (emulator/scene_generator.h); the buildings stay the seeds'.
 // --odometry gives the mapped run wheel odometry (the emulator's, 2 % white noise, as
 // scripts/demo.sh's robot has); --odometry-bias adds a systematic error: a share of each step's
 // translation and rad of yaw per metre driven.
@@ -42,7 +44,8 @@ namespace {
   std::fprintf(
       stderr,
       "evaluate_scenes: %s\nusage: evaluate_scenes [--seeds training|held-out|A-B|A,B,...] "
-      "[--out DIR] [--params FILE.yaml] [--jobs N]\n"
+      "[--physics training|held-out]\n"
+      "                       [--out DIR] [--params FILE.yaml] [--jobs N]\n"
       "                       [--odometry [--odometry-bias SCALE_ERROR,TURN_PER_METRE]] "
       "[--worlds-only]\n",
       problem.c_str());
@@ -256,6 +259,7 @@ int main(int argc, char** argv) {
   std::string out = "evaluation_output", params;
   int jobs = 2;
   bool worlds_only = false;
+  rc::emulator::PhysicsRange physics = rc::emulator::PhysicsRange::kTraining;
   ev::SceneEvaluationOptions options;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
@@ -265,6 +269,12 @@ int main(int argc, char** argv) {
     };
     if (arg == "--seeds") {
       seeds = parseSeeds(value());
+    } else if (arg == "--physics") {
+      const std::string range = value();
+      if (range != "training" && range != "held-out")
+        usage("--physics must be training or held-out");
+      physics = range == "training" ? rc::emulator::PhysicsRange::kTraining
+                                    : rc::emulator::PhysicsRange::kHeldOut;
     } else if (arg == "--out") {
       out = value();
     } else if (arg == "--params") {
@@ -307,7 +317,7 @@ int main(int argc, char** argv) {
 
   if (worlds_only) {
     for (uint32_t seed : seeds) {
-      const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(seed);
+      const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(seed, physics);
       const std::string dir = out + "/" + scene.world.name;
       ::mkdir(dir.c_str(), 0755);
       std::ofstream(dir + "/world.yaml") << rc::emulator::formatWorld(scene.world);
@@ -324,7 +334,7 @@ int main(int argc, char** argv) {
   std::mutex print;
   const auto worker = [&] {
     for (size_t i; (i = next++) < seeds.size();) {
-      const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(seeds[i]);
+      const rc::emulator::GeneratedScene scene = rc::emulator::generateScene(seeds[i], physics);
       const auto progress = [&](const char* stage, size_t at, size_t total) {
         if (!isatty(STDERR_FILENO) && at % 1000 != 0) return;
         std::lock_guard<std::mutex> lock(print);
@@ -368,6 +378,8 @@ int main(int argc, char** argv) {
     csv << "\n";
   }
   std::ofstream yaml(out + "/evaluation.yaml");
+  yaml << "physics: "
+       << (physics == rc::emulator::PhysicsRange::kTraining ? "training" : "held-out") << "\n";
   yaml << "aggregate:\n";
   for (const auto& [name, value] : total.figures) yaml << "  " << name << ": " << value << "\n";
   yaml << "worst:\n";

@@ -104,6 +104,47 @@ TEST(SceneGenerator, PhysicsDiffersBetweenSeedsWithinTheMeasuredRanges) {
   EXPECT_EQ(noise.size(), 20u);
 }
 
+// Held-out physics: the seed's building, with every drawn value outside the span the
+// thresholds were chosen under, and the real sensor's grazing returns on some seeds.
+TEST(SceneGenerator, HeldOutPhysicsLiesOutsideTheTrainingSpansInTheSameBuilding) {
+  size_t grazing = 0, glass_without_echo = 0, mirrors_without_front = 0;
+  for (uint32_t seed : emulator::heldOutSeeds()) {
+    const emulator::GeneratedScene trained = emulator::generateScene(seed);
+    const emulator::GeneratedScene outer =
+        emulator::generateScene(seed, emulator::PhysicsRange::kHeldOut);
+    EXPECT_EQ(outer.physics, emulator::PhysicsRange::kHeldOut);
+    EXPECT_EQ(outer.world.name, trained.world.name + "_outer_physics");
+    ASSERT_EQ(outer.world.segments.size(), trained.world.segments.size());
+    for (size_t i = 0; i < outer.world.segments.size(); ++i) {
+      EXPECT_EQ(outer.world.segments[i].from, trained.world.segments[i].from);
+      EXPECT_EQ(outer.world.segments[i].material_name, trained.world.segments[i].material_name);
+    }
+    EXPECT_EQ(outer.world.trajectory.waypoints.size(), trained.world.trajectory.waypoints.size());
+    for (const emulator::Segment& s : outer.world.segments) {
+      const emulator::Material& m = s.material;
+      if (s.material_name == "glass") {
+        EXPECT_TRUE(m.grazing_angle_deg < 65.0 || m.grazing_angle_deg > 78.0) << seed;
+        EXPECT_TRUE(m.surface_return_probability < 0.3 || m.surface_return_probability > 0.7);
+        glass_without_echo += m.surface_return_probability < 0.1;
+      }
+      if (s.material_name == "mirror") {
+        EXPECT_TRUE(m.phong_exponent < 2000.0 || m.phong_exponent > 5000.0) << seed;
+        mirrors_without_front += m.surface_return_probability < 0.2;
+      }
+      if (s.material_name == "aluminium")
+        EXPECT_TRUE(m.surface_return_factor < 0.05 || m.surface_return_factor > 0.2) << seed;
+    }
+    const double noise = outer.world.scanner.range_noise;
+    EXPECT_TRUE(noise < 0.008 || noise > 0.015) << seed;
+    EXPECT_FALSE(trained.world.scanner.grazing_returns);
+    grazing += outer.world.scanner.grazing_returns;
+  }
+  EXPECT_GE(grazing, 5u);
+  EXPECT_LE(grazing, 15u);
+  EXPECT_GT(glass_without_echo, 0u);
+  EXPECT_GT(mirrors_without_front, 0u);
+}
+
 TEST(SceneGenerator, TrainingAndHeldOutSeedsAreApart) {
   const std::vector<uint32_t> training = emulator::trainingSeeds(), held = emulator::heldOutSeeds();
   EXPECT_EQ(training.size(), 20u);

@@ -3,8 +3,10 @@
 // at an angle with a diffuse back; glass partitions and doors with rooms behind; glass display
 // cases with an exhibit; clear plastic screens; polished aluminium panels; pillars, clutter),
 // a trajectory that passes each element at several ranges and angles, grazing incidence
-// included, and the material and scanner physics drawn per seed within the ranges the paper
-// measured. Deterministic in the seed. ROS-free.
+// included, and the material and scanner physics drawn per seed: within the ranges the paper
+// measured (training physics), or outside them, within what real surfaces do (held-out physics).
+// Deterministic in the seed and the physics range; the building depends on the seed alone.
+// ROS-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -17,8 +19,13 @@
 namespace reflection_classifier {
 namespace emulator {
 
+// Which part of each physics span a scene draws from (scene_generator.cpp): thresholds are
+// chosen under the training part; figures are also reported under the held-out part.
+enum class PhysicsRange { kTraining, kHeldOut };
+
 struct GeneratedScene {
   World world;
+  PhysicsRange physics = PhysicsRange::kTraining;
   std::string layout;  // "corridor" or "hall"
   // Per segment of world.segments: the catalogue element it belongs to ("wall", "flush mirror",
   // "display case", ...), for reports.
@@ -28,7 +35,7 @@ struct GeneratedScene {
   std::vector<std::vector<Eigen::Vector2d>> floor;
 };
 
-GeneratedScene generateScene(uint32_t seed);
+GeneratedScene generateScene(uint32_t seed, PhysicsRange physics = PhysicsRange::kTraining);
 
 // True when `point` lies inside one of the scene's floor polygons.
 bool onFloor(const GeneratedScene& scene, const Eigen::Vector2d& point);
