@@ -89,7 +89,7 @@ add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
   src/evaluation/sensor_statistics.cpp src/evaluation/statistics_report.cpp
   src/evaluation/statistics_plot.cpp
   src/evaluation/scene_evaluation.cpp src/evaluation/continuity_noise.cpp
-  src/evaluation/map_coverage.cpp
+  src/evaluation/map_coverage.cpp src/evaluation/confidence_calibration.cpp
   src/evaluation/navigation_truth.cpp src/evaluation/obstacle_grid.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
   reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
@@ -275,6 +275,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
   rc_unit_test(test_surface_scores ${RC_EMULATED})
+  rc_unit_test(test_confidence_calibration ${RC_EMULATED})
   rc_unit_test(test_scene_generator ${RC_EMULATED})
   rc_unit_test(test_scene_evaluation ${RC_EMULATED} yaml-cpp)
   add_dependencies(test_scene_evaluation evaluate_scenes)

@@ -32,6 +32,7 @@
 #include <thread>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/confidence_calibration.h"
 #include "reflection_classifier/evaluation/scene_evaluation.h"
 #include "reflection_classifier/params_file.h"
 
@@ -363,7 +364,11 @@ int main(int argc, char** argv) {
   for (std::thread& t : threads) t.join();
 
   Aggregate aggregate;
-  for (const ev::SceneEvaluation& e : results) aggregate.add(e);
+  ev::ConfidenceCalibration calibration;
+  for (const ev::SceneEvaluation& e : results) {
+    aggregate.add(e);
+    calibration.add(e.truth_poses.surfaces, e.truth_poses.reported);
+  }
   Row total;
   total.name = "aggregate";
   total.figures = aggregate.figures();
@@ -398,12 +403,24 @@ int main(int argc, char** argv) {
       std::printf("  %-26s %12s\n", name.c_str(), format(name, total.figures[c].second).c_str());
     }
   }
+  // The truth-pose runs' surfaces: how often each confidence band types the material right.
+  yaml << "confidence:\n";
+  std::printf("  material confidence: share typed right\n");
+  for (const ev::ConfidenceBand& band : calibration.bands()) {
+    yaml << "  - {from: " << band.from << ", to: " << band.to
+         << ", surfaces: " << band.typed_right.total << ", typed_right: " << band.typed_right.hits
+         << "}\n";
+    std::printf("    %.2f to %.2f: %zu of %zu\n", band.from, band.to, band.typed_right.hits,
+                band.typed_right.total);
+  }
+  calibration.writeImage(out + "/confidence.png");
   yaml << "scenes:\n";
   for (const Row& row : rows) {
     yaml << "  - name: " << row.name << "\n    seed: " << row.seed << "\n";
     for (const auto& [name, value] : row.figures) yaml << "    " << name << ": " << value << "\n";
   }
   writeTableImage(rows, total, out + "/evaluation.png");
-  std::printf("wrote %s/evaluation.{yaml,csv,png} and a folder per scene\n", out.c_str());
+  std::printf("wrote %s/evaluation.{yaml,csv,png}, confidence.png and a folder per scene\n",
+              out.c_str());
   return csv && yaml ? 0 : 1;
 }
