@@ -55,6 +55,7 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 add_library(reflection_classifier_scip
   src/scip/codec.cpp src/scip/protocol.cpp src/scip/connection.cpp src/scip/serial.cpp
   src/scip/urg_client.cpp
+  src/scip/step_selection.cpp src/scip/scan_clock.cpp
   src/scip/device.cpp)
 target_link_libraries(reflection_classifier_scip Threads::Threads)
 
@@ -71,6 +72,7 @@ add_library(reflection_classifier_core
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
   src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp
+  src/core/mapper_scan_gate.cpp src/core/mapper_tracking.cpp
   src/core/navigation_scan.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
   ${urdfdom_INCLUDE_DIRS})
@@ -234,6 +236,8 @@ if(CATKIN_ENABLE_TESTING)
   # Every unit test (not the rostests): what the sanitizer build runs.
   add_custom_target(rc_unit_tests)
   rc_unit_test(test_scip_codec reflection_classifier_scip)
+  rc_unit_test(test_step_selection reflection_classifier_scip)
+  rc_unit_test(test_scan_clock reflection_classifier_scip)
   rc_unit_test(test_world reflection_classifier_emulator)
   rc_unit_test(test_scanner_model reflection_classifier_emulator)
   rc_unit_test(test_emulator reflection_classifier_emulator)
@@ -259,6 +263,10 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_tsd_mapper ${RC_EMULATED})
   rc_unit_test(test_odometry_calibration reflection_classifier_core)
   rc_unit_test(test_unexplained_turn reflection_classifier_core)
+  rc_unit_test(test_mapper_scan_gate reflection_classifier_core)
+  rc_unit_test(test_mapper_tracking reflection_classifier_core)
+  rc_unit_test(test_scan_arrivals reflection_classifier_core)
+  rc_unit_test(test_trajectory_thinning reflection_classifier_core)
   rc_unit_test(test_map_files ${RC_EMULATED})
   rc_unit_test(test_parameters reflection_classifier_core yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)

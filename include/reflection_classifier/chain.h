@@ -48,6 +48,9 @@ class ReflectionChain {
   // sensor's motion since the previous scan, when known (the mapper's prediction).
   Step process(const EchoScan& scan, int64_t stamp_ns, const std::optional<Pose2D>& pose,
                const std::optional<Pose2D>& odometry = std::nullopt);
+  // A scan the mapper does not take (MapperScanGate dropped it): the pre-filter alone, as on the
+  // robot, where the post-filter gets no pose for it.
+  Step prefilterOnly(const EchoScan& scan);
   // The last run, over the whole history.
   ClassificationRun finish();
 
@@ -56,6 +59,9 @@ class ReflectionChain {
   size_t runs() const { return runs_; }
 
  private:
+  // The pre-filter's labels into `step`, with the known surfaces placed at `placement`.
+  void prefilter(const EchoScan& scan, const std::optional<Pose2D>& placement, Step& step);
+
   PreFilter prefilter_;
   PreFilterResult result_;
   SurfaceClassifier classifier_;

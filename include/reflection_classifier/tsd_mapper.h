@@ -7,6 +7,7 @@
 #include <deque>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "reflection_classifier/history.h"
@@ -112,5 +113,8 @@ class TsdMapperCore {
   };
   std::deque<Fit> recent_fits_;  // of the last kLostAfter scans
 };
+
+// Why `update` is lost, in words for the log.
+std::string lostReason(const MapperUpdate& update);
 
 }  // namespace reflection_classifier

@@ -39,12 +39,10 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
   Step step;
   // The known surfaces go where the best pose so far puts them: the given one, else the
   // mapper's prediction (on the robot: tf at the stamp, else the latest pose over odometry).
-  const std::optional<Pose2D> placement =
-      pose ? pose : (mapping_ ? std::optional<Pose2D>(mapper_.predict(odometry)) : std::nullopt);
-  prefilter_.setKnownSurfaces(placement ? surfacesInSensorFrame(classifier_.surfaces(), *placement)
-                                        : std::vector<SurfaceLine>());
-  prefilter_.process(scan, result_);
-  step.prefilter_labels = result_.labels;
+  prefilter(
+      scan,
+      pose ? pose : (mapping_ ? std::optional<Pose2D>(mapper_.predict(odometry)) : std::nullopt),
+      step);
   if (pose) {
     step.pose = *pose;
   } else if (mapping_) {
@@ -71,6 +69,21 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
     }
   }
   return step;
+}
+
+ReflectionChain::Step ReflectionChain::prefilterOnly(const EchoScan& scan) {
+  Step step;
+  // Its surfaces at the mapper's latest pose (on the robot: tf's latest map -> sensor).
+  prefilter(scan, mapping_ ? std::optional<Pose2D>(mapper_.pose()) : std::nullopt, step);
+  return step;
+}
+
+void ReflectionChain::prefilter(const EchoScan& scan, const std::optional<Pose2D>& placement,
+                                Step& step) {
+  prefilter_.setKnownSurfaces(placement ? surfacesInSensorFrame(classifier_.surfaces(), *placement)
+                                        : std::vector<SurfaceLine>());
+  prefilter_.process(scan, result_);
+  step.prefilter_labels = result_.labels;
 }
 
 ClassificationRun ReflectionChain::finish() {

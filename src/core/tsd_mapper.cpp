@@ -183,4 +183,14 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   return update;
 }
 
+std::string lostReason(const MapperUpdate& update) {
+  if (!update.registered)
+    return std::to_string(TsdMapperCore::kLostAfter) +
+           " registrations in a row rejected; the pose is the prediction";
+  return "the fits of the last " + std::to_string(TsdMapperCore::kLostAfter) +
+         " scans moved the pose by " + std::to_string(update.recent_correction) + " m and left " +
+         std::to_string(update.recent_inlier_share) +
+         " of their points on the map: the start pose or the map is wrong";
+}
+
 }  // namespace reflection_classifier

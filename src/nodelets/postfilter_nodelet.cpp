@@ -45,6 +45,7 @@
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scan_arrivals.h"
 #include "reflection_classifier/surface_classifier.h"
 #include "reflection_classifier/surface_file.h"
 
@@ -162,9 +163,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
   // A scan that carries its pose in the fixed frame goes straight on; others wait for tf.
   void onScan(const ClassifiedScan::ConstPtr& msg) {
-    if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
-      dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
-    last_seq_ = msg->header.seq;
+    arrivals_.add(msg->header.seq);
     if (msg->fixed_frame == fixed_frame_) {
       addScan(msg, fromPoseMsg(msg->sensor_pose));
     } else {
@@ -436,7 +435,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const SurfaceClassifier::Statistics stats = classifier_->statistics();
     const bool dropping =
-        dropped_without_pose_ > 0 || dropped_in_queue_ > 0 || rejections_.count() > 0;
+        dropped_without_pose_ > 0 || arrivals_.droppedInQueue() > 0 || rejections_.count() > 0;
     status.summary(
         dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
         dropping ? "scans dropped (see the counts)" : "ok");
@@ -445,7 +444,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Bytes per stored scan", stats.stored_scans ? stats.bytes / stats.stored_scans : 0);
     status.add("Evicted scans", stats.evicted);
     status.add("Dropped without pose", dropped_without_pose_.load());
-    status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
+    status.add("Dropped before arrival (input queue full)", arrivals_.droppedInQueue());
     status.add("Waiting for a pose in tf", sent_to_tf_.load() - left_tf_.load());
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
@@ -474,8 +473,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
   bool stopping_ = false;
   std::string frame_id_;
   std::thread worker_;
-  uint32_t last_seq_ = 0;
-  std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0};
+  ScanArrivals arrivals_;
+  std::atomic<uint64_t> dropped_without_pose_{0};
   std::atomic<uint64_t> sent_to_tf_{0}, left_tf_{0};  // scans into and out of tf_filter_
   RejectionLog rejections_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

@@ -25,6 +25,8 @@
 
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/mapper_scan_gate.h"
+#include "reflection_classifier/mapper_tracking.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -32,6 +34,8 @@
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/wire_checks.h"
+#include "reflection_classifier/scan_arrivals.h"
+#include "reflection_classifier/trajectory_thinning.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
@@ -59,7 +63,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     odom_frame_ = pnh.param<std::string>("odom_frame", "odom");
     base_frame_ = pnh.param<std::string>("base_frame", "base_link");
     std::string description_key;
-    expect_mount_ = pnh.searchParam("robot_description", description_key);
+    gate_ =
+        MapperScanGate({/*mount_expected=*/pnh.searchParam("robot_description", description_key)});
     odom_wait_ = ros::Duration(std::max(0.0, pnh.param("odom_wait", 0.1)));
     save_prefix_ = pnh.param<std::string>("save_prefix", "tsd_map");
     const std::string mode = pnh.param<std::string>("mode", "mapping");
@@ -141,11 +146,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
-    // The pre-filter numbers its scans: a gap is what this subscriber's queue dropped.
-    if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
-      dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
-    last_seq_ = msg->header.seq;
-    if ((ros::Time::now() - msg->header.stamp).toSec() > kLateAfter) ++late_;
+    arrivals_.add(msg->header.seq, (ros::Time::now() - msg->header.stamp).toSec());
     std::string error;
     {
       std::lock_guard<std::mutex> lock(mutex_);
@@ -174,91 +175,56 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     scan.angles.resize(msg->ranges.size());
     for (size_t i = 0; i < scan.angles.size(); ++i)
       scan.angles[i] = msg->angle_min + i * msg->angle_increment;
-    // Odometry, when tf has it: the sensor's motion in the odometry frame since the last scan.
-    // The first scans, and all once tf has shown odometry, wait for it (up to odom_wait); after
-    // odometry was seen a scan without it is dropped:
-    // a scan that overtook its odom tf must not be predicted blind nor switch the map frame's
-    // child from odom to base_frame.
-    std::optional<Pose2D> delta;
-    std::optional<Pose2D> odom_sensor;
+    // tf's answers for the gate: odometry at the stamp (waited for as the gate says) and,
+    // without it, the sensor's mount on base_frame.
+    const std::string& sensor_frame = msg->header.frame_id;
+    MapperScanGate::Input input;
     std::string tf_error;
-    if (!odom_frame_.empty() &&
-        tf_buffer_->canTransform(odom_frame_, msg->header.frame_id, msg->header.stamp,
-                                 waitsForOdometry() ? odom_wait_ : ros::Duration(0), &tf_error)) {
-      try {
-        odom_sensor = fromPoseMsg(toPoseMsg(
-            tf_buffer_->lookupTransform(odom_frame_, msg->header.frame_id, msg->header.stamp)
-                .transform));
-      } catch (const tf2::TransformException& e) {
-        tf_error = e.what();
-      }
+    if (!odom_frame_.empty()) {
+      std::unique_lock<std::mutex> wait_lock(mutex_);
+      const bool wait = gate_.waitsForOdometry();
+      wait_lock.unlock();
+      input.odometry = lookupPose(odom_frame_, sensor_frame, msg->header.stamp,
+                                  wait ? odom_wait_ : ros::Duration(0), tf_error);
       // An odometry pose that is no pose (NaN, beyond the map) would carry the mapper with it.
-      if (odom_sensor && !checkPose(*odom_sensor, error)) {
+      if (input.odometry && !checkPose(*input.odometry, error)) {
         reject(*msg, "odometry: " + error);
         return;
       }
     }
-    if (!odometry_seen_) ++scans_before_odometry_;
-    if (odom_sensor) {
-      odometry_seen_ = true;
-      if (last_odom_) delta = last_odom_->inverse().compose(*odom_sensor);
-      last_odom_ = odom_sensor;
-    } else if (odometry_seen_) {
-      ++without_odometry_;
+    input.has_base = !base_frame_.empty() && base_frame_ != sensor_frame;
+    if (!input.odometry && input.has_base)
+      input.mount = lookupPose(base_frame_, sensor_frame, ros::Time(0), ros::Duration(0), error);
+    input.clock_ns = static_cast<int64_t>(ros::WallTime::now().toNSec());
+    std::unique_lock<std::mutex> gate_lock(mutex_);
+    const MapperScanGate::Decision decision = gate_.decide(input);
+    gate_lock.unlock();
+    if (decision.verdict == MapperScanGate::Verdict::kDropWaitingForMount) return;
+    if (decision.verdict == MapperScanGate::Verdict::kDropNoOdometry) {
       NODELET_WARN_THROTTLE(5.0,
                             "TsdMapper: dropped scan at %.3f: no odometry (%s -> %s) within "
                             "%.2f s: %s",
-                            msg->header.stamp.toSec(), odom_frame_.c_str(),
-                            msg->header.frame_id.c_str(), odom_wait_.toSec(), tf_error.c_str());
+                            msg->header.stamp.toSec(), odom_frame_.c_str(), sensor_frame.c_str(),
+                            odom_wait_.toSec(), tf_error.c_str());
       // The last correction at this stamp too: once the scan's odometry arrives, tf has its pose
-      // in the map, and the post-filter, which waits for that pose, keeps the scan (at the end
-      // of a run no later correction would cover it).
-      if (last_correction_)
-        broadcaster_->sendTransform(
-            toTransformMsg(*last_correction_, msg->header.stamp, map_frame_, odom_frame_));
+      // in the map for the post-filter (at the end of a run no later correction would cover it).
+      if (decision.resend_correction)
+        broadcaster_->sendTransform(toTransformMsg(*decision.resend_correction, msg->header.stamp,
+                                                   map_frame_, odom_frame_));
       return;
     }
-    // Without odometry the map frame becomes the parent of the sensor's tree: base_frame when
-    // tf mounts the sensor on it (robot_state_publisher), else the sensor frame itself.
-    std::optional<Pose2D> base_sensor;
-    if (!odom_sensor && !base_frame_.empty() && base_frame_ != msg->header.frame_id) {
-      try {
-        base_sensor = fromPoseMsg(
-            toPoseMsg(tf_buffer_->lookupTransform(base_frame_, msg->header.frame_id, ros::Time(0))
-                          .transform));
-      } catch (const tf2::TransformException&) {
-        base_sensor.reset();
-      }
-      // With a robot_description, a mount that tf does not have yet (robot_state_publisher still
-      // starting) is waited for for kMountWait after the first scan, the scans dropped and
-      // counted: map->sensor first and map->base_frame later would give the sensor two parents
-      // in tf's buffer.
-      if (!base_sensor && !mount_seen_ && expect_mount_) {
-        if (mount_wait_start_.isZero()) mount_wait_start_ = ros::WallTime::now();
-        if ((ros::WallTime::now() - mount_wait_start_).toSec() < kMountWait) {
-          ++waiting_for_mount_;
-          return;
-        }
-      }
-      if (base_sensor) mount_seen_ = true;
-    }
     MapperUpdate update;
+    Pose2D correction;
+    bool starts_loss;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      update = mapper_->addScan(scan, delta);
-      sensor_frame_ = msg->header.frame_id;
+      update = mapper_->addScan(scan, decision.odometry_delta);
+      correction = gate_.placeInMap(decision, update.pose);
+      starts_loss = tracking_.add(update, ros::WallTime::now().toSec());
     }
-    ++scans_;
-    if (!update.registered) ++unregistered_;
-    if (update.lost && !lost_) {
-      ++times_lost_;
+    if (starts_loss)
       NODELET_WARN("TsdMapper: lost at %.3f: %s", msg->header.stamp.toSec(),
                    lostReason(update).c_str());
-    }
-    lost_ = update.lost;
-    if (update.lost) last_lost_ = ros::WallTime::now().toSec();
-    recent_correction_ = update.recent_correction;
-    recent_inlier_share_ = update.recent_inlier_share;
     geometry_msgs::PoseStamped pose;
     pose.header.stamp = msg->header.stamp;
     pose.header.frame_id = map_frame_;
@@ -266,23 +232,27 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     pose_pub_.publish(pose);
     if (update.integrated || (localizing_ && update.registered)) {
       std::lock_guard<std::mutex> lock(trajectory_mutex_);
-      trajectory_.poses.push_back(pose);
-      // Thinned to every second pose when long, so that a run of hours stays a small message.
-      if (trajectory_.poses.size() > kMaxTrajectoryPoses) {
-        size_t kept = 0;
-        for (size_t i = 0; i < trajectory_.poses.size(); i += 2)
-          trajectory_.poses[kept++] = trajectory_.poses[i];
-        trajectory_.poses.resize(kept);
-      }
+      appendThinned(trajectory_.poses, pose, kMaxTrajectoryPoses);
     }
     // With odometry the mapper corrects it (map->odom); without, it places the base or the
     // sensor.
-    const std::optional<Pose2D>& below = odom_sensor ? odom_sensor : base_sensor;
-    const Pose2D correction = below ? update.pose.compose(below->inverse()) : update.pose;
-    const std::string& child =
-        odom_sensor ? odom_frame_ : (base_sensor ? base_frame_ : msg->header.frame_id);
+    const std::string& child = decision.child == MapperScanGate::MapChild::kOdometry ? odom_frame_
+                               : decision.child == MapperScanGate::MapChild::kBase   ? base_frame_
+                                                                                     : sensor_frame;
     broadcaster_->sendTransform(toTransformMsg(correction, msg->header.stamp, map_frame_, child));
-    if (odom_sensor) last_correction_ = correction;
+  }
+
+  // tf's pose of `frame` in `parent` at `stamp`, waited for up to `wait`; none with `error`.
+  std::optional<Pose2D> lookupPose(const std::string& parent, const std::string& frame,
+                                   const ros::Time& stamp, const ros::Duration& wait,
+                                   std::string& error) {
+    try {
+      return fromPoseMsg(
+          toPoseMsg(tf_buffer_->lookupTransform(parent, frame, stamp, wait).transform));
+    } catch (const tf2::TransformException& e) {
+      error = e.what();
+      return std::nullopt;
+    }
   }
 
   // The refined map: the grid rebuilt from the history's poses and labels, in the background,
@@ -349,16 +319,6 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  static std::string lostReason(const MapperUpdate& update) {
-    if (!update.registered)
-      return std::to_string(TsdMapperCore::kLostAfter) +
-             " registrations in a row rejected; the pose is the prediction";
-    return "the fits of the last " + std::to_string(TsdMapperCore::kLostAfter) +
-           " scans moved the pose by " + std::to_string(update.recent_correction) + " m and left " +
-           std::to_string(update.recent_inlier_share) +
-           " of their points on the map: the start pose or the map is wrong";
-  }
-
   bool onSave(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     if (localizing_) {
       response.success = false;
@@ -388,8 +348,7 @@ class TsdMapperNodelet : public nodelet::Nodelet {
       mapper_->reset(initial_pose_);
     }
     std::lock_guard<std::mutex> lock(mutex_);
-    last_odom_.reset();
-    last_correction_.reset();
+    gate_.reset();
     std::lock_guard<std::mutex> trajectory_lock(trajectory_mutex_);
     trajectory_.poses.clear();
     response.success = true;
@@ -398,45 +357,52 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   }
 
   void mapperStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
-    const bool dropping = rejections_.count() > 0 || without_odometry_ > 0 || dropped_in_queue_ > 0;
     std::string map_error;
+    MapperScanGate gate;
+    MapperTracking tracking;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       map_error = map_error_;
+      gate = gate_;
+      tracking = tracking_;
     }
+    const double now = ros::WallTime::now().toSec();
+    const bool dropping = rejections_.count() > 0 || gate.droppedWithoutOdometry() > 0 ||
+                          arrivals_.droppedInQueue() > 0;
     if (!map_error.empty())
       status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no map: " + map_error);
-    else if (lost_)
+    else if (tracking.lost())
       status.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "lost");
-    else if (times_lost_ > 0 && ros::WallTime::now().toSec() - last_lost_ < kRecentlyLost)
-      status.summary(diagnostic_msgs::DiagnosticStatus::WARN,
-                     "lost " + std::to_string(ros::WallTime::now().toSec() - last_lost_) +
-                         " s ago, tracking again");
+    else if (tracking.recentlyLost(now))
+      status.summary(
+          diagnostic_msgs::DiagnosticStatus::WARN,
+          "lost " + std::to_string(tracking.secondsSinceLoss(now)) + " s ago, tracking again");
     else
       status.summary(dropping ? diagnostic_msgs::DiagnosticStatus::WARN
                               : diagnostic_msgs::DiagnosticStatus::OK,
                      dropping ? "scans dropped (see the counts)" : "ok");
     status.add("Mode", localizing_ ? "localization in " + map_file_ : std::string("mapping"));
-    status.add("Lost", lost_ ? "yes" : "no");
-    status.add("Times lost", times_lost_.load());
-    status.add("Correction over the last scans (m)", recent_correction_.load());
-    status.add("Share of scan points on the map", recent_inlier_share_.load());
-    status.add("Scans mapped", scans_.load());
-    status.add("Registrations rejected (pose from the prediction)", unregistered_.load());
+    status.add("Lost", tracking.lost() ? "yes" : "no");
+    status.add("Times lost", tracking.timesLost());
+    status.add("Correction over the last scans (m)", tracking.recentCorrection());
+    status.add("Share of scan points on the map", tracking.recentInlierShare());
+    status.add("Scans mapped", tracking.scans());
+    status.add("Registrations rejected (pose from the prediction)", tracking.unregistered());
     status.add("Scans dropped: bad angles, lengths or odometry", rejections_.count());
     status.add("Last rejection", rejections_.last());
-    status.add("Scans dropped: odometry missing", without_odometry_.load());
-    status.add("Scans dropped: waiting for the base_frame mount in tf", waiting_for_mount_.load());
-    status.add("Scans dropped: input queue full", dropped_in_queue_.load());
+    status.add("Scans dropped: odometry missing", gate.droppedWithoutOdometry());
+    status.add("Scans dropped: waiting for the base_frame mount in tf",
+               gate.droppedWaitingForMount());
+    status.add("Scans dropped: input queue full", arrivals_.droppedInQueue());
     {
       std::lock_guard<std::mutex> lock(mutex_);
       status.add("Scans not integrated: pose outside the grid's extent",
                  mapper_->grid().rejectedScans());
     }
-    status.add("Scans late (processed > 0.25 s after their stamp)", late_.load());
-    status.add("Odometry", odometry_seen_ ? odom_frame_ : std::string("none seen"));
+    status.add("Scans late (processed > 0.25 s after their stamp)", arrivals_.late());
+    status.add("Odometry", gate.odometrySeen() ? odom_frame_ : std::string("none seen"));
     std::lock_guard<std::mutex> lock(mutex_);
-    if (odometry_seen_) {
+    if (gate.odometrySeen()) {
       status.add("Odometry calibration", options_.calibrate_odometry
                                              ? mapper_->odometryCalibration().summary()
                                              : std::string("off"));
@@ -450,43 +416,22 @@ class TsdMapperNodelet : public nodelet::Nodelet {
   TsdMapperOptions options_;
   std::unique_ptr<TsdMapperCore> mapper_;
   Pose2D initial_pose_;  // the sensor's pose in the map at the first scan
-  std::mutex mutex_;     // guards mapper_ and sensor_frame_
-  std::optional<Pose2D> last_odom_;
-  std::optional<Pose2D> last_correction_;   // map->odom at the last registered scan
-  std::atomic<bool> odometry_seen_{false};  // tf has given odom_frame -> scan frame at least once
-  // The first scans wait for odometry too (a scan may overtake its odom tf); after this many
-  // without, the mapper runs without odometry and stops waiting.
-  static constexpr int kScansToFindOdometry = 5;
-  int scans_before_odometry_ = 0;
-  bool waitsForOdometry() const {
-    return odometry_seen_ || scans_before_odometry_ < kScansToFindOdometry;
-  }
+  std::mutex mutex_;     // guards mapper_, gate_, tracking_ and map_error_
+  MapperScanGate gate_;
   ros::Duration odom_wait_;
   static constexpr size_t kMaxTrajectoryPoses = 20000;
   std::mutex trajectory_mutex_;  // guards trajectory_
   nav_msgs::Path trajectory_;    // the poses of the integrated scans
-  std::string map_frame_, odom_frame_, base_frame_, save_prefix_, sensor_frame_;
+  std::string map_frame_, odom_frame_, base_frame_, save_prefix_;
   bool refine_ = true;
   bool localizing_ = false;
   std::string map_file_;
-  std::string map_error_;  // guarded by mutex_
-  std::atomic<bool> lost_{false};
-  std::atomic<uint64_t> times_lost_{0};
-  std::atomic<double> recent_correction_{0.0}, recent_inlier_share_{1.0};
-  std::atomic<double> last_lost_{0.0};  // wall seconds
-  // A loss stays a warning this long, so that a diagnostics reader at 1 Hz sees a short one.
-  static constexpr double kRecentlyLost = 10.0;
+  std::string map_error_;    // guarded by mutex_
+  MapperTracking tracking_;  // guarded by mutex_; on the wall clock
   std::atomic<bool> rebuilding_{false};
   std::thread rebuild_;
-  std::atomic<uint64_t> scans_{0}, unregistered_{0}, without_odometry_{0};
-  std::atomic<uint64_t> dropped_in_queue_{0}, late_{0};
+  ScanArrivals arrivals_;
   RejectionLog rejections_;
-  uint32_t last_seq_ = 0;
-  static constexpr double kLateAfter = 0.25;  // s between a scan's stamp and its processing
-  static constexpr double kMountWait = 2.0;   // s the first scans wait for base_frame->sensor
-  ros::WallTime mount_wait_start_;
-  bool mount_seen_ = false, expect_mount_ = false;
-  std::atomic<uint64_t> waiting_for_mount_{0};
   std::unique_ptr<diagnostic_updater::Updater> diagnostics_;
   ros::WallTimer diagnostics_timer_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;

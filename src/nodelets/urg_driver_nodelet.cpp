@@ -11,8 +11,8 @@
 
 #include <algorithm>
 #include <atomic>
-#include <cmath>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "reflection_classifier/parameters.h"
@@ -21,7 +21,9 @@
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scip/codec.h"
 #include "reflection_classifier/scip/driver_options.h"
+#include "reflection_classifier/scip/scan_clock.h"
 #include "reflection_classifier/scip/serial.h"
+#include "reflection_classifier/scip/step_selection.h"
 #include "reflection_classifier/scip/urg_client.h"
 
 namespace reflection_classifier {
@@ -162,35 +164,37 @@ class UrgDriverNodelet : public nodelet::Nodelet {
                              error.c_str());
       return false;
     }
-    double clock_offset_ms = 0.0;
+    std::optional<double> clock_offset_ms;
     if (options_.calibrate_time) {
-      double round_trip_ms = 0.0;
-      if (!client.measureClockOffset(10, clock_offset_ms, round_trip_ms, error)) {
+      double offset_ms = 0.0, round_trip_ms = 0.0;
+      if (!client.measureClockOffset(10, offset_ms, round_trip_ms, error)) {
         NODELET_WARN("UrgDriver: time calibration failed (%s), using receive time", error.c_str());
       } else {
-        NODELET_INFO("UrgDriver: sensor clock offset %.1f ms (best round trip %.2f ms)",
-                     clock_offset_ms, round_trip_ms);
+        clock_offset_ms = offset_ms;
+        NODELET_INFO("UrgDriver: sensor clock offset %.1f ms (best round trip %.2f ms)", offset_ms,
+                     round_trip_ms);
       }
     }
-    clock_epoch_ = scip::UrgClient::Clock::now();
-    clock_epoch_ros_ = ros::Time::now();
+    // The stream's epoch: the host's steady clock and ROS time at once.
+    const scip::UrgClient::Clock::time_point epoch = scip::UrgClient::Clock::now();
+    const ros::Time epoch_ros = ros::Time::now();
+    const auto since_epoch = [epoch](scip::UrgClient::Clock::time_point t) {
+      return std::chrono::duration<double>(t - epoch).count();
+    };
 
-    scip::DataRequest request;
-    const double step = 2.0 * M_PI / device.resolution;
-    request.start =
-        std::max(device.min_step,
-                 static_cast<int>(std::ceil(options_.angle_min / step - 1e-9)) + device.front_step);
-    request.end =
-        std::min(device.max_step, static_cast<int>(std::floor(options_.angle_max / step + 1e-9)) +
-                                      device.front_step);
-    request.cluster = options_.cluster;
-    request.interval = options_.skip;
-    request.count = 0;
-    if (request.end < request.start) {
+    const std::optional<scip::StepRange> steps =
+        scip::selectSteps(device, options_.angle_min, options_.angle_max);
+    if (!steps) {
       setConnection(false, "angle_min/angle_max select no step of this device");
       NODELET_ERROR_THROTTLE(10.0, "UrgDriver: angle_min/angle_max select no step");
       return false;
     }
+    scip::DataRequest request;
+    request.start = steps->start;
+    request.end = steps->end;
+    request.cluster = options_.cluster;
+    request.interval = options_.skip;
+    request.count = 0;
     {
       std::lock_guard<std::mutex> lock(mutex_);
       device_info_ = {{"VV", vv}, {"PP", pp}, {"II", ii}};
@@ -217,7 +221,7 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     NODELET_INFO("UrgDriver: %s at %s streaming %s", device.model.c_str(), address().c_str(),
                  scip::formatDataCommand(request).c_str());
 
-    scip::SensorClockFilter clock_filter;
+    scip::ScanClock clock(options_, device.scanPeriod(), clock_offset_ms);
     scip::EchoRecord record;
     int consecutive_errors = 0;
     bool received_any = false;
@@ -245,37 +249,12 @@ class UrgDriverNodelet : public nodelet::Nodelet {
       }
       consecutive_errors = 0;
       received_any = true;
-      const ros::Time receive_time =
-          clock_epoch_ros_ +
-          ros::Duration(std::chrono::duration<double>(received - clock_epoch_).count());
-      publish(record, device, request,
-              stampOf(record, receive_time, device, clock_offset_ms, clock_filter));
+      const double stamp = clock.stamp(record.timestamp_ms, since_epoch(received),
+                                       since_epoch(scip::UrgClient::Clock::now()));
+      publish(record, device, request, epoch_ros + ros::Duration(stamp));
     }
     client.command("QT", ignored);
     return received_any;
-  }
-
-  ros::Time stampOf(const scip::EchoRecord& record, const ros::Time& receive_time,
-                    const scip::DeviceParameters& device, double clock_offset_ms,
-                    scip::SensorClockFilter& filter) {
-    double stamp;
-    if (options_.synchronize_time) {
-      stamp = filter.update(record.timestamp_ms, receive_time.toSec());
-    } else if (options_.calibrate_time) {
-      // The sensor clock, shifted by the measured offset; its 24-bit wrap is resolved
-      // against the host clock, which stays within a wrap period of it.
-      const double host_ms =
-          std::chrono::duration<double, std::milli>(scip::UrgClient::Clock::now() - clock_epoch_)
-              .count();
-      const double expected = std::fmod(host_ms + clock_offset_ms, 16777216.0);
-      double diff = record.timestamp_ms - expected;
-      diff = std::remainder(diff, 16777216.0);
-      stamp = (clock_epoch_ros_ + ros::Duration((host_ms + diff) / 1000.0)).toSec();
-    } else {
-      // The scan is complete one period after it began; REP-117 stamps its first beam.
-      stamp = receive_time.toSec() - device.scanPeriod();
-    }
-    return ros::Time(stamp + options_.time_offset);
   }
 
   void publish(const scip::EchoRecord& record, const scip::DeviceParameters& device,
@@ -368,8 +347,6 @@ class UrgDriverNodelet : public nodelet::Nodelet {
   ros::WallTimer diagnostics_timer_;
   std::thread thread_;
   std::atomic<bool> running_{false};
-  scip::UrgClient::Clock::time_point clock_epoch_;
-  ros::Time clock_epoch_ros_;
 
   std::mutex mutex_;  // guards the diagnostics state below
   bool connected_ = false;

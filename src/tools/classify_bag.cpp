@@ -3,9 +3,10 @@
 // /prefilter/classified, /postfilter/classified (final labels, one per input scan, same stamps)
 // and /postfilter/surfaces, and a YAML report of the surfaces with their evidence. With --map
 // the TSD mapper estimates the poses from the pre-filtered scans (the map pose of tf is not
-// used; odometry in tf, odom -> sensor, is, as on the robot) and the map rebuilt from the
-// history's final labels is written as PREFIX.pgm/.yaml/.png, the poses as
-// PREFIX_trajectory.csv. With --navigation-scan each classified scan also goes out as the
+// used; odometry in tf, odom -> sensor, is, as on the robot, with the TsdMapper's
+// MapperScanGate: once odometry was seen a scan without it goes through the pre-filter only)
+// and the map rebuilt from the history's final labels is written as PREFIX.pgm/.yaml/.png, the
+// poses as PREFIX_trajectory.csv. With --navigation-scan each classified scan also goes out as the
 // PostFilter's postfilter/scan LaserScan, from the final labels and surfaces: a bag cleaned for
 // a SLAM package that reads one range per beam.
 //
@@ -36,6 +37,7 @@
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/mapper_scan_gate.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -236,6 +238,22 @@ void writeNavigationScan(const rc::ClassifiedScan& classified,
   out.write(topic, classified.header.stamp, msg);
 }
 
+// The sensor in `odom_frame` at the scan's stamp from the bag's tf, none without it or for "":
+// tf's answer to the TsdMapper, with nothing to wait for. False for a pose that is no pose.
+bool odometryAt(const tf2::BufferCore& tf, const std::string& odom_frame,
+                const std_msgs::Header& header, std::optional<rc::Pose2D>& odometry,
+                std::string& error) {
+  odometry.reset();
+  if (odom_frame.empty()) return true;
+  try {
+    odometry = rc::fromPoseMsg(
+        rc::toPoseMsg(tf.lookupTransform(odom_frame, header.frame_id, header.stamp).transform));
+  } catch (const tf2::TransformException&) {
+    return true;
+  }
+  return rc::checkPose(*odometry, error);
+}
+
 }  // namespace
 
 // The bag's messages, read once: scans with their stamps and tf.
@@ -300,7 +318,10 @@ int run(const Arguments& args) {
   std::vector<Posed> posed;
   size_t done = 0, rejected = 0, without_pose = 0, mapped = 0, unregistered = 0, odometry = 0;
   std::string last_pose_error, last_rejection;
-  std::optional<rc::Pose2D> last_odom;
+  // The TsdMapper's decisions on the bag's tf: no mount to wait for (no tf is sent).
+  rc::MapperScanGate gate;
+  rc::MapperScanGate::Decision dropped;
+  dropped.verdict = rc::MapperScanGate::Verdict::kDropNoOdometry;
   for (const rosbag::MessageInstance& m : scan_view) {
     progress(++done, total);
     sensor_msgs::MultiEchoLaserScan msg;
@@ -312,24 +333,25 @@ int run(const Arguments& args) {
       last_rejection = error;
       continue;
     }
-    std::optional<rc::Pose2D> pose, delta;
+    const int64_t stamp_ns = static_cast<int64_t>(msg.header.stamp.toNSec());
     // The scan plane's height in the written poses: tf's, or with --map the URDF's mount.
     double height = 0.0;
+    rc::ReflectionChain::Step step;
     if (mapping) {
       if (!args.urdf.empty()) height = mountHeight(args.urdf, msg.header.frame_id);
-      if (!args.odom_frame.empty()) {
-        try {
-          const rc::Pose2D odom = rc::fromPoseMsg(rc::toPoseMsg(
-              tf.lookupTransform(args.odom_frame, msg.header.frame_id, msg.header.stamp)
-                  .transform));
-          if (last_odom) delta = last_odom->inverse().compose(odom);
-          last_odom = odom;
-          ++odometry;
-        } catch (const tf2::TransformException&) {
-          last_odom.reset();
-        }
+      rc::MapperScanGate::Input input;
+      const bool usable = odometryAt(tf, args.odom_frame, msg.header, input.odometry, error);
+      if (input.odometry) ++odometry;
+      const rc::MapperScanGate::Decision decision = usable ? gate.decide(input) : dropped;
+      if (decision.verdict == rc::MapperScanGate::Verdict::kIntegrate) {
+        step = chain.process(scan, stamp_ns, std::nullopt, decision.odometry_delta);
+      } else {
+        ++without_pose;
+        last_pose_error = usable ? "no odometry at the stamp" : "odometry: " + error;
+        step = chain.prefilterOnly(scan);
       }
     } else {
+      std::optional<rc::Pose2D> pose;
       try {
         const geometry_msgs::Transform transform =
             tf.lookupTransform(args.fixed_frame, msg.header.frame_id, msg.header.stamp).transform;
@@ -339,9 +361,8 @@ int run(const Arguments& args) {
         ++without_pose;
         last_pose_error = e.what();
       }
+      step = chain.process(scan, stamp_ns, pose);
     }
-    const rc::ReflectionChain::Step step =
-        chain.process(scan, static_cast<int64_t>(msg.header.stamp.toNSec()), pose, delta);
     rc::ClassifiedScan classified;
     classified.header = msg.header;
     classified.scan = msg;
@@ -353,8 +374,7 @@ int run(const Arguments& args) {
     classified.fixed_frame = args.fixed_frame;
     classified.sensor_pose = rc::toPoseMsg(step.pose);
     classified.sensor_pose.position.z = height;
-    auto stored = rc::StoredScan::fromScan(scan, step.prefilter_labels, step.pose,
-                                           static_cast<int64_t>(msg.header.stamp.toNSec()));
+    auto stored = rc::StoredScan::fromScan(scan, step.prefilter_labels, step.pose, stamp_ns);
     if (!stored) {
       ++rejected;
       last_rejection = "more than 65535 returns";

@@ -1,0 +1,84 @@
+// Scan stamps from the sensor's 24-bit millisecond clock: its wrap-around, a drifting sensor
+// clock over hours, a new stream after a device reset, the receive-time and filtered modes.
+#include "reflection_classifier/scip/scan_clock.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace rc = reflection_classifier;
+namespace scip = rc::scip;
+
+namespace {
+
+constexpr uint32_t kWrap = 1u << 24;
+
+// The sensor's stamp for host time `host_ms`: its clock `offset_ms` ahead at the epoch, running
+// `drift` faster.
+uint32_t sensorStamp(double host_ms, double offset_ms, double drift = 0.0) {
+  const double sensor = host_ms * (1.0 + drift) + offset_ms;
+  return static_cast<uint32_t>(static_cast<int64_t>(std::floor(sensor)) % kWrap);
+}
+
+rc::UrgDriverOptions calibrated() {
+  rc::UrgDriverOptions options;
+  options.calibrate_time = true;
+  return options;
+}
+
+}  // namespace
+
+TEST(ScanClock, TheSensorClockUnwrapsAcrossItsWrap) {
+  const double offset_ms = kWrap - 500.0;  // the sensor clock wraps 500 ms after the epoch
+  for (double host_ms = 0.0; host_ms < 1000.0; host_ms += 25.0) {
+    // The stamp was taken 2 ms before it is read.
+    const uint32_t sensor = sensorStamp(host_ms - 2.0, offset_ms);
+    EXPECT_NEAR(scip::unwrapSensorClock(sensor, host_ms, offset_ms), host_ms - 2.0, 1.0) << host_ms;
+  }
+}
+
+TEST(ScanClock, ADriftingSensorClockIsFollowedOverSeveralWraps) {
+  // 100 ppm fast: 3.6 s ahead after ten hours, over two wraps of 4.66 h.
+  const double drift = 1e-4, offset_ms = 1234567.0;
+  scip::ScanClock clock(calibrated(), 0.025, offset_ms);
+  for (double host_s = 0.0; host_s < 36000.0; host_s += 599.0) {
+    const uint32_t sensor = sensorStamp(host_s * 1000.0, offset_ms, drift);
+    EXPECT_NEAR(clock.stamp(sensor, host_s + 0.003, host_s + 0.004), host_s * (1.0 + drift), 0.002)
+        << host_s;
+  }
+}
+
+TEST(ScanClock, ANewStreamAfterADeviceResetUsesItsOwnCalibration) {
+  // The first stream: the sensor clock 4000 s ahead.
+  scip::ScanClock first(calibrated(), 0.025, 4.0e6);
+  EXPECT_NEAR(first.stamp(sensorStamp(10000.0, 4.0e6), 10.001, 10.002), 10.0, 1e-3);
+  // The device restarted: its clock begins at 0 again, the new stream measured that.
+  scip::ScanClock second(calibrated(), 0.025, -1500.0);  // rebooted 1.5 s after the new epoch
+  EXPECT_NEAR(second.stamp(sensorStamp(2000.0, -1500.0), 2.001, 2.002), 2.0, 1e-3);
+  EXPECT_NEAR(second.stamp(sensorStamp(3000.0, -1500.0), 3.001, 3.002), 3.0, 1e-3);
+  // The first stream's calibration would put the new stamps hours off: each stream measures.
+  EXPECT_GT(std::abs(first.stamp(sensorStamp(3000.0, -1500.0), 3.001, 3.002) - 3.0), 3600.0);
+}
+
+TEST(ScanClock, WithoutCalibrationTheStampIsTheReceiveTimeLessOnePeriod) {
+  rc::UrgDriverOptions options;
+  options.time_offset = 0.01;
+  scip::ScanClock clock(options, 0.025, 777.0);  // an offset without calibrate_time is unused
+  EXPECT_DOUBLE_EQ(clock.stamp(123, 5.0, 5.1), 5.0 - 0.025 + 0.01);
+  // A calibration that failed leaves the receive time too.
+  scip::ScanClock failed(calibrated(), 0.025, std::nullopt);
+  EXPECT_DOUBLE_EQ(failed.stamp(123, 5.0, 5.1), 5.0 - 0.025);
+}
+
+TEST(ScanClock, SynchronizedStampsTakeTheLeastLatency) {
+  rc::UrgDriverOptions options;
+  options.synchronize_time = true;
+  scip::ScanClock clock(options, 0.025, std::nullopt);
+  double stamp = 0.0;
+  for (int i = 0; i < 40; ++i) {
+    const double host_s = 0.025 * i;
+    const double latency = i % 3 == 0 ? 0.002 : 0.012;
+    stamp = clock.stamp(sensorStamp(host_s * 1000.0, kWrap - 300.0), host_s + latency, 0.0);
+  }
+  EXPECT_NEAR(stamp, 0.025 * 39 + 0.002, 1e-3);
+}
