@@ -25,7 +25,6 @@
 #include <malloc.h>
 
 #include <atomic>
-#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -36,6 +35,7 @@
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/latest_only_queue.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/params_file.h"
@@ -54,11 +54,7 @@ namespace reflection_classifier {
 class PostFilterNodelet : public nodelet::Nodelet {
  public:
   ~PostFilterNodelet() override {
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      stopping_ = true;
-    }
-    queue_changed_.notify_all();
+    runs_.stop();
     if (worker_.joinable()) worker_.join();
     if (save_on_shutdown_) {
       std::string message;
@@ -215,7 +211,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
       return;
     }
     {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
+      std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_id_ = msg->header.frame_id;
     }
     // First: a costmap waits for it, nothing waits for the labels.
@@ -323,37 +319,22 @@ class PostFilterNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // Hands the worker a run on the history as it is now. At most one run waits: a newer request
-  // supersedes it, as its snapshot holds the waiting one's scans and more (under load, with a run
-  // every refresh_interval, a queue would otherwise grow while each run got longer).
+  // Hands the worker a run on the history as it is now (superseding one still waiting).
   bool requestRun(const char* why) {
     SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
     if (snapshot.scans.empty()) return false;
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      runs_superseded_ += run_waiting_.has_value();
-      run_waiting_ = std::move(snapshot);
-    }
-    queue_changed_.notify_one();
+    runs_.put(std::move(snapshot));
     return true;
   }
 
   void runWorker() {
-    for (;;) {
-      SurfaceClassifier::Snapshot snapshot;
+    while (std::optional<SurfaceClassifier::Snapshot> snapshot = runs_.take()) {
       {
-        std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_changed_.wait(lock, [this] { return stopping_ || run_waiting_.has_value(); });
-        if (stopping_) return;
-        snapshot = std::move(*run_waiting_);
-        run_waiting_.reset();
+        const ClassificationRun run = classifier_->run(*snapshot);
+        publishRun(snapshot->scans, run);
       }
-      {
-        const ClassificationRun run = classifier_->run(snapshot);
-        publishRun(snapshot.scans, run);
-      }
-      snapshot = SurfaceClassifier::Snapshot();
+      snapshot.reset();
       // A run's working memory, freed on this thread's malloc arena, goes back to the system
       // instead of staying in the manager's RSS until the next run.
       malloc_trim(0);
@@ -364,7 +345,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
                   const ClassificationRun& run) {
     std::string frame_id;
     {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
+      std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_id = frame_id_;
     }
     NODELET_INFO("PostFilter: run took %.3f s, %zu surfaces", run.seconds, run.surfaces.size());
@@ -449,11 +430,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      status.add("Runs waiting", run_waiting_.has_value() ? 1 : 0);
-      status.add("Runs superseded while waiting", runs_superseded_);
-    }
+    status.add("Runs waiting", runs_.waiting() ? 1 : 0);
+    status.add("Runs superseded while waiting", runs_.superseded());
     status.add("Last run (s)", stats.last_run_seconds);
     status.add("Surfaces", stats.surfaces);
     status.add("Surfaces file", surfaces_file_);
@@ -466,11 +444,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  std::mutex queue_mutex_;  // guards run_waiting_, runs_superseded_, stopping_, frame_id_
-  std::condition_variable queue_changed_;
-  std::optional<SurfaceClassifier::Snapshot> run_waiting_;
-  uint64_t runs_superseded_ = 0;
-  bool stopping_ = false;
+  LatestOnlyQueue<SurfaceClassifier::Snapshot> runs_;  // to the worker
+  std::mutex frame_mutex_;                             // guards frame_id_
   std::string frame_id_;
   std::thread worker_;
   ScanArrivals arrivals_;
