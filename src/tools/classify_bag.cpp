@@ -320,8 +320,6 @@ int run(const Arguments& args) {
   std::string last_pose_error, last_rejection;
   // The TsdMapper's decisions on the bag's tf: no mount to wait for (no tf is sent).
   rc::MapperScanGate gate;
-  rc::MapperScanGate::Decision dropped;
-  dropped.verdict = rc::MapperScanGate::Verdict::kDropNoOdometry;
   for (const rosbag::MessageInstance& m : scan_view) {
     progress(++done, total);
     sensor_msgs::MultiEchoLaserScan msg;
@@ -340,14 +338,15 @@ int run(const Arguments& args) {
     if (mapping) {
       if (!args.urdf.empty()) height = mountHeight(args.urdf, msg.header.frame_id);
       rc::MapperScanGate::Input input;
-      const bool usable = odometryAt(tf, args.odom_frame, msg.header, input.odometry, error);
+      std::optional<rc::MapperScanGate::Decision> decision;  // none: the odometry is no pose
+      if (odometryAt(tf, args.odom_frame, msg.header, input.odometry, error))
+        decision = gate.decide(input);
       if (input.odometry) ++odometry;
-      const rc::MapperScanGate::Decision decision = usable ? gate.decide(input) : dropped;
-      if (decision.verdict == rc::MapperScanGate::Verdict::kIntegrate) {
-        step = chain.process(scan, stamp_ns, std::nullopt, decision.odometry_delta);
+      if (decision && decision->verdict == rc::MapperScanGate::Verdict::kIntegrate) {
+        step = chain.process(scan, stamp_ns, std::nullopt, decision->odometry_delta);
       } else {
         ++without_pose;
-        last_pose_error = usable ? "no odometry at the stamp" : "odometry: " + error;
+        last_pose_error = decision ? "no odometry at the stamp" : "odometry: " + error;
         step = chain.prefilterOnly(scan);
       }
     } else {
