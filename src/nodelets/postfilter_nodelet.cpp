@@ -25,7 +25,6 @@
 #include <malloc.h>
 
 #include <atomic>
-#include <condition_variable>
 #include <filesystem>
 #include <mutex>
 #include <optional>
@@ -35,6 +34,7 @@
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/latest_only_queue.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
 #include "reflection_classifier/params_file.h"
@@ -45,6 +45,7 @@
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
+#include "reflection_classifier/scan_arrivals.h"
 #include "reflection_classifier/surface_classifier.h"
 #include "reflection_classifier/surface_file.h"
 
@@ -53,11 +54,7 @@ namespace reflection_classifier {
 class PostFilterNodelet : public nodelet::Nodelet {
  public:
   ~PostFilterNodelet() override {
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      stopping_ = true;
-    }
-    queue_changed_.notify_all();
+    runs_.stop();
     if (worker_.joinable()) worker_.join();
     if (save_on_shutdown_) {
       std::string message;
@@ -162,9 +159,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
   // A scan that carries its pose in the fixed frame goes straight on; others wait for tf.
   void onScan(const ClassifiedScan::ConstPtr& msg) {
-    if (last_seq_ != 0 && msg->header.seq > last_seq_ + 1)
-      dropped_in_queue_ += msg->header.seq - last_seq_ - 1;
-    last_seq_ = msg->header.seq;
+    arrivals_.add(msg->header.seq);
     if (msg->fixed_frame == fixed_frame_) {
       addScan(msg, fromPoseMsg(msg->sensor_pose));
     } else {
@@ -216,7 +211,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
       return;
     }
     {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
+      std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_id_ = msg->header.frame_id;
     }
     // First: a costmap waits for it, nothing waits for the labels.
@@ -324,37 +319,22 @@ class PostFilterNodelet : public nodelet::Nodelet {
     return true;
   }
 
-  // Hands the worker a run on the history as it is now. At most one run waits: a newer request
-  // supersedes it, as its snapshot holds the waiting one's scans and more (under load, with a run
-  // every refresh_interval, a queue would otherwise grow while each run got longer).
+  // Hands the worker a run on the history as it is now (superseding one still waiting).
   bool requestRun(const char* why) {
     SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
     if (snapshot.scans.empty()) return false;
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      runs_superseded_ += run_waiting_.has_value();
-      run_waiting_ = std::move(snapshot);
-    }
-    queue_changed_.notify_one();
+    runs_.put(std::move(snapshot));
     return true;
   }
 
   void runWorker() {
-    for (;;) {
-      SurfaceClassifier::Snapshot snapshot;
+    while (std::optional<SurfaceClassifier::Snapshot> snapshot = runs_.take()) {
       {
-        std::unique_lock<std::mutex> lock(queue_mutex_);
-        queue_changed_.wait(lock, [this] { return stopping_ || run_waiting_.has_value(); });
-        if (stopping_) return;
-        snapshot = std::move(*run_waiting_);
-        run_waiting_.reset();
+        const ClassificationRun run = classifier_->run(*snapshot);
+        publishRun(snapshot->scans, run);
       }
-      {
-        const ClassificationRun run = classifier_->run(snapshot);
-        publishRun(snapshot.scans, run);
-      }
-      snapshot = SurfaceClassifier::Snapshot();
+      snapshot.reset();
       // A run's working memory, freed on this thread's malloc arena, goes back to the system
       // instead of staying in the manager's RSS until the next run.
       malloc_trim(0);
@@ -365,7 +345,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
                   const ClassificationRun& run) {
     std::string frame_id;
     {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
+      std::lock_guard<std::mutex> lock(frame_mutex_);
       frame_id = frame_id_;
     }
     NODELET_INFO("PostFilter: run took %.3f s, %zu surfaces", run.seconds, run.surfaces.size());
@@ -411,7 +391,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
     const SurfaceClassifier::Statistics stats = classifier_->statistics();
     const bool dropping =
-        dropped_without_pose_ > 0 || dropped_in_queue_ > 0 || rejections_.count() > 0;
+        dropped_without_pose_ > 0 || arrivals_.droppedInQueue() > 0 || rejections_.count() > 0;
     status.summary(
         dropping ? diagnostic_msgs::DiagnosticStatus::WARN : diagnostic_msgs::DiagnosticStatus::OK,
         dropping ? "scans dropped (see the counts)" : "ok");
@@ -420,16 +400,13 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Bytes per stored scan", stats.stored_scans ? stats.bytes / stats.stored_scans : 0);
     status.add("Evicted scans", stats.evicted);
     status.add("Dropped without pose", dropped_without_pose_.load());
-    status.add("Dropped before arrival (input queue full)", dropped_in_queue_.load());
+    status.add("Dropped before arrival (input queue full)", arrivals_.droppedInQueue());
     status.add("Waiting for a pose in tf", sent_to_tf_.load() - left_tf_.load());
     status.add("Rejected scans", rejections_.count());
     status.add("Last rejection", rejections_.last());
     status.add("Classification runs", stats.runs);
-    {
-      std::lock_guard<std::mutex> lock(queue_mutex_);
-      status.add("Runs waiting", run_waiting_.has_value() ? 1 : 0);
-      status.add("Runs superseded while waiting", runs_superseded_);
-    }
+    status.add("Runs waiting", runs_.waiting() ? 1 : 0);
+    status.add("Runs superseded while waiting", runs_.superseded());
     status.add("Last run (s)", stats.last_run_seconds);
     status.add("Surfaces", stats.surfaces);
     status.add("Surfaces file", surfaces_file_);
@@ -442,15 +419,12 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::unique_ptr<SurfaceClassifier> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  std::mutex queue_mutex_;  // guards run_waiting_, runs_superseded_, stopping_, frame_id_
-  std::condition_variable queue_changed_;
-  std::optional<SurfaceClassifier::Snapshot> run_waiting_;
-  uint64_t runs_superseded_ = 0;
-  bool stopping_ = false;
+  LatestOnlyQueue<SurfaceClassifier::Snapshot> runs_;  // to the worker
+  std::mutex frame_mutex_;                             // guards frame_id_
   std::string frame_id_;
   std::thread worker_;
-  uint32_t last_seq_ = 0;
-  std::atomic<uint64_t> dropped_without_pose_{0}, dropped_in_queue_{0};
+  ScanArrivals arrivals_;
+  std::atomic<uint64_t> dropped_without_pose_{0};
   std::atomic<uint64_t> sent_to_tf_{0}, left_tf_{0};  // scans into and out of tf_filter_
   RejectionLog rejections_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
