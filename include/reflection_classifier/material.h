@@ -1,6 +1,7 @@
 // The material of a reflective surface from its evidence: the reflected-points test (ICP), the
-// intensity factor I2/I1 and the Phong exponent, combined by one rule (docs/DESIGN.md section
-// 9.6, "The material rule"). ROS-free.
+// intensity factor I2/I1 and the Phong exponent, combined by one rule, with what holes in walls
+// add and which of two verdicts on a surface stands (docs/DESIGN.md section 9.6, "The material
+// rule"). ROS-free.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +35,32 @@ struct MaterialVerdict {
 // else MIRROR), less makes it GLASS; untested, I2/I1 > glass_factor gives GLASS and a Phong
 // exponent above metal_phong_exponent METAL (lower confidence); otherwise UNKNOWN.
 MaterialVerdict decideMaterial(const PostFilterOptions& options, const MaterialEvidence& evidence);
+
+// What the holes in walls (hole_surfaces.h) tell of a surface.
+struct HoleEvidence {
+  bool from_holes = false;   // a hole in a wall went into the surface
+  bool silent_hole = false;  // the most silent of them is a silent mirror's (silentMirror)
+  bool echo_backed = true;   // echo candidates back it: a piece of theirs, or a hole extending one
+};
+
+// The verdict amended by the holes. An untested surface from a silent hole is a silent mirror,
+// one the reflected-points test could not try: it overrides UNKNOWN, METAL (untested, from the
+// cos^n fit alone: a mirror's front is as specular) and any verdict on a surface no echoes back,
+// with METAL when metalIntensities (polished metal leaves the same silent hole), else MIRROR, at
+// confidence 0.25. Other verdicts stay.
+MaterialVerdict withHoles(const PostFilterOptions& options, const MaterialEvidence& evidence,
+                          const HoleEvidence& holes, const MaterialVerdict& verdict);
+
+// Whether the holes bear the surface out: one from holes alone stays only as a silent mirror or
+// where the reflected-points test found it specular (a doorway leaves a hole too).
+bool holesBearOut(const PostFilterOptions& options, const MaterialEvidence& evidence,
+                  const HoleEvidence& holes);
+
+// The verdict of more evidence stands: a surface's earlier verdict (a run before this one, or the
+// surfaces file) is kept over this run's when it had a material and rests on more observations
+// than this run's evidence (the surface is not seen again yet, or its scans were evicted).
+bool earlierVerdictStands(Material earlier, const MaterialEvidence& earlier_evidence,
+                          const MaterialEvidence& evidence);
 
 // Whether the intensities of a specular surface are metal's rather than a mirror's: metal's
 // weak diffuse return comes first and is the stronger one (I2/I1 < metal_factor), or its

@@ -36,6 +36,14 @@ bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e,
   return e.intensity_factor < o.metal_factor || relativeSpread(e) > o.metal_factor_spread;
 }
 
+// Whether enough scans had their reflected points tested for the test to decide.
+bool reflectionTested(const MaterialEvidence& e) { return e.reflection_tested >= 3; }
+
+// A silent hole went into it and the reflected-points test could not try it.
+bool untestedSilentMirror(const MaterialEvidence& e, const HoleEvidence& holes) {
+  return holes.from_holes && holes.silent_hole && !reflectionTested(e);
+}
+
 }  // namespace
 
 bool metalIntensities(const PostFilterOptions& o, const MaterialEvidence& e) {
@@ -56,7 +64,7 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
       e.reflection_fit >= o.reflection_fit_specular
           ? (e.reflection_fit - o.reflection_fit_specular) / (1.0 - o.reflection_fit_specular)
           : (o.reflection_fit_specular - e.reflection_fit) / o.reflection_fit_specular;
-  if (e.reflection_tested >= 3) {
+  if (reflectionTested(e)) {
     if (e.reflection_fit >= o.reflection_fit_specular) {
       // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
       // comes first and is the stronger one; a mirror's front returns about as much.
@@ -97,6 +105,26 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
     s.confidence = 0.0;
   }
   return s;
+}
+
+MaterialVerdict withHoles(const PostFilterOptions& o, const MaterialEvidence& e,
+                          const HoleEvidence& holes, const MaterialVerdict& verdict) {
+  if (!untestedSilentMirror(e, holes)) return verdict;
+  if (holes.echo_backed && verdict.material != Material::kUnknown &&
+      verdict.material != Material::kMetal)
+    return verdict;
+  return {metalIntensities(o, e) ? Material::kMetal : Material::kMirror, 0.25};
+}
+
+bool holesBearOut(const PostFilterOptions& o, const MaterialEvidence& e,
+                  const HoleEvidence& holes) {
+  return !holes.from_holes || holes.echo_backed || untestedSilentMirror(e, holes) ||
+         (reflectionTested(e) && e.reflection_fit >= o.reflection_fit_specular);
+}
+
+bool earlierVerdictStands(Material earlier, const MaterialEvidence& earlier_evidence,
+                          const MaterialEvidence& evidence) {
+  return earlier != Material::kUnknown && evidence.observations < earlier_evidence.observations;
 }
 
 MaterialLabels labelsOf(Material material) {

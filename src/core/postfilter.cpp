@@ -288,16 +288,12 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     const ReflectionFit fit = reflections.test(surface, evidence[s].behind, o);
     surface.evidence = summarise(
         evidence[s], fit.tested > 0 ? static_cast<double>(fit.good) / fit.tested : 0.0, fit.tested);
-    const MaterialVerdict verdict = decideMaterial(o, surface.evidence);
-    surface.material = verdict.material;
-    surface.confidence = verdict.confidence;
-    // The verdict of more evidence stands: a surface this history has seen less often than
-    // the runs before it (or the surfaces file) did, because it is not seen again yet or its
-    // scans were evicted, keeps its material and its ends, grown by what this run found.
+    // A surface this history has seen less often than the runs before it (or the surfaces file)
+    // did keeps its verdict and its ends, grown by what this run found.
     const auto before = std::find_if(previous.begin(), previous.end(),
                                      [&](const GlobalSurface& p) { return p.id == surface.id; });
-    if (before != previous.end() && before->material != Material::kUnknown &&
-        surface.evidence.observations < before->evidence.observations) {
+    if (before != previous.end() &&
+        earlierVerdictStands(before->material, before->evidence, surface.evidence)) {
       GlobalSurface kept = *before;
       absorbSurface(kept, surface, o);
       surface = kept;
@@ -307,26 +303,26 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       // glass case's corners seen from a few poses), which more scans do not bear out.
       unsupported[s] = true;
       continue;
+    } else {
+      const MaterialVerdict verdict = decideMaterial(o, surface.evidence);
+      surface.material = verdict.material;
+      surface.confidence = verdict.confidence;
     }
-    bool specular = surface.material == Material::kMirror || surface.material == Material::kMetal;
-    // A silent mirror (hole_surfaces.h) is one the reflected-points test could not try: it
-    // overrides UNKNOWN, and METAL from the cos^n fit alone (a mirror's front is as specular).
-    // Its intensities still tell polished metal, which leaves the same silent hole, from it.
-    // Holes alone stay only where the room behind them is a reflection, or where they are silent.
-    const bool tested = surface.evidence.reflection_tested >= 3;
-    const bool silent =
-        hole_piece[s] >= 0 && !tested && silentMirror(holes[hole_piece[s]], *run.real_returns);
-    if (silent && (!echo_backed[s] || surface.material == Material::kUnknown ||
-                   surface.material == Material::kMetal)) {
-      surface.material =
-          metalIntensities(o, surface.evidence) ? Material::kMetal : Material::kMirror;
-      surface.confidence = 0.25;
-      specular = true;
-    } else if (hole_piece[s] >= 0 && !echo_backed[s] &&
-               !(tested && surface.evidence.reflection_fit >= o.reflection_fit_specular)) {
+    HoleEvidence hole_evidence;
+    hole_evidence.from_holes = hole_piece[s] >= 0;
+    hole_evidence.silent_hole =
+        hole_evidence.from_holes && silentMirror(holes[hole_piece[s]], *run.real_returns);
+    hole_evidence.echo_backed = echo_backed[s];
+    if (!holesBearOut(o, surface.evidence, hole_evidence)) {
       unsupported[s] = true;
       continue;
     }
+    const MaterialVerdict verdict =
+        withHoles(o, surface.evidence, hole_evidence, {surface.material, surface.confidence});
+    surface.material = verdict.material;
+    surface.confidence = verdict.confidence;
+    const bool specular =
+        surface.material == Material::kMirror || surface.material == Material::kMetal;
     if (specular)
       reflections.extendSpecular(scans, o.surface_band, std::sin(o.angle_threshold), surface);
   }

@@ -18,6 +18,9 @@ rc::MaterialEvidence tested(double fit, double factor) {
   return e;
 }
 
+// Holes went into the surface, the most silent of them a silent mirror's.
+rc::HoleEvidence silentHole(bool echo_backed) { return {true, true, echo_backed}; }
+
 }  // namespace
 
 TEST(Material, ReflectedPointsDecideSpecularOrGlass) {
@@ -124,4 +127,69 @@ TEST(Material, MetalIntensitiesNeedEnoughScans) {
   e.factor_scans = 0;
   e.intensity_factor = 0.0;
   EXPECT_FALSE(rc::metalIntensities(o, e));
+}
+
+// A silent hole shows a mirror the reflected-points test could not try: it overrides UNKNOWN and
+// an untested METAL, and any verdict on a surface no echoes back; metal's intensities still tell
+// polished metal from it.
+TEST(Material, SilentHoleMakesAnUntestedSurfaceSpecular) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e;
+  const rc::MaterialVerdict unknown = rc::decideMaterial(o, e);
+  const rc::MaterialVerdict mirror = rc::withHoles(o, e, silentHole(true), unknown);
+  EXPECT_EQ(mirror.material, rc::Material::kMirror);
+  EXPECT_EQ(mirror.confidence, 0.25);
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(true), {rc::Material::kMetal, 0.4}).material,
+            rc::Material::kMirror);
+  // Echo-backed glass or mirror verdicts stand; without echoes the silence decides.
+  const rc::MaterialVerdict glass{rc::Material::kGlass, 0.4};
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(true), glass).material, rc::Material::kGlass);
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(true), glass).confidence, 0.4);
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(false), glass).material, rc::Material::kMirror);
+  e.factor_scans = 40;
+  e.intensity_factor = 0.95 * o.metal_factor;
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(true), unknown).material, rc::Material::kMetal);
+}
+
+TEST(Material, SilentHoleDoesNotOverrideTheReflectedPointsTest) {
+  const rc::PostFilterOptions o;
+  const rc::MaterialEvidence e = tested(0.1, 0.0);
+  const rc::MaterialVerdict glass = rc::decideMaterial(o, e);
+  ASSERT_EQ(glass.material, rc::Material::kGlass);
+  EXPECT_EQ(rc::withHoles(o, e, silentHole(false), glass).material, rc::Material::kGlass);
+  // Holes that are not silent change no verdict.
+  rc::HoleEvidence loud = silentHole(false);
+  loud.silent_hole = false;
+  EXPECT_EQ(rc::withHoles(o, rc::MaterialEvidence(), loud, {}).material, rc::Material::kUnknown);
+  EXPECT_EQ(rc::withHoles(o, rc::MaterialEvidence(), rc::HoleEvidence(), {}).material,
+            rc::Material::kUnknown);
+}
+
+// A doorway leaves a hole too: a surface from holes alone stays as a silent mirror or where the
+// reflected-points test found it specular.
+TEST(Material, HolesAloneStayOnlyAsMirrors) {
+  const rc::PostFilterOptions o;
+  rc::HoleEvidence loud = silentHole(false);
+  loud.silent_hole = false;
+  EXPECT_FALSE(rc::holesBearOut(o, rc::MaterialEvidence(), loud));
+  EXPECT_TRUE(rc::holesBearOut(o, rc::MaterialEvidence(), silentHole(false)));
+  EXPECT_TRUE(rc::holesBearOut(o, tested(o.reflection_fit_specular, 0.0), loud));
+  EXPECT_FALSE(rc::holesBearOut(o, tested(o.reflection_fit_specular - 0.01, 0.0), loud));
+  // Silent, but tested and not specular: the test decides.
+  EXPECT_FALSE(rc::holesBearOut(o, tested(0.1, 0.0), silentHole(false)));
+  // Echoes back it, or no hole went into it: it stays.
+  loud.echo_backed = true;
+  EXPECT_TRUE(rc::holesBearOut(o, rc::MaterialEvidence(), loud));
+  EXPECT_TRUE(rc::holesBearOut(o, rc::MaterialEvidence(), rc::HoleEvidence()));
+}
+
+TEST(Material, VerdictOfMoreEvidenceStands) {
+  rc::MaterialEvidence earlier, now;
+  earlier.observations = 50;
+  now.observations = 49;
+  EXPECT_TRUE(rc::earlierVerdictStands(rc::Material::kGlass, earlier, now));
+  // An earlier UNKNOWN is no verdict; as many observations or more decide anew.
+  EXPECT_FALSE(rc::earlierVerdictStands(rc::Material::kUnknown, earlier, now));
+  now.observations = 50;
+  EXPECT_FALSE(rc::earlierVerdictStands(rc::Material::kGlass, earlier, now));
 }
