@@ -89,7 +89,8 @@ add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
   src/evaluation/sensor_statistics.cpp src/evaluation/statistics_report.cpp
   src/evaluation/statistics_plot.cpp
   src/evaluation/scene_evaluation.cpp src/evaluation/continuity_noise.cpp
-  src/evaluation/map_coverage.cpp
+  src/evaluation/map_coverage.cpp src/evaluation/emulated_drive.cpp
+  src/evaluation/trajectory_error.cpp
   src/evaluation/navigation_truth.cpp src/evaluation/obstacle_grid.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
   reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
@@ -174,7 +175,7 @@ if(benchmark_FOUND)
   add_executable(bench_scip_decode bench/bench_scip_decode.cpp)
   target_link_libraries(bench_scip_decode reflection_classifier_scip benchmark::benchmark)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
-  target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_emulator
+  target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_evaluation
     reflection_classifier_nodelets benchmark::benchmark ${catkin_LIBRARIES})
   target_compile_definitions(bench_prefilter PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(bench_tsd bench/bench_tsd.cpp)
@@ -184,7 +185,7 @@ if(benchmark_FOUND)
   target_link_libraries(bench_scene_evaluation reflection_classifier_evaluation
     benchmark::benchmark Threads::Threads)
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
-  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_emulator
+  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_evaluation
     benchmark::benchmark)
   add_executable(bench_chain bench/bench_chain.cpp)
   target_link_libraries(bench_chain reflection_classifier_core reflection_classifier_scip
@@ -273,6 +274,8 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_navigation_scan ${RC_EMULATED})
   rc_unit_test(test_world_truth ${RC_EMULATED})
   rc_unit_test(test_label_scores ${RC_EMULATED})
+  rc_unit_test(test_trajectory_error ${RC_EMULATED})
+  rc_unit_test(test_emulated_drive ${RC_EMULATED})
   rc_unit_test(test_surface_scores ${RC_EMULATED})
   rc_unit_test(test_scene_generator ${RC_EMULATED})
   rc_unit_test(test_scene_evaluation ${RC_EMULATED} yaml-cpp)
@@ -318,7 +321,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_prefilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_prefilter_chain ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_mapper_chain test/ros/mapper_chain.test test/ros/test_mapper_chain.cpp)
-  target_link_libraries(test_mapper_chain ${catkin_LIBRARIES})
+  target_link_libraries(test_mapper_chain reflection_classifier_evaluation ${catkin_LIBRARIES})
   add_rostest_gtest(test_postfilter_chain test/ros/postfilter_chain.test test/ros/test_postfilter_chain.cpp)
   target_link_libraries(test_postfilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_postfilter_chain ${PROJECT_NAME}_generate_messages_cpp)

@@ -12,9 +12,11 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
+#include <utility>
 
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/emulator/scene_generator.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 
@@ -81,15 +83,10 @@ const BenchmarkScans& benchmarkScans() {
     BenchmarkScans out;
     const auto lapOf = [&](const emulator::World& world) {
       const emulator::ScannerModel model(world, 3);
-      scip::DataRequest full;
-      full.name = "HE";
       const auto scans = static_cast<uint64_t>(model.duration() * 40.0);
-      for (uint64_t index = 0; index < scans; index += 10) {
-        emulator::SimulatedScan simulated;
-        model.scan(index, simulated);
-        out.scans.emplace_back();
-        scip::toEchoScan(simulated.record, model.spec(), full, out.scans.back());
-      }
+      rc::evaluation::emulateDrive(model, scans, 10, [&](rc::evaluation::EmulatedScan& s) {
+        out.scans.push_back(std::move(s.scan));
+      });
     };
     for (const char* name : {"museum", "experiment1", "drive_by", "corridor", "hall"})
       lapOf(emulator::loadWorld(std::string(WORLDS_DIR) + "/" + name + ".yaml"));

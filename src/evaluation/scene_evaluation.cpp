@@ -1,6 +1,8 @@
 #include "reflection_classifier/evaluation/scene_evaluation.h"
 
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/evaluation/map_coverage.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 
 #include <cmath>
 #include <ctime>
@@ -8,20 +10,12 @@
 
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
 namespace evaluation {
 
 namespace {
-
-struct EmulatedScan {
-  EchoScan scan;
-  Pose2D sensor_pose;
-  int64_t stamp_ns = 0;
-  std::vector<uint8_t> truth;
-};
 
 double processorSeconds() { return static_cast<double>(std::clock()) / CLOCKS_PER_SEC; }
 
@@ -45,7 +39,7 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
   const double start = processorSeconds();
   ReflectionChain chain(options.chain, mapping, scans.front().sensor_pose);
   std::vector<std::shared_ptr<const StoredScan>> posed(scans.size());
-  double squared = 0.0;
+  TrajectoryError trajectory;
   const char* stage = mapping ? "chain, mapper poses" : "chain, truth poses";
   emulator::OdometryModel wheels(world.seed + 1);
   Pose2D last_odometry;
@@ -69,13 +63,13 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
         if (reflective) out.prefilter_recall.add(predicted);
       }
     }
-    squared += (step.pose.translation() - s.sensor_pose.translation()).squaredNorm();
+    trajectory.add(step.pose, s.sensor_pose);
     posed[i] = StoredScan::fromScan(s.scan, step.prefilter_labels, step.pose, s.stamp_ns);
     if (progress && i % 200 == 0) progress(stage, i, scans.size());
   }
   const ClassificationRun run = chain.finish();
   result.reported = run.surfaces;
-  result.trajectory_rms = std::sqrt(squared / scans.size());
+  result.trajectory_rms = trajectory.rms();
   // Every scan's final labels, as classify_bag writes them to /postfilter/classified.
   for (size_t i = 0; i < scans.size(); ++i) {
     if (!posed[i]) continue;
@@ -108,21 +102,16 @@ SceneEvaluation evaluateScene(const emulator::GeneratedScene& scene,
   out.layout = scene.layout;
   const emulator::ScannerModel model(scene.world, scene.world.seed);
   const size_t count = static_cast<size_t>(model.duration() / model.spec().scanPeriod()) + 1;
-  scip::DataRequest full;
-  full.name = "HE";
-  std::vector<EmulatedScan> scans(count);
+  std::vector<EmulatedScan> scans;
+  scans.reserve(count);
   std::vector<size_t> returns_on(scene.world.segments.size(), 0);
-  for (size_t i = 0; i < count; ++i) {
-    emulator::SimulatedScan simulated;
-    model.scan(i, simulated);
-    scip::toEchoScan(simulated.record, model.spec(), full, scans[i].scan);
-    scans[i].sensor_pose = simulated.sensor_pose;
-    scans[i].stamp_ns = static_cast<int64_t>(i) * 25000000;
-    scans[i].truth = std::move(simulated.labels);
-    for (int segment : simulated.surfaces)
+  emulateDrive(model, count, 1, [&](EmulatedScan& s) {
+    for (int segment : s.truth_surfaces)
       if (segment >= 0) ++returns_on[segment];
-    if (progress && i % 200 == 0) progress("emulating", i, count);
-  }
+    s.truth_surfaces = {};
+    if (progress && s.index % 200 == 0) progress("emulating", s.index, count);
+    scans.push_back(std::move(s));
+  });
   out.scans = count;
   std::vector<bool> counted(returns_on.size());
   for (size_t i = 0; i < counted.size(); ++i)

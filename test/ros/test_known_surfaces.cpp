@@ -13,10 +13,10 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/surface_file.h"
 #include "rostest_main.h"
 
@@ -32,15 +32,9 @@ std::string first_visit_error;
 void writeFirstVisit() {
   const rc::emulator::ScannerModel model(rc::emulator::loadWorld(world_file), 3);
   rc::ReflectionChain chain(rc::ChainOptions(), false);
-  rc::scip::DataRequest full;
-  full.name = "HE";
-  for (uint64_t index = 0; index < 3700; index += 2) {
-    rc::emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    chain.process(scan, static_cast<int64_t>(index) * 25000000, s.sensor_pose);
-  }
+  rc::evaluation::emulateDrive(model, 3700, 2, [&](rc::evaluation::EmulatedScan& s) {
+    chain.process(s.scan, s.stamp_ns, s.sensor_pose);
+  });
   first_visit.frame_id = "map";
   first_visit.surfaces = chain.finish().surfaces;
   rc::writeSurfacesFile(surfaces_file, first_visit, first_visit_error);

@@ -16,9 +16,10 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/tsd_mapper.h"
 #include "rostest_main.h"
 
@@ -43,17 +44,11 @@ void writeFirstDriveMap() {
   rc::TsdMapperCore mapper;
   rc::PreFilter prefilter;
   rc::PreFilterResult labels;
-  rc::scip::DataRequest full;
-  full.name = "HE";
-  for (uint64_t index = 0; index < 3700; ++index) {
-    rc::emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    prefilter.process(scan, labels);
-    if (index == 0) mapper.reset(s.sensor_pose);
-    mapper.addScan(rc::mappingScan(scan, labels.labels));
-  }
+  rc::evaluation::emulateDrive(model, 3700, 1, [&](rc::evaluation::EmulatedScan& s) {
+    prefilter.process(s.scan, labels);
+    if (s.index == 0) mapper.reset(s.sensor_pose);
+    mapper.addScan(rc::mappingScan(s.scan, labels.labels));
+  });
   if (mapper.grid().save(map_file)) map_bytes = bytesOf(map_file);
 }
 
@@ -111,17 +106,16 @@ TEST_F(Localization, OnTheSavedMap) {
     ros::WallDuration(0.1).sleep();
   }
   std::lock_guard<std::mutex> lock(mutex_);
-  double sq = 0.0;
-  size_t matched = 0;
+  rc::evaluation::TrajectoryError trajectory;
   constexpr uint64_t kSlack = 10'000'000;  // driver and emulator stamp the scan apart
   for (const auto& [stamp, pose] : poses_) {
     const auto it = truth_.lower_bound(stamp - kSlack);
     if (it == truth_.end() || it->first > stamp + kSlack) continue;
-    sq += std::pow(pose.x - it->second.x, 2) + std::pow(pose.y - it->second.y, 2);
-    ++matched;
+    trajectory.add(pose, it->second);
   }
+  const size_t matched = trajectory.poses();
   ASSERT_GT(matched, 400u);
-  const double rms = std::sqrt(sq / matched);
+  const double rms = trajectory.rms();
   std::printf(
       "localization: %zu poses against the truth, RMS %.4f m, times lost %ld, worst "
       "diagnostics level %d\n",

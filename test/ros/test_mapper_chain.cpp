@@ -15,6 +15,7 @@
 #include <map>
 #include <mutex>
 
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/geometry.h"
 
 namespace rc = reflection_classifier;
@@ -69,18 +70,15 @@ TEST(MapperChain, PoseFollowsTheTruth) {
   ASSERT_LT(start, estimates.size());
   first_estimate = estimates[start].second;
   // The mapper's map frame is its first pose: compare motions relative to the first pair.
-  double sq = 0.0;
-  size_t n = 0;
+  rc::evaluation::TrajectoryError error;
   for (size_t i = start; i < estimates.size(); ++i) {
     rc::Pose2D t;
     if (!truthAt(estimates[i].first, t)) continue;
-    const rc::Pose2D expected = first_estimate.compose(first_truth.inverse().compose(t));
-    sq += std::pow(expected.x - estimates[i].second.x, 2) +
-          std::pow(expected.y - estimates[i].second.y, 2);
-    ++n;
+    error.add(estimates[i].second, first_estimate.compose(first_truth.inverse().compose(t)));
   }
+  const size_t n = error.poses();
   ASSERT_GT(n, 200u);
-  const double rms = std::sqrt(sq / n);
+  const double rms = error.rms();
   std::printf("mapper chain: %zu poses compared, RMS error %.4f m, %d maps\n", n, rms, maps.load());
   EXPECT_LT(rms, 0.05);
   EXPECT_GT(maps, 3);

@@ -18,6 +18,7 @@
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/label_scores.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "replay_start.h"
@@ -183,18 +184,14 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   EXPECT_GE(compared, history->scans.size() * 9 / 10);
 
   // The mapper's sensor pose against the truth (the launch aligns the map with the world).
-  double sq = 0.0, largest = 0.0;
-  size_t matched = 0;
+  rc::evaluation::TrajectoryError trajectory;
   for (const auto& entry : truth) {
     const auto it = poses.find(entry.first);
     if (it == poses.end()) continue;
-    const double e = std::hypot(it->second.position.x - entry.second->sensor_pose.position.x,
-                                it->second.position.y - entry.second->sensor_pose.position.y);
-    sq += e * e;
-    largest = std::max(largest, e);
-    ++matched;
+    const geometry_msgs::Point &p = it->second.position, &t = entry.second->sensor_pose.position;
+    trajectory.add({p.x, p.y, 0.0}, {t.x, t.y, 0.0});
   }
-  ASSERT_GT(matched, 0u);
+  ASSERT_GT(trajectory.poses(), 0u);
 
   size_t materials[4] = {0, 0, 0, 0};
   for (const auto& s : surfaces->surfaces) {
@@ -212,8 +209,8 @@ TEST(RegressionBag, ChainMatchesTheGoldenMetrics) {
   expectGolden("behind_glass_kept", scores.behind_glass_kept.value());
   expectGolden("valid_kept", scores.valid_kept.value());
   expectGolden("surfaces_kept", scores.surfaces_kept.value());
-  expectGolden("trajectory_rms", std::sqrt(sq / matched));
-  expectGolden("trajectory_largest_error", largest);
+  expectGolden("trajectory_rms", trajectory.rms());
+  expectGolden("trajectory_largest_error", trajectory.largest());
   expectGolden("mirror_surfaces", materials[rc::ReflectiveSurface::MIRROR]);
   expectGolden("glass_surfaces", materials[rc::ReflectiveSurface::GLASS]);
   expectGolden("metal_surfaces", materials[rc::ReflectiveSurface::METAL]);

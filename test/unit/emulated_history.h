@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/prefilter.h"
 
@@ -30,21 +31,14 @@ inline EmulatedHistory recordHistory(const emulator::World& world, uint64_t coun
   PreFilterResult result;
   EmulatedHistory out;
   out.world = world;
-  scip::DataRequest full;
-  full.name = "HE";
-  for (uint64_t index = 0; index < count; index += step) {
-    emulator::SimulatedScan simulated;
-    model.scan(index, simulated);
-    EchoScan scan;
-    scip::toEchoScan(simulated.record, model.spec(), full, scan);
-    prefilter.process(scan, result);
-    auto stored = StoredScan::fromScan(scan, result.labels, simulated.sensor_pose,
-                                       static_cast<int64_t>(index) * 25000000);
-    if (!history.add(stored)) continue;
+  evaluation::emulateDrive(model, count, step, [&](evaluation::EmulatedScan& s) {
+    prefilter.process(s.scan, result);
+    auto stored = StoredScan::fromScan(s.scan, result.labels, s.sensor_pose, s.stamp_ns);
+    if (!history.add(stored)) return;
     out.scans.push_back(stored);
-    out.truth.push_back(simulated.labels);
-    out.truth_surfaces.push_back(simulated.surfaces);
-  }
+    out.truth.push_back(std::move(s.truth));
+    out.truth_surfaces.push_back(std::move(s.truth_surfaces));
+  });
   return out;
 }
 

@@ -9,10 +9,13 @@
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/emulator/scene_generator.h"
-#include "reflection_classifier/scip/device.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
+#include "reflection_classifier/evaluation/label_scores.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/surface_file.h"
 
 namespace rc = reflection_classifier;
+namespace ev = reflection_classifier::evaluation;
 
 namespace {
 
@@ -27,44 +30,33 @@ struct ChainRun {
 // (the robot drives by again: the pre-filter then knows the surfaces of the first pass's runs).
 ChainRun runChain(const rc::emulator::ScannerModel& model, const std::string& world, bool mapping,
                   uint64_t scans, int passes, uint64_t stride) {
-  rc::emulator::SimulatedScan first;
-  model.scan(0, first);
-  rc::ReflectionChain chain(rc::ChainOptions(), mapping, first.sensor_pose);
-  rc::scip::DataRequest full;
-  full.name = "HE";
+  rc::ReflectionChain chain(rc::ChainOptions(), mapping, ev::emulateScan(model, 0).sensor_pose);
   ChainRun out;
-  double sq = 0.0;
-  uint64_t processed = 0;
+  ev::TrajectoryError trajectory;
   std::vector<std::vector<uint8_t>> truth;
+  std::vector<std::vector<float>> ranges;
   for (uint64_t n = 0; n < passes * scans; n += stride) {
-    const uint64_t index = n % scans;
     const bool later_pass = n >= scans;
-    rc::emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    const rc::ReflectionChain::Step step =
-        chain.process(scan, static_cast<int64_t>(index) * 25000000,
-                      mapping ? std::nullopt : std::optional<rc::Pose2D>(s.sensor_pose));
+    const ev::EmulatedScan s = ev::emulateScan(model, n % scans);
+    const rc::ReflectionChain::Step step = chain.process(
+        s.scan, s.stamp_ns, mapping ? std::nullopt : std::optional<rc::Pose2D>(s.sensor_pose));
     EXPECT_TRUE(step.posed);
-    const double error = (step.pose.translation() - s.sensor_pose.translation()).norm();
-    sq += error * error;
-    out.largest_error = std::max(out.largest_error, error);
-    ++processed;
+    trajectory.add(step.pose, s.sensor_pose);
     for (uint8_t l : step.prefilter_labels)
       out.typed_by_prefilter += later_pass && (l == rc::kMirror || l == rc::kMirrorAffected);
-    if (step.stored) truth.push_back(s.labels);
+    if (!step.stored) continue;
+    truth.push_back(s.truth);
+    ranges.push_back(s.scan.ranges);
   }
   const rc::ClassificationRun run = chain.finish();
   out.surfaces = run.surfaces;
-  out.trajectory_rms = std::sqrt(sq / processed);
-  for (size_t i = 0; i < run.labels.size() && i < truth.size(); ++i) {
-    for (size_t k = 0; k < truth[i].size(); ++k) {
-      if (truth[i][k] != rc::kMirrorAffected) continue;
-      ++out.phantoms;
-      out.phantoms_kept += rc::keptAsReal(run.labels[i][k]);
-    }
-  }
+  out.trajectory_rms = trajectory.rms();
+  out.largest_error = trajectory.largest();
+  ev::LabelScores scores;
+  for (size_t i = 0; i < run.labels.size() && i < truth.size(); ++i)
+    EXPECT_TRUE(scores.add(truth[i], run.labels[i], ranges[i]));
+  out.phantoms = scores.phantoms_removed.total;
+  out.phantoms_kept = out.phantoms - scores.phantoms_removed.hits;
   std::printf(
       "%s (%s poses): %zu surfaces, trajectory RMS %.4f m (largest %.4f m), phantoms kept %zu "
       "of %zu, %zu returns typed by the pre-filter\n",
@@ -150,22 +142,15 @@ EarlyPhantoms mirrorWallPhantoms(rc::ReflectionChain& chain, uint64_t scans) {
   for (size_t i = 0; i < world.segments.size(); ++i)
     if (world.segments[i].material_name == "mirror") mirror_wall = static_cast<int>(i);
   const rc::emulator::ScannerModel model(world, 3);
-  rc::scip::DataRequest full;
-  full.name = "HE";
   EarlyPhantoms out;
-  for (uint64_t index = 0; index < scans; ++index) {
-    rc::emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    const rc::ReflectionChain::Step step =
-        chain.process(scan, static_cast<int64_t>(index) * 25000000, s.sensor_pose);
-    for (size_t k = 0; k < s.labels.size() && k < step.labels.size(); ++k) {
-      if (s.labels[k] != rc::kMirrorAffected || s.surfaces[k] != mirror_wall) continue;
+  ev::emulateDrive(model, scans, 1, [&](ev::EmulatedScan& s) {
+    const rc::ReflectionChain::Step step = chain.process(s.scan, s.stamp_ns, s.sensor_pose);
+    for (size_t k = 0; k < s.truth.size() && k < step.labels.size(); ++k) {
+      if (s.truth[k] != rc::kMirrorAffected || s.truth_surfaces[k] != mirror_wall) continue;
       ++out.phantoms;
       out.labelled += step.labels[k] == rc::kMirrorAffected;
     }
-  }
+  });
   return out;
 }
 

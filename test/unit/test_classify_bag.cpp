@@ -14,6 +14,8 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/evaluation/label_scores.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
@@ -66,7 +68,8 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
 
   rosbag::Bag out_bag(out);
   const std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth = readTruth(in);
-  size_t pre = 0, post = 0, phantoms = 0, phantoms_valid = 0;
+  size_t pre = 0, post = 0;
+  rc::evaluation::LabelScores scores;
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/prefilter/classified"))) {
     ASSERT_TRUE(truth.count(m.instantiate<rc::ClassifiedScan>()->header.stamp.toNSec()));
     ++pre;
@@ -76,19 +79,16 @@ TEST(ClassifyBag, MirrorWorldEndToEnd) {
     const auto it = truth.find(msg->header.stamp.toNSec());
     ASSERT_NE(it, truth.end());
     ASSERT_EQ(it->second->labels.size(), msg->labels.size());
-    for (size_t k = 0; k < msg->labels.size(); ++k) {
-      if (it->second->labels[k] != rc::kMirrorAffected) continue;
-      ++phantoms;
-      phantoms_valid += msg->labels[k] == rc::kValid;
-    }
+    for (size_t k = 0; k < msg->labels.size(); ++k)
+      scores.add(it->second->labels[k], msg->labels[k]);
     ++post;
   }
   EXPECT_EQ(pre, truth.size());
   EXPECT_EQ(post, truth.size());
-  ASSERT_GT(phantoms, 1000u);
-  std::printf("classify_bag: %zu scans, phantoms left VALID %.4f\n", post,
-              double(phantoms_valid) / phantoms);
-  EXPECT_LE(double(phantoms_valid) / phantoms, 0.005);
+  ASSERT_GT(scores.phantoms_labelled.total, 1000u);
+  const double phantoms_valid = 1.0 - scores.phantoms_labelled.value();
+  std::printf("classify_bag: %zu scans, phantoms left VALID %.4f\n", post, phantoms_valid);
+  EXPECT_LE(phantoms_valid, 0.005);
 
   size_t mirrors = 0;
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces"))) {
@@ -151,18 +151,18 @@ PoseCheck posesAgainstTruth(const std::string& in, const std::string& out) {
   const std::map<uint64_t, rc::ClassifiedScan::ConstPtr> truth = readTruth(in);
   rosbag::Bag bag(out);
   PoseCheck check;
-  double sq = 0.0;
+  rc::evaluation::TrajectoryError trajectory;
   for (const auto& m : rosbag::View(bag, rosbag::TopicQuery("/postfilter/classified"))) {
     const auto msg = m.instantiate<rc::ClassifiedScan>();
     const auto it = truth.find(msg->header.stamp.toNSec());
     if (it == truth.end()) continue;
-    const auto &p = msg->sensor_pose.position, &t = it->second->sensor_pose.position;
-    sq += std::pow(p.x - t.x, 2) + std::pow(p.y - t.y, 2);
+    const auto& p = msg->sensor_pose.position;
+    trajectory.add(rc::fromPoseMsg(msg->sensor_pose), rc::fromPoseMsg(it->second->sensor_pose));
     check.lowest = std::min(check.lowest, p.z);
     check.highest = std::max(check.highest, p.z);
-    ++check.compared;
   }
-  check.rms = check.compared ? std::sqrt(sq / check.compared) : 1e9;
+  check.compared = trajectory.poses();
+  check.rms = check.compared ? trajectory.rms() : 1e9;
   return check;
 }
 
@@ -234,8 +234,7 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
   std::string line;
   ASSERT_TRUE(std::getline(csv, line));
   EXPECT_EQ(line, "stamp_ns,x,y,yaw");
-  size_t rows = 0;
-  double squared = 0.0, largest = 0.0;
+  rc::evaluation::TrajectoryError trajectory;
   while (std::getline(csv, line)) {
     unsigned long long stamp = 0;
     double x = 0, y = 0, yaw = 0;
@@ -243,37 +242,32 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
     const auto it = truth.find(stamp);
     ASSERT_NE(it, truth.end()) << line;
     const rc::Pose2D expected = rc::fromPoseMsg(it->second->sensor_pose);
-    const double error = std::hypot(x - expected.x, y - expected.y);
-    squared += error * error;
-    largest = std::max(largest, error);
-    ++rows;
+    trajectory.add({x, y, yaw}, expected);
   }
-  ASSERT_EQ(rows, truth.size());
-  const double rms = std::sqrt(squared / rows);
+  ASSERT_EQ(trajectory.poses(), truth.size());
+  const double rms = trajectory.rms(), largest = trajectory.largest();
   std::printf("classify_bag --map: trajectory RMS %.1f mm, largest %.1f mm\n", 1000 * rms,
               1000 * largest);
   EXPECT_LT(rms, 0.03);
   EXPECT_LT(largest, 0.06);
 
   // Labels on the mapper's poses: the phantoms go as they do on the emulator's tf.
-  size_t phantoms = 0, phantoms_valid = 0, mirrors = 0;
+  size_t mirrors = 0;
+  rc::evaluation::LabelScores scores;
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/classified"))) {
     const auto msg = m.instantiate<rc::ClassifiedScan>();
     const auto& expected = truth.at(msg->header.stamp.toNSec())->labels;
     ASSERT_EQ(expected.size(), msg->labels.size());
-    for (size_t k = 0; k < msg->labels.size(); ++k) {
-      if (expected[k] != rc::kMirrorAffected) continue;
-      ++phantoms;
-      phantoms_valid += msg->labels[k] == rc::kValid;
-    }
+    for (size_t k = 0; k < msg->labels.size(); ++k) scores.add(expected[k], msg->labels[k]);
   }
   for (const auto& m : rosbag::View(out_bag, rosbag::TopicQuery("/postfilter/surfaces"))) {
     const auto surfaces = m.instantiate<rc::ReflectiveSurfaceArray>();
     for (const auto& s : surfaces->surfaces) mirrors += s.material == rc::ReflectiveSurface::MIRROR;
   }
-  ASSERT_GT(phantoms, 1000u);
-  std::printf("classify_bag --map: phantoms left VALID %.4f\n", double(phantoms_valid) / phantoms);
-  EXPECT_LE(double(phantoms_valid) / phantoms, 0.005);
+  ASSERT_GT(scores.phantoms_labelled.total, 1000u);
+  const double phantoms_valid = 1.0 - scores.phantoms_labelled.value();
+  std::printf("classify_bag --map: phantoms left VALID %.4f\n", phantoms_valid);
+  EXPECT_LE(phantoms_valid, 0.005);
   EXPECT_EQ(mirrors, 1u);
 
   // The written map against a map of the first echoes on the same poses.
@@ -327,39 +321,32 @@ TEST(ClassifyBag, MapsABagWithoutTf) {
   EXPECT_NE(bad_pose.output.find("three finite numbers"), std::string::npos) << bad_pose.output;
 }
 
+namespace {
+
+// classify_bag IN OUT with `options` fails, saying `message`.
+void expectRefused(const std::string& in, const std::string& options, const std::string& message) {
+  const Result r = run(kTools + "/classify_bag " + in + " " + kTmp + "/refused.bag " + options);
+  EXPECT_NE(r.status, 0) << options;
+  EXPECT_NE(r.output.find(message), std::string::npos) << r.output;
+}
+
+}  // namespace
+
 TEST(ClassifyBag, ClearErrors) {
-  Result r = run(kTools + "/classify_bag /nonexistent.bag " + kTmp + "/x.bag");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("cannot read /nonexistent.bag"), std::string::npos) << r.output;
-
+  expectRefused("/nonexistent.bag", "", "cannot read /nonexistent.bag");
   const std::string in = emulate("drive_by", 20);
-  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/y.bag --echoes-topic /scan");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("no messages on /scan"), std::string::npos) << r.output;
-
-  const std::string no_tf = emulate("drive_by", 20, "--no-tf");
-  r = run(kTools + "/classify_bag " + no_tf + " " + kTmp + "/z.bag");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("needs --map"), std::string::npos) << r.output;
+  expectRefused(in, "--echoes-topic /scan", "no messages on /scan");
+  expectRefused(emulate("drive_by", 20, "--no-tf"), "", "needs --map");
 
   std::ofstream(kTmp + "/prefilter.yaml") << "echo_difference: 0.05\nechodiff: 3\n";
-  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/w.bag --params " + kTmp +
-          "/prefilter.yaml");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("prefilter.yaml:2: unknown key 'echodiff'"), std::string::npos)
-      << r.output;
-
+  expectRefused(in, "--params " + kTmp + "/prefilter.yaml",
+                "prefilter.yaml:2: unknown key 'echodiff'");
   std::ofstream(kTmp + "/bad_surfaces.yaml")
       << "surfaces:\n  - {id: 1, material: MIRROR, start: [0, 0]}\n";
-  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/v.bag --surfaces " + kTmp +
-          "/bad_surfaces.yaml");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("bad_surfaces.yaml: surfaces[0].end: missing"), std::string::npos)
-      << r.output;
+  expectRefused(in, "--surfaces " + kTmp + "/bad_surfaces.yaml",
+                "bad_surfaces.yaml: surfaces[0].end: missing");
   std::ofstream(kTmp + "/odom_surfaces.yaml")
       << "frame_id: odom\nsurfaces:\n  - {id: 1, material: MIRROR, start: [0, 0], end: [1, 0]}\n";
-  r = run(kTools + "/classify_bag " + in + " " + kTmp + "/u.bag --surfaces " + kTmp +
-          "/odom_surfaces.yaml");
-  EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("are in frame 'odom', not in 'map'"), std::string::npos) << r.output;
+  expectRefused(in, "--surfaces " + kTmp + "/odom_surfaces.yaml",
+                "are in frame 'odom', not in 'map'");
 }

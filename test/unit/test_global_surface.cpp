@@ -3,17 +3,13 @@
 #include <gtest/gtest.h>
 
 #include "reflection_classifier/global_surface.h"
+#include "surface_along.h"
 
 namespace rc = reflection_classifier;
 
 namespace {
 
-rc::GlobalSurface along(Eigen::Vector2d a, Eigen::Vector2d b) {
-  rc::GlobalSurface s;
-  s.start = a;
-  s.end = b;
-  return s;
-}
+using rc::testing::along;
 
 }  // namespace
 

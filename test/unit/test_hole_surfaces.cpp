@@ -7,6 +7,7 @@
 
 #include "reflection_classifier/hole_surfaces.h"
 #include "reflection_classifier/labels.h"
+#include "surface_along.h"
 
 namespace rc = reflection_classifier;
 
@@ -14,12 +15,7 @@ namespace {
 
 constexpr double kStep = 0.25 * M_PI / 180.0;
 
-rc::GlobalSurface along(Eigen::Vector2d a, Eigen::Vector2d b) {
-  rc::GlobalSurface s;
-  s.start = a;
-  s.end = b;
-  return s;
-}
+using rc::testing::along;
 
 // A scan from (x, y) facing +x over +-0.6 rad of the wall along x = 4: no return where
 // |wall y| < half_gap (a mirror whose image lies out of reach), the wall everywhere else.

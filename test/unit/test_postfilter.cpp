@@ -8,6 +8,7 @@
 
 #include "emulated_history.h"
 #include "reflection_classifier/emulator/scene_generator.h"
+#include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/surface_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/postfilter.h"
@@ -37,21 +38,11 @@ struct Shares {
 };
 
 Shares evaluate(const EmulatedHistory& h, const rc::ClassificationRun& run) {
-  size_t phantoms = 0, phantoms_valid = 0, phantoms_kept = 0, behind = 0, behind_kept = 0,
-         valid = 0, valid_removed = 0;
-  for (size_t i = 0; i < h.scans.size(); ++i) {
-    for (size_t k = 0; k < h.truth[i].size(); ++k) {
-      if (!h.scans[i]->measured(k)) continue;
-      const uint8_t t = h.truth[i][k], l = run.labels[i][k];
-      if (t == rc::kMirrorAffected)
-        ++phantoms, phantoms_valid += l == rc::kValid, phantoms_kept += rc::keptAsReal(l);
-      if (t == rc::kTransparentAffected) ++behind, behind_kept += rc::keptAsReal(l);
-      if (t == rc::kValid) ++valid, valid_removed += !rc::keptAsReal(l);
-    }
-  }
-  const auto share = [](size_t a, size_t b) { return b ? static_cast<double>(a) / b : 0.0; };
-  return {share(phantoms_valid, phantoms), share(phantoms_kept, phantoms),
-          behind ? share(behind_kept, behind) : 1.0, share(valid_removed, valid)};
+  rc::evaluation::LabelScores scores;
+  for (size_t i = 0; i < h.scans.size(); ++i)
+    EXPECT_TRUE(scores.addStored(h.truth[i], run.labels[i], *h.scans[i]));
+  return {1.0 - scores.phantoms_labelled.value(), 1.0 - scores.phantoms_removed.value(),
+          scores.behind_glass_kept.value(), 1.0 - scores.valid_kept.value()};
 }
 
 // The larger of the two ends' distances from the segment's ends.

@@ -4,12 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <utility>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/prefilter.h"
 
 namespace rc = reflection_classifier;
-namespace scip = reflection_classifier::scip;
 namespace emulator = reflection_classifier::emulator;
 
 namespace {
@@ -20,14 +21,8 @@ struct TruthScan {
 };
 
 TruthScan simulate(const emulator::ScannerModel& model, const rc::Pose2D& sensor, uint64_t seed) {
-  emulator::SimulatedScan simulated;
-  model.scanFrom(sensor, seed, simulated);
-  TruthScan out;
-  scip::DataRequest full;
-  full.name = "HE";
-  scip::toEchoScan(simulated.record, model.spec(), full, out.scan);
-  out.truth = simulated.labels;
-  return out;
+  rc::evaluation::EmulatedScan emulated = rc::evaluation::emulateScanFrom(model, sensor, seed);
+  return {std::move(emulated.scan), std::move(emulated.truth)};
 }
 
 emulator::ScannerModel worldModel(const std::string& segments) {
@@ -310,14 +305,7 @@ TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
   for (const char* world : {"experiment1.yaml", "museum.yaml", "drive_by_aluminium.yaml"}) {
     const emulator::ScannerModel model = fileModel(world);
     size_t tp = 0, fp = 0, fn = 0, recall_tp = 0;
-    for (uint64_t index = 0; index < 4000; index += 40) {
-      emulator::SimulatedScan simulated;
-      model.scan(index, simulated);
-      TruthScan s;
-      scip::DataRequest full;
-      full.name = "HE";
-      scip::toEchoScan(simulated.record, model.spec(), full, s.scan);
-      s.truth = simulated.labels;
+    rc::evaluation::emulateDrive(model, 4000, 40, [&](rc::evaluation::EmulatedScan& s) {
       rc::PreFilter filter;
       rc::PreFilterResult result;
       filter.process(s.scan, result);
@@ -329,7 +317,7 @@ TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
       for (size_t i = 0; i < s.scan.beams(); ++i) {
         const uint32_t k = s.scan.offsets[i];
         if (s.scan.offsets[i + 1] - k >= 2 && rc::isSurfaceLabel(s.truth[k]) && s.scan.measured(k))
-          ++on_surface[simulated.surfaces[k]];
+          ++on_surface[s.truth_surfaces[k]];
       }
       for (size_t k = 0; k < s.truth.size(); ++k) {
         if (!s.scan.measured(k)) continue;
@@ -337,12 +325,12 @@ TEST(PreFilter, AccuracyAgainstEmulatorTruth) {
         const bool predicted = predictedReflective(result.labels[k]);
         tp += truth && predicted;
         fp += !truth && predicted;
-        if (truth && on_surface[simulated.surfaces[k]] >= 40) {
+        if (truth && on_surface[s.truth_surfaces[k]] >= 40) {
           fn += !predicted;
           recall_tp += predicted;
         }
       }
-    }
+    });
     const double precision = static_cast<double>(tp) / std::max<size_t>(1, tp + fp);
     const double recall = static_cast<double>(recall_tp) / std::max<size_t>(1, recall_tp + fn);
     std::printf("%s: precision %.4f recall %.4f (%zu true positives)\n", world, precision, recall,

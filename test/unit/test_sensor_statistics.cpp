@@ -11,6 +11,7 @@
 #include <random>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/evaluation/sensor_statistics.h"
 #include "reflection_classifier/evaluation/statistics_plot.h"
 #include "reflection_classifier/evaluation/statistics_report.h"
@@ -230,17 +231,9 @@ TEST(SensorStatistics, EmulatorFollowsTheRealRecording) {
   rc::emulator::World world = rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml");
   world.scanner.grazing_returns = true;
   const rc::emulator::ScannerModel model(world, world.seed);
-  rc::scip::DataRequest request;
-  request.name = "HE";
   ev::SensorStatistics emulated;
   const uint64_t lap = static_cast<uint64_t>(model.duration() / model.spec().scanPeriod());
-  for (uint64_t index = 0; index < lap; index += 8) {
-    rc::emulator::SimulatedScan simulated;
-    model.scan(index, simulated);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(simulated.record, model.spec(), request, scan);
-    emulated.add(scan);
-  }
+  ev::emulateDrive(model, lap, 8, [&](ev::EmulatedScan& s) { emulated.add(s.scan); });
 
   std::printf("first: the real recording (%zu scans), second: the emulated museum (%zu scans)\n%s",
               real.scans(), emulated.scans(), ev::statisticsTable(real, &emulated).c_str());

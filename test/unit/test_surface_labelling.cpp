@@ -9,6 +9,7 @@
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/surface_labelling.h"
+#include "surface_along.h"
 
 namespace rc = reflection_classifier;
 
@@ -37,20 +38,19 @@ std::shared_ptr<rc::StoredScan> scanOf(double from, double to, double step, Rang
   return rc::StoredScan::fromScan(scan, labels, rc::Pose2D(), 0);
 }
 
-rc::GlobalSurface surface(Eigen::Vector2d a, Eigen::Vector2d b, rc::Material m) {
-  rc::GlobalSurface s;
-  s.start = a;
-  s.end = b;
-  s.material = m;
-  return s;
+// Two returns on every beam: a surface along x = 2 and what lies behind it along x = 3.
+std::vector<float> twoLines(double a) {
+  return {static_cast<float>(2 / std::cos(a)), static_cast<float>(3 / std::cos(a))};
 }
+
+using rc::testing::along;
 
 // Second returns of two-return beams behind the pane along y = 1 (x from 0.5 to 12): how many
 // are labelled reflections and how many seen through the glass.
 std::pair<size_t, size_t> behindPaneAtY1(const rc::StoredScan& scan,
                                          const rc::PointDensity* real_returns) {
   std::vector<uint8_t> labels;
-  rc::labelAgainstGlobalSurfaces(scan, {surface({0.5, 1}, {12, 1}, rc::Material::kGlass)},
+  rc::labelAgainstGlobalSurfaces(scan, {along({0.5, 1}, {12, 1}, rc::Material::kGlass)},
                                  rc::PostFilterOptions(), real_returns,
                                  rc::PrefilterVerdicts::kKept, labels);
   size_t reflections = 0, seen_through = 0;
@@ -73,7 +73,7 @@ TEST(SurfaceLabelling, GlassPaneOnAndBehindAndBeside) {
     return r;
   });
   std::vector<uint8_t> labels;
-  rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
+  rc::labelAgainstGlobalSurfaces(*scan, {along({2, -1}, {2, 1}, rc::Material::kGlass)},
                                  rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
                                  labels);
   size_t on = 0, behind = 0, beside_valid = 0, beside = 0;
@@ -110,14 +110,14 @@ TEST(SurfaceLabelling, GlassAtGrazingIncidenceReflects) {
     const size_t b = static_cast<size_t>(std::lround(angle / 0.01));
     return labels[scan->firstReturn(b) + 1];
   };
-  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kGlass)},
+  rc::labelAgainstGlobalSurfaces(*scan, {along({1, 1}, {6, 1}, rc::Material::kGlass)},
                                  rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
                                  labels);
   EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
   EXPECT_EQ(behindAt(0.70), rc::kTransparentAffected);
   // Untyped (a display case's pane with no I2/I1 measured), a surface reflects there all the
   // same.
-  rc::labelAgainstGlobalSurfaces(*scan, {surface({1, 1}, {6, 1}, rc::Material::kUnknown)},
+  rc::labelAgainstGlobalSurfaces(*scan, {along({1, 1}, {6, 1}, rc::Material::kUnknown)},
                                  rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
                                  labels);
   EXPECT_EQ(behindAt(0.26), rc::kMirrorAffected);
@@ -140,7 +140,7 @@ TEST(SurfaceLabelling, BeamsMeetingAnEndWithPartOfTheirCell) {
   });
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<uint8_t> labels;
-  rc::labelScan(*scan, 0, {surface({1, 1}, {3, 1}, rc::Material::kMirror)}, rc::PostFilterOptions(),
+  rc::labelScan(*scan, 0, {along({1, 1}, {3, 1}, rc::Material::kMirror)}, rc::PostFilterOptions(),
                 nullptr, rc::PrefilterVerdicts::kDropped, labels, &evidence);
   const auto firstAt = [&](double angle) {
     return scan->firstReturn(static_cast<size_t>(std::lround((angle - 0.1) / 0.02)));
@@ -156,15 +156,11 @@ TEST(SurfaceLabelling, BeamsMeetingAnEndWithPartOfTheirCell) {
 }
 
 TEST(SurfaceLabelling, EvidenceOfAPass) {
-  const auto scan = scanOf(-0.3, 0.3, 0.005, [](double a) {
-    return std::vector<float>{static_cast<float>(2 / std::cos(a)),
-                              static_cast<float>(3 / std::cos(a))};
-  });
+  const auto scan = scanOf(-0.3, 0.3, 0.005, twoLines);
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<uint8_t> labels;
-  rc::labelScan(*scan, 7, {surface({2, -1}, {2, 1}, rc::Material::kUnknown)},
-                rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kDropped, labels,
-                &evidence);
+  rc::labelScan(*scan, 7, {along({2, -1}, {2, 1}, rc::Material::kUnknown)}, rc::PostFilterOptions(),
+                nullptr, rc::PrefilterVerdicts::kDropped, labels, &evidence);
   EXPECT_EQ(evidence[0].observations, 1);
   EXPECT_GT(evidence[0].log_cos.size(), 100u);
   ASSERT_EQ(evidence[0].factors.size(), 1u);
@@ -212,15 +208,11 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheScanIsAReflection) {
 // A type the pre-filter took from an early run's surface gives way to the current surfaces.
 TEST(SurfaceLabelling, StaleTypesFromKnownSurfacesAreRetyped) {
   // An early run took the pane for a mirror; the pre-filter typed its returns so.
-  auto scan = scanOf(
-      -0.3, 0.3, 0.01,
-      [](double a) {
-        return std::vector<float>{static_cast<float>(2 / std::cos(a)),
-                                  static_cast<float>(3 / std::cos(a))};
-      },
-      [](size_t k) { return k % 2 == 0 ? uint8_t{rc::kMirror} : uint8_t{rc::kMirrorAffected}; });
+  auto scan = scanOf(-0.3, 0.3, 0.01, twoLines, [](size_t k) {
+    return k % 2 == 0 ? uint8_t{rc::kMirror} : uint8_t{rc::kMirrorAffected};
+  });
   std::vector<uint8_t> labels;
-  rc::labelAgainstGlobalSurfaces(*scan, {surface({2, -1}, {2, 1}, rc::Material::kGlass)},
+  rc::labelAgainstGlobalSurfaces(*scan, {along({2, -1}, {2, 1}, rc::Material::kGlass)},
                                  rc::PostFilterOptions(), nullptr, rc::PrefilterVerdicts::kKept,
                                  labels);
   size_t through = 0, on = 0;
@@ -273,17 +265,11 @@ TEST(SurfaceLabelling, BehindGlassWhatMirrorsOntoTheHistoryIsAReflection) {
 // Where no global surface lies, a run drops the pre-filter's verdicts of one scan; a scan no run
 // has covered keeps them. NOISE stays either way.
 TEST(SurfaceLabelling, PrefilterVerdictsGoInARunAndStayBeforeIt) {
-  auto scan = scanOf(
-      -0.3, 0.3, 0.01,
-      [](double a) {
-        return std::vector<float>{static_cast<float>(2 / std::cos(a)),
-                                  static_cast<float>(3 / std::cos(a))};
-      },
-      [](size_t k) {
-        return k == 0       ? uint8_t{rc::kNoise}
-               : k % 2 == 0 ? uint8_t{rc::kReflective}
-                            : uint8_t{rc::kAffected};
-      });
+  auto scan = scanOf(-0.3, 0.3, 0.01, twoLines, [](size_t k) {
+    return k == 0       ? uint8_t{rc::kNoise}
+           : k % 2 == 0 ? uint8_t{rc::kReflective}
+                        : uint8_t{rc::kAffected};
+  });
   std::vector<uint8_t> kept, dropped;
   rc::labelAgainstGlobalSurfaces(*scan, {}, rc::PostFilterOptions(), nullptr,
                                  rc::PrefilterVerdicts::kKept, kept);

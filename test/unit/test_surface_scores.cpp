@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "reflection_classifier/evaluation/surface_scores.h"
+#include "surface_along.h"
 
 namespace rc = reflection_classifier;
 namespace evaluation = reflection_classifier::evaluation;
@@ -19,21 +20,15 @@ const rc::emulator::World kWorld = rc::emulator::parseWorld(
     "trajectory: {waypoints: [[1, 1]]}\n",
     "scores.yaml");
 
-rc::GlobalSurface report(Eigen::Vector2d a, Eigen::Vector2d b, rc::Material material) {
-  rc::GlobalSurface s;
-  s.start = a;
-  s.end = b;
-  s.material = material;
-  return s;
-}
+using rc::testing::along;
 
 }  // namespace
 
 TEST(SurfaceScores, FoundWholeWithTheRightMaterialEitherWayRound) {
   const evaluation::SurfaceScore score =
       evaluation::scoreSurfaces(kWorld, {true, true, true, false},
-                                {report({2.05, 2.0}, {0.92, 2.0}, rc::Material::kMirror),
-                                 report({3.0, 2.02}, {4.1, 2.02}, rc::Material::kGlass)});
+                                {along({2.05, 2.0}, {0.92, 2.0}, rc::Material::kMirror),
+                                 along({3.0, 2.02}, {4.1, 2.02}, rc::Material::kGlass)});
   ASSERT_EQ(score.real.size(), 2u);  // the wall never counts, the aluminium is not counted
   EXPECT_EQ(score.found, 2u);
   EXPECT_EQ(score.spurious, 0u);
@@ -46,8 +41,8 @@ TEST(SurfaceScores, FoundWholeWithTheRightMaterialEitherWayRound) {
 TEST(SurfaceScores, TooLongOrWrongMaterialIsReportedButNotFound) {
   const evaluation::SurfaceScore score =
       evaluation::scoreSurfaces(kWorld, {true, true, true, true},
-                                {report({1.0, 2.0}, {2.4, 2.0}, rc::Material::kMirror),
-                                 report({3.0, 2.0}, {4.0, 2.0}, rc::Material::kMirror)});
+                                {along({1.0, 2.0}, {2.4, 2.0}, rc::Material::kMirror),
+                                 along({3.0, 2.0}, {4.0, 2.0}, rc::Material::kMirror)});
   ASSERT_EQ(score.real.size(), 3u);
   EXPECT_EQ(score.found, 0u);
   EXPECT_TRUE(score.real[0].reported);
@@ -61,10 +56,10 @@ TEST(SurfaceScores, TooLongOrWrongMaterialIsReportedButNotFound) {
 TEST(SurfaceScores, OnAWallOrASecondTimeIsSpurious) {
   const evaluation::SurfaceScore score = evaluation::scoreSurfaces(
       kWorld, {true, true, true, true},
-      {report({0.5, 0.0}, {1.5, 0.0}, rc::Material::kGlass),      // on the wall
-       report({1.0, 2.0}, {1.4, 2.0}, rc::Material::kMirror),     // a fragment first
-       report({1.0, 2.0}, {2.0, 2.0}, rc::Material::kMirror),     // then the whole
-       report({2.0, 3.0}, {3.0, 3.5}, rc::Material::kUnknown)});  // on nothing
+      {along({0.5, 0.0}, {1.5, 0.0}, rc::Material::kGlass),      // on the wall
+       along({1.0, 2.0}, {1.4, 2.0}, rc::Material::kMirror),     // a fragment first
+       along({1.0, 2.0}, {2.0, 2.0}, rc::Material::kMirror),     // then the whole
+       along({2.0, 3.0}, {3.0, 3.5}, rc::Material::kUnknown)});  // on nothing
   EXPECT_EQ(score.reported, 4u);
   EXPECT_EQ(score.spurious, 3u);
   EXPECT_EQ(score.found, 1u);  // the whole second report replaces the fragment
@@ -74,8 +69,8 @@ TEST(SurfaceScores, OnAWallOrASecondTimeIsSpurious) {
 
 TEST(SurfaceScores, EndErrorIsTheWorseEndPairedEitherWayRound) {
   const rc::emulator::Segment& mirror = kWorld.segments[1];  // (1, 2) to (2, 2)
-  const rc::GlobalSurface reversed = report({2.05, 2.0}, {0.98, 2.0}, rc::Material::kMirror);
+  const rc::GlobalSurface reversed = along({2.05, 2.0}, {0.98, 2.0}, rc::Material::kMirror);
   EXPECT_NEAR(evaluation::endError(reversed, mirror), 0.05, 1e-12);
-  const rc::GlobalSurface straight = report({1.0, 2.03}, {2.0, 2.0}, rc::Material::kMirror);
+  const rc::GlobalSurface straight = along({1.0, 2.03}, {2.0, 2.0}, rc::Material::kMirror);
   EXPECT_NEAR(evaluation::endError(straight, mirror), 0.03, 1e-12);
 }

@@ -8,12 +8,13 @@
 #include <limits>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/tsd_mapper.h"
 #include "room_world.h"
 
 namespace rc = reflection_classifier;
-namespace scip = reflection_classifier::scip;
 namespace emulator = reflection_classifier::emulator;
 
 namespace {
@@ -92,36 +93,29 @@ MappedRun mapWithoutOdometry(const std::string& world, uint64_t scans) {
   rc::TsdMapperCore mapper;
   rc::PreFilter prefilter;
   rc::PreFilterResult labels;
-  scip::DataRequest full;
-  full.name = "HE";
   MappedRun run;
-  double sq = 0.0;
+  rc::evaluation::TrajectoryError trajectory;
   rc::Pose2D previous;
-  for (uint64_t index = 0; index < scans; ++index) {
-    emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    scip::toEchoScan(s.record, model.spec(), full, scan);
+  rc::evaluation::emulateDrive(model, scans, 1, [&](rc::evaluation::EmulatedScan& s) {
+    const rc::EchoScan& scan = s.scan;
     prefilter.process(scan, labels);
     rc::RangeScan ranges;  // as prefilter/scan: the nearest kept return of every beam
     rc::mappingRanges(scan, labels.labels, ranges.ranges);
     for (size_t i = 0; i < scan.beams(); ++i)
       ranges.angles.push_back(static_cast<float>(scan.angle(i)));
     // The map frame starts at the first truth pose, for comparison.
-    if (index == 0) mapper.reset(s.sensor_pose);
+    if (s.index == 0) mapper.reset(s.sensor_pose);
     const rc::MapperUpdate update = mapper.addScan(ranges);
     run.registered += update.registered;
-    const double error =
-        std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
-    sq += error * error;
-    run.largest_error = std::max(run.largest_error, error);
-    if (index > 0)
+    trajectory.add(update.pose, s.sensor_pose);
+    if (s.index > 0)
       run.largest_step = std::max(
           run.largest_step, std::hypot(update.pose.x - previous.x, update.pose.y - previous.y));
     previous = update.pose;
-    ++run.scans;
-  }
-  run.rms = std::sqrt(sq / run.scans);
+  });
+  run.scans = static_cast<int>(trajectory.poses());
+  run.rms = trajectory.rms();
+  run.largest_error = trajectory.largest();
   run.partitions = mapper.grid().partitions();
   std::printf(
       "mapper on %s: %d scans, %d registered, trajectory RMS error %.4f m (largest %.4f m), "

@@ -12,8 +12,9 @@
 #include <sstream>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/evaluation/emulated_drive.h"
+#include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/device.h"
 
 namespace rc = reflection_classifier;
 
@@ -39,34 +40,27 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
   rc::PreFilter prefilter;
   rc::PreFilterResult labels;
-  rc::scip::DataRequest full;
-  full.name = "HE";
   Drive out;
-  double sq = 0.0;
-  for (uint64_t index = 0; index < scans; ++index) {
-    rc::emulator::SimulatedScan s;
-    model.scan(index, s);
-    rc::EchoScan scan;
-    rc::scip::toEchoScan(s.record, model.spec(), full, scan);
-    prefilter.process(scan, labels);
-    if (index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
+  rc::evaluation::TrajectoryError trajectory;
+  rc::evaluation::emulateDrive(model, scans, 1, [&](rc::evaluation::EmulatedScan& s) {
+    prefilter.process(s.scan, labels);
+    if (s.index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
     std::optional<rc::Pose2D> delta;
-    if (odometry && index > 0) {
+    if (odometry && s.index > 0) {
       delta = previous_truth.inverse().compose(s.sensor_pose);
       delta->x *= 1.0 + odometry_scale_error;
       delta->y *= 1.0 + odometry_scale_error;
       delta->yaw -= odometry_turn_per_metre * delta->translation().norm();
     }
     previous_truth = s.sensor_pose;
-    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, labels.labels), delta);
-    out.last_error = std::hypot(update.pose.x - s.sensor_pose.x, update.pose.y - s.sensor_pose.y);
-    sq += out.last_error * out.last_error;
+    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(s.scan, labels.labels), delta);
+    out.last_error = trajectory.add(update.pose, s.sensor_pose);
     out.registered += update.registered;
     out.lost += update.lost;
-    if (update.lost && out.first_lost < 0) out.first_lost = static_cast<int>(index);
-    ++out.scans;
-  }
-  out.rms = std::sqrt(sq / out.scans);
+    if (update.lost && out.first_lost < 0) out.first_lost = static_cast<int>(s.index);
+  });
+  out.scans = static_cast<int>(trajectory.poses());
+  out.rms = trajectory.rms();
   return out;
 }
 
@@ -80,9 +74,7 @@ std::string bytesOf(const std::string& path) {
 rc::Pose2D firstTruthPose() {
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 1);
-  rc::emulator::SimulatedScan s;
-  model.scan(0, s);
-  return s.sensor_pose;
+  return rc::evaluation::emulateScan(model, 0).sensor_pose;
 }
 
 class Localization : public ::testing::Test {
