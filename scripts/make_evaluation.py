@@ -91,6 +91,15 @@ FIGURE_MEANING = {
                        "than {map_tolerance} m from every segment of the world",
     "map_free_outside": "share of the map's free cells outside the scene's floor (behind the "
                         "outer walls, where no beam can have cleared space)",
+    "nav_stopped_at_surface": "of the beams of postfilter/scan whose first segment is glass or "
+                              "specular where the post-filter knew a typed surface then, the "
+                              "share ending within {navigation_tolerance} m of it; truth-pose "
+                              "run, each scan on the surfaces known when it came",
+    "nav_behind_specular": "share of postfilter/scan's finite ranges that end behind a mirror "
+                           "or metal segment (phantoms); first pass by each surface included",
+    "nav_short_off_surface": "beams postfilter/scan cut short of their first real return "
+                             "farther than {navigation_tolerance} m from every glass or "
+                             "specular segment",
     "seconds": "processor time of the scene's two runs (per scene only)",
 }
 
@@ -194,12 +203,14 @@ def fmt_figure(name, value):
         return "n/a"
     if name == "trajectory_rms":
         return "%.1f cm" % (100.0 * value)
-    if "surfaces" in name or name == "scans":
+    if "surfaces" in name or name in ("scans", "nav_short_off_surface"):
         return "%.0f" % value
     if name == "seconds":
         return "%.1f s" % value
     if "precision" in name or "recall" in name:
         return "%.3f" % value
+    if name == "nav_behind_specular":
+        return "%.3f %%" % (100.0 * value)
     return "%.2f %%" % (100.0 * value)
 
 
@@ -223,7 +234,8 @@ def evaluation_defaults():
     found = {}
     for key, field in (("min_returns", "min_surface_returns"),
                        ("end_tolerance", "surface_end_tolerance"),
-                       ("map_tolerance", "map_tolerance")):
+                       ("map_tolerance", "map_tolerance"),
+                       ("navigation_tolerance", "navigation_tolerance")):
         match = re.search(r"\b%s\s*=\s*([0-9.]+)" % field, text)
         found[key] = match.group(1) if match else "(see scene_evaluation.h)"
     return found

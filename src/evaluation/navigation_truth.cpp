@@ -102,6 +102,17 @@ void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, dou
   }
 }
 
+void scoreChainScan(const emulator::World& world, const Pose2D& truth, const EchoScan& scan,
+                    const std::vector<uint8_t>& labels, const std::vector<GlobalSurface>& known,
+                    const Pose2D& sensor_pose, const NavigationScanOptions& options,
+                    double tolerance, NavigationScore& score) {
+  NavigationScan navigation, unshortened;
+  navigationScan(scan, labels, known, sensor_pose, options, navigation);
+  navigationScan(scan, labels, std::vector<SurfaceLine>(), options, unshortened);
+  scoreNavigationScan(world, truth, scan.angle_min, scan.angle_increment, navigation.ranges,
+                      unshortened.ranges, known, tolerance, score);
+}
+
 std::vector<SurfacePoint> surfacePoints(const emulator::World& world, bool specular, bool glass,
                                         double margin, double step) {
   std::vector<SurfacePoint> points;

@@ -45,7 +45,7 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
   const double start = processorSeconds();
   ReflectionChain chain(options.chain, mapping, scans.front().sensor_pose);
   std::vector<std::shared_ptr<const StoredScan>> posed(scans.size());
-  double squared = 0.0;
+  double squared = 0.0, scoring = 0.0;
   const char* stage = mapping ? "chain, mapper poses" : "chain, truth poses";
   emulator::OdometryModel wheels(world.seed + 1);
   Pose2D last_odometry;
@@ -57,9 +57,20 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
       if (i > 0) odometry = odometryStep(last_odometry, reading, options);
       last_odometry = reading;
     }
+    // The surfaces the post-filter labels this scan on: a run the scan triggers comes after.
+    const std::vector<GlobalSurface> known =
+        mapping ? std::vector<GlobalSurface>() : chain.classifier().surfaces();
     const ReflectionChain::Step step =
         chain.process(s.scan, s.stamp_ns,
                       mapping ? std::nullopt : std::optional<Pose2D>(s.sensor_pose), odometry);
+    if (!mapping && step.labels.size() == s.scan.returns()) {
+      // Scoring against the world is no part of the chain's processor time.
+      const double scoring_start = processorSeconds();
+      scoreChainScan(world, s.sensor_pose, s.scan, step.labels, known, step.pose,
+                     navigationScanOptions(options.chain.classifier.postfilter),
+                     options.navigation_tolerance, out.navigation);
+      scoring += processorSeconds() - scoring_start;
+    }
     if (!mapping) {
       for (size_t k = 0; k < s.truth.size() && k < step.prefilter_labels.size(); ++k) {
         if (!s.scan.measured(k)) continue;
@@ -93,7 +104,7 @@ ChainEvaluation runChain(const std::vector<EmulatedScan>& scans, const emulator:
     rebuildMap(chain.classifier().snapshot().scans, refined);
     out.map = toOccupancy(refined);
   }
-  result.seconds = processorSeconds() - start;
+  result.seconds = processorSeconds() - start - scoring;
   return result;
 }
 

@@ -83,7 +83,8 @@ double share(size_t part, size_t whole) { return whole ? static_cast<double>(par
 
 // Which way is worse for each figure: +1 larger is worse, -1 smaller is worse, 0 not judged.
 int worseDirection(const std::string& figure) {
-  if (figure == "behind_glass_kept" || figure.find("coverage") != std::string::npos ||
+  if (figure == "behind_glass_kept" || figure == "nav_stopped_at_surface" ||
+      figure.find("coverage") != std::string::npos ||
       figure.find("precision") != std::string::npos || figure.find("recall") != std::string::npos)
     return -1;
   if (figure == "scans" || figure == "surfaces_real" || figure == "surfaces_found" ||
@@ -99,6 +100,8 @@ struct Aggregate {
   size_t real = 0, found = 0, spurious = 0, mapped_found = 0, mapped_spurious = 0;
   size_t occupied = 0, ghosts = 0, free_cells = 0, free_outside = 0;
   rc::evaluation::TruthShare coverage, coverage_through_glass;
+  rc::evaluation::TruthShare nav_stopped, nav_behind_specular;
+  size_t nav_shortened_off_surface = 0;
   double squared_rms = 0.0;
   size_t scans = 0;
 
@@ -125,6 +128,9 @@ struct Aggregate {
     free_outside += e.free_outside;
     pool(coverage, e.coverage);
     pool(coverage_through_glass, e.coverage_through_glass);
+    pool(nav_stopped, e.navigation.stopped_at_surface);
+    pool(nav_behind_specular, e.navigation.behind_specular);
+    nav_shortened_off_surface += e.navigation.shortened_off_surface;
     squared_rms += e.mapped.trajectory_rms * e.mapped.trajectory_rms * e.scans;
     scans += e.scans;
   }
@@ -146,7 +152,10 @@ struct Aggregate {
             {"map_ghost_cells", share(ghosts, occupied)},
             {"map_free_outside", share(free_outside, free_cells)},
             {"map_coverage", coverage.value()},
-            {"map_coverage_through_glass", coverage_through_glass.value()}};
+            {"map_coverage_through_glass", coverage_through_glass.value()},
+            {"nav_stopped_at_surface", nav_stopped.value()},
+            {"nav_behind_specular", share(nav_behind_specular.hits, nav_behind_specular.total)},
+            {"nav_short_off_surface", static_cast<double>(nav_shortened_off_surface)}};
   }
 };
 
@@ -175,13 +184,16 @@ std::string format(const std::string& figure, double value) {
   char text[32];
   if (figure == "trajectory_rms") {
     std::snprintf(text, sizeof(text), "%.1f cm", 100.0 * value);
-  } else if (figure.find("surfaces") != std::string::npos || figure == "scans") {
+  } else if (figure.find("surfaces") != std::string::npos || figure == "scans" ||
+             figure == "nav_short_off_surface") {
     std::snprintf(text, sizeof(text), "%.0f", value);
   } else if (figure == "seconds") {
     std::snprintf(text, sizeof(text), "%.1f s", value);
   } else if (figure.find("precision") != std::string::npos ||
              figure.find("recall") != std::string::npos) {
     std::snprintf(text, sizeof(text), "%.3f", value);
+  } else if (figure == "nav_behind_specular") {
+    std::snprintf(text, sizeof(text), "%.3f %%", 100.0 * value);
   } else {
     std::snprintf(text, sizeof(text), "%.2f %%", 100.0 * value);
   }
@@ -341,11 +353,16 @@ int main(int argc, char** argv) {
       std::fprintf(
           stderr,
           "[%zu/%zu] %s: phantoms kept %.2f %%, behind glass kept %.2f %%, valid "
-          "removed %.2f %%, surfaces %zu of %zu (+%zu spurious), trajectory %.1f cm\n",
+          "removed %.2f %%, surfaces %zu of %zu (+%zu spurious), trajectory %.1f cm, navigation "
+          "scan: %.2f %% stop at known surfaces, %.3f %% behind specular, %zu short off them\n",
           ++done, seeds.size(), rows[i].name.c_str(), 100 * rows[i].figures[1].second,
           100 * rows[i].figures[2].second, 100 * rows[i].figures[3].second,
           results[i].truth_poses.surfaces.found, results[i].truth_poses.surfaces.real.size(),
-          results[i].truth_poses.surfaces.spurious, 100 * results[i].mapped.trajectory_rms);
+          results[i].truth_poses.surfaces.spurious, 100 * results[i].mapped.trajectory_rms,
+          100 * results[i].navigation.stopped_at_surface.value(),
+          100 * share(results[i].navigation.behind_specular.hits,
+                      results[i].navigation.behind_specular.total),
+          results[i].navigation.shortened_off_surface);
     }
   };
   std::vector<std::thread> threads;

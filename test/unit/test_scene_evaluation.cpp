@@ -98,6 +98,15 @@ TEST(SceneEvaluation, ToolWritesTableImagesAndWorldForAHall) {
   EXPECT_GE(a["prefilter_recall"].as<double>(), 0.8);
   EXPECT_LE(a["map_ghost_cells"].as<double>(), 0.03);
   EXPECT_LE(a["map_free_outside"].as<double>(), 0.01);
+  // postfilter/scan as published, first visit included.
+  for (const char* figure :
+       {"nav_stopped_at_surface", "nav_behind_specular", "nav_short_off_surface"})
+    ASSERT_TRUE(a[figure].IsDefined()) << figure;
+  std::printf(
+      "scene_3_hall navigation scan: %.4f stop at known surfaces, %.5f behind specular, "
+      "%d short off them\n",
+      a["nav_stopped_at_surface"].as<double>(), a["nav_behind_specular"].as<double>(),
+      a["nav_short_off_surface"].as<int>());
   // The world file the online chain would load gives the same scene back.
   const rc::emulator::World world = rc::emulator::loadWorld(out + "/scene_3_hall/world.yaml");
   EXPECT_EQ(world.segments.size(), rc::emulator::generateScene(3).world.segments.size());

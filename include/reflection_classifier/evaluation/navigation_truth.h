@@ -11,6 +11,8 @@
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/geometry.h"
 #include "reflection_classifier/global_surface.h"
+#include "reflection_classifier/navigation_scan.h"
+#include "reflection_classifier/scan.h"
 
 namespace reflection_classifier {
 namespace evaluation {
@@ -46,6 +48,14 @@ void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, dou
                          const std::vector<float>& unshortened,
                          const std::vector<GlobalSurface>& known, double tolerance,
                          NavigationScore& score);
+
+// One scan of the chain as its postfilter/scan scores: navigationScan on the post-filter's
+// `labels` and the surfaces it knew when it labelled the scan (`known`, placed by the labelling
+// pose `sensor_pose`), against the same scan without surfaces, from the true pose `truth`.
+void scoreChainScan(const emulator::World& world, const Pose2D& truth, const EchoScan& scan,
+                    const std::vector<uint8_t>& labels, const std::vector<GlobalSurface>& known,
+                    const Pose2D& sensor_pose, const NavigationScanOptions& options,
+                    double tolerance, NavigationScore& score);
 
 // Points every `step` m along the world's glass (`glass`) or specular segments, `margin` m from
 // their ends (where the next segment's cells begin).

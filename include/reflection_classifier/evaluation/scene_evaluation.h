@@ -12,6 +12,7 @@
 #include "reflection_classifier/emulator/scene_generator.h"
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/layer_image.h"
+#include "reflection_classifier/evaluation/navigation_truth.h"
 #include "reflection_classifier/evaluation/surface_scores.h"
 #include "reflection_classifier/map_files.h"
 
@@ -25,6 +26,7 @@ struct SceneEvaluationOptions {
   size_t min_surface_returns = 150;
   double surface_end_tolerance = 0.15;  // m
   double map_tolerance = 0.15;          // m, occupied cells farther from the world are ghosts
+  double navigation_tolerance = 0.1;    // m, a range this close to a segment ends on it
   // The mapped run given wheel odometry, as the robot of scripts/demo.sh has it: the emulator's
   // OdometryModel along the sensor's path (white noise), plus a systematic error.
   bool odometry = false;
@@ -48,6 +50,9 @@ struct SceneEvaluation {
   // The pre-filter of the truth-pose run, per return: a return is reflective when it lies on or
   // behind a reflective surface, predicted when the pre-filter says so.
   TruthShare prefilter_precision, prefilter_recall;
+  // The truth-pose run's postfilter/scan, each scan's as the node publishes it: on the surfaces
+  // known when the scan came, none yet on the first pass by a surface.
+  NavigationScore navigation;
   // The mapped run's refined map: ghosts (occupied cells off the world) and free cells outside
   // the floor (behind the outer walls).
   OccupancyMap map;
