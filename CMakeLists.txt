@@ -44,13 +44,16 @@ generate_dynamic_reconfigure_options(cfg/PreFilter.cfg cfg/PostFilter.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES reflection_classifier_scip reflection_classifier_core reflection_classifier_emulator
-    reflection_classifier_evaluation reflection_classifier_nodelets
+  LIBRARIES reflection_classifier_scip reflection_classifier_core reflection_classifier_io
+    reflection_classifier_emulator reflection_classifier_evaluation reflection_classifier_ros
+    reflection_classifier_nodelets
   CATKIN_DEPENDS roscpp nodelet sensor_msgs geometry_msgs std_msgs message_runtime
   DEPENDS EIGEN3)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIR})
 
+# Layers (docs/DESIGN.md, section 1): scip and core know nothing of each other; io, emulator,
+# evaluation, ros and the nodelets build on them.
 # SCIP 2.0 codec, transport and the device client (the driver's side): ROS-free.
 add_library(reflection_classifier_scip
   src/scip/codec.cpp src/scip/protocol.cpp src/scip/connection.cpp src/scip/serial.cpp
@@ -58,8 +61,9 @@ add_library(reflection_classifier_scip
   src/scip/device.cpp)
 target_link_libraries(reflection_classifier_scip Threads::Threads)
 
-# The algorithms: ROS-free (Eigen, PCL, OpenCV). Pre-filter, the post-filter's pieces, the TSD
-# grid with registration and map files, and the chain that composes them.
+# The algorithms: ROS-free, Eigen and PCL only. Pre-filter, the post-filter's pieces, the TSD
+# grid with registration and its occupancy map, the parameter tables, and the chain that
+# composes them.
 add_library(reflection_classifier_core
   src/core/labels.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
   src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp
@@ -67,15 +71,22 @@ add_library(reflection_classifier_core
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
   src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
-  src/core/tsd_registration.cpp src/core/map_files.cpp src/core/tsd_mapper.cpp
+  src/core/tsd_registration.cpp src/core/occupancy_map.cpp src/core/tsd_mapper.cpp
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
-  src/core/parameters.cpp src/core/params_file.cpp src/core/chain.cpp
-  src/core/surface_file.cpp src/core/laser_mount.cpp src/core/surface_sharing.cpp
+  src/core/parameters.cpp src/core/chain.cpp src/core/surface_sharing.cpp
   src/core/navigation_scan.cpp)
-target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS}
-  ${urdfdom_INCLUDE_DIRS})
-target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} ${OpenCV_LIBS} yaml-cpp
-  ${urdfdom_LIBRARIES})
+target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
+
+# Formats into and out of the core's types (ROS-free): map_server files (OpenCV, yaml-cpp),
+# surface and parameter YAML, the laser mount from a URDF (urdfdom), a SCIP echo record as an
+# EchoScan.
+add_library(reflection_classifier_io
+  src/io/map_files.cpp src/io/surface_file.cpp src/io/params_file.cpp src/io/laser_mount.cpp
+  src/io/scip_scan.cpp)
+target_include_directories(reflection_classifier_io SYSTEM PRIVATE ${urdfdom_INCLUDE_DIRS})
+target_link_libraries(reflection_classifier_io reflection_classifier_core reflection_classifier_scip
+  ${OpenCV_LIBS} yaml-cpp ${urdfdom_LIBRARIES})
 
 # The SCIP emulator: world files, scanner physics, the SCIP server (ROS-free).
 add_library(reflection_classifier_emulator
@@ -92,17 +103,25 @@ add_library(reflection_classifier_evaluation src/evaluation/world_truth.cpp
   src/evaluation/map_coverage.cpp
   src/evaluation/navigation_truth.cpp src/evaluation/obstacle_grid.cpp)
 target_link_libraries(reflection_classifier_evaluation reflection_classifier_emulator
-  reflection_classifier_core ${OpenCV_LIBS} yaml-cpp)
+  reflection_classifier_io reflection_classifier_core ${OpenCV_LIBS})
 
-# Thin nodelets: parameters, topics, tf, diagnostics.
+# ROS adapters (no nodelet): messages to and from the core's types, displays, parameters
+# from the parameter server, wire checks.
+add_library(reflection_classifier_ros
+  src/ros/conversions.cpp src/ros/display.cpp src/ros/map_messages.cpp src/ros/wire_checks.cpp
+  src/ros/parameters.cpp)
+target_link_libraries(reflection_classifier_ros reflection_classifier_core
+  reflection_classifier_scip ${catkin_LIBRARIES})
+add_dependencies(reflection_classifier_ros ${PROJECT_NAME}_generate_messages_cpp)
+
+# The nodelet plugin (nodelets.xml): thin nodelets, topics, tf, diagnostics.
 add_library(reflection_classifier_nodelets
-  src/nodelets/conversions.cpp src/nodelets/display.cpp src/nodelets/map_messages.cpp
-  src/nodelets/wire_checks.cpp src/nodelets/parameters.cpp src/nodelets/scip_emulator_nodelet.cpp
-  src/nodelets/urg_driver_nodelet.cpp src/nodelets/prefilter_nodelet.cpp
-  src/nodelets/postfilter_nodelet.cpp src/nodelets/tsd_mapper_nodelet.cpp)
-target_link_libraries(reflection_classifier_nodelets
-  reflection_classifier_core reflection_classifier_scip reflection_classifier_emulator
-  ${catkin_LIBRARIES})
+  src/nodelets/scip_emulator_nodelet.cpp src/nodelets/urg_driver_nodelet.cpp
+  src/nodelets/prefilter_nodelet.cpp src/nodelets/postfilter_nodelet.cpp
+  src/nodelets/tsd_mapper_nodelet.cpp)
+target_link_libraries(reflection_classifier_nodelets reflection_classifier_ros
+  reflection_classifier_io reflection_classifier_core reflection_classifier_scip
+  reflection_classifier_emulator ${catkin_LIBRARIES})
 add_dependencies(reflection_classifier_nodelets
   ${PROJECT_NAME}_generate_messages_cpp ${PROJECT_NAME}_gencfg)
 
@@ -135,27 +154,32 @@ endforeach()
 
 foreach(tool classify_bag emulate_bag)
   add_executable(${tool} src/tools/${tool}.cpp)
-  target_link_libraries(${tool} reflection_classifier_nodelets yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(${tool} ${PROJECT_NAME}_generate_messages_cpp)
 endforeach()
+target_link_libraries(classify_bag reflection_classifier_ros reflection_classifier_io yaml-cpp
+  ${catkin_LIBRARIES})
+target_link_libraries(emulate_bag reflection_classifier_ros reflection_classifier_io
+  reflection_classifier_emulator ${catkin_LIBRARIES})
 add_executable(sensor_statistics src/tools/sensor_statistics.cpp)
-target_link_libraries(sensor_statistics reflection_classifier_nodelets
+target_link_libraries(sensor_statistics reflection_classifier_ros
   reflection_classifier_evaluation ${catkin_LIBRARIES})
 add_dependencies(sensor_statistics ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS sensor_statistics RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Generated scenes through the offline chain, scored against their truth (ROS-free).
 add_executable(evaluate_scenes src/tools/evaluate_scenes.cpp)
-target_link_libraries(evaluate_scenes reflection_classifier_evaluation ${OpenCV_LIBS}
+target_link_libraries(evaluate_scenes reflection_classifier_evaluation reflection_classifier_io
+  ${OpenCV_LIBS}
   Threads::Threads)
 
 add_executable(demo_monitor src/tools/demo_monitor.cpp)
-target_link_libraries(demo_monitor reflection_classifier_nodelets reflection_classifier_evaluation
-  ${OpenCV_LIBS} ${catkin_LIBRARIES})
+target_link_libraries(demo_monitor reflection_classifier_ros reflection_classifier_evaluation
+  reflection_classifier_io ${OpenCV_LIBS} ${catkin_LIBRARIES})
 add_dependencies(demo_monitor ${PROJECT_NAME}_generate_messages_cpp)
 
-install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_emulator
-  reflection_classifier_evaluation reflection_classifier_nodelets
+install(TARGETS reflection_classifier_scip reflection_classifier_core reflection_classifier_io
+  reflection_classifier_emulator reflection_classifier_evaluation reflection_classifier_ros
+  reflection_classifier_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -175,7 +199,7 @@ if(benchmark_FOUND)
   target_link_libraries(bench_scip_decode reflection_classifier_scip benchmark::benchmark)
   add_executable(bench_prefilter bench/bench_prefilter.cpp)
   target_link_libraries(bench_prefilter reflection_classifier_core reflection_classifier_emulator
-    reflection_classifier_nodelets benchmark::benchmark ${catkin_LIBRARIES})
+    reflection_classifier_io reflection_classifier_ros benchmark::benchmark ${catkin_LIBRARIES})
   target_compile_definitions(bench_prefilter PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_executable(bench_tsd bench/bench_tsd.cpp)
   target_link_libraries(bench_tsd reflection_classifier_core benchmark::benchmark ${catkin_LIBRARIES})
@@ -184,15 +208,16 @@ if(benchmark_FOUND)
   target_link_libraries(bench_scene_evaluation reflection_classifier_evaluation
     benchmark::benchmark Threads::Threads)
   add_executable(bench_postfilter bench/bench_postfilter.cpp)
-  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_emulator
-    benchmark::benchmark)
+  target_link_libraries(bench_postfilter reflection_classifier_core reflection_classifier_io
+    reflection_classifier_emulator benchmark::benchmark)
   add_executable(bench_chain bench/bench_chain.cpp)
   target_link_libraries(bench_chain reflection_classifier_core reflection_classifier_scip
-    reflection_classifier_emulator benchmark::benchmark ${catkin_LIBRARIES})
+    reflection_classifier_io reflection_classifier_emulator benchmark::benchmark
+    ${catkin_LIBRARIES})
   target_compile_definitions(bench_chain PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # First echoes as a LaserScan for bench/hector_side_by_side.sh (a helper, not a benchmark).
   add_executable(first_echo_relay bench/first_echo_relay.cpp)
-  target_link_libraries(first_echo_relay reflection_classifier_nodelets ${catkin_LIBRARIES})
+  target_link_libraries(first_echo_relay reflection_classifier_ros ${catkin_LIBRARIES})
   add_dependencies(first_echo_relay ${PROJECT_NAME}_generate_messages_cpp)
 endif()
 
@@ -208,10 +233,10 @@ if(RC_SANITIZE)
   target_link_libraries(fuzz_scip_reply reflection_classifier_scip)
   target_link_libraries(fuzz_emulator_commands reflection_classifier_emulator)
   target_link_libraries(fuzz_world reflection_classifier_emulator)
-  target_link_libraries(fuzz_params reflection_classifier_core)
-  target_link_libraries(fuzz_scan_path reflection_classifier_nodelets)
+  target_link_libraries(fuzz_params reflection_classifier_io)
+  target_link_libraries(fuzz_scan_path reflection_classifier_ros)
   add_executable(make_seeds fuzz/make_seeds.cpp)
-  target_link_libraries(make_seeds reflection_classifier_nodelets)
+  target_link_libraries(make_seeds reflection_classifier_ros reflection_classifier_emulator)
   target_compile_definitions(make_seeds PRIVATE WORLDS_DIR="${PROJECT_SOURCE_DIR}/worlds"
     SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(fuzz_scan_path ${PROJECT_NAME}_generate_messages_cpp)
@@ -259,14 +284,14 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_tsd_mapper ${RC_EMULATED})
   rc_unit_test(test_odometry_calibration reflection_classifier_core)
   rc_unit_test(test_unexplained_turn reflection_classifier_core)
-  rc_unit_test(test_map_files ${RC_EMULATED})
+  rc_unit_test(test_map_files reflection_classifier_io ${RC_EMULATED})
   rc_unit_test(test_parameters reflection_classifier_core yaml-cpp ${catkin_LIBRARIES})
   add_dependencies(test_parameters ${PROJECT_NAME}_gencfg)
   target_compile_definitions(test_parameters PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  rc_unit_test(test_params_file reflection_classifier_core)
+  rc_unit_test(test_params_file reflection_classifier_io)
   rc_unit_test(test_readme_parameters reflection_classifier_core)
-  rc_unit_test(test_surface_file reflection_classifier_core yaml-cpp)
-  rc_unit_test(test_laser_mount reflection_classifier_core)
+  rc_unit_test(test_surface_file reflection_classifier_io yaml-cpp)
+  rc_unit_test(test_laser_mount reflection_classifier_io)
   rc_unit_test(test_surface_sharing reflection_classifier_core)
   target_compile_definitions(test_laser_mount PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   rc_unit_test(test_chain ${RC_EMULATED})
@@ -279,16 +304,16 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_scene_evaluation evaluate_scenes)
   target_compile_definitions(test_scene_evaluation PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
-  rc_unit_test(test_conversions reflection_classifier_nodelets)
+  rc_unit_test(test_conversions reflection_classifier_ros)
   add_dependencies(test_conversions ${PROJECT_NAME}_generate_messages_cpp)
-  rc_unit_test(test_display reflection_classifier_nodelets)
-  rc_unit_test(test_map_messages reflection_classifier_nodelets)
-  rc_unit_test(test_classify_bag reflection_classifier_nodelets reflection_classifier_evaluation
-    ${catkin_LIBRARIES})
+  rc_unit_test(test_display reflection_classifier_ros)
+  rc_unit_test(test_map_messages reflection_classifier_ros)
+  rc_unit_test(test_classify_bag reflection_classifier_ros reflection_classifier_evaluation
+    reflection_classifier_io ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag classify_bag emulate_bag ${PROJECT_NAME}_generate_messages_cpp)
   target_compile_definitions(test_classify_bag PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
-  rc_unit_test(test_classify_bag_navigation reflection_classifier_nodelets
+  rc_unit_test(test_classify_bag_navigation reflection_classifier_ros
     reflection_classifier_evaluation ${catkin_LIBRARIES})
   add_dependencies(test_classify_bag_navigation classify_bag emulate_bag
     ${PROJECT_NAME}_generate_messages_cpp)
@@ -298,10 +323,10 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_tool_inputs classify_bag emulate_bag)
   target_compile_definitions(test_tool_inputs PRIVATE
     TOOLS_DIR="${CATKIN_DEVEL_PREFIX}/${CATKIN_PACKAGE_BIN_DESTINATION}")
-  rc_unit_test(test_real_recording reflection_classifier_nodelets
-    reflection_classifier_evaluation ${catkin_LIBRARIES})
+  rc_unit_test(test_real_recording reflection_classifier_ros reflection_classifier_evaluation
+    reflection_classifier_io ${catkin_LIBRARIES})
   target_compile_definitions(test_real_recording PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  rc_unit_test(test_sensor_statistics reflection_classifier_nodelets ${RC_EMULATED} ${catkin_LIBRARIES})
+  rc_unit_test(test_sensor_statistics reflection_classifier_ros ${RC_EMULATED} ${catkin_LIBRARIES})
   target_compile_definitions(test_sensor_statistics PRIVATE SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
   add_rostest_gtest(test_driver_emulator test/ros/driver_emulator.test test/ros/test_driver_emulator.cpp)
@@ -323,11 +348,13 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_postfilter_chain ${catkin_LIBRARIES})
   add_dependencies(test_postfilter_chain ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_known_surfaces test/ros/known_surfaces.test test/ros/test_known_surfaces.cpp)
-  target_link_libraries(test_known_surfaces reflection_classifier_nodelets ${RC_EMULATED}
+  target_link_libraries(test_known_surfaces reflection_classifier_ros reflection_classifier_io
+    ${RC_EMULATED}
     ${catkin_LIBRARIES})
   add_dependencies(test_known_surfaces ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_localization test/ros/localization.test test/ros/test_localization.cpp)
-  target_link_libraries(test_localization reflection_classifier_nodelets ${RC_EMULATED}
+  target_link_libraries(test_localization reflection_classifier_ros reflection_classifier_io
+    ${RC_EMULATED}
     ${catkin_LIBRARIES})
   add_dependencies(test_localization ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest(test/ros/localization_lost.test DEPENDENCIES test_localization)
@@ -358,7 +385,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/ros/regression_museum.test DEPENDENCIES test_regression_bag)
   add_rostest_gtest(test_navigation_scan_ros test/ros/navigation_scan.test
     test/ros/test_navigation_scan.cpp)
-  target_link_libraries(test_navigation_scan_ros reflection_classifier_nodelets
+  target_link_libraries(test_navigation_scan_ros reflection_classifier_ros
     reflection_classifier_evaluation ${catkin_LIBRARIES})
   add_dependencies(test_navigation_scan_ros ${PROJECT_NAME}_generate_messages_cpp)
   add_rostest_gtest(test_online_offline test/ros/online_offline.test

@@ -15,6 +15,7 @@
 
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/emulator/scene_generator.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 

@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <string>
 
+#include "reflection_classifier/io/params_file.h"
 #include "reflection_classifier/parameters.h"
-#include "reflection_classifier/params_file.h"
 
 namespace rc = reflection_classifier;
 

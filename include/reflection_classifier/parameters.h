@@ -13,8 +13,8 @@
 #include "reflection_classifier/pass_by_trigger.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/tsd_mapper.h"
+#include "reflection_classifier/urg_driver_options.h"
 
 namespace reflection_classifier {
 

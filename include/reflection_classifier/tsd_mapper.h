@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "reflection_classifier/history.h"
-#include "reflection_classifier/map_files.h"
 #include "reflection_classifier/odometry_calibration.h"
 #include "reflection_classifier/scan.h"
 #include "reflection_classifier/tsd_grid.h"

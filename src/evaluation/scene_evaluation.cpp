@@ -7,8 +7,8 @@
 #include <memory>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {

@@ -35,10 +35,11 @@
 #include "reflection_classifier/ClassifiedScanArray.h"
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/io/params_file.h"
+#include "reflection_classifier/io/surface_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
-#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
 #include "reflection_classifier/ros/navigation_scan_msg.h"
@@ -46,7 +47,6 @@
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/surface_classifier.h"
-#include "reflection_classifier/surface_file.h"
 
 namespace reflection_classifier {
 

@@ -15,7 +15,7 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/emulator/emulator.h"
-#include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/io/laser_mount.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scip/serial.h"

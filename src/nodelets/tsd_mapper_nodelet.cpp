@@ -24,9 +24,10 @@
 #include <thread>
 
 #include "reflection_classifier/ClassifiedScanArray.h"
+#include "reflection_classifier/io/map_files.h"
+#include "reflection_classifier/io/params_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/parameters.h"
-#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/map_messages.h"
 #include "reflection_classifier/ros/parameters.h"

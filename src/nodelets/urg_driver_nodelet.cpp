@@ -20,9 +20,9 @@
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scip/codec.h"
-#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/scip/serial.h"
 #include "reflection_classifier/scip/urg_client.h"
+#include "reflection_classifier/urg_driver_options.h"
 
 namespace reflection_classifier {
 

@@ -35,13 +35,14 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/chain.h"
-#include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/io/laser_mount.h"
+#include "reflection_classifier/io/map_files.h"
+#include "reflection_classifier/io/params_file.h"
+#include "reflection_classifier/io/surface_file.h"
 #include "reflection_classifier/navigation_scan.h"
-#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/navigation_scan_msg.h"
 #include "reflection_classifier/ros/wire_checks.h"
-#include "reflection_classifier/surface_file.h"
 
 namespace rc = reflection_classifier;
 

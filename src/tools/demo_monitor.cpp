@@ -23,6 +23,7 @@
 #include "reflection_classifier/evaluation/layer_image.h"
 #include "reflection_classifier/evaluation/map_coverage.h"
 #include "reflection_classifier/evaluation/world_truth.h"
+#include "reflection_classifier/io/map_files.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"

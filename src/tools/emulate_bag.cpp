@@ -17,7 +17,7 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/emulator/scanner_model.h"
-#include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/io/laser_mount.h"
 #include "reflection_classifier/ros/conversions.h"
 
 namespace rc = reflection_classifier;

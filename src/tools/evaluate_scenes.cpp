@@ -31,7 +31,8 @@
 
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/evaluation/scene_evaluation.h"
-#include "reflection_classifier/params_file.h"
+#include "reflection_classifier/io/map_files.h"
+#include "reflection_classifier/io/params_file.h"
 
 namespace rc = reflection_classifier;
 namespace ev = reflection_classifier::evaluation;

@@ -13,11 +13,11 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
+#include "reflection_classifier/io/surface_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/device.h"
-#include "reflection_classifier/surface_file.h"
 #include "rostest_main.h"
 
 namespace rc = reflection_classifier;

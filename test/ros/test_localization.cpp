@@ -16,9 +16,9 @@
 
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/tsd_mapper.h"
 #include "rostest_main.h"
 

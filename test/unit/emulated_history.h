@@ -8,6 +8,7 @@
 
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/prefilter.h"
 
 namespace reflection_classifier {

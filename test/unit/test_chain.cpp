@@ -9,8 +9,8 @@
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/emulator/scene_generator.h"
-#include "reflection_classifier/scip/device.h"
-#include "reflection_classifier/surface_file.h"
+#include "reflection_classifier/io/scip_scan.h"
+#include "reflection_classifier/io/surface_file.h"
 
 namespace rc = reflection_classifier;
 

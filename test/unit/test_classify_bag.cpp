@@ -15,6 +15,7 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
 #include "reflection_classifier/evaluation/world_truth.h"
+#include "reflection_classifier/io/map_files.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"

@@ -1,6 +1,6 @@
 // The laser mount from a URDF: the repository's robot, a chain of fixed joints with a turn, and
 // every URDF the chain cannot use, each named.
-#include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/io/laser_mount.h"
 
 #include <gtest/gtest.h>
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "reflection_classifier/map_files.h"
+#include "reflection_classifier/io/map_files.h"
 #include "room_world.h"
 
 namespace rc = reflection_classifier;

@@ -1,5 +1,5 @@
 // The --params reader: what reaches which component, and every malformed file named by its line.
-#include "reflection_classifier/params_file.h"
+#include "reflection_classifier/io/params_file.h"
 
 #include <gtest/gtest.h>
 

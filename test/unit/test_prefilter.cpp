@@ -6,6 +6,7 @@
 #include <map>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/prefilter.h"
 
 namespace rc = reflection_classifier;

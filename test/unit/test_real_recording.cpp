@@ -10,6 +10,7 @@
 
 #include "reflection_classifier/evaluation/continuity_noise.h"
 #include "reflection_classifier/evaluation/layer_image.h"
+#include "reflection_classifier/io/map_files.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"

@@ -14,6 +14,7 @@
 #include "reflection_classifier/evaluation/sensor_statistics.h"
 #include "reflection_classifier/evaluation/statistics_plot.h"
 #include "reflection_classifier/evaluation/statistics_report.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/ros/conversions.h"
 
 namespace rc = reflection_classifier;

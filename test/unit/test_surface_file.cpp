@@ -1,6 +1,6 @@
 // The surfaces file: what is written reads back to the same surfaces, and each bad entry is
 // named with its key.
-#include "reflection_classifier/surface_file.h"
+#include "reflection_classifier/io/surface_file.h"
 
 #include <gtest/gtest.h>
 

@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/tsd_mapper.h"
 #include "room_world.h"

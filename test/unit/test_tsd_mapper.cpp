@@ -12,8 +12,9 @@
 #include <sstream>
 
 #include "reflection_classifier/emulator/scanner_model.h"
+#include "reflection_classifier/io/scip_scan.h"
+#include "reflection_classifier/occupancy_map.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/scip/device.h"
 
 namespace rc = reflection_classifier;
 

@@ -10,7 +10,7 @@
 
 #include "reflection_classifier/evaluation/world_truth.h"
 #include "reflection_classifier/geometry.h"
-#include "reflection_classifier/map_files.h"
+#include "reflection_classifier/occupancy_map.h"
 #include "reflection_classifier/scan.h"
 
 namespace reflection_classifier {

@@ -13,7 +13,7 @@
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/layer_image.h"
 #include "reflection_classifier/evaluation/surface_scores.h"
-#include "reflection_classifier/map_files.h"
+#include "reflection_classifier/occupancy_map.h"
 
 namespace reflection_classifier {
 namespace evaluation {

@@ -7,8 +7,8 @@
 #include <cstddef>
 
 #include "reflection_classifier/emulator/world.h"
-#include "reflection_classifier/map_files.h"
 #include "reflection_classifier/material.h"
+#include "reflection_classifier/occupancy_map.h"
 
 namespace reflection_classifier {
 namespace evaluation {

@@ -7,7 +7,7 @@
 
 #include <string>
 
-#include "reflection_classifier/map_files.h"
+#include "reflection_classifier/occupancy_map.h"
 
 namespace reflection_classifier {
 

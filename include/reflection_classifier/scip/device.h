@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
-#include "reflection_classifier/scan.h"
 #include "reflection_classifier/scip/protocol.h"
 
 namespace reflection_classifier {
@@ -30,10 +30,6 @@ constexpr uint32_t kNoObjectCode = 1;
 
 // Range in metres of a distance code: +inf for "no object", NaN for other error codes.
 float rangeOf(uint32_t distance_mm, const DeviceParameters& device);
-
-// The record as the core's EchoScan, with the angles of the request's steps and clusters.
-void toEchoScan(const EchoRecord& record, const DeviceParameters& device,
-                const DataRequest& request, EchoScan& out);
 
 }  // namespace scip
 }  // namespace reflection_classifier

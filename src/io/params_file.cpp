@@ -1,4 +1,4 @@
-#include "reflection_classifier/params_file.h"
+#include "reflection_classifier/io/params_file.h"
 
 #include <yaml-cpp/yaml.h>
 

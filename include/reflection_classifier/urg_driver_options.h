@@ -1,6 +1,7 @@
 // Options of the UrgDriver: connection (TCP or serial), field of view, echoes and timing. Their
 // numeric ranges are in the core's table (parameters.h); the nodelet reads them through it.
-// ROS-free.
+// Plain data beside the other options structs, so the parameter tables need nothing of the SCIP
+// library. ROS-free.
 #pragma once
 
 #include <cmath>

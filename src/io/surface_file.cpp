@@ -1,4 +1,4 @@
-#include "reflection_classifier/surface_file.h"
+#include "reflection_classifier/io/surface_file.h"
 
 #include <yaml-cpp/yaml.h>
 

@@ -1,4 +1,4 @@
-#include "reflection_classifier/laser_mount.h"
+#include "reflection_classifier/io/laser_mount.h"
 
 #include <urdf_parser/urdf_parser.h>
 
