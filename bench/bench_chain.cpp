@@ -39,7 +39,8 @@
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/emulator/world.h"
-#include "reflection_classifier/params_file.h"
+#include "reflection_classifier/io/params_file.h"
+#include "reflection_classifier/io/scip_scan.h"
 #include "reflection_classifier/scip/codec.h"
 #include "reflection_classifier/scip/device.h"
 #include "reflection_classifier/scip/protocol.h"
@@ -94,7 +95,8 @@ bool recordingFrames(Frames& out) {
     if (!msg || msg->ranges.empty()) continue;
     // The recording's beams are UTM steps: angle_min -2.35183 rad is step 1, 1079 of them.
     out.request.name = "NE";
-    out.request.start = out.device.front_step + static_cast<int>(std::lround(msg->angle_min / step));
+    out.request.start =
+        out.device.front_step + static_cast<int>(std::lround(msg->angle_min / step));
     out.request.end = out.request.start + static_cast<int>(msg->ranges.size()) - 1;
     scip::EchoRecord record;
     record.timestamp_ms =
@@ -108,8 +110,7 @@ bool recordingFrames(Frames& out) {
         const float intensity = i < intensities.size() && e < intensities[i].echoes.size()
                                     ? intensities[i].echoes[e]
                                     : 0.0f;
-        record.intensity.push_back(
-            static_cast<uint32_t>(std::clamp(intensity, 0.0f, 262143.0f)));
+        record.intensity.push_back(static_cast<uint32_t>(std::clamp(intensity, 0.0f, 262143.0f)));
       }
       if (echoes.empty()) {  // a beam without a return: "no object"
         record.distance_mm.push_back(scip::kNoObjectCode);
@@ -128,8 +129,8 @@ bool recordingFrames(Frames& out) {
 }
 
 void emulatedFrames(Frames& out) {
-  const emulator::ScannerModel model(
-      emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), 1);
+  const emulator::ScannerModel model(emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"),
+                                     1);
   out.device = model.spec();
   out.request = scip::DataRequest();
   out.request.name = "NE";
@@ -242,14 +243,16 @@ void BM_ChainPerScan(benchmark::State& state) {
         continue;
       }
       t[1] = cpuMs();
-      prefilter.setKnownSurfaces(rc::surfacesInSensorFrame(classifier.surfaces(), mapper.predict()));
+      prefilter.setKnownSurfaces(
+          rc::surfacesInSensorFrame(classifier.surfaces(), mapper.predict()));
       prefilter.process(scan, result);
       benchmark::DoNotOptimize(result.labels.data());
       t[2] = cpuMs();
       const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, result.labels));
       t[3] = cpuMs();
       rc::SurfaceClassifier::Added added;
-      const bool taken = classifier.addScan(scan, result.labels, update.pose, f.stamps_ns[i], added);
+      const bool taken =
+          classifier.addScan(scan, result.labels, update.pose, f.stamps_ns[i], added);
       benchmark::DoNotOptimize(added.labels.data());
       t[4] = cpuMs();
       wall[i].push_back(

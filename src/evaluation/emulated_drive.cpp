@@ -2,7 +2,7 @@
 
 #include <utility>
 
-#include "reflection_classifier/scip/device.h"
+#include "reflection_classifier/io/scip_scan.h"
 
 namespace reflection_classifier {
 namespace evaluation {

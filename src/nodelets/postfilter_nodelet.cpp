@@ -33,11 +33,12 @@
 #include "reflection_classifier/ClassifiedScan.h"
 #include "reflection_classifier/PostFilterConfig.h"
 #include "reflection_classifier/ReflectiveSurfaceArray.h"
+#include "reflection_classifier/io/params_file.h"
+#include "reflection_classifier/io/surface_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/latest_only_queue.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
-#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
 #include "reflection_classifier/ros/history_msg.h"
@@ -47,7 +48,6 @@
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scan_arrivals.h"
 #include "reflection_classifier/surface_classifier.h"
-#include "reflection_classifier/surface_file.h"
 
 namespace reflection_classifier {
 

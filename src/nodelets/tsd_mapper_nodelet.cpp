@@ -23,11 +23,12 @@
 #include <optional>
 #include <thread>
 
+#include "reflection_classifier/io/map_files.h"
+#include "reflection_classifier/io/params_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/mapper_scan_gate.h"
 #include "reflection_classifier/mapper_tracking.h"
 #include "reflection_classifier/parameters.h"
-#include "reflection_classifier/params_file.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/history_msg.h"
 #include "reflection_classifier/ros/map_messages.h"

@@ -20,11 +20,11 @@
 #include "reflection_classifier/ros/parameters.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scip/codec.h"
-#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/scip/scan_clock.h"
 #include "reflection_classifier/scip/serial.h"
 #include "reflection_classifier/scip/step_selection.h"
 #include "reflection_classifier/scip/urg_client.h"
+#include "reflection_classifier/urg_driver_options.h"
 
 namespace reflection_classifier {
 
@@ -221,7 +221,9 @@ class UrgDriverNodelet : public nodelet::Nodelet {
     NODELET_INFO("UrgDriver: %s at %s streaming %s", device.model.c_str(), address().c_str(),
                  scip::formatDataCommand(request).c_str());
 
-    scip::ScanClock clock(options_, device.scanPeriod(), clock_offset_ms);
+    const scip::StampOptions stamps{options_.synchronize_time, options_.calibrate_time,
+                                    options_.time_offset};
+    scip::ScanClock clock(stamps, device.scanPeriod(), clock_offset_ms);
     scip::EchoRecord record;
     int consecutive_errors = 0;
     bool received_any = false;

@@ -10,7 +10,7 @@ double unwrapSensorClock(uint32_t sensor_ms, double host_ms, double clock_offset
   return host_ms + std::remainder(sensor_ms - expected, kSensorClockWrapMs);
 }
 
-ScanClock::ScanClock(const UrgDriverOptions& options, double scan_period_s,
+ScanClock::ScanClock(const StampOptions& options, double scan_period_s,
                      std::optional<double> clock_offset_ms)
     : synchronize_(options.synchronize_time),
       clock_offset_ms_(options.calibrate_time ? clock_offset_ms : std::nullopt),

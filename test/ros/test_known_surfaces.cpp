@@ -14,10 +14,10 @@
 #include "reflection_classifier/chain.h"
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/evaluation/emulated_drive.h"
+#include "reflection_classifier/io/surface_file.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
 #include "reflection_classifier/ros/conversions.h"
-#include "reflection_classifier/surface_file.h"
 #include "rostest_main.h"
 
 namespace rc = reflection_classifier;

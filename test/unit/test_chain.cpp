@@ -12,7 +12,7 @@
 #include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/trajectory_error.h"
-#include "reflection_classifier/surface_file.h"
+#include "reflection_classifier/io/surface_file.h"
 
 namespace rc = reflection_classifier;
 namespace ev = reflection_classifier::evaluation;

@@ -17,6 +17,7 @@
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/trajectory_error.h"
 #include "reflection_classifier/evaluation/world_truth.h"
+#include "reflection_classifier/io/map_files.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/tsd_mapper.h"

@@ -20,8 +20,8 @@ uint32_t sensorStamp(double host_ms, double offset_ms, double drift = 0.0) {
   return static_cast<uint32_t>(static_cast<int64_t>(std::floor(sensor)) % kWrap);
 }
 
-rc::UrgDriverOptions calibrated() {
-  rc::UrgDriverOptions options;
+scip::StampOptions calibrated() {
+  scip::StampOptions options;
   options.calibrate_time = true;
   return options;
 }
@@ -61,7 +61,7 @@ TEST(ScanClock, ANewStreamAfterADeviceResetUsesItsOwnCalibration) {
 }
 
 TEST(ScanClock, WithoutCalibrationTheStampIsTheReceiveTimeLessOnePeriod) {
-  rc::UrgDriverOptions options;
+  scip::StampOptions options;
   options.time_offset = 0.01;
   scip::ScanClock clock(options, 0.025, 777.0);  // an offset without calibrate_time is unused
   EXPECT_DOUBLE_EQ(clock.stamp(123, 5.0, 5.1), 5.0 - 0.025 + 0.01);
@@ -71,7 +71,7 @@ TEST(ScanClock, WithoutCalibrationTheStampIsTheReceiveTimeLessOnePeriod) {
 }
 
 TEST(ScanClock, SynchronizedStampsTakeTheLeastLatency) {
-  rc::UrgDriverOptions options;
+  scip::StampOptions options;
   options.synchronize_time = true;
   scip::ScanClock clock(options, 0.025, std::nullopt);
   double stamp = 0.0;

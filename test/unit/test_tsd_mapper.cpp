@@ -14,6 +14,7 @@
 #include "reflection_classifier/emulator/scanner_model.h"
 #include "reflection_classifier/evaluation/emulated_drive.h"
 #include "reflection_classifier/evaluation/trajectory_error.h"
+#include "reflection_classifier/occupancy_map.h"
 #include "reflection_classifier/prefilter.h"
 
 namespace rc = reflection_classifier;

@@ -9,7 +9,6 @@
 #include <cstdint>
 #include <optional>
 
-#include "reflection_classifier/scip/driver_options.h"
 #include "reflection_classifier/scip/urg_client.h"
 
 namespace reflection_classifier {
@@ -23,11 +22,18 @@ constexpr double kSensorClockWrapMs = 16777216.0;
 // that puts it nearest the host clock, which stays within half a wrap of it.
 double unwrapSensorClock(uint32_t sensor_ms, double host_ms, double clock_offset_ms);
 
+// The driver's time options (UrgDriverOptions), as the clock needs them.
+struct StampOptions {
+  bool synchronize_time = false;
+  bool calibrate_time = false;
+  double time_offset = 0.0;  // s added to every stamp
+};
+
 class ScanClock {
  public:
   // `clock_offset_ms`: the sensor clock minus the host's at the epoch, when TM measured it;
   // calibrate_time without it stamps with the receive time.
-  ScanClock(const UrgDriverOptions& options, double scan_period_s,
+  ScanClock(const StampOptions& options, double scan_period_s,
             std::optional<double> clock_offset_ms);
   // The stamp of a scan that the sensor stamped `sensor_ms`, received at `received_s` and
   // processed at `now_s` (host seconds since the epoch).
