@@ -425,6 +425,26 @@ def scene_set_section(label, physics, title, folder, function, defaults):
     out += table(["figure", "all scenes, pooled", "worst scene", "what it is"], rows,
                  ["---", "---:", "---:", "---"])
     out.append("")
+    bands = data.get("confidence") or []
+    if bands:
+        out += ["Material confidence against the truth (truth-pose runs): of the real surfaces a "
+                "report lies on, per band of that report's confidence, how many were typed "
+                "right (a mirror typed metal is wrong):", ""]
+        rows = []
+        for band in bands:
+            total = int(number(band.get("surfaces")) or 0)
+            right = int(number(band.get("typed_right")) or 0)
+            rows.append(["%.2f to %.2f" % (number(band.get("from")) or 0.0,
+                                           number(band.get("to")) or 0.0),
+                         str(total), str(right),
+                         "%.0f %%" % (100.0 * right / total) if total else "n/a"])
+        out += table(["confidence", "surfaces", "typed right", "share"], rows,
+                     ["---", "---:", "---:", "---:"])
+        out.append("")
+        picture = directory / "confidence.png"
+        if picture.exists():
+            link = pathlib.Path(os.path.relpath(picture, OUTPUT.parent)).as_posix()
+            out += ["As a picture: [%s](%s)." % (rel(picture), link), ""]
     if scenes:
         out += ["Per scene (every column in `%s`):" % rel(directory / "evaluation.csv"), ""]
         rows = [[s.get("name", "n/a"), s.get("seed", "n/a")] + [make(s) for _, make in

@@ -1,3 +1,4 @@
+physics: training
 aggregate:
   scans: 61516
   phantoms_kept: 0.00136667
@@ -17,6 +18,9 @@ aggregate:
   map_free_outside: 0.00297866
   map_coverage: 0.982464
   map_coverage_through_glass: 0.984488
+  nav_stopped_at_surface: 0.998776
+  nav_behind_specular: 0.00239813
+  nav_short_off_surface: 219518
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
@@ -32,6 +36,14 @@ worst:
   map_free_outside: {seed: 1002, value: 0.0229209}
   map_coverage: {seed: 1017, value: 0.940022}
   map_coverage_through_glass: {seed: 1016, value: 0.965567}
+  nav_stopped_at_surface: {seed: 1001, value: 0.988134}
+  nav_behind_specular: {seed: 1009, value: 0.0066947}
+  nav_short_off_surface: {seed: 1012, value: 38352}
+confidence:
+  - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
+  - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
+  - {from: 0.5, to: 0.75, surfaces: 4, typed_right: 3}
+  - {from: 0.75, to: 1, surfaces: 147, typed_right: 147}
 scenes:
   - name: scene_1001_hall
     seed: 1001
@@ -53,7 +65,10 @@ scenes:
     map_free_outside: 3.65442e-06
     map_coverage: 0.985121
     map_coverage_through_glass: 0.983627
-    seconds: 17.3721
+    nav_stopped_at_surface: 0.988134
+    nav_behind_specular: 0.00326563
+    nav_short_off_surface: 6874
+    seconds: 9.34773
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -74,7 +89,10 @@ scenes:
     map_free_outside: 0.0229209
     map_coverage: 0.949663
     map_coverage_through_glass: 0.976763
-    seconds: 14.1602
+    nav_stopped_at_surface: 0.999947
+    nav_behind_specular: 0.000257303
+    nav_short_off_surface: 25377
+    seconds: 6.89653
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -95,7 +113,10 @@ scenes:
     map_free_outside: 2.00779e-05
     map_coverage: 0.995073
     map_coverage_through_glass: 0.993325
-    seconds: 22.4459
+    nav_stopped_at_surface: 0.999152
+    nav_behind_specular: 0.00358157
+    nav_short_off_surface: 10014
+    seconds: 11.8874
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -116,7 +137,10 @@ scenes:
     map_free_outside: 0.00148742
     map_coverage: 0.992533
     map_coverage_through_glass: 0.975881
-    seconds: 18.5666
+    nav_stopped_at_surface: 0.999931
+    nav_behind_specular: 0.000224257
+    nav_short_off_surface: 0
+    seconds: 8.29752
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -137,7 +161,10 @@ scenes:
     map_free_outside: 0.00266659
     map_coverage: 0.974947
     map_coverage_through_glass: 0.988024
-    seconds: 18.3633
+    nav_stopped_at_surface: 0.999534
+    nav_behind_specular: 0.00365795
+    nav_short_off_surface: 8620
+    seconds: 8.69919
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -158,7 +185,10 @@ scenes:
     map_free_outside: 0.0103501
     map_coverage: 0.971778
     map_coverage_through_glass: 0.989899
-    seconds: 12.4453
+    nav_stopped_at_surface: 0.999749
+    nav_behind_specular: 0.000537923
+    nav_short_off_surface: 0
+    seconds: 5.52851
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -179,7 +209,10 @@ scenes:
     map_free_outside: 1.2457e-05
     map_coverage: 0.993929
     map_coverage_through_glass: 0.987667
-    seconds: 28.5897
+    nav_stopped_at_surface: 0.999234
+    nav_behind_specular: 0.00590208
+    nav_short_off_surface: 13577
+    seconds: 14.9941
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -200,7 +233,10 @@ scenes:
     map_free_outside: 0.0136404
     map_coverage: 0.991896
     map_coverage_through_glass: 0.978428
-    seconds: 7.96909
+    nav_stopped_at_surface: 0.9999
+    nav_behind_specular: 0.000361828
+    nav_short_off_surface: 0
+    seconds: 3.8053
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -221,7 +257,10 @@ scenes:
     map_free_outside: 0.00151985
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
-    seconds: 23.163
+    nav_stopped_at_surface: 0.998702
+    nav_behind_specular: 0.0066947
+    nav_short_off_surface: 23641
+    seconds: 11.9865
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -242,7 +281,10 @@ scenes:
     map_free_outside: 0.0160164
     map_coverage: 0.94856
     map_coverage_through_glass: 0.966725
-    seconds: 8.24464
+    nav_stopped_at_surface: 0.999873
+    nav_behind_specular: 0.000418753
+    nav_short_off_surface: 0
+    seconds: 3.97642
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -263,7 +305,10 @@ scenes:
     map_free_outside: 5.96923e-05
     map_coverage: 0.989496
     map_coverage_through_glass: 0.995446
-    seconds: 13.6207
+    nav_stopped_at_surface: 0.997419
+    nav_behind_specular: 0.00190708
+    nav_short_off_surface: 1684
+    seconds: 6.77979
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -284,7 +329,10 @@ scenes:
     map_free_outside: 0.00118034
     map_coverage: 0.989558
     map_coverage_through_glass: 0.976384
-    seconds: 12.9211
+    nav_stopped_at_surface: 0.999896
+    nav_behind_specular: 0.000245072
+    nav_short_off_surface: 38352
+    seconds: 6.43399
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -305,7 +353,10 @@ scenes:
     map_free_outside: 2.24177e-05
     map_coverage: 0.988091
     map_coverage_through_glass: 0.979396
-    seconds: 21.82
+    nav_stopped_at_surface: 0.998559
+    nav_behind_specular: 0.00495275
+    nav_short_off_surface: 14321
+    seconds: 11.3218
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -326,7 +377,10 @@ scenes:
     map_free_outside: 0
     map_coverage: 0.996305
     map_coverage_through_glass: 0.986343
-    seconds: 7.38007
+    nav_stopped_at_surface: 0.999982
+    nav_behind_specular: 0.000886803
+    nav_short_off_surface: 0
+    seconds: 3.62982
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -347,7 +401,10 @@ scenes:
     map_free_outside: 0.00303369
     map_coverage: 0.987209
     map_coverage_through_glass: 0.988198
-    seconds: 18.7653
+    nav_stopped_at_surface: 0.998663
+    nav_behind_specular: 0.00174258
+    nav_short_off_surface: 6659
+    seconds: 9.65872
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -368,7 +425,10 @@ scenes:
     map_free_outside: 0.00335935
     map_coverage: 0.990699
     map_coverage_through_glass: 0.965567
-    seconds: 11.5572
+    nav_stopped_at_surface: 0.999854
+    nav_behind_specular: 0.00144524
+    nav_short_off_surface: 13582
+    seconds: 5.62664
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -389,7 +449,10 @@ scenes:
     map_free_outside: 0.00335187
     map_coverage: 0.940022
     map_coverage_through_glass: 0.968085
-    seconds: 20.4419
+    nav_stopped_at_surface: 0.999334
+    nav_behind_specular: 0.00305635
+    nav_short_off_surface: 11483
+    seconds: 10.0866
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -410,7 +473,10 @@ scenes:
     map_free_outside: 0.0123885
     map_coverage: 0.986496
     map_coverage_through_glass: 0.969027
-    seconds: 9.68252
+    nav_stopped_at_surface: 0.999964
+    nav_behind_specular: 0.000887501
+    nav_short_off_surface: 33588
+    seconds: 4.78558
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -431,7 +497,10 @@ scenes:
     map_free_outside: 0.000718918
     map_coverage: 0.984901
     map_coverage_through_glass: 0.994482
-    seconds: 18.6229
+    nav_stopped_at_surface: 0.999199
+    nav_behind_specular: 0.00272143
+    nav_short_off_surface: 11746
+    seconds: 13.603
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -452,4 +521,7 @@ scenes:
     map_free_outside: 0.00161577
     map_coverage: 0.993563
     map_coverage_through_glass: 0.979616
-    seconds: 8.88637
+    nav_stopped_at_surface: 0.999909
+    nav_behind_specular: 6.68775e-05
+    nav_short_off_surface: 0
+    seconds: 4.47055
