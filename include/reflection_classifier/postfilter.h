@@ -1,4 +1,4 @@
-// The Reflection Classifier (Koch et al. 2016, section 4): a classification run finds global
+// The post-filter (Koch et al. 2016, section 4): a classification run finds global
 // surfaces in the pooled pre-filter candidates of the scan history, relabels every stored return
 // in front / on / behind them, and types each surface by the material rule from its evidence.
 // The pieces: surface_labelling.h (labels, evidence), reflected_points.h (ICP test),

@@ -1,4 +1,4 @@
-// Options of the Reflection Classifier (the post-filter). Defaults: Koch et al. (2016) where
+// Options of the post-filter. Defaults: Koch et al. (2016) where
 // the paper gives them; ranges and checks in parameters.h. ROS-free.
 #pragma once
 
@@ -31,9 +31,9 @@ struct PostFilterOptions {
   double icp_max_rms = 0.05;         // m of a good fit
   // The material thresholds were chosen on the training scenes (evaluate_scenes --seeds
   // training): docs/DESIGN.md section 9.6, "The material rule".
-  double reflection_fit_specular = 0.2;   // share of good fits that makes a surface specular
-  double glass_factor = 1.2;              // I2/I1 above which a non-specular surface is glass
-  double metal_factor = 0.75;             // I2/I1 below which a specular surface is metal
+  double reflection_fit_specular = 0.2;  // share of good fits that makes a surface specular
+  double glass_factor = 1.2;             // I2/I1 above which a non-specular surface is glass
+  double metal_factor = 0.75;            // I2/I1 below which a specular surface is metal
   // Interquartile range of the per-scan I2/I1 over their median: above this a specular surface
   // is metal (its diffuse floor follows its own cos^n / s^2 law, so the ratio wanders with the
   // view), below mirror_factor_spread an untested surface with a mirror's I2/I1 is a mirror.

@@ -1,4 +1,4 @@
-// The Mirror Detector's per-scan stage (Koch et al. 2016, section 3): isolated returns, echo
+// The pre-filter, per scan (Koch et al. 2016, section 3): isolated returns, echo
 // differences, RANSAC surfaces and in-front / on / behind labels. ROS-free; PCL stays in the .cpp.
 #pragma once
 

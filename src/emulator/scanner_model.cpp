@@ -146,7 +146,7 @@ void ScannerModel::trace(const Eigen::Vector2d& origin, const Eigen::Vector2d& d
   if (depth > kMaxBounces || !firstHit(origin, direction, skip, hit)) return;
   const double s = path + hit.t;
   if (s * 1000.0 > spec_.max_range_mm) return;
-  const Material& m = world_.segments[hit.segment].material;
+  const MaterialPhysics& m = world_.segments[hit.segment].material;
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   // The first reflective surface along the beam is the one its later returns are blamed on.
   const int surface =

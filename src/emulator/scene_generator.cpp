@@ -57,35 +57,35 @@ double draw(std::mt19937& rng, const PhysicsSpan& span, PhysicsRange range) {
 // metal's lobe width and diffuse floor, diffuse reflectances, noise and mixed pixels. The outer
 // parts hold glass without a surface echo, mirrors without a diffuse front return, lobes of a few
 // hundred, and I2/I1 of mirror, glass and metal overlapping.
-std::map<std::string, Material> drawMaterials(std::mt19937& rng, ScannerPhysics& scanner,
-                                              PhysicsRange range) {
+std::map<std::string, MaterialPhysics> drawMaterials(std::mt19937& rng, ScannerPhysics& scanner,
+                                                     PhysicsRange range) {
   const auto d = [&](double outer_lo, double lo, double hi, double outer_hi) {
     return draw(rng, {outer_lo, lo, hi, outer_hi}, range);
   };
-  std::map<std::string, Material> m = builtinMaterials();
+  std::map<std::string, MaterialPhysics> m = builtinMaterials();
   m["wall"].reflectance = d(0.3, 0.6, 1.4, 2.0);
   m["wall"].phong_exponent = d(0.5, 1.5, 3.0, 6.0);
   m["paper"].reflectance = d(0.4, 0.8, 1.3, 2.0);
   m["paper"].phong_exponent = d(2.0, 4.0, 6.0, 10.0);
-  Material& mirror = m["mirror"];
+  MaterialPhysics& mirror = m["mirror"];
   mirror.reflectance = d(1.2, 2.0, 3.0, 4.0);
   mirror.phong_exponent = d(300.0, 2000.0, 5000.0, 10000.0);
   mirror.pass_on = d(0.7, 0.85, 0.95, 0.99);
   mirror.surface_return_probability = d(0.0, 0.7, 0.95, 1.0);
   mirror.surface_return_factor = d(0.3, 0.8, 1.2, 2.0);
-  Material& metal = m["aluminium"];
+  MaterialPhysics& metal = m["aluminium"];
   metal.reflectance = d(1.2, 2.0, 3.0, 4.0);
   metal.phong_exponent = d(300.0, 2500.0, 6000.0, 10000.0);
   metal.pass_on = d(0.5, 0.65, 0.85, 0.95);
   metal.surface_return_probability = d(0.3, 0.6, 0.9, 1.0);
   metal.surface_return_factor = d(0.02, 0.05, 0.2, 0.6);
-  Material& glass = m["glass"];
+  MaterialPhysics& glass = m["glass"];
   glass.reflectance = d(0.02, 0.05, 0.12, 0.25);
   glass.pass_on = d(0.7, 0.85, 0.95, 0.99);
   glass.surface_return_probability = d(0.0, 0.3, 0.7, 1.0);
   glass.surface_return_factor = d(0.02, 0.05, 0.12, 0.4);
   glass.grazing_angle_deg = d(55.0, 65.0, 78.0, 85.0);
-  Material& plastic = m["plastic"];
+  MaterialPhysics& plastic = m["plastic"];
   plastic.reflectance = d(0.03, 0.07, 0.14, 0.3);
   plastic.pass_on = d(0.65, 0.8, 0.92, 0.98);
   plastic.surface_return_probability = d(0.0, 0.4, 0.8, 1.0);
@@ -238,7 +238,7 @@ class SceneBuilder {
  private:
   std::mt19937 rng_;
   GeneratedScene& scene_;
-  std::map<std::string, Material> materials_;
+  std::map<std::string, MaterialPhysics> materials_;
   std::vector<Vec> path_;
   size_t placed_from_ = 0;
 };

@@ -73,12 +73,12 @@ class Reader {
   std::string source_;
 };
 
-Material parseMaterial(const Reader& reader, const YAML::Node& node, const std::string& name,
-                       const std::map<std::string, Material>& known) {
+MaterialPhysics parseMaterial(const Reader& reader, const YAML::Node& node, const std::string& name,
+                              const std::map<std::string, MaterialPhysics>& known) {
   reader.requireMap(node, "material '" + name + "'",
                     {"base", "kind", "reflectance", "phong_exponent", "pass_on",
                      "surface_return_probability", "surface_return_factor", "grazing_angle_deg"});
-  Material material;
+  MaterialPhysics material;
   if (node["base"]) {
     const std::string base = reader.text(node["base"], "base");
     const auto it = known.find(base);
@@ -116,9 +116,9 @@ Material parseMaterial(const Reader& reader, const YAML::Node& node, const std::
 
 }  // namespace
 
-const std::map<std::string, Material>& builtinMaterials() {
-  static const std::map<std::string, Material> kMaterials = [] {
-    std::map<std::string, Material> m;
+const std::map<std::string, MaterialPhysics>& builtinMaterials() {
+  static const std::map<std::string, MaterialPhysics> kMaterials = [] {
+    std::map<std::string, MaterialPhysics> m;
     m["wall"] = {MaterialKind::kDiffuse, 1.0, 2.0, 0.0, 0.0, 0.0, 90.0};
     m["paper"] = {MaterialKind::kDiffuse, 1.1, 5.0, 0.0, 0.0, 0.0, 90.0};
     m["aluminium"] = {MaterialKind::kMetal, 2.5, 4000.0, 0.75, 0.8, 0.1, 90.0};
@@ -160,7 +160,7 @@ World parseWorld(const std::string& yaml_text, const std::string& source_name) {
   world.source = source_name;
   world.name = root["name"] ? reader.text(root["name"], "name") : source_name;
 
-  std::map<std::string, Material> materials = builtinMaterials();
+  std::map<std::string, MaterialPhysics> materials = builtinMaterials();
   if (root["materials"] && !root["materials"].IsNull()) {
     if (!root["materials"].IsMap()) reader.fail(root["materials"], "materials must be a mapping");
     for (const auto& entry : root["materials"]) {
@@ -243,7 +243,7 @@ std::string formatWorld(const World& world) {
   YAML::Emitter name;
   name << YAML::DoubleQuoted << world.name;
   out << "name: " << name.c_str() << "\nmaterials:\n";
-  std::map<std::string, Material> used;
+  std::map<std::string, MaterialPhysics> used;
   for (const Segment& segment : world.segments) used[segment.material_name] = segment.material;
   for (const auto& [name, m] : used) {
     out << "  " << name << ": {kind: " << materialKindName(m.kind)

@@ -8,7 +8,8 @@
 namespace reflection_classifier {
 namespace evaluation {
 
-// emulator::Material is the emulator's physics; the class the post-filter decides is the other one.
+// emulator::MaterialPhysics is the emulator's physics; Material is the class the post-filter
+// decides.
 using SurfaceMaterial = reflection_classifier::Material;
 
 SurfaceMaterial truthMaterial(const emulator::Segment& segment) {

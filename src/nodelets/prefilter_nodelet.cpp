@@ -1,4 +1,4 @@
-// PreFilter: translates MultiEchoLaserScan to the core's EchoScan, runs the Mirror Detector and
+// PreFilter: translates MultiEchoLaserScan to the core's EchoScan, runs the pre-filter and
 // publishes labels, the mapping scan, a labelled cloud and surface markers. It needs no pose:
 // poses flow one way, from the mapper (tf) to the post-filter. Only the typed surfaces it is
 // told about are placed with the best pose tf has at the moment, without waiting.

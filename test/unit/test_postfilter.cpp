@@ -1,4 +1,4 @@
-// The Reflection Classifier over emulator histories: every surface's material, phantoms
+// The post-filter over emulator histories: every surface's material, phantoms
 // removed, objects behind glass kept, valid returns untouched, the refined map.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// The Mirror Detector on synthetic scans (emulator physics with truth) and on hand-made ones.
+// The pre-filter on synthetic scans (emulator physics with truth) and on hand-made ones.
 #include <gtest/gtest.h>
 
 #include <cmath>

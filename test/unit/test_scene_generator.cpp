@@ -121,7 +121,7 @@ TEST(SceneGenerator, HeldOutPhysicsLiesOutsideTheTrainingSpansInTheSameBuilding)
     }
     EXPECT_EQ(outer.world.trajectory.waypoints.size(), trained.world.trajectory.waypoints.size());
     for (const emulator::Segment& s : outer.world.segments) {
-      const emulator::Material& m = s.material;
+      const emulator::MaterialPhysics& m = s.material;
       if (s.material_name == "glass") {
         EXPECT_TRUE(m.grazing_angle_deg < 65.0 || m.grazing_angle_deg > 78.0) << seed;
         EXPECT_TRUE(m.surface_return_probability < 0.3 || m.surface_return_probability > 0.7);

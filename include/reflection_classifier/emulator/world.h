@@ -15,7 +15,7 @@ enum class MaterialKind { kDiffuse, kMetal, kMirror, kTransparent };
 
 // How a surface answers a laser pulse (docs/DESIGN.md section 7). Intensities follow
 // I = I_ref * reflectance * cos^n(theta) / s^2.
-struct Material {
+struct MaterialPhysics {
   MaterialKind kind = MaterialKind::kDiffuse;
   double reflectance = 1.0;     // k of the direct (diffuse or specular) return
   double phong_exponent = 2.0;  // n
@@ -30,14 +30,14 @@ struct Material {
   double grazing_angle_deg = 90.0;
 };
 
-const std::map<std::string, Material>& builtinMaterials();
+const std::map<std::string, MaterialPhysics>& builtinMaterials();
 const char* materialKindName(MaterialKind kind);
 
 struct Segment {
   Eigen::Vector2d from;
   Eigen::Vector2d to;
   std::string material_name;
-  Material material;
+  MaterialPhysics material;
 };
 
 struct Waypoint {
