@@ -71,7 +71,7 @@ add_library(reflection_classifier_core
   src/core/nearest_points.cpp src/core/material.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
-  src/core/postfilter.cpp src/core/surface_classifier.cpp src/core/tsd_grid.cpp
+  src/core/postfilter.cpp src/core/postfilter_stage.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/occupancy_map.cpp src/core/tsd_mapper.cpp
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/chain.cpp src/core/surface_sharing.cpp
@@ -285,7 +285,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_surface_labelling ${RC_EMULATED})
   rc_unit_test(test_reflected_points ${RC_EMULATED})
   rc_unit_test(test_pass_by_trigger ${RC_EMULATED})
-  rc_unit_test(test_surface_classifier ${RC_EMULATED})
+  rc_unit_test(test_postfilter_stage ${RC_EMULATED})
   rc_unit_test(test_tsd_registration ${RC_EMULATED})
   rc_unit_test(test_tsd_mapper ${RC_EMULATED})
   rc_unit_test(test_odometry_calibration reflection_classifier_core)

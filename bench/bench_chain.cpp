@@ -2,7 +2,7 @@
 // emulator: the driver's decode (a SCIP NE frame of the scan, encoded once beforehand, parsed
 // and turned into the core's EchoScan), the pre-filter (with the known surfaces placed at the
 // mapper's prediction), the mapper (TsdMapperCore::addScan on the pre-filter's mapping scan)
-// and the post-filter's per-scan labelling (SurfaceClassifier::addScan against the current
+// and the post-filter's per-scan labelling (PostFilter::addScan against the current
 // surfaces). Scans: every scan of the real recording (../shared/data) when present, else (or
 // with RC_BENCH_CHAIN_EMULATED=1) 1200 consecutive scans (30 s) of the emulated museum world
 // (worlds/museum.yaml, seed 1), emulated before any timing. Options:
@@ -229,7 +229,7 @@ void BM_ChainPerScan(benchmark::State& state) {
     rc::PreFilter prefilter(options.prefilter);
     rc::PreFilterResult result;
     rc::TsdMapperCore mapper(options.mapper);
-    rc::SurfaceClassifier classifier(options.classifier);
+    rc::PostFilter classifier(options.classifier);
     classifier.setSurfaces(surfaces);
     scip::EchoRecord record;
     rc::EchoScan scan;
@@ -250,7 +250,7 @@ void BM_ChainPerScan(benchmark::State& state) {
       t[2] = cpuMs();
       const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(scan, result.labels));
       t[3] = cpuMs();
-      rc::SurfaceClassifier::Added added;
+      rc::PostFilter::Added added;
       const bool taken =
           classifier.addScan(scan, result.labels, update.pose, f.stamps_ns[i], added);
       benchmark::DoNotOptimize(added.labels.data());

@@ -2,21 +2,21 @@
 // the typed surfaces known so far), pose (given, from tf, or from the TSD mapper on the
 // pre-filter's mapping scan), the post-filter's history and labels, and the classification runs
 // when the pass-by trigger fires. classify_bag drives it; the nodelets drive its pieces
-// (PreFilter, TsdMapperCore, SurfaceClassifier) one each. ROS-free.
+// (PreFilter, TsdMapperCore, PostFilter) one each. ROS-free.
 #pragma once
 
 #include <optional>
 #include <vector>
 
+#include "reflection_classifier/postfilter_stage.h"
 #include "reflection_classifier/prefilter.h"
-#include "reflection_classifier/surface_classifier.h"
 #include "reflection_classifier/tsd_mapper.h"
 
 namespace reflection_classifier {
 
 struct ChainOptions {
   PreFilterOptions prefilter;
-  SurfaceClassifierOptions classifier;
+  PostFilterStageOptions classifier;
   TsdMapperOptions mapper;
   // After each run the mapper's map is rebuilt from the history with the run's labels and
   // swapped in (TsdMapper's refine_from_history): phantoms out of what later scans register to.
@@ -54,7 +54,7 @@ class ReflectionChain {
   // The last run, over the whole history.
   ClassificationRun finish();
 
-  SurfaceClassifier& classifier() { return classifier_; }
+  PostFilter& classifier() { return classifier_; }
   const TsdMapperCore& mapper() const { return mapper_; }
   size_t runs() const { return runs_; }
 
@@ -64,7 +64,7 @@ class ReflectionChain {
 
   PreFilter prefilter_;
   PreFilterResult result_;
-  SurfaceClassifier classifier_;
+  PostFilter classifier_;
   TsdMapperCore mapper_;
   bool mapping_, refine_map_;
   size_t runs_ = 0;

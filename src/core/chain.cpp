@@ -53,12 +53,12 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
     return step;
   }
   step.posed = true;
-  SurfaceClassifier::Added added;
+  PostFilter::Added added;
   if (!classifier_.addScan(scan, result_.labels, step.pose, stamp_ns, added)) return step;
   step.labels = std::move(added.labels);
   step.stored = added.stored;
   if (added.run_due) {
-    const SurfaceClassifier::Snapshot snapshot = classifier_.snapshot();
+    const PostFilter::Snapshot snapshot = classifier_.snapshot();
     classifier_.run(snapshot);
     ++runs_;
     step.ran = true;

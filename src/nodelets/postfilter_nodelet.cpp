@@ -1,4 +1,4 @@
-// PostFilter: the glue around the core's SurfaceClassifier. A scan's pose is the one it carries
+// PostFilter: the glue around the core's PostFilter. A scan's pose is the one it carries
 // in fixed_frame, else tf's at its stamp (the mapper's), waited for in a bounded queue; scans
 // without one are dropped and counted. Classification runs (service, topic, pass-by) go to a
 // worker that runs them one after the other, each on the history as it was when it was asked
@@ -39,6 +39,7 @@
 #include "reflection_classifier/latest_only_queue.h"
 #include "reflection_classifier/navigation_scan.h"
 #include "reflection_classifier/parameters.h"
+#include "reflection_classifier/postfilter_stage.h"
 #include "reflection_classifier/ros/conversions.h"
 #include "reflection_classifier/ros/display.h"
 #include "reflection_classifier/ros/history_msg.h"
@@ -47,7 +48,6 @@
 #include "reflection_classifier/ros/rejection_log.h"
 #include "reflection_classifier/ros/topics.h"
 #include "reflection_classifier/scan_arrivals.h"
-#include "reflection_classifier/surface_classifier.h"
 
 namespace reflection_classifier {
 
@@ -79,7 +79,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     if (!errors.empty())
       NODELET_ERROR("PostFilter: bad parameters, using the defaults for them: %s",
                     joinErrors(errors).c_str());
-    classifier_ = std::make_unique<SurfaceClassifier>(chain.classifier);
+    classifier_ = std::make_unique<PostFilter>(chain.classifier);
     surfaces_file_ = pnh.param<std::string>("surfaces_file", "");
     save_on_shutdown_ = pnh.param("save_surfaces_on_shutdown", false) && !surfaces_file_.empty();
     reconfigure_ =
@@ -204,7 +204,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
       reject(*msg, error);
       return;
     }
-    SurfaceClassifier::Added added;
+    PostFilter::Added added;
     if (!classifier_->addScan(scan, msg->labels, pose,
                               static_cast<int64_t>(msg->header.stamp.toNSec()), added)) {
       reject(*msg, added.rejected);
@@ -321,7 +321,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
 
   // Hands the worker a run on the history as it is now (superseding one still waiting).
   bool requestRun(const char* why) {
-    SurfaceClassifier::Snapshot snapshot = classifier_->snapshot();
+    PostFilter::Snapshot snapshot = classifier_->snapshot();
     if (snapshot.scans.empty()) return false;
     NODELET_INFO("PostFilter: classification run (%s) over %zu scans", why, snapshot.scans.size());
     runs_.put(std::move(snapshot));
@@ -329,7 +329,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   void runWorker() {
-    while (std::optional<SurfaceClassifier::Snapshot> snapshot = runs_.take()) {
+    while (std::optional<PostFilter::Snapshot> snapshot = runs_.take()) {
       {
         const ClassificationRun run = classifier_->run(*snapshot);
         publishRun(snapshot->scans, run);
@@ -389,7 +389,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
-    const SurfaceClassifier::Statistics stats = classifier_->statistics();
+    const PostFilter::Statistics stats = classifier_->statistics();
     const bool dropping =
         dropped_without_pose_ > 0 || arrivals_.droppedInQueue() > 0 || rejections_.count() > 0;
     status.summary(
@@ -416,11 +416,11 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   std::string fixed_frame_;
-  std::unique_ptr<SurfaceClassifier> classifier_;
+  std::unique_ptr<PostFilter> classifier_;
   boost::recursive_mutex config_mutex_;
   std::unique_ptr<dynamic_reconfigure::Server<PostFilterConfig>> reconfigure_;
-  LatestOnlyQueue<SurfaceClassifier::Snapshot> runs_;  // to the worker
-  std::mutex frame_mutex_;                             // guards frame_id_
+  LatestOnlyQueue<PostFilter::Snapshot> runs_;  // to the worker
+  std::mutex frame_mutex_;                      // guards frame_id_
   std::string frame_id_;
   std::thread worker_;
   ScanArrivals arrivals_;

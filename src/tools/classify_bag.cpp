@@ -406,7 +406,7 @@ int run(const Arguments& args) {
     surfaces_msg.surfaces.push_back(rc::toSurfaceMsg(s));
   out.write("/postfilter/surfaces", surfaces_msg.header.stamp, surfaces_msg);
   out.close();
-  const rc::SurfaceClassifier::Statistics history = chain.classifier().statistics();
+  const rc::PostFilter::Statistics history = chain.classifier().statistics();
   if (mapping) {
     // The refined map, as the TsdMapper rebuilds it after a run: the history on its poses with
     // the run's labels.

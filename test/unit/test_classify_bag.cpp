@@ -40,8 +40,8 @@ std::string emulate(const std::string& world, int scans, const std::string& extr
   for (char& c : suffix)
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   const std::string bag = kTmp + "/" + world + suffix + ".bag";
-  const Result r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/" + world + ".yaml " + bag +
-                       " --scans " + std::to_string(scans) + " " + extra);
+  const Result r = rc::testing::emulateBag(kTools, std::string(WORLDS_DIR) + "/" + world + ".yaml",
+                                           bag, scans, extra);
   EXPECT_EQ(r.status, 0) << r.output;
   return bag;
 }

@@ -32,8 +32,8 @@ const std::string kTmp = ::testing::TempDir();
 
 std::string emulate(const std::string& world, int scans, const std::string& extra) {
   const std::string bag = kTmp + "/navigation_" + world + ".bag";
-  const Result r = run(kTools + "/emulate_bag " + WORLDS_DIR + "/" + world + ".yaml " + bag +
-                       " --scans " + std::to_string(scans) + " " + extra);
+  const Result r = rc::testing::emulateBag(kTools, std::string(WORLDS_DIR) + "/" + world + ".yaml",
+                                           bag, scans, extra);
   EXPECT_EQ(r.status, 0) << r.output;
   return bag;
 }

@@ -25,5 +25,12 @@ inline ToolResult runTool(const std::string& command) {
   return r;
 }
 
+// emulate_bag on `world_file` into `bag`: `scans` scans, with `extra` options.
+inline ToolResult emulateBag(const std::string& tools_dir, const std::string& world_file,
+                             const std::string& bag, int scans, const std::string& extra) {
+  return runTool(tools_dir + "/emulate_bag " + world_file + " " + bag + " --scans " +
+                 std::to_string(scans) + " " + extra);
+}
+
 }  // namespace testing
 }  // namespace reflection_classifier

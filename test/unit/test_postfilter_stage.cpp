@@ -3,18 +3,18 @@
 #include <gtest/gtest.h>
 
 #include "emulated_history.h"
-#include "reflection_classifier/surface_classifier.h"
+#include "reflection_classifier/postfilter_stage.h"
 
 namespace rc = reflection_classifier;
 using rc::testing::EmulatedHistory;
 using rc::testing::recordHistory;
 
-TEST(SurfaceClassifier, PassByRunsThenAFinalRunFindTheMirror) {
+TEST(PostFilter, PassByRunsThenAFinalRunFindTheMirror) {
   const EmulatedHistory h = recordHistory("drive_by_mirror.yaml", 1400);
-  rc::SurfaceClassifier classifier;
+  rc::PostFilter classifier;
   int due = 0;
   for (const auto& stored : h.scans) {
-    rc::SurfaceClassifier::Added added;
+    rc::PostFilter::Added added;
     ASSERT_TRUE(classifier.addScan(stored->toEchoScan(), stored->prefilterLabels(),
                                    stored->sensor_pose, stored->stamp_ns, added));
     EXPECT_EQ(added.labels.size(), stored->returns());
@@ -33,20 +33,20 @@ TEST(SurfaceClassifier, PassByRunsThenAFinalRunFindTheMirror) {
   // The pass-by run's surface keeps its id in the last run.
   ASSERT_FALSE(before.empty());
   EXPECT_EQ(mirror.id, before.front().id);
-  const rc::SurfaceClassifier::Statistics stats = classifier.statistics();
+  const rc::PostFilter::Statistics stats = classifier.statistics();
   EXPECT_EQ(stats.stored_scans, h.scans.size());
   EXPECT_EQ(stats.runs, static_cast<uint64_t>(due) + 1);
   // The history took the last run's labels.
   EXPECT_EQ(classifier.snapshot().scans.back()->labels(), last.labels.back());
 }
 
-TEST(SurfaceClassifier, OneRunEqualsClassifyOnTheSameHistory) {
+TEST(PostFilter, OneRunEqualsClassifyOnTheSameHistory) {
   const EmulatedHistory h = recordHistory("drive_by.yaml", 1400);
-  rc::SurfaceClassifierOptions options;
+  rc::PostFilterStageOptions options;
   options.pass_by_trigger = false;
-  rc::SurfaceClassifier classifier(options);
+  rc::PostFilter classifier(options);
   for (const auto& stored : h.scans) {
-    rc::SurfaceClassifier::Added added;
+    rc::PostFilter::Added added;
     classifier.addScan(stored->toEchoScan(), stored->prefilterLabels(), stored->sensor_pose,
                        stored->stamp_ns, added);
     EXPECT_FALSE(added.run_due);
@@ -60,12 +60,12 @@ TEST(SurfaceClassifier, OneRunEqualsClassifyOnTheSameHistory) {
   }
 }
 
-TEST(SurfaceClassifier, RejectsLabelsThatDoNotMatchTheScan) {
-  rc::SurfaceClassifier classifier;
+TEST(PostFilter, RejectsLabelsThatDoNotMatchTheScan) {
+  rc::PostFilter classifier;
   rc::EchoScan scan;
   scan.offsets = {0, 1, 2};
   scan.ranges = {1.0f, 1.0f};
-  rc::SurfaceClassifier::Added added;
+  rc::PostFilter::Added added;
   EXPECT_FALSE(classifier.addScan(scan, {rc::kValid}, rc::Pose2D(), 0, added));
   EXPECT_TRUE(classifier.addScan(scan, {rc::kValid, rc::kValid}, rc::Pose2D(), 0, added));
   EXPECT_EQ(classifier.statistics().rejected, 1u);

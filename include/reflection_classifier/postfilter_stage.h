@@ -19,16 +19,16 @@
 
 namespace reflection_classifier {
 
-struct SurfaceClassifierOptions {
+struct PostFilterStageOptions {
   PostFilterOptions postfilter;
   HistoryOptions history;
   PassByOptions pass_by;
   bool pass_by_trigger = true;
 };
 
-class SurfaceClassifier {
+class PostFilter {
  public:
-  explicit SurfaceClassifier(const SurfaceClassifierOptions& options = SurfaceClassifierOptions());
+  explicit PostFilter(const PostFilterStageOptions& options = PostFilterStageOptions());
 
   struct Added {
     std::vector<uint8_t> labels;  // against the current surfaces
@@ -73,7 +73,7 @@ class SurfaceClassifier {
 
  private:
   mutable std::mutex mutex_;  // guards everything below
-  SurfaceClassifierOptions options_;
+  PostFilterStageOptions options_;
   ScanHistory history_;
   PassByTrigger pass_by_;
   std::vector<GlobalSurface> surfaces_;

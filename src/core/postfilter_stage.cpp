@@ -1,14 +1,14 @@
-#include "reflection_classifier/surface_classifier.h"
+#include "reflection_classifier/postfilter_stage.h"
 
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
 
-SurfaceClassifier::SurfaceClassifier(const SurfaceClassifierOptions& options)
+PostFilter::PostFilter(const PostFilterStageOptions& options)
     : options_(options), history_(options.history), pass_by_(options.pass_by) {}
 
-bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
-                                const Pose2D& sensor_pose, int64_t stamp_ns, Added& added) {
+bool PostFilter::addScan(const EchoScan& scan, const std::vector<uint8_t>& prefilter_labels,
+                         const Pose2D& sensor_pose, int64_t stamp_ns, Added& added) {
   added = Added();
   added.rejected = StoredScan::unstorable(scan, prefilter_labels);
   std::shared_ptr<StoredScan> stored;
@@ -27,12 +27,12 @@ bool SurfaceClassifier::addScan(const EchoScan& scan, const std::vector<uint8_t>
   return true;
 }
 
-SurfaceClassifier::Snapshot SurfaceClassifier::snapshot() const {
+PostFilter::Snapshot PostFilter::snapshot() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return {{history_.scans().begin(), history_.scans().end()}, options_.postfilter};
 }
 
-ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
+ClassificationRun PostFilter::run(const Snapshot& snapshot) {
   const std::vector<GlobalSurface> previous = surfaces();
   ClassificationRun run = classify(snapshot.scans, previous, snapshot.options);
   std::lock_guard<std::mutex> lock(mutex_);
@@ -50,34 +50,33 @@ ClassificationRun SurfaceClassifier::run(const Snapshot& snapshot) {
   return run;
 }
 
-std::vector<GlobalSurface> SurfaceClassifier::surfaces() const {
+std::vector<GlobalSurface> PostFilter::surfaces() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return surfaces_;
 }
 
-void SurfaceClassifier::setSurfaces(std::vector<GlobalSurface> surfaces) {
+void PostFilter::setSurfaces(std::vector<GlobalSurface> surfaces) {
   std::lock_guard<std::mutex> lock(mutex_);
   surfaces_ = std::move(surfaces);
 }
 
-void SurfaceClassifier::mergeShared(const std::string& robot,
-                                    const std::vector<GlobalSurface>& theirs) {
+void PostFilter::mergeShared(const std::string& robot, const std::vector<GlobalSurface>& theirs) {
   std::lock_guard<std::mutex> lock(mutex_);
   latest_shared_[robot] = theirs;
   surfaces_ = shared_.merge(robot, theirs, std::move(surfaces_), options_.postfilter);
 }
 
-void SurfaceClassifier::setPostFilterOptions(const PostFilterOptions& options) {
+void PostFilter::setPostFilterOptions(const PostFilterOptions& options) {
   std::lock_guard<std::mutex> lock(mutex_);
   options_.postfilter = options;
 }
 
-PostFilterOptions SurfaceClassifier::postFilterOptions() const {
+PostFilterOptions PostFilter::postFilterOptions() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return options_.postfilter;
 }
 
-SurfaceClassifier::Statistics SurfaceClassifier::statistics() const {
+PostFilter::Statistics PostFilter::statistics() const {
   std::lock_guard<std::mutex> lock(mutex_);
   Statistics s = statistics_;
   s.stored_scans = history_.size();
