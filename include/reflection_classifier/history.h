@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -50,6 +51,12 @@ struct StoredScan {
   }
   bool measured(size_t k) const { return range_mm[k] > kError; }
   double range(size_t k) const { return range_mm[k] * 0.001; }
+  // Range k in m as the core's scans carry it: +inf for "no object", NaN for an error code.
+  float rangeOrCode(size_t k) const {
+    return range_mm[k] == kNoObject ? std::numeric_limits<float>::infinity()
+           : range_mm[k] == kError  ? std::numeric_limits<float>::quiet_NaN()
+                                    : static_cast<float>(range(k));
+  }
   double angle(size_t beam) const {
     return angle_min + angle_increment * static_cast<double>(beam);
   }

@@ -91,11 +91,7 @@ EchoScan StoredScan::toEchoScan() const {
   for (size_t b = 0; b < beams(); ++b) scan.offsets[b + 1] = scan.offsets[b] + echoes[b];
   scan.ranges.resize(returns());
   scan.intensities.assign(intensity.begin(), intensity.end());
-  for (size_t k = 0; k < returns(); ++k) {
-    scan.ranges[k] = range_mm[k] == kNoObject ? std::numeric_limits<float>::infinity()
-                     : range_mm[k] == kError  ? std::numeric_limits<float>::quiet_NaN()
-                                              : static_cast<float>(range(k));
-  }
+  for (size_t k = 0; k < returns(); ++k) scan.ranges[k] = rangeOrCode(k);
   return scan;
 }
 

@@ -36,11 +36,7 @@ ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredSca
     msg.angle_min.push_back(scan.angle_min);
     msg.angle_increment.push_back(scan.angle_increment);
     msg.echoes.insert(msg.echoes.end(), scan.echoes.begin(), scan.echoes.end());
-    for (size_t k = 0; k < scan.returns(); ++k)
-      msg.ranges.push_back(
-          scan.range_mm[k] == StoredScan::kNoObject ? std::numeric_limits<float>::infinity()
-          : scan.range_mm[k] == StoredScan::kError  ? std::numeric_limits<float>::quiet_NaN()
-                                                    : static_cast<float>(scan.range(k)));
+    for (size_t k = 0; k < scan.returns(); ++k) msg.ranges.push_back(scan.rangeOrCode(k));
     const bool own = i < labels.size() && labels[i].size() == scan.returns();
     for (size_t k = 0; k < scan.returns(); ++k)
       msg.labels.push_back(own ? labels[i][k] : scan.label(k));
