@@ -66,7 +66,7 @@ target_link_libraries(reflection_classifier_scip Threads::Threads)
 # grid with registration and its occupancy map, the parameter tables, and the chain that
 # composes them.
 add_library(reflection_classifier_core
-  src/core/labels.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
+  src/core/labels.cpp src/core/beam_directions.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
   src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp
   src/core/nearest_points.cpp src/core/material.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
@@ -273,6 +273,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_prefilter ${RC_EMULATED})
   rc_unit_test(test_postfilter ${RC_EMULATED})
   rc_unit_test(test_history ${RC_EMULATED})
+  rc_unit_test(test_beam_directions reflection_classifier_core Threads::Threads)
   rc_unit_test(test_tsd_grid ${RC_EMULATED})
   rc_unit_test(test_surface_geometry reflection_classifier_core)
   rc_unit_test(test_ransac_lines reflection_classifier_core)

@@ -43,6 +43,10 @@ angle_threshold: 0.349
 # when their mirror image across the pane lies on a return of the same scan or on the real
 # returns of the history (glass reflects well before angle_threshold). [0, 1.5].
 glass_reflection_angle: 0.524
+# The reflected-points test takes only beams steeper than this (rad) to the plane: glass
+# reflects like a mirror near grazing incidence only, mirrors and metal at every incidence.
+# [0, 1.5].
+reflection_test_angle: 0.785
 # Material decision. Share of tested scans whose reflected points fit that makes a surface
 # specular (mirror or metal). [0.05, 1].
 reflection_fit_specular: 0.2

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "reflection_classifier/beam_directions.h"
 #include "reflection_classifier/geometry.h"
 #include "reflection_classifier/scan.h"
 
@@ -66,6 +67,11 @@ struct StoredScan {
   std::vector<uint8_t> labels() const;
   // The current labels (one per return, each a Label; others are ignored).
   void setLabels(const std::vector<uint8_t>& labels);
+  // The beams' directions in the sensor frame, shared by the scans of one geometry (see
+  // sharedDirections: valid until this thread asks for another geometry).
+  const BeamDirections& directions() const {
+    return sharedDirections(angle_min, angle_increment, beams());
+  }
   // Return k as a point in the fixed frame.
   Eigen::Vector2d point(size_t beam, size_t k) const;
   // The scan back in the core's form (ranges +inf / NaN for the codes).

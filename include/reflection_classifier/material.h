@@ -25,12 +25,15 @@ struct MaterialEvidence {
   int observations = 0;  // scans with returns on the surface
 };
 
+// Scans whose reflected points were tested before the test decides.
+constexpr int kMinTestedScans = 3;
+
 struct MaterialVerdict {
   Material material = Material::kUnknown;
   double confidence = 0.0;  // 0..1
 };
 
-// With at least 3 scans whose reflected points were tested, a share of good fits of
+// With at least kMinTestedScans scans whose reflected points were tested, a share of good fits of
 // reflection_fit_specular or more makes the surface specular (METAL when I2/I1 < metal_factor,
 // else MIRROR), less makes it GLASS; untested, I2/I1 > glass_factor gives GLASS and a Phong
 // exponent above metal_phong_exponent METAL (lower confidence); otherwise UNKNOWN.

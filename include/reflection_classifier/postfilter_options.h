@@ -19,6 +19,11 @@ struct PostFilterOptions {
   // when their mirror image lies on a return of the same scan or on the history's real returns
   // (chosen on the training scenes: 26 deg kept 0.35 % of the phantoms, 30 deg 0.32 %).
   double glass_reflection_angle = 0.524;
+  // rad (45 deg): the reflected-points test takes only beams steeper than this to the plane.
+  // Glass reflects like a mirror near grazing incidence only (from 55 deg of incidence, 35 deg
+  // to the plane, in the widest physics drawn), mirrors and metal at every incidence: a fit at
+  // steep incidence is a specular surface's, whatever the trajectory's share of grazing views.
+  double reflection_test_angle = 0.785;
   double merge_angle = 0.087;   // rad: a new surface this close in direction ...
   double merge_distance = 0.1;  // m: ... and this close to a known one refines it
   int max_surfaces = 32;

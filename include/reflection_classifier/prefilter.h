@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "reflection_classifier/beam_directions.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/scan.h"
 
@@ -48,19 +49,6 @@ struct PreFilterResult {
   std::vector<SurfaceLine> surfaces;
   size_t candidates = 0;  // first echoes with an echo difference
   size_t noise = 0;
-};
-
-// Unit direction of every beam, recomputed only when the scan geometry changes.
-class BeamDirections {
- public:
-  void update(const EchoScan& scan) { update(scan.angle_min, scan.angle_increment, scan.beams()); }
-  void update(double angle_min, double angle_increment, size_t beams);
-  const Eigen::Vector2d& operator[](size_t beam) const { return directions_[beam]; }
-
- private:
-  double angle_min_ = 0.0;
-  double angle_increment_ = 0.0;
-  std::vector<Eigen::Vector2d> directions_;
 };
 
 // Step 1: Cartesian point of every return (NaN for unmeasured ones).

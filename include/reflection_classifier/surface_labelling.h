@@ -19,9 +19,11 @@ namespace reflection_classifier {
 
 // What one labelling pass learns about a surface.
 struct SurfaceEvidence {
-  std::vector<double> log_cos, log_intensity;                           // Phong samples
-  std::vector<double> factors;                                          // per scan I2/I1
-  std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind;  // scan, points behind
+  std::vector<double> log_cos, log_intensity;  // Phong samples
+  std::vector<double> factors;                 // per scan I2/I1
+  // Per scan, the first returns behind the surface of beams that met it first and not at
+  // grazing incidence; of those, the ones of beams steeper than reflection_test_angle.
+  std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind, behind_steep;
   int observations = 0;
 };
 
@@ -33,10 +35,6 @@ struct SegmentView {
   double offset = 0.0;
   int64_t begin = 0, end = -1;
 };
-
-// Unit direction of every beam of the scan, per thread; scans of one sensor share them, so they
-// are computed once.
-const BeamDirections& directionsOf(const StoredScan& scan);
 
 bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                  SegmentView& view);

@@ -5,7 +5,6 @@
 #include <limits>
 
 #include "reflection_classifier/labels.h"
-#include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
 
@@ -78,8 +77,7 @@ void StoredScan::setLabels(const std::vector<uint8_t>& labels) {
 }
 
 Eigen::Vector2d StoredScan::point(size_t beam, size_t k) const {
-  // The directions of the scan's beams are shared: nearly every scan of a history has the same.
-  return sensor_pose.apply(range(k) * directionsOf(*this)[beam]);
+  return sensor_pose.apply(range(k) * directions()[beam]);
 }
 
 EchoScan StoredScan::toEchoScan() const {

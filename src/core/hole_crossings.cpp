@@ -51,7 +51,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
   has.assign(n, 0);
   wall.assign(n, 0);
   silent.assign(n, 1);
-  const BeamDirections& direction = directionsOf(scan);
+  const BeamDirections& direction = scan.directions();
   uint32_t next = 0;
   for (size_t b = 0; b < n; ++b) {
     const uint32_t begin = next;

@@ -56,6 +56,7 @@ const std::vector<Field<PostFilterOptions>>& fields(const PostFilterOptions&) {
       real<O>("surface_band", 0.005, 1.0, &O::surface_band),
       real<O>("angle_threshold", 0.0, 1.5, &O::angle_threshold),
       real<O>("glass_reflection_angle", 0.0, 1.5, &O::glass_reflection_angle),
+      real<O>("reflection_test_angle", 0.0, 1.5, &O::reflection_test_angle),
       real<O>("merge_angle", 0.0, 0.5, &O::merge_angle),
       real<O>("merge_distance", 0.0, 1.0, &O::merge_distance),
       whole<O>("max_surfaces", 0, 1000, &O::max_surfaces),

@@ -285,7 +285,10 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   std::vector<bool> unsupported(run.surfaces.size(), false);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     GlobalSurface& surface = run.surfaces[s];
-    const ReflectionFit fit = reflections.test(surface, evidence[s].behind, o);
+    // At steep incidence only a specular surface reflects; a surface seen from too few steep
+    // views (a door along a corridor) is tested on every view that does not graze it.
+    ReflectionFit fit = reflections.test(surface, evidence[s].behind_steep, o);
+    if (fit.tested < kMinTestedScans) fit = reflections.test(surface, evidence[s].behind, o);
     surface.evidence = summarise(
         evidence[s], fit.tested > 0 ? static_cast<double>(fit.good) / fit.tested : 0.0, fit.tested);
     // A surface this history has seen less often than the runs before it (or the surfaces file)

@@ -17,18 +17,6 @@ constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
 }  // namespace
 
-void BeamDirections::update(double angle_min, double angle_increment, size_t beams) {
-  if (directions_.size() == beams && angle_min_ == angle_min && angle_increment_ == angle_increment)
-    return;
-  angle_min_ = angle_min;
-  angle_increment_ = angle_increment;
-  directions_.resize(beams);
-  for (size_t i = 0; i < beams; ++i) {
-    const double a = angle_min + angle_increment * static_cast<double>(i);
-    directions_[i] = {std::cos(a), std::sin(a)};
-  }
-}
-
 void computePoints(const EchoScan& scan, const BeamDirections& directions,
                    std::vector<Eigen::Vector2f>& points) {
   points.resize(scan.returns());

@@ -116,7 +116,7 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
   for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
     const StoredScan& scan = *scans[i];
-    const BeamDirections& directions = directionsOf(scan);
+    const BeamDirections& directions = scan.directions();
     uint32_t k = 0;
     for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
       for (uint32_t e = k; e < k + scan.echoes[b]; ++e) {

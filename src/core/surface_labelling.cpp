@@ -9,12 +9,6 @@
 
 namespace reflection_classifier {
 
-const BeamDirections& directionsOf(const StoredScan& scan) {
-  thread_local BeamDirections directions;
-  directions.update(scan.angle_min, scan.angle_increment, scan.beams());
-  return directions;
-}
-
 bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                  SegmentView& view) {
   const Pose2D to_sensor = scan.sensor_pose.inverse();
@@ -44,7 +38,7 @@ void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min
                      Visit&& visit) {
   constexpr double kParallel = 1e-3;  // facing below which the crossing range is meaningless
   min_facing = std::max(min_facing, kParallel);
-  const BeamDirections& directions = directionsOf(scan);
+  const BeamDirections& directions = scan.directions();
   uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
   for (int64_t i = view.begin; i <= view.end; ++i) {
     const uint32_t first = next;
@@ -82,7 +76,7 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   };
   long below;
   if (!beamBelow(image, below)) return false;
-  const BeamDirections& directions = directionsOf(scan);
+  const BeamDirections& directions = scan.directions();
   // The first return of beam b as a point.
   const auto firstReturn = [&](long b, Eigen::Vector2d& p) {
     if (b < 0 || b >= beams) return false;
@@ -159,6 +153,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
   }
   const double min_facing = std::sin(o.angle_threshold);
   const double check_facing = std::sin(o.glass_reflection_angle);
+  const double test_facing = std::sin(o.reflection_test_angle);
   for (size_t s = 0; s < surfaces.size(); ++s) {
     const GlobalSurface& surface = surfaces[s];
     const double length = surface.length();
@@ -172,7 +167,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
     bool observed = false;
-    std::vector<Eigen::Vector2d> behind_points;
+    std::vector<Eigen::Vector2d> behind_points, steep_points;
     forEachCrossing(
         scan, view, 0.0,
         [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing, double crossing,
@@ -232,9 +227,12 @@ void labelScan(const StoredScan& scan, size_t scan_index,
               // any surface, glass too; through another pane, before or after this one, a beam may
               // bring back a reflection from beyond both (a pane facing a metal panel across a
               // glass case: mirrored twice, the room's walls line up again). Each made glass look
-              // specular.
+              // specular. Beams steeper than reflection_test_angle are kept apart as well: glass
+              // reflects up to 35 degrees from its plane in the widest physics drawn, where
+              // display cases fitted in 3 scans of 10 and were typed metal.
               if (!grazing && takes_next_behind) {
                 behind_points.push_back(scan.sensor_pose.apply(r * d));
+                if (facing >= test_facing) steep_points.push_back(behind_points.back());
                 takes_next_behind = false;
               }
             }
@@ -254,6 +252,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
       e.factors.push_back(sum_second / sum_first);
     if (static_cast<int>(behind_points.size()) >= o.min_reflected_points)
       e.behind.emplace_back(scan_index, std::move(behind_points));
+    if (static_cast<int>(steep_points.size()) >= o.min_reflected_points)
+      e.behind_steep.emplace_back(scan_index, std::move(steep_points));
   }
 }
 

@@ -1,49 +1,49 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0663679
-  behind_glass_kept: 0.884063
-  valid_removed: 0.0041018
+  phantoms_kept: 0.0674507
+  behind_glass_kept: 0.938756
+  valid_removed: 0.00404593
   surfaces_real: 168
-  surfaces_found: 118
+  surfaces_found: 122
   surfaces_spurious: 19
   prefilter_precision: 0.955667
   prefilter_recall: 0.83766
-  mapped_phantoms_kept: 0.0814155
-  mapped_valid_removed: 0.00395574
-  mapped_surfaces_found: 113
-  mapped_surfaces_spurious: 23
-  trajectory_rms: 0.0427763
-  map_ghost_cells: 0.0600621
-  map_free_outside: 0.162913
-  map_coverage: 0.864713
-  map_coverage_through_glass: 0.90343
-  nav_stopped_at_surface: 0.995863
-  nav_behind_specular: 0.0122488
+  mapped_phantoms_kept: 0.0866817
+  mapped_valid_removed: 0.0041918
+  mapped_surfaces_found: 118
+  mapped_surfaces_spurious: 20
+  trajectory_rms: 0.0427427
+  map_ghost_cells: 0.0745915
+  map_free_outside: 0.161924
+  map_coverage: 0.868704
+  map_coverage_through_glass: 0.915519
+  nav_stopped_at_surface: 0.995859
+  nav_behind_specular: 0.0122547
   nav_short_off_surface: 260336
 worst:
   phantoms_kept: {seed: 1011, value: 0.426494}
-  behind_glass_kept: {seed: 1020, value: 0.443253}
+  behind_glass_kept: {seed: 1001, value: 0.661825}
   valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1003, value: 3}
   prefilter_precision: {seed: 1007, value: 0.852512}
   prefilter_recall: {seed: 1013, value: 0.000267785}
   mapped_phantoms_kept: {seed: 1011, value: 0.505778}
   mapped_valid_removed: {seed: 1016, value: 0.0165855}
-  mapped_surfaces_spurious: {seed: 1005, value: 5}
+  mapped_surfaces_spurious: {seed: 1009, value: 4}
   trajectory_rms: {seed: 1013, value: 0.124367}
-  map_ghost_cells: {seed: 1019, value: 0.198386}
+  map_ghost_cells: {seed: 1018, value: 0.225454}
   map_free_outside: {seed: 1016, value: 0.500714}
   map_coverage: {seed: 1013, value: 0.624481}
-  map_coverage_through_glass: {seed: 1020, value: 0.560106}
+  map_coverage_through_glass: {seed: 1013, value: 0.697051}
   nav_stopped_at_surface: {seed: 1007, value: 0.979199}
-  nav_behind_specular: {seed: 1001, value: 0.03442}
+  nav_behind_specular: {seed: 1001, value: 0.0344527}
   nav_short_off_surface: {seed: 1002, value: 108194}
 confidence:
   - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 4, typed_right: 3}
-  - {from: 0.5, to: 0.75, surfaces: 33, typed_right: 22}
-  - {from: 0.75, to: 1, surfaces: 114, typed_right: 97}
+  - {from: 0.5, to: 0.75, surfaces: 19, typed_right: 11}
+  - {from: 0.75, to: 1, surfaces: 128, typed_right: 112}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -56,19 +56,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.933372
     prefilter_recall: 0.784827
-    mapped_phantoms_kept: 0.15579
-    mapped_valid_removed: 0.00831209
-    mapped_surfaces_found: 6
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.0133546
-    map_ghost_cells: 0.0453309
-    map_free_outside: 0.0355264
-    map_coverage: 0.857898
-    map_coverage_through_glass: 0.909121
-    nav_stopped_at_surface: 0.995662
-    nav_behind_specular: 0.03442
+    mapped_phantoms_kept: 0.013988
+    mapped_valid_removed: 0.0101344
+    mapped_surfaces_found: 7
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.012623
+    map_ghost_cells: 0.0266381
+    map_free_outside: 0.0142897
+    map_coverage: 0.853896
+    map_coverage_through_glass: 0.903909
+    nav_stopped_at_surface: 0.995615
+    nav_behind_specular: 0.0344527
     nav_short_off_surface: 262
-    seconds: 12.3265
+    seconds: 23.0718
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.99947
     nav_behind_specular: 0.00132188
     nav_short_off_surface: 108194
-    seconds: 5.88593
+    seconds: 12.3127
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.995236
     nav_behind_specular: 0.00669439
     nav_short_off_surface: 11881
-    seconds: 16.5625
+    seconds: 28.8814
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.994561
     nav_behind_specular: 0.0101756
     nav_short_off_surface: 2341
-    seconds: 8.37071
+    seconds: 14.4005
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -152,19 +152,19 @@ scenes:
     surfaces_spurious: 2
     prefilter_precision: 0.855562
     prefilter_recall: 0.830655
-    mapped_phantoms_kept: 0.114741
-    mapped_valid_removed: 0.00317509
-    mapped_surfaces_found: 7
-    mapped_surfaces_spurious: 5
-    trajectory_rms: 0.0245627
-    map_ghost_cells: 0.0338785
-    map_free_outside: 0.0131017
-    map_coverage: 0.906832
-    map_coverage_through_glass: 0.966744
+    mapped_phantoms_kept: 0.107237
+    mapped_valid_removed: 0.00325594
+    mapped_surfaces_found: 8
+    mapped_surfaces_spurious: 3
+    trajectory_rms: 0.024882
+    map_ghost_cells: 0.0420684
+    map_free_outside: 0.0106893
+    map_coverage: 0.906677
+    map_coverage_through_glass: 0.968677
     nav_stopped_at_surface: 0.997461
-    nav_behind_specular: 0.00228746
+    nav_behind_specular: 0.00228745
     nav_short_off_surface: 0
-    seconds: 11.1229
+    seconds: 21.126
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.996805
     nav_behind_specular: 0.00333632
     nav_short_off_surface: 0
-    seconds: 7.5953
+    seconds: 14.9494
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.979199
     nav_behind_specular: 0.0072852
     nav_short_off_surface: 106062
-    seconds: 14.774
+    seconds: 27.6737
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.00061864
     nav_short_off_surface: 12997
-    seconds: 3.28727
+    seconds: 6.26228
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -248,19 +248,19 @@ scenes:
     surfaces_spurious: 3
     prefilter_precision: 0.911846
     prefilter_recall: 0.758008
-    mapped_phantoms_kept: 0.202857
-    mapped_valid_removed: 0.00302182
+    mapped_phantoms_kept: 0.438057
+    mapped_valid_removed: 0.00344697
     mapped_surfaces_found: 8
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.00814707
-    map_ghost_cells: 0.0825664
-    map_free_outside: 0.429561
-    map_coverage: 0.988122
-    map_coverage_through_glass: 0.987503
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.00766929
+    map_ghost_cells: 0.191828
+    map_free_outside: 0.349505
+    map_coverage: 0.98764
+    map_coverage_through_glass: 0.988284
     nav_stopped_at_surface: 0.992171
-    nav_behind_specular: 0.0336497
+    nav_behind_specular: 0.0336434
     nav_short_off_surface: 0
-    seconds: 15.2449
+    seconds: 29.9395
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999806
     nav_behind_specular: 0.0140361
     nav_short_off_surface: 0
-    seconds: 3.77998
+    seconds: 7.32773
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -306,33 +306,33 @@ scenes:
     map_coverage: 0.973411
     map_coverage_through_glass: 0.944944
     nav_stopped_at_surface: 0.999399
-    nav_behind_specular: 0.00708694
+    nav_behind_specular: 0.00708693
     nav_short_off_surface: 9318
-    seconds: 5.40431
+    seconds: 10.6523
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
-    phantoms_kept: 0.00676005
-    behind_glass_kept: 0.770631
+    phantoms_kept: 0.020127
+    behind_glass_kept: 0.955808
     valid_removed: 0.00117142
     surfaces_real: 7
-    surfaces_found: 5
+    surfaces_found: 6
     surfaces_spurious: 1
     prefilter_precision: 0.992865
     prefilter_recall: 0.972626
-    mapped_phantoms_kept: 0.00717777
-    mapped_valid_removed: 0.00114964
-    mapped_surfaces_found: 5
+    mapped_phantoms_kept: 0.0201061
+    mapped_valid_removed: 0.00115007
+    mapped_surfaces_found: 6
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0362558
-    map_ghost_cells: 0.0096432
-    map_free_outside: 0.0110867
-    map_coverage: 0.847899
-    map_coverage_through_glass: 0.806653
+    trajectory_rms: 0.0361634
+    map_ghost_cells: 0.0300379
+    map_free_outside: 0.0184511
+    map_coverage: 0.890218
+    map_coverage_through_glass: 0.950104
     nav_stopped_at_surface: 0.994831
     nav_behind_specular: 0.00238251
     nav_short_off_surface: 3428
-    seconds: 6.86656
+    seconds: 13.0892
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 1
     nav_behind_specular: 0.00894183
     nav_short_off_surface: 0
-    seconds: 2.59859
+    seconds: 4.97209
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -368,19 +368,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.969658
     prefilter_recall: 0.671212
-    mapped_phantoms_kept: 0.0836392
-    mapped_valid_removed: 0.00538796
+    mapped_phantoms_kept: 0.083673
+    mapped_valid_removed: 0.00550851
     mapped_surfaces_found: 4
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0191787
-    map_ghost_cells: 0.0768293
-    map_free_outside: 0.431323
-    map_coverage: 0.920226
-    map_coverage_through_glass: 0.963908
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0187349
+    map_ghost_cells: 0.0799838
+    map_free_outside: 0.433084
+    map_coverage: 0.920717
+    map_coverage_through_glass: 0.963028
     nav_stopped_at_surface: 0.998062
-    nav_behind_specular: 0.0144727
+    nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 4.19812
+    seconds: 8.33448
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -392,19 +392,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.955283
     prefilter_recall: 0.808782
-    mapped_phantoms_kept: 0.004993
-    mapped_valid_removed: 0.00165304
-    mapped_surfaces_found: 9
+    mapped_phantoms_kept: 0.00919555
+    mapped_valid_removed: 0.00142479
+    mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.010805
-    map_ghost_cells: 0.000911854
-    map_free_outside: 0.00738956
-    map_coverage: 0.771309
-    map_coverage_through_glass: 0.948174
+    trajectory_rms: 0.0109291
+    map_ghost_cells: 0
+    map_free_outside: 0.000625705
+    map_coverage: 0.770688
+    map_coverage_through_glass: 0.947291
     nav_stopped_at_surface: 0.999326
-    nav_behind_specular: 0.0209658
+    nav_behind_specular: 0.0210102
     nav_short_off_surface: 0
-    seconds: 10.9689
+    seconds: 21.1313
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 7.41804
+    seconds: 14.9804
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.996236
     nav_behind_specular: 0.00378112
     nav_short_off_surface: 5846
-    seconds: 10.4959
+    seconds: 20.4761
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -464,64 +464,64 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.969894
     prefilter_recall: 0.925336
-    mapped_phantoms_kept: 0.14074
-    mapped_valid_removed: 0.00659605
+    mapped_phantoms_kept: 0.150805
+    mapped_valid_removed: 0.00900941
     mapped_surfaces_found: 4
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0191075
-    map_ghost_cells: 0.134707
-    map_free_outside: 0.434051
-    map_coverage: 0.939278
-    map_coverage_through_glass: 0.945283
-    nav_stopped_at_surface: 0.995427
-    nav_behind_specular: 0.0166389
+    trajectory_rms: 0.018139
+    map_ghost_cells: 0.225454
+    map_free_outside: 0.44507
+    map_coverage: 0.933168
+    map_coverage_through_glass: 0.938679
+    nav_stopped_at_surface: 0.995387
+    nav_behind_specular: 0.0166391
     nav_short_off_surface: 7
-    seconds: 6.0686
+    seconds: 12.0767
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.1213
-    behind_glass_kept: 0.713148
-    valid_removed: 0.00340876
+    phantoms_kept: 0.128933
+    behind_glass_kept: 0.844776
+    valid_removed: 0.00270725
     surfaces_real: 11
-    surfaces_found: 6
+    surfaces_found: 8
     surfaces_spurious: 0
     prefilter_precision: 0.971636
     prefilter_recall: 0.774703
-    mapped_phantoms_kept: 0.123902
-    mapped_valid_removed: 0.00310079
+    mapped_phantoms_kept: 0.125593
+    mapped_valid_removed: 0.00307623
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0133924
-    map_ghost_cells: 0.198386
-    map_free_outside: 0.307491
-    map_coverage: 0.759374
-    map_coverage_through_glass: 0.936691
+    trajectory_rms: 0.0133727
+    map_ghost_cells: 0.199953
+    map_free_outside: 0.380578
+    map_coverage: 0.760689
+    map_coverage_through_glass: 0.93641
     nav_stopped_at_surface: 0.99901
-    nav_behind_specular: 0.0170431
+    nav_behind_specular: 0.0170419
     nav_short_off_surface: 0
-    seconds: 16.7874
+    seconds: 22.4254
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
-    phantoms_kept: 0.217345
-    behind_glass_kept: 0.443253
+    phantoms_kept: 0.217863
+    behind_glass_kept: 0.999993
     valid_removed: 0.000707719
     surfaces_real: 5
-    surfaces_found: 3
+    surfaces_found: 4
     surfaces_spurious: 0
     prefilter_precision: 0.990079
     prefilter_recall: 0.912601
-    mapped_phantoms_kept: 0.217411
-    mapped_valid_removed: 0.000721615
-    mapped_surfaces_found: 3
+    mapped_phantoms_kept: 0.218554
+    mapped_valid_removed: 0.000722608
+    mapped_surfaces_found: 4
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0181781
-    map_ghost_cells: 0.0902095
-    map_free_outside: 0.481535
-    map_coverage: 0.784418
-    map_coverage_through_glass: 0.560106
+    trajectory_rms: 0.0182875
+    map_ghost_cells: 0.0809595
+    map_free_outside: 0.475788
+    map_coverage: 0.902799
+    map_coverage_through_glass: 0.97358
     nav_stopped_at_surface: 0.999886
-    nav_behind_specular: 0.0139721
+    nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 4.15496
+    seconds: 8.30759
