@@ -61,6 +61,11 @@ metal_factor_spread: 0.24
 # mirror seen only from far away) and whose I2/I1 lies between metal_factor and glass_factor is
 # a mirror. [0, 10].
 mirror_factor_spread: 0.22
+# RMS (ln units) of a specular surface's first returns about their fitted law
+# a + b ln cos + c ln s below which it is metal: metal's weak first return is its own diffuse
+# floor; a mirror's front goes with what it reflects. Decides before metal_factor and
+# metal_factor_spread when 50 beams or more have an I1 and an I2. [0, 10].
+metal_law_residual: 0.1
 # I2/I1 above which a surface whose reflected points could not be tested is glass. [0, 10].
 glass_factor: 1.2
 # Phong exponent above which a surface without reflections is metal. [1, 100000].

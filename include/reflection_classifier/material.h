@@ -16,6 +16,10 @@ const char* materialName(Material material);
 struct MaterialEvidence {
   double phong_exponent = 0.0;  // fitted n of ln(I s^2) = ln k + n ln cos(theta)
   double phong_residual = 0.0;  // RMS of that fit (ln units)
+  // On the beams with an I1 and an I2: the RMS of ln I1 about its least-squares fit
+  // a + b ln cos(theta) + c ln s, over law_beams beams (0 below kMinLawBeams).
+  double law_residual = 0.0;
+  int law_beams = 0;
   int phong_samples = 0;
   double intensity_factor = 0.0;         // median over scans of mean I2 / mean I1
   double intensity_factor_spread = 0.0;  // interquartile range of the per-scan factors
@@ -27,6 +31,8 @@ struct MaterialEvidence {
 
 // Scans whose reflected points were tested before the test decides.
 constexpr int kMinTestedScans = 3;
+// Beams with an I1 and an I2 before the residual of I1's law says anything.
+constexpr int kMinLawBeams = 50;
 
 struct MaterialVerdict {
   Material material = Material::kUnknown;

@@ -44,6 +44,12 @@ struct PostFilterOptions {
   // view), below mirror_factor_spread an untested surface with a mirror's I2/I1 is a mirror.
   double metal_factor_spread = 0.24;
   double mirror_factor_spread = 0.22;
+  // RMS (ln units) of the first returns about their fitted law a + b ln cos + c ln s below which
+  // a specular surface is metal: metal's weak first return is its own diffuse floor and follows
+  // that law to within the intensity noise; a mirror's front goes with what it reflects. Decides
+  // before the I2/I1 thresholds, whose levels overlap for mirror and metal, from kMinLawBeams
+  // beams on. Training seeds: metals 0.03..0.05, mirrors from 0.11.
+  double metal_law_residual = 0.1;
   double metal_phong_exponent = 500.0;  // n above which a surface without reflections is metal
 };
 

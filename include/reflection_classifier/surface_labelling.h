@@ -21,6 +21,8 @@ namespace reflection_classifier {
 struct SurfaceEvidence {
   std::vector<double> log_cos, log_intensity;  // Phong samples
   std::vector<double> factors;                 // per scan I2/I1
+  // Per beam with an I1 and an I2 (the beams of the factors): ln cos theta, ln s and ln I1.
+  std::vector<double> first_log_cos, first_log_range, first_log_intensity;
   // Per scan, the first returns behind the surface of beams that met it first and not at
   // grazing incidence; of those, the ones of beams steeper than reflection_test_angle.
   std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind, behind_steep;

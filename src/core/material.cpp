@@ -33,7 +33,9 @@ double relativeSpread(const MaterialEvidence& e) {
 
 // The level of I2/I1 from min_scans on; its spread only from kMinSpreadScans on: the quartiles
 // of three factors are two of them (held-out seed 1019's mirror, 3 scans, spread 0.31: METAL).
+// The law of the first returns decides where enough beams had an I1 and an I2.
 bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e, int min_scans) {
+  if (e.law_beams >= kMinLawBeams) return e.law_residual < o.metal_law_residual;
   if (e.factor_scans < std::max(min_scans, 1)) return false;
   return e.intensity_factor < o.metal_factor ||
          (e.factor_scans >= kMinSpreadScans && relativeSpread(e) > o.metal_factor_spread);
@@ -71,15 +73,24 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
     if (e.reflection_fit >= o.reflection_fit_specular) {
       // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
       // comes first and is the stronger one; a mirror's front returns about as much.
+      // The intensities' margin: a factor of 2 from metal_law_residual where the law decides.
+      const bool by_law = e.law_beams >= kMinLawBeams && e.law_residual > 0.0;
+      const double law_margin =
+          by_law
+              ? clamp01(std::abs(std::log(e.law_residual / o.metal_law_residual)) / std::log(2.0))
+              : 0.0;
       if (metalIntensitiesFrom(o, e, 1)) {
         s.material = Material::kMetal;
         s.confidence =
-            0.5 + 0.25 * fit_margin + 0.25 * clamp01((o.metal_factor - e.intensity_factor) / 0.3);
+            0.5 + 0.25 * fit_margin +
+            0.25 * (by_law ? law_margin : clamp01((o.metal_factor - e.intensity_factor) / 0.3));
       } else {
         s.material = Material::kMirror;
         s.confidence =
             0.5 + 0.25 * fit_margin +
-            0.25 * (has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3) : 0.0);
+            0.25 * (by_law       ? law_margin
+                    : has_factor ? clamp01(1.0 - std::abs(e.intensity_factor - 1.0) / 0.3)
+                                 : 0.0);
       }
     } else if (steady_mirror_factor) {
       // A mirror on a far wall reflects a room the history has not seen (or only from other

@@ -1,5 +1,6 @@
 #include "reflection_classifier/postfilter.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -170,6 +171,28 @@ std::vector<HoleSurface> findHoleSurfaces(
   return holes;
 }
 
+// The RMS of y about its least-squares fit a + b x1 + c x2 (0 for fewer than kMinLawBeams):
+// the range exponent is fitted too, as the real sensor's intensities do not fall as s^-2.
+double lawResidual(const std::vector<double>& x1, const std::vector<double>& x2,
+                   const std::vector<double>& y) {
+  if (static_cast<int>(y.size()) < kMinLawBeams) return 0.0;
+  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < y.size(); ++i) {
+    const Eigen::Vector3d row(1.0, x1[i], x2[i]);
+    normal += row * row.transpose();
+    moments += y[i] * row;
+  }
+  // Rank-deficient when every beam saw the surface from one range or one angle.
+  const Eigen::Vector3d law = normal.completeOrthogonalDecomposition().solve(moments);
+  double squares = 0.0;
+  for (size_t i = 0; i < y.size(); ++i) {
+    const double r = y[i] - law.dot(Eigen::Vector3d(1.0, x1[i], x2[i]));
+    squares += r * r;
+  }
+  return std::sqrt(squares / static_cast<double>(y.size()));
+}
+
 MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int tested) {
   MaterialEvidence m;
   m.observations = e.observations;
@@ -197,6 +220,8 @@ MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int 
       m.phong_residual = std::sqrt(sq / n);
     }
   }
+  m.law_beams = static_cast<int>(e.first_log_cos.size());
+  m.law_residual = lawResidual(e.first_log_cos, e.first_log_range, e.first_log_intensity);
   if (!e.factors.empty()) {
     std::vector<double> f = e.factors;
     std::sort(f.begin(), f.end());

@@ -243,6 +243,12 @@ void labelScan(const StoredScan& scan, size_t scan_index,
             sum_first += scan.intensity[on_return];
             sum_second += strongest_behind;
             ++factor_beams;
+            if (scan.intensity[on_return] > 0) {
+              SurfaceEvidence& e = (*evidence)[s];
+              e.first_log_cos.push_back(std::log(facing));
+              e.first_log_range.push_back(std::log(std::max(scan.range(on_return), 0.1)));
+              e.first_log_intensity.push_back(std::log(scan.intensity[on_return]));
+            }
           }
         });
     if (!evidence) continue;

@@ -1,8 +1,9 @@
 # Golden metrics of regression_museum.test: [value, tolerance]. Measured with the chain of
 # this commit (two runs: the pre-filter recall varies by up to 0.04 between runs, as
 # the post-filter's surfaces reach it at timing-dependent moments). The surface counts may
-# differ by one. The aluminium panel at x = 0 (I2/I1 1.0) counts as a mirror here. Shares
-# count measured returns only (evaluation/label_scores.h).
+# differ by one. Both aluminium panels are metal, the one at x = 0 with a mirror's I2/I1 of
+# 1.0 by the law of its first returns. Shares count measured returns only
+# (evaluation/label_scores.h).
 scans: 463
 golden:
   prefilter_precision: [0.9949, 0.01]
@@ -20,7 +21,7 @@ golden:
   # generated scenes and the corridor world better.
   trajectory_rms: [0.0229, 0.005]
   trajectory_largest_error: [0.0394, 0.01]
-  mirror_surfaces: [2.0000, 1.5]
+  mirror_surfaces: [1.0000, 1.5]
   glass_surfaces: [8.0000, 1.5]
-  metal_surfaces: [1.0000, 1.5]
+  metal_surfaces: [2.0000, 1.5]
   unknown_surfaces: [0.0000, 1.5]

@@ -39,6 +39,35 @@ TEST(Material, ReflectedPointsDecideSpecularOrGlass) {
   EXPECT_LE(rc::decideMaterial(o, tested(1.0, 1.0)).confidence, 1.0);
 }
 
+// Metal's first returns are its diffuse floor and follow one law in cos and range; a mirror's
+// front goes with what it reflects. Where enough beams show it, that decides over I2/I1, whose
+// levels overlap: a metal with a mirror's factor and a mirror with a metal's.
+TEST(Material, TheLawOfTheFirstReturnsTellsMetalFromMirror) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence metal = tested(0.9, 1.0);
+  metal.law_beams = rc::kMinLawBeams;
+  metal.law_residual = 0.03;
+  EXPECT_EQ(rc::decideMaterial(o, metal).material, rc::Material::kMetal);
+  rc::MaterialEvidence mirror = tested(0.9, 0.5);
+  mirror.law_beams = 5000;
+  mirror.law_residual = 0.4;
+  EXPECT_EQ(rc::decideMaterial(o, mirror).material, rc::Material::kMirror);
+  // At the threshold a surface is a mirror, just below metal.
+  mirror.law_residual = o.metal_law_residual;
+  EXPECT_EQ(rc::decideMaterial(o, mirror).material, rc::Material::kMirror);
+  mirror.law_residual = 0.99 * o.metal_law_residual;
+  EXPECT_EQ(rc::decideMaterial(o, mirror).material, rc::Material::kMetal);
+  // Too few beams: I2/I1 decides as before.
+  mirror.law_beams = rc::kMinLawBeams - 1;
+  mirror.law_residual = 0.4;
+  EXPECT_EQ(rc::decideMaterial(o, mirror).material, rc::Material::kMetal);
+  // A residual far from the threshold is more confident than one near it.
+  metal.law_residual = 0.09;
+  const double near = rc::decideMaterial(o, metal).confidence;
+  metal.law_residual = 0.02;
+  EXPECT_GT(rc::decideMaterial(o, metal).confidence, near);
+}
+
 TEST(Material, UntestedSurfacesFallBackOnIntensities) {
   const rc::PostFilterOptions o;
   rc::MaterialEvidence e;

@@ -42,8 +42,8 @@ worst:
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
-  - {from: 0.5, to: 0.75, surfaces: 3, typed_right: 2}
-  - {from: 0.75, to: 1, surfaces: 148, typed_right: 148}
+  - {from: 0.5, to: 0.75, surfaces: 1, typed_right: 1}
+  - {from: 0.75, to: 1, surfaces: 150, typed_right: 149}
 scenes:
   - name: scene_1001_hall
     seed: 1001
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.988134
     nav_behind_specular: 0.00326563
     nav_short_off_surface: 6874
-    seconds: 17.4966
+    seconds: 17.0985
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999947
     nav_behind_specular: 0.000257303
     nav_short_off_surface: 25377
-    seconds: 13.8269
+    seconds: 13.9069
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999152
     nav_behind_specular: 0.00358157
     nav_short_off_surface: 10014
-    seconds: 20.6624
+    seconds: 20.4403
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.999931
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 15.0107
+    seconds: 14.9572
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -164,7 +164,7 @@ scenes:
     nav_stopped_at_surface: 0.999534
     nav_behind_specular: 0.00365795
     nav_short_off_surface: 8620
-    seconds: 15.7919
+    seconds: 15.3605
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.999749
     nav_behind_specular: 0.000537923
     nav_short_off_surface: 0
-    seconds: 10.7991
+    seconds: 10.6479
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999234
     nav_behind_specular: 0.00590208
     nav_short_off_surface: 13577
-    seconds: 27.895
+    seconds: 28.4073
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.9999
     nav_behind_specular: 0.000361828
     nav_short_off_surface: 0
-    seconds: 7.41404
+    seconds: 7.18548
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.998702
     nav_behind_specular: 0.0066947
     nav_short_off_surface: 23641
-    seconds: 22.9324
+    seconds: 22.5156
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999873
     nav_behind_specular: 0.000418753
     nav_short_off_surface: 0
-    seconds: 7.85781
+    seconds: 7.73215
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997419
     nav_behind_specular: 0.00190708
     nav_short_off_surface: 1684
-    seconds: 13.5801
+    seconds: 13.3083
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999896
     nav_behind_specular: 0.000245072
     nav_short_off_surface: 38352
-    seconds: 12.9127
+    seconds: 12.5829
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.998559
     nav_behind_specular: 0.00495275
     nav_short_off_surface: 14321
-    seconds: 21.6638
+    seconds: 21.162
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886803
     nav_short_off_surface: 0
-    seconds: 7.13872
+    seconds: 7.28332
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.998663
     nav_behind_specular: 0.00174258
     nav_short_off_surface: 6659
-    seconds: 18.7661
+    seconds: 18.4122
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999854
     nav_behind_specular: 0.00144524
     nav_short_off_surface: 13582
-    seconds: 11.1844
+    seconds: 11.0529
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.999334
     nav_behind_specular: 0.00305635
     nav_short_off_surface: 11483
-    seconds: 20.0924
+    seconds: 19.8518
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000887501
     nav_short_off_surface: 33588
-    seconds: 9.44856
+    seconds: 9.47502
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.999199
     nav_behind_specular: 0.00272143
     nav_short_off_surface: 11746
-    seconds: 19.0921
+    seconds: 20.3941
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999909
     nav_behind_specular: 6.68775e-05
     nav_short_off_surface: 0
-    seconds: 8.7392
+    seconds: 8.65575

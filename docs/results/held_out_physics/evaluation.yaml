@@ -5,13 +5,13 @@ aggregate:
   behind_glass_kept: 0.938756
   valid_removed: 0.00404593
   surfaces_real: 168
-  surfaces_found: 122
+  surfaces_found: 135
   surfaces_spurious: 19
   prefilter_precision: 0.955667
   prefilter_recall: 0.83766
   mapped_phantoms_kept: 0.0866817
   mapped_valid_removed: 0.0041918
-  mapped_surfaces_found: 118
+  mapped_surfaces_found: 129
   mapped_surfaces_spurious: 20
   trajectory_rms: 0.0427427
   map_ghost_cells: 0.0745915
@@ -41,9 +41,9 @@ worst:
   nav_short_off_surface: {seed: 1002, value: 108194}
 confidence:
   - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 4, typed_right: 3}
-  - {from: 0.5, to: 0.75, surfaces: 19, typed_right: 11}
-  - {from: 0.75, to: 1, surfaces: 128, typed_right: 112}
+  - {from: 0.25, to: 0.5, surfaces: 4, typed_right: 4}
+  - {from: 0.5, to: 0.75, surfaces: 7, typed_right: 6}
+  - {from: 0.75, to: 1, surfaces: 140, typed_right: 129}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.995615
     nav_behind_specular: 0.0344527
     nav_short_off_surface: 262
-    seconds: 23.0718
+    seconds: 24.7127
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -76,13 +76,13 @@ scenes:
     behind_glass_kept: 0.959862
     valid_removed: 0.00019771
     surfaces_real: 7
-    surfaces_found: 6
+    surfaces_found: 7
     surfaces_spurious: 0
     prefilter_precision: 0.961727
     prefilter_recall: 0.91228
     mapped_phantoms_kept: 0.000113068
     mapped_valid_removed: 0.000553587
-    mapped_surfaces_found: 5
+    mapped_surfaces_found: 6
     mapped_surfaces_spurious: 1
     trajectory_rms: 0.0862764
     map_ghost_cells: 0.00860534
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.99947
     nav_behind_specular: 0.00132188
     nav_short_off_surface: 108194
-    seconds: 12.3127
+    seconds: 11.9448
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.995236
     nav_behind_specular: 0.00669439
     nav_short_off_surface: 11881
-    seconds: 28.8814
+    seconds: 29.2371
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.994561
     nav_behind_specular: 0.0101756
     nav_short_off_surface: 2341
-    seconds: 14.4005
+    seconds: 14.7023
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -148,13 +148,13 @@ scenes:
     behind_glass_kept: 0.992668
     valid_removed: 0.00300904
     surfaces_real: 11
-    surfaces_found: 7
+    surfaces_found: 9
     surfaces_spurious: 2
     prefilter_precision: 0.855562
     prefilter_recall: 0.830655
     mapped_phantoms_kept: 0.107237
     mapped_valid_removed: 0.00325594
-    mapped_surfaces_found: 8
+    mapped_surfaces_found: 10
     mapped_surfaces_spurious: 3
     trajectory_rms: 0.024882
     map_ghost_cells: 0.0420684
@@ -164,7 +164,7 @@ scenes:
     nav_stopped_at_surface: 0.997461
     nav_behind_specular: 0.00228745
     nav_short_off_surface: 0
-    seconds: 21.126
+    seconds: 21.4451
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -172,13 +172,13 @@ scenes:
     behind_glass_kept: 0.999997
     valid_removed: 0.00581297
     surfaces_real: 5
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 2
     prefilter_precision: 0.976459
     prefilter_recall: 0.974984
     mapped_phantoms_kept: 0.00224798
     mapped_valid_removed: 0.00443913
-    mapped_surfaces_found: 4
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 2
     trajectory_rms: 0.0308822
     map_ghost_cells: 0.0269103
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.996805
     nav_behind_specular: 0.00333632
     nav_short_off_surface: 0
-    seconds: 14.9494
+    seconds: 14.8449
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -196,13 +196,13 @@ scenes:
     behind_glass_kept: 0.972635
     valid_removed: 0.00457326
     surfaces_real: 11
-    surfaces_found: 5
+    surfaces_found: 9
     surfaces_spurious: 2
     prefilter_precision: 0.852512
     prefilter_recall: 0.654158
     mapped_phantoms_kept: 0.0944806
     mapped_valid_removed: 0.00444101
-    mapped_surfaces_found: 3
+    mapped_surfaces_found: 7
     mapped_surfaces_spurious: 1
     trajectory_rms: 0.0237878
     map_ghost_cells: 0.021396
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.979199
     nav_behind_specular: 0.0072852
     nav_short_off_surface: 106062
-    seconds: 27.6737
+    seconds: 27.9519
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -220,13 +220,13 @@ scenes:
     behind_glass_kept: 0.907271
     valid_removed: 0.000575631
     surfaces_real: 5
-    surfaces_found: 3
+    surfaces_found: 5
     surfaces_spurious: 2
     prefilter_precision: 0.97849
     prefilter_recall: 0.921395
     mapped_phantoms_kept: 2.06524e-05
     mapped_valid_removed: 0.000690352
-    mapped_surfaces_found: 3
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0326395
     map_ghost_cells: 0.00124146
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.00061864
     nav_short_off_surface: 12997
-    seconds: 6.26228
+    seconds: 6.33886
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -244,13 +244,13 @@ scenes:
     behind_glass_kept: 0.927249
     valid_removed: 0.00436153
     surfaces_real: 11
-    surfaces_found: 8
+    surfaces_found: 10
     surfaces_spurious: 3
     prefilter_precision: 0.911846
     prefilter_recall: 0.758008
     mapped_phantoms_kept: 0.438057
     mapped_valid_removed: 0.00344697
-    mapped_surfaces_found: 8
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 4
     trajectory_rms: 0.00766929
     map_ghost_cells: 0.191828
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.992171
     nav_behind_specular: 0.0336434
     nav_short_off_surface: 0
-    seconds: 29.9395
+    seconds: 30.4389
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -268,13 +268,13 @@ scenes:
     behind_glass_kept: 0.949092
     valid_removed: 0.000967273
     surfaces_real: 5
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.990229
     prefilter_recall: 0.941832
     mapped_phantoms_kept: 0.00020079
     mapped_valid_removed: 0.000951646
-    mapped_surfaces_found: 4
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0246463
     map_ghost_cells: 0.00042517
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999806
     nav_behind_specular: 0.0140361
     nav_short_off_surface: 0
-    seconds: 7.32773
+    seconds: 7.69289
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.999399
     nav_behind_specular: 0.00708693
     nav_short_off_surface: 9318
-    seconds: 10.6523
+    seconds: 11.0868
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.994831
     nav_behind_specular: 0.00238251
     nav_short_off_surface: 3428
-    seconds: 13.0892
+    seconds: 13.784
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 1
     nav_behind_specular: 0.00894183
     nav_short_off_surface: 0
-    seconds: 4.97209
+    seconds: 5.14553
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 8.33448
+    seconds: 8.49679
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -394,7 +394,7 @@ scenes:
     prefilter_recall: 0.808782
     mapped_phantoms_kept: 0.00919555
     mapped_valid_removed: 0.00142479
-    mapped_surfaces_found: 10
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0109291
     map_ghost_cells: 0
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999326
     nav_behind_specular: 0.0210102
     nav_short_off_surface: 0
-    seconds: 21.1313
+    seconds: 21.8372
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 14.9804
+    seconds: 15.1702
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -436,13 +436,13 @@ scenes:
     behind_glass_kept: 0.984941
     valid_removed: 0.00539556
     surfaces_real: 11
-    surfaces_found: 8
+    surfaces_found: 9
     surfaces_spurious: 3
     prefilter_precision: 0.933239
     prefilter_recall: 0.856121
     mapped_phantoms_kept: 0.0299672
     mapped_valid_removed: 0.00548331
-    mapped_surfaces_found: 9
+    mapped_surfaces_found: 10
     mapped_surfaces_spurious: 2
     trajectory_rms: 0.00941463
     map_ghost_cells: 0.00209895
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.996236
     nav_behind_specular: 0.00378112
     nav_short_off_surface: 5846
-    seconds: 20.4761
+    seconds: 20.8035
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -460,13 +460,13 @@ scenes:
     behind_glass_kept: 1
     valid_removed: 0.00784738
     surfaces_real: 5
-    surfaces_found: 4
+    surfaces_found: 3
     surfaces_spurious: 0
     prefilter_precision: 0.969894
     prefilter_recall: 0.925336
     mapped_phantoms_kept: 0.150805
     mapped_valid_removed: 0.00900941
-    mapped_surfaces_found: 4
+    mapped_surfaces_found: 3
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.018139
     map_ghost_cells: 0.225454
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.995387
     nav_behind_specular: 0.0166391
     nav_short_off_surface: 7
-    seconds: 12.0767
+    seconds: 12.2697
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.99901
     nav_behind_specular: 0.0170419
     nav_short_off_surface: 0
-    seconds: 22.4254
+    seconds: 22.0534
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 8.30759
+    seconds: 8.46506

@@ -42,8 +42,8 @@ worst:
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
-  - {from: 0.5, to: 0.75, surfaces: 5, typed_right: 5}
-  - {from: 0.75, to: 1, surfaces: 143, typed_right: 143}
+  - {from: 0.5, to: 0.75, surfaces: 0, typed_right: 0}
+  - {from: 0.75, to: 1, surfaces: 148, typed_right: 148}
 scenes:
   - name: scene_1_hall
     seed: 1
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999352
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1931
-    seconds: 24.1142
+    seconds: 24.0339
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.992918
     nav_behind_specular: 0.000777808
     nav_short_off_surface: 5877
-    seconds: 10.3105
+    seconds: 10.415
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999046
     nav_behind_specular: 0.00668015
     nav_short_off_surface: 0
-    seconds: 15.9394
+    seconds: 15.8624
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.999819
     nav_behind_specular: 0.000202155
     nav_short_off_surface: 0
-    seconds: 9.49568
+    seconds: 9.53691
   - name: scene_5_hall
     seed: 5
     scans: 2906
@@ -164,7 +164,7 @@ scenes:
     nav_stopped_at_surface: 0.999552
     nav_behind_specular: 0.00432107
     nav_short_off_surface: 14474
-    seconds: 18.6482
+    seconds: 18.4701
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.991069
     nav_behind_specular: 0.000272681
     nav_short_off_surface: 4857
-    seconds: 7.59835
+    seconds: 7.58465
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999092
     nav_behind_specular: 0.00229822
     nav_short_off_surface: 28448
-    seconds: 21.8336
+    seconds: 21.6032
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999706
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 14.4849
+    seconds: 14.0527
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.998105
     nav_behind_specular: 0.00217691
     nav_short_off_surface: 7269
-    seconds: 24.4881
+    seconds: 24.8051
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999985
     nav_behind_specular: 0.000498273
     nav_short_off_surface: 0
-    seconds: 8.25634
+    seconds: 8.67873
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997194
     nav_behind_specular: 0.00847959
     nav_short_off_surface: 46396
-    seconds: 18.9784
+    seconds: 19.5798
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000493641
     nav_short_off_surface: 0
-    seconds: 11.2801
+    seconds: 11.3137
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.999416
     nav_behind_specular: 0.00272793
     nav_short_off_surface: 6278
-    seconds: 20.8764
+    seconds: 22.1971
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999871
     nav_behind_specular: 0.000937934
     nav_short_off_surface: 0
-    seconds: 10.9231
+    seconds: 10.782
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999275
     nav_behind_specular: 0.00149995
     nav_short_off_surface: 1776
-    seconds: 20.1391
+    seconds: 19.6776
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344114
     nav_short_off_surface: 0
-    seconds: 10.5888
+    seconds: 10.7744
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.99805
     nav_behind_specular: 0.00280415
     nav_short_off_surface: 7159
-    seconds: 16.2057
+    seconds: 16.6299
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999983
     nav_behind_specular: 0.0003137
     nav_short_off_surface: 0
-    seconds: 13.7408
+    seconds: 13.4676
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.998146
     nav_behind_specular: 0.00199829
     nav_short_off_surface: 5590
-    seconds: 16.35
+    seconds: 13.7681
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999663
     nav_behind_specular: 7.25676e-05
     nav_short_off_surface: 39097
-    seconds: 9.79561
+    seconds: 9.76254
