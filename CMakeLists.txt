@@ -68,7 +68,8 @@ target_link_libraries(reflection_classifier_scip Threads::Threads)
 add_library(reflection_classifier_core
   src/core/labels.cpp src/core/beam_directions.cpp src/core/surface_geometry.cpp src/core/ransac_lines.cpp
   src/core/prefilter.cpp src/core/history.cpp src/core/point_cells.cpp
-  src/core/nearest_points.cpp src/core/material.cpp
+  src/core/nearest_points.cpp src/core/material.cpp src/core/intensity_noise.cpp
+  src/core/law_fit.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
   src/core/postfilter.cpp src/core/postfilter_stage.cpp src/core/tsd_grid.cpp
@@ -280,6 +281,8 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_point_cells reflection_classifier_core)
   rc_unit_test(test_nearest_points reflection_classifier_core)
   rc_unit_test(test_material reflection_classifier_core)
+  rc_unit_test(test_intensity_noise reflection_classifier_core)
+  rc_unit_test(test_law_fit reflection_classifier_core)
   rc_unit_test(test_global_surface reflection_classifier_core)
   rc_unit_test(test_hole_crossings reflection_classifier_core)
   rc_unit_test(test_hole_surfaces reflection_classifier_core)

@@ -16,14 +16,18 @@ const char* materialName(Material material);
 struct MaterialEvidence {
   double phong_exponent = 0.0;  // fitted n of ln(I s^2) = ln k + n ln cos(theta)
   double phong_residual = 0.0;  // RMS of that fit (ln units)
-  // On the beams with an I1 and an I2: the RMS of ln I1 about its least-squares fit
-  // a + b ln cos(theta) + c ln s, over law_beams beams (0 below kMinLawBeams).
-  double law_residual = 0.0;
-  int law_beams = 0;
   int phong_samples = 0;
   double intensity_factor = 0.0;         // median over scans of mean I2 / mean I1
   double intensity_factor_spread = 0.0;  // interquartile range of the per-scan factors
   int factor_scans = 0;
+  // On the beams with an I1 and an I2: the RMS of ln I1 about its least-squares fit
+  // a + b ln cos(theta) + c ln s, over law_beams beams (0 below kMinLawBeams).
+  double law_residual = 0.0;
+  int law_beams = 0;
+  // The sensor's relative intensity noise over the run's history (intensity_noise.h): metal's
+  // first returns follow their law to within it, so the law's threshold is at least
+  // kLawNoiseMargin times it.
+  double intensity_noise = 0.0;
   double reflection_fit = 0.0;  // share of tested scans whose reflected points fit
   int reflection_tested = 0;
   int observations = 0;  // scans with returns on the surface
@@ -33,6 +37,12 @@ struct MaterialEvidence {
 constexpr int kMinTestedScans = 3;
 // Beams with an I1 and an I2 before the residual of I1's law says anything.
 constexpr int kMinLawBeams = 50;
+// A metal's law residual is its sensor's intensity noise; a mirror's front adds what it reflects.
+constexpr double kLawNoiseMargin = 1.5;
+
+// The law residual below which a specular surface is metal: metal_law_residual, or
+// kLawNoiseMargin times the intensity noise of a noisier sensor.
+double metalLawLimit(const PostFilterOptions& options, const MaterialEvidence& evidence);
 
 struct MaterialVerdict {
   Material material = Material::kUnknown;

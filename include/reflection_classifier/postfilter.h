@@ -29,8 +29,9 @@ struct ClassificationRun {
 };
 
 // Extends `into` by `other` when both lie on one line (merge_angle, merge_distance) and their
-// extents overlap or come within segment_gap; false, `into` unchanged, when they are different
-// surfaces.
+// extents overlap or come within segment_gap; true, `into` unchanged, for a piece of it (both
+// ends within merge_distance of it and within its extent); false, `into` unchanged, when they
+// are different surfaces.
 bool absorbSurface(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o);
 
 // One classification run over `scans`, refining `previous` surfaces (ids are kept).

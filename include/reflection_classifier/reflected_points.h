@@ -16,6 +16,15 @@
 
 namespace reflection_classifier {
 
+// One scan's returns behind a surface for the reflected-points test: the first returns behind
+// it of beams that met it first and not at grazing incidence, those of beams steeper than
+// reflection_test_angle first (`steep` of them).
+struct BehindPoints {
+  size_t scan = 0;
+  std::vector<Eigen::Vector2d> points;  // fixed frame
+  size_t steep = 0;
+};
+
 struct ReflectionFit {
   int tested = 0;  // scans with enough behind points
   int good = 0;    // of them, scans whose mirrored points fit the real returns
@@ -34,10 +43,10 @@ class ReflectionTest {
   // behind a surface.
   std::shared_ptr<const PointDensity> realReturns() const;
 
-  // Tests up to max_icp_scans of the per-scan behind points (scan index, fixed-frame points).
-  ReflectionFit test(const GlobalSurface& surface,
-                     const std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>>& behind,
-                     const PostFilterOptions& options) const;
+  // Tests up to max_icp_scans of the per-scan behind points; with steep_only, their steep ones
+  // (scans with fewer than min_reflected_points of those are left out).
+  ReflectionFit test(const GlobalSurface& surface, const std::vector<BehindPoints>& behind,
+                     const PostFilterOptions& options, bool steep_only) const;
 
   // A specular surface goes on where no candidate showed it (metal far from what it reflects
   // gives no weak first echo): grows it along its line while the returns behind the next piece,

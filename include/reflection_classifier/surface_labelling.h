@@ -11,21 +11,20 @@
 
 #include "reflection_classifier/global_surface.h"
 #include "reflection_classifier/history.h"
+#include "reflection_classifier/law_fit.h"
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/postfilter_options.h"
 #include "reflection_classifier/prefilter.h"
+#include "reflection_classifier/reflected_points.h"
 
 namespace reflection_classifier {
 
 // What one labelling pass learns about a surface.
 struct SurfaceEvidence {
-  std::vector<double> log_cos, log_intensity;  // Phong samples
-  std::vector<double> factors;                 // per scan I2/I1
-  // Per beam with an I1 and an I2 (the beams of the factors): ln cos theta, ln s and ln I1.
-  std::vector<double> first_log_cos, first_log_range, first_log_intensity;
-  // Per scan, the first returns behind the surface of beams that met it first and not at
-  // grazing incidence; of those, the ones of beams steeper than reflection_test_angle.
-  std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>> behind, behind_steep;
+  LawFit phong;                      // ln(I max(s, 0.7)^2) against ln cos theta (x2 = 0)
+  std::vector<double> factors;       // per scan I2/I1
+  LawFit first_returns;              // ln I1 against ln cos theta and ln s, on the factors' beams
+  std::vector<BehindPoints> behind;  // scans with min_reflected_points or more
   int observations = 0;
 };
 

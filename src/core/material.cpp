@@ -35,7 +35,7 @@ double relativeSpread(const MaterialEvidence& e) {
 // of three factors are two of them (held-out seed 1019's mirror, 3 scans, spread 0.31: METAL).
 // The law of the first returns decides where enough beams had an I1 and an I2.
 bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e, int min_scans) {
-  if (e.law_beams >= kMinLawBeams) return e.law_residual < o.metal_law_residual;
+  if (e.law_beams >= kMinLawBeams) return e.law_residual < metalLawLimit(o, e);
   if (e.factor_scans < std::max(min_scans, 1)) return false;
   return e.intensity_factor < o.metal_factor ||
          (e.factor_scans >= kMinSpreadScans && relativeSpread(e) > o.metal_factor_spread);
@@ -50,6 +50,10 @@ bool untestedSilentMirror(const MaterialEvidence& e, const HoleEvidence& holes) 
 }
 
 }  // namespace
+
+double metalLawLimit(const PostFilterOptions& o, const MaterialEvidence& e) {
+  return std::max(o.metal_law_residual, kLawNoiseMargin * e.intensity_noise);
+}
 
 bool metalIntensities(const PostFilterOptions& o, const MaterialEvidence& e) {
   return metalIntensitiesFrom(o, e, kMinSpreadScans);
@@ -76,9 +80,8 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
       // The intensities' margin: a factor of 2 from metal_law_residual where the law decides.
       const bool by_law = e.law_beams >= kMinLawBeams && e.law_residual > 0.0;
       const double law_margin =
-          by_law
-              ? clamp01(std::abs(std::log(e.law_residual / o.metal_law_residual)) / std::log(2.0))
-              : 0.0;
+          by_law ? clamp01(std::abs(std::log(e.law_residual / metalLawLimit(o, e))) / std::log(2.0))
+                 : 0.0;
       if (metalIntensitiesFrom(o, e, 1)) {
         s.material = Material::kMetal;
         s.confidence =

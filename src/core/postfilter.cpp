@@ -1,11 +1,11 @@
 #include "reflection_classifier/postfilter.h"
 
-#include <Eigen/Dense>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 
 #include "reflection_classifier/hole_surfaces.h"
+#include "reflection_classifier/intensity_noise.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
 #include "reflection_classifier/point_cells.h"
@@ -171,57 +171,19 @@ std::vector<HoleSurface> findHoleSurfaces(
   return holes;
 }
 
-// The RMS of y about its least-squares fit a + b x1 + c x2 (0 for fewer than kMinLawBeams):
-// the range exponent is fitted too, as the real sensor's intensities do not fall as s^-2.
-double lawResidual(const std::vector<double>& x1, const std::vector<double>& x2,
-                   const std::vector<double>& y) {
-  if (static_cast<int>(y.size()) < kMinLawBeams) return 0.0;
-  Eigen::Matrix3d normal = Eigen::Matrix3d::Zero();
-  Eigen::Vector3d moments = Eigen::Vector3d::Zero();
-  for (size_t i = 0; i < y.size(); ++i) {
-    const Eigen::Vector3d row(1.0, x1[i], x2[i]);
-    normal += row * row.transpose();
-    moments += y[i] * row;
-  }
-  // Rank-deficient when every beam saw the surface from one range or one angle.
-  const Eigen::Vector3d law = normal.completeOrthogonalDecomposition().solve(moments);
-  double squares = 0.0;
-  for (size_t i = 0; i < y.size(); ++i) {
-    const double r = y[i] - law.dot(Eigen::Vector3d(1.0, x1[i], x2[i]));
-    squares += r * r;
-  }
-  return std::sqrt(squares / static_cast<double>(y.size()));
-}
-
 MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int tested) {
   MaterialEvidence m;
   m.observations = e.observations;
   m.reflection_fit = reflection_fit;
   m.reflection_tested = tested;
-  const size_t n = e.log_cos.size();
-  m.phong_samples = static_cast<int>(n);
-  if (n >= 5) {
-    double sx = 0, sy = 0, sxx = 0, sxy = 0;
-    for (size_t i = 0; i < n; ++i) {
-      sx += e.log_cos[i];
-      sy += e.log_intensity[i];
-      sxx += e.log_cos[i] * e.log_cos[i];
-      sxy += e.log_cos[i] * e.log_intensity[i];
-    }
-    const double denom = n * sxx - sx * sx;
-    if (denom > 1e-12) {
-      m.phong_exponent = (n * sxy - sx * sy) / denom;
-      const double intercept = (sy - m.phong_exponent * sx) / n;
-      double sq = 0;
-      for (size_t i = 0; i < n; ++i) {
-        const double r = e.log_intensity[i] - intercept - m.phong_exponent * e.log_cos[i];
-        sq += r * r;
-      }
-      m.phong_residual = std::sqrt(sq / n);
-    }
+  m.phong_samples = static_cast<int>(e.phong.samples());
+  if (e.phong.samples() >= 5) {
+    m.phong_exponent = e.phong.coefficients()[1];
+    m.phong_residual = e.phong.residual();
   }
-  m.law_beams = static_cast<int>(e.first_log_cos.size());
-  m.law_residual = lawResidual(e.first_log_cos, e.first_log_range, e.first_log_intensity);
+  m.law_beams = static_cast<int>(e.first_returns.samples());
+  // The range exponent is fitted too: the real sensor's intensities do not fall as s^-2.
+  if (m.law_beams >= kMinLawBeams) m.law_residual = e.first_returns.residual();
   if (!e.factors.empty()) {
     std::vector<double> f = e.factors;
     std::sort(f.begin(), f.end());
@@ -237,14 +199,22 @@ MaterialEvidence summarise(const SurfaceEvidence& e, double reflection_fit, int 
 bool absorbSurface(GlobalSurface& into, const GlobalSurface& other, const PostFilterOptions& o) {
   const Eigen::Vector2d d = into.direction();
   const Eigen::Vector2d od = other.direction();
-  if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
-  if (std::abs(into.normal().dot(0.5 * (other.start + other.end) - into.start)) > o.merge_distance)
-    return false;
   const double a = d.dot(other.start - into.start), b = d.dot(other.end - into.start);
   const double lo = std::min(a, b), hi = std::max(a, b);
-  if (hi < -o.segment_gap || lo > into.length() + o.segment_gap) return false;
-  const Eigen::Vector2d origin = into.start;
   const double length = into.length();
+  const auto offset = [&](const Eigen::Vector2d& p) {
+    return std::abs(into.normal().dot(p - into.start));
+  };
+  // A short piece's direction is noisy (half a metre of the museum's mirror wall came out
+  // 7 degrees off and stayed a surface of its own): one that lies on the surface with both ends,
+  // within its extent, is a piece of it, whatever its direction.
+  const bool piece = lo >= 0.0 && hi <= length && offset(other.start) <= o.merge_distance &&
+                     offset(other.end) <= o.merge_distance;
+  if (piece) return true;
+  if (std::abs(d.x() * od.y() - d.y() * od.x()) > std::sin(o.merge_angle)) return false;
+  if (offset(0.5 * (other.start + other.end)) > o.merge_distance) return false;
+  if (hi < -o.segment_gap || lo > length + o.segment_gap) return false;
+  const Eigen::Vector2d origin = into.start;
   into.start = origin + std::min(0.0, lo) * d;
   into.end = origin + std::max(length, hi) * d;
   return true;
@@ -307,15 +277,18 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   //    with ICP against the real returns of the history.
   const ReflectionTest reflections(scans, run.labels);
   run.real_returns = reflections.realReturns();
+  // The sensor's intensity noise, against which the law of a surface's first returns is read.
+  const double intensity_noise = intensityNoise(scans, run.labels);
   std::vector<bool> unsupported(run.surfaces.size(), false);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     GlobalSurface& surface = run.surfaces[s];
     // At steep incidence only a specular surface reflects; a surface seen from too few steep
     // views (a door along a corridor) is tested on every view that does not graze it.
-    ReflectionFit fit = reflections.test(surface, evidence[s].behind_steep, o);
-    if (fit.tested < kMinTestedScans) fit = reflections.test(surface, evidence[s].behind, o);
+    ReflectionFit fit = reflections.test(surface, evidence[s].behind, o, true);
+    if (fit.tested < kMinTestedScans) fit = reflections.test(surface, evidence[s].behind, o, false);
     surface.evidence = summarise(
         evidence[s], fit.tested > 0 ? static_cast<double>(fit.good) / fit.tested : 0.0, fit.tested);
+    surface.evidence.intensity_noise = intensity_noise;
     // A surface this history has seen less often than the runs before it (or the surfaces file)
     // did keeps its verdict and its ends, grown by what this run found.
     const auto before = std::find_if(previous.begin(), previous.end(),
@@ -370,8 +343,8 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     const GlobalSurface& surface = run.surfaces[s];
     if (surface.material != Material::kMirror && surface.material != Material::kMetal) continue;
-    for (const auto& scan_points : evidence[s].behind) {
-      for (const auto& p : scan_points.second) recovered.push_back(surface.reflect(p));
+    for (const BehindPoints& scan_points : evidence[s].behind) {
+      for (const auto& p : scan_points.points) recovered.push_back(surface.reflect(p));
     }
   }
   run.recovered = thin(recovered, 0.03);

@@ -147,18 +147,21 @@ bool ReflectionTest::empty() const { return target_->fit_cloud->empty(); }
 
 std::shared_ptr<const PointDensity> ReflectionTest::realReturns() const { return target_->density; }
 
-ReflectionFit ReflectionTest::test(
-    const GlobalSurface& surface,
-    const std::vector<std::pair<size_t, std::vector<Eigen::Vector2d>>>& behind,
-    const PostFilterOptions& o) const {
+ReflectionFit ReflectionTest::test(const GlobalSurface& surface,
+                                   const std::vector<BehindPoints>& behind,
+                                   const PostFilterOptions& o, bool steep_only) const {
   ReflectionFit fit;
   if (empty() || behind.empty() || o.max_icp_scans <= 0) return fit;
+  const auto used = [&](const BehindPoints& b) { return steep_only ? b.steep : b.points.size(); };
+  std::vector<const BehindPoints*> scans;
+  for (const BehindPoints& b : behind)
+    if (static_cast<int>(used(b)) >= o.min_reflected_points) scans.push_back(&b);
   int& tested = fit.tested;
   int& good = fit.good;
   const Cloud::Ptr& target = target_->fit_cloud;
   const PointDensity& real_density = *target_->density;
-  const size_t step = std::max<size_t>(1, behind.size() / o.max_icp_scans);
-  for (size_t j = 0; j < behind.size() && tested < o.max_icp_scans; j += step) {
+  const size_t step = std::max<size_t>(1, scans.size() / o.max_icp_scans);
+  for (size_t j = 0; j < scans.size() && tested < o.max_icp_scans; j += step) {
     Cloud::Ptr source(new Cloud);
     // Behind points that lie on real returns as they are were seen through the surface:
     // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
@@ -168,7 +171,9 @@ ReflectionFit ReflectionTest::test(
     // not the few phantoms that a pose error let escape the labels.
     constexpr int kSolidReturns = 10;
     int on_real = 0;
-    for (const auto& p : thin(behind[j].second, 0.05)) {
+    const std::vector<Eigen::Vector2d>& all = scans[j]->points;
+    for (const auto& p :
+         thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used(*scans[j])), 0.05)) {
       on_real += real_density.around(p) >= kSolidReturns;
       const Eigen::Vector2d q = surface.reflect(p);
       source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));

@@ -167,7 +167,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
     bool observed = false;
-    std::vector<Eigen::Vector2d> behind_points, steep_points;
+    std::vector<Eigen::Vector2d> steep_points, other_points;
     forEachCrossing(
         scan, view, 0.0,
         [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing, double crossing,
@@ -217,8 +217,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
               observed = true;
               if (scan.intensity[k] > 0) {
                 const double s_eff = std::max(r, 0.7);
-                (*evidence)[s].log_cos.push_back(std::log(facing));
-                (*evidence)[s].log_intensity.push_back(std::log(scan.intensity[k] * s_eff * s_eff));
+                (*evidence)[s].phong.add(std::log(facing), 0.0,
+                                         std::log(scan.intensity[k] * s_eff * s_eff));
               }
             } else if (!on) {
               strongest_behind = std::max<int>(strongest_behind, scan.intensity[k]);
@@ -231,8 +231,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
               // reflects up to 35 degrees from its plane in the widest physics drawn, where
               // display cases fitted in 3 scans of 10 and were typed metal.
               if (!grazing && takes_next_behind) {
-                behind_points.push_back(scan.sensor_pose.apply(r * d));
-                if (facing >= test_facing) steep_points.push_back(behind_points.back());
+                (facing >= test_facing ? steep_points : other_points)
+                    .push_back(scan.sensor_pose.apply(r * d));
                 takes_next_behind = false;
               }
             }
@@ -245,9 +245,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
             ++factor_beams;
             if (scan.intensity[on_return] > 0) {
               SurfaceEvidence& e = (*evidence)[s];
-              e.first_log_cos.push_back(std::log(facing));
-              e.first_log_range.push_back(std::log(std::max(scan.range(on_return), 0.1)));
-              e.first_log_intensity.push_back(std::log(scan.intensity[on_return]));
+              e.first_returns.add(std::log(facing), std::log(std::max(scan.range(on_return), 0.1)),
+                                  std::log(scan.intensity[on_return]));
             }
           }
         });
@@ -256,10 +255,12 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     e.observations += observed;
     if (factor_beams >= o.min_factor_beams && sum_first > 0)
       e.factors.push_back(sum_second / sum_first);
-    if (static_cast<int>(behind_points.size()) >= o.min_reflected_points)
-      e.behind.emplace_back(scan_index, std::move(behind_points));
-    if (static_cast<int>(steep_points.size()) >= o.min_reflected_points)
-      e.behind_steep.emplace_back(scan_index, std::move(steep_points));
+    if (static_cast<int>(steep_points.size() + other_points.size()) >= o.min_reflected_points) {
+      BehindPoints behind{scan_index, std::move(steep_points), 0};
+      behind.steep = behind.points.size();
+      behind.points.insert(behind.points.end(), other_points.begin(), other_points.end());
+      e.behind.push_back(std::move(behind));
+    }
   }
 }
 

@@ -99,7 +99,7 @@ void readEvidence(const YAML::Node& node, EntryReader& reader, MaterialEvidence&
   reader.onlyKeys(node, "evidence.",
                   {"phong_exponent", "phong_residual", "phong_samples", "intensity_factor",
                    "intensity_factor_spread", "factor_scans", "law_residual", "law_beams",
-                   "reflection_fit", "reflection_tested", "observations"});
+                   "intensity_noise", "reflection_fit", "reflection_tested", "observations"});
   constexpr double kLarge = 1e9;
   const auto optional = [&](const char* key, auto& value, double low, double high) {
     if (node[key]) reader.number(node[key], std::string("evidence.") + key, value, low, high);
@@ -112,6 +112,7 @@ void readEvidence(const YAML::Node& node, EntryReader& reader, MaterialEvidence&
   optional("factor_scans", e.factor_scans, 0, kLarge);
   optional("law_residual", e.law_residual, 0.0, kLarge);
   optional("law_beams", e.law_beams, 0, kLarge);
+  optional("intensity_noise", e.intensity_noise, 0.0, kLarge);
   optional("reflection_fit", e.reflection_fit, 0.0, 1.0);
   optional("reflection_tested", e.reflection_tested, 0, kLarge);
   optional("observations", e.observations, 0, kLarge);
@@ -136,9 +137,10 @@ void emitSurfaces(YAML::Emitter& out, const std::vector<GlobalSurface>& surfaces
         << "intensity_factor_spread" << YAML::Value << e.intensity_factor_spread << YAML::Key
         << "factor_scans" << YAML::Value << e.factor_scans << YAML::Key << "law_residual"
         << YAML::Value << e.law_residual << YAML::Key << "law_beams" << YAML::Value << e.law_beams
-        << YAML::Key << "reflection_fit" << YAML::Value << e.reflection_fit << YAML::Key
-        << "reflection_tested" << YAML::Value << e.reflection_tested << YAML::Key << "observations"
-        << YAML::Value << e.observations << YAML::EndMap << YAML::EndMap;
+        << YAML::Key << "intensity_noise" << YAML::Value << e.intensity_noise << YAML::Key
+        << "reflection_fit" << YAML::Value << e.reflection_fit << YAML::Key << "reflection_tested"
+        << YAML::Value << e.reflection_tested << YAML::Key << "observations" << YAML::Value
+        << e.observations << YAML::EndMap << YAML::EndMap;
   }
   out << YAML::EndSeq;
 }

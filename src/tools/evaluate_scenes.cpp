@@ -250,7 +250,7 @@ void writeSeedFiles(const rc::emulator::GeneratedScene& scene, const ev::SceneEv
   std::ofstream surfaces(dir + "/surfaces.csv");
   surfaces << "run,segment,element,truth,reported,material,end_error_m,found,intensity_factor,"
               "factor_spread,factor_scans,reflection_fit,reflection_tested,phong_exponent,"
-              "phong_samples,observations,law_residual,law_beams\n";
+              "phong_samples,observations,law_residual,law_beams,intensity_noise\n";
   for (const auto* run : {&e.truth_poses, &e.mapped})
     for (const ev::SurfaceOutcome& o : run->surfaces.real) {
       surfaces << (run == &e.mapped ? "mapped" : "truth_poses") << "," << o.segment << ","
@@ -261,7 +261,7 @@ void writeSeedFiles(const rc::emulator::GeneratedScene& scene, const ev::SceneEv
         surfaces << "," << m.intensity_factor << "," << m.intensity_factor_spread << ","
                  << m.factor_scans << "," << m.reflection_fit << "," << m.reflection_tested << ","
                  << m.phong_exponent << "," << m.phong_samples << "," << m.observations << ","
-                 << m.law_residual << "," << m.law_beams;
+                 << m.law_residual << "," << m.law_beams << "," << m.intensity_noise;
       }
       surfaces << "\n";
     }

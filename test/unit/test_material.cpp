@@ -61,6 +61,14 @@ TEST(Material, TheLawOfTheFirstReturnsTellsMetalFromMirror) {
   mirror.law_beams = rc::kMinLawBeams - 1;
   mirror.law_residual = 0.4;
   EXPECT_EQ(rc::decideMaterial(o, mirror).material, rc::Material::kMetal);
+  // A noisier sensor leaves metal a larger residual: the threshold follows its measured noise.
+  metal.law_residual = 0.13;
+  metal.intensity_noise = 0.03;
+  EXPECT_EQ(rc::decideMaterial(o, metal).material, rc::Material::kMirror);
+  metal.intensity_noise = 0.1;
+  EXPECT_EQ(rc::decideMaterial(o, metal).material, rc::Material::kMetal);
+  EXPECT_DOUBLE_EQ(rc::metalLawLimit(o, metal), rc::kLawNoiseMargin * 0.1);
+  metal.intensity_noise = 0.0;
   // A residual far from the threshold is more confident than one near it.
   metal.law_residual = 0.09;
   const double near = rc::decideMaterial(o, metal).confidence;

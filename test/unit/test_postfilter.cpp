@@ -103,6 +103,27 @@ EmulatedHistory movedWithPoseErrors(const EmulatedHistory& h, const rc::Pose2D& 
 
 }  // namespace
 
+// A short piece on a known surface's line is part of it, however noisy its direction.
+TEST(PostFilter, AShortPieceOnTheLineIsPartOfIt) {
+  const rc::PostFilterOptions o;
+  rc::GlobalSurface wall;
+  wall.start = {0.0, 0.0};
+  wall.end = {5.0, 0.0};
+  rc::GlobalSurface piece;
+  piece.start = {2.0, 0.04};
+  piece.end = {2.5, -0.02};  // 7 degrees off the wall's direction
+  rc::GlobalSurface into = wall;
+  EXPECT_TRUE(rc::absorbSurface(into, piece, o));
+  EXPECT_NEAR((into.end - wall.end).norm() + (into.start - wall.start).norm(), 0.0, 0.01);
+  // Parallel but 0.3 m off the line, or leaving it: other surfaces.
+  piece.start = {2.0, 0.3};
+  piece.end = {2.5, 0.3};
+  EXPECT_FALSE(rc::absorbSurface(into, piece, o));
+  piece.start = {4.5, 0.0};
+  piece.end = {6.5, 0.5};
+  EXPECT_FALSE(rc::absorbSurface(into, piece, o));
+}
+
 TEST(PostFilter, Experiment1) {
   expectWorldClassified(recordHistory("experiment1.yaml", 2000), "experiment1");
 }

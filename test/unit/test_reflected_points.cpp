@@ -15,8 +15,9 @@ using rc::testing::recordHistory;
 namespace {
 
 // The share of tested scans whose mirrored behind points fit, for the true sample segment
-// (5 .. 6.2 m along y = 0) of a drive-by world.
-rc::ReflectionFit fitOfTheSample(const char* world) {
+// (5 .. 6.2 m along y = 0) of a drive-by world; with steep_only, from the beams steeper than
+// reflection_test_angle alone.
+rc::ReflectionFit fitOfTheSample(const char* world, bool steep_only = false) {
   const EmulatedHistory h = recordHistory(world, 1400);
   rc::GlobalSurface sample;
   sample.start = {5.0, 0.0};
@@ -28,8 +29,10 @@ rc::ReflectionFit fitOfTheSample(const char* world) {
                   rc::PrefilterVerdicts::kDropped, labels[i], &evidence);
   const rc::ReflectionTest test(h.scans, labels);
   EXPECT_FALSE(test.empty());
-  const rc::ReflectionFit fit = test.test(sample, evidence[0].behind, rc::PostFilterOptions());
-  std::printf("%s: %d of %d tested scans fit\n", world, fit.good, fit.tested);
+  const rc::ReflectionFit fit =
+      test.test(sample, evidence[0].behind, rc::PostFilterOptions(), steep_only);
+  std::printf("%s%s: %d of %d tested scans fit\n", world, steep_only ? " (steep)" : "", fit.good,
+              fit.tested);
   return fit;
 }
 
@@ -47,10 +50,20 @@ TEST(ReflectedPoints, ObjectsBehindGlassDoNot) {
   EXPECT_LE(fit.good, 0.2 * fit.tested);
 }
 
+// A mirror reflects at every incidence: its steep views alone fit as well; glass's do not.
+TEST(ReflectedPoints, SteepViewsAloneTellMirrorFromGlass) {
+  const rc::ReflectionFit mirror = fitOfTheSample("drive_by_mirror.yaml", true);
+  ASSERT_GE(mirror.tested, 10);
+  EXPECT_GE(mirror.good, 0.8 * mirror.tested);
+  const rc::ReflectionFit glass = fitOfTheSample("drive_by.yaml", true);
+  ASSERT_GE(glass.tested, 10);
+  EXPECT_LE(glass.good, 0.2 * glass.tested);
+}
+
 TEST(ReflectedPoints, AnEmptyHistoryTestsNothing) {
   const rc::ReflectionTest test({}, {});
   EXPECT_TRUE(test.empty());
   rc::GlobalSurface s;
   s.end = {1, 0};
-  EXPECT_EQ(test.test(s, {{0, {{0.5, -1.0}}}}, rc::PostFilterOptions()).tested, 0);
+  EXPECT_EQ(test.test(s, {{0, {{0.5, -1.0}}, 1}}, rc::PostFilterOptions(), false).tested, 0);
 }

@@ -151,7 +151,7 @@ TEST(SurfaceLabelling, BeamsMeetingAnEndWithPartOfTheirCell) {
   EXPECT_EQ(labels[firstAt(0.34)], rc::kMirrorAffected);
   // The behind points of the beams whose centre meets the mirror only.
   ASSERT_EQ(evidence[0].behind.size(), 1u);
-  for (const Eigen::Vector2d& p : evidence[0].behind[0].second)
+  for (const Eigen::Vector2d& p : evidence[0].behind[0].points)
     EXPECT_LE(p.x() / p.y(), 3.0 + 1e-6) << p.transpose();
 }
 
@@ -162,12 +162,12 @@ TEST(SurfaceLabelling, EvidenceOfAPass) {
   rc::labelScan(*scan, 7, {along({2, -1}, {2, 1}, rc::Material::kUnknown)}, rc::PostFilterOptions(),
                 nullptr, rc::PrefilterVerdicts::kDropped, labels, &evidence);
   EXPECT_EQ(evidence[0].observations, 1);
-  EXPECT_GT(evidence[0].log_cos.size(), 100u);
+  EXPECT_GT(evidence[0].phong.samples(), 100u);
   ASSERT_EQ(evidence[0].factors.size(), 1u);
   EXPECT_NEAR(evidence[0].factors[0], 2.0, 1e-6);  // I2 / I1 = 2000 / 1000
   ASSERT_EQ(evidence[0].behind.size(), 1u);
-  EXPECT_EQ(evidence[0].behind[0].first, 7u);
-  EXPECT_NEAR(evidence[0].behind[0].second.front().x(), 3.0, 0.01);
+  EXPECT_EQ(evidence[0].behind[0].scan, 7u);
+  EXPECT_NEAR(evidence[0].behind[0].points.front().x(), 3.0, 0.01);
   EXPECT_EQ(labels[scan->firstReturn(60)], rc::kReflective);
   EXPECT_EQ(labels[scan->firstReturn(60) + 1], rc::kAffected);
 }

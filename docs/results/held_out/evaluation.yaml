@@ -1,32 +1,32 @@
 physics: training
 aggregate:
   scans: 61516
-  phantoms_kept: 0.00136667
-  behind_glass_kept: 0.989276
-  valid_removed: 0.000830679
+  phantoms_kept: 0.00152297
+  behind_glass_kept: 0.989309
+  valid_removed: 0.000833705
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 6
-  prefilter_precision: 0.951464
-  prefilter_recall: 0.919392
-  mapped_phantoms_kept: 0.00166496
-  mapped_valid_removed: 0.00101442
+  surfaces_spurious: 5
+  prefilter_precision: 0.951458
+  prefilter_recall: 0.919397
+  mapped_phantoms_kept: 0.00228796
+  mapped_valid_removed: 0.00102729
   mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 10
-  trajectory_rms: 0.0232247
-  map_ghost_cells: 0.00224677
-  map_free_outside: 0.00297866
-  map_coverage: 0.982464
+  mapped_surfaces_spurious: 8
+  trajectory_rms: 0.0232296
+  map_ghost_cells: 0.00224738
+  map_free_outside: 0.00285192
+  map_coverage: 0.982477
   map_coverage_through_glass: 0.984488
-  nav_stopped_at_surface: 0.998776
-  nav_behind_specular: 0.00239813
+  nav_stopped_at_surface: 0.998779
+  nav_behind_specular: 0.00239811
   nav_short_off_surface: 219518
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
-  valid_removed: {seed: 1005, value: 0.00181243}
+  valid_removed: {seed: 1005, value: 0.00191839}
   surfaces_spurious: {seed: 1006, value: 3}
-  prefilter_precision: {seed: 1005, value: 0.785202}
+  prefilter_precision: {seed: 1005, value: 0.785204}
   prefilter_recall: {seed: 1017, value: 0.765622}
   mapped_phantoms_kept: {seed: 1019, value: 0.0156096}
   mapped_valid_removed: {seed: 1008, value: 0.00275081}
@@ -36,8 +36,8 @@ worst:
   map_free_outside: {seed: 1002, value: 0.0229209}
   map_coverage: {seed: 1017, value: 0.940022}
   map_coverage_through_glass: {seed: 1016, value: 0.965567}
-  nav_stopped_at_surface: {seed: 1001, value: 0.988134}
-  nav_behind_specular: {seed: 1009, value: 0.0066947}
+  nav_stopped_at_surface: {seed: 1001, value: 0.988173}
+  nav_behind_specular: {seed: 1009, value: 0.00669467}
   nav_short_off_surface: {seed: 1012, value: 38352}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
@@ -55,7 +55,7 @@ scenes:
     surfaces_found: 10
     surfaces_spurious: 0
     prefilter_precision: 0.887935
-    prefilter_recall: 0.855421
+    prefilter_recall: 0.855424
     mapped_phantoms_kept: 0.00365276
     mapped_valid_removed: 0.00141403
     mapped_surfaces_found: 10
@@ -65,10 +65,10 @@ scenes:
     map_free_outside: 3.65442e-06
     map_coverage: 0.985121
     map_coverage_through_glass: 0.983627
-    nav_stopped_at_surface: 0.988134
-    nav_behind_specular: 0.00326563
+    nav_stopped_at_surface: 0.988173
+    nav_behind_specular: 0.00326523
     nav_short_off_surface: 6874
-    seconds: 17.0985
+    seconds: 17.764
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999947
     nav_behind_specular: 0.000257303
     nav_short_off_surface: 25377
-    seconds: 13.9069
+    seconds: 13.7558
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999152
     nav_behind_specular: 0.00358157
     nav_short_off_surface: 10014
-    seconds: 20.4403
+    seconds: 20.5538
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -140,31 +140,31 @@ scenes:
     nav_stopped_at_surface: 0.999931
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 14.9572
+    seconds: 15.4718
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
-    phantoms_kept: 0.000452554
-    behind_glass_kept: 0.969555
-    valid_removed: 0.00181243
+    phantoms_kept: 0.00586112
+    behind_glass_kept: 0.96887
+    valid_removed: 0.00191839
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.785202
-    prefilter_recall: 0.861469
-    mapped_phantoms_kept: 0.00120313
-    mapped_valid_removed: 0.0018311
+    prefilter_precision: 0.785204
+    prefilter_recall: 0.861479
+    mapped_phantoms_kept: 0.00555206
+    mapped_valid_removed: 0.00187752
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0286847
-    map_ghost_cells: 0.000300661
-    map_free_outside: 0.00266659
-    map_coverage: 0.974947
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0287729
+    map_ghost_cells: 0.000300842
+    map_free_outside: 0.0026633
+    map_coverage: 0.975183
     map_coverage_through_glass: 0.988024
-    nav_stopped_at_surface: 0.999534
-    nav_behind_specular: 0.00365795
+    nav_stopped_at_surface: 0.99952
+    nav_behind_specular: 0.00365805
     nav_short_off_surface: 8620
-    seconds: 15.3605
+    seconds: 15.763
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.999749
     nav_behind_specular: 0.000537923
     nav_short_off_surface: 0
-    seconds: 10.6479
+    seconds: 10.6828
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -198,21 +198,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.956622
+    prefilter_precision: 0.956543
     prefilter_recall: 0.841079
-    mapped_phantoms_kept: 0.00159794
-    mapped_valid_removed: 0.00159297
+    mapped_phantoms_kept: 0.00155749
+    mapped_valid_removed: 0.00160113
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0106599
+    trajectory_rms: 0.0106639
     map_ghost_cells: 0.000620925
-    map_free_outside: 1.2457e-05
+    map_free_outside: 1.24574e-05
     map_coverage: 0.993929
     map_coverage_through_glass: 0.987667
-    nav_stopped_at_surface: 0.999234
-    nav_behind_specular: 0.00590208
+    nav_stopped_at_surface: 0.999261
+    nav_behind_specular: 0.00590202
     nav_short_off_surface: 13577
-    seconds: 28.4073
+    seconds: 28.22
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -236,31 +236,31 @@ scenes:
     nav_stopped_at_surface: 0.9999
     nav_behind_specular: 0.000361828
     nav_short_off_surface: 0
-    seconds: 7.18548
+    seconds: 7.46378
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.00329899
-    behind_glass_kept: 0.998183
-    valid_removed: 0.000939035
+    phantoms_kept: 0.00335491
+    behind_glass_kept: 0.998195
+    valid_removed: 0.000925598
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.925469
-    prefilter_recall: 0.871444
-    mapped_phantoms_kept: 0.00560549
-    mapped_valid_removed: 0.00100028
+    prefilter_precision: 0.925405
+    prefilter_recall: 0.871572
+    mapped_phantoms_kept: 0.0146917
+    mapped_valid_removed: 0.00102309
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.00661085
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.00659945
     map_ghost_cells: 0
-    map_free_outside: 0.00151985
+    map_free_outside: 0.00149946
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
-    nav_stopped_at_surface: 0.998702
-    nav_behind_specular: 0.0066947
+    nav_stopped_at_surface: 0.998685
+    nav_behind_specular: 0.00669467
     nav_short_off_surface: 23641
-    seconds: 22.5156
+    seconds: 23.2263
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999873
     nav_behind_specular: 0.000418753
     nav_short_off_surface: 0
-    seconds: 7.73215
+    seconds: 7.91361
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -294,21 +294,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.884581
-    prefilter_recall: 0.905842
-    mapped_phantoms_kept: 0.00846442
-    mapped_valid_removed: 0.00128508
+    prefilter_precision: 0.884567
+    prefilter_recall: 0.905847
+    mapped_phantoms_kept: 0.0155118
+    mapped_valid_removed: 0.00154442
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0118146
-    map_ghost_cells: 0.00611071
-    map_free_outside: 5.96923e-05
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0117702
+    map_ghost_cells: 0.00610194
+    map_free_outside: 0
     map_coverage: 0.989496
     map_coverage_through_glass: 0.995446
     nav_stopped_at_surface: 0.997419
-    nav_behind_specular: 0.00190708
+    nav_behind_specular: 0.00190706
     nav_short_off_surface: 1684
-    seconds: 13.3083
+    seconds: 13.5765
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -332,16 +332,16 @@ scenes:
     nav_stopped_at_surface: 0.999896
     nav_behind_specular: 0.000245072
     nav_short_off_surface: 38352
-    seconds: 12.5829
+    seconds: 12.857
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
     phantoms_kept: 0.00439516
-    behind_glass_kept: 0.996927
-    valid_removed: 0.00117596
+    behind_glass_kept: 0.99717
+    valid_removed: 0.00116593
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 1
+    surfaces_spurious: 0
     prefilter_precision: 0.839293
     prefilter_recall: 0.778776
     mapped_phantoms_kept: 0.00463599
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.998559
     nav_behind_specular: 0.00495275
     nav_short_off_surface: 14321
-    seconds: 21.162
+    seconds: 21.8395
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -380,31 +380,31 @@ scenes:
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886803
     nav_short_off_surface: 0
-    seconds: 7.28332
+    seconds: 7.23076
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.000405856
-    behind_glass_kept: 0.990054
-    valid_removed: 0.000840767
+    phantoms_kept: 0.000362371
+    behind_glass_kept: 0.991071
+    valid_removed: 0.000842464
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.931292
-    prefilter_recall: 0.855351
-    mapped_phantoms_kept: 0.000840702
-    mapped_valid_removed: 0.000910795
+    prefilter_precision: 0.931342
+    prefilter_recall: 0.855308
+    mapped_phantoms_kept: 0.000637774
+    mapped_valid_removed: 0.000867505
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00516101
+    trajectory_rms: 0.00524058
     map_ghost_cells: 0
-    map_free_outside: 0.00303369
+    map_free_outside: 0.00139974
     map_coverage: 0.987209
     map_coverage_through_glass: 0.988198
-    nav_stopped_at_surface: 0.998663
-    nav_behind_specular: 0.00174258
+    nav_stopped_at_surface: 0.998664
+    nav_behind_specular: 0.00174252
     nav_short_off_surface: 6659
-    seconds: 18.4122
+    seconds: 18.9435
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999854
     nav_behind_specular: 0.00144524
     nav_short_off_surface: 13582
-    seconds: 11.0529
+    seconds: 11.0839
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.999334
     nav_behind_specular: 0.00305635
     nav_short_off_surface: 11483
-    seconds: 19.8518
+    seconds: 20.0774
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000887501
     nav_short_off_surface: 33588
-    seconds: 9.47502
+    seconds: 9.33898
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.999199
     nav_behind_specular: 0.00272143
     nav_short_off_surface: 11746
-    seconds: 20.3941
+    seconds: 18.5219
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999909
     nav_behind_specular: 6.68775e-05
     nav_short_off_surface: 0
-    seconds: 8.65575
+    seconds: 8.72725

@@ -1,74 +1,74 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0674507
-  behind_glass_kept: 0.938756
-  valid_removed: 0.00404593
+  phantoms_kept: 0.0672236
+  behind_glass_kept: 0.939156
+  valid_removed: 0.00394765
   surfaces_real: 168
-  surfaces_found: 135
-  surfaces_spurious: 19
-  prefilter_precision: 0.955667
-  prefilter_recall: 0.83766
-  mapped_phantoms_kept: 0.0866817
-  mapped_valid_removed: 0.0041918
-  mapped_surfaces_found: 129
-  mapped_surfaces_spurious: 20
-  trajectory_rms: 0.0427427
-  map_ghost_cells: 0.0745915
-  map_free_outside: 0.161924
-  map_coverage: 0.868704
-  map_coverage_through_glass: 0.915519
-  nav_stopped_at_surface: 0.995859
-  nav_behind_specular: 0.0122547
-  nav_short_off_surface: 260336
+  surfaces_found: 138
+  surfaces_spurious: 20
+  prefilter_precision: 0.95582
+  prefilter_recall: 0.837492
+  mapped_phantoms_kept: 0.0583587
+  mapped_valid_removed: 0.00399295
+  mapped_surfaces_found: 133
+  mapped_surfaces_spurious: 21
+  trajectory_rms: 0.0427108
+  map_ghost_cells: 0.063847
+  map_free_outside: 0.169995
+  map_coverage: 0.87021
+  map_coverage_through_glass: 0.916949
+  nav_stopped_at_surface: 0.995793
+  nav_behind_specular: 0.0122633
+  nav_short_off_surface: 260630
 worst:
   phantoms_kept: {seed: 1011, value: 0.426494}
-  behind_glass_kept: {seed: 1001, value: 0.661825}
+  behind_glass_kept: {seed: 1001, value: 0.662041}
   valid_removed: {seed: 1016, value: 0.0126767}
-  surfaces_spurious: {seed: 1003, value: 3}
-  prefilter_precision: {seed: 1007, value: 0.852512}
+  surfaces_spurious: {seed: 1005, value: 4}
+  prefilter_precision: {seed: 1007, value: 0.852717}
   prefilter_recall: {seed: 1013, value: 0.000267785}
-  mapped_phantoms_kept: {seed: 1011, value: 0.505778}
-  mapped_valid_removed: {seed: 1016, value: 0.0165855}
-  mapped_surfaces_spurious: {seed: 1009, value: 4}
+  mapped_phantoms_kept: {seed: 1011, value: 0.433877}
+  mapped_valid_removed: {seed: 1016, value: 0.0140323}
+  mapped_surfaces_spurious: {seed: 1009, value: 5}
   trajectory_rms: {seed: 1013, value: 0.124367}
   map_ghost_cells: {seed: 1018, value: 0.225454}
-  map_free_outside: {seed: 1016, value: 0.500714}
+  map_free_outside: {seed: 1016, value: 0.501475}
   map_coverage: {seed: 1013, value: 0.624481}
   map_coverage_through_glass: {seed: 1013, value: 0.697051}
-  nav_stopped_at_surface: {seed: 1007, value: 0.979199}
-  nav_behind_specular: {seed: 1001, value: 0.0344527}
+  nav_stopped_at_surface: {seed: 1007, value: 0.978968}
+  nav_behind_specular: {seed: 1001, value: 0.0345541}
   nav_short_off_surface: {seed: 1002, value: 108194}
 confidence:
   - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 4, typed_right: 4}
   - {from: 0.5, to: 0.75, surfaces: 7, typed_right: 6}
-  - {from: 0.75, to: 1, surfaces: 140, typed_right: 129}
+  - {from: 0.75, to: 1, surfaces: 139, typed_right: 131}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.0142599
-    behind_glass_kept: 0.661825
-    valid_removed: 0.00812972
+    phantoms_kept: 0.0145862
+    behind_glass_kept: 0.662041
+    valid_removed: 0.00801648
     surfaces_real: 11
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.933372
-    prefilter_recall: 0.784827
-    mapped_phantoms_kept: 0.013988
-    mapped_valid_removed: 0.0101344
+    prefilter_precision: 0.933621
+    prefilter_recall: 0.782023
+    mapped_phantoms_kept: 0.0135067
+    mapped_valid_removed: 0.00774498
     mapped_surfaces_found: 7
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.012623
-    map_ghost_cells: 0.0266381
-    map_free_outside: 0.0142897
-    map_coverage: 0.853896
-    map_coverage_through_glass: 0.903909
-    nav_stopped_at_surface: 0.995615
-    nav_behind_specular: 0.0344527
-    nav_short_off_surface: 262
-    seconds: 24.7127
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0126886
+    map_ghost_cells: 0.028345
+    map_free_outside: 0.00492842
+    map_coverage: 0.85847
+    map_coverage_through_glass: 0.908795
+    nav_stopped_at_surface: 0.994283
+    nav_behind_specular: 0.0345541
+    nav_short_off_surface: 310
+    seconds: 23.3267
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -81,7 +81,7 @@ scenes:
     prefilter_precision: 0.961727
     prefilter_recall: 0.91228
     mapped_phantoms_kept: 0.000113068
-    mapped_valid_removed: 0.000553587
+    mapped_valid_removed: 0.000473091
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 1
     trajectory_rms: 0.0862764
@@ -92,31 +92,31 @@ scenes:
     nav_stopped_at_surface: 0.99947
     nav_behind_specular: 0.00132188
     nav_short_off_surface: 108194
-    seconds: 11.9448
+    seconds: 12.2962
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
-    phantoms_kept: 0.0113772
-    behind_glass_kept: 0.94183
-    valid_removed: 0.00549499
+    phantoms_kept: 0.0112072
+    behind_glass_kept: 0.943136
+    valid_removed: 0.00545798
     surfaces_real: 11
-    surfaces_found: 11
+    surfaces_found: 10
     surfaces_spurious: 3
-    prefilter_precision: 0.944639
-    prefilter_recall: 0.89198
-    mapped_phantoms_kept: 0.0132031
-    mapped_valid_removed: 0.00538815
-    mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0312879
-    map_ghost_cells: 0.0104518
-    map_free_outside: 0.0118137
-    map_coverage: 0.827113
-    map_coverage_through_glass: 0.889075
-    nav_stopped_at_surface: 0.995236
-    nav_behind_specular: 0.00669439
-    nav_short_off_surface: 11881
-    seconds: 29.2371
+    prefilter_precision: 0.945475
+    prefilter_recall: 0.891959
+    mapped_phantoms_kept: 0.0109995
+    mapped_valid_removed: 0.00436928
+    mapped_surfaces_found: 10
+    mapped_surfaces_spurious: 3
+    trajectory_rms: 0.0311079
+    map_ghost_cells: 0.0114716
+    map_free_outside: 0.00963057
+    map_coverage: 0.83869
+    map_coverage_through_glass: 0.902731
+    nav_stopped_at_surface: 0.995238
+    nav_behind_specular: 0.00669451
+    nav_short_off_surface: 11444
+    seconds: 28.9438
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -140,85 +140,85 @@ scenes:
     nav_stopped_at_surface: 0.994561
     nav_behind_specular: 0.0101756
     nav_short_off_surface: 2341
-    seconds: 14.7023
+    seconds: 14.7704
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
-    phantoms_kept: 0.114368
-    behind_glass_kept: 0.992668
-    valid_removed: 0.00300904
+    phantoms_kept: 0.112547
+    behind_glass_kept: 0.992757
+    valid_removed: 0.00300423
     surfaces_real: 11
-    surfaces_found: 9
-    surfaces_spurious: 2
-    prefilter_precision: 0.855562
-    prefilter_recall: 0.830655
-    mapped_phantoms_kept: 0.107237
-    mapped_valid_removed: 0.00325594
+    surfaces_found: 10
+    surfaces_spurious: 4
+    prefilter_precision: 0.855692
+    prefilter_recall: 0.830932
+    mapped_phantoms_kept: 0.109845
+    mapped_valid_removed: 0.00333536
     mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.024882
-    map_ghost_cells: 0.0420684
-    map_free_outside: 0.0106893
-    map_coverage: 0.906677
-    map_coverage_through_glass: 0.968677
-    nav_stopped_at_surface: 0.997461
-    nav_behind_specular: 0.00228745
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.0240316
+    map_ghost_cells: 0.0291176
+    map_free_outside: 0.00701105
+    map_coverage: 0.909006
+    map_coverage_through_glass: 0.966357
+    nav_stopped_at_surface: 0.997151
+    nav_behind_specular: 0.00231937
     nav_short_off_surface: 0
-    seconds: 21.4451
+    seconds: 21.6096
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
     phantoms_kept: 0.0040328
     behind_glass_kept: 0.999997
-    valid_removed: 0.00581297
+    valid_removed: 0.00581367
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
     prefilter_precision: 0.976459
     prefilter_recall: 0.974984
     mapped_phantoms_kept: 0.00224798
-    mapped_valid_removed: 0.00443913
+    mapped_valid_removed: 0.00443948
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 2
     trajectory_rms: 0.0308822
     map_ghost_cells: 0.0269103
-    map_free_outside: 0.0581856
-    map_coverage: 0.938467
+    map_free_outside: 0.0581925
+    map_coverage: 0.938293
     map_coverage_through_glass: 0.968963
     nav_stopped_at_surface: 0.996805
     nav_behind_specular: 0.00333632
     nav_short_off_surface: 0
-    seconds: 14.8449
+    seconds: 14.5372
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
     phantoms_kept: 0.0771282
     behind_glass_kept: 0.972635
-    valid_removed: 0.00457326
+    valid_removed: 0.00457261
     surfaces_real: 11
     surfaces_found: 9
-    surfaces_spurious: 2
-    prefilter_precision: 0.852512
-    prefilter_recall: 0.654158
-    mapped_phantoms_kept: 0.0944806
-    mapped_valid_removed: 0.00444101
+    surfaces_spurious: 1
+    prefilter_precision: 0.852717
+    prefilter_recall: 0.654026
+    mapped_phantoms_kept: 0.0964453
+    mapped_valid_removed: 0.00423434
     mapped_surfaces_found: 7
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0237878
-    map_ghost_cells: 0.021396
-    map_free_outside: 0.00323908
-    map_coverage: 0.899612
-    map_coverage_through_glass: 0.781077
-    nav_stopped_at_surface: 0.979199
-    nav_behind_specular: 0.0072852
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0237992
+    map_ghost_cells: 0.0224719
+    map_free_outside: 0.00298774
+    map_coverage: 0.897214
+    map_coverage_through_glass: 0.777051
+    nav_stopped_at_surface: 0.978968
+    nav_behind_specular: 0.00728509
     nav_short_off_surface: 106062
-    seconds: 27.9519
+    seconds: 27.7171
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
     phantoms_kept: 0
     behind_glass_kept: 0.907271
-    valid_removed: 0.000575631
+    valid_removed: 0.000576306
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
@@ -236,31 +236,31 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.00061864
     nav_short_off_surface: 12997
-    seconds: 6.33886
+    seconds: 6.47051
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.175872
-    behind_glass_kept: 0.927249
-    valid_removed: 0.00436153
+    phantoms_kept: 0.174331
+    behind_glass_kept: 0.931352
+    valid_removed: 0.0031386
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 3
-    prefilter_precision: 0.911846
-    prefilter_recall: 0.758008
-    mapped_phantoms_kept: 0.438057
-    mapped_valid_removed: 0.00344697
-    mapped_surfaces_found: 9
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.00766929
-    map_ghost_cells: 0.191828
-    map_free_outside: 0.349505
-    map_coverage: 0.98764
-    map_coverage_through_glass: 0.988284
-    nav_stopped_at_surface: 0.992171
-    nav_behind_specular: 0.0336434
-    nav_short_off_surface: 0
-    seconds: 30.4389
+    prefilter_precision: 0.912717
+    prefilter_recall: 0.757797
+    mapped_phantoms_kept: 0.0282823
+    mapped_valid_removed: 0.00492341
+    mapped_surfaces_found: 10
+    mapped_surfaces_spurious: 5
+    trajectory_rms: 0.00760785
+    map_ghost_cells: 0.0684239
+    map_free_outside: 0.425367
+    map_coverage: 0.988604
+    map_coverage_through_glass: 0.988545
+    nav_stopped_at_surface: 0.992258
+    nav_behind_specular: 0.0336711
+    nav_short_off_surface: 692
+    seconds: 34.6919
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999806
     nav_behind_specular: 0.0140361
     nav_short_off_surface: 0
-    seconds: 7.69289
+    seconds: 9.20934
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -296,19 +296,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.985053
     prefilter_recall: 0.817603
-    mapped_phantoms_kept: 0.505778
-    mapped_valid_removed: 0.00297633
-    mapped_surfaces_found: 7
+    mapped_phantoms_kept: 0.433877
+    mapped_valid_removed: 0.00295097
+    mapped_surfaces_found: 8
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0265238
-    map_ghost_cells: 0.0541872
-    map_free_outside: 0.0612724
-    map_coverage: 0.973411
-    map_coverage_through_glass: 0.944944
+    trajectory_rms: 0.0272183
+    map_ghost_cells: 0.0277992
+    map_free_outside: 0.0215366
+    map_coverage: 0.976329
+    map_coverage_through_glass: 0.947191
     nav_stopped_at_surface: 0.999399
     nav_behind_specular: 0.00708693
     nav_short_off_surface: 9318
-    seconds: 11.0868
+    seconds: 11.6769
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.994831
     nav_behind_specular: 0.00238251
     nav_short_off_surface: 3428
-    seconds: 13.784
+    seconds: 13.3056
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 1
     nav_behind_specular: 0.00894183
     nav_short_off_surface: 0
-    seconds: 5.14553
+    seconds: 5.07024
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 8.49679
+    seconds: 8.32621
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -388,13 +388,13 @@ scenes:
     behind_glass_kept: 0.837982
     valid_removed: 0.00163499
     surfaces_real: 11
-    surfaces_found: 8
+    surfaces_found: 9
     surfaces_spurious: 0
     prefilter_precision: 0.955283
     prefilter_recall: 0.808782
     mapped_phantoms_kept: 0.00919555
     mapped_valid_removed: 0.00142479
-    mapped_surfaces_found: 9
+    mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0109291
     map_ghost_cells: 0
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999326
     nav_behind_specular: 0.0210102
     nav_short_off_surface: 0
-    seconds: 21.8372
+    seconds: 21.0478
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -416,43 +416,43 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.95705
     prefilter_recall: 0.931307
-    mapped_phantoms_kept: 0.0799251
-    mapped_valid_removed: 0.0165855
+    mapped_phantoms_kept: 0.0807515
+    mapped_valid_removed: 0.0140323
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0364098
-    map_ghost_cells: 0.169646
-    map_free_outside: 0.500714
-    map_coverage: 0.889417
+    trajectory_rms: 0.0358872
+    map_ghost_cells: 0.164888
+    map_free_outside: 0.501475
+    map_coverage: 0.894844
     map_coverage_through_glass: 0.940959
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 15.1702
+    seconds: 14.8819
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
-    phantoms_kept: 0.0232403
-    behind_glass_kept: 0.984941
-    valid_removed: 0.00539556
+    phantoms_kept: 0.0151013
+    behind_glass_kept: 0.984251
+    valid_removed: 0.00532518
     surfaces_real: 11
-    surfaces_found: 9
+    surfaces_found: 10
     surfaces_spurious: 3
     prefilter_precision: 0.933239
     prefilter_recall: 0.856121
-    mapped_phantoms_kept: 0.0299672
-    mapped_valid_removed: 0.00548331
-    mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.00941463
-    map_ghost_cells: 0.00209895
-    map_free_outside: 0.00575484
-    map_coverage: 0.844464
-    map_coverage_through_glass: 0.909665
-    nav_stopped_at_surface: 0.996236
-    nav_behind_specular: 0.00378112
-    nav_short_off_surface: 5846
-    seconds: 20.8035
+    mapped_phantoms_kept: 0.00960992
+    mapped_valid_removed: 0.00530031
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.00944134
+    map_ghost_cells: 0.0017991
+    map_free_outside: 3.89423e-05
+    map_coverage: 0.844612
+    map_coverage_through_glass: 0.908402
+    nav_stopped_at_surface: 0.996842
+    nav_behind_specular: 0.00378139
+    nav_short_off_surface: 5837
+    seconds: 20.5161
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -460,13 +460,13 @@ scenes:
     behind_glass_kept: 1
     valid_removed: 0.00784738
     surfaces_real: 5
-    surfaces_found: 3
+    surfaces_found: 4
     surfaces_spurious: 0
     prefilter_precision: 0.969894
     prefilter_recall: 0.925336
     mapped_phantoms_kept: 0.150805
     mapped_valid_removed: 0.00900941
-    mapped_surfaces_found: 3
+    mapped_surfaces_found: 4
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.018139
     map_ghost_cells: 0.225454
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.995387
     nav_behind_specular: 0.0166391
     nav_short_off_surface: 7
-    seconds: 12.2697
+    seconds: 12.0248
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.99901
     nav_behind_specular: 0.0170419
     nav_short_off_surface: 0
-    seconds: 22.0534
+    seconds: 21.2495
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 8.46506
+    seconds: 8.47481

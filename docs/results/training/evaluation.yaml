@@ -1,36 +1,36 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00137189
-  behind_glass_kept: 0.985109
-  valid_removed: 0.000790583
+  phantoms_kept: 0.00136963
+  behind_glass_kept: 0.984867
+  valid_removed: 0.000789645
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 5
+  surfaces_spurious: 6
   prefilter_precision: 0.955931
   prefilter_recall: 0.918007
-  mapped_phantoms_kept: 0.00165624
-  mapped_valid_removed: 0.000794375
+  mapped_phantoms_kept: 0.0016789
+  mapped_valid_removed: 0.000790103
   mapped_surfaces_found: 164
   mapped_surfaces_spurious: 8
-  trajectory_rms: 0.0214182
-  map_ghost_cells: 0.00225217
-  map_free_outside: 0.00281935
-  map_coverage: 0.982236
-  map_coverage_through_glass: 0.985415
-  nav_stopped_at_surface: 0.998606
+  trajectory_rms: 0.0214183
+  map_ghost_cells: 0.00227074
+  map_free_outside: 0.00281733
+  map_coverage: 0.982413
+  map_coverage_through_glass: 0.985449
+  nav_stopped_at_surface: 0.998615
   nav_behind_specular: 0.00200906
   nav_short_off_surface: 169152
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
   valid_removed: {seed: 3, value: 0.00202862}
-  surfaces_spurious: {seed: 19, value: 4}
+  surfaces_spurious: {seed: 19, value: 5}
   prefilter_precision: {seed: 1, value: 0.857228}
   prefilter_recall: {seed: 5, value: 0.751367}
   mapped_phantoms_kept: {seed: 9, value: 0.0122393}
-  mapped_valid_removed: {seed: 19, value: 0.00198715}
-  mapped_surfaces_spurious: {seed: 19, value: 4}
+  mapped_valid_removed: {seed: 19, value: 0.00186038}
+  mapped_surfaces_spurious: {seed: 19, value: 5}
   trajectory_rms: {seed: 10, value: 0.0661599}
   map_ghost_cells: {seed: 3, value: 0.015756}
   map_free_outside: {seed: 10, value: 0.0191701}
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999352
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1931
-    seconds: 24.0339
+    seconds: 24.8035
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.992918
     nav_behind_specular: 0.000777808
     nav_short_off_surface: 5877
-    seconds: 10.415
+    seconds: 10.1518
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999046
     nav_behind_specular: 0.00668015
     nav_short_off_surface: 0
-    seconds: 15.8624
+    seconds: 15.5527
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -140,31 +140,31 @@ scenes:
     nav_stopped_at_surface: 0.999819
     nav_behind_specular: 0.000202155
     nav_short_off_surface: 0
-    seconds: 9.53691
+    seconds: 9.74223
   - name: scene_5_hall
     seed: 5
     scans: 2906
     phantoms_kept: 0.00722264
     behind_glass_kept: 0.997444
-    valid_removed: 0.00159222
+    valid_removed: 0.0015932
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 1
-    prefilter_precision: 0.892268
+    prefilter_precision: 0.892248
     prefilter_recall: 0.751367
     mapped_phantoms_kept: 0.00611814
-    mapped_valid_removed: 0.00162006
+    mapped_valid_removed: 0.00162299
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0340141
+    trajectory_rms: 0.0340143
     map_ghost_cells: 0.00703194
     map_free_outside: 0.00353363
     map_coverage: 0.953122
     map_coverage_through_glass: 0.988242
     nav_stopped_at_surface: 0.999552
-    nav_behind_specular: 0.00432107
+    nav_behind_specular: 0.00432087
     nav_short_off_surface: 14474
-    seconds: 18.4701
+    seconds: 18.2967
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.991069
     nav_behind_specular: 0.000272681
     nav_short_off_surface: 4857
-    seconds: 7.58465
+    seconds: 7.77765
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999092
     nav_behind_specular: 0.00229822
     nav_short_off_surface: 28448
-    seconds: 21.6032
+    seconds: 21.8974
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999706
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 14.0527
+    seconds: 14.3359
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.998105
     nav_behind_specular: 0.00217691
     nav_short_off_surface: 7269
-    seconds: 24.8051
+    seconds: 24.4687
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999985
     nav_behind_specular: 0.000498273
     nav_short_off_surface: 0
-    seconds: 8.67873
+    seconds: 8.3373
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -296,19 +296,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.878517
     prefilter_recall: 0.853604
-    mapped_phantoms_kept: 0.000860691
-    mapped_valid_removed: 0.000846245
+    mapped_phantoms_kept: 0.000888015
+    mapped_valid_removed: 0.000850414
     mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00835513
-    map_ghost_cells: 0.00244499
-    map_free_outside: 0.000555313
-    map_coverage: 0.995225
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.00837523
+    map_ghost_cells: 0.00275314
+    map_free_outside: 0.00055532
+    map_coverage: 0.998143
     map_coverage_through_glass: 0.997937
     nav_stopped_at_surface: 0.997194
     nav_behind_specular: 0.00847959
     nav_short_off_surface: 46396
-    seconds: 19.5798
+    seconds: 19.8565
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000493641
     nav_short_off_surface: 0
-    seconds: 11.3137
+    seconds: 11.3425
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.999416
     nav_behind_specular: 0.00272793
     nav_short_off_surface: 6278
-    seconds: 22.1971
+    seconds: 21.1073
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999871
     nav_behind_specular: 0.000937934
     nav_short_off_surface: 0
-    seconds: 10.782
+    seconds: 10.8701
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -391,20 +391,20 @@ scenes:
     surfaces_found: 11
     surfaces_spurious: 0
     prefilter_precision: 0.976007
-    prefilter_recall: 0.88331
-    mapped_phantoms_kept: 0.0018025
-    mapped_valid_removed: 0.00146117
+    prefilter_recall: 0.88332
+    mapped_phantoms_kept: 0.00194809
+    mapped_valid_removed: 0.00147936
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00678161
-    map_ghost_cells: 0.00618238
-    map_free_outside: 4.15894e-05
-    map_coverage: 0.966023
+    trajectory_rms: 0.00677607
+    map_ghost_cells: 0.00618812
+    map_free_outside: 1.66363e-05
+    map_coverage: 0.966216
     map_coverage_through_glass: 0.968578
     nav_stopped_at_surface: 0.999275
-    nav_behind_specular: 0.00149995
+    nav_behind_specular: 0.00149994
     nav_short_off_surface: 1776
-    seconds: 19.6776
+    seconds: 19.6912
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344114
     nav_short_off_surface: 0
-    seconds: 10.7744
+    seconds: 10.7434
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.99805
     nav_behind_specular: 0.00280415
     nav_short_off_surface: 7159
-    seconds: 16.6299
+    seconds: 16.4247
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,31 +476,31 @@ scenes:
     nav_stopped_at_surface: 0.999983
     nav_behind_specular: 0.0003137
     nav_short_off_surface: 0
-    seconds: 13.4676
+    seconds: 13.7994
   - name: scene_19_hall
     seed: 19
     scans: 2752
-    phantoms_kept: 0.00400597
-    behind_glass_kept: 0.990477
-    valid_removed: 0.00172482
+    phantoms_kept: 0.00389843
+    behind_glass_kept: 0.984503
+    valid_removed: 0.00170307
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 4
-    prefilter_precision: 0.96194
-    prefilter_recall: 0.841101
-    mapped_phantoms_kept: 0.004705
-    mapped_valid_removed: 0.00198715
+    surfaces_spurious: 5
+    prefilter_precision: 0.961955
+    prefilter_recall: 0.841085
+    mapped_phantoms_kept: 0.00547124
+    mapped_valid_removed: 0.00186038
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.0155527
-    map_ghost_cells: 0.000644745
-    map_free_outside: 0.000420695
-    map_coverage: 0.995394
-    map_coverage_through_glass: 0.991349
-    nav_stopped_at_surface: 0.998146
-    nav_behind_specular: 0.00199829
+    mapped_surfaces_spurious: 5
+    trajectory_rms: 0.0155449
+    map_ghost_cells: 0.000649351
+    map_free_outside: 0.000416503
+    map_coverage: 0.995636
+    map_coverage_through_glass: 0.991858
+    nav_stopped_at_surface: 0.998364
+    nav_behind_specular: 0.00199833
     nav_short_off_surface: 5590
-    seconds: 13.7681
+    seconds: 13.865
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999663
     nav_behind_specular: 7.25676e-05
     nav_short_off_surface: 39097
-    seconds: 9.76254
+    seconds: 9.73848
