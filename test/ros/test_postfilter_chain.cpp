@@ -122,32 +122,33 @@ TEST_F(PostFilterChain, PassByFindsTheMirror) {
       classified_.load(), mirror_affected_.load(), history_scans_.load(), layer_points_.load());
 }
 
-// The mirror's I2/I1 is about 0.97: with metal_factor raised above it, live, the next run calls
-// the same surface metal; back at the default, a mirror again.
-TEST_F(PostFilterChain, ReconfiguredMetalFactorDecidesTheNextRun) {
+// The mirror's first returns leave about 0.37 about their law (metal's leave the intensity
+// noise): with metal_law_residual raised above it, live, the next run calls the same surface
+// metal; back at the default, a mirror again.
+TEST_F(PostFilterChain, ReconfiguredMetalLawDecidesTheNextRun) {
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
   while (ros::WallTime::now() < deadline && surface_messages_ == 0) ros::WallDuration(0.1).sleep();
   ASSERT_GT(surface_messages_.load(), 0) << "no classification run within 60 s";
   ros::ServiceClient reconfigure =
       nh_.serviceClient<dynamic_reconfigure::Reconfigure>("postfilter/set_parameters");
   ASSERT_TRUE(reconfigure.waitForExistence(ros::Duration(5.0)));
-  const auto setMetalFactor = [&](double value) {
+  const auto setMetalLaw = [&](double value) {
     dynamic_reconfigure::Reconfigure call;
     dynamic_reconfigure::DoubleParameter parameter;
-    parameter.name = "metal_factor";
+    parameter.name = "metal_law_residual";
     parameter.value = value;
     call.request.config.doubles.push_back(parameter);
     if (!reconfigure.call(call)) return -1.0;
     for (const auto& d : call.response.config.doubles)
-      if (d.name == "metal_factor") return d.value;
+      if (d.name == "metal_law_residual") return d.value;
     return -1.0;
   };
-  EXPECT_DOUBLE_EQ(setMetalFactor(1.5), 1.5);
+  EXPECT_DOUBLE_EQ(setMetalLaw(1.5), 1.5);
   ASSERT_TRUE(runAgain());
   EXPECT_EQ(sampleMaterial(), rc::ReflectiveSurface::METAL);
-  // Out of range (0 .. 5): clamped by dynamic_reconfigure, not taken as it is.
-  EXPECT_DOUBLE_EQ(setMetalFactor(50.0), 5.0);
-  EXPECT_DOUBLE_EQ(setMetalFactor(0.88), 0.88);
+  // Out of range (0 .. 10): clamped by dynamic_reconfigure, not taken as it is.
+  EXPECT_DOUBLE_EQ(setMetalLaw(50.0), 10.0);
+  EXPECT_DOUBLE_EQ(setMetalLaw(0.1), 0.1);
   ASSERT_TRUE(runAgain());
   EXPECT_EQ(sampleMaterial(), rc::ReflectiveSurface::MIRROR);
 }
