@@ -31,11 +31,14 @@ double relativeSpread(const MaterialEvidence& e) {
   return e.intensity_factor > 0.0 ? e.intensity_factor_spread / e.intensity_factor : 0.0;
 }
 
+// Whether enough beams had an I1 and an I2 for the law of the first returns to decide.
+bool lawDecides(const MaterialEvidence& e) { return e.law_beams >= kMinLawBeams; }
+
 // The level of I2/I1 from min_scans on; its spread only from kMinSpreadScans on: the quartiles
 // of three factors are two of them (held-out seed 1019's mirror, 3 scans, spread 0.31: METAL).
 // The law of the first returns decides where enough beams had an I1 and an I2.
 bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e, int min_scans) {
-  if (e.law_beams >= kMinLawBeams) return e.law_residual < metalLawLimit(o, e);
+  if (lawDecides(e)) return e.law_residual < metalLawLimit(o, e);
   if (e.factor_scans < std::max(min_scans, 1)) return false;
   return e.intensity_factor < o.metal_factor ||
          (e.factor_scans >= kMinSpreadScans && relativeSpread(e) > o.metal_factor_spread);
@@ -77,8 +80,9 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
     if (e.reflection_fit >= o.reflection_fit_specular) {
       // Specular: what lies behind is the room in the surface. Metal's weak diffuse return
       // comes first and is the stronger one; a mirror's front returns about as much.
-      // The intensities' margin: a factor of 2 from metal_law_residual where the law decides.
-      const bool by_law = e.law_beams >= kMinLawBeams && e.law_residual > 0.0;
+      // The intensities' margin: a factor of 2 from the law's limit (metalLawLimit) where the
+      // law decides.
+      const bool by_law = lawDecides(e) && e.law_residual > 0.0;
       const double law_margin =
           by_law ? clamp01(std::abs(std::log(e.law_residual / metalLawLimit(o, e))) / std::log(2.0))
                  : 0.0;
