@@ -72,6 +72,7 @@ add_library(reflection_classifier_core
   src/core/law_fit.cpp
   src/core/surface_labelling.cpp src/core/reflected_points.cpp src/core/pass_by_trigger.cpp
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
+  src/core/mirror_backs.cpp
   src/core/postfilter.cpp src/core/postfilter_stage.cpp src/core/tsd_grid.cpp
   src/core/tsd_registration.cpp src/core/occupancy_map.cpp src/core/tsd_mapper.cpp
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
@@ -286,6 +287,7 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_global_surface reflection_classifier_core)
   rc_unit_test(test_hole_crossings reflection_classifier_core)
   rc_unit_test(test_hole_surfaces reflection_classifier_core)
+  rc_unit_test(test_mirror_backs reflection_classifier_core)
   rc_unit_test(test_surface_labelling ${RC_EMULATED})
   rc_unit_test(test_reflected_points ${RC_EMULATED})
   rc_unit_test(test_pass_by_trigger ${RC_EMULATED})

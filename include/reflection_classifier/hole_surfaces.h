@@ -38,6 +38,14 @@ constexpr double kSilentMirrorShare = 0.9;
 // wall at grazing incidence does not. Hole surfaces are fitted through these.
 bool silentFromNearNormal(const HoleCrossing& crossing);
 
+// Grows a hole surface along its line over the crossings (on no found surface) seen within 45
+// degrees of its normal, silent or not, that continue it with no gap wider than `gap`: a
+// corridor's far mirror shows the corridor on in its room, within reach, and only part of its
+// hole is silent. A doorway with a room behind has no silent part to grow from, and a hole at
+// least kSilentMirrorShare silent does not grow.
+void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
+                       double band, double gap);
+
 struct HoleSurface {
   GlobalSurface surface;
   // Of the crossings within `band` of it and on no found surface, those that are silent.

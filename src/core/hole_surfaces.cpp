@@ -81,6 +81,39 @@ bool sensorPassedThrough(const GlobalSurface& surface,
   return false;
 }
 
+void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
+                       double band, double gap) {
+  const Eigen::Vector2d origin = surface.start, direction = surface.direction();
+  const Eigen::Vector2d normal = surface.normal();
+  std::vector<double> along;
+  size_t on = 0, silent = 0;
+  const double length = surface.length();
+  for (const PooledCrossing& c : pooled) {
+    if (c.on_found || c.crossing.facing < kSilentMirrorFacing ||
+        std::abs(normal.dot(c.crossing.point - origin)) > band)
+      continue;
+    const double a = direction.dot(c.crossing.point - origin);
+    along.push_back(a);
+    if (a >= 0.0 && a <= length) {
+      ++on;
+      silent += c.crossing.silent;
+    }
+  }
+  // Where the room in the mirror lies out of reach the whole mirror is silent, and a silent
+  // hole is whole: the few crossings that bring something back beside it are its edges' mixed
+  // pixels (a training corridor's far mirror grew by 0.2 m over them).
+  if (on == 0 || silent >= kSilentMirrorShare * on) return;
+  std::sort(along.begin(), along.end());
+  double from = 0.0, to = length;
+  // Upwards from the end, then downwards from the start, each step at most `gap`.
+  for (double a : along)
+    if (a > to && a <= to + gap) to = a;
+  for (auto a = along.rbegin(); a != along.rend(); ++a)
+    if (*a < from && *a >= from - gap) from = *a;
+  surface.start = origin + from * direction;
+  surface.end = origin + to * direction;
+}
+
 bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,
                 double band) {
   const LineCrossings counts = countCrossings(scans, surface.start, surface.end, band,

@@ -8,6 +8,7 @@
 #include "reflection_classifier/intensity_noise.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/material.h"
+#include "reflection_classifier/mirror_backs.h"
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/ransac_lines.h"
 #include "reflection_classifier/reflected_points.h"
@@ -145,9 +146,11 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
 
 // Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
 // from the found surfaces and the known ones that are no specular (a known mirror may grow by
-// its hole). A hole on the line of a found surface is kept only when mostly silent: the echoes
-// found part of a far mirror, its silence shows the rest. Other holes on found lines add only
-// their own mistakes (a phantom wall behind a mirror has gaps too).
+// its hole), and grown over the rest of the hole. A hole on the line of a found surface is kept
+// only when mostly silent: the echoes found part of a far mirror, its silence shows the rest. Other
+// holes on found lines add only their own mistakes (a phantom wall behind a mirror has gaps too).
+// Then the backs of free-standing mirrors (mirror_backs.h) that no found surface or hole explains.
+// Both are holes to classify: the reflected-points test must bear them out.
 std::vector<HoleSurface> findHoleSurfaces(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
@@ -159,6 +162,7 @@ std::vector<HoleSurface> findHoleSurfaces(
     if (silentFromNearNormal(c.crossing)) points.push_back(c.crossing.point);
   std::vector<HoleSurface> holes;
   for (GlobalSurface s : findSurfaces(thin(points, o.cell_size), o)) {
+    growOverCrossings(s, pooled, o.surface_band, o.segment_gap);
     if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band)) continue;
     HoleSurface hole = describeHole(s, pooled, o.surface_band);
     hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {
@@ -167,6 +171,25 @@ std::vector<HoleSurface> findHoleSurfaces(
     });
     if (!hole.extends_found || hole.silent_share >= kSilentMirrorShare)
       holes.push_back(std::move(hole));
+  }
+  const auto explained = [&](const GlobalSurface& back) {
+    const auto holds = [&](GlobalSurface surface) { return absorbSurface(surface, back, o); };
+    return std::any_of(found.begin(), found.end(), holds) ||
+           std::any_of(holes.begin(), holes.end(),
+                       [&](const HoleSurface& h) { return holds(h.surface); });
+  };
+  // Passings on a found surface are its own (a pane's); what is left is fitted.
+  const auto sampled = sampleScans(scans, kMirrorBackScans);
+  std::vector<Eigen::Vector2d> passings;
+  for (const Eigen::Vector2d& p : wallPassings(sampled))
+    if (!onASurface(p, found, o.surface_band)) passings.push_back(p);
+  for (const GlobalSurface& back : findSurfaces(thin(passings, o.cell_size), o)) {
+    if (!solidFromOneSide(sidedCrossings(back, sampled, o.surface_band)) || explained(back) ||
+        sensorPassedThrough(back, scans))
+      continue;
+    HoleSurface hole;
+    hole.surface = back;
+    holes.push_back(std::move(hole));
   }
   return holes;
 }

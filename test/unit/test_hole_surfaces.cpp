@@ -110,3 +110,38 @@ TEST(HoleSurfaces, SilentMirrorNeedsSilenceNearTheNormalThroughOpenSpace) {
   answered.silent_share = 0.6;
   EXPECT_FALSE(rc::silentMirror(answered, open_space));
 }
+
+TEST(HoleSurfaces, AHoleGrowsOverItsCrossingsThatBringTheRoomBack) {
+  // Crossings on x = 4: for |y| <= 0.2 every other one silent (the room in the mirror within
+  // reach but for its far end), for y up to 0.8 the room coming back, then one 0.7 m further on;
+  // below, a crossing at grazing incidence and one on a found surface.
+  const auto pooled = [](bool piece_silent) {
+    std::vector<rc::PooledCrossing> crossings;
+    const auto add = [&](double y, bool silent, double facing, bool on_found) {
+      rc::PooledCrossing c;
+      c.crossing.point = {4.0, y};
+      c.crossing.silent = silent;
+      c.crossing.facing = facing;
+      c.on_found = on_found;
+      crossings.push_back(c);
+    };
+    int i = 0;
+    for (double y = -0.2; y <= 0.2 + 1e-9; y += 0.02)
+      add(y, piece_silent || i++ % 2 == 0, 0.95, false);
+    for (double y = 0.22; y <= 0.8 + 1e-9; y += 0.02) add(y, false, 0.9, false);
+    add(1.5, false, 0.9, false);
+    add(-0.3, false, 0.3, false);
+    add(-0.25, false, 0.9, true);
+    return crossings;
+  };
+  rc::GlobalSurface hole = along({4, -0.2}, {4, 0.2});
+  rc::growOverCrossings(hole, pooled(false), 0.05, 0.3);
+  EXPECT_NEAR(hole.start.y(), -0.2, 1e-9);
+  EXPECT_NEAR(hole.end.y(), 0.8, 1e-9);
+  EXPECT_NEAR(hole.end.x(), 4.0, 1e-9);
+  // A silent hole is whole: what comes back beside it is its edges'.
+  rc::GlobalSurface silent = along({4, -0.2}, {4, 0.2});
+  rc::growOverCrossings(silent, pooled(true), 0.05, 0.3);
+  EXPECT_NEAR(silent.start.y(), -0.2, 1e-9);
+  EXPECT_NEAR(silent.end.y(), 0.2, 1e-9);
+}

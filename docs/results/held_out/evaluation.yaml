@@ -3,11 +3,11 @@ aggregate:
   scans: 61516
   phantoms_kept: 0.00152297
   behind_glass_kept: 0.989309
-  valid_removed: 0.000833705
+  valid_removed: 0.000833961
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 5
-  prefilter_precision: 0.951458
+  prefilter_precision: 0.951511
   prefilter_recall: 0.919397
   mapped_phantoms_kept: 0.00228796
   mapped_valid_removed: 0.00102729
@@ -18,9 +18,9 @@ aggregate:
   map_free_outside: 0.00285192
   map_coverage: 0.982477
   map_coverage_through_glass: 0.984488
-  nav_stopped_at_surface: 0.998779
+  nav_stopped_at_surface: 0.999149
   nav_behind_specular: 0.00239811
-  nav_short_off_surface: 219518
+  nav_short_off_surface: 214419
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
@@ -36,7 +36,7 @@ worst:
   map_free_outside: {seed: 1002, value: 0.0229209}
   map_coverage: {seed: 1017, value: 0.940022}
   map_coverage_through_glass: {seed: 1016, value: 0.965567}
-  nav_stopped_at_surface: {seed: 1001, value: 0.988173}
+  nav_stopped_at_surface: {seed: 1001, value: 0.995025}
   nav_behind_specular: {seed: 1009, value: 0.00669467}
   nav_short_off_surface: {seed: 1012, value: 38352}
 confidence:
@@ -50,11 +50,11 @@ scenes:
     scans: 2751
     phantoms_kept: 0.0039113
     behind_glass_kept: 0.926746
-    valid_removed: 0.00126353
+    valid_removed: 0.00126924
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.887935
+    prefilter_precision: 0.888971
     prefilter_recall: 0.855424
     mapped_phantoms_kept: 0.00365276
     mapped_valid_removed: 0.00141403
@@ -65,10 +65,10 @@ scenes:
     map_free_outside: 3.65442e-06
     map_coverage: 0.985121
     map_coverage_through_glass: 0.983627
-    nav_stopped_at_surface: 0.988173
-    nav_behind_specular: 0.00326523
-    nav_short_off_surface: 6874
-    seconds: 17.764
+    nav_stopped_at_surface: 0.995025
+    nav_behind_specular: 0.00326526
+    nav_short_off_surface: 1775
+    seconds: 22.0438
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999947
     nav_behind_specular: 0.000257303
     nav_short_off_surface: 25377
-    seconds: 13.7558
+    seconds: 15.5705
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999152
     nav_behind_specular: 0.00358157
     nav_short_off_surface: 10014
-    seconds: 20.5538
+    seconds: 25.3128
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.999931
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 15.4718
+    seconds: 17.1014
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -164,7 +164,7 @@ scenes:
     nav_stopped_at_surface: 0.99952
     nav_behind_specular: 0.00365805
     nav_short_off_surface: 8620
-    seconds: 15.763
+    seconds: 18.7237
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.999749
     nav_behind_specular: 0.000537923
     nav_short_off_surface: 0
-    seconds: 10.6828
+    seconds: 11.7607
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999261
     nav_behind_specular: 0.00590202
     nav_short_off_surface: 13577
-    seconds: 28.22
+    seconds: 34.136
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.9999
     nav_behind_specular: 0.000361828
     nav_short_off_surface: 0
-    seconds: 7.46378
+    seconds: 8.39706
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.998685
     nav_behind_specular: 0.00669467
     nav_short_off_surface: 23641
-    seconds: 23.2263
+    seconds: 28.0889
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999873
     nav_behind_specular: 0.000418753
     nav_short_off_surface: 0
-    seconds: 7.91361
+    seconds: 9.47954
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997419
     nav_behind_specular: 0.00190706
     nav_short_off_surface: 1684
-    seconds: 13.5765
+    seconds: 17.2131
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999896
     nav_behind_specular: 0.000245072
     nav_short_off_surface: 38352
-    seconds: 12.857
+    seconds: 16.0693
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.998559
     nav_behind_specular: 0.00495275
     nav_short_off_surface: 14321
-    seconds: 21.8395
+    seconds: 27.9965
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886803
     nav_short_off_surface: 0
-    seconds: 7.23076
+    seconds: 8.10317
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -390,7 +390,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.931342
+    prefilter_precision: 0.93134
     prefilter_recall: 0.855308
     mapped_phantoms_kept: 0.000637774
     mapped_valid_removed: 0.000867505
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.998664
     nav_behind_specular: 0.00174252
     nav_short_off_surface: 6659
-    seconds: 18.9435
+    seconds: 22.7396
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999854
     nav_behind_specular: 0.00144524
     nav_short_off_surface: 13582
-    seconds: 11.0839
+    seconds: 12.7211
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.999334
     nav_behind_specular: 0.00305635
     nav_short_off_surface: 11483
-    seconds: 20.0774
+    seconds: 24.9986
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000887501
     nav_short_off_surface: 33588
-    seconds: 9.33898
+    seconds: 10.2592
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.999199
     nav_behind_specular: 0.00272143
     nav_short_off_surface: 11746
-    seconds: 18.5219
+    seconds: 22.191
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999909
     nav_behind_specular: 6.68775e-05
     nav_short_off_surface: 0
-    seconds: 8.72725
+    seconds: 10.1151

@@ -1,49 +1,49 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0672236
-  behind_glass_kept: 0.939156
-  valid_removed: 0.00394765
+  phantoms_kept: 0.051296
+  behind_glass_kept: 0.942043
+  valid_removed: 0.00406101
   surfaces_real: 168
-  surfaces_found: 138
-  surfaces_spurious: 20
-  prefilter_precision: 0.95582
-  prefilter_recall: 0.837492
-  mapped_phantoms_kept: 0.0583587
-  mapped_valid_removed: 0.00399295
-  mapped_surfaces_found: 133
-  mapped_surfaces_spurious: 21
-  trajectory_rms: 0.0427108
-  map_ghost_cells: 0.063847
-  map_free_outside: 0.169995
-  map_coverage: 0.87021
-  map_coverage_through_glass: 0.916949
-  nav_stopped_at_surface: 0.995793
-  nav_behind_specular: 0.0122633
-  nav_short_off_surface: 260630
+  surfaces_found: 142
+  surfaces_spurious: 21
+  prefilter_precision: 0.953422
+  prefilter_recall: 0.840625
+  mapped_phantoms_kept: 0.0754801
+  mapped_valid_removed: 0.00403365
+  mapped_surfaces_found: 138
+  mapped_surfaces_spurious: 20
+  trajectory_rms: 0.0427089
+  map_ghost_cells: 0.0696174
+  map_free_outside: 0.146192
+  map_coverage: 0.869684
+  map_coverage_through_glass: 0.916753
+  nav_stopped_at_surface: 0.995771
+  nav_behind_specular: 0.0115232
+  nav_short_off_surface: 260548
 worst:
-  phantoms_kept: {seed: 1011, value: 0.426494}
+  phantoms_kept: {seed: 1009, value: 0.174331}
   behind_glass_kept: {seed: 1001, value: 0.662041}
   valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1005, value: 4}
-  prefilter_precision: {seed: 1007, value: 0.852717}
+  prefilter_precision: {seed: 1005, value: 0.855692}
   prefilter_recall: {seed: 1013, value: 0.000267785}
-  mapped_phantoms_kept: {seed: 1011, value: 0.433877}
+  mapped_phantoms_kept: {seed: 1009, value: 0.441529}
   mapped_valid_removed: {seed: 1016, value: 0.0140323}
-  mapped_surfaces_spurious: {seed: 1009, value: 5}
+  mapped_surfaces_spurious: {seed: 1005, value: 4}
   trajectory_rms: {seed: 1013, value: 0.124367}
   map_ghost_cells: {seed: 1018, value: 0.225454}
   map_free_outside: {seed: 1016, value: 0.501475}
-  map_coverage: {seed: 1013, value: 0.624481}
+  map_coverage: {seed: 1013, value: 0.624222}
   map_coverage_through_glass: {seed: 1013, value: 0.697051}
-  nav_stopped_at_surface: {seed: 1007, value: 0.978968}
+  nav_stopped_at_surface: {seed: 1007, value: 0.979438}
   nav_behind_specular: {seed: 1001, value: 0.0345541}
   nav_short_off_surface: {seed: 1002, value: 108194}
 confidence:
   - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 4, typed_right: 4}
-  - {from: 0.5, to: 0.75, surfaces: 7, typed_right: 6}
-  - {from: 0.75, to: 1, surfaces: 139, typed_right: 131}
+  - {from: 0.25, to: 0.5, surfaces: 5, typed_right: 5}
+  - {from: 0.5, to: 0.75, surfaces: 11, typed_right: 10}
+  - {from: 0.75, to: 1, surfaces: 137, typed_right: 130}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.994283
     nav_behind_specular: 0.0345541
     nav_short_off_surface: 310
-    seconds: 23.3267
+    seconds: 30.4587
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.99947
     nav_behind_specular: 0.00132188
     nav_short_off_surface: 108194
-    seconds: 12.2962
+    seconds: 13.7171
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -104,43 +104,43 @@ scenes:
     surfaces_spurious: 3
     prefilter_precision: 0.945475
     prefilter_recall: 0.891959
-    mapped_phantoms_kept: 0.0109995
-    mapped_valid_removed: 0.00436928
+    mapped_phantoms_kept: 0.0137131
+    mapped_valid_removed: 0.00439638
     mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.0311079
-    map_ghost_cells: 0.0114716
-    map_free_outside: 0.00963057
-    map_coverage: 0.83869
-    map_coverage_through_glass: 0.902731
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0315217
+    map_ghost_cells: 0.014985
+    map_free_outside: 0.00970085
+    map_coverage: 0.825743
+    map_coverage_through_glass: 0.888517
     nav_stopped_at_surface: 0.995238
     nav_behind_specular: 0.00669451
     nav_short_off_surface: 11444
-    seconds: 28.9438
+    seconds: 33.6329
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
     phantoms_kept: 0.000288406
     behind_glass_kept: 0.948585
-    valid_removed: 0.0034912
+    valid_removed: 0.00345097
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.971972
+    prefilter_precision: 0.97206
     prefilter_recall: 0.79716
-    mapped_phantoms_kept: 0.00025555
-    mapped_valid_removed: 0.00240964
+    mapped_phantoms_kept: 0.000222694
+    mapped_valid_removed: 0.00216153
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0180574
-    map_ghost_cells: 0
-    map_free_outside: 0.0133874
-    map_coverage: 0.863148
-    map_coverage_through_glass: 0.78244
-    nav_stopped_at_surface: 0.994561
-    nav_behind_specular: 0.0101756
+    trajectory_rms: 0.0181166
+    map_ghost_cells: 0.000357015
+    map_free_outside: 0.00933999
+    map_coverage: 0.861828
+    map_coverage_through_glass: 0.777001
+    nav_stopped_at_surface: 0.994562
+    nav_behind_specular: 0.0101755
     nav_short_off_surface: 2341
-    seconds: 14.7704
+    seconds: 18.3936
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -164,17 +164,17 @@ scenes:
     nav_stopped_at_surface: 0.997151
     nav_behind_specular: 0.00231937
     nav_short_off_surface: 0
-    seconds: 21.6096
+    seconds: 26.2806
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
     phantoms_kept: 0.0040328
     behind_glass_kept: 0.999997
-    valid_removed: 0.00581367
+    valid_removed: 0.00576744
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.976459
+    prefilter_precision: 0.976444
     prefilter_recall: 0.974984
     mapped_phantoms_kept: 0.00224798
     mapped_valid_removed: 0.00443948
@@ -185,34 +185,34 @@ scenes:
     map_free_outside: 0.0581925
     map_coverage: 0.938293
     map_coverage_through_glass: 0.968963
-    nav_stopped_at_surface: 0.996805
-    nav_behind_specular: 0.00333632
+    nav_stopped_at_surface: 0.996799
+    nav_behind_specular: 0.00333631
     nav_short_off_surface: 0
-    seconds: 14.5372
+    seconds: 16.8341
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
-    phantoms_kept: 0.0771282
-    behind_glass_kept: 0.972635
-    valid_removed: 0.00457261
+    phantoms_kept: 0.088727
+    behind_glass_kept: 0.972706
+    valid_removed: 0.00457651
     surfaces_real: 11
-    surfaces_found: 9
-    surfaces_spurious: 1
-    prefilter_precision: 0.852717
-    prefilter_recall: 0.654026
-    mapped_phantoms_kept: 0.0964453
-    mapped_valid_removed: 0.00423434
-    mapped_surfaces_found: 7
+    surfaces_found: 8
+    surfaces_spurious: 2
+    prefilter_precision: 0.855962
+    prefilter_recall: 0.664627
+    mapped_phantoms_kept: 0.0916069
+    mapped_valid_removed: 0.00405432
+    mapped_surfaces_found: 8
     mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0237992
-    map_ghost_cells: 0.0224719
-    map_free_outside: 0.00298774
-    map_coverage: 0.897214
-    map_coverage_through_glass: 0.777051
-    nav_stopped_at_surface: 0.978968
-    nav_behind_specular: 0.00728509
-    nav_short_off_surface: 106062
-    seconds: 27.7171
+    trajectory_rms: 0.0235029
+    map_ghost_cells: 0.0235832
+    map_free_outside: 0.00318289
+    map_coverage: 0.90072
+    map_coverage_through_glass: 0.785103
+    nav_stopped_at_surface: 0.979438
+    nav_behind_specular: 0.00725193
+    nav_short_off_surface: 105646
+    seconds: 33.4843
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,31 +236,31 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.00061864
     nav_short_off_surface: 12997
-    seconds: 6.47051
+    seconds: 7.65056
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
     phantoms_kept: 0.174331
     behind_glass_kept: 0.931352
-    valid_removed: 0.0031386
+    valid_removed: 0.00312774
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 3
-    prefilter_precision: 0.912717
-    prefilter_recall: 0.757797
-    mapped_phantoms_kept: 0.0282823
-    mapped_valid_removed: 0.00492341
-    mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 5
-    trajectory_rms: 0.00760785
-    map_ghost_cells: 0.0684239
-    map_free_outside: 0.425367
-    map_coverage: 0.988604
-    map_coverage_through_glass: 0.988545
-    nav_stopped_at_surface: 0.992258
-    nav_behind_specular: 0.0336711
+    prefilter_precision: 0.916279
+    prefilter_recall: 0.799373
+    mapped_phantoms_kept: 0.441529
+    mapped_valid_removed: 0.00348922
+    mapped_surfaces_found: 9
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.00687032
+    map_ghost_cells: 0.188679
+    map_free_outside: 0.430029
+    map_coverage: 0.986998
+    map_coverage_through_glass: 0.987503
+    nav_stopped_at_surface: 0.992548
+    nav_behind_specular: 0.0237441
     nav_short_off_surface: 692
-    seconds: 34.6919
+    seconds: 38.1357
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,31 +284,31 @@ scenes:
     nav_stopped_at_surface: 0.999806
     nav_behind_specular: 0.0140361
     nav_short_off_surface: 0
-    seconds: 9.20934
+    seconds: 9.24161
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.426494
-    behind_glass_kept: 0.97939
-    valid_removed: 0.00302249
+    phantoms_kept: 0.0153431
+    behind_glass_kept: 0.976436
+    valid_removed: 0.00647992
     surfaces_real: 11
-    surfaces_found: 9
+    surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.985053
-    prefilter_recall: 0.817603
-    mapped_phantoms_kept: 0.433877
-    mapped_valid_removed: 0.00295097
-    mapped_surfaces_found: 8
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0272183
-    map_ghost_cells: 0.0277992
-    map_free_outside: 0.0215366
+    prefilter_precision: 0.900617
+    prefilter_recall: 0.821633
+    mapped_phantoms_kept: 0.0928613
+    mapped_valid_removed: 0.00598387
+    mapped_surfaces_found: 10
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0271379
+    map_ghost_cells: 0.0380952
+    map_free_outside: 0.046337
     map_coverage: 0.976329
-    map_coverage_through_glass: 0.947191
-    nav_stopped_at_surface: 0.999399
-    nav_behind_specular: 0.00708693
-    nav_short_off_surface: 9318
-    seconds: 11.6769
+    map_coverage_through_glass: 0.949438
+    nav_stopped_at_surface: 0.998126
+    nav_behind_specular: 0.00697954
+    nav_short_off_surface: 9652
+    seconds: 13.3463
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.994831
     nav_behind_specular: 0.00238251
     nav_short_off_surface: 3428
-    seconds: 13.3056
+    seconds: 14.8091
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -344,27 +344,27 @@ scenes:
     surfaces_spurious: 1
     prefilter_precision: 1
     prefilter_recall: 0.000267785
-    mapped_phantoms_kept: 0.0728479
-    mapped_valid_removed: 0.00180474
-    mapped_surfaces_found: 2
+    mapped_phantoms_kept: 0.00642977
+    mapped_valid_removed: 0.00327885
+    mapped_surfaces_found: 3
     mapped_surfaces_spurious: 2
     trajectory_rms: 0.124367
-    map_ghost_cells: 0.174368
-    map_free_outside: 0.0314126
-    map_coverage: 0.624481
+    map_ghost_cells: 0.174133
+    map_free_outside: 0.0306476
+    map_coverage: 0.624222
     map_coverage_through_glass: 0.697051
     nav_stopped_at_surface: 1
     nav_behind_specular: 0.00894183
     nav_short_off_surface: 0
-    seconds: 5.07024
+    seconds: 5.61421
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
-    phantoms_kept: 0.0838834
+    phantoms_kept: 0.000266714
     behind_glass_kept: 0.980501
-    valid_removed: 0.00553481
+    valid_removed: 0.00558803
     surfaces_real: 6
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.969658
     prefilter_recall: 0.671212
@@ -380,31 +380,31 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 8.32621
+    seconds: 10.3381
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.00782215
-    behind_glass_kept: 0.837982
-    valid_removed: 0.00163499
+    phantoms_kept: 0.0081548
+    behind_glass_kept: 0.899845
+    valid_removed: 0.00170268
     surfaces_real: 11
-    surfaces_found: 9
+    surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.955283
-    prefilter_recall: 0.808782
-    mapped_phantoms_kept: 0.00919555
-    mapped_valid_removed: 0.00142479
+    prefilter_precision: 0.953861
+    prefilter_recall: 0.809693
+    mapped_phantoms_kept: 0.0101013
+    mapped_valid_removed: 0.00182451
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0109291
-    map_ghost_cells: 0
-    map_free_outside: 0.000625705
-    map_coverage: 0.770688
-    map_coverage_through_glass: 0.947291
-    nav_stopped_at_surface: 0.999326
-    nav_behind_specular: 0.0210102
+    trajectory_rms: 0.0109619
+    map_ghost_cells: 0.000304599
+    map_free_outside: 0.000643357
+    map_coverage: 0.771464
+    map_coverage_through_glass: 0.948174
+    nav_stopped_at_surface: 0.999397
+    nav_behind_specular: 0.0200901
     nav_short_off_surface: 0
-    seconds: 21.0478
+    seconds: 28.4615
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 14.8819
+    seconds: 17.415
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -452,18 +452,18 @@ scenes:
     nav_stopped_at_surface: 0.996842
     nav_behind_specular: 0.00378139
     nav_short_off_surface: 5837
-    seconds: 20.5161
+    seconds: 25.5307
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
-    phantoms_kept: 0.142544
+    phantoms_kept: 0.142537
     behind_glass_kept: 1
     valid_removed: 0.00784738
     surfaces_real: 5
     surfaces_found: 4
     surfaces_spurious: 0
-    prefilter_precision: 0.969894
-    prefilter_recall: 0.925336
+    prefilter_precision: 0.969932
+    prefilter_recall: 0.924878
     mapped_phantoms_kept: 0.150805
     mapped_valid_removed: 0.00900941
     mapped_surfaces_found: 4
@@ -473,10 +473,10 @@ scenes:
     map_free_outside: 0.44507
     map_coverage: 0.933168
     map_coverage_through_glass: 0.938679
-    nav_stopped_at_surface: 0.995387
-    nav_behind_specular: 0.0166391
+    nav_stopped_at_surface: 0.995382
+    nav_behind_specular: 0.0167649
     nav_short_off_surface: 7
-    seconds: 12.0248
+    seconds: 13.6373
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -486,42 +486,42 @@ scenes:
     surfaces_real: 11
     surfaces_found: 8
     surfaces_spurious: 0
-    prefilter_precision: 0.971636
+    prefilter_precision: 0.972007
     prefilter_recall: 0.774703
-    mapped_phantoms_kept: 0.125593
-    mapped_valid_removed: 0.00307623
-    mapped_surfaces_found: 7
+    mapped_phantoms_kept: 0.130988
+    mapped_valid_removed: 0.00289953
+    mapped_surfaces_found: 8
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0133727
-    map_ghost_cells: 0.199953
-    map_free_outside: 0.380578
-    map_coverage: 0.760689
-    map_coverage_through_glass: 0.93641
-    nav_stopped_at_surface: 0.99901
+    trajectory_rms: 0.0133147
+    map_ghost_cells: 0.196487
+    map_free_outside: 0.314054
+    map_coverage: 0.763978
+    map_coverage_through_glass: 0.945976
+    nav_stopped_at_surface: 0.998983
     nav_behind_specular: 0.0170419
     nav_short_off_surface: 0
-    seconds: 21.2495
+    seconds: 30.8006
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
-    phantoms_kept: 0.217863
+    phantoms_kept: 0.000524097
     behind_glass_kept: 0.999993
-    valid_removed: 0.000707719
+    valid_removed: 0.000753378
     surfaces_real: 5
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.990079
     prefilter_recall: 0.912601
-    mapped_phantoms_kept: 0.218554
-    mapped_valid_removed: 0.000722608
-    mapped_surfaces_found: 4
+    mapped_phantoms_kept: 0.00121495
+    mapped_valid_removed: 0.000760822
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0182875
-    map_ghost_cells: 0.0809595
-    map_free_outside: 0.475788
-    map_coverage: 0.902799
+    map_ghost_cells: 0.000408497
+    map_free_outside: 0.00123595
+    map_coverage: 0.903555
     map_coverage_through_glass: 0.97358
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 8.47481
+    seconds: 9.92896

@@ -3,24 +3,24 @@ aggregate:
   scans: 61701
   phantoms_kept: 0.00136963
   behind_glass_kept: 0.984867
-  valid_removed: 0.000789645
+  valid_removed: 0.000789395
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 6
-  prefilter_precision: 0.955931
-  prefilter_recall: 0.918007
-  mapped_phantoms_kept: 0.0016789
-  mapped_valid_removed: 0.000790103
-  mapped_surfaces_found: 164
+  prefilter_precision: 0.956026
+  prefilter_recall: 0.918017
+  mapped_phantoms_kept: 0.00168314
+  mapped_valid_removed: 0.000791229
+  mapped_surfaces_found: 165
   mapped_surfaces_spurious: 8
-  trajectory_rms: 0.0214183
-  map_ghost_cells: 0.00227074
-  map_free_outside: 0.00281733
-  map_coverage: 0.982413
-  map_coverage_through_glass: 0.985449
-  nav_stopped_at_surface: 0.998615
-  nav_behind_specular: 0.00200906
-  nav_short_off_surface: 169152
+  trajectory_rms: 0.0213774
+  map_ghost_cells: 0.00226955
+  map_free_outside: 0.00294173
+  map_coverage: 0.982969
+  map_coverage_through_glass: 0.986518
+  nav_stopped_at_surface: 0.999237
+  nav_behind_specular: 0.00200605
+  nav_short_off_surface: 161590
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
@@ -36,7 +36,7 @@ worst:
   map_free_outside: {seed: 10, value: 0.0191701}
   map_coverage: {seed: 10, value: 0.868858}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
-  nav_stopped_at_surface: {seed: 6, value: 0.991069}
+  nav_stopped_at_surface: {seed: 11, value: 0.997194}
   nav_behind_specular: {seed: 11, value: 0.00847959}
   nav_short_off_surface: {seed: 11, value: 46396}
 confidence:
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999352
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1931
-    seconds: 24.8035
+    seconds: 30.1998
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -78,21 +78,21 @@ scenes:
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.973258
-    prefilter_recall: 0.970198
+    prefilter_precision: 0.974619
+    prefilter_recall: 0.971547
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.000749292
+    mapped_valid_removed: 0.00075321
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0163952
-    map_ghost_cells: 0.000482393
-    map_free_outside: 0.0035202
+    trajectory_rms: 0.0153226
+    map_ghost_cells: 0.000483092
+    map_free_outside: 0.00333934
     map_coverage: 0.977804
     map_coverage_through_glass: 0.955357
-    nav_stopped_at_surface: 0.992918
-    nav_behind_specular: 0.000777808
-    nav_short_off_surface: 5877
-    seconds: 10.1518
+    nav_stopped_at_surface: 0.999788
+    nav_behind_specular: 0.000729287
+    nav_short_off_surface: 0
+    seconds: 11.6269
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999046
     nav_behind_specular: 0.00668015
     nav_short_off_surface: 0
-    seconds: 15.5527
+    seconds: 19.3899
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.999819
     nav_behind_specular: 0.000202155
     nav_short_off_surface: 0
-    seconds: 9.74223
+    seconds: 11.0509
   - name: scene_5_hall
     seed: 5
     scans: 2906
@@ -164,18 +164,18 @@ scenes:
     nav_stopped_at_surface: 0.999552
     nav_behind_specular: 0.00432087
     nav_short_off_surface: 14474
-    seconds: 18.2967
+    seconds: 22.0699
   - name: scene_6_corridor
     seed: 6
     scans: 2129
     phantoms_kept: 0
     behind_glass_kept: 0.969553
-    valid_removed: 0.000536874
+    valid_removed: 0.000529644
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.982445
-    prefilter_recall: 0.981014
+    prefilter_precision: 0.982941
+    prefilter_recall: 0.981481
     mapped_phantoms_kept: 0.00415483
     mapped_valid_removed: 0.0002597
     mapped_surfaces_found: 4
@@ -185,10 +185,10 @@ scenes:
     map_free_outside: 0.00195612
     map_coverage: 0.991883
     map_coverage_through_glass: 0.980092
-    nav_stopped_at_surface: 0.991069
-    nav_behind_specular: 0.000272681
-    nav_short_off_surface: 4857
-    seconds: 7.77765
+    nav_stopped_at_surface: 0.999902
+    nav_behind_specular: 0.000248968
+    nav_short_off_surface: 0
+    seconds: 9.05302
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -198,21 +198,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.865686
-    prefilter_recall: 0.779262
-    mapped_phantoms_kept: 0.00522503
-    mapped_valid_removed: 0.00067802
-    mapped_surfaces_found: 10
+    prefilter_precision: 0.865378
+    prefilter_recall: 0.777203
+    mapped_phantoms_kept: 0.0056628
+    mapped_valid_removed: 0.000683858
+    mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00945566
+    trajectory_rms: 0.00893018
     map_ghost_cells: 0
-    map_free_outside: 0.00232011
-    map_coverage: 0.981255
-    map_coverage_through_glass: 0.969768
-    nav_stopped_at_surface: 0.999092
-    nav_behind_specular: 0.00229822
-    nav_short_off_surface: 28448
-    seconds: 21.8974
+    map_free_outside: 0.00382295
+    map_coverage: 0.988825
+    map_coverage_through_glass: 0.980762
+    nav_stopped_at_surface: 0.999089
+    nav_behind_specular: 0.00229651
+    nav_short_off_surface: 31620
+    seconds: 27.991
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999706
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 14.3359
+    seconds: 16.0608
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.998105
     nav_behind_specular: 0.00217691
     nav_short_off_surface: 7269
-    seconds: 24.4687
+    seconds: 30.0021
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999985
     nav_behind_specular: 0.000498273
     nav_short_off_surface: 0
-    seconds: 8.3373
+    seconds: 9.06527
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997194
     nav_behind_specular: 0.00847959
     nav_short_off_surface: 46396
-    seconds: 19.8565
+    seconds: 24.0264
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000493641
     nav_short_off_surface: 0
-    seconds: 11.3425
+    seconds: 12.7649
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.999416
     nav_behind_specular: 0.00272793
     nav_short_off_surface: 6278
-    seconds: 21.1073
+    seconds: 25.6343
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999871
     nav_behind_specular: 0.000937934
     nav_short_off_surface: 0
-    seconds: 10.8701
+    seconds: 12.3946
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -390,21 +390,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.976007
-    prefilter_recall: 0.88332
-    mapped_phantoms_kept: 0.00194809
-    mapped_valid_removed: 0.00147936
+    prefilter_precision: 0.976058
+    prefilter_recall: 0.883177
+    mapped_phantoms_kept: 0.00183716
+    mapped_valid_removed: 0.00149021
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00677607
-    map_ghost_cells: 0.00618812
-    map_free_outside: 1.66363e-05
-    map_coverage: 0.966216
-    map_coverage_through_glass: 0.968578
-    nav_stopped_at_surface: 0.999275
-    nav_behind_specular: 0.00149994
+    trajectory_rms: 0.00691142
+    map_ghost_cells: 0.00617665
+    map_free_outside: 1.66346e-05
+    map_coverage: 0.966023
+    map_coverage_through_glass: 0.969494
+    nav_stopped_at_surface: 0.999276
+    nav_behind_specular: 0.00150102
     nav_short_off_surface: 1776
-    seconds: 19.6912
+    seconds: 24.824
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344114
     nav_short_off_surface: 0
-    seconds: 10.7434
+    seconds: 12.0892
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.99805
     nav_behind_specular: 0.00280415
     nav_short_off_surface: 7159
-    seconds: 16.4247
+    seconds: 21.1354
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999983
     nav_behind_specular: 0.0003137
     nav_short_off_surface: 0
-    seconds: 13.7994
+    seconds: 15.5782
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.998364
     nav_behind_specular: 0.00199833
     nav_short_off_surface: 5590
-    seconds: 13.865
+    seconds: 18.357
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999663
     nav_behind_specular: 7.25676e-05
     nav_short_off_surface: 39097
-    seconds: 9.73848
+    seconds: 11.1497

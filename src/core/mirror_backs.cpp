@@ -1,0 +1,252 @@
+#include "reflection_classifier/mirror_backs.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "reflection_classifier/labels.h"
+
+namespace reflection_classifier {
+
+namespace {
+
+constexpr double kCell = 0.05;
+constexpr int kBlock = 8;  // cells per side of the blocks a beam crosses in one step
+// Solid: this many returns within the 3 x 3 cells around (as in the ReflectionTest's density).
+constexpr int kSolidReturns = 10;
+// A grid of more cells than this (a history spread over more than 150 m x 150 m) is not searched.
+constexpr size_t kMaxCells = size_t{3000} * 3000;
+// Where the beam starts to count, and how far behind a crossed wall its return must lie: clear
+// of range noise and of pose errors, while the room in a mirror lies metres behind it.
+constexpr double kNearSkip = 0.3;
+constexpr double kBehindDepth = 0.3;
+// Crossed within 45 degrees of its normal, a wall's 3 x 3 cells span at most 0.21 m of the beam;
+// a beam that stays within solid cells longer runs alongside a wall.
+constexpr double kMaxCrossingDepth = 0.3;
+constexpr double kMinFacing = 0.707;
+constexpr double kEndMargin = 0.1;
+// solidFromOneSide: beams from either side, and the share that must pass or stop.
+constexpr int kMinOpenBeams = 500;
+constexpr int kMinSolidBeams = 200;
+constexpr double kOneSidedShare = 0.9;
+
+// Cells where returns were seen again and again, over the bounding box of the returns.
+class SolidCells {
+ public:
+  explicit SolidCells(const std::vector<Eigen::Vector2d>& points) {
+    if (points.empty()) return;
+    Eigen::Vector2d lo = points.front(), hi = points.front();
+    for (const Eigen::Vector2d& p : points) {
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    origin_ = lo - Eigen::Vector2d::Constant(kCell);
+    width_ = static_cast<int>((hi.x() - origin_.x()) / kCell) + 2;
+    height_ = static_cast<int>((hi.y() - origin_.y()) / kCell) + 2;
+    if (static_cast<size_t>(width_) * static_cast<size_t>(height_) > kMaxCells) {
+      width_ = height_ = 0;
+      return;
+    }
+    std::vector<uint16_t> counts(static_cast<size_t>(width_) * height_, 0);
+    for (const Eigen::Vector2d& p : points) {
+      uint16_t& c = counts[index(cellOf(p))];
+      c = static_cast<uint16_t>(std::min<int>(c + 1, UINT16_MAX));
+    }
+    // The 3 x 3 sums, as a row pass and a column pass.
+    std::vector<int> rows(counts.size(), 0);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x)
+        for (int dx = -1; dx <= 1; ++dx)
+          if (x + dx >= 0 && x + dx < width_) rows[index({x, y})] += counts[index({x + dx, y})];
+    solid_.assign(counts.size(), 0);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x) {
+        int sum = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+          if (y + dy >= 0 && y + dy < height_) sum += rows[index({x, y + dy})];
+        solid_[index({x, y})] = sum >= kSolidReturns;
+      }
+    coarse_width_ = (width_ + kBlock - 1) / kBlock;
+    coarse_.assign(static_cast<size_t>(coarse_width_) * ((height_ + kBlock - 1) / kBlock), 0);
+    for (int y = 0; y < height_; ++y)
+      for (int x = 0; x < width_; ++x)
+        if (solid_[index({x, y})]) coarse_[coarseIndex({x, y})] = 1;
+  }
+
+  // The distance along the ray from `origin` in direction `d` (unit) to its first solid cell in
+  // [from, to), or `to` when there is none. Blocks of kBlock x kBlock cells without a solid one
+  // are crossed in one step: most of a beam runs through open space.
+  double firstSolid(const Eigen::Vector2d& origin, const Eigen::Vector2d& d, double from,
+                    double to) const {
+    constexpr double kInverseCell = 1.0 / kCell;
+    const double block = kBlock * kCell;
+    // Per axis: t per metre along it (0 where the beam runs parallel to it), and the block
+    // edge the beam leaves by.
+    constexpr double kParallel = 1e-12;
+    const Eigen::Vector2d inverse(std::abs(d.x()) > kParallel ? 1.0 / d.x() : 0.0,
+                                  std::abs(d.y()) > kParallel ? 1.0 / d.y() : 0.0);
+    const Eigen::Vector2d far_edge((d.x() > 0.0) * block, (d.y() > 0.0) * block);
+    const auto exitAlong = [&](double corner, double q, double inverse_d) {
+      return inverse_d == 0.0 ? std::numeric_limits<double>::infinity() : (corner - q) * inverse_d;
+    };
+    for (double t = from; t < to;) {
+      const Eigen::Vector2d q = (origin - origin_) + t * d;  // grid frame, >= 0 inside
+      if (q.x() < 0.0 || q.y() < 0.0) return to;
+      const int x = static_cast<int>(q.x() * kInverseCell),
+                y = static_cast<int>(q.y() * kInverseCell);
+      if (x >= width_ || y >= height_) return to;
+      if (coarse_[coarseIndex({x, y})]) {
+        if (solid_[index({x, y})]) return t;
+        t += kCell;
+        continue;
+      }
+      // On to the edge of this empty block, and a hair beyond it.
+      const Eigen::Vector2d corner = block * Eigen::Vector2d(x / kBlock, y / kBlock) + far_edge;
+      t += std::min(exitAlong(corner.x(), q.x(), inverse.x()),
+                    exitAlong(corner.y(), q.y(), inverse.y())) +
+           1e-6;
+    }
+    return to;
+  }
+
+  bool solid(const Eigen::Vector2d& p) const {
+    const Eigen::Vector2i c = cellOf(p);
+    return c.x() >= 0 && c.y() >= 0 && c.x() < width_ && c.y() < height_ && solid_[index(c)];
+  }
+
+ private:
+  Eigen::Vector2i cellOf(const Eigen::Vector2d& p) const {
+    return {static_cast<int>(std::floor((p.x() - origin_.x()) / kCell)),
+            static_cast<int>(std::floor((p.y() - origin_.y()) / kCell))};
+  }
+  size_t index(const Eigen::Vector2i& c) const {
+    return static_cast<size_t>(c.y()) * static_cast<size_t>(width_) + static_cast<size_t>(c.x());
+  }
+  size_t coarseIndex(const Eigen::Vector2i& c) const {
+    return static_cast<size_t>(c.y() / kBlock) * static_cast<size_t>(coarse_width_) +
+           static_cast<size_t>(c.x() / kBlock);
+  }
+
+  Eigen::Vector2d origin_ = Eigen::Vector2d::Zero();
+  int width_ = 0, height_ = 0, coarse_width_ = 0;
+  std::vector<uint8_t> solid_, coarse_;
+};
+
+// The range of the beam's first measured return; infinity when nothing came back, NaN when
+// the beam has only errors.
+double firstRange(const StoredScan& scan, size_t first, size_t echoes) {
+  for (size_t k = first; k < first + echoes; ++k) {
+    if (scan.measured(k)) return scan.range(k);
+    if (scan.range_mm[k] == StoredScan::kNoObject) return std::numeric_limits<double>::infinity();
+  }
+  return echoes == 0 ? std::numeric_limits<double>::infinity()
+                     : std::numeric_limits<double>::quiet_NaN();
+}
+
+bool solidLabel(uint8_t label) { return label == kValid || label == kMirror; }
+
+// The sensor's rotation into the fixed frame, taken once per scan.
+Eigen::Matrix2d rotationOf(const StoredScan& scan) {
+  const double c = std::cos(scan.sensor_pose.yaw), s = std::sin(scan.sensor_pose.yaw);
+  Eigen::Matrix2d r;
+  r << c, -s, s, c;
+  return r;
+}
+
+}  // namespace
+
+std::vector<std::shared_ptr<const StoredScan>> sampleScans(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, size_t max_scans) {
+  std::vector<std::shared_ptr<const StoredScan>> sampled;
+  if (max_scans == 0) return sampled;
+  const size_t stride = std::max<size_t>(1, (scans.size() + max_scans - 1) / max_scans);
+  for (size_t i = 0; i < scans.size(); i += stride) sampled.push_back(scans[i]);
+  return sampled;
+}
+
+std::vector<Eigen::Vector2d> wallPassings(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans) {
+  // Solid: the pre-filter's VALID single returns, and those it puts on a known mirror (a found
+  // mirror's back is labelled on the mirror once the mirror is known). Not those on panes: a
+  // pane is no wall, and every beam through it would cross one.
+  std::vector<Eigen::Vector2d> returns;
+  for (const auto& scan : scans) {
+    const BeamDirections& directions = scan->directions();
+    uint32_t k = 0;
+    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
+      if (scan->echoes[b] != 1 || !scan->measured(k) || !solidLabel(scan->prefilterLabel(k)))
+        continue;
+      returns.push_back(scan->sensor_pose.apply(scan->range(k) * directions[b]));
+    }
+  }
+  const SolidCells solid(returns);
+  std::vector<Eigen::Vector2d> passings;
+  for (const auto& scan : scans) {
+    const BeamDirections& directions = scan->directions();
+    const Eigen::Vector2d origin = scan->sensor_pose.translation();
+    const Eigen::Matrix2d rotation = rotationOf(*scan);
+    uint32_t k = 0;
+    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
+      const double range = firstRange(*scan, k, scan->echoes[b]);
+      // Beams that bring nothing back are the holes' (hole_crossings.h).
+      if (!std::isfinite(range) || range < kNearSkip + kBehindDepth) continue;
+      const Eigen::Vector2d d = rotation * directions[b];
+      const double t = solid.firstSolid(origin, d, kNearSkip, range - kBehindDepth);
+      if (t >= range - kBehindDepth) continue;
+      double end = t;
+      while (end + kCell < range && solid.solid(origin + (end + kCell) * d)) end += kCell;
+      if (end - t <= kMaxCrossingDepth && end < range - kBehindDepth)
+        passings.push_back(origin + 0.5 * (t + end) * d);
+    }
+  }
+  return passings;
+}
+
+SidedCrossings sidedCrossings(const GlobalSurface& line,
+                              const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                              double band) {
+  SidedCrossings crossings;
+  const Eigen::Vector2d n = line.normal(), along = line.direction();
+  const double length = line.length();
+  for (const auto& scan : scans) {
+    const BeamDirections& directions = scan->directions();
+    const Eigen::Vector2d origin = scan->sensor_pose.translation();
+    const double offset = n.dot(origin - line.start);
+    const int side = offset > 0.0 ? 0 : 1;
+    // The line's normal and direction in the sensor frame: no rotation per beam.
+    const Eigen::Matrix2d to_sensor = rotationOf(*scan).transpose();
+    const Eigen::Vector2d n_sensor = to_sensor * n, along_sensor = to_sensor * along;
+    const Eigen::Vector2d start_sensor = to_sensor * (line.start - origin);
+    uint32_t k = 0;
+    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
+      const Eigen::Vector2d& d = directions[b];
+      const double facing = n_sensor.dot(d);
+      if (std::abs(facing) < kMinFacing) continue;
+      const double t = -offset / facing;
+      if (t <= 0.0) continue;
+      const double at = along_sensor.dot(t * d - start_sensor);
+      if (at < kEndMargin || at > length - kEndMargin) continue;
+      const double range = firstRange(*scan, k, scan->echoes[b]);
+      if (std::isnan(range) || range < t - band) continue;
+      if (range <= t + band)
+        ++crossings.stopped[side];
+      else if (range > t + kBehindDepth)
+        ++crossings.passed[side];
+    }
+  }
+  return crossings;
+}
+
+bool solidFromOneSide(const SidedCrossings& c) {
+  for (int open = 0; open < 2; ++open) {
+    const int solid = 1 - open;
+    if (c.passed[open] < kMinOpenBeams || c.stopped[solid] < kMinSolidBeams) continue;
+    if (c.passed[open] >= kOneSidedShare * (c.passed[open] + c.stopped[open]) &&
+        c.stopped[solid] >= kOneSidedShare * (c.stopped[solid] + c.passed[solid]))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace reflection_classifier
