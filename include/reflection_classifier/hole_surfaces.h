@@ -46,6 +46,12 @@ bool silentFromNearNormal(const HoleCrossing& crossing);
 void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
                        double band, double gap);
 
+// Lays a hole surface on the line through the flanks of its crossings (on no found surface):
+// the wall either side of the hole, seen from every pose. The line through the crossings tilts
+// with each scan's flank fit, and a far mirror's image turns by twice the tilt (2 degrees left a
+// corridor's far mirror fitting none of its reflections). Unchanged with fewer than 10 flanks.
+void alignToFlanks(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled, double band);
+
 struct HoleSurface {
   GlobalSurface surface;
   // Of the crossings within `band` of it and on no found surface, those that are silent.

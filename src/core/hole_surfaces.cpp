@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
@@ -112,6 +113,25 @@ void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>
     if (*a < from && *a >= from - gap) from = *a;
   surface.start = origin + from * direction;
   surface.end = origin + to * direction;
+}
+
+void alignToFlanks(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled, double band) {
+  constexpr size_t kMinFlanks = 10;
+  std::vector<Eigen::Vector2d> flanks;
+  for (const PooledCrossing& c : pooled) {
+    if (c.on_found || !onSurface(c.crossing.point, surface, band)) continue;
+    flanks.push_back(c.crossing.left_flank);
+    flanks.push_back(c.crossing.right_flank);
+  }
+  if (flanks.size() < kMinFlanks) return;
+  std::vector<int> all(flanks.size());
+  for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+  const LineFit wall = fitLine(flanks, all);
+  const auto onWall = [&](const Eigen::Vector2d& p) {
+    return wall.centroid + wall.direction.dot(p - wall.centroid) * wall.direction;
+  };
+  surface.start = onWall(surface.start);
+  surface.end = onWall(surface.end);
 }
 
 bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,

@@ -145,3 +145,29 @@ TEST(HoleSurfaces, AHoleGrowsOverItsCrossingsThatBringTheRoomBack) {
   EXPECT_NEAR(silent.start.y(), -0.2, 1e-9);
   EXPECT_NEAR(silent.end.y(), 0.2, 1e-9);
 }
+
+TEST(HoleSurfaces, AHoleLiesOnTheWallOfItsFlanks) {
+  // Crossings fitted 2 degrees off the wall x = 4; their flanks lie on it, either side.
+  std::vector<rc::PooledCrossing> pooled;
+  for (int i = 0; i < 20; ++i) {
+    rc::PooledCrossing c;
+    const double y = -0.4 + 0.04 * i;
+    c.crossing.point = {4.0 + 0.035 * y, y};
+    c.crossing.silent = true;
+    c.crossing.facing = 0.95;
+    c.crossing.left_flank = {4.0, -0.5 - 0.01 * i};
+    c.crossing.right_flank = {4.0, 0.5 + 0.01 * i};
+    pooled.push_back(c);
+  }
+  rc::GlobalSurface hole = along({4.0 - 0.014, -0.4}, {4.0 + 0.014, 0.4});
+  rc::alignToFlanks(hole, pooled, 0.05);
+  EXPECT_NEAR(hole.start.x(), 4.0, 1e-9);
+  EXPECT_NEAR(hole.end.x(), 4.0, 1e-9);
+  EXPECT_NEAR(hole.start.y(), -0.4, 1e-3);
+  EXPECT_NEAR(hole.end.y(), 0.4, 1e-3);
+  // Too few flanks to tell the wall: the hole stays as it was.
+  pooled.resize(4);
+  rc::GlobalSurface few = along({4.0 - 0.014, -0.4}, {4.0 + 0.014, 0.4});
+  rc::alignToFlanks(few, pooled, 0.05);
+  EXPECT_NEAR(few.start.x(), 4.0 - 0.014, 1e-12);
+}

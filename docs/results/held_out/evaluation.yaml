@@ -3,42 +3,42 @@ aggregate:
   scans: 61516
   phantoms_kept: 0.00152297
   behind_glass_kept: 0.989309
-  valid_removed: 0.000833961
+  valid_removed: 0.000764047
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 5
-  prefilter_precision: 0.951511
-  prefilter_recall: 0.919397
-  mapped_phantoms_kept: 0.00228796
-  mapped_valid_removed: 0.00102729
+  surfaces_spurious: 3
+  prefilter_precision: 0.951105
+  prefilter_recall: 0.919383
+  mapped_phantoms_kept: 0.00211669
+  mapped_valid_removed: 0.000931649
   mapped_surfaces_found: 165
   mapped_surfaces_spurious: 8
-  trajectory_rms: 0.0232296
-  map_ghost_cells: 0.00224738
-  map_free_outside: 0.00285192
-  map_coverage: 0.982477
-  map_coverage_through_glass: 0.984488
-  nav_stopped_at_surface: 0.999149
-  nav_behind_specular: 0.00239811
-  nav_short_off_surface: 214419
+  trajectory_rms: 0.0229584
+  map_ghost_cells: 0.00337456
+  map_free_outside: 0.00324875
+  map_coverage: 0.982633
+  map_coverage_through_glass: 0.984587
+  nav_stopped_at_surface: 0.998775
+  nav_behind_specular: 0.00238852
+  nav_short_off_surface: 218370
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
   valid_removed: {seed: 1005, value: 0.00191839}
-  surfaces_spurious: {seed: 1006, value: 3}
-  prefilter_precision: {seed: 1005, value: 0.785204}
-  prefilter_recall: {seed: 1017, value: 0.765622}
-  mapped_phantoms_kept: {seed: 1019, value: 0.0156096}
-  mapped_valid_removed: {seed: 1008, value: 0.00275081}
-  mapped_surfaces_spurious: {seed: 1006, value: 3}
+  surfaces_spurious: {seed: 1006, value: 1}
+  prefilter_precision: {seed: 1005, value: 0.773621}
+  prefilter_recall: {seed: 1017, value: 0.765635}
+  mapped_phantoms_kept: {seed: 1011, value: 0.0155118}
+  mapped_valid_removed: {seed: 1008, value: 0.00234139}
+  mapped_surfaces_spurious: {seed: 1006, value: 2}
   trajectory_rms: {seed: 1006, value: 0.0471238}
-  map_ghost_cells: {seed: 1008, value: 0.0117828}
-  map_free_outside: {seed: 1002, value: 0.0229209}
-  map_coverage: {seed: 1017, value: 0.940022}
-  map_coverage_through_glass: {seed: 1016, value: 0.965567}
-  nav_stopped_at_surface: {seed: 1001, value: 0.995025}
-  nav_behind_specular: {seed: 1009, value: 0.00669467}
-  nav_short_off_surface: {seed: 1012, value: 38352}
+  map_ghost_cells: {seed: 1002, value: 0.021826}
+  map_free_outside: {seed: 1002, value: 0.0356923}
+  map_coverage: {seed: 1017, value: 0.941532}
+  map_coverage_through_glass: {seed: 1010, value: 0.964974}
+  nav_stopped_at_surface: {seed: 1001, value: 0.988083}
+  nav_behind_specular: {seed: 1009, value: 0.00654341}
+  nav_short_off_surface: {seed: 1012, value: 38336}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
@@ -50,25 +50,25 @@ scenes:
     scans: 2751
     phantoms_kept: 0.0039113
     behind_glass_kept: 0.926746
-    valid_removed: 0.00126924
+    valid_removed: 0.00126353
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.888971
-    prefilter_recall: 0.855424
-    mapped_phantoms_kept: 0.00365276
-    mapped_valid_removed: 0.00141403
+    prefilter_precision: 0.887717
+    prefilter_recall: 0.855415
+    mapped_phantoms_kept: 0.00359309
+    mapped_valid_removed: 0.00139355
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00715547
-    map_ghost_cells: 0.00353565
-    map_free_outside: 3.65442e-06
+    trajectory_rms: 0.00709894
+    map_ghost_cells: 0.00294724
+    map_free_outside: 7.30895e-06
     map_coverage: 0.985121
     map_coverage_through_glass: 0.983627
-    nav_stopped_at_surface: 0.995025
-    nav_behind_specular: 0.00326526
-    nav_short_off_surface: 1775
-    seconds: 22.0438
+    nav_stopped_at_surface: 0.988083
+    nav_behind_specular: 0.00326522
+    nav_short_off_surface: 7055
+    seconds: 23.2143
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -78,21 +78,21 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.984538
+    prefilter_precision: 0.984625
     prefilter_recall: 0.978731
-    mapped_phantoms_kept: 0.00112849
-    mapped_valid_removed: 0.000211807
+    mapped_phantoms_kept: 0.00217321
+    mapped_valid_removed: 0.000205947
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0442826
-    map_ghost_cells: 0.00469043
-    map_free_outside: 0.0229209
-    map_coverage: 0.949663
+    trajectory_rms: 0.0446959
+    map_ghost_cells: 0.021826
+    map_free_outside: 0.0356923
+    map_coverage: 0.947587
     map_coverage_through_glass: 0.976763
-    nav_stopped_at_surface: 0.999947
-    nav_behind_specular: 0.000257303
-    nav_short_off_surface: 25377
-    seconds: 15.5705
+    nav_stopped_at_surface: 0.999964
+    nav_behind_specular: 0.000257327
+    nav_short_off_surface: 25026
+    seconds: 15.6662
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -102,45 +102,45 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.938519
-    prefilter_recall: 0.843358
-    mapped_phantoms_kept: 0.0039866
-    mapped_valid_removed: 0.00154887
+    prefilter_precision: 0.938492
+    prefilter_recall: 0.843352
+    mapped_phantoms_kept: 0.004624
+    mapped_valid_removed: 0.00153374
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00728918
-    map_ghost_cells: 0.00218273
-    map_free_outside: 2.00779e-05
-    map_coverage: 0.995073
-    map_coverage_through_glass: 0.993325
-    nav_stopped_at_surface: 0.999152
-    nav_behind_specular: 0.00358157
-    nav_short_off_surface: 10014
-    seconds: 25.3128
+    trajectory_rms: 0.00678251
+    map_ghost_cells: 0.00219298
+    map_free_outside: 1.60606e-05
+    map_coverage: 0.995542
+    map_coverage_through_glass: 0.993742
+    nav_stopped_at_surface: 0.999143
+    nav_behind_specular: 0.00358186
+    nav_short_off_surface: 10020
+    seconds: 26.3159
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
     phantoms_kept: 0
     behind_glass_kept: 0.991937
-    valid_removed: 0.000537533
+    valid_removed: 0.000538213
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
     prefilter_precision: 0.987255
     prefilter_recall: 0.977309
-    mapped_phantoms_kept: 3.64952e-05
-    mapped_valid_removed: 0.000549432
+    mapped_phantoms_kept: 4.46052e-05
+    mapped_valid_removed: 0.000538893
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0132036
+    trajectory_rms: 0.00961809
     map_ghost_cells: 0
-    map_free_outside: 0.00148742
-    map_coverage: 0.992533
-    map_coverage_through_glass: 0.975881
-    nav_stopped_at_surface: 0.999931
+    map_free_outside: 0.000871543
+    map_coverage: 0.993048
+    map_coverage_through_glass: 0.976809
+    nav_stopped_at_surface: 0.999927
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 17.1014
+    seconds: 17.947
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -150,7 +150,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.785204
+    prefilter_precision: 0.773621
     prefilter_recall: 0.861479
     mapped_phantoms_kept: 0.00555206
     mapped_valid_removed: 0.00187752
@@ -162,57 +162,57 @@ scenes:
     map_coverage: 0.975183
     map_coverage_through_glass: 0.988024
     nav_stopped_at_surface: 0.99952
-    nav_behind_specular: 0.00365805
-    nav_short_off_surface: 8620
-    seconds: 18.7237
+    nav_behind_specular: 0.00365773
+    nav_short_off_surface: 8831
+    seconds: 18.7485
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.00144306
+    valid_removed: 0.000130677
     surfaces_real: 5
     surfaces_found: 5
-    surfaces_spurious: 3
+    surfaces_spurious: 1
     prefilter_precision: 0.992928
     prefilter_recall: 0.978044
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.00157374
+    mapped_valid_removed: 0.000148315
     mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 3
+    mapped_surfaces_spurious: 2
     trajectory_rms: 0.0471238
     map_ghost_cells: 0
-    map_free_outside: 0.0103501
-    map_coverage: 0.971778
+    map_free_outside: 0.0113283
+    map_coverage: 0.972405
     map_coverage_through_glass: 0.989899
     nav_stopped_at_surface: 0.999749
     nav_behind_specular: 0.000537923
     nav_short_off_surface: 0
-    seconds: 11.7607
+    seconds: 11.8181
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
     phantoms_kept: 0.00142601
     behind_glass_kept: 0.996342
-    valid_removed: 0.00145015
+    valid_removed: 0.00145047
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.956543
-    prefilter_recall: 0.841079
-    mapped_phantoms_kept: 0.00155749
-    mapped_valid_removed: 0.00160113
+    prefilter_precision: 0.956638
+    prefilter_recall: 0.841035
+    mapped_phantoms_kept: 0.00128442
+    mapped_valid_removed: 0.00158732
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0106639
-    map_ghost_cells: 0.000620925
-    map_free_outside: 1.24574e-05
-    map_coverage: 0.993929
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0106149
+    map_ghost_cells: 0.000619195
+    map_free_outside: 1.2458e-05
+    map_coverage: 0.99372
     map_coverage_through_glass: 0.987667
-    nav_stopped_at_surface: 0.999261
-    nav_behind_specular: 0.00590202
-    nav_short_off_surface: 13577
-    seconds: 34.136
+    nav_stopped_at_surface: 0.999234
+    nav_behind_specular: 0.00589971
+    nav_short_off_surface: 13525
+    seconds: 33.998
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -222,45 +222,45 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.958748
-    prefilter_recall: 0.982266
-    mapped_phantoms_kept: 0.000779655
-    mapped_valid_removed: 0.00275081
+    prefilter_precision: 0.958735
+    prefilter_recall: 0.982248
+    mapped_phantoms_kept: 0.0011121
+    mapped_valid_removed: 0.00234139
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0235625
-    map_ghost_cells: 0.0117828
-    map_free_outside: 0.0136404
-    map_coverage: 0.991896
+    trajectory_rms: 0.0236599
+    map_ghost_cells: 0.00923077
+    map_free_outside: 0.008119
+    map_coverage: 0.990995
     map_coverage_through_glass: 0.978428
-    nav_stopped_at_surface: 0.9999
-    nav_behind_specular: 0.000361828
+    nav_stopped_at_surface: 0.999866
+    nav_behind_specular: 0.000361833
     nav_short_off_surface: 0
-    seconds: 8.39706
+    seconds: 8.37303
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
     phantoms_kept: 0.00335491
     behind_glass_kept: 0.998195
-    valid_removed: 0.000925598
+    valid_removed: 0.000925285
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.925405
+    prefilter_precision: 0.925622
     prefilter_recall: 0.871572
-    mapped_phantoms_kept: 0.0146917
-    mapped_valid_removed: 0.00102309
+    mapped_phantoms_kept: 0.00356459
+    mapped_valid_removed: 0.00101153
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00659945
+    trajectory_rms: 0.00666958
     map_ghost_cells: 0
-    map_free_outside: 0.00149946
+    map_free_outside: 0.00147883
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
-    nav_stopped_at_surface: 0.998685
-    nav_behind_specular: 0.00669467
-    nav_short_off_surface: 23641
-    seconds: 28.0889
+    nav_stopped_at_surface: 0.998669
+    nav_behind_specular: 0.00654341
+    nav_short_off_surface: 23183
+    seconds: 29.3099
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -270,21 +270,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.989459
+    prefilter_precision: 0.989467
     prefilter_recall: 0.983932
-    mapped_phantoms_kept: 0.000340132
-    mapped_valid_removed: 0.000235056
+    mapped_phantoms_kept: 0.000346801
+    mapped_valid_removed: 0.000235636
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0415037
-    map_ghost_cells: 0.00614844
-    map_free_outside: 0.0160164
-    map_coverage: 0.94856
-    map_coverage_through_glass: 0.966725
-    nav_stopped_at_surface: 0.999873
-    nav_behind_specular: 0.000418753
+    trajectory_rms: 0.0414812
+    map_ghost_cells: 0.00527704
+    map_free_outside: 0.016104
+    map_coverage: 0.947737
+    map_coverage_through_glass: 0.964974
+    nav_stopped_at_surface: 0.999864
+    nav_behind_specular: 0.000418755
     nav_short_off_surface: 0
-    seconds: 9.47954
+    seconds: 9.51286
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -294,8 +294,8 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.884567
-    prefilter_recall: 0.905847
+    prefilter_precision: 0.884563
+    prefilter_recall: 0.905846
     mapped_phantoms_kept: 0.0155118
     mapped_valid_removed: 0.00154442
     mapped_surfaces_found: 11
@@ -305,10 +305,10 @@ scenes:
     map_free_outside: 0
     map_coverage: 0.989496
     map_coverage_through_glass: 0.995446
-    nav_stopped_at_surface: 0.997419
-    nav_behind_specular: 0.00190706
-    nav_short_off_surface: 1684
-    seconds: 17.2131
+    nav_stopped_at_surface: 0.997425
+    nav_behind_specular: 0.00190705
+    nav_short_off_surface: 1683
+    seconds: 17.4265
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -318,165 +318,165 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.985049
+    prefilter_precision: 0.985074
     prefilter_recall: 0.982526
-    mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.00019104
+    mapped_phantoms_kept: 9.66258e-06
+    mapped_valid_removed: 0.000180603
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0198446
+    trajectory_rms: 0.0209401
     map_ghost_cells: 0
-    map_free_outside: 0.00118034
-    map_coverage: 0.989558
+    map_free_outside: 0.00147013
+    map_coverage: 0.990044
     map_coverage_through_glass: 0.976384
-    nav_stopped_at_surface: 0.999896
-    nav_behind_specular: 0.000245072
-    nav_short_off_surface: 38352
-    seconds: 16.0693
+    nav_stopped_at_surface: 0.999881
+    nav_behind_specular: 0.000245074
+    nav_short_off_surface: 38336
+    seconds: 14.5129
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
     phantoms_kept: 0.00439516
     behind_glass_kept: 0.99717
-    valid_removed: 0.00116593
+    valid_removed: 0.00116697
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.839293
+    prefilter_precision: 0.839295
     prefilter_recall: 0.778776
-    mapped_phantoms_kept: 0.00463599
-    mapped_valid_removed: 0.00135552
+    mapped_phantoms_kept: 0.00445537
+    mapped_valid_removed: 0.00124689
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0132713
-    map_ghost_cells: 0.00673105
-    map_free_outside: 2.24177e-05
-    map_coverage: 0.988091
-    map_coverage_through_glass: 0.979396
-    nav_stopped_at_surface: 0.998559
-    nav_behind_specular: 0.00495275
-    nav_short_off_surface: 14321
-    seconds: 27.9965
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.013649
+    map_ghost_cells: 0.00671925
+    map_free_outside: 1.49458e-05
+    map_coverage: 0.987694
+    map_coverage_through_glass: 0.978709
+    nav_stopped_at_surface: 0.998601
+    nav_behind_specular: 0.00495271
+    nav_short_off_surface: 14365
+    seconds: 28.512
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
     phantoms_kept: 0
     behind_glass_kept: 0.99226
-    valid_removed: 0.000304053
+    valid_removed: 0.000305398
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.9894
+    prefilter_precision: 0.989401
     prefilter_recall: 0.974542
     mapped_phantoms_kept: 1.38915e-05
-    mapped_valid_removed: 0.000318179
+    mapped_valid_removed: 0.00032087
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00771379
-    map_ghost_cells: 0.000428449
+    trajectory_rms: 0.00770019
+    map_ghost_cells: 0.000428082
     map_free_outside: 0
-    map_coverage: 0.996305
-    map_coverage_through_glass: 0.986343
+    map_coverage: 0.996716
+    map_coverage_through_glass: 0.98786
     nav_stopped_at_surface: 0.999982
-    nav_behind_specular: 0.000886803
+    nav_behind_specular: 0.000886802
     nav_short_off_surface: 0
-    seconds: 8.10317
+    seconds: 8.10217
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
     phantoms_kept: 0.000362371
     behind_glass_kept: 0.991071
-    valid_removed: 0.000842464
+    valid_removed: 0.000842889
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.93134
-    prefilter_recall: 0.855308
-    mapped_phantoms_kept: 0.000637774
-    mapped_valid_removed: 0.000867505
+    prefilter_precision: 0.93145
+    prefilter_recall: 0.855302
+    mapped_phantoms_kept: 0.00098565
+    mapped_valid_removed: 0.000893394
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00524058
-    map_ghost_cells: 0
-    map_free_outside: 0.00139974
-    map_coverage: 0.987209
-    map_coverage_through_glass: 0.988198
-    nav_stopped_at_surface: 0.998664
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.005361
+    map_ghost_cells: 0.00243977
+    map_free_outside: 0.00284876
+    map_coverage: 0.987419
+    map_coverage_through_glass: 0.988652
+    nav_stopped_at_surface: 0.9986
     nav_behind_specular: 0.00174252
-    nav_short_off_surface: 6659
-    seconds: 22.7396
+    nav_short_off_surface: 6658
+    seconds: 22.7127
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
     phantoms_kept: 0
     behind_glass_kept: 0.983956
-    valid_removed: 0.000209512
+    valid_removed: 0.000209022
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.974476
-    prefilter_recall: 0.972183
-    mapped_phantoms_kept: 1.13867e-05
-    mapped_valid_removed: 0.000217363
+    prefilter_precision: 0.974561
+    prefilter_recall: 0.972053
+    mapped_phantoms_kept: 5.92109e-05
+    mapped_valid_removed: 0.000221779
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00641412
-    map_ghost_cells: 0.00136364
-    map_free_outside: 0.00335935
-    map_coverage: 0.990699
+    trajectory_rms: 0.00592406
+    map_ghost_cells: 0.00497963
+    map_free_outside: 0.00746822
+    map_coverage: 0.990327
     map_coverage_through_glass: 0.965567
-    nav_stopped_at_surface: 0.999854
-    nav_behind_specular: 0.00144524
-    nav_short_off_surface: 13582
-    seconds: 12.7211
+    nav_stopped_at_surface: 0.999961
+    nav_behind_specular: 0.00144481
+    nav_short_off_surface: 13576
+    seconds: 12.892
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
     phantoms_kept: 0.00270585
     behind_glass_kept: 0.998085
-    valid_removed: 0.000625932
+    valid_removed: 0.000625484
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.963528
-    prefilter_recall: 0.765622
-    mapped_phantoms_kept: 0.0033023
+    prefilter_precision: 0.968528
+    prefilter_recall: 0.765635
+    mapped_phantoms_kept: 0.00253128
     mapped_valid_removed: 0.000716374
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0392833
-    map_ghost_cells: 0.00123457
-    map_free_outside: 0.00335187
-    map_coverage: 0.940022
-    map_coverage_through_glass: 0.968085
-    nav_stopped_at_surface: 0.999334
-    nav_behind_specular: 0.00305635
-    nav_short_off_surface: 11483
-    seconds: 24.9986
+    trajectory_rms: 0.0390699
+    map_ghost_cells: 0.00185644
+    map_free_outside: 0.00334614
+    map_coverage: 0.941532
+    map_coverage_through_glass: 0.968645
+    nav_stopped_at_surface: 0.999353
+    nav_behind_specular: 0.0030675
+    nav_short_off_surface: 11448
+    seconds: 25.6018
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
     phantoms_kept: 0
     behind_glass_kept: 0.988406
-    valid_removed: 0.000121702
+    valid_removed: 0.000122132
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.989327
-    prefilter_recall: 0.984946
-    mapped_phantoms_kept: 0.000115626
-    mapped_valid_removed: 0.000140194
+    prefilter_precision: 0.989472
+    prefilter_recall: 0.984948
+    mapped_phantoms_kept: 5.78132e-06
+    mapped_valid_removed: 0.000141054
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.026898
+    trajectory_rms: 0.0222074
     map_ghost_cells: 0
-    map_free_outside: 0.0123885
-    map_coverage: 0.986496
+    map_free_outside: 0.00861208
+    map_coverage: 0.989534
     map_coverage_through_glass: 0.969027
     nav_stopped_at_surface: 0.999964
-    nav_behind_specular: 0.000887501
-    nav_short_off_surface: 33588
-    seconds: 10.2592
+    nav_behind_specular: 0.000887905
+    nav_short_off_surface: 33436
+    seconds: 10.4997
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -486,42 +486,42 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.976774
-    prefilter_recall: 0.83229
-    mapped_phantoms_kept: 0.0156096
-    mapped_valid_removed: 0.00173994
+    prefilter_precision: 0.976998
+    prefilter_recall: 0.832302
+    mapped_phantoms_kept: 0.0147268
+    mapped_valid_removed: 0.0018117
     mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0196917
-    map_ghost_cells: 0.0030137
-    map_free_outside: 0.000718918
-    map_coverage: 0.984901
-    map_coverage_through_glass: 0.994482
-    nav_stopped_at_surface: 0.999199
-    nav_behind_specular: 0.00272143
-    nav_short_off_surface: 11746
-    seconds: 22.191
+    trajectory_rms: 0.0195937
+    map_ghost_cells: 0.00354417
+    map_free_outside: 0.000724981
+    map_coverage: 0.985309
+    map_coverage_through_glass: 0.995095
+    nav_stopped_at_surface: 0.99917
+    nav_behind_specular: 0.00272207
+    nav_short_off_surface: 11228
+    seconds: 20.7991
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000117688
+    valid_removed: 0.000117158
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.988774
+    prefilter_precision: 0.988792
     prefilter_recall: 0.985383
     mapped_phantoms_kept: 2.93689e-05
-    mapped_valid_removed: 0.000122459
+    mapped_valid_removed: 0.000120869
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00621821
+    trajectory_rms: 0.00621048
     map_ghost_cells: 0
-    map_free_outside: 0.00161577
+    map_free_outside: 0.00161556
     map_coverage: 0.993563
     map_coverage_through_glass: 0.979616
-    nav_stopped_at_surface: 0.999909
-    nav_behind_specular: 6.68775e-05
+    nav_stopped_at_surface: 0.999892
+    nav_behind_specular: 6.68777e-05
     nav_short_off_surface: 0
-    seconds: 10.1151
+    seconds: 10.7712

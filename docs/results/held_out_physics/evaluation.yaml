@@ -1,49 +1,49 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.051296
-  behind_glass_kept: 0.942043
-  valid_removed: 0.00406101
+  phantoms_kept: 0.0429999
+  behind_glass_kept: 0.942885
+  valid_removed: 0.00403548
   surfaces_real: 168
-  surfaces_found: 142
-  surfaces_spurious: 21
-  prefilter_precision: 0.953422
-  prefilter_recall: 0.840625
-  mapped_phantoms_kept: 0.0754801
-  mapped_valid_removed: 0.00403365
-  mapped_surfaces_found: 138
-  mapped_surfaces_spurious: 20
-  trajectory_rms: 0.0427089
-  map_ghost_cells: 0.0696174
-  map_free_outside: 0.146192
-  map_coverage: 0.869684
-  map_coverage_through_glass: 0.916753
-  nav_stopped_at_surface: 0.995771
-  nav_behind_specular: 0.0115232
-  nav_short_off_surface: 260548
+  surfaces_found: 144
+  surfaces_spurious: 20
+  prefilter_precision: 0.953619
+  prefilter_recall: 0.841095
+  mapped_phantoms_kept: 0.0429616
+  mapped_valid_removed: 0.00444324
+  mapped_surfaces_found: 135
+  mapped_surfaces_spurious: 16
+  trajectory_rms: 0.0464382
+  map_ghost_cells: 0.0545791
+  map_free_outside: 0.0704054
+  map_coverage: 0.868563
+  map_coverage_through_glass: 0.914032
+  nav_stopped_at_surface: 0.995817
+  nav_behind_specular: 0.0114011
+  nav_short_off_surface: 259928
 worst:
   phantoms_kept: {seed: 1009, value: 0.174331}
   behind_glass_kept: {seed: 1001, value: 0.662041}
   valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1005, value: 4}
-  prefilter_precision: {seed: 1005, value: 0.855692}
+  prefilter_precision: {seed: 1005, value: 0.8557}
   prefilter_recall: {seed: 1013, value: 0.000267785}
-  mapped_phantoms_kept: {seed: 1009, value: 0.441529}
-  mapped_valid_removed: {seed: 1016, value: 0.0140323}
-  mapped_surfaces_spurious: {seed: 1005, value: 4}
+  mapped_phantoms_kept: {seed: 1009, value: 0.174317}
+  mapped_valid_removed: {seed: 1016, value: 0.0174242}
+  mapped_surfaces_spurious: {seed: 1017, value: 4}
   trajectory_rms: {seed: 1013, value: 0.124367}
-  map_ghost_cells: {seed: 1018, value: 0.225454}
-  map_free_outside: {seed: 1016, value: 0.501475}
+  map_ghost_cells: {seed: 1019, value: 0.1973}
+  map_free_outside: {seed: 1016, value: 0.513746}
   map_coverage: {seed: 1013, value: 0.624222}
   map_coverage_through_glass: {seed: 1013, value: 0.697051}
   nav_stopped_at_surface: {seed: 1007, value: 0.979438}
   nav_behind_specular: {seed: 1001, value: 0.0345541}
-  nav_short_off_surface: {seed: 1002, value: 108194}
+  nav_short_off_surface: {seed: 1002, value: 107813}
 confidence:
   - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 5, typed_right: 5}
   - {from: 0.5, to: 0.75, surfaces: 11, typed_right: 10}
-  - {from: 0.75, to: 1, surfaces: 137, typed_right: 130}
+  - {from: 0.75, to: 1, surfaces: 139, typed_right: 132}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -68,79 +68,79 @@ scenes:
     nav_stopped_at_surface: 0.994283
     nav_behind_specular: 0.0345541
     nav_short_off_surface: 310
-    seconds: 30.4587
+    seconds: 31.6178
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
     phantoms_kept: 0
     behind_glass_kept: 0.959862
-    valid_removed: 0.00019771
+    valid_removed: 0.000196297
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.961727
+    prefilter_precision: 0.962019
     prefilter_recall: 0.91228
-    mapped_phantoms_kept: 0.000113068
-    mapped_valid_removed: 0.000473091
-    mapped_surfaces_found: 6
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0862764
-    map_ghost_cells: 0.00860534
-    map_free_outside: 0.0461314
-    map_coverage: 0.870822
-    map_coverage_through_glass: 0.910868
+    mapped_phantoms_kept: 8.48009e-05
+    mapped_valid_removed: 0.000282442
+    mapped_surfaces_found: 0
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.118505
+    map_ghost_cells: 0.144385
+    map_free_outside: 0.0491684
+    map_coverage: 0.852255
+    map_coverage_through_glass: 0.862392
     nav_stopped_at_surface: 0.99947
-    nav_behind_specular: 0.00132188
-    nav_short_off_surface: 108194
-    seconds: 13.7171
+    nav_behind_specular: 0.00132209
+    nav_short_off_surface: 107813
+    seconds: 14.1094
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
-    phantoms_kept: 0.0112072
-    behind_glass_kept: 0.943136
-    valid_removed: 0.00545798
+    phantoms_kept: 0.0138831
+    behind_glass_kept: 0.953805
+    valid_removed: 0.00485391
     surfaces_real: 11
-    surfaces_found: 10
-    surfaces_spurious: 3
-    prefilter_precision: 0.945475
-    prefilter_recall: 0.891959
-    mapped_phantoms_kept: 0.0137131
-    mapped_valid_removed: 0.00439638
-    mapped_surfaces_found: 10
+    surfaces_found: 11
+    surfaces_spurious: 2
+    prefilter_precision: 0.946943
+    prefilter_recall: 0.892172
+    mapped_phantoms_kept: 0.0123154
+    mapped_valid_removed: 0.00473485
+    mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0315217
-    map_ghost_cells: 0.014985
-    map_free_outside: 0.00970085
-    map_coverage: 0.825743
-    map_coverage_through_glass: 0.888517
-    nav_stopped_at_surface: 0.995238
-    nav_behind_specular: 0.00669451
-    nav_short_off_surface: 11444
-    seconds: 33.6329
+    trajectory_rms: 0.0307103
+    map_ghost_cells: 0.00435949
+    map_free_outside: 0.0173698
+    map_coverage: 0.831683
+    map_coverage_through_glass: 0.8966
+    nav_stopped_at_surface: 0.995732
+    nav_behind_specular: 0.00660596
+    nav_short_off_surface: 11494
+    seconds: 33.4235
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
     phantoms_kept: 0.000288406
     behind_glass_kept: 0.948585
-    valid_removed: 0.00345097
+    valid_removed: 0.00344841
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.97206
-    prefilter_recall: 0.79716
-    mapped_phantoms_kept: 0.000222694
-    mapped_valid_removed: 0.00216153
+    prefilter_precision: 0.972098
+    prefilter_recall: 0.797158
+    mapped_phantoms_kept: 0.000423483
+    mapped_valid_removed: 0.00225637
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0181166
-    map_ghost_cells: 0.000357015
-    map_free_outside: 0.00933999
-    map_coverage: 0.861828
-    map_coverage_through_glass: 0.777001
-    nav_stopped_at_surface: 0.994562
-    nav_behind_specular: 0.0101755
-    nav_short_off_surface: 2341
-    seconds: 18.3936
+    trajectory_rms: 0.0181282
+    map_ghost_cells: 0
+    map_free_outside: 0.0213595
+    map_coverage: 0.863525
+    map_coverage_through_glass: 0.783217
+    nav_stopped_at_surface: 0.9945
+    nav_behind_specular: 0.0101756
+    nav_short_off_surface: 2335
+    seconds: 18.4154
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -150,45 +150,45 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 4
-    prefilter_precision: 0.855692
-    prefilter_recall: 0.830932
-    mapped_phantoms_kept: 0.109845
-    mapped_valid_removed: 0.00333536
+    prefilter_precision: 0.8557
+    prefilter_recall: 0.830928
+    mapped_phantoms_kept: 0.111683
+    mapped_valid_removed: 0.00344172
     mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.0240316
-    map_ghost_cells: 0.0291176
-    map_free_outside: 0.00701105
-    map_coverage: 0.909006
-    map_coverage_through_glass: 0.966357
-    nav_stopped_at_surface: 0.997151
-    nav_behind_specular: 0.00231937
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0238896
+    map_ghost_cells: 0.0299472
+    map_free_outside: 0.00597421
+    map_coverage: 0.909161
+    map_coverage_through_glass: 0.967517
+    nav_stopped_at_surface: 0.997178
+    nav_behind_specular: 0.00231936
     nav_short_off_surface: 0
-    seconds: 26.2806
+    seconds: 26.6212
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
     phantoms_kept: 0.0040328
     behind_glass_kept: 0.999997
-    valid_removed: 0.00576744
+    valid_removed: 0.00576954
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.976444
-    prefilter_recall: 0.974984
-    mapped_phantoms_kept: 0.00224798
-    mapped_valid_removed: 0.00443948
+    prefilter_precision: 0.976445
+    prefilter_recall: 0.974994
+    mapped_phantoms_kept: 0.00372027
+    mapped_valid_removed: 0.00791942
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0308822
-    map_ghost_cells: 0.0269103
-    map_free_outside: 0.0581925
-    map_coverage: 0.938293
-    map_coverage_through_glass: 0.968963
-    nav_stopped_at_surface: 0.996799
-    nav_behind_specular: 0.00333631
+    trajectory_rms: 0.0304089
+    map_ghost_cells: 0.022408
+    map_free_outside: 0.0331073
+    map_coverage: 0.925952
+    map_coverage_through_glass: 0.933384
+    nav_stopped_at_surface: 0.996812
+    nav_behind_specular: 0.0033363
     nav_short_off_surface: 0
-    seconds: 16.8341
+    seconds: 18.3572
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -198,21 +198,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 8
     surfaces_spurious: 2
-    prefilter_precision: 0.855962
-    prefilter_recall: 0.664627
+    prefilter_precision: 0.855983
+    prefilter_recall: 0.664531
     mapped_phantoms_kept: 0.0916069
     mapped_valid_removed: 0.00405432
     mapped_surfaces_found: 8
     mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0235029
+    trajectory_rms: 0.0235033
     map_ghost_cells: 0.0235832
     map_free_outside: 0.00318289
     map_coverage: 0.90072
     map_coverage_through_glass: 0.785103
     nav_stopped_at_surface: 0.979438
-    nav_behind_specular: 0.00725193
-    nav_short_off_surface: 105646
-    seconds: 33.4843
+    nav_behind_specular: 0.00725152
+    nav_short_off_surface: 105541
+    seconds: 35.0575
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -222,45 +222,45 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.97849
+    prefilter_precision: 0.978528
     prefilter_recall: 0.921395
-    mapped_phantoms_kept: 2.06524e-05
-    mapped_valid_removed: 0.000690352
+    mapped_phantoms_kept: 1.54893e-05
+    mapped_valid_removed: 0.000557411
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0326395
-    map_ghost_cells: 0.00124146
-    map_free_outside: 0.0609917
-    map_coverage: 0.93375
-    map_coverage_through_glass: 0.838333
+    trajectory_rms: 0.0329749
+    map_ghost_cells: 0.00124456
+    map_free_outside: 0.0611356
+    map_coverage: 0.922917
+    map_coverage_through_glass: 0.823333
     nav_stopped_at_surface: 0.998908
-    nav_behind_specular: 0.00061864
-    nav_short_off_surface: 12997
-    seconds: 7.65056
+    nav_behind_specular: 0.000618755
+    nav_short_off_surface: 12635
+    seconds: 7.30481
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
     phantoms_kept: 0.174331
     behind_glass_kept: 0.931352
-    valid_removed: 0.00312774
+    valid_removed: 0.00312833
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 3
-    prefilter_precision: 0.916279
-    prefilter_recall: 0.799373
-    mapped_phantoms_kept: 0.441529
-    mapped_valid_removed: 0.00348922
-    mapped_surfaces_found: 9
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.00687032
-    map_ghost_cells: 0.188679
-    map_free_outside: 0.430029
-    map_coverage: 0.986998
-    map_coverage_through_glass: 0.987503
-    nav_stopped_at_surface: 0.992548
-    nav_behind_specular: 0.0237441
+    prefilter_precision: 0.916758
+    prefilter_recall: 0.806796
+    mapped_phantoms_kept: 0.174317
+    mapped_valid_removed: 0.00328472
+    mapped_surfaces_found: 10
+    mapped_surfaces_spurious: 3
+    trajectory_rms: 0.00676722
+    map_ghost_cells: 0.00648984
+    map_free_outside: 0.000896306
+    map_coverage: 0.988764
+    map_coverage_through_glass: 0.988284
+    nav_stopped_at_surface: 0.99253
+    nav_behind_specular: 0.0219113
     nav_short_off_surface: 692
-    seconds: 38.1357
+    seconds: 37.4029
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,60 +284,60 @@ scenes:
     nav_stopped_at_surface: 0.999806
     nav_behind_specular: 0.0140361
     nav_short_off_surface: 0
-    seconds: 9.24161
+    seconds: 9.05238
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.0153431
-    behind_glass_kept: 0.976436
-    valid_removed: 0.00647992
+    phantoms_kept: 0.0154715
+    behind_glass_kept: 0.976441
+    valid_removed: 0.00647797
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.900617
-    prefilter_recall: 0.821633
-    mapped_phantoms_kept: 0.0928613
-    mapped_valid_removed: 0.00598387
-    mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0271379
-    map_ghost_cells: 0.0380952
-    map_free_outside: 0.046337
-    map_coverage: 0.976329
-    map_coverage_through_glass: 0.949438
-    nav_stopped_at_surface: 0.998126
-    nav_behind_specular: 0.00697954
-    nav_short_off_surface: 9652
-    seconds: 13.3463
+    prefilter_precision: 0.900703
+    prefilter_recall: 0.821625
+    mapped_phantoms_kept: 0.0171728
+    mapped_valid_removed: 0.00690706
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0264976
+    map_ghost_cells: 0.00914513
+    map_free_outside: 0.00258179
+    map_coverage: 0.978599
+    map_coverage_through_glass: 0.947191
+    nav_stopped_at_surface: 0.997893
+    nav_behind_specular: 0.00697922
+    nav_short_off_surface: 9653
+    seconds: 13.5902
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
     phantoms_kept: 0.020127
     behind_glass_kept: 0.955808
-    valid_removed: 0.00117142
+    valid_removed: 0.00126192
     surfaces_real: 7
     surfaces_found: 6
     surfaces_spurious: 1
-    prefilter_precision: 0.992865
+    prefilter_precision: 0.992793
     prefilter_recall: 0.972626
-    mapped_phantoms_kept: 0.0201061
-    mapped_valid_removed: 0.00115007
+    mapped_phantoms_kept: 0.0200156
+    mapped_valid_removed: 0.0012585
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0361634
-    map_ghost_cells: 0.0300379
-    map_free_outside: 0.0184511
-    map_coverage: 0.890218
+    trajectory_rms: 0.0360847
+    map_ghost_cells: 0.0271612
+    map_free_outside: 0.0136549
+    map_coverage: 0.891138
     map_coverage_through_glass: 0.950104
-    nav_stopped_at_surface: 0.994831
-    nav_behind_specular: 0.00238251
-    nav_short_off_surface: 3428
-    seconds: 14.8091
+    nav_stopped_at_surface: 0.995052
+    nav_behind_specular: 0.0023825
+    nav_short_off_surface: 3385
+    seconds: 14.71
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
     phantoms_kept: 0.067752
-    behind_glass_kept: 0.976251
+    behind_glass_kept: 0.976976
     valid_removed: 0.00181024
     surfaces_real: 11
     surfaces_found: 4
@@ -356,31 +356,31 @@ scenes:
     nav_stopped_at_surface: 1
     nav_behind_specular: 0.00894183
     nav_short_off_surface: 0
-    seconds: 5.61421
+    seconds: 5.88478
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
     phantoms_kept: 0.000266714
     behind_glass_kept: 0.980501
-    valid_removed: 0.00558803
+    valid_removed: 0.00556687
     surfaces_real: 6
     surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.969658
     prefilter_recall: 0.671212
-    mapped_phantoms_kept: 0.083673
-    mapped_valid_removed: 0.00550851
-    mapped_surfaces_found: 4
+    mapped_phantoms_kept: 5.6348e-05
+    mapped_valid_removed: 0.00556366
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0187349
-    map_ghost_cells: 0.0799838
-    map_free_outside: 0.433084
-    map_coverage: 0.920717
+    map_ghost_cells: 0.015659
+    map_free_outside: 0.00172742
+    map_coverage: 0.921699
     map_coverage_through_glass: 0.963028
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 10.3381
+    seconds: 10.3749
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -390,21 +390,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.953861
+    prefilter_precision: 0.953852
     prefilter_recall: 0.809693
-    mapped_phantoms_kept: 0.0101013
-    mapped_valid_removed: 0.00182451
-    mapped_surfaces_found: 10
+    mapped_phantoms_kept: 0.00807904
+    mapped_valid_removed: 0.0016568
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0109619
-    map_ghost_cells: 0.000304599
-    map_free_outside: 0.000643357
-    map_coverage: 0.771464
-    map_coverage_through_glass: 0.948174
+    trajectory_rms: 0.010968
+    map_ghost_cells: 0.000307598
+    map_free_outside: 0.00454309
+    map_coverage: 0.772551
+    map_coverage_through_glass: 0.949058
     nav_stopped_at_surface: 0.999397
     nav_behind_specular: 0.0200901
     nav_short_off_surface: 0
-    seconds: 28.4615
+    seconds: 28.7511
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -416,91 +416,91 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.95705
     prefilter_recall: 0.931307
-    mapped_phantoms_kept: 0.0807515
-    mapped_valid_removed: 0.0140323
+    mapped_phantoms_kept: 0.0804425
+    mapped_valid_removed: 0.0174242
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0358872
-    map_ghost_cells: 0.164888
-    map_free_outside: 0.501475
-    map_coverage: 0.894844
-    map_coverage_through_glass: 0.940959
+    trajectory_rms: 0.0357931
+    map_ghost_cells: 0.163596
+    map_free_outside: 0.513746
+    map_coverage: 0.89213
+    map_coverage_through_glass: 0.939114
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 17.415
+    seconds: 17.3703
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
-    phantoms_kept: 0.0151013
-    behind_glass_kept: 0.984251
-    valid_removed: 0.00532518
+    phantoms_kept: 0.0234364
+    behind_glass_kept: 0.984941
+    valid_removed: 0.00534442
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 3
-    prefilter_precision: 0.933239
-    prefilter_recall: 0.856121
-    mapped_phantoms_kept: 0.00960992
-    mapped_valid_removed: 0.00530031
+    prefilter_precision: 0.934839
+    prefilter_recall: 0.856146
+    mapped_phantoms_kept: 0.0267901
+    mapped_valid_removed: 0.00539416
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00944134
-    map_ghost_cells: 0.0017991
-    map_free_outside: 3.89423e-05
-    map_coverage: 0.844612
-    map_coverage_through_glass: 0.908402
-    nav_stopped_at_surface: 0.996842
-    nav_behind_specular: 0.00378139
-    nav_short_off_surface: 5837
-    seconds: 25.5307
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.00951576
+    map_ghost_cells: 0.00119261
+    map_free_outside: 0.0025381
+    map_coverage: 0.844906
+    map_coverage_through_glass: 0.909033
+    nav_stopped_at_surface: 0.99694
+    nav_behind_specular: 0.0039181
+    nav_short_off_surface: 6063
+    seconds: 25.681
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
-    phantoms_kept: 0.142537
+    phantoms_kept: 0.00358265
     behind_glass_kept: 1
-    valid_removed: 0.00784738
+    valid_removed: 0.0079185
     surfaces_real: 5
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.969932
-    prefilter_recall: 0.924878
-    mapped_phantoms_kept: 0.150805
-    mapped_valid_removed: 0.00900941
-    mapped_surfaces_found: 4
+    prefilter_precision: 0.969915
+    prefilter_recall: 0.925336
+    mapped_phantoms_kept: 0.0118626
+    mapped_valid_removed: 0.00904813
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.018139
-    map_ghost_cells: 0.225454
-    map_free_outside: 0.44507
-    map_coverage: 0.933168
+    trajectory_rms: 0.0181389
+    map_ghost_cells: 0.146557
+    map_free_outside: 0.127865
+    map_coverage: 0.933741
     map_coverage_through_glass: 0.938679
-    nav_stopped_at_surface: 0.995382
-    nav_behind_specular: 0.0167649
+    nav_stopped_at_surface: 0.995387
+    nav_behind_specular: 0.0166391
     nav_short_off_surface: 7
-    seconds: 13.6373
+    seconds: 13.4702
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.128933
-    behind_glass_kept: 0.844776
-    valid_removed: 0.00270725
+    phantoms_kept: 0.127716
+    behind_glass_kept: 0.844714
+    valid_removed: 0.00270065
     surfaces_real: 11
     surfaces_found: 8
     surfaces_spurious: 0
-    prefilter_precision: 0.972007
-    prefilter_recall: 0.774703
-    mapped_phantoms_kept: 0.130988
-    mapped_valid_removed: 0.00289953
-    mapped_surfaces_found: 8
+    prefilter_precision: 0.97195
+    prefilter_recall: 0.774226
+    mapped_phantoms_kept: 0.124328
+    mapped_valid_removed: 0.00303899
+    mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0133147
-    map_ghost_cells: 0.196487
-    map_free_outside: 0.314054
-    map_coverage: 0.763978
-    map_coverage_through_glass: 0.945976
-    nav_stopped_at_surface: 0.998983
-    nav_behind_specular: 0.0170419
+    trajectory_rms: 0.0135871
+    map_ghost_cells: 0.1973
+    map_free_outside: 0.315578
+    map_coverage: 0.76161
+    map_coverage_through_glass: 0.939786
+    nav_stopped_at_surface: 0.998979
+    nav_behind_specular: 0.0171759
     nav_short_off_surface: 0
-    seconds: 30.8006
+    seconds: 32.4853
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -513,7 +513,7 @@ scenes:
     prefilter_precision: 0.990079
     prefilter_recall: 0.912601
     mapped_phantoms_kept: 0.00121495
-    mapped_valid_removed: 0.000760822
+    mapped_valid_removed: 0.000758341
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0182875
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 9.92896
+    seconds: 10.3751

@@ -3,42 +3,42 @@ aggregate:
   scans: 61701
   phantoms_kept: 0.00136963
   behind_glass_kept: 0.984867
-  valid_removed: 0.000789395
+  valid_removed: 0.000788457
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 6
-  prefilter_precision: 0.956026
-  prefilter_recall: 0.918017
-  mapped_phantoms_kept: 0.00168314
-  mapped_valid_removed: 0.000791229
-  mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 8
-  trajectory_rms: 0.0213774
-  map_ghost_cells: 0.00226955
-  map_free_outside: 0.00294173
-  map_coverage: 0.982969
+  prefilter_precision: 0.956163
+  prefilter_recall: 0.918008
+  mapped_phantoms_kept: 0.00129118
+  mapped_valid_removed: 0.000812149
+  mapped_surfaces_found: 166
+  mapped_surfaces_spurious: 5
+  trajectory_rms: 0.0212927
+  map_ghost_cells: 0.00240901
+  map_free_outside: 0.00352137
+  map_coverage: 0.983186
   map_coverage_through_glass: 0.986518
-  nav_stopped_at_surface: 0.999237
-  nav_behind_specular: 0.00200605
-  nav_short_off_surface: 161590
+  nav_stopped_at_surface: 0.999215
+  nav_behind_specular: 0.00198441
+  nav_short_off_surface: 159698
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
   valid_removed: {seed: 3, value: 0.00202862}
   surfaces_spurious: {seed: 19, value: 5}
-  prefilter_precision: {seed: 1, value: 0.857228}
-  prefilter_recall: {seed: 5, value: 0.751367}
-  mapped_phantoms_kept: {seed: 9, value: 0.0122393}
-  mapped_valid_removed: {seed: 19, value: 0.00186038}
-  mapped_surfaces_spurious: {seed: 19, value: 5}
+  prefilter_precision: {seed: 1, value: 0.857234}
+  prefilter_recall: {seed: 5, value: 0.75141}
+  mapped_phantoms_kept: {seed: 9, value: 0.0105182}
+  mapped_valid_removed: {seed: 3, value: 0.00187091}
+  mapped_surfaces_spurious: {seed: 19, value: 3}
   trajectory_rms: {seed: 10, value: 0.0661599}
-  map_ghost_cells: {seed: 3, value: 0.015756}
+  map_ghost_cells: {seed: 3, value: 0.0163934}
   map_free_outside: {seed: 10, value: 0.0191701}
   map_coverage: {seed: 10, value: 0.868858}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
-  nav_stopped_at_surface: {seed: 11, value: 0.997194}
-  nav_behind_specular: {seed: 11, value: 0.00847959}
-  nav_short_off_surface: {seed: 11, value: 46396}
+  nav_stopped_at_surface: {seed: 11, value: 0.996986}
+  nav_behind_specular: {seed: 11, value: 0.00849246}
+  nav_short_off_surface: {seed: 11, value: 46530}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
@@ -54,7 +54,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.857228
+    prefilter_precision: 0.857234
     prefilter_recall: 0.872482
     mapped_phantoms_kept: 0.00775411
     mapped_valid_removed: 0.000914751
@@ -65,10 +65,10 @@ scenes:
     map_free_outside: 0.000527292
     map_coverage: 0.991293
     map_coverage_through_glass: 0.988994
-    nav_stopped_at_surface: 0.999352
+    nav_stopped_at_surface: 0.999362
     nav_behind_specular: 0.00206152
-    nav_short_off_surface: 1931
-    seconds: 30.1998
+    nav_short_off_surface: 1935
+    seconds: 31.3654
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -78,21 +78,21 @@ scenes:
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.974619
-    prefilter_recall: 0.971547
+    prefilter_precision: 0.974649
+    prefilter_recall: 0.971542
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.00075321
+    mapped_valid_removed: 0.000508343
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0153226
-    map_ghost_cells: 0.000483092
-    map_free_outside: 0.00333934
-    map_coverage: 0.977804
+    trajectory_rms: 0.0163746
+    map_ghost_cells: 0.000482625
+    map_free_outside: 0.00331151
+    map_coverage: 0.978972
     map_coverage_through_glass: 0.955357
-    nav_stopped_at_surface: 0.999788
-    nav_behind_specular: 0.000729287
+    nav_stopped_at_surface: 0.999765
+    nav_behind_specular: 0.000729289
     nav_short_off_surface: 0
-    seconds: 11.6269
+    seconds: 11.9446
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -102,45 +102,45 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.935857
-    prefilter_recall: 0.846481
-    mapped_phantoms_kept: 0.00607803
-    mapped_valid_removed: 0.00184781
+    prefilter_precision: 0.935887
+    prefilter_recall: 0.84648
+    mapped_phantoms_kept: 0.00583607
+    mapped_valid_removed: 0.00187091
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0153941
-    map_ghost_cells: 0.015756
-    map_free_outside: 0.000416202
+    trajectory_rms: 0.0153624
+    map_ghost_cells: 0.0163934
+    map_free_outside: 0.000416226
     map_coverage: 0.999241
     map_coverage_through_glass: 0.998661
-    nav_stopped_at_surface: 0.999046
-    nav_behind_specular: 0.00668015
+    nav_stopped_at_surface: 0.998959
+    nav_behind_specular: 0.00667984
     nav_short_off_surface: 0
-    seconds: 19.3899
+    seconds: 20.4992
   - name: scene_4_corridor
     seed: 4
     scans: 2896
     phantoms_kept: 0
     behind_glass_kept: 0.941647
-    valid_removed: 0.000312874
+    valid_removed: 0.000309686
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.970883
-    prefilter_recall: 0.981313
-    mapped_phantoms_kept: 2.51379e-05
-    mapped_valid_removed: 0.00030012
+    prefilter_precision: 0.97105
+    prefilter_recall: 0.981252
+    mapped_phantoms_kept: 2.93276e-05
+    mapped_valid_removed: 0.000297729
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00525363
+    trajectory_rms: 0.00496095
     map_ghost_cells: 0
-    map_free_outside: 0.000552889
-    map_coverage: 0.991173
+    map_free_outside: 0.000563069
+    map_coverage: 0.991593
     map_coverage_through_glass: 0.981627
-    nav_stopped_at_surface: 0.999819
-    nav_behind_specular: 0.000202155
+    nav_stopped_at_surface: 0.999812
+    nav_behind_specular: 0.000202163
     nav_short_off_surface: 0
-    seconds: 11.0509
+    seconds: 11.7922
   - name: scene_5_hall
     seed: 5
     scans: 2906
@@ -150,45 +150,45 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 1
-    prefilter_precision: 0.892248
-    prefilter_recall: 0.751367
-    mapped_phantoms_kept: 0.00611814
-    mapped_valid_removed: 0.00162299
+    prefilter_precision: 0.896643
+    prefilter_recall: 0.75141
+    mapped_phantoms_kept: 0.00492678
+    mapped_valid_removed: 0.00164985
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0340143
-    map_ghost_cells: 0.00703194
-    map_free_outside: 0.00353363
-    map_coverage: 0.953122
+    trajectory_rms: 0.0342116
+    map_ghost_cells: 0.00821596
+    map_free_outside: 0.00359404
+    map_coverage: 0.952499
     map_coverage_through_glass: 0.988242
-    nav_stopped_at_surface: 0.999552
-    nav_behind_specular: 0.00432087
-    nav_short_off_surface: 14474
-    seconds: 22.0699
+    nav_stopped_at_surface: 0.999526
+    nav_behind_specular: 0.00376565
+    nav_short_off_surface: 13087
+    seconds: 22.8294
   - name: scene_6_corridor
     seed: 6
     scans: 2129
     phantoms_kept: 0
     behind_glass_kept: 0.969553
-    valid_removed: 0.000529644
+    valid_removed: 0.000518195
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.982941
-    prefilter_recall: 0.981481
-    mapped_phantoms_kept: 0.00415483
-    mapped_valid_removed: 0.0002597
-    mapped_surfaces_found: 4
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0121923
-    map_ghost_cells: 0.00165906
-    map_free_outside: 0.00195612
-    map_coverage: 0.991883
+    prefilter_precision: 0.982974
+    prefilter_recall: 0.981476
+    mapped_phantoms_kept: 0.000279999
+    mapped_valid_removed: 0.000818869
+    mapped_surfaces_found: 5
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0119619
+    map_ghost_cells: 0.00165769
+    map_free_outside: 0.00273648
+    map_coverage: 0.991477
     map_coverage_through_glass: 0.980092
-    nav_stopped_at_surface: 0.999902
+    nav_stopped_at_surface: 0.999891
     nav_behind_specular: 0.000248968
     nav_short_off_surface: 0
-    seconds: 9.05302
+    seconds: 9.02698
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -198,45 +198,45 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.865378
-    prefilter_recall: 0.777203
-    mapped_phantoms_kept: 0.0056628
-    mapped_valid_removed: 0.000683858
+    prefilter_precision: 0.865186
+    prefilter_recall: 0.776967
+    mapped_phantoms_kept: 0.00509793
+    mapped_valid_removed: 0.000700594
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00893018
+    trajectory_rms: 0.00881451
     map_ghost_cells: 0
-    map_free_outside: 0.00382295
-    map_coverage: 0.988825
-    map_coverage_through_glass: 0.980762
-    nav_stopped_at_surface: 0.999089
-    nav_behind_specular: 0.00229651
-    nav_short_off_surface: 31620
-    seconds: 27.991
+    map_free_outside: 0.0040144
+    map_coverage: 0.989366
+    map_coverage_through_glass: 0.98194
+    nav_stopped_at_surface: 0.999154
+    nav_behind_specular: 0.00229646
+    nav_short_off_surface: 31026
+    seconds: 28.679
   - name: scene_8_corridor
     seed: 8
     scans: 3369
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000547704
+    valid_removed: 0.000546956
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.982956
+    prefilter_precision: 0.982948
     prefilter_recall: 0.972348
-    mapped_phantoms_kept: 0.000440409
-    mapped_valid_removed: 0.00051929
+    mapped_phantoms_kept: 0.000435288
+    mapped_valid_removed: 0.000526768
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0159218
+    trajectory_rms: 0.0159032
     map_ghost_cells: 0
-    map_free_outside: 0.00248311
-    map_coverage: 0.991525
+    map_free_outside: 0.00261545
+    map_coverage: 0.991775
     map_coverage_through_glass: 0.979911
-    nav_stopped_at_surface: 0.999706
+    nav_stopped_at_surface: 0.999712
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 16.0608
+    seconds: 17.0466
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -246,34 +246,34 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.918034
-    prefilter_recall: 0.841012
-    mapped_phantoms_kept: 0.0122393
-    mapped_valid_removed: 0.00120263
+    prefilter_precision: 0.917982
+    prefilter_recall: 0.841013
+    mapped_phantoms_kept: 0.0105182
+    mapped_valid_removed: 0.00128775
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00610327
-    map_ghost_cells: 0.00146156
-    map_free_outside: 0.0042257
-    map_coverage: 0.988187
-    map_coverage_through_glass: 0.991759
-    nav_stopped_at_surface: 0.998105
-    nav_behind_specular: 0.00217691
-    nav_short_off_surface: 7269
-    seconds: 30.0021
+    trajectory_rms: 0.00565083
+    map_ghost_cells: 0.00231481
+    map_free_outside: 0.0116313
+    map_coverage: 0.987973
+    map_coverage_through_glass: 0.990935
+    nav_stopped_at_surface: 0.99809
+    nav_behind_specular: 0.00217712
+    nav_short_off_surface: 7248
+    seconds: 31.1322
   - name: scene_10_corridor
     seed: 10
     scans: 2697
     phantoms_kept: 0
     behind_glass_kept: 0.962063
-    valid_removed: 0.000101728
+    valid_removed: 0.000101272
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.992792
     prefilter_recall: 0.973955
     mapped_phantoms_kept: 9.0268e-05
-    mapped_valid_removed: 0.000105834
+    mapped_valid_removed: 0.000109483
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0661599
@@ -284,103 +284,103 @@ scenes:
     nav_stopped_at_surface: 0.999985
     nav_behind_specular: 0.000498273
     nav_short_off_surface: 0
-    seconds: 9.06527
+    seconds: 9.40849
   - name: scene_11_hall
     seed: 11
     scans: 3672
     phantoms_kept: 0.00129787
     behind_glass_kept: 0.99511
-    valid_removed: 0.000876563
+    valid_removed: 0.000877321
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.878517
+    prefilter_precision: 0.878678
     prefilter_recall: 0.853604
-    mapped_phantoms_kept: 0.000888015
-    mapped_valid_removed: 0.000850414
+    mapped_phantoms_kept: 0.000683088
+    mapped_valid_removed: 0.000860267
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00837523
-    map_ghost_cells: 0.00275314
-    map_free_outside: 0.00055532
-    map_coverage: 0.998143
-    map_coverage_through_glass: 0.997937
-    nav_stopped_at_surface: 0.997194
-    nav_behind_specular: 0.00847959
-    nav_short_off_surface: 46396
-    seconds: 24.0264
+    trajectory_rms: 0.00826228
+    map_ghost_cells: 0.00246002
+    map_free_outside: 0.000585127
+    map_coverage: 0.997878
+    map_coverage_through_glass: 0.996906
+    nav_stopped_at_surface: 0.996986
+    nav_behind_specular: 0.00849246
+    nav_short_off_surface: 46530
+    seconds: 24.9158
   - name: scene_12_corridor
     seed: 12
     scans: 3007
     phantoms_kept: 0
     behind_glass_kept: 0.973326
-    valid_removed: 0.000108426
+    valid_removed: 0.000105865
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.987357
+    prefilter_precision: 0.987376
     prefilter_recall: 0.980632
-    mapped_phantoms_kept: 4.87706e-05
-    mapped_valid_removed: 0.000110987
+    mapped_phantoms_kept: 1.87579e-05
+    mapped_valid_removed: 0.000118244
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0330692
-    map_ghost_cells: 0.000405844
-    map_free_outside: 0.0160494
-    map_coverage: 0.970317
+    trajectory_rms: 0.0319024
+    map_ghost_cells: 0
+    map_free_outside: 0.0110907
+    map_coverage: 0.975594
     map_coverage_through_glass: 0.983471
-    nav_stopped_at_surface: 0.999971
-    nav_behind_specular: 0.000493641
+    nav_stopped_at_surface: 0.999958
+    nav_behind_specular: 0.000493644
     nav_short_off_surface: 0
-    seconds: 12.7649
+    seconds: 13.5188
   - name: scene_13_hall
     seed: 13
     scans: 3573
     phantoms_kept: 0.00646415
     behind_glass_kept: 0.99907
-    valid_removed: 0.000714243
+    valid_removed: 0.000714629
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.916752
+    prefilter_precision: 0.916492
     prefilter_recall: 0.813518
-    mapped_phantoms_kept: 0.0069541
-    mapped_valid_removed: 0.000775629
+    mapped_phantoms_kept: 0.00701732
+    mapped_valid_removed: 0.000854003
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0164908
-    map_ghost_cells: 0.00217054
-    map_free_outside: 0.00131514
+    trajectory_rms: 0.0164103
+    map_ghost_cells: 0.00216785
+    map_free_outside: 0.00131518
     map_coverage: 0.999329
     map_coverage_through_glass: 0.998302
-    nav_stopped_at_surface: 0.999416
-    nav_behind_specular: 0.00272793
-    nav_short_off_surface: 6278
-    seconds: 25.6343
+    nav_stopped_at_surface: 0.999399
+    nav_behind_specular: 0.00272802
+    nav_short_off_surface: 6147
+    seconds: 25.9904
   - name: scene_14_corridor
     seed: 14
     scans: 2842
     phantoms_kept: 2.64577e-06
     behind_glass_kept: 1
-    valid_removed: 0.000383083
+    valid_removed: 0.000382111
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.987657
+    prefilter_precision: 0.987667
     prefilter_recall: 0.977737
-    mapped_phantoms_kept: 0.000153455
-    mapped_valid_removed: 0.000382111
+    mapped_phantoms_kept: 8.73104e-05
+    mapped_valid_removed: 0.000320856
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0210838
-    map_ghost_cells: 0.00261552
-    map_free_outside: 0.0116999
-    map_coverage: 0.993347
+    trajectory_rms: 0.0210175
+    map_ghost_cells: 0.00131234
+    map_free_outside: 0.0158264
+    map_coverage: 0.992997
     map_coverage_through_glass: 0.984635
-    nav_stopped_at_surface: 0.999871
-    nav_behind_specular: 0.000937934
+    nav_stopped_at_surface: 0.99986
+    nav_behind_specular: 0.000937936
     nav_short_off_surface: 0
-    seconds: 12.3946
+    seconds: 12.8562
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -390,8 +390,8 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.976058
-    prefilter_recall: 0.883177
+    prefilter_precision: 0.976053
+    prefilter_recall: 0.883185
     mapped_phantoms_kept: 0.00183716
     mapped_valid_removed: 0.00149021
     mapped_surfaces_found: 11
@@ -401,82 +401,82 @@ scenes:
     map_free_outside: 1.66346e-05
     map_coverage: 0.966023
     map_coverage_through_glass: 0.969494
-    nav_stopped_at_surface: 0.999276
-    nav_behind_specular: 0.00150102
-    nav_short_off_surface: 1776
-    seconds: 24.824
+    nav_stopped_at_surface: 0.999278
+    nav_behind_specular: 0.00150075
+    nav_short_off_surface: 1781
+    seconds: 25.1174
   - name: scene_16_corridor
     seed: 16
     scans: 2778
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000221511
+    valid_removed: 0.000221106
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.986758
+    prefilter_precision: 0.986714
     prefilter_recall: 0.982037
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.000221916
+    mapped_valid_removed: 0.000222726
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0079091
+    trajectory_rms: 0.00820665
     map_ghost_cells: 0
-    map_free_outside: 8.91878e-06
-    map_coverage: 0.996983
-    map_coverage_through_glass: 0.978916
+    map_free_outside: 0
+    map_coverage: 0.996606
+    map_coverage_through_glass: 0.975904
     nav_stopped_at_surface: 0.999978
-    nav_behind_specular: 0.000344114
+    nav_behind_specular: 0.000344113
     nav_short_off_surface: 0
-    seconds: 12.0892
+    seconds: 12.8753
   - name: scene_17_hall
     seed: 17
     scans: 3083
     phantoms_kept: 0.0033064
     behind_glass_kept: 0.962183
-    valid_removed: 0.00126169
+    valid_removed: 0.00126211
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.955809
-    prefilter_recall: 0.879232
-    mapped_phantoms_kept: 0.000551067
-    mapped_valid_removed: 0.00135983
+    prefilter_precision: 0.955778
+    prefilter_recall: 0.879242
+    mapped_phantoms_kept: 0.000498939
+    mapped_valid_removed: 0.00127297
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0100359
-    map_ghost_cells: 0.000315358
+    trajectory_rms: 0.0100686
+    map_ghost_cells: 0.000316056
     map_free_outside: 0
     map_coverage: 0.997643
     map_coverage_through_glass: 0.996979
-    nav_stopped_at_surface: 0.99805
-    nav_behind_specular: 0.00280415
-    nav_short_off_surface: 7159
-    seconds: 21.1354
+    nav_stopped_at_surface: 0.998071
+    nav_behind_specular: 0.00282465
+    nav_short_off_surface: 7206
+    seconds: 21.5359
   - name: scene_18_corridor
     seed: 18
     scans: 3208
     phantoms_kept: 0
     behind_glass_kept: 0.972686
-    valid_removed: 0.000340883
+    valid_removed: 0.00033654
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.987044
+    prefilter_precision: 0.987068
     prefilter_recall: 0.975029
     mapped_phantoms_kept: 6.5216e-06
-    mapped_valid_removed: 0.000350002
+    mapped_valid_removed: 0.000485052
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0144965
+    trajectory_rms: 0.0144508
     map_ghost_cells: 0
-    map_free_outside: 0.00208484
+    map_free_outside: 0.00204905
     map_coverage: 0.994033
-    map_coverage_through_glass: 0.980553
-    nav_stopped_at_surface: 0.999983
-    nav_behind_specular: 0.0003137
+    map_coverage_through_glass: 0.981576
+    nav_stopped_at_surface: 0.999971
+    nav_behind_specular: 0.000313701
     nav_short_off_surface: 0
-    seconds: 15.5782
+    seconds: 16.4092
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -486,21 +486,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 5
-    prefilter_precision: 0.961955
-    prefilter_recall: 0.841085
-    mapped_phantoms_kept: 0.00547124
-    mapped_valid_removed: 0.00186038
+    prefilter_precision: 0.961887
+    prefilter_recall: 0.841082
+    mapped_phantoms_kept: 0.00410007
+    mapped_valid_removed: 0.00182892
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 5
-    trajectory_rms: 0.0155449
-    map_ghost_cells: 0.000649351
-    map_free_outside: 0.000416503
-    map_coverage: 0.995636
-    map_coverage_through_glass: 0.991858
-    nav_stopped_at_surface: 0.998364
-    nav_behind_specular: 0.00199833
-    nav_short_off_surface: 5590
-    seconds: 18.357
+    mapped_surfaces_spurious: 3
+    trajectory_rms: 0.015305
+    map_ghost_cells: 0.000324675
+    map_free_outside: 0.000416782
+    map_coverage: 0.995879
+    map_coverage_through_glass: 0.992366
+    nav_stopped_at_surface: 0.998317
+    nav_behind_specular: 0.00199834
+    nav_short_off_surface: 5583
+    seconds: 18.1792
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -510,18 +510,18 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.976441
+    prefilter_precision: 0.97639
     prefilter_recall: 0.984078
-    mapped_phantoms_kept: 6.4898e-05
-    mapped_valid_removed: 7.18657e-05
+    mapped_phantoms_kept: 4.32653e-05
+    mapped_valid_removed: 7.01748e-05
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0162575
-    map_ghost_cells: 0
-    map_free_outside: 0.0094002
-    map_coverage: 0.989661
+    trajectory_rms: 0.0159614
+    map_ghost_cells: 0.00224517
+    map_free_outside: 0.0102759
+    map_coverage: 0.989247
     map_coverage_through_glass: 0.959044
-    nav_stopped_at_surface: 0.999663
-    nav_behind_specular: 7.25676e-05
-    nav_short_off_surface: 39097
-    seconds: 11.1497
+    nav_stopped_at_surface: 0.999665
+    nav_behind_specular: 7.25675e-05
+    nav_short_off_surface: 39155
+    seconds: 11.1918
