@@ -34,22 +34,25 @@ constexpr double kOneSidedShare = 0.9;
 // Cells where returns were seen again and again, over the bounding box of the returns.
 class SolidCells {
  public:
+  // Points that are not finite are left out; so is the whole grid when it would exceed
+  // kMaxCells (the extent is checked in floating point, before any cell index exists).
   explicit SolidCells(const std::vector<Eigen::Vector2d>& points) {
-    if (points.empty()) return;
-    Eigen::Vector2d lo = points.front(), hi = points.front();
-    for (const Eigen::Vector2d& p : points) {
+    std::vector<Eigen::Vector2d> finite;
+    for (const Eigen::Vector2d& p : points)
+      if (p.allFinite()) finite.push_back(p);
+    if (finite.empty()) return;
+    Eigen::Vector2d lo = finite.front(), hi = finite.front();
+    for (const Eigen::Vector2d& p : finite) {
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
     origin_ = lo - Eigen::Vector2d::Constant(kCell);
-    width_ = static_cast<int>((hi.x() - origin_.x()) / kCell) + 2;
-    height_ = static_cast<int>((hi.y() - origin_.y()) / kCell) + 2;
-    if (static_cast<size_t>(width_) * static_cast<size_t>(height_) > kMaxCells) {
-      width_ = height_ = 0;
-      return;
-    }
+    const Eigen::Vector2d cells = (hi - origin_) / kCell + Eigen::Vector2d::Constant(2.0);
+    if (!(cells.x() * cells.y() <= static_cast<double>(kMaxCells))) return;
+    width_ = static_cast<int>(cells.x());
+    height_ = static_cast<int>(cells.y());
     std::vector<uint16_t> counts(static_cast<size_t>(width_) * height_, 0);
-    for (const Eigen::Vector2d& p : points) {
+    for (const Eigen::Vector2d& p : finite) {
       uint16_t& c = counts[index(cellOf(p))];
       c = static_cast<uint16_t>(std::min<int>(c + 1, UINT16_MAX));
     }
@@ -92,10 +95,11 @@ class SolidCells {
     };
     for (double t = from; t < to;) {
       const Eigen::Vector2d q = (origin - origin_) + t * d;  // grid frame, >= 0 inside
-      if (q.x() < 0.0 || q.y() < 0.0) return to;
-      const int x = static_cast<int>(q.x() * kInverseCell),
-                y = static_cast<int>(q.y() * kInverseCell);
-      if (x >= width_ || y >= height_) return to;
+      // Outside the grid (or not finite): nothing solid lies further on.
+      if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < width_ * kCell && q.y() < height_ * kCell))
+        return to;
+      const int x = std::min(static_cast<int>(q.x() * kInverseCell), width_ - 1),
+                y = std::min(static_cast<int>(q.y() * kInverseCell), height_ - 1);
       if (coarse_[coarseIndex({x, y})]) {
         if (solid_[index({x, y})]) return t;
         t += kCell;
@@ -111,8 +115,9 @@ class SolidCells {
   }
 
   bool solid(const Eigen::Vector2d& p) const {
-    const Eigen::Vector2i c = cellOf(p);
-    return c.x() >= 0 && c.y() >= 0 && c.x() < width_ && c.y() < height_ && solid_[index(c)];
+    const Eigen::Vector2d q = (p - origin_) / kCell;
+    if (!(q.x() >= 0.0 && q.y() >= 0.0 && q.x() < width_ && q.y() < height_)) return false;
+    return solid_[index(cellOf(p))];
   }
 
  private:

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/mirror_backs.h"
@@ -114,4 +115,20 @@ TEST(MirrorBacks, OnlyALineSolidFromOneSideAloneIsAMirrorsBack) {
   rc::SidedCrossings leaky = back;  // the back lets one beam in five through: no wall
   leaky.passed[0] = 225;
   EXPECT_FALSE(rc::solidFromOneSide(leaky));
+}
+
+// Scans posed kilometres apart, or not at all (a NaN pose), make no grid and no passings: the
+// search keeps to what fits kMaxCells and drops what is not finite.
+TEST(MirrorBacks, PosesFarApartOrNotFiniteGiveNoPassings) {
+  auto scans = drive(room(true));
+  const size_t near = rc::wallPassings(scans).size();
+  EXPECT_GT(near, 200u);
+  const World wall_ahead = [](const Eigen::Vector2d&, const Eigen::Vector2d&) { return 2.0; };
+  scans.push_back(scanOf(wall_ahead, 1.0e6, 0.0, 0.0));
+  EXPECT_TRUE(rc::wallPassings(scans).empty());
+  scans.pop_back();
+  scans.push_back(scanOf(room(true), std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0));
+  EXPECT_EQ(rc::wallPassings(scans).size(), near);
+  const rc::SidedCrossings c = rc::sidedCrossings(along({4, -0.6}, {4, 0.6}), scans, 0.1);
+  EXPECT_TRUE(rc::solidFromOneSide(c));
 }
