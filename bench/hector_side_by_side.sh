@@ -18,6 +18,14 @@
 # Printed: every run with the load average, then per configuration the median over the rounds
 # of each round's median and 95th percentile, and the ratios ours/hector.
 #
+# RC_HECTOR_OUT=FILE.json also writes them as JSON (its folder must exist): per configuration
+# (ours_2.5cm, 2.5cm_3lv, 5cm_2lv) median_ms and p95_ms (medians over the rounds), rounds, the
+# fewest scans a round timed and every run with its load average; per hector configuration the
+# ratios ours/hector; the date (UTC), the load at start and end, and what each side's time
+# includes. scripts/make_evaluation.py reads docs/results/benchmarks/hector_side_by_side.json:
+#
+#   RC_HECTOR_OUT=docs/results/benchmarks/hector_side_by_side.json bash bench/hector_side_by_side.sh
+#
 # The project's workspace is ${RC_WORKSPACE:-<repo>_ws} (bench_tsd and the relay are built there
 # unless RC_NO_BUILD=1). Builds run with -j2 (RC_JOBS).
 set -euo pipefail
@@ -32,6 +40,7 @@ BAG=${RC_HECTOR_BAG:-$REPO/../shared/data/b0_deutsches_museum_tiny.bag}
 TOPIC=horizontal_laser_2d
 JOBS=${RC_JOBS:-2}
 PORT=${RC_HECTOR_PORT:-11341}
+OUT=${RC_HECTOR_OUT:-}
 
 say() { echo "hector_side_by_side: $*"; }
 load() { cut -d' ' -f1-3 /proc/loadavg; }
@@ -43,6 +52,10 @@ fi
 if [ ! -f "$BAG" ]; then
   say "SKIPPED: no recording at $BAG"
   exit 0
+fi
+if [ -n "$OUT" ]; then
+  [ -d "$(dirname "$OUT")" ] || { say "RC_HECTOR_OUT=$OUT: no folder $(dirname "$OUT")"; exit 1; }
+  OUT=$(cd "$(dirname "$OUT")" && pwd)/$(basename "$OUT")
 fi
 HECTOR_SRC=$(cd "$HECTOR_SRC" && pwd)
 BAG=$(cd "$(dirname "$BAG")" && pwd)/$(basename "$BAG")
@@ -187,7 +200,8 @@ EOF
   [ "$n" -eq "$SCANS" ] || say "  hector $name timed $n of $SCANS scans (log: $log)"
 }
 
-say "$ROUNDS rounds; load at start $(load)"
+LOAD_START=$(load)
+say "$ROUNDS rounds; load at start $LOAD_START"
 for round in $(seq "$ROUNDS"); do
   if [ $((round % 2)) -eq 1 ]; then
     run_ours "$round"
@@ -199,14 +213,20 @@ for round in $(seq "$ROUNDS"); do
     run_ours "$round"
   fi
 done
-say "load at end $(load)"
+LOAD_END=$(load)
+say "load at end $LOAD_END"
 
-python3 - "$RESULTS" <<'EOF'
-import sys, statistics as st
+# The summary, printed and (with RC_HECTOR_OUT) written as JSON. Arguments: the results file
+# (lines "name round median p95 scans load1 load5 load15"), the JSON path or "", the recording,
+# its scans, the rounds asked for, the load at start and at end.
+python3 - "$RESULTS" "$OUT" "$(basename "$BAG")" "$SCANS" "$ROUNDS" "$LOAD_START" "$LOAD_END" <<'EOF'
+import datetime, json, sys, statistics as st
+results, out, recording, scans, rounds, load_start, load_end = sys.argv[1:8]
 rows = {}
-for line in open(sys.argv[1]):
+for line in open(results):
     f = line.split()
-    rows.setdefault(f[0], []).append((float(f[2]), float(f[3]), int(f[4]), " ".join(f[5:8])))
+    rows.setdefault(f[0], []).append((float(f[2]), float(f[3]), int(f[4]), [float(x) for x in f[5:8]],
+                                      int(f[1])))
 def summary(name):
     r = [x for x in rows.get(name, []) if x[2] > 0]
     if not r: return None
@@ -222,11 +242,46 @@ for k, label in names:
         print("  %-28s %9.3f %9.3f %7d %12d" % (label, *s[k]))
     else:
         print("  %-28s no timings" % label)
+ratios = {}
 if s["ours_2.5cm"]:
     for k, label in names[1:]:
         if s[k]:
-            print("  ratio ours/%-17s median %.2f   p95 %.2f" % (label, s["ours_2.5cm"][0] / s[k][0],
-                                                          s["ours_2.5cm"][1] / s[k][1]))
+            ratios[k] = (s["ours_2.5cm"][0] / s[k][0], s["ours_2.5cm"][1] / s[k][1])
+            print("  ratio ours/%-17s median %.2f   p95 %.2f" % (label, *ratios[k]))
+if out:
+    def configuration(k, label):
+        entry = {"label": label, "median_ms": None, "p95_ms": None, "rounds": 0, "scans": 0}
+        if s[k]:
+            entry.update(zip(("median_ms", "p95_ms", "rounds", "scans"), s[k]))
+        entry["runs"] = [{"round": x[4], "median_ms": x[0] if x[2] else None,
+                          "p95_ms": x[1] if x[2] else None, "scans": x[2], "load_avg": x[3]}
+                         for x in rows.get(k, [])]
+        if k != "ours_2.5cm":
+            r = ratios.get(k)
+            entry["ours_over_hector"] = {"median": r[0] if r else None, "p95": r[1] if r else None}
+        return entry
+    doc = {
+        "program": "bench/hector_side_by_side.sh",
+        "date": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+        "recording": recording, "recording_scans": int(scans), "rounds": int(rounds),
+        "load_avg_start": [float(x) for x in load_start.split()],
+        "load_avg_end": [float(x) for x in load_end.split()],
+        "figures": "per scan wall time in ms: median over the rounds of each round's median "
+                   "and of its 95th percentile; scans: the fewest a round timed",
+        "includes": {
+            "ours": "bench_tsd: TsdMapperCore::addScan (registration and integration, 2.5 cm "
+                    "cells) with the scans already in memory: no deserialization, conversion, "
+                    "publishing or tf",
+            "hector": "hector_mapping's output_timing \"Iter took\": scanCallback from the tf "
+                      "lookup to the map update on every level; leaves out the LaserScan's "
+                      "deserialization, queueing and the pose and tf publishing",
+        },
+        "configurations": {k: configuration(k, label) for k, label in names},
+    }
+    with open(out, "w") as handle:
+        json.dump(doc, handle, indent=2)
+        handle.write("\n")
+    print("  written to %s" % out)
 EOF
 cat <<'EOF'
 

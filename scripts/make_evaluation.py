@@ -9,17 +9,24 @@ document states only what the committed files say:
     docs/results/training/ and docs/results/held_out/; the sets come from
     src/emulator/scene_generator.cpp;
   - Google Benchmark JSON of the bench/ programs (CMakeLists.txt), committed as
-    docs/results/benchmarks/TARGET.json.
+    docs/results/benchmarks/TARGET.json, and bench/hector_side_by_side.sh's JSON
+    (RC_HECTOR_OUT), committed as docs/results/benchmarks/hector_side_by_side.json.
 A result file that is absent makes its section say so: nothing is filled in.
 
-  scripts/make_evaluation.py            writes docs/EVALUATION.md
+From the same benchmark files it also writes README.md's table of speed and memory figures,
+the lines between <!-- benchmarks:begin --> and <!-- benchmarks:end -->; the rest of README.md
+is left as it is.
+
+  scripts/make_evaluation.py            writes docs/EVALUATION.md and README.md's table
   scripts/make_evaluation.py --check    writes nothing; exits 1 with a diff when
-                                        docs/EVALUATION.md differs from what the inputs give
+                                        docs/EVALUATION.md or README.md's table differs from
+                                        what the inputs give
 
 Standard library and PyYAML only.
 """
 import argparse
 import csv
+import datetime
 import difflib
 import json
 import math
@@ -33,7 +40,31 @@ import yaml
 REPO = pathlib.Path(__file__).resolve().parent.parent
 OUTPUT = REPO / "docs" / "EVALUATION.md"
 RESULTS = REPO / "docs" / "results"
+BENCHMARKS = RESULTS / "benchmarks"
+HECTOR = BENCHMARKS / "hector_side_by_side.json"
+HECTOR_COMMAND = "bench/hector_side_by_side.sh"
 COMMAND = "scripts/make_evaluation.py"
+
+# README.md's generated table: the lines between these markers.
+README = REPO / "README.md"
+README_BEGIN = "<!-- benchmarks:begin -->"
+README_END = "<!-- benchmarks:end -->"
+# A figure a result file lacks (an em dash), and the signs the README's table writes (this
+# file keeps to ASCII).
+MISSING = "\u2014"
+AT_MOST = "\u2264"
+TIMES = "\u00d7"
+MICRO = "\u00b5"
+
+# Google Benchmark's time units in seconds.
+SECONDS_PER_UNIT = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+
+# hector_side_by_side.json's hector configurations: key, label, the goal for ours/hector
+# (medians).
+HECTOR_CONFIGURATIONS = [
+    ("2.5cm_3lv", "2.5 cm, 3 levels", 0.5),
+    ("5cm_2lv", "5 cm, 2 levels", 1.0),
+]
 
 # The seed sets of evaluate_scenes --seeds, the physics range of --physics, their result folders
 # and the C++ functions that list the seeds.
@@ -198,6 +229,11 @@ def fmt_significant(value):
     return "%.3g" % value
 
 
+def fmt_load(values):
+    """A load average triple as /proc/loadavg gives it, with commas: "0.27, 1.00, 1.33"."""
+    return ", ".join(MISSING if number(v) is None else "%.2f" % number(v) for v in values)
+
+
 def fmt_figure(name, value):
     """A figure as evaluate_scenes prints it (its format())."""
     value = number(value)
@@ -300,6 +336,42 @@ def benchmark_programs():
     text = read_text(REPO / "CMakeLists.txt") or ""
     return [(m.group(1), REPO / m.group(2)) for m in
             re.finditer(r"add_executable\((bench_\w+)\s+(bench/[\w.]+\.cpp)\)", text)]
+
+
+def load_results(path):
+    """A result file's JSON object, None when the file is absent or is not one."""
+    text = read_text(path)
+    if text is None:
+        return None
+    try:
+        data = json.loads(text)
+    except ValueError:
+        return None
+    return data if isinstance(data, dict) else None
+
+
+def benchmark_run(data, name):
+    """The run of benchmark `name` (its name before the first "/") in Google Benchmark JSON,
+    None when the file lacks it or the run failed or was skipped."""
+    for run in (data or {}).get("benchmarks") or []:
+        if (isinstance(run, dict) and str(run.get("name", "")).split("/")[0] == name and
+                not run.get("error_occurred") and not run.get("skipped")):
+            return run
+    return None
+
+
+def counter(entry, key):
+    """A figure of a benchmark run or a JSON object as float, None when absent or not a
+    finite number."""
+    value = number(entry.get(key)) if isinstance(entry, dict) else None
+    return value if value is not None and math.isfinite(value) else None
+
+
+def run_seconds(run):
+    """A benchmark run's wall time per iteration in seconds, None when it has none."""
+    value = counter(run, "real_time")
+    scale = SECONDS_PER_UNIT.get((run or {}).get("time_unit", "ns"))
+    return value * scale if value is not None and scale else None
 
 
 # ----------------------------------------------------------------------------- sections
@@ -519,14 +591,14 @@ def benchmarks_section():
         "Google Benchmark programs in `bench/`, built when libbenchmark-dev is installed "
         "(CMakeLists.txt). Each table is the program's JSON output as committed in "
         "`%s/`; times depend on the machine, which each table names." %
-        rel(RESULTS / "benchmarks"))
+        rel(BENCHMARKS))
     out.append("")
     for target, source in programs:
         out += ["### %s" % target, ""]
         description = leading_comment(read_text(source), "//")
         if description:
             out += ["`%s`: %s" % (rel(source), description), ""]
-        path = RESULTS / "benchmarks" / (target + ".json")
+        path = BENCHMARKS / (target + ".json")
         command = ("`rosrun reflection_classifier %s --benchmark_out=%s "
                    "--benchmark_out_format=json` from the repository's root on an otherwise "
                    "idle machine, then run `%s`" % (target, rel(path), COMMAND))
@@ -550,8 +622,7 @@ def benchmarks_section():
         if context.get("library_build_type"):
             facts.append("benchmark library %s build" % context["library_build_type"])
         if context.get("load_avg"):
-            facts.append("load average %s" % ", ".join(
-                fmt_significant(float(v)) for v in context["load_avg"]))
+            facts.append("load average %s" % fmt_load(context["load_avg"]))
         out += ["From `%s`%s." % (rel(path), ": " + "; ".join(facts) if facts else ""), ""]
         rows = benchmark_runs(data)
         if rows:
@@ -562,6 +633,64 @@ def benchmarks_section():
         out.append("")
     if not programs:
         out += ["CMakeLists.txt names no bench/ programs.", ""]
+    return out
+
+
+def hector_load(data):
+    """The 1-minute load averages over a hector_side_by_side.json's runs, as "0.52 to 1.15"."""
+    loads = []
+    for entry in ((data or {}).get("configurations") or {}).values():
+        for run in (entry.get("runs") or []) if isinstance(entry, dict) else []:
+            load = run.get("load_avg") if isinstance(run, dict) else None
+            if isinstance(load, list) and load and number(load[0]) is not None:
+                loads.append(number(load[0]))
+    if not loads:
+        return None
+    return "%s to %s" % (fmt_significant(min(loads)), fmt_significant(max(loads)))
+
+
+def hector_section():
+    out = ["### hector_side_by_side", ""]
+    out.append(
+        "`%s`: the TsdMapper (bench_tsd) beside hector_mapping on the real UTM-30LX-EW "
+        "recording, the two in alternating order round by round; its header says what each "
+        "side's time includes." % HECTOR_COMMAND)
+    out.append("")
+    data = load_results(HECTOR)
+    if data is None:
+        state = "absent" if read_text(HECTOR) is None else "unreadable"
+        out += ["**Not measured**: `%s` is %s. To measure: `RC_HECTOR_OUT=%s bash %s` from the "
+                "repository's root on an otherwise idle machine (it needs hector_mapping's "
+                "source and the recording beside the repository), then run `%s`." % (
+                    rel(HECTOR), state, rel(HECTOR), HECTOR_COMMAND, COMMAND), ""]
+        return out
+    facts = ["run %s" % data.get("date", "n/a"),
+             "%s rounds" % data.get("rounds", "n/a"),
+             "%s scans of %s" % (data.get("recording_scans", "n/a"),
+                                 data.get("recording", "the recording"))]
+    load = hector_load(data)
+    if load:
+        facts.append("load average (1 minute) %s over the runs" % load)
+    out += ["From `%s`: %s. Per scan, the median over the rounds of each round's median and "
+            "95th percentile." % (rel(HECTOR), "; ".join(facts)), ""]
+    configurations = data.get("configurations") or {}
+    rows = []
+    for key, entry in configurations.items():
+        entry = entry if isinstance(entry, dict) else {}
+        ratios = entry.get("ours_over_hector")
+        rows.append([entry.get("label", key),
+                     fmt_measured([counter(entry, "median_ms")], "ms"),
+                     fmt_measured([counter(entry, "p95_ms")], "ms"),
+                     fmt_ratio(counter(ratios, "median")) if ratios else "",
+                     fmt_ratio(counter(ratios, "p95")) if ratios else "",
+                     entry.get("rounds", MISSING), entry.get("scans", MISSING)])
+    out += table(["configuration", "median", "p95", "ours/hector median", "ours/hector p95",
+                  "rounds", "fewest scans"], rows,
+                 ["---", "---:", "---:", "---:", "---:", "---:", "---:"])
+    out.append("")
+    for side, text in (data.get("includes") or {}).items():
+        out.append("- **%s**: %s" % (side, text))
+    out.append("")
     return out
 
 
@@ -656,32 +785,183 @@ def build():
     lines += golden_section(regression_bags())
     lines += scenes_section(defaults)
     lines += benchmarks_section()
+    lines += hector_section()
     lines += method_section(defaults)
     while lines and lines[-1] == "":
         lines.pop()
     return "\n".join(lines) + "\n"
 
 
+# ----------------------------------------------------------------------------- README
+
+def fmt_measured(values, unit):
+    """Figures joined by " / " and followed by their unit; a missing one is a dash."""
+    cells = [MISSING if v is None else fmt_significant(v) for v in values]
+    if all(cell == MISSING for cell in cells):
+        return MISSING
+    return "%s %s" % (" / ".join(cells), unit)
+
+
+def fmt_ratio(value):
+    return MISSING if value is None else "%.2f%s" % (value, TIMES)
+
+
+def fmt_goal(goal, value, limit):
+    """A goal, and whether the measured value meets it (at most `limit`)."""
+    if value is None:
+        return goal
+    return "%s: %s" % (goal, "met" if value <= limit else "missed")
+
+
+def fmt_date(text):
+    """An ISO date with time zone as "2026-12-22 15:18" in UTC; the text as it is when it is
+    not one."""
+    try:
+        when = datetime.datetime.fromisoformat(str(text))
+    except ValueError:
+        return str(text)
+    if when.tzinfo is not None:
+        when = when.astimezone(datetime.timezone.utc)
+    return when.strftime("%Y-%m-%d %H:%M")
+
+
+def fmt_context(date, load):
+    """When a result file was measured and under what load; a dash when it says neither."""
+    if date is None and load is None:
+        return MISSING
+    return "%s, load %s" % (MISSING if date is None else fmt_date(date), load or MISSING)
+
+
+def run_context(data):
+    """When a Google Benchmark file was measured and its load average then."""
+    context = (data or {}).get("context") or {}
+    load = context.get("load_avg")
+    return fmt_context(context.get("date"),
+                       fmt_load(load) if isinstance(load, list) and load else None)
+
+
+def hector_row():
+    """The mapper's time beside hector_mapping's, ours/hector from hector_side_by_side.json."""
+    figure = "mapper beside hector_mapping, ours / hector per scan (median / p95)"
+    data = load_results(HECTOR)
+    goals = ["median %s %g%s at %s" % (AT_MOST, limit, TIMES, label)
+             for _, label, limit in HECTOR_CONFIGURATIONS]
+    if data is None:
+        return [figure, "not measured (`%s`)" % HECTOR_COMMAND, "; ".join(goals), MISSING]
+    measured, met = [], []
+    for goal, (key, label, limit) in zip(goals, HECTOR_CONFIGURATIONS):
+        entry = (data.get("configurations") or {}).get(key)
+        ratios = entry.get("ours_over_hector") if isinstance(entry, dict) else None
+        median, p95 = counter(ratios, "median"), counter(ratios, "p95")
+        measured.append("%s / %s at %s" % (fmt_ratio(median), fmt_ratio(p95), label))
+        met.append(fmt_goal(goal, median, limit))
+    load = hector_load(data)
+    return [figure, "; ".join(measured), "; ".join(met),
+            fmt_context(data.get("date"), load and load + " (1 minute)")]
+
+
+def readme_rows():
+    """One row per figure: what it is, as measured, its goal, when and under what load."""
+    prefilter = load_results(BENCHMARKS / "bench_prefilter.json")
+    chain = load_results(BENCHMARKS / "bench_chain.json")
+    tsd = load_results(BENCHMARKS / "bench_tsd.json")
+    postfilter = load_results(BENCHMARKS / "bench_postfilter.json")
+    stage = benchmark_run(prefilter, "BM_WholeStageBenchmarkScans")
+    whole = benchmark_run(chain, "BM_ChainPerScan")
+    mapper = benchmark_run(tsd, "BM_RegisterAndIntegratePerScan")
+    run = benchmark_run(postfilter, "BM_ClassificationRun10000Scans")
+    chain_ms = [None if v is None else v / 1e3 for v in
+                (counter(whole, "total_med_us"), counter(whole, "total_p99_us"))]
+    shares = fmt_measured([counter(whole, "core_share_med_pct"),
+                           counter(whole, "core_share_p99_pct")], "%")
+    chain_text = fmt_measured(chain_ms, "ms")
+    if shares != MISSING:
+        chain_text += ", %s of a core at 40 Hz" % shares
+    peak, history = counter(run, "run_peak_MB"), counter(run, "history_MB")
+    peak_share = peak / history if peak is not None and history else None
+    peak_text = fmt_measured([peak], "MB")
+    if peak_share is not None:
+        peak_text += " on a %s history: %s" % (fmt_measured([history], "MB"),
+                                               fmt_ratio(peak_share))
+    per_scan = counter(run, "bytes_per_scan")
+    return [
+        ["pre-filter per scan (median / p99)",
+         fmt_measured([counter(stage, "median_us"), counter(stage, "p99_us")], MICRO + "s"), "",
+         run_context(prefilter)],
+        ["whole chain, CPU per scan (median / p99)",
+         chain_text,
+         fmt_goal(AT_MOST + " 1 ms median", chain_ms[0], 1.0), run_context(chain)],
+        ["mapper per scan (median / p95)",
+         fmt_measured([counter(mapper, "median_ms"), counter(mapper, "p95_ms")], "ms"), "",
+         run_context(tsd)],
+        hector_row(),
+        ["one classification run over 10 000 stored scans",
+         fmt_measured([run_seconds(run)], "s"), fmt_goal(AT_MOST + " 0.4 s", run_seconds(run), 0.4),
+         run_context(postfilter)],
+        ["its memory peak on top of the history",
+         peak_text,
+         fmt_goal(AT_MOST + " 1" + TIMES, peak_share, 1.0), run_context(postfilter)],
+        ["bytes per stored scan",
+         fmt_measured([None if per_scan is None else per_scan / 1e3], "kB"),
+         fmt_goal(AT_MOST + " 4 kB", per_scan, 4000.0), run_context(postfilter)],
+    ]
+
+
+def readme_block():
+    """The generated lines of README.md, markers included."""
+    rows = readme_rows()
+    return ([README_BEGIN] +
+            table(["figure (`%s/*.json`)" % rel(BENCHMARKS), "measured", "goal",
+                   "measured at (UTC), load average"], rows) +
+            ["", README_END])
+
+
+def readme_text(current):
+    """README.md's text with its generated lines made anew, None when it lacks the markers."""
+    begin = current.find(README_BEGIN)
+    end = current.find(README_END, begin + 1)
+    if begin < 0 or end < 0:
+        return None
+    return current[:begin] + "\n".join(readme_block()) + current[end + len(README_END):]
+
+
+def differs(path, current, text):
+    """False when `current` (the file's text, None when absent) is `text`; else prints a diff
+    naming the file and says how to make it anew."""
+    if current == text:
+        return False
+    diff = difflib.unified_diff((current or "").splitlines(True), text.splitlines(True),
+                                rel(path), rel(path) + " (generated)")
+    sys.stdout.writelines(diff)
+    print("== %s is %s: run /usr/bin/python3 %s and commit the result" % (
+        rel(path), "missing" if current is None else "out of date", COMMAND), file=sys.stderr)
+    return True
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true",
-                        help="exit 1 with a diff when %s is not what the inputs give" %
-                        rel(OUTPUT))
+                        help="exit 1 with a diff when %s or %s's table is not what the inputs "
+                        "give" % (rel(OUTPUT), rel(README)))
     args = parser.parse_args()
     text = build()
+    readme = read_text(README)
+    readme_new = readme_text(readme) if readme is not None else None
+    if readme_new is None:
+        print("== %s lacks the lines %s and %s that the benchmark table goes between" % (
+            rel(README), README_BEGIN, README_END), file=sys.stderr)
     if args.check:
-        current = read_text(OUTPUT)
-        if current == text:
-            return 0
-        diff = difflib.unified_diff((current or "").splitlines(True), text.splitlines(True),
-                                    rel(OUTPUT), rel(OUTPUT) + " (generated)")
-        sys.stdout.writelines(diff)
-        print("== %s is %s: run /usr/bin/python3 %s and commit the result" % (
-            rel(OUTPUT), "missing" if current is None else "out of date", COMMAND),
-            file=sys.stderr)
-        return 1
+        failed = differs(OUTPUT, read_text(OUTPUT), text)
+        if readme_new is not None:
+            failed = differs(README, readme, readme_new) or failed
+        return 1 if failed or readme_new is None else 0
     OUTPUT.write_text(text, encoding="utf-8")
     print("wrote %s" % rel(OUTPUT))
+    if readme_new is None:
+        return 1
+    if readme_new != readme:
+        README.write_text(readme_new, encoding="utf-8")
+        print("wrote the benchmark table of %s" % rel(README))
     return 0
 
 
