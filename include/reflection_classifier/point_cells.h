@@ -15,6 +15,10 @@ uint64_t cellKey(const Eigen::Vector2d& p, double cell);
 // Points thinned to the centroid of each occupied cell, sorted (deterministic across
 // platforms).
 std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, double cell);
+// The points of both sets thinned together, as if `second` followed `first` in one set, without
+// the copy of both that such a set would take.
+std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& first,
+                                  const std::vector<Eigen::Vector2d>& second, double cell);
 
 // How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
 // again from a few stray returns. A second set (the returns seen behind a surface) counts only

@@ -119,10 +119,11 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
       ++p;
       continue;
     }
-    const Eigen::Vector2d left_flank = scan.sensor_pose.apply(front[p]);
-    const Eigen::Vector2d right_flank = scan.sensor_pose.apply(front[q]);
+    const PoseTransform to_fixed(scan.sensor_pose);
+    const Eigen::Vector2d left_flank = to_fixed.apply(front[p]);
+    const Eigen::Vector2d right_flank = to_fixed.apply(front[q]);
     for (size_t b = p + 1; b < q; ++b)
-      crossings.push_back({scan.sensor_pose.apply(rangeToLine(line, direction[b]) * direction[b]),
+      crossings.push_back({to_fixed.apply(rangeToLine(line, direction[b]) * direction[b]),
                            silent[b] != 0, std::abs(line.normal.dot(direction[b])), left_flank,
                            right_flank});
     p = q;

@@ -177,12 +177,13 @@ std::vector<Eigen::Vector2d> wallPassings(
   // pane is no wall, and every beam through it would cross one.
   std::vector<Eigen::Vector2d> returns;
   for (const auto& scan : scans) {
+    const PoseTransform to_fixed(scan->sensor_pose);
     const BeamDirections& directions = scan->directions();
     uint32_t k = 0;
     for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
       if (scan->echoes[b] != 1 || !scan->measured(k) || !solidLabel(scan->prefilterLabel(k)))
         continue;
-      returns.push_back(scan->sensor_pose.apply(scan->range(k) * directions[b]));
+      returns.push_back(to_fixed.apply(scan->range(k) * directions[b]));
     }
   }
   const SolidCells solid(returns);

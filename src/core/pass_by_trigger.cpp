@@ -13,13 +13,15 @@ bool PassByTrigger::update(const StoredScan& scan) {
   if (candidates_ > 0) travelled_ += (position - last_position_).norm();
   last_position_ = position;
   int seen = 0;
+  const PoseTransform to_fixed(scan.sensor_pose);
+  const BeamDirections& directions = scan.directions();
   uint32_t next = 0;
   for (size_t i = 0; i < scan.beams(); ++i) {
     const uint32_t begin = next;
     next += scan.echoes[i];
     for (uint32_t k = begin; k < next; ++k) {
       if (!scan.measured(k) || !isSurfaceLabel(scan.prefilterLabel(k))) continue;
-      const Eigen::Vector2d view = scan.point(i, k) - position;
+      const Eigen::Vector2d view = to_fixed.apply(scan.range(k) * directions[i]) - position;
       const double direction = std::atan2(view.y(), view.x());
       if (candidates_ == 0 && seen == 0) {
         view_min_ = view_max_ = direction;

@@ -27,12 +27,19 @@ uint64_t cellKey(const Eigen::Vector2d& p, double cell) {
 }
 
 std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, double cell) {
+  return thin(points, {}, cell);
+}
+
+std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& first,
+                                  const std::vector<Eigen::Vector2d>& second, double cell) {
   std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> cells;
-  cells.reserve(points.size() / 2 + 1);
-  for (const Eigen::Vector2d& p : points) {
-    auto& c = cells.try_emplace(cellKey(p, cell), Eigen::Vector2d::Zero(), 0).first->second;
-    c.first += p;
-    ++c.second;
+  cells.reserve((first.size() + second.size()) / 2 + 1);
+  for (const auto* points : {&first, &second}) {
+    for (const Eigen::Vector2d& p : *points) {
+      auto& c = cells.try_emplace(cellKey(p, cell), Eigen::Vector2d::Zero(), 0).first->second;
+      c.first += p;
+      ++c.second;
+    }
   }
   std::vector<Eigen::Vector2d> out;
   out.reserve(cells.size());

@@ -112,9 +112,11 @@ MergedSurfaces mergeSurfaces(const std::vector<GlobalSurface>& previous,
   return out;
 }
 
-// A surface candidate and the sensor position of the scan that saw it.
+// A surface candidate and the scan that saw it: 24 bytes, where the sensor's position took 16;
+// a run over 10 000 scans pools half a million of them.
 struct Candidate {
-  Eigen::Vector2d point, sensor;
+  Eigen::Vector2d point;
+  uint32_t scan;
 };
 
 // Pooled: every first echo with a later one more than echo_difference behind, the evidence
@@ -125,23 +127,47 @@ struct Candidate {
 std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                       const PostFilterOptions& o) {
   std::vector<Candidate> candidates;
-  for (const auto& scan : scans) {
-    const Eigen::Vector2d sensor = scan->sensor_pose.translation();
+  for (size_t s = 0; s < scans.size(); ++s) {
+    const StoredScan& scan = *scans[s];
+    const PoseTransform to_fixed(scan.sensor_pose);
+    const BeamDirections& directions = scan.directions();
     uint32_t next = 0;
-    for (size_t i = 0; i < scan->beams(); ++i) {
+    for (size_t i = 0; i < scan.beams(); ++i) {
       const uint32_t begin = next;
-      next += scan->echoes[i];
+      next += scan.echoes[i];
+      if (next - begin < 2) continue;
       int first = -1, last = -1;
       for (uint32_t k = begin; k < next; ++k) {
-        if (!scan->measured(k) || scan->prefilterLabel(k) == kNoise) continue;
+        if (!scan.measured(k) || scan.prefilterLabel(k) == kNoise) continue;
         if (first < 0) first = static_cast<int>(k);
         last = static_cast<int>(k);
       }
-      if (first >= 0 && scan->range(last) - scan->range(first) > o.echo_difference)
-        candidates.push_back({scan->point(i, first), sensor});
+      if (first >= 0 && scan.range(last) - scan.range(first) > o.echo_difference)
+        candidates.push_back(
+            {to_fixed.apply(scan.range(first) * directions[i]), static_cast<uint32_t>(s)});
     }
   }
   return candidates;
+}
+
+// 1. of classify: global surfaces from the pooled candidates of every stored scan, found twice:
+// the second time without the candidates that lie behind a surface of the first, as seen from
+// their scan. Through a pane a beam may meet the reflection of the next pane in a third one at
+// right angles, and that image lies on the next pane's line beyond its end (a glass case's
+// panes grew by 0.4 m at each end); the panes themselves are seen directly from elsewhere. The
+// candidates and their points are the run's largest allocation: they go before the rest.
+std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                                        const PostFilterOptions& o) {
+  const std::vector<Candidate> candidates = poolCandidates(scans, o);
+  std::vector<Eigen::Vector2d> points;
+  points.reserve(candidates.size());
+  for (const Candidate& c : candidates) points.push_back(c.point);
+  const std::vector<GlobalSurface> first = findSurfaces(thin(points, o.cell_size), o);
+  points.clear();
+  for (const Candidate& c : candidates)
+    if (!behindASurface(c.point, scans[c.scan]->sensor_pose.translation(), first, o.surface_band))
+      points.push_back(c.point);
+  return findSurfaces(thin(points, o.cell_size), o);
 }
 
 // Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
@@ -249,20 +275,8 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   const auto started = std::chrono::steady_clock::now();
   ClassificationRun run;
 
-  // 1. Global surfaces from the pooled candidates of every stored scan, found twice: the
-  //    second time without the candidates that lie behind a surface of the first, as seen
-  //    from their scan. Through a pane a beam may meet the reflection of the next pane in a
-  //    third one at right angles, and that image lies on the next pane's line beyond its end
-  //    (a glass case's panes grew by 0.4 m at each end); the panes themselves are seen
-  //    directly from elsewhere.
-  const std::vector<Candidate> candidates = poolCandidates(scans, o);
-  std::vector<Eigen::Vector2d> points;
-  for (const Candidate& c : candidates) points.push_back(c.point);
-  const std::vector<GlobalSurface> first = findSurfaces(thin(points, o.cell_size), o);
-  points.clear();
-  for (const Candidate& c : candidates)
-    if (!behindASurface(c.point, c.sensor, first, o.surface_band)) points.push_back(c.point);
-  std::vector<GlobalSurface> found = findSurfaces(thin(points, o.cell_size), o);
+  // 1. Global surfaces from the echoes (echoSurfaces).
+  std::vector<GlobalSurface> found = echoSurfaces(scans, o);
   //    Then the holes in walls: a mirror seen only from afar leaves no echo difference.
   const size_t echo_found = found.size();
   const std::vector<HoleSurface> holes = findHoleSurfaces(scans, found, previous, o);
@@ -382,6 +396,8 @@ std::vector<Eigen::Vector2d> layerPoints(
     double cell) {
   std::vector<Eigen::Vector2d> points;
   for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
+    const PoseTransform to_fixed(scans[i]->sensor_pose);
+    const BeamDirections& directions = scans[i]->directions();
     uint32_t next = 0;
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
       const uint32_t begin = next;
@@ -389,7 +405,7 @@ std::vector<Eigen::Vector2d> layerPoints(
       for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
         if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
-          points.push_back(scans[i]->point(b, k));
+          points.push_back(to_fixed.apply(scans[i]->range(k) * directions[b]));
       }
     }
   }

@@ -116,12 +116,13 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
   for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
     const StoredScan& scan = *scans[i];
+    const PoseTransform to_fixed(scan.sensor_pose);
     const BeamDirections& directions = scan.directions();
     uint32_t k = 0;
     for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
       for (uint32_t e = k; e < k + scan.echoes[b]; ++e) {
         if (!scan.measured(e)) continue;
-        const Eigen::Vector2d point = scan.sensor_pose.apply(scan.range(e) * directions[b]);
+        const Eigen::Vector2d point = to_fixed.apply(scan.range(e) * directions[b]);
         // Real: VALID returns of beams with one return. A phantom beyond the end of a found
         // surface (or moved there by a pose error) keeps its VALID label but comes after the
         // surface's own return.
@@ -137,8 +138,7 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
     }
   }
   auto density = std::make_shared<const PointDensity>(real, 0.05, seen_behind);
-  seen_behind.insert(seen_behind.end(), real.begin(), real.end());
-  target_ = std::make_unique<Target>(std::move(density), real, thin(seen_behind, 0.05));
+  target_ = std::make_unique<Target>(std::move(density), real, thin(seen_behind, real, 0.05));
 }
 
 ReflectionTest::~ReflectionTest() = default;

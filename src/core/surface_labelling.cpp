@@ -131,13 +131,13 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
 // behind a glass partition (development seed 91). A point on solidly real returns is a wall seen
 // through the pane that also runs on in front of it, where it is its own mirror image (the
 // museum's glass cases against walls).
-bool imageOnRealReturns(const StoredScan& scan, const Eigen::Vector2d& point,
+bool imageOnRealReturns(const PoseTransform& to_fixed, const Eigen::Vector2d& point,
                         const Eigen::Vector2d& normal, double offset, const PointDensity& real) {
   constexpr int kImageReturns = 3;   // within 7.5 cm
   constexpr int kSolidReturns = 10;  // as in the reflected-points test
-  if (real.around(scan.sensor_pose.apply(point)) >= kSolidReturns) return false;
+  if (real.around(to_fixed.apply(point)) >= kSolidReturns) return false;
   const Eigen::Vector2d image = point - 2.0 * (normal.dot(point) - offset) * normal;
-  return real.aroundWithSecond(scan.sensor_pose.apply(image)) >= kImageReturns;
+  return real.aroundWithSecond(to_fixed.apply(image)) >= kImageReturns;
 }
 
 void labelScan(const StoredScan& scan, size_t scan_index,
@@ -154,6 +154,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
   const double min_facing = std::sin(o.angle_threshold);
   const double check_facing = std::sin(o.glass_reflection_angle);
   const double test_facing = std::sin(o.reflection_test_angle);
+  const PoseTransform to_fixed(scan.sensor_pose);
   for (size_t s = 0; s < surfaces.size(); ++s) {
     const GlobalSurface& surface = surfaces[s];
     const double length = surface.length();
@@ -205,7 +206,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
             if (on && (beside || (in_corner && !isSurfaceLabel(labels[k])))) continue;
             const bool reflected =
                 !on && behind_here == kTransparentAffected && facing < check_facing &&
-                ((real_returns && imageOnRealReturns(scan, r * d, normal, offset, *real_returns)) ||
+                ((real_returns &&
+                  imageOnRealReturns(to_fixed, r * d, normal, offset, *real_returns)) ||
                  mirrorImageSeen(scan, r * d, normal, offset, o.surface_band));
             applyVerdict(on          ? on_label
                          : reflected ? uint8_t{kMirrorAffected}
@@ -232,7 +234,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
               // display cases fitted in 3 scans of 10 and were typed metal.
               if (!grazing && takes_next_behind) {
                 (facing >= test_facing ? steep_points : other_points)
-                    .push_back(scan.sensor_pose.apply(r * d));
+                    .push_back(to_fixed.apply(r * d));
                 takes_next_behind = false;
               }
             }
@@ -278,6 +280,7 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
   for (const auto& scan : scans) {
     SegmentView view;
     if (!viewSegment(*scan, a, b, view)) continue;
+    const PoseTransform to_fixed(scan->sensor_pose);
     forEachCrossing(*scan, view, min_facing,
                     [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
                         double crossing, double u) {
@@ -287,7 +290,7 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
                       for (uint32_t k = first; k < next; ++k) {
                         if (!scan->measured(k)) continue;
                         const double r = scan->range(k);
-                        if (r > crossing + band) behind.push_back(scan->sensor_pose.apply(r * d));
+                        if (r > crossing + band) behind.push_back(to_fixed.apply(r * d));
                       }
                     });
   }

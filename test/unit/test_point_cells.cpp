@@ -15,6 +15,23 @@ TEST(PointCells, ThinKeepsOneCentroidPerCell) {
   EXPECT_NEAR(thinned[1].x(), 0.51, 1e-12);
 }
 
+TEST(PointCells, TwoSetsThinAsTheirConcatenation) {
+  const std::vector<Eigen::Vector2d> first = {{0.01, 0.01}, {0.51, 0.01}, {0.333, 0.777}};
+  const std::vector<Eigen::Vector2d> second = {{0.07, 0.03}, {2.0, 2.0}, {0.301, 0.71}};
+  std::vector<Eigen::Vector2d> both = first;
+  both.insert(both.end(), second.begin(), second.end());
+  const std::vector<Eigen::Vector2d> joined = rc::thin(first, second, 0.1);
+  const std::vector<Eigen::Vector2d> expected = rc::thin(both, 0.1);
+  ASSERT_EQ(joined.size(), 4u);
+  ASSERT_EQ(joined.size(), expected.size());
+  for (size_t i = 0; i < joined.size(); ++i) {
+    // Bit for bit: the same sums in the same order.
+    EXPECT_EQ(joined[i].x(), expected[i].x());
+    EXPECT_EQ(joined[i].y(), expected[i].y());
+  }
+  EXPECT_NEAR(joined[0].x(), 0.04, 1e-12);  // a cell with a point of each set
+}
+
 TEST(PointCells, DensityCountsTheNeighbouringCells) {
   std::vector<Eigen::Vector2d> points(12, Eigen::Vector2d(1.02, 1.02));
   points.emplace_back(5.0, 5.0);
