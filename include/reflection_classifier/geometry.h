@@ -35,6 +35,10 @@ struct PoseTransform {
   Eigen::Vector2d apply(const Eigen::Vector2d& p) const {
     return {x + c * p.x() - s * p.y(), y + s * p.x() + c * p.y()};
   }
+  // A direction, turned only.
+  Eigen::Vector2d rotate(const Eigen::Vector2d& d) const {
+    return {c * d.x() - s * d.y(), s * d.x() + c * d.y()};
+  }
   double x, y, c, s;
 };
 

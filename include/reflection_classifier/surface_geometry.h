@@ -34,6 +34,11 @@ void segmentEnds(const LineFit& line, const std::vector<Eigen::Vector2d>& points
 bool beamSector(double angle_min, double angle_increment, size_t beams, const Eigen::Vector2d& a,
                 const Eigen::Vector2d& b, int64_t& begin, int64_t& end);
 
+// The facing (cosine of the incidence) of a beam within 45 degrees of a surface's normal: the
+// near-normal views on which holes and mirror backs are judged, where a beam through a mirror
+// goes into the room it shows, not along the wall beside it.
+constexpr double kNearNormalFacing = 0.707;
+
 enum class Side : uint8_t { kInFront, kOn, kBehind };
 
 // Where a return at `range` lies relative to a surface its beam crosses at `crossing`.

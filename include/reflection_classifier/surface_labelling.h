@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <memory>
 #include <utility>
 #include <vector>
@@ -39,6 +40,29 @@ struct SegmentView {
 
 bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                  SegmentView& view);
+
+// Where each beam of the view's sector that faces the line (facing >= min_facing, and never
+// parallel to it) crosses it: visit(first return, end of its returns, direction, facing,
+// crossing range, u), u the distance along the segment from its start (outside [0, length] for
+// a beam that passes beside an end: the sector is half a beam wider on each side than the
+// segment).
+template <typename Visit>
+void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min_facing,
+                     Visit&& visit) {
+  constexpr double kParallel = 1e-3;  // facing below which the crossing range is meaningless
+  min_facing = std::max(min_facing, kParallel);
+  const BeamDirections& directions = scan.directions();
+  uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
+  for (int64_t i = view.begin; i <= view.end; ++i) {
+    const uint32_t first = next;
+    next += scan.echoes[i];
+    const Eigen::Vector2d& d = directions[i];
+    const double facing = view.normal.dot(d);
+    if (facing < min_facing) continue;
+    const double crossing = view.offset / facing;
+    visit(first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
+  }
+}
 
 // What the pre-filter's own verdicts (REFLECTIVE, AFFECTED) count for on returns that no global
 // surface judges. A scan no run has covered yet keeps them: the pre-filter may have seen a

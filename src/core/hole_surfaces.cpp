@@ -10,7 +10,6 @@ namespace reflection_classifier {
 
 namespace {
 
-constexpr double kSilentMirrorFacing = 0.707;  // cos 45 degrees
 // A silent beam is blocked when it passes this many real returns' worth of wall (3 x 3 cells of
 // 5 cm, the ReflectionTest's density) on its way, short of the last kClearance before the line.
 constexpr int kSolidReturns = 10;
@@ -38,7 +37,7 @@ bool blocked(const PooledCrossing& c, const PointDensity& real_returns) {
 }  // namespace
 
 bool silentFromNearNormal(const HoleCrossing& crossing) {
-  return crossing.silent && crossing.facing >= kSilentMirrorFacing;
+  return crossing.silent && crossing.facing >= kNearNormalFacing;
 }
 
 std::vector<PooledCrossing> poolHoleCrossings(
@@ -90,7 +89,7 @@ void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>
   size_t on = 0, silent = 0;
   const double length = surface.length();
   for (const PooledCrossing& c : pooled) {
-    if (c.on_found || c.crossing.facing < kSilentMirrorFacing ||
+    if (c.on_found || c.crossing.facing < kNearNormalFacing ||
         std::abs(normal.dot(c.crossing.point - origin)) > band)
       continue;
     const double a = direction.dot(c.crossing.point - origin);
@@ -137,7 +136,7 @@ void alignToFlanks(GlobalSurface& surface, const std::vector<PooledCrossing>& po
 bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,
                 double band) {
   const LineCrossings counts = countCrossings(scans, surface.start, surface.end, band,
-                                              kSilentMirrorFacing, kOpenBin, kOpenScans);
+                                              kNearNormalFacing, kOpenBin, kOpenScans);
   const auto open = [&](size_t i) {
     return counts.open[i] + counts.on[i] >= kOpenBinBeams && counts.open[i] >= counts.on[i];
   };
@@ -179,7 +178,7 @@ HoleSurface describeHole(const GlobalSurface& surface, const std::vector<PooledC
 }
 
 bool silentMirror(const HoleSurface& hole, const PointDensity& real_returns) {
-  if (hole.silent_share < kSilentMirrorShare || hole.silent_facing < kSilentMirrorFacing)
+  if (hole.silent_share < kSilentMirrorShare || hole.silent_facing < kNearNormalFacing)
     return false;
   size_t blocked_beams = 0;
   for (const PooledCrossing& c : hole.silent_sample) blocked_beams += blocked(c, real_returns);

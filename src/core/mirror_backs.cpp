@@ -6,6 +6,8 @@
 #include <limits>
 
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/surface_geometry.h"
+#include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
 
@@ -24,7 +26,6 @@ constexpr double kBehindDepth = 0.3;
 // Crossed within 45 degrees of its normal, a wall's 3 x 3 cells span at most 0.21 m of the beam;
 // a beam that stays within solid cells longer runs alongside a wall.
 constexpr double kMaxCrossingDepth = 0.3;
-constexpr double kMinFacing = 0.707;
 constexpr double kEndMargin = 0.1;
 // solidFromOneSide: beams from either side, and the share that must pass or stop.
 constexpr int kMinOpenBeams = 500;
@@ -151,14 +152,6 @@ double firstRange(const StoredScan& scan, size_t first, size_t echoes) {
 
 bool solidLabel(uint8_t label) { return label == kValid || label == kMirror; }
 
-// The sensor's rotation into the fixed frame, taken once per scan.
-Eigen::Matrix2d rotationOf(const StoredScan& scan) {
-  const double c = std::cos(scan.sensor_pose.yaw), s = std::sin(scan.sensor_pose.yaw);
-  Eigen::Matrix2d r;
-  r << c, -s, s, c;
-  return r;
-}
-
 }  // namespace
 
 std::vector<std::shared_ptr<const StoredScan>> sampleScans(
@@ -191,13 +184,13 @@ std::vector<Eigen::Vector2d> wallPassings(
   for (const auto& scan : scans) {
     const BeamDirections& directions = scan->directions();
     const Eigen::Vector2d origin = scan->sensor_pose.translation();
-    const Eigen::Matrix2d rotation = rotationOf(*scan);
+    const PoseTransform to_fixed(scan->sensor_pose);
     uint32_t k = 0;
     for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
       const double range = firstRange(*scan, k, scan->echoes[b]);
       // Beams that bring nothing back are the holes' (hole_crossings.h).
       if (!std::isfinite(range) || range < kNearSkip + kBehindDepth) continue;
-      const Eigen::Vector2d d = rotation * directions[b];
+      const Eigen::Vector2d d = to_fixed.rotate(directions[b]);
       const double t = solid.firstSolid(origin, d, kNearSkip, range - kBehindDepth);
       if (t >= range - kBehindDepth) continue;
       double end = t;
@@ -213,33 +206,23 @@ SidedCrossings sidedCrossings(const GlobalSurface& line,
                               const std::vector<std::shared_ptr<const StoredScan>>& scans,
                               double band) {
   SidedCrossings crossings;
-  const Eigen::Vector2d n = line.normal(), along = line.direction();
+  const Eigen::Vector2d n = line.normal();
   const double length = line.length();
   for (const auto& scan : scans) {
-    const BeamDirections& directions = scan->directions();
-    const Eigen::Vector2d origin = scan->sensor_pose.translation();
-    const double offset = n.dot(origin - line.start);
-    const int side = offset > 0.0 ? 0 : 1;
-    // The line's normal and direction in the sensor frame: no rotation per beam.
-    const Eigen::Matrix2d to_sensor = rotationOf(*scan).transpose();
-    const Eigen::Vector2d n_sensor = to_sensor * n, along_sensor = to_sensor * along;
-    const Eigen::Vector2d start_sensor = to_sensor * (line.start - origin);
-    uint32_t k = 0;
-    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
-      const Eigen::Vector2d& d = directions[b];
-      const double facing = n_sensor.dot(d);
-      if (std::abs(facing) < kMinFacing) continue;
-      const double t = -offset / facing;
-      if (t <= 0.0) continue;
-      const double at = along_sensor.dot(t * d - start_sensor);
-      if (at < kEndMargin || at > length - kEndMargin) continue;
-      const double range = firstRange(*scan, k, scan->echoes[b]);
-      if (std::isnan(range) || range < t - band) continue;
-      if (range <= t + band)
-        ++crossings.stopped[side];
-      else if (range > t + kBehindDepth)
-        ++crossings.passed[side];
-    }
+    SegmentView view;
+    if (!viewSegment(*scan, line.start, line.end, view)) continue;
+    const int side = n.dot(scan->sensor_pose.translation() - line.start) > 0.0 ? 0 : 1;
+    forEachCrossing(*scan, view, kNearNormalFacing,
+                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
+                        double crossing, double u) {
+                      if (u < kEndMargin || u > length - kEndMargin) return;
+                      const double range = firstRange(*scan, first, next - first);
+                      if (std::isnan(range) || range < crossing - band) return;
+                      if (range <= crossing + band)
+                        ++crossings.stopped[side];
+                      else if (range > crossing + kBehindDepth)
+                        ++crossings.passed[side];
+                    });
   }
   return crossings;
 }

@@ -172,7 +172,8 @@ std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const 
 
 // Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
 // from the found surfaces and the known ones that are no specular (a known mirror may grow by
-// its hole), and grown over the rest of the hole. A hole on the line of a found surface is kept
+// its hole), grown over the near-normal crossings of the rest of the hole, and laid on the line
+// of the wall either side (its crossings' flanks). A hole on the line of a found surface is kept
 // only when mostly silent: the echoes found part of a far mirror, its silence shows the rest. Other
 // holes on found lines add only their own mistakes (a phantom wall behind a mirror has gaps too).
 // Then the backs of free-standing mirrors (mirror_backs.h) that no found surface or hole explains.

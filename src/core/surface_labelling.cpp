@@ -26,33 +26,6 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
                     view.end);
 }
 
-namespace {
-
-// Where each beam of the view's sector that faces the line (facing >= min_facing, and never
-// parallel to it) crosses it: visit(first return, end of its returns, direction, facing,
-// crossing range, u), u the distance along the segment from its start (outside [0, length] for
-// a beam that passes beside an end: the sector is half a beam wider on each side than the
-// segment).
-template <typename Visit>
-void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min_facing,
-                     Visit&& visit) {
-  constexpr double kParallel = 1e-3;  // facing below which the crossing range is meaningless
-  min_facing = std::max(min_facing, kParallel);
-  const BeamDirections& directions = scan.directions();
-  uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
-  for (int64_t i = view.begin; i <= view.end; ++i) {
-    const uint32_t first = next;
-    next += scan.echoes[i];
-    const Eigen::Vector2d& d = directions[i];
-    const double facing = view.normal.dot(d);
-    if (facing < min_facing) continue;
-    const double crossing = view.offset / facing;
-    visit(first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
-  }
-}
-
-}  // namespace
-
 // Whether a return behind glass is the pane's reflection of something the same scan sees
 // directly: its mirror image across the surface line (sensor frame, normal . x = offset) lies
 // on the first return of a beam pointing there. Glass reflects from about 62 degrees of
