@@ -61,10 +61,13 @@ class TsdGrid {
   explicit TsdGrid(const TsdOptions& options = TsdOptions()) : options_(options) {}
   TsdGrid(const TsdGrid&) = delete;
   TsdGrid& operator=(const TsdGrid&) = delete;
-  // Moves keep the partitions (owned by pointer) and drop the lookup cache.
+  // Moves keep the partitions (owned by pointer) and their index.
   TsdGrid(TsdGrid&& other) noexcept
-      : options_(other.options_), partitions_(std::move(other.partitions_)) {
-    other.forgetCache();
+      : options_(other.options_),
+        partitions_(std::move(other.partitions_)),
+        index_(std::move(other.index_)) {
+    other.partitions_.clear();
+    other.index_ = PartitionIndex();
   }
   const TsdOptions& options() const { return options_; }
 
@@ -94,14 +97,13 @@ class TsdGrid {
   bool bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& max_y) const;
   void clear() {
     partitions_.clear();
-    forgetCache();
+    index_ = PartitionIndex();
   }
   // Exchanges the contents of two grids (used to swap a rebuilt map in).
   void swap(TsdGrid& other) {
     std::swap(options_, other.options_);
     partitions_.swap(other.partitions_);
-    forgetCache();
-    other.forgetCache();
+    std::swap(index_, other.index_);
   }
 
   // Binary save and load of the grid itself, so that a run can be resumed.
@@ -119,19 +121,37 @@ class TsdGrid {
     return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
   }
 
-  Partition* find(int64_t px, int64_t py) const;
-  void forgetCache() const {
-    cached_partition_ = nullptr;
-    cached_key_ = ~0ull;
+  // The partitions in a table over their bounding box: registration looks one up at every
+  // interpolation, and the points of a scan alternate between partitions, so a hash lookup (or
+  // a cache of the last partition, which missed one time in three) cost a sixth of a fit. A
+  // box of more than kMaxIndexed partitions (scans kilometres apart) is not tabled; lookups
+  // then hash.
+  struct PartitionIndex {
+    int64_t px0 = 0, py0 = 0, columns = 0, rows = 0;
+    std::vector<Partition*> table;
+    bool hashed = false;
+  };
+  static constexpr int64_t kMaxIndexed = int64_t{1} << 20;
+
+  Partition* find(int64_t px, int64_t py) const {
+    if (index_.hashed) return findHashed(px, py);
+    const uint64_t column = static_cast<uint64_t>(px - index_.px0);
+    const uint64_t row = static_cast<uint64_t>(py - index_.py0);
+    return column < static_cast<uint64_t>(index_.columns) &&
+                   row < static_cast<uint64_t>(index_.rows)
+               ? index_.table[row * index_.columns + column]
+               : nullptr;
   }
+  Partition* findHashed(int64_t px, int64_t py) const;
+  // The table after a partition was added at (px, py); rebuilt, with room to grow, when that
+  // lies outside its box.
+  void indexPartition(int64_t px, int64_t py, Partition* partition);
+  void rebuildIndex(int64_t margin);
 
   TsdOptions options_;
   uint64_t rejected_scans_ = 0;
   std::unordered_map<uint64_t, std::unique_ptr<Partition>> partitions_;
-  // The partition looked up last: beams and interpolation stay in one partition most of the
-  // time. Makes concurrent reads of one grid unsafe; each thread uses its own grid.
-  mutable uint64_t cached_key_ = ~0ull;
-  mutable Partition* cached_partition_ = nullptr;
+  PartitionIndex index_;
 };
 
 }  // namespace reflection_classifier

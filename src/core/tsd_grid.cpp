@@ -19,6 +19,13 @@ inline int64_t partitionOf(int64_t cell) { return cell >> kPartitionShift; }
 inline int64_t localIndex(int64_t x, int64_t y) {
   return ((y & kLocalMask) << kPartitionShift) | (x & kLocalMask);
 }
+// floor(f) for a finite f well inside int64_t, without the libm call std::floor is without
+// SSE 4.1 (the baseline x86-64 build): registration interpolates the field thousands of times a
+// scan.
+inline int64_t floorIndex(double f) {
+  const int64_t i = static_cast<int64_t>(f);
+  return i - (f < static_cast<double>(i));
+}
 
 constexpr char kMagic[4] = {'T', 'S', 'D', '1'};
 
@@ -74,16 +81,53 @@ std::vector<float> noReturnReach(const RangeScan& scan, double max_range, double
   return reach;
 }
 
-TsdGrid::Partition* TsdGrid::find(int64_t px, int64_t py) const {
-  const uint64_t k = key(px, py);
-  if (k == cached_key_) return cached_partition_;
-  const auto it = partitions_.find(k);
-  Partition* partition = it == partitions_.end() ? nullptr : it->second.get();
-  if (partition) {
-    cached_key_ = k;
-    cached_partition_ = partition;
+TsdGrid::Partition* TsdGrid::findHashed(int64_t px, int64_t py) const {
+  const auto it = partitions_.find(key(px, py));
+  return it == partitions_.end() ? nullptr : it->second.get();
+}
+
+void TsdGrid::indexPartition(int64_t px, int64_t py, Partition* partition) {
+  if (index_.hashed) return;
+  const uint64_t column = static_cast<uint64_t>(px - index_.px0);
+  const uint64_t row = static_cast<uint64_t>(py - index_.py0);
+  if (column < static_cast<uint64_t>(index_.columns) && row < static_cast<uint64_t>(index_.rows)) {
+    index_.table[row * index_.columns + column] = partition;
+    return;
   }
-  return partition;
+  // Room for 16 more partitions (25 m at 2.5 cm cells) on every side: a drive grows the box
+  // a few times, not at every new partition.
+  constexpr int64_t kGrowth = 16;
+  rebuildIndex(kGrowth);
+}
+
+void TsdGrid::rebuildIndex(int64_t margin) {
+  index_ = PartitionIndex();
+  if (partitions_.empty()) return;
+  int64_t min_x = std::numeric_limits<int64_t>::max(), min_y = min_x;
+  int64_t max_x = std::numeric_limits<int64_t>::min(), max_y = max_x;
+  for (const auto& entry : partitions_) {
+    const int64_t px = static_cast<int32_t>(entry.first >> 32);
+    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    min_x = std::min(min_x, px);
+    min_y = std::min(min_y, py);
+    max_x = std::max(max_x, px);
+    max_y = std::max(max_y, py);
+  }
+  const int64_t columns = max_x - min_x + 1 + 2 * margin, rows = max_y - min_y + 1 + 2 * margin;
+  if (columns > kMaxIndexed / rows) {
+    index_.hashed = true;
+    return;
+  }
+  index_.px0 = min_x - margin;
+  index_.py0 = min_y - margin;
+  index_.columns = columns;
+  index_.rows = rows;
+  index_.table.assign(static_cast<size_t>(columns * rows), nullptr);
+  for (const auto& entry : partitions_) {
+    const int64_t px = static_cast<int32_t>(entry.first >> 32);
+    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    index_.table[(py - index_.py0) * columns + (px - index_.px0)] = entry.second.get();
+  }
 }
 
 TsdCell& TsdGrid::touch(int64_t x, int64_t y) {
@@ -93,8 +137,7 @@ TsdCell& TsdGrid::touch(int64_t x, int64_t y) {
     std::unique_ptr<Partition>& slot = partitions_[key(px, py)];
     slot = std::make_unique<Partition>();
     partition = slot.get();
-    cached_key_ = key(px, py);
-    cached_partition_ = partition;
+    indexPartition(px, py, partition);
   }
   return partition->cells[localIndex(x, y)];
 }
@@ -230,8 +273,7 @@ bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
   if (!contains(p)) return false;
   const double size = options_.cell_size;
   const double fx = p.x() / size - 0.5, fy = p.y() / size - 0.5;
-  const int64_t x0 = static_cast<int64_t>(std::floor(fx)),
-                y0 = static_cast<int64_t>(std::floor(fy));
+  const int64_t x0 = floorIndex(fx), y0 = floorIndex(fy);
   const double a = fx - x0, b = fy - y0;
   const TsdCell *c00, *c10, *c01, *c11;
   if ((x0 & kLocalMask) != kLocalMask && (y0 & kLocalMask) != kLocalMask) {
@@ -359,7 +401,7 @@ bool TsdGrid::load(const std::string& path, std::string& error) {
     loaded[k] = std::move(partition);
   }
   partitions_ = std::move(loaded);
-  forgetCache();
+  rebuildIndex(0);
   return true;
 }
 

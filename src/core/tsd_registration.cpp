@@ -32,11 +32,24 @@ bool positionConstrained(const Eigen::Matrix3d& h) {
 RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
                                 const Pose2D& prediction, const RegistrationOptions& o,
                                 double give_up_rms) {
+  // The beams' cosines and sines, kept per thread for the scan geometry of the last call: a
+  // sensor's scans share theirs, and a scan in a turn is fitted twice.
+  thread_local std::vector<float> angles, cosines, sines;
+  if (angles != scan.angles) {
+    angles = scan.angles;
+    cosines.resize(angles.size());
+    sines.resize(angles.size());
+    for (size_t i = 0; i < angles.size(); ++i) {
+      cosines[i] = std::cos(angles[i]);
+      sines[i] = std::sin(angles[i]);
+    }
+  }
   std::vector<Eigen::Vector2d> points;
-  for (size_t i = 0; i < scan.ranges.size() && i < scan.angles.size(); ++i) {
+  points.reserve(scan.ranges.size());
+  for (size_t i = 0; i < scan.ranges.size() && i < angles.size(); ++i) {
     const float r = scan.ranges[i];
     if (std::isfinite(r) && r > 0.05f && r <= grid.options().max_range)
-      points.emplace_back(r * std::cos(scan.angles[i]), r * std::sin(scan.angles[i]));
+      points.emplace_back(r * cosines[i], r * sines[i]);
   }
   RegistrationResult result;
   result.pose = prediction;
