@@ -293,3 +293,35 @@ TEST(TsdGrid, PassingBeamsCarveSpecks) {
   ASSERT_TRUE(specked.distanceAt({0.0, 0.0}, after));
   EXPECT_NEAR(after, 0.0, 0.01);
 }
+
+// Partitions are found by a table over their bounding box, grown as the map grows and given up
+// for hashing when the box would be too large: a wall seen from poses 3 km apart in both axes
+// is found in both places, before and after each growth.
+TEST(TsdGrid, WallsFarApartAreFoundAlike) {
+  rc::RangeScan circle;
+  for (int i = 0; i < 720; ++i) {
+    circle.angles.push_back(static_cast<float>(-M_PI + i * M_PI / 360.0));
+    circle.ranges.push_back(2.0f);
+  }
+  rc::TsdGrid grid;
+  const auto wallAt = [&](const rc::Pose2D& pose) {
+    double d = 1.0;
+    // On the circle straight ahead of the pose, and 0.05 m inside it (in front of the wall).
+    const bool on = grid.distanceAt({pose.x + 2.0, pose.y}, d);
+    double inside = 0.0;
+    const bool in = grid.distanceAt({pose.x + 1.95, pose.y}, inside);
+    return on && in && std::abs(d) < 0.01 && inside > 0.03;
+  };
+  const rc::Pose2D here{0.0, 0.0, 0.0}, next{60.0, -40.0, 0.0}, far{3000.0, 3000.0, 0.0};
+  ASSERT_TRUE(grid.integrate(circle, here));
+  EXPECT_TRUE(wallAt(here));
+  ASSERT_TRUE(grid.integrate(circle, next));  // beyond the first table's margin
+  EXPECT_TRUE(wallAt(here));
+  EXPECT_TRUE(wallAt(next));
+  ASSERT_TRUE(grid.integrate(circle, far));  // a box of millions of partitions: hashed
+  EXPECT_TRUE(wallAt(here));
+  EXPECT_TRUE(wallAt(next));
+  EXPECT_TRUE(wallAt(far));
+  double d;
+  EXPECT_FALSE(grid.distanceAt({1500.0, 1500.0}, d));  // between them nothing is observed
+}
