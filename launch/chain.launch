@@ -38,8 +38,13 @@
        map->base_frame when tf has base_frame->laser, else map->laser. -->
   <arg name="base_frame" default="base_link"/>
 
+  <!-- MALLOC_ARENA_MAX: glibc gives the manager's threads up to 8 malloc arenas per core, and
+       the memory a classification run or a map rebuild frees then stays spread over them; two
+       keep the manager's RSS near what it holds. -->
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
-        launch-prefix="$(arg manager_prefix)"/>
+        launch-prefix="$(arg manager_prefix)">
+    <env name="MALLOC_ARENA_MAX" value="2"/>
+  </node>
   <node if="$(arg driver)" pkg="nodelet" type="nodelet" name="urg_driver"
         args="load reflection_classifier/UrgDriver $(arg manager)" output="screen">
     <rosparam command="load" file="$(find reflection_classifier)/config/urg_driver.yaml"/>

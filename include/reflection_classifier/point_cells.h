@@ -20,6 +20,25 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
 std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& first,
                                   const std::vector<Eigen::Vector2d>& second, double cell);
 
+// thin() point by point, without a vector of all points: a layer of a 10 000-scan history holds
+// ten million returns, 160 MB as points. Centroids of the points added in that order.
+class CellCentroids {
+ public:
+  // `expected_points`: how many will be added, if known (sizes the table once).
+  explicit CellCentroids(double cell, size_t expected_points = 0);
+  void add(const Eigen::Vector2d& p) {
+    auto& c = cells_.try_emplace(cellKey(p, cell_), Eigen::Vector2d::Zero(), 0).first->second;
+    c.first += p;
+    ++c.second;
+  }
+  // One per occupied cell, sorted as thin()'s.
+  std::vector<Eigen::Vector2d> centroids() const;
+
+ private:
+  double cell_;
+  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> cells_;
+};
+
 // How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
 // again from a few stray returns. A second set (the returns seen behind a surface) counts only
 // where asked for.

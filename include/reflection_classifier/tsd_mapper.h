@@ -68,6 +68,21 @@ RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels);
 // The refined map: the stored scans integrated on their poses with their labels (the
 // classification run's), as the TsdMapper rebuilds it after each run.
 void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid);
+// The same from `count` scans in any form: mapping_scan_at(i, pose) gives scan i's mapping
+// scan (mappingScan) and sets its pose. Every scan's returns go in before any beam without
+// one, so scans are asked for twice. The TsdMapper builds from the history message this way,
+// without a copy of the whole history beside it.
+template <typename MappingScanAt>
+void rebuildMap(size_t count, MappingScanAt&& mapping_scan_at, TsdGrid& grid) {
+  grid.clear();
+  for (TsdGrid::Beams beams : {TsdGrid::Beams::kReturns, TsdGrid::Beams::kNoReturns}) {
+    for (size_t i = 0; i < count; ++i) {
+      Pose2D pose;
+      const RangeScan scan = mapping_scan_at(i, pose);
+      grid.integrate(scan, pose, beams);
+    }
+  }
+}
 
 class TsdMapperCore {
  public:

@@ -32,18 +32,20 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& points, do
 
 std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& first,
                                   const std::vector<Eigen::Vector2d>& second, double cell) {
-  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> cells;
-  cells.reserve((first.size() + second.size()) / 2 + 1);
-  for (const auto* points : {&first, &second}) {
-    for (const Eigen::Vector2d& p : *points) {
-      auto& c = cells.try_emplace(cellKey(p, cell), Eigen::Vector2d::Zero(), 0).first->second;
-      c.first += p;
-      ++c.second;
-    }
-  }
+  CellCentroids cells(cell, first.size() + second.size());
+  for (const auto* points : {&first, &second})
+    for (const Eigen::Vector2d& p : *points) cells.add(p);
+  return cells.centroids();
+}
+
+CellCentroids::CellCentroids(double cell, size_t expected_points) : cell_(cell) {
+  cells_.reserve(expected_points / 2 + 1);
+}
+
+std::vector<Eigen::Vector2d> CellCentroids::centroids() const {
   std::vector<Eigen::Vector2d> out;
-  out.reserve(cells.size());
-  for (const auto& c : cells) out.push_back(c.second.first / c.second.second);
+  out.reserve(cells_.size());
+  for (const auto& c : cells_) out.push_back(c.second.first / c.second.second);
   // Cells come out in hash order; sort so that runs are deterministic across platforms.
   std::sort(out.begin(), out.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());

@@ -395,7 +395,7 @@ std::vector<Eigen::Vector2d> layerPoints(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<std::vector<uint8_t>>& labels, const std::vector<uint8_t>& wanted,
     double cell) {
-  std::vector<Eigen::Vector2d> points;
+  CellCentroids centroids(cell);
   for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
     const PoseTransform to_fixed(scans[i]->sensor_pose);
     const BeamDirections& directions = scans[i]->directions();
@@ -406,11 +406,11 @@ std::vector<Eigen::Vector2d> layerPoints(
       for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
         if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
-          points.push_back(to_fixed.apply(scans[i]->range(k) * directions[b]));
+          centroids.add(to_fixed.apply(scans[i]->range(k) * directions[b]));
       }
     }
   }
-  return thin(points, cell);
+  return centroids.centroids();
 }
 
 }  // namespace reflection_classifier

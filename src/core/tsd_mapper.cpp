@@ -63,11 +63,13 @@ RangeScan mappingScan(const EchoScan& scan, const std::vector<uint8_t>& labels) 
 }
 
 void rebuildMap(const std::vector<std::shared_ptr<const StoredScan>>& scans, TsdGrid& grid) {
-  grid.clear();
-  for (TsdGrid::Beams beams : {TsdGrid::Beams::kReturns, TsdGrid::Beams::kNoReturns})
-    for (const auto& stored : scans)
-      grid.integrate(mappingScan(stored->toEchoScan(), stored->labels()), stored->sensor_pose,
-                     beams);
+  rebuildMap(
+      scans.size(),
+      [&](size_t i, Pose2D& pose) {
+        pose = scans[i]->sensor_pose;
+        return mappingScan(scans[i]->toEchoScan(), scans[i]->labels());
+      },
+      grid);
 }
 
 void TsdMapperCore::reset(const Pose2D& pose) {

@@ -268,24 +268,24 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     if (rebuilding_.exchange(true)) return;
     if (rebuild_.joinable()) rebuild_.join();
     rebuild_ = std::thread([this, history = msg]() mutable {
-      std::vector<std::shared_ptr<const StoredScan>> scans;
-      for (size_t i = 0; i < historyScans(*history); ++i) {
-        const HistoryEntry entry = historyEntry(*history, i);
-        auto stored =
-            StoredScan::fromScan(entry.scan, entry.labels, entry.sensor_pose, entry.stamp_ns);
-        if (stored) scans.push_back(std::move(stored));
-      }
-      // The message is several times the compact scans: let it go before the map is built.
+      // Straight from the message: a copy of the history as stored scans beside it cost as
+      // much memory again, at the cap 70 MB while the map was built.
       const size_t received = historyScans(*history);
-      history.reset();
       TsdGrid grid(options_.grid);
-      rebuildMap(scans, grid);
+      rebuildMap(
+          received,
+          [&](size_t i, Pose2D& pose) {
+            const HistoryEntry entry = historyEntry(*history, i);
+            pose = entry.sensor_pose;
+            return mappingScan(entry.scan, entry.labels);
+          },
+          grid);
+      history.reset();
       {
         std::lock_guard<std::mutex> lock(mutex_);
         mapper_->grid().swap(grid);
       }
       NODELET_INFO("TsdMapper: map refined from %zu history scans", received);
-      scans.clear();
       malloc_trim(0);
       rebuilding_ = false;
     });

@@ -7,6 +7,20 @@
 
 namespace rc = reflection_classifier;
 
+namespace {
+
+// Bit for bit: the same sums in the same order give the same centroids.
+void expectSamePoints(const std::vector<Eigen::Vector2d>& a,
+                      const std::vector<Eigen::Vector2d>& b) {
+  ASSERT_EQ(a.size(), b.size());
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].x(), b[i].x());
+    EXPECT_EQ(a[i].y(), b[i].y());
+  }
+}
+
+}  // namespace
+
 TEST(PointCells, ThinKeepsOneCentroidPerCell) {
   const std::vector<Eigen::Vector2d> points = {{0.01, 0.01}, {0.03, 0.03}, {0.51, 0.01}};
   const std::vector<Eigen::Vector2d> thinned = rc::thin(points, 0.1);
@@ -23,13 +37,19 @@ TEST(PointCells, TwoSetsThinAsTheirConcatenation) {
   const std::vector<Eigen::Vector2d> joined = rc::thin(first, second, 0.1);
   const std::vector<Eigen::Vector2d> expected = rc::thin(both, 0.1);
   ASSERT_EQ(joined.size(), 4u);
-  ASSERT_EQ(joined.size(), expected.size());
-  for (size_t i = 0; i < joined.size(); ++i) {
-    // Bit for bit: the same sums in the same order.
-    EXPECT_EQ(joined[i].x(), expected[i].x());
-    EXPECT_EQ(joined[i].y(), expected[i].y());
-  }
+  expectSamePoints(joined, expected);
   EXPECT_NEAR(joined[0].x(), 0.04, 1e-12);  // a cell with a point of each set
+}
+
+TEST(PointCells, CentroidsAddedOneByOneAreThinnedPoints) {
+  std::vector<Eigen::Vector2d> points;
+  for (int i = 0; i < 500; ++i) points.emplace_back(0.013 * i, std::sin(0.1 * i));
+  rc::CellCentroids centroids(0.05);
+  for (const Eigen::Vector2d& p : points) centroids.add(p);
+  const std::vector<Eigen::Vector2d> added = centroids.centroids();
+  const std::vector<Eigen::Vector2d> thinned = rc::thin(points, 0.05);
+  ASSERT_GT(thinned.size(), 100u);
+  expectSamePoints(added, thinned);
 }
 
 TEST(PointCells, DensityCountsTheNeighbouringCells) {
