@@ -43,6 +43,9 @@ RESULTS = REPO / "docs" / "results"
 BENCHMARKS = RESULTS / "benchmarks"
 HECTOR = BENCHMARKS / "hector_side_by_side.json"
 HECTOR_COMMAND = "bench/hector_side_by_side.sh"
+# scripts/soak.sh's summary (soak_output/soak.yaml), committed with its plot as docs/soak.png.
+SOAK = RESULTS / "soak.yaml"
+SOAK_COMMAND = "scripts/soak.sh"
 COMMAND = "scripts/make_evaluation.py"
 
 # README.md's generated table: the lines between these markers.
@@ -860,6 +863,31 @@ def hector_row():
             fmt_context(data.get("date"), load and load + " (1 minute)")]
 
 
+def soak_row():
+    """The manager's peak RSS in a soak whose history reached its cap, from soak.yaml."""
+    figure = "the chain's peak RSS in a soak, history at its 10 000-scan cap (docs/soak.png)"
+    goal = AT_MOST + " 300 MB"
+    text = read_text(SOAK)
+    try:
+        import yaml  # python3-yaml (rosbag needs it); only this row reads YAML
+        data = yaml.safe_load(text) if text is not None else None
+    except Exception:  # no yaml module, or a damaged file: read as absent
+        data = None
+    if not isinstance(data, dict):
+        return [figure, "not measured (`%s`)" % SOAK_COMMAND, goal, MISSING]
+    rss = data.get("manager_rss_mb") or {}
+    peak = rss.get("peak") if isinstance(rss, dict) else None
+    scans = (data.get("diagnostics_at_end") or {}).get("history_scans")
+    measured = fmt_measured([peak], "MB")
+    if isinstance(rss, dict) and rss.get("last_third_max") is not None:
+        measured += " (sampled every 10 s: up to %s)" % fmt_measured([rss["last_third_max"]], "MB")
+    if scans is not None and data.get("duration_s") is not None:
+        measured += ", %d scans stored after %d min" % (scans, round(data["duration_s"] / 60.0))
+    # The soak loads the machine itself (the emulator and the chain): no load to state.
+    date = data.get("date")
+    return [figure, measured, fmt_goal(goal, peak, 300.0), MISSING if date is None else fmt_date(date)]
+
+
 def readme_rows():
     """One row per figure: what it is, as measured, its goal, when and under what load."""
     prefilter = load_results(BENCHMARKS / "bench_prefilter.json")
@@ -904,6 +932,7 @@ def readme_rows():
         ["bytes per stored scan",
          fmt_measured([None if per_scan is None else per_scan / 1e3], "kB"),
          fmt_goal(AT_MOST + " 4 kB", per_scan, 4000.0), run_context(postfilter)],
+        soak_row(),
     ]
 
 

@@ -5,6 +5,7 @@ report. Writes CSV rows as it goes; at the end a summary (YAML) and a PNG plot.
 
   soak_monitor.py DURATION_S OUT_PREFIX [WINDOW_S]
 """
+import datetime
 import os
 import subprocess
 import sys
@@ -38,16 +39,18 @@ def pid_of(name):
 
 
 def proc_sample(pid):
-    """(RSS MB, CPU seconds) of a process, or (nan, nan) once it is gone."""
+    """(RSS MB, CPU seconds, peak RSS MB) of a process, or nans once it is gone. The peak is the
+    kernel's high-water mark (VmHWM): a classification run's peak lasts less than a sample's
+    window, and the RSS sampled every 10 s misses most of them."""
     try:
         with open(f"/proc/{pid}/stat") as f:
             fields = f.read().rsplit(")", 1)[1].split()
         cpu = (int(fields[11]) + int(fields[12])) / TICKS
         with open(f"/proc/{pid}/status") as f:
-            rss = next(int(l.split()[1]) for l in f if l.startswith("VmRSS")) / 1024.0
-        return rss, cpu
-    except (OSError, StopIteration, TypeError):
-        return float("nan"), float("nan")
+            status = {l.split(":")[0]: l.split()[1] for l in f if l.startswith(("VmRSS", "VmHWM"))}
+        return int(status["VmRSS"]) / 1024.0, cpu, int(status["VmHWM"]) / 1024.0
+    except (OSError, KeyError, IndexError, TypeError):
+        return float("nan"), float("nan"), float("nan")
 
 
 class Counters:
@@ -80,16 +83,19 @@ class Counters:
 
 
 def plot(rows, path):
-    """Three panels over time: memory, CPU, output rates."""
-    width, height, left, top = 1000, 760, 70, 30
+    """Four panels over time: memory (sampled, and the high-water mark), CPU, output rates and
+    the post-filter's history."""
+    width, height, left, top = 1000, 960, 70, 30
     image = Image.new("RGB", (width, height), "white")
     draw = ImageDraw.Draw(image)
     t = [r["t_s"] / 60.0 for r in rows]
-    panels = [("manager RSS (MB)", [("manager_rss_mb", (200, 0, 0))]),
+    panels = [("manager RSS (MB)", [("manager_rss_mb", (200, 0, 0)),
+                                    ("manager_peak_rss_mb", (0, 0, 0))]),
               ("CPU (% of one core)", [("manager_cpu_pct", (200, 0, 0)),
                                        ("emulator_cpu_pct", (0, 0, 200))]),
               ("output rate (Hz)", [("echoes_hz", (0, 0, 200)), ("prefilter_hz", (0, 150, 0)),
-                                    ("postfilter_hz", (200, 0, 0)), ("mapper_hz", (150, 0, 150))])]
+                                    ("postfilter_hz", (200, 0, 0)), ("mapper_hz", (150, 0, 150))]),
+              ("post-filter history (stored scans)", [("history_scans", (0, 110, 110))])]
     panel_h = (height - top - 40) // len(panels)
     for p, (title, series) in enumerate(panels):
         y0 = top + p * panel_h
@@ -124,22 +130,23 @@ def main():
         manager = pid_of("reflection_classifier_manager")
         emulator = pid_of("scip_emulator")
         time.sleep(0.5)
-    columns = ["t_s", "manager_rss_mb", "manager_cpu_pct", "emulator_rss_mb", "emulator_cpu_pct"] + \
+    columns = ["t_s", "manager_rss_mb", "manager_peak_rss_mb", "manager_cpu_pct", "emulator_rss_mb",
+               "emulator_cpu_pct"] + \
         [k + "_hz" for k in TOPICS] + list(DIAGNOSTICS)
     rows = []
     start = time.time()
     last_counts, _ = counters.snapshot()
-    _, last_cpu = proc_sample(manager)
-    _, last_emulator_cpu = proc_sample(emulator)
+    _, last_cpu, _ = proc_sample(manager)
+    _, last_emulator_cpu, _ = proc_sample(emulator)
     first_counts, first_cpu = dict(last_counts), last_cpu
     with open(prefix + ".csv", "w") as csv:
         csv.write(",".join(columns) + "\n")
         while time.time() - start < duration:
             time.sleep(window)
             counts, values = counters.snapshot()
-            rss, cpu = proc_sample(manager)
-            emulator_rss, emulator_cpu = proc_sample(emulator)
-            row = {"t_s": time.time() - start, "manager_rss_mb": rss,
+            rss, cpu, peak = proc_sample(manager)
+            emulator_rss, emulator_cpu, _ = proc_sample(emulator)
+            row = {"t_s": time.time() - start, "manager_rss_mb": rss, "manager_peak_rss_mb": peak,
                    "manager_cpu_pct": 100.0 * (cpu - last_cpu) / window,
                    "emulator_rss_mb": emulator_rss,
                    "emulator_cpu_pct": 100.0 * (emulator_cpu - last_emulator_cpu) / window}
@@ -172,6 +179,7 @@ def main():
             recoveries.append(None if after is None else rows[after]["t_s"] - rows[i]["t_s"])
     third = max(1, len(rows) // 3)
     with open(prefix + ".yaml", "w") as out:
+        out.write(f"date: {datetime.datetime.now(datetime.timezone.utc).isoformat(timespec='seconds')}\n")
         out.write(f"duration_s: {rows[-1]['t_s']:.0f}\nnominal_rate_hz: {nominal:.2f}\n")
         out.write("scans:\n" + "".join(f"  {k}: {v}\n" for k, v in total.items()))
         out.write(f"lost_between_stages:\n  served_to_echoes: {total['served'] - total['echoes']}\n"
@@ -185,7 +193,8 @@ def main():
         out.write(f"manager_rss_mb:\n  first_third_max: {max(r['manager_rss_mb'] for r in rows[:third]):.1f}\n"
                   f"  middle_third_max: {max(r['manager_rss_mb'] for r in rows[third:2 * third]):.1f}\n"
                   f"  last_third_max: {max(r['manager_rss_mb'] for r in rows[2 * third:]):.1f}\n"
-                  f"  end: {rows[-1]['manager_rss_mb']:.1f}\n")
+                  f"  end: {rows[-1]['manager_rss_mb']:.1f}\n"
+                  f"  peak: {rows[-1]['manager_peak_rss_mb']:.1f}\n")
     with open(prefix + ".yaml") as summary:
         print(summary.read())
     rospy.signal_shutdown("done")
