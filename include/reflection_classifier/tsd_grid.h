@@ -121,11 +121,11 @@ class TsdGrid {
     return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
   }
 
-  // The partitions in a table over their bounding box: registration looks one up at every
-  // interpolation, and the points of a scan alternate between partitions, so a hash lookup (or
-  // a cache of the last partition, which missed one time in three) cost a sixth of a fit. A
-  // box of more than kMaxIndexed partitions (scans kilometres apart) is not tabled; lookups
-  // then hash.
+  // The partitions in a table over their bounding box, so that a lookup never hashes: the
+  // registration looks one up at every interpolation, and the points of a scan alternate
+  // between partitions (behind a one-partition cache the hash lookups were a sixth of the
+  // mapper's profile on the real recording). A box of more than kMaxIndexed partitions (scans
+  // kilometres apart) is not tabled; lookups then hash.
   struct PartitionIndex {
     int64_t px0 = 0, py0 = 0, columns = 0, rows = 0;
     std::vector<Partition*> table;
