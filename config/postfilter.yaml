@@ -27,6 +27,10 @@ quiet_scans: 40
 # While reflective returns keep coming (a glass corridor) the same evidence also starts a run
 # this long (s) after the last one; 0 waits for the pass-by alone. [0, 3600].
 refresh_interval: 5.0
+# A survey run starts after this many m driven since the last run, reflective returns or not:
+# mirrors without a diffuse return and glass without a surface echo give no candidates and are
+# found only by a run over the history. 0 off. [0, 1000].
+survey_travel: 5.0
 # A first echo this far (m) before the last one of its beam is a surface candidate. > 0.
 echo_difference: 0.05
 # RANSAC inlier distance (m) of the global line fit over the pooled candidates. (0, 1].

@@ -72,11 +72,28 @@ struct StoredScan {
   const BeamDirections& directions() const {
     return sharedDirections(angle_min, angle_increment, beams());
   }
-  // Return k as a point in the fixed frame.
+  // Return k of `beam` as a point in the fixed frame (for many, see ScanPoints).
   Eigen::Vector2d point(size_t beam, size_t k) const;
   // The scan back in the core's form (ranges +inf / NaN for the codes).
   EchoScan toEchoScan() const;
   size_t bytes() const;
+};
+
+// The returns of one stored scan as points in the fixed frame, with the pose's cosine and sine and
+// the beams' directions taken once for the scan, not per point. Valid while `scan` lives and its
+// thread asks for no other scan geometry (see sharedDirections).
+class ScanPoints {
+ public:
+  explicit ScanPoints(const StoredScan& scan)
+      : scan_(scan), to_fixed_(scan.sensor_pose), directions_(scan.directions()) {}
+  Eigen::Vector2d operator()(size_t beam, size_t k) const {
+    return to_fixed_.apply(scan_.range(k) * directions_[beam]);
+  }
+
+ private:
+  const StoredScan& scan_;
+  PoseTransform to_fixed_;
+  const BeamDirections& directions_;
 };
 
 struct HistoryOptions {

@@ -1,7 +1,10 @@
 // The pass-by trigger: starts a classification run by itself when reflective returns were seen
 // over a wide enough range of viewing directions and the robot has since moved on (none seen
 // for a while, far enough). Where reflective returns never stop, as along a glass corridor, the
-// same evidence starts a run once `refresh_interval` has passed since the last one. ROS-free.
+// same evidence starts a run once `refresh_interval` has passed since the last one. A survey run
+// follows every `survey_travel` m driven, evidence or not: a mirror without a diffuse return and
+// glass without a surface echo give the pre-filter no candidates, and only a run over the history
+// finds them (as holes and mirror backs). ROS-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -20,6 +23,8 @@ struct PassByOptions {
   // s: a run also starts this long after the last one while reflective returns keep coming;
   // 0 waits for the pass-by alone.
   double refresh_interval = 5.0;
+  // m driven since the last run after which one starts without reflective returns; 0 off.
+  double survey_travel = 5.0;
 };
 
 class PassByTrigger {
@@ -36,6 +41,7 @@ class PassByTrigger {
   double view_min_ = 0.0, view_max_ = 0.0;
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   double travelled_ = 0.0;
+  double since_run_ = 0.0;              // m driven since the last run
   std::optional<int64_t> last_run_ns_;  // stamp of the last run, or of the first scan
 };
 

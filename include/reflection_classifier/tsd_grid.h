@@ -120,6 +120,10 @@ class TsdGrid {
   static uint64_t key(int64_t px, int64_t py) {
     return (static_cast<uint64_t>(px) << 32) ^ (static_cast<uint64_t>(py) & 0xFFFFFFFFu);
   }
+  // The partition (px, py) that key() made `key` of.
+  static std::pair<int64_t, int64_t> partitionOfKey(uint64_t key) {
+    return {static_cast<int32_t>(key >> 32), static_cast<int32_t>(key & 0xFFFFFFFFu)};
+  }
 
   // The partitions in a table over their bounding box, so that a lookup never hashes: the
   // registration looks one up at every interpolation, and the points of a scan alternate

@@ -77,7 +77,7 @@ void StoredScan::setLabels(const std::vector<uint8_t>& labels) {
 }
 
 Eigen::Vector2d StoredScan::point(size_t beam, size_t k) const {
-  return sensor_pose.apply(range(k) * directions()[beam]);
+  return ScanPoints(*this)(beam, k);
 }
 
 EchoScan StoredScan::toEchoScan() const {

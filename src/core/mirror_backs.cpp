@@ -38,22 +38,22 @@ class SolidCells {
   // Points that are not finite are left out; so is the whole grid when it would exceed
   // kMaxCells (the extent is checked in floating point, before any cell index exists).
   explicit SolidCells(const std::vector<Eigen::Vector2d>& points) {
-    std::vector<Eigen::Vector2d> finite;
-    for (const Eigen::Vector2d& p : points)
-      if (p.allFinite()) finite.push_back(p);
-    if (finite.empty()) return;
-    Eigen::Vector2d lo = finite.front(), hi = finite.front();
-    for (const Eigen::Vector2d& p : finite) {
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (const Eigen::Vector2d& p : points) {
+      if (!p.allFinite()) continue;
       lo = lo.cwiseMin(p);
       hi = hi.cwiseMax(p);
     }
+    if (!(lo.x() <= hi.x())) return;  // no finite point
     origin_ = lo - Eigen::Vector2d::Constant(kCell);
     const Eigen::Vector2d cells = (hi - origin_) / kCell + Eigen::Vector2d::Constant(2.0);
     if (!(cells.x() * cells.y() <= static_cast<double>(kMaxCells))) return;
     width_ = static_cast<int>(cells.x());
     height_ = static_cast<int>(cells.y());
     std::vector<uint16_t> counts(static_cast<size_t>(width_) * height_, 0);
-    for (const Eigen::Vector2d& p : finite) {
+    for (const Eigen::Vector2d& p : points) {
+      if (!p.allFinite()) continue;
       uint16_t& c = counts[index(cellOf(p))];
       c = static_cast<uint16_t>(std::min<int>(c + 1, UINT16_MAX));
     }
@@ -170,13 +170,12 @@ std::vector<Eigen::Vector2d> wallPassings(
   // pane is no wall, and every beam through it would cross one.
   std::vector<Eigen::Vector2d> returns;
   for (const auto& scan : scans) {
-    const PoseTransform to_fixed(scan->sensor_pose);
-    const BeamDirections& directions = scan->directions();
+    const ScanPoints points(*scan);
     uint32_t k = 0;
     for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
       if (scan->echoes[b] != 1 || !scan->measured(k) || !solidLabel(scan->prefilterLabel(k)))
         continue;
-      returns.push_back(to_fixed.apply(scan->range(k) * directions[b]));
+      returns.push_back(points(b, k));
     }
   }
   const SolidCells solid(returns);

@@ -96,6 +96,7 @@ const std::vector<Field<PassByOptions>>& fields(const PassByOptions&) {
       real<O>("min_travel", 0.0, 1000.0, &O::min_travel),
       whole<O>("min_candidates", 1, 10000000, &O::min_candidates),
       real<O>("refresh_interval", 0.0, 3600.0, &O::refresh_interval),
+      real<O>("survey_travel", 0.0, 1000.0, &O::survey_travel),
   };
   return table;
 }

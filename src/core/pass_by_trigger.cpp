@@ -8,20 +8,24 @@
 namespace reflection_classifier {
 
 bool PassByTrigger::update(const StoredScan& scan) {
-  if (!last_run_ns_) last_run_ns_ = scan.stamp_ns;
   const Eigen::Vector2d position = scan.sensor_pose.translation();
-  if (candidates_ > 0) travelled_ += (position - last_position_).norm();
+  if (!last_run_ns_) {
+    last_run_ns_ = scan.stamp_ns;
+    last_position_ = position;
+  }
+  const double step = (position - last_position_).norm();
+  if (candidates_ > 0) travelled_ += step;
+  since_run_ += step;
   last_position_ = position;
   int seen = 0;
-  const PoseTransform to_fixed(scan.sensor_pose);
-  const BeamDirections& directions = scan.directions();
+  const ScanPoints points(scan);
   uint32_t next = 0;
   for (size_t i = 0; i < scan.beams(); ++i) {
     const uint32_t begin = next;
     next += scan.echoes[i];
     for (uint32_t k = begin; k < next; ++k) {
       if (!scan.measured(k) || !isSurfaceLabel(scan.prefilterLabel(k))) continue;
-      const Eigen::Vector2d view = to_fixed.apply(scan.range(k) * directions[i]) - position;
+      const Eigen::Vector2d view = points(i, k) - position;
       const double direction = std::atan2(view.y(), view.x());
       if (candidates_ == 0 && seen == 0) {
         view_min_ = view_max_ = direction;
@@ -35,14 +39,15 @@ bool PassByTrigger::update(const StoredScan& scan) {
     }
   }
   candidates_ += seen;
-  if (candidates_ == 0) return false;
+  const bool survey = options_.survey_travel > 0.0 && since_run_ >= options_.survey_travel;
+  if (candidates_ == 0 && !survey) return false;
   quiet_ = seen > 0 ? 0 : quiet_ + 1;
   const bool evidence = candidates_ >= options_.min_candidates &&
                         view_max_ - view_min_ >= options_.min_view_span &&
                         travelled_ >= options_.min_travel;
   const bool refresh = options_.refresh_interval > 0.0 &&
                        (scan.stamp_ns - *last_run_ns_) * 1e-9 >= options_.refresh_interval;
-  const bool due = evidence && (quiet_ >= options_.quiet_scans || refresh);
+  const bool due = survey || (evidence && (quiet_ >= options_.quiet_scans || refresh));
   if (due) {
     reset();
     last_run_ns_ = scan.stamp_ns;
@@ -54,6 +59,7 @@ void PassByTrigger::reset() {
   candidates_ = 0;
   quiet_ = 0;
   travelled_ = 0.0;
+  since_run_ = 0.0;
 }
 
 }  // namespace reflection_classifier

@@ -129,8 +129,7 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
   std::vector<Candidate> candidates;
   for (size_t s = 0; s < scans.size(); ++s) {
     const StoredScan& scan = *scans[s];
-    const PoseTransform to_fixed(scan.sensor_pose);
-    const BeamDirections& directions = scan.directions();
+    const ScanPoints points(scan);
     uint32_t next = 0;
     for (size_t i = 0; i < scan.beams(); ++i) {
       const uint32_t begin = next;
@@ -143,8 +142,7 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
         last = static_cast<int>(k);
       }
       if (first >= 0 && scan.range(last) - scan.range(first) > o.echo_difference)
-        candidates.push_back(
-            {to_fixed.apply(scan.range(first) * directions[i]), static_cast<uint32_t>(s)});
+        candidates.push_back({points(i, first), static_cast<uint32_t>(s)});
     }
   }
   return candidates;
@@ -159,15 +157,17 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
 std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                         const PostFilterOptions& o) {
   const std::vector<Candidate> candidates = poolCandidates(scans, o);
-  std::vector<Eigen::Vector2d> points;
-  points.reserve(candidates.size());
-  for (const Candidate& c : candidates) points.push_back(c.point);
-  const std::vector<GlobalSurface> first = findSurfaces(thin(points, o.cell_size), o);
-  points.clear();
-  for (const Candidate& c : candidates)
-    if (!behindASurface(c.point, scans[c.scan]->sensor_pose.translation(), first, o.surface_band))
-      points.push_back(c.point);
-  return findSurfaces(thin(points, o.cell_size), o);
+  // The candidates not behind `surfaces` as seen from their scan, thinned.
+  const auto thinnedInFrontOf = [&](const std::vector<GlobalSurface>& surfaces) {
+    CellCentroids cells(o.cell_size, candidates.size());
+    for (const Candidate& c : candidates)
+      if (!behindASurface(c.point, scans[c.scan]->sensor_pose.translation(), surfaces,
+                          o.surface_band))
+        cells.add(c.point);
+    return cells.centroids();
+  };
+  const std::vector<GlobalSurface> first = findSurfaces(thinnedInFrontOf({}), o);
+  return findSurfaces(thinnedInFrontOf(first), o);
 }
 
 // Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
@@ -397,8 +397,7 @@ std::vector<Eigen::Vector2d> layerPoints(
     double cell) {
   CellCentroids centroids(cell);
   for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
-    const PoseTransform to_fixed(scans[i]->sensor_pose);
-    const BeamDirections& directions = scans[i]->directions();
+    const ScanPoints points(*scans[i]);
     uint32_t next = 0;
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
       const uint32_t begin = next;
@@ -406,7 +405,7 @@ std::vector<Eigen::Vector2d> layerPoints(
       for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
         if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
-          centroids.add(to_fixed.apply(scans[i]->range(k) * directions[b]));
+          centroids.add(points(b, k));
       }
     }
   }

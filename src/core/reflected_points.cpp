@@ -116,13 +116,12 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
   for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
     const StoredScan& scan = *scans[i];
-    const PoseTransform to_fixed(scan.sensor_pose);
-    const BeamDirections& directions = scan.directions();
+    const ScanPoints points(scan);
     uint32_t k = 0;
     for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
       for (uint32_t e = k; e < k + scan.echoes[b]; ++e) {
         if (!scan.measured(e)) continue;
-        const Eigen::Vector2d point = to_fixed.apply(scan.range(e) * directions[b]);
+        const Eigen::Vector2d point = points(b, e);
         // Real: VALID returns of beams with one return. A phantom beyond the end of a found
         // surface (or moved there by a pose error) keeps its VALID label but comes after the
         // surface's own return.

@@ -106,8 +106,7 @@ void TsdGrid::rebuildIndex(int64_t margin) {
   int64_t min_x = std::numeric_limits<int64_t>::max(), min_y = min_x;
   int64_t max_x = std::numeric_limits<int64_t>::min(), max_y = max_x;
   for (const auto& entry : partitions_) {
-    const int64_t px = static_cast<int32_t>(entry.first >> 32);
-    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    const auto [px, py] = partitionOfKey(entry.first);
     min_x = std::min(min_x, px);
     min_y = std::min(min_y, py);
     max_x = std::max(max_x, px);
@@ -124,8 +123,7 @@ void TsdGrid::rebuildIndex(int64_t margin) {
   index_.rows = rows;
   index_.table.assign(static_cast<size_t>(columns * rows), nullptr);
   for (const auto& entry : partitions_) {
-    const int64_t px = static_cast<int32_t>(entry.first >> 32);
-    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    const auto [px, py] = partitionOfKey(entry.first);
     index_.table[(py - index_.py0) * columns + (px - index_.px0)] = entry.second.get();
   }
 }
@@ -345,8 +343,7 @@ bool TsdGrid::bounds(int64_t& min_x, int64_t& min_y, int64_t& max_x, int64_t& ma
   min_x = min_y = std::numeric_limits<int64_t>::max();
   max_x = max_y = std::numeric_limits<int64_t>::min();
   for (const auto& entry : partitions_) {
-    const int64_t px = static_cast<int32_t>(entry.first >> 32);
-    const int64_t py = static_cast<int32_t>(entry.first & 0xFFFFFFFFu);
+    const auto [px, py] = partitionOfKey(entry.first);
     min_x = std::min(min_x, px * kPartitionSize);
     min_y = std::min(min_y, py * kPartitionSize);
     max_x = std::max(max_x, (px + 1) * kPartitionSize);

@@ -96,7 +96,7 @@ TEST(Parameters, ConfigFilesHoldTheDefaults) {
   const YAML::Node post = config("postfilter.yaml");
   EXPECT_GE(expectYamlAgrees(post, rc::PostFilterOptions(), "postfilter.yaml"), 10);
   EXPECT_EQ(expectYamlAgrees(post, rc::HistoryOptions(), "postfilter.yaml"), 4);
-  EXPECT_EQ(expectYamlAgrees(post, rc::PassByOptions(), "postfilter.yaml"), 5);
+  EXPECT_EQ(expectYamlAgrees(post, rc::PassByOptions(), "postfilter.yaml"), 6);
   EXPECT_EQ(expectYamlAgrees(config("tsd_mapper.yaml"), rc::TsdMapperOptions(), "tsd_mapper.yaml"),
             12);
   EXPECT_EQ(expectYamlAgrees(config("urg_driver.yaml"), rc::UrgDriverOptions(), "urg_driver.yaml"),

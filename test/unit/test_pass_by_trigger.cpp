@@ -16,6 +16,7 @@ TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
   const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
   rc::PassByOptions pass_by_alone;
   pass_by_alone.refresh_interval = 0.0;
+  pass_by_alone.survey_travel = 0.0;
   rc::PassByTrigger trigger(pass_by_alone);
   int fired_at = -1;
   for (size_t i = 0; i < h.scans.size(); ++i) {
@@ -58,6 +59,7 @@ TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
   const auto fired = [&](double interval, double speed) {
     rc::PassByOptions options;
     options.refresh_interval = interval;
+    options.survey_travel = 0.0;
     rc::PassByTrigger trigger(options);
     std::vector<double> at;
     for (int i = 0; i < 800; ++i) {  // 20 s at 40 Hz, turning 0.16 rad/s
@@ -76,4 +78,33 @@ TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
   EXPECT_NEAR(refreshed[2] - refreshed[1], 5.0, 0.05);
   EXPECT_TRUE(fired(0.0, 0.5).empty()) << "the pass-by alone never fires without quiet scans";
   EXPECT_TRUE(fired(5.0, 0.0).empty()) << "refreshed without the robot moving on";
+}
+
+// A mirror without a diffuse return gives the pre-filter no candidates: survey runs come every
+// survey_travel m driven without any, and never while the robot stands.
+TEST(PassByTrigger, SurveysWhereNoReflectiveReturnIsSeen) {
+  const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
+  const rc::StoredScan& seen = *h.scans.front();
+  const rc::EchoScan echoes = seen.toEchoScan();
+  const std::vector<uint8_t> valid(seen.returns(), rc::kValid);
+  const auto fired = [&](double survey_travel, double speed) {
+    rc::PassByOptions options;
+    options.survey_travel = survey_travel;
+    rc::PassByTrigger trigger(options);
+    std::vector<double> at;
+    for (int i = 0; i < 1600; ++i) {  // 40 s at 40 Hz
+      rc::Pose2D pose = seen.sensor_pose;
+      pose.x += speed * i * 0.025;
+      const int64_t stamp = seen.stamp_ns + int64_t{25000000} * i;
+      if (trigger.update(*rc::StoredScan::fromScan(echoes, valid, pose, stamp)))
+        at.push_back(speed * i * 0.025);
+    }
+    return at;
+  };
+  const std::vector<double> surveyed = fired(5.0, 0.5);  // 20 m driven
+  ASSERT_EQ(surveyed.size(), 3u);                        // at 5, 10 and 15 m
+  EXPECT_NEAR(surveyed[0], 5.0, 0.02);
+  EXPECT_NEAR(surveyed[2], 15.0, 0.05);
+  EXPECT_TRUE(fired(0.0, 0.5).empty()) << "surveyed with survey runs off";
+  EXPECT_TRUE(fired(5.0, 0.0).empty()) << "surveyed without the robot moving";
 }

@@ -1,47 +1,47 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0429999
-  behind_glass_kept: 0.942885
-  valid_removed: 0.00403548
+  phantoms_kept: 0.0430081
+  behind_glass_kept: 0.94371
+  valid_removed: 0.0039419
   surfaces_real: 168
-  surfaces_found: 144
-  surfaces_spurious: 20
-  prefilter_precision: 0.953619
-  prefilter_recall: 0.841095
-  mapped_phantoms_kept: 0.0429616
-  mapped_valid_removed: 0.00444324
+  surfaces_found: 145
+  surfaces_spurious: 18
+  prefilter_precision: 0.952859
+  prefilter_recall: 0.847728
+  mapped_phantoms_kept: 0.0448243
+  mapped_valid_removed: 0.00403272
   mapped_surfaces_found: 135
-  mapped_surfaces_spurious: 16
-  trajectory_rms: 0.0464382
-  map_ghost_cells: 0.0545791
-  map_free_outside: 0.0704054
-  map_coverage: 0.868563
-  map_coverage_through_glass: 0.914032
-  nav_stopped_at_surface: 0.995817
-  nav_behind_specular: 0.0114011
-  nav_short_off_surface: 259928
+  mapped_surfaces_spurious: 11
+  trajectory_rms: 0.0494348
+  map_ghost_cells: 0.0483338
+  map_free_outside: 0.0694677
+  map_coverage: 0.868189
+  map_coverage_through_glass: 0.912069
+  nav_stopped_at_surface: 0.995904
+  nav_behind_specular: 0.0111466
+  nav_short_off_surface: 307832
 worst:
   phantoms_kept: {seed: 1009, value: 0.174331}
   behind_glass_kept: {seed: 1001, value: 0.662041}
   valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1005, value: 4}
   prefilter_precision: {seed: 1005, value: 0.8557}
-  prefilter_recall: {seed: 1013, value: 0.000267785}
-  mapped_phantoms_kept: {seed: 1009, value: 0.174317}
+  prefilter_recall: {seed: 1013, value: 0.262216}
+  mapped_phantoms_kept: {seed: 1013, value: 0.370156}
   mapped_valid_removed: {seed: 1016, value: 0.0174242}
-  mapped_surfaces_spurious: {seed: 1017, value: 4}
-  trajectory_rms: {seed: 1013, value: 0.124367}
+  mapped_surfaces_spurious: {seed: 1009, value: 3}
+  trajectory_rms: {seed: 1002, value: 0.139804}
   map_ghost_cells: {seed: 1019, value: 0.1973}
   map_free_outside: {seed: 1016, value: 0.513746}
-  map_coverage: {seed: 1013, value: 0.624222}
-  map_coverage_through_glass: {seed: 1013, value: 0.697051}
+  map_coverage: {seed: 1013, value: 0.594658}
+  map_coverage_through_glass: {seed: 1013, value: 0.594281}
   nav_stopped_at_surface: {seed: 1007, value: 0.979438}
   nav_behind_specular: {seed: 1001, value: 0.0345541}
   nav_short_off_surface: {seed: 1002, value: 107813}
 confidence:
-  - {from: 0, to: 0.25, surfaces: 2, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 5, typed_right: 5}
+  - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
+  - {from: 0.25, to: 0.5, surfaces: 6, typed_right: 6}
   - {from: 0.5, to: 0.75, surfaces: 11, typed_right: 10}
   - {from: 0.75, to: 1, surfaces: 139, typed_right: 132}
 scenes:
@@ -68,31 +68,31 @@ scenes:
     nav_stopped_at_surface: 0.994283
     nav_behind_specular: 0.0345541
     nav_short_off_surface: 310
-    seconds: 31.6178
+    seconds: 29.6965
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
     phantoms_kept: 0
     behind_glass_kept: 0.959862
-    valid_removed: 0.000196297
+    valid_removed: 0.000142163
     surfaces_real: 7
     surfaces_found: 7
-    surfaces_spurious: 0
-    prefilter_precision: 0.962019
-    prefilter_recall: 0.91228
-    mapped_phantoms_kept: 8.48009e-05
-    mapped_valid_removed: 0.000282442
+    surfaces_spurious: 1
+    prefilter_precision: 0.962183
+    prefilter_recall: 0.916173
+    mapped_phantoms_kept: 0.000176668
+    mapped_valid_removed: 0.00031304
     mapped_surfaces_found: 0
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.118505
-    map_ghost_cells: 0.144385
-    map_free_outside: 0.0491684
-    map_coverage: 0.852255
-    map_coverage_through_glass: 0.862392
-    nav_stopped_at_surface: 0.99947
-    nav_behind_specular: 0.00132209
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.139804
+    map_ghost_cells: 0.149922
+    map_free_outside: 0.0509509
+    map_coverage: 0.855438
+    map_coverage_through_glass: 0.874902
+    nav_stopped_at_surface: 0.999772
+    nav_behind_specular: 0.000975512
     nav_short_off_surface: 107813
-    seconds: 14.1094
+    seconds: 13.0895
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -116,31 +116,31 @@ scenes:
     nav_stopped_at_surface: 0.995732
     nav_behind_specular: 0.00660596
     nav_short_off_surface: 11494
-    seconds: 33.4235
+    seconds: 33.0067
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
-    phantoms_kept: 0.000288406
-    behind_glass_kept: 0.948585
-    valid_removed: 0.00344841
+    phantoms_kept: 0.000616971
+    behind_glass_kept: 0.947926
+    valid_removed: 0.00214141
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.972098
-    prefilter_recall: 0.797158
-    mapped_phantoms_kept: 0.000423483
-    mapped_valid_removed: 0.00225637
+    prefilter_precision: 0.971934
+    prefilter_recall: 0.795133
+    mapped_phantoms_kept: 0.000208091
+    mapped_valid_removed: 0.00187413
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0181282
+    trajectory_rms: 0.0180759
     map_ghost_cells: 0
-    map_free_outside: 0.0213595
-    map_coverage: 0.863525
-    map_coverage_through_glass: 0.783217
-    nav_stopped_at_surface: 0.9945
-    nav_behind_specular: 0.0101756
+    map_free_outside: 0.0104605
+    map_coverage: 0.856739
+    map_coverage_through_glass: 0.760684
+    nav_stopped_at_surface: 0.99412
+    nav_behind_specular: 0.0103928
     nav_short_off_surface: 2335
-    seconds: 18.4154
+    seconds: 17.7542
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -164,31 +164,31 @@ scenes:
     nav_stopped_at_surface: 0.997178
     nav_behind_specular: 0.00231936
     nav_short_off_surface: 0
-    seconds: 26.6212
+    seconds: 25.6959
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
-    phantoms_kept: 0.0040328
-    behind_glass_kept: 0.999997
-    valid_removed: 0.00576954
+    phantoms_kept: 0.0051775
+    behind_glass_kept: 0.999995
+    valid_removed: 0.00689788
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.976445
-    prefilter_recall: 0.974994
-    mapped_phantoms_kept: 0.00372027
-    mapped_valid_removed: 0.00791942
+    prefilter_precision: 0.976328
+    prefilter_recall: 0.975076
+    mapped_phantoms_kept: 0.00243249
+    mapped_valid_removed: 0.00596425
     mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0304089
-    map_ghost_cells: 0.022408
-    map_free_outside: 0.0331073
-    map_coverage: 0.925952
-    map_coverage_through_glass: 0.933384
-    nav_stopped_at_surface: 0.996812
-    nav_behind_specular: 0.0033363
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0308535
+    map_ghost_cells: 0.0208614
+    map_free_outside: 0.0328697
+    map_coverage: 0.940727
+    map_coverage_through_glass: 0.975019
+    nav_stopped_at_surface: 0.996765
+    nav_behind_specular: 0.00333622
     nav_short_off_surface: 0
-    seconds: 18.3572
+    seconds: 18.0608
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.979438
     nav_behind_specular: 0.00725152
     nav_short_off_surface: 105541
-    seconds: 35.0575
+    seconds: 33.7865
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.000618755
     nav_short_off_surface: 12635
-    seconds: 7.30481
+    seconds: 6.83666
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -260,31 +260,31 @@ scenes:
     nav_stopped_at_surface: 0.99253
     nav_behind_specular: 0.0219113
     nav_short_off_surface: 692
-    seconds: 37.4029
+    seconds: 35.7708
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
     phantoms_kept: 0.0005613
     behind_glass_kept: 0.949092
-    valid_removed: 0.000967273
+    valid_removed: 0.000966195
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.990229
-    prefilter_recall: 0.941832
+    prefilter_precision: 0.990106
+    prefilter_recall: 0.94502
     mapped_phantoms_kept: 0.00020079
-    mapped_valid_removed: 0.000951646
+    mapped_valid_removed: 0.000956495
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0246463
-    map_ghost_cells: 0.00042517
-    map_free_outside: 0.00698954
-    map_coverage: 0.913915
+    trajectory_rms: 0.0241167
+    map_ghost_cells: 0.000425713
+    map_free_outside: 0.00698962
+    map_coverage: 0.913173
     map_coverage_through_glass: 0.907776
-    nav_stopped_at_surface: 0.999806
-    nav_behind_specular: 0.0140361
+    nav_stopped_at_surface: 0.999805
+    nav_behind_specular: 0.0133379
     nav_short_off_surface: 0
-    seconds: 9.05238
+    seconds: 8.5949
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997893
     nav_behind_specular: 0.00697922
     nav_short_off_surface: 9653
-    seconds: 13.5902
+    seconds: 12.8072
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,31 +332,31 @@ scenes:
     nav_stopped_at_surface: 0.995052
     nav_behind_specular: 0.0023825
     nav_short_off_surface: 3385
-    seconds: 14.71
+    seconds: 14.6648
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.067752
-    behind_glass_kept: 0.976976
-    valid_removed: 0.00181024
+    phantoms_kept: 0.0675126
+    behind_glass_kept: 0.989853
+    valid_removed: 0.00177723
     surfaces_real: 11
     surfaces_found: 4
-    surfaces_spurious: 1
-    prefilter_precision: 1
-    prefilter_recall: 0.000267785
-    mapped_phantoms_kept: 0.00642977
-    mapped_valid_removed: 0.00327885
+    surfaces_spurious: 0
+    prefilter_precision: 0.860893
+    prefilter_recall: 0.262216
+    mapped_phantoms_kept: 0.370156
+    mapped_valid_removed: 0.00176223
     mapped_surfaces_found: 3
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.124367
-    map_ghost_cells: 0.174133
-    map_free_outside: 0.0306476
-    map_coverage: 0.624222
-    map_coverage_through_glass: 0.697051
-    nav_stopped_at_surface: 1
-    nav_behind_specular: 0.00894183
-    nav_short_off_surface: 0
-    seconds: 5.88478
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.124904
+    map_ghost_cells: 0.163258
+    map_free_outside: 0.0486474
+    map_coverage: 0.594658
+    map_coverage_through_glass: 0.594281
+    nav_stopped_at_surface: 0.999035
+    nav_behind_specular: 0.00493933
+    nav_short_off_surface: 50301
+    seconds: 17.8388
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 10.3749
+    seconds: 9.8144
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999397
     nav_behind_specular: 0.0200901
     nav_short_off_surface: 0
-    seconds: 28.7511
+    seconds: 27.0906
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,55 +428,55 @@ scenes:
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 17.3703
+    seconds: 16.7105
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
-    phantoms_kept: 0.0234364
-    behind_glass_kept: 0.984941
-    valid_removed: 0.00534442
+    phantoms_kept: 0.0116496
+    behind_glass_kept: 0.992843
+    valid_removed: 0.00509902
     surfaces_real: 11
-    surfaces_found: 10
-    surfaces_spurious: 3
-    prefilter_precision: 0.934839
-    prefilter_recall: 0.856146
-    mapped_phantoms_kept: 0.0267901
-    mapped_valid_removed: 0.00539416
+    surfaces_found: 11
+    surfaces_spurious: 1
+    prefilter_precision: 0.934644
+    prefilter_recall: 0.861201
+    mapped_phantoms_kept: 0.0271039
+    mapped_valid_removed: 0.00507603
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.00951576
-    map_ghost_cells: 0.00119261
-    map_free_outside: 0.0025381
-    map_coverage: 0.844906
-    map_coverage_through_glass: 0.909033
-    nav_stopped_at_surface: 0.99694
-    nav_behind_specular: 0.0039181
-    nav_short_off_surface: 6063
-    seconds: 25.681
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.00923344
+    map_ghost_cells: 0.00210843
+    map_free_outside: 5.84465e-05
+    map_coverage: 0.8424
+    map_coverage_through_glass: 0.910297
+    nav_stopped_at_surface: 0.996836
+    nav_behind_specular: 0.00303248
+    nav_short_off_surface: 3645
+    seconds: 23.422
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
-    phantoms_kept: 0.00358265
-    behind_glass_kept: 1
-    valid_removed: 0.0079185
+    phantoms_kept: 0.00453044
+    behind_glass_kept: 0.999996
+    valid_removed: 0.00678373
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.969915
-    prefilter_recall: 0.925336
-    mapped_phantoms_kept: 0.0118626
-    mapped_valid_removed: 0.00904813
+    prefilter_precision: 0.970195
+    prefilter_recall: 0.925273
+    mapped_phantoms_kept: 0.00379496
+    mapped_valid_removed: 0.00545179
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0181389
-    map_ghost_cells: 0.146557
-    map_free_outside: 0.127865
-    map_coverage: 0.933741
-    map_coverage_through_glass: 0.938679
-    nav_stopped_at_surface: 0.995387
-    nav_behind_specular: 0.0166391
-    nav_short_off_surface: 7
-    seconds: 13.4702
+    trajectory_rms: 0.0161656
+    map_ghost_cells: 0.0412011
+    map_free_outside: 0.0646508
+    map_coverage: 0.940424
+    map_coverage_through_glass: 0.939623
+    nav_stopped_at_surface: 0.995379
+    nav_behind_specular: 0.0166418
+    nav_short_off_surface: 28
+    seconds: 14.5486
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.998979
     nav_behind_specular: 0.0171759
     nav_short_off_surface: 0
-    seconds: 32.4853
+    seconds: 24.3096
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 10.3751
+    seconds: 9.86448

@@ -1,40 +1,40 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00136963
-  behind_glass_kept: 0.984867
-  valid_removed: 0.000788457
+  phantoms_kept: 0.00136878
+  behind_glass_kept: 0.984851
+  valid_removed: 0.000789812
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 6
-  prefilter_precision: 0.956163
-  prefilter_recall: 0.918008
-  mapped_phantoms_kept: 0.00129118
-  mapped_valid_removed: 0.000812149
+  prefilter_precision: 0.955695
+  prefilter_recall: 0.920648
+  mapped_phantoms_kept: 0.00127673
+  mapped_valid_removed: 0.000808857
   mapped_surfaces_found: 166
   mapped_surfaces_spurious: 5
-  trajectory_rms: 0.0212927
-  map_ghost_cells: 0.00240901
-  map_free_outside: 0.00352137
-  map_coverage: 0.983186
-  map_coverage_through_glass: 0.986518
-  nav_stopped_at_surface: 0.999215
-  nav_behind_specular: 0.00198441
-  nav_short_off_surface: 159698
+  trajectory_rms: 0.0211323
+  map_ghost_cells: 0.002269
+  map_free_outside: 0.00353425
+  map_coverage: 0.983579
+  map_coverage_through_glass: 0.986553
+  nav_stopped_at_surface: 0.999216
+  nav_behind_specular: 0.00198179
+  nav_short_off_surface: 160451
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
   valid_removed: {seed: 3, value: 0.00202862}
   surfaces_spurious: {seed: 19, value: 5}
   prefilter_precision: {seed: 1, value: 0.857234}
-  prefilter_recall: {seed: 5, value: 0.75141}
+  prefilter_recall: {seed: 7, value: 0.776967}
   mapped_phantoms_kept: {seed: 9, value: 0.0105182}
   mapped_valid_removed: {seed: 3, value: 0.00187091}
   mapped_surfaces_spurious: {seed: 19, value: 3}
-  trajectory_rms: {seed: 10, value: 0.0661599}
+  trajectory_rms: {seed: 10, value: 0.06557}
   map_ghost_cells: {seed: 3, value: 0.0163934}
-  map_free_outside: {seed: 10, value: 0.0191701}
-  map_coverage: {seed: 10, value: 0.868858}
+  map_free_outside: {seed: 10, value: 0.0190733}
+  map_coverage: {seed: 10, value: 0.873916}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
   nav_stopped_at_surface: {seed: 11, value: 0.996986}
   nav_behind_specular: {seed: 11, value: 0.00849246}
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999362
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1935
-    seconds: 31.3654
+    seconds: 29.481
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999765
     nav_behind_specular: 0.000729289
     nav_short_off_surface: 0
-    seconds: 11.9446
+    seconds: 11.0663
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.998959
     nav_behind_specular: 0.00667984
     nav_short_off_surface: 0
-    seconds: 20.4992
+    seconds: 19.3738
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -140,31 +140,31 @@ scenes:
     nav_stopped_at_surface: 0.999812
     nav_behind_specular: 0.000202163
     nav_short_off_surface: 0
-    seconds: 11.7922
+    seconds: 11.0144
   - name: scene_5_hall
     seed: 5
     scans: 2906
-    phantoms_kept: 0.00722264
-    behind_glass_kept: 0.997444
-    valid_removed: 0.0015932
+    phantoms_kept: 0.00718541
+    behind_glass_kept: 0.997754
+    valid_removed: 0.00162494
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 1
-    prefilter_precision: 0.896643
-    prefilter_recall: 0.75141
-    mapped_phantoms_kept: 0.00492678
-    mapped_valid_removed: 0.00164985
+    prefilter_precision: 0.895686
+    prefilter_recall: 0.825312
+    mapped_phantoms_kept: 0.00430628
+    mapped_valid_removed: 0.00157757
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0342116
-    map_ghost_cells: 0.00821596
-    map_free_outside: 0.00359404
-    map_coverage: 0.952499
+    trajectory_rms: 0.032769
+    map_ghost_cells: 0.00731636
+    map_free_outside: 0.00344622
+    map_coverage: 0.955611
     map_coverage_through_glass: 0.988242
-    nav_stopped_at_surface: 0.999526
-    nav_behind_specular: 0.00376565
-    nav_short_off_surface: 13087
-    seconds: 22.8294
+    nav_stopped_at_surface: 0.999519
+    nav_behind_specular: 0.00370672
+    nav_short_off_surface: 13840
+    seconds: 21.1256
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.999891
     nav_behind_specular: 0.000248968
     nav_short_off_surface: 0
-    seconds: 9.02698
+    seconds: 8.5508
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999154
     nav_behind_specular: 0.00229646
     nav_short_off_surface: 31026
-    seconds: 28.679
+    seconds: 26.8435
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999712
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 17.0466
+    seconds: 15.7506
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -260,31 +260,31 @@ scenes:
     nav_stopped_at_surface: 0.99809
     nav_behind_specular: 0.00217712
     nav_short_off_surface: 7248
-    seconds: 31.1322
+    seconds: 29.3278
   - name: scene_10_corridor
     seed: 10
     scans: 2697
     phantoms_kept: 0
-    behind_glass_kept: 0.962063
+    behind_glass_kept: 0.960943
     valid_removed: 0.000101272
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.992792
-    prefilter_recall: 0.973955
+    prefilter_precision: 0.985596
+    prefilter_recall: 0.977607
     mapped_phantoms_kept: 9.0268e-05
-    mapped_valid_removed: 0.000109483
+    mapped_valid_removed: 0.000104465
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0661599
+    trajectory_rms: 0.06557
     map_ghost_cells: 0
-    map_free_outside: 0.0191701
-    map_coverage: 0.868858
+    map_free_outside: 0.0190733
+    map_coverage: 0.873916
     map_coverage_through_glass: 0.973753
-    nav_stopped_at_surface: 0.999985
-    nav_behind_specular: 0.000498273
+    nav_stopped_at_surface: 0.999948
+    nav_behind_specular: 0.000492368
     nav_short_off_surface: 0
-    seconds: 9.40849
+    seconds: 10.8366
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.996986
     nav_behind_specular: 0.00849246
     nav_short_off_surface: 46530
-    seconds: 24.9158
+    seconds: 23.3641
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999958
     nav_behind_specular: 0.000493644
     nav_short_off_surface: 0
-    seconds: 13.5188
+    seconds: 12.4585
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.999399
     nav_behind_specular: 0.00272802
     nav_short_off_surface: 6147
-    seconds: 25.9904
+    seconds: 24.673
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.99986
     nav_behind_specular: 0.000937936
     nav_short_off_surface: 0
-    seconds: 12.8562
+    seconds: 12.2574
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999278
     nav_behind_specular: 0.00150075
     nav_short_off_surface: 1781
-    seconds: 25.1174
+    seconds: 24.6377
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -414,21 +414,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.986714
+    prefilter_precision: 0.986713
     prefilter_recall: 0.982037
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.000222726
+    mapped_valid_removed: 0.000222321
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00820665
+    trajectory_rms: 0.00819922
     map_ghost_cells: 0
-    map_free_outside: 0
-    map_coverage: 0.996606
-    map_coverage_through_glass: 0.975904
+    map_free_outside: 8.92284e-06
+    map_coverage: 0.99736
+    map_coverage_through_glass: 0.978916
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344113
     nav_short_off_surface: 0
-    seconds: 12.8753
+    seconds: 12.5044
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.998071
     nav_behind_specular: 0.00282465
     nav_short_off_surface: 7206
-    seconds: 21.5359
+    seconds: 20.2936
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000313701
     nav_short_off_surface: 0
-    seconds: 16.4092
+    seconds: 15.2332
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.998317
     nav_behind_specular: 0.00199834
     nav_short_off_surface: 5583
-    seconds: 18.1792
+    seconds: 18.5199
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -510,18 +510,18 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.97639
+    prefilter_precision: 0.976419
     prefilter_recall: 0.984078
-    mapped_phantoms_kept: 4.32653e-05
-    mapped_valid_removed: 7.01748e-05
+    mapped_phantoms_kept: 3.89388e-05
+    mapped_valid_removed: 7.10203e-05
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0159614
-    map_ghost_cells: 0.00224517
-    map_free_outside: 0.0102759
-    map_coverage: 0.989247
+    trajectory_rms: 0.0167016
+    map_ghost_cells: 0
+    map_free_outside: 0.0114542
+    map_coverage: 0.98842
     map_coverage_through_glass: 0.959044
     nav_stopped_at_surface: 0.999665
-    nav_behind_specular: 7.25675e-05
+    nav_behind_specular: 7.25672e-05
     nav_short_off_surface: 39155
-    seconds: 11.1918
+    seconds: 11.0372
