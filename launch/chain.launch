@@ -40,10 +40,14 @@
 
   <!-- MALLOC_ARENA_MAX: glibc gives the manager's threads up to 8 malloc arenas per core, and
        the memory a classification run or a map rebuild frees then stays spread over them; two
-       keep the manager's RSS near what it holds. -->
+       keep the manager's RSS near what it holds. MALLOC_MMAP_THRESHOLD_: blocks of 1 MiB and
+       more (a history message's arrays, a run's tables) are mapped and go back to the system
+       when freed; glibc otherwise raises the threshold to 32 MiB after the first such free and
+       serves them from the arenas. -->
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
         launch-prefix="$(arg manager_prefix)">
     <env name="MALLOC_ARENA_MAX" value="2"/>
+    <env name="MALLOC_MMAP_THRESHOLD_" value="1048576"/>
   </node>
   <node if="$(arg driver)" pkg="nodelet" type="nodelet" name="urg_driver"
         args="load reflection_classifier/UrgDriver $(arg manager)" output="screen">

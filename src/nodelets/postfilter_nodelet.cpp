@@ -20,6 +20,7 @@
 #include <tf2_ros/message_filter.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
+#include <boost/weak_ptr.hpp>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <malloc.h>
@@ -384,8 +385,16 @@ class PostFilterNodelet : public nodelet::Nodelet {
   void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
                       const ClassificationRun& run, const std_msgs::Header& header,
                       const std::string& frame_id) {
-    history_pub_.publish(boost::make_shared<const ClassifiedHistory>(
-        toHistoryMsg(snapshot, run.labels, header, frame_id)));
+    // While a subscriber in this process (the mapper's rebuild) still holds the last history, it
+    // would drop a new one; building it anyway held two at once, 6 bytes a return each.
+    if (!last_history_.expired()) {
+      ++histories_held_back_;
+      return;
+    }
+    const auto history = boost::make_shared<const ClassifiedHistory>(
+        toHistoryMsg(snapshot, run.labels, header, frame_id));
+    last_history_ = history;
+    history_pub_.publish(history);
   }
 
   void historyStatus(diagnostic_updater::DiagnosticStatusWrapper& status) {
@@ -407,6 +416,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     status.add("Classification runs", stats.runs);
     status.add("Runs waiting", runs_.waiting() ? 1 : 0);
     status.add("Runs superseded while waiting", runs_.superseded());
+    status.add("Histories held back (the last still in use)", histories_held_back_.load());
     status.add("Last run (s)", stats.last_run_seconds);
     status.add("Surfaces", stats.surfaces);
     status.add("Surfaces file", surfaces_file_);
@@ -425,6 +435,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
   std::thread worker_;
   ScanArrivals arrivals_;
   std::atomic<uint64_t> dropped_without_pose_{0};
+  boost::weak_ptr<const ClassifiedHistory> last_history_;  // the worker's alone
+  std::atomic<uint64_t> histories_held_back_{0};
   std::atomic<uint64_t> sent_to_tf_{0}, left_tf_{0};  // scans into and out of tf_filter_
   RejectionLog rejections_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
