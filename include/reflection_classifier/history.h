@@ -86,6 +86,7 @@ class ScanPoints {
  public:
   explicit ScanPoints(const StoredScan& scan)
       : scan_(scan), to_fixed_(scan.sensor_pose), directions_(scan.directions()) {}
+  explicit ScanPoints(const StoredScan&&) = delete;  // it would dangle
   Eigen::Vector2d operator()(size_t beam, size_t k) const {
     return to_fixed_.apply(scan_.range(k) * directions_[beam]);
   }

@@ -23,12 +23,14 @@ struct PassByOptions {
   // s: a run also starts this long after the last one while reflective returns keep coming;
   // 0 waits for the pass-by alone.
   double refresh_interval = 5.0;
-  // m driven since the last run after which one starts without reflective returns; 0 off.
+  // m driven since the last run after which one starts, reflective returns or not; 0 off.
+  // Counted in steps of at least kSurveyStep, so that a standing robot's pose jitter adds none.
   double survey_travel = 5.0;
 };
 
 class PassByTrigger {
  public:
+  static constexpr double kSurveyStep = 0.05;  // m, a keyframe's default distance
   explicit PassByTrigger(const PassByOptions& options = PassByOptions()) : options_(options) {}
   // Feeds one scan (its pose and pre-filter labels); true when a run is due.
   bool update(const StoredScan& scan);
@@ -41,7 +43,8 @@ class PassByTrigger {
   double view_min_ = 0.0, view_max_ = 0.0;
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   double travelled_ = 0.0;
-  double since_run_ = 0.0;              // m driven since the last run
+  double since_run_ = 0.0;                                   // m driven since the last run
+  Eigen::Vector2d surveyed_from_ = Eigen::Vector2d::Zero();  // end of the last counted step
   std::optional<int64_t> last_run_ns_;  // stamp of the last run, or of the first scan
 };
 

@@ -44,9 +44,22 @@ class ReflectionTest {
   std::shared_ptr<const PointDensity> realReturns() const;
 
   // Tests up to max_icp_scans of the per-scan behind points; with steep_only, their steep ones
-  // (scans with fewer than min_reflected_points of those are left out).
+  // (scans with fewer than min_reflected_points of those are left out). They are mirrored
+  // across the fitted line and across the one the surface reflects along best
+  // (reflectingLine); the better of the two fits counts.
   ReflectionFit test(const GlobalSurface& surface, const std::vector<BehindPoints>& behind,
                      const PostFilterOptions& options, bool steep_only) const;
+
+  // A short surface's line is a few degrees off under centimetres of range noise (a 0.8 m
+  // mirror's by 2 deg under 2.8 cm), and its mirror image turns by twice that: 0.3 m at 4 m,
+  // so no scan fitted, and ICP's correction (sliding along the walls it matched) was no turn
+  // about the surface. Of 80 lines about the fitted one (its middle shifted along the normal and
+  // its ends turned, each by up to `reach` in 9 steps, so an end moves by up to twice `reach`),
+  // the one across which most of `behind`, mirrored, land within 0.1 m of a real return; the
+  // fitted line unless it shows a reflection already (a fifth of them land) and another lands
+  // more than a tenth of them more.
+  GlobalSurface reflectingLine(const GlobalSurface& fitted,
+                               const std::vector<Eigen::Vector2d>& behind, double reach) const;
 
   // A specular surface goes on where no candidate showed it (metal far from what it reflects
   // gives no weak first echo): grows it along its line while the returns behind the next piece,

@@ -11,12 +11,15 @@ bool PassByTrigger::update(const StoredScan& scan) {
   const Eigen::Vector2d position = scan.sensor_pose.translation();
   if (!last_run_ns_) {
     last_run_ns_ = scan.stamp_ns;
-    last_position_ = position;
+    last_position_ = surveyed_from_ = position;
   }
-  const double step = (position - last_position_).norm();
-  if (candidates_ > 0) travelled_ += step;
-  since_run_ += step;
+  if (candidates_ > 0) travelled_ += (position - last_position_).norm();
   last_position_ = position;
+  const double surveyed = (position - surveyed_from_).norm();
+  if (surveyed >= kSurveyStep) {
+    since_run_ += surveyed;
+    surveyed_from_ = position;
+  }
   int seen = 0;
   const ScanPoints points(scan);
   uint32_t next = 0;

@@ -146,87 +146,153 @@ bool ReflectionTest::empty() const { return target_->fit_cloud->empty(); }
 
 std::shared_ptr<const PointDensity> ReflectionTest::realReturns() const { return target_->density; }
 
-ReflectionFit ReflectionTest::test(const GlobalSurface& surface,
+GlobalSurface ReflectionTest::reflectingLine(const GlobalSurface& fitted,
+                                             const std::vector<Eigen::Vector2d>& behind,
+                                             double reach) const {
+  const auto landing = [&](const GlobalSurface& line) {
+    int on_real = 0;
+    for (const Eigen::Vector2d& p : behind)
+      on_real += target_->nearReal(line.reflect(p).cast<float>(), 0.1f);
+    return on_real;
+  };
+  if (behind.empty() || !(fitted.length() > 0.0)) return fitted;
+  const int as_fitted = landing(fitted);
+  // Only a line that already shows a reflection: behind glass, objects mirrored across a line
+  // turned by a few centimetres can land on real returns too (in a corridor, an office's back
+  // wall landed on the corridor's far wall).
+  if (as_fitted < 0.2 * behind.size()) return fitted;
+  constexpr int kSteps = 4;  // of the ends' shift, per side
+  const Eigen::Vector2d middle = 0.5 * (fitted.start + fitted.end);
+  const Eigen::Vector2d half = 0.5 * (fitted.end - fitted.start);
+  const Eigen::Vector2d normal = fitted.normal();
+  const double step = reach / kSteps;
+  GlobalSurface best = fitted;
+  int most = as_fitted + static_cast<int>(behind.size() / 10);
+  for (int turn = -kSteps; turn <= kSteps; ++turn)
+    for (int shift = -kSteps; shift <= kSteps; ++shift) {
+      if (turn == 0 && shift == 0) continue;  // the fitted line
+      GlobalSurface line = fitted;
+      const Eigen::Vector2d centre = middle + shift * step * normal;
+      line.start = centre - half - turn * step * normal;
+      line.end = centre + half + turn * step * normal;
+      const int on_real = landing(line);
+      if (on_real > most) most = on_real, best = line;
+    }
+  return best;
+}
+
+ReflectionFit ReflectionTest::test(const GlobalSurface& fitted,
                                    const std::vector<BehindPoints>& behind,
                                    const PostFilterOptions& o, bool steep_only) const {
-  ReflectionFit fit;
-  if (empty() || behind.empty() || o.max_icp_scans <= 0) return fit;
+  if (empty() || behind.empty() || o.max_icp_scans <= 0) return ReflectionFit();
   const auto used = [&](const BehindPoints& b) { return steep_only ? b.steep : b.points.size(); };
   std::vector<const BehindPoints*> scans;
   for (const BehindPoints& b : behind)
     if (static_cast<int>(used(b)) >= o.min_reflected_points) scans.push_back(&b);
-  int& tested = fit.tested;
-  int& good = fit.good;
+  // Each scan's behind points thinned once, when first asked for: both lines and the line
+  // search use them.
+  std::vector<std::vector<Eigen::Vector2d>> thinned(scans.size());
+  std::vector<bool> is_thinned(scans.size(), false);
+  const auto thinnedBehind = [&](size_t j) -> const std::vector<Eigen::Vector2d>& {
+    if (!is_thinned[j]) {
+      const std::vector<Eigen::Vector2d>& all = scans[j]->points;
+      thinned[j] =
+          thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used(*scans[j])), 0.05);
+      is_thinned[j] = true;
+    }
+    return thinned[j];
+  };
+  // The surface is tested along its fitted line and along the one it reflects along best
+  // (reflectingLine, judged on a few scans spread over those tested); the better fit counts.
+  constexpr size_t kLineScans = 10;
+  std::vector<Eigen::Vector2d> sample;
+  for (size_t j = 0; j < scans.size(); j += std::max<size_t>(1, scans.size() / kLineScans)) {
+    const std::vector<Eigen::Vector2d>& points = thinnedBehind(j);
+    sample.insert(sample.end(), points.begin(), points.end());
+  }
+  const GlobalSurface refined = reflectingLine(fitted, sample, o.ransac_threshold);
   const Cloud::Ptr& target = target_->fit_cloud;
   const PointDensity& real_density = *target_->density;
   const size_t step = std::max<size_t>(1, scans.size() / o.max_icp_scans);
-  for (size_t j = 0; j < scans.size() && tested < o.max_icp_scans; j += step) {
-    Cloud::Ptr source(new Cloud);
-    // Behind points that lie on real returns as they are were seen through the surface:
-    // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
-    // and made glass look specular. A scan is evidence of a reflection only where the
-    // mirrored points land on real returns clearly more often than the points as they are
-    // land on solidly real ones: returns seen again and again (kSolidReturns within 7.5 cm),
-    // not the few phantoms that a pose error let escape the labels.
-    constexpr int kSolidReturns = 10;
-    int on_real = 0;
-    const std::vector<Eigen::Vector2d>& all = scans[j]->points;
-    for (const auto& p :
-         thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used(*scans[j])), 0.05)) {
-      on_real += real_density.around(p) >= kSolidReturns;
-      const Eigen::Vector2d q = surface.reflect(p);
-      source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
-    }
-    if (static_cast<int>(source->size()) < o.min_reflected_points / 2) continue;
-    ++tested;
-    Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
-    for (const auto& p : *source) centroid += planar(p);
-    centroid /= static_cast<float>(source->size());
-    FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
-                    static_cast<float>(o.surface_band)};
-    if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
-    const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
-      return nearestInFront(target_->fit_points, *target, front, p, distance);
-    };
-    // Mirrored points far from every target point in front cannot fit: no ICP needed.
-    int near = 0;
-    for (const auto& p : *source) near += hitInFront(p, 0.3f).index >= 0;
-    if (near < 0.6 * source->size()) continue;
-    pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-    icp.setInputSource(source);
-    icp.setInputTarget(target);
-    icp.setCorrespondenceEstimation(
-        pcl::make_shared<CellCorrespondences>(target_->fit_points, *target, front));
-    // Unbuilt and never searched: without a tree of its own ICP would build one per align.
-    icp.setSearchMethodTarget(target_->unused_tree, true);
-    icp.setMaxCorrespondenceDistance(0.3);
-    icp.setMaximumIterations(15);
-    icp.setTransformationEpsilon(1e-8);
-    Cloud aligned;
-    icp.align(aligned);
-    if (!icp.hasConverged()) continue;
-    const Eigen::Matrix4f t = icp.getFinalTransformation();
-    // The correction is judged where the points are, at their centroid: taken at the map
-    // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
-    const double translation =
-        (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
-    const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
-    // A good fit: most mirrored points land on real returns, after a small correction.
-    int inliers = 0;
-    double sq = 0.0;
-    for (const auto& p : aligned) {
-      const NearestPoints::Hit hit = hitInFront(p, 0.1f);
-      if (hit.index >= 0) {
-        ++inliers;
-        sq += hit.squared_distance;
+  const auto fitAcross = [&](const GlobalSurface& surface) {
+    ReflectionFit fit;
+    int& tested = fit.tested;
+    int& good = fit.good;
+    for (size_t j = 0; j < scans.size() && tested < o.max_icp_scans; j += step) {
+      Cloud::Ptr source(new Cloud);
+      // Behind points that lie on real returns as they are were seen through the surface:
+      // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
+      // and made glass look specular. A scan is evidence of a reflection only where the
+      // mirrored points land on real returns clearly more often than the points as they are
+      // land on solidly real ones: returns seen again and again (kSolidReturns within 7.5 cm),
+      // not the few phantoms that a pose error let escape the labels.
+      constexpr int kSolidReturns = 10;
+      int on_real = 0;
+      for (const auto& p : thinnedBehind(j)) {
+        on_real += real_density.around(p) >= kSolidReturns;
+        const Eigen::Vector2d q = surface.reflect(p);
+        source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
       }
+      if (static_cast<int>(source->size()) < o.min_reflected_points / 2) continue;
+      ++tested;
+      Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
+      for (const auto& p : *source) centroid += planar(p);
+      centroid /= static_cast<float>(source->size());
+      FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
+                      static_cast<float>(o.surface_band)};
+      if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
+      const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
+        return nearestInFront(target_->fit_points, *target, front, p, distance);
+      };
+      // Mirrored points far from every target point in front cannot fit: no ICP needed.
+      int near = 0;
+      for (const auto& p : *source) near += hitInFront(p, 0.3f).index >= 0;
+      if (near < 0.6 * source->size()) continue;
+      pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+      icp.setInputSource(source);
+      icp.setInputTarget(target);
+      icp.setCorrespondenceEstimation(
+          pcl::make_shared<CellCorrespondences>(target_->fit_points, *target, front));
+      // Unbuilt and never searched: without a tree of its own ICP would build one per align.
+      icp.setSearchMethodTarget(target_->unused_tree, true);
+      icp.setMaxCorrespondenceDistance(0.3);
+      icp.setMaximumIterations(15);
+      icp.setTransformationEpsilon(1e-8);
+      Cloud aligned;
+      icp.align(aligned);
+      if (!icp.hasConverged()) continue;
+      const Eigen::Matrix4f t = icp.getFinalTransformation();
+      // The correction is judged where the points are, at their centroid: taken at the map
+      // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
+      const double translation =
+          (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
+      const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
+      // A good fit: most mirrored points land on real returns, after a small correction.
+      int inliers = 0;
+      double sq = 0.0;
+      for (const auto& p : aligned) {
+        const NearestPoints::Hit hit = hitInFront(p, 0.1f);
+        if (hit.index >= 0) {
+          ++inliers;
+          sq += hit.squared_distance;
+        }
+      }
+      const bool fits = inliers >= 0.6 * aligned.size() &&
+                        inliers >= on_real + 0.2 * aligned.size() &&
+                        std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
+      good += fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
     }
-    const bool fits = inliers >= 0.6 * aligned.size() &&
-                      inliers >= on_real + 0.2 * aligned.size() &&
-                      std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
-    good += fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
-  }
-  return fit;
+    return fit;
+  };
+  // The refined line is one more hypothesis, not a verdict: where the landing count is flat
+  // (an aluminium panel's, within 4 cm) it may lie further off than the fitted one.
+  const ReflectionFit as_fitted = fitAcross(fitted);
+  if (refined.start == fitted.start && refined.end == fitted.end) return as_fitted;
+  const ReflectionFit along_refined = fitAcross(refined);
+  return along_refined.good * std::max(1, as_fitted.tested) >
+                 as_fitted.good * std::max(1, along_refined.tested)
+             ? along_refined
+             : as_fitted;
 }
 
 void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,

@@ -81,7 +81,8 @@ TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
 }
 
 // A mirror without a diffuse return gives the pre-filter no candidates: survey runs come every
-// survey_travel m driven without any, and never while the robot stands.
+// survey_travel m driven without any, and never while the robot stands, its pose jittering by
+// up to 2 mm from scan to scan.
 TEST(PassByTrigger, SurveysWhereNoReflectiveReturnIsSeen) {
   const EmulatedHistory h = recordHistory("drive_by.yaml", 1000, 1);
   const rc::StoredScan& seen = *h.scans.front();
@@ -94,7 +95,9 @@ TEST(PassByTrigger, SurveysWhereNoReflectiveReturnIsSeen) {
     std::vector<double> at;
     for (int i = 0; i < 1600; ++i) {  // 40 s at 40 Hz
       rc::Pose2D pose = seen.sensor_pose;
-      pose.x += speed * i * 0.025;
+      const double jitter = i % 2 == 0 ? 0.002 : -0.002;
+      pose.x += speed * i * 0.025 + jitter;
+      pose.y += i % 3 == 0 ? jitter : 0.0;
       const int64_t stamp = seen.stamp_ns + int64_t{25000000} * i;
       if (trigger.update(*rc::StoredScan::fromScan(echoes, valid, pose, stamp)))
         at.push_back(speed * i * 0.025);
@@ -103,8 +106,8 @@ TEST(PassByTrigger, SurveysWhereNoReflectiveReturnIsSeen) {
   };
   const std::vector<double> surveyed = fired(5.0, 0.5);  // 20 m driven
   ASSERT_EQ(surveyed.size(), 3u);                        // at 5, 10 and 15 m
-  EXPECT_NEAR(surveyed[0], 5.0, 0.02);
-  EXPECT_NEAR(surveyed[2], 15.0, 0.05);
+  EXPECT_NEAR(surveyed[0], 5.0, 0.06);  // travel is counted in steps of kSurveyStep
+  EXPECT_NEAR(surveyed[2], 15.0, 0.15);
   EXPECT_TRUE(fired(0.0, 0.5).empty()) << "surveyed with survey runs off";
   EXPECT_TRUE(fired(5.0, 0.0).empty()) << "surveyed without the robot moving";
 }

@@ -11,7 +11,10 @@ using rc::testing::recordHistory;
 
 TEST(PostFilter, PassByRunsThenAFinalRunFindTheMirror) {
   const EmulatedHistory h = recordHistory("drive_by_mirror.yaml", 1400);
-  rc::PostFilter classifier;
+  // The pass-by alone: a survey run at 5 m would fire on the 10 m track without it.
+  rc::PostFilterStageOptions pass_by_alone;
+  pass_by_alone.pass_by.survey_travel = 0.0;
+  rc::PostFilter classifier(pass_by_alone);
   int due = 0;
   for (const auto& stored : h.scans) {
     rc::PostFilter::Added added;

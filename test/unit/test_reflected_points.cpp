@@ -2,6 +2,7 @@
 // corridor once mirrored; what lies behind the glass does not.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "emulated_history.h"
@@ -15,13 +16,17 @@ using rc::testing::recordHistory;
 namespace {
 
 // The share of tested scans whose mirrored behind points fit, for the true sample segment
-// (5 .. 6.2 m along y = 0) of a drive-by world; with steep_only, from the beams steeper than
-// reflection_test_angle alone.
-rc::ReflectionFit fitOfTheSample(const char* world, bool steep_only = false) {
+// (5 .. 6.2 m along y = 0) of a drive-by world, fitted `turn` rad off about its middle; with
+// steep_only, from the beams steeper than reflection_test_angle alone. `reflecting`: the line
+// the test mirrors across; `reach`: how far the line search may move the line's ends.
+rc::ReflectionFit fitOfTheSample(const char* world, bool steep_only = false, double turn = 0.0,
+                                 rc::GlobalSurface* reflecting = nullptr,
+                                 double reach = rc::PostFilterOptions().ransac_threshold) {
   const EmulatedHistory h = recordHistory(world, 1400);
   rc::GlobalSurface sample;
-  sample.start = {5.0, 0.0};
-  sample.end = {6.2, 0.0};
+  const Eigen::Vector2d half = 0.6 * Eigen::Vector2d(std::cos(turn), std::sin(turn));
+  sample.start = Eigen::Vector2d(5.6, 0.0) - half;
+  sample.end = Eigen::Vector2d(5.6, 0.0) + half;
   std::vector<rc::SurfaceEvidence> evidence(1);
   std::vector<std::vector<uint8_t>> labels(h.scans.size());
   for (size_t i = 0; i < h.scans.size(); ++i)
@@ -29,8 +34,15 @@ rc::ReflectionFit fitOfTheSample(const char* world, bool steep_only = false) {
                   rc::PrefilterVerdicts::kDropped, labels[i], &evidence);
   const rc::ReflectionTest test(h.scans, labels);
   EXPECT_FALSE(test.empty());
-  const rc::ReflectionFit fit =
-      test.test(sample, evidence[0].behind, rc::PostFilterOptions(), steep_only);
+  rc::PostFilterOptions options;
+  options.ransac_threshold = reach;
+  const rc::ReflectionFit fit = test.test(sample, evidence[0].behind, options, steep_only);
+  if (reflecting) {
+    std::vector<Eigen::Vector2d> behind;
+    for (const rc::BehindPoints& b : evidence[0].behind)
+      behind.insert(behind.end(), b.points.begin(), b.points.end());
+    *reflecting = test.reflectingLine(sample, behind, reach);
+  }
   std::printf("%s%s: %d of %d tested scans fit\n", world, steep_only ? " (steep)" : "", fit.good,
               fit.tested);
   return fit;
@@ -42,6 +54,26 @@ TEST(ReflectedPoints, MirrorReflectionsFit) {
   const rc::ReflectionFit fit = fitOfTheSample("drive_by_mirror.yaml");
   ASSERT_GE(fit.tested, 10);
   EXPECT_GE(fit.good, 0.8 * fit.tested);
+}
+
+// Fitted 2 deg off, a 1.2 m mirror's image turns by 4 deg, 0.2 m at 3 m: it still fits along the
+// line it reflects along best, which turns back to within half a degree of the true one. Glass's
+// line stays as fitted.
+TEST(ReflectedPoints, AMirrorFittedDegreesOffFitsAlongTheLineItReflectsAlong) {
+  const double turn = 2.0 * M_PI / 180.0;
+  rc::GlobalSurface line;
+  const rc::ReflectionFit fit = fitOfTheSample("drive_by_mirror.yaml", false, turn, &line);
+  ASSERT_GE(fit.tested, 10);
+  EXPECT_GE(fit.good, 0.8 * fit.tested);
+  const double off = std::abs(std::atan2(line.direction().y(), line.direction().x()));
+  std::printf("reflecting line %.2f deg off the mirror (fitted 2.00)\n", off * 180.0 / M_PI);
+  EXPECT_LT(off, 0.5 * M_PI / 180.0);
+  const rc::ReflectionFit unsearched =
+      fitOfTheSample("drive_by_mirror.yaml", false, turn, nullptr, 0.0);
+  EXPECT_LT(unsearched.good, 0.5 * unsearched.tested) << "fits without the line search as well";
+  rc::GlobalSurface glass_line;
+  fitOfTheSample("drive_by.yaml", false, turn, &glass_line);
+  EXPECT_NEAR(std::atan2(glass_line.direction().y(), glass_line.direction().x()), turn, 1e-9);
 }
 
 TEST(ReflectedPoints, ObjectsBehindGlassDoNot) {

@@ -7,19 +7,19 @@ aggregate:
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 2
-  prefilter_precision: 0.951068
+  prefilter_precision: 0.951075
   prefilter_recall: 0.919919
-  mapped_phantoms_kept: 0.00212592
-  mapped_valid_removed: 0.000933397
+  mapped_phantoms_kept: 0.00230197
+  mapped_valid_removed: 0.000929539
   mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 6
-  trajectory_rms: 0.0230488
-  map_ghost_cells: 0.0034584
-  map_free_outside: 0.00330406
+  mapped_surfaces_spurious: 7
+  trajectory_rms: 0.023019
+  map_ghost_cells: 0.00347415
+  map_free_outside: 0.00338838
   map_coverage: 0.982229
   map_coverage_through_glass: 0.984587
-  nav_stopped_at_surface: 0.998771
-  nav_behind_specular: 0.0023758
+  nav_stopped_at_surface: 0.99877
+  nav_behind_specular: 0.00237579
   nav_short_off_surface: 218370
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
@@ -28,10 +28,10 @@ worst:
   surfaces_spurious: {seed: 1009, value: 1}
   prefilter_precision: {seed: 1005, value: 0.773621}
   prefilter_recall: {seed: 1017, value: 0.765635}
-  mapped_phantoms_kept: {seed: 1011, value: 0.0155118}
+  mapped_phantoms_kept: {seed: 1009, value: 0.0169283}
   mapped_valid_removed: {seed: 1008, value: 0.00234139}
   mapped_surfaces_spurious: {seed: 1015, value: 2}
-  trajectory_rms: {seed: 1006, value: 0.04814}
+  trajectory_rms: {seed: 1006, value: 0.0479425}
   map_ghost_cells: {seed: 1002, value: 0.021826}
   map_free_outside: {seed: 1002, value: 0.0356923}
   map_coverage: {seed: 1017, value: 0.941532}
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.988083
     nav_behind_specular: 0.00326522
     nav_short_off_surface: 7055
-    seconds: 21.2011
+    seconds: 22.0138
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000257327
     nav_short_off_surface: 25026
-    seconds: 14.1615
+    seconds: 14.9304
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.999143
     nav_behind_specular: 0.00358186
     nav_short_off_surface: 10020
-    seconds: 25.0672
+    seconds: 25.9897
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -128,19 +128,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.987256
     prefilter_recall: 0.977311
-    mapped_phantoms_kept: 3.24401e-05
-    mapped_valid_removed: 0.000539913
+    mapped_phantoms_kept: 4.46052e-05
+    mapped_valid_removed: 0.000537873
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00972255
+    trajectory_rms: 0.00959921
     map_ghost_cells: 0
-    map_free_outside: 0.000838306
-    map_coverage: 0.993048
+    map_free_outside: 0.00084674
+    map_coverage: 0.992791
     map_coverage_through_glass: 0.976809
     nav_stopped_at_surface: 0.999902
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 16.7054
+    seconds: 17.4739
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -152,19 +152,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.773621
     prefilter_recall: 0.861479
-    mapped_phantoms_kept: 0.00555206
-    mapped_valid_removed: 0.00187752
+    mapped_phantoms_kept: 0.000949259
+    mapped_valid_removed: 0.00181546
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0287729
-    map_ghost_cells: 0.000300842
-    map_free_outside: 0.0026633
-    map_coverage: 0.975183
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0287096
+    map_ghost_cells: 0
+    map_free_outside: 0.00266662
+    map_coverage: 0.974947
     map_coverage_through_glass: 0.988024
     nav_stopped_at_surface: 0.99952
     nav_behind_specular: 0.00365773
     nav_short_off_surface: 8831
-    seconds: 18.5241
+    seconds: 18.8736
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -174,21 +174,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.992436
-    prefilter_recall: 0.984536
+    prefilter_precision: 0.9925
+    prefilter_recall: 0.984534
     mapped_phantoms_kept: 6.57117e-06
-    mapped_valid_removed: 0.000194012
+    mapped_valid_removed: 0.000163146
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.04814
+    trajectory_rms: 0.0479425
     map_ghost_cells: 0
-    map_free_outside: 0.0101727
-    map_coverage: 0.962371
+    map_free_outside: 0.0101096
+    map_coverage: 0.962998
     map_coverage_through_glass: 0.989899
-    nav_stopped_at_surface: 0.999605
-    nav_behind_specular: 0.000328026
+    nav_stopped_at_surface: 0.9996
+    nav_behind_specular: 0.000328015
     nav_short_off_surface: 0
-    seconds: 12.8104
+    seconds: 12.3995
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999234
     nav_behind_specular: 0.00589971
     nav_short_off_surface: 13525
-    seconds: 33.4252
+    seconds: 34.78
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999866
     nav_behind_specular: 0.000361833
     nav_short_off_surface: 0
-    seconds: 8.23159
+    seconds: 8.74955
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -248,19 +248,19 @@ scenes:
     surfaces_spurious: 1
     prefilter_precision: 0.925622
     prefilter_recall: 0.871572
-    mapped_phantoms_kept: 0.00356459
-    mapped_valid_removed: 0.00101153
+    mapped_phantoms_kept: 0.0169283
+    mapped_valid_removed: 0.00102028
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00666958
+    trajectory_rms: 0.00666413
     map_ghost_cells: 0
-    map_free_outside: 0.00147883
+    map_free_outside: 0.00152006
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
     nav_stopped_at_surface: 0.998669
     nav_behind_specular: 0.00654341
     nav_short_off_surface: 23183
-    seconds: 28.0982
+    seconds: 28.7761
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999864
     nav_behind_specular: 0.000418755
     nav_short_off_surface: 0
-    seconds: 8.58483
+    seconds: 9.13755
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997425
     nav_behind_specular: 0.00190705
     nav_short_off_surface: 1683
-    seconds: 16.9425
+    seconds: 17.6434
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999881
     nav_behind_specular: 0.000245074
     nav_short_off_surface: 38336
-    seconds: 13.6889
+    seconds: 14.2361
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.998601
     nav_behind_specular: 0.00495271
     nav_short_off_surface: 14365
-    seconds: 27.4195
+    seconds: 28.0027
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886802
     nav_short_off_surface: 0
-    seconds: 7.97368
+    seconds: 8.62165
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.9986
     nav_behind_specular: 0.00174252
     nav_short_off_surface: 6658
-    seconds: 22.3822
+    seconds: 23.0346
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999961
     nav_behind_specular: 0.00144481
     nav_short_off_surface: 13576
-    seconds: 12.6291
+    seconds: 13.4086
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.999353
     nav_behind_specular: 0.0030675
     nav_short_off_surface: 11448
-    seconds: 24.7854
+    seconds: 25.2855
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -462,21 +462,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.988721
+    prefilter_precision: 0.988815
     prefilter_recall: 0.989287
-    mapped_phantoms_kept: 0.000185002
-    mapped_valid_removed: 0.000126002
+    mapped_phantoms_kept: 0.000248597
+    mapped_valid_removed: 0.000124712
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0216676
-    map_ghost_cells: 0.00189036
-    map_free_outside: 0.012349
+    trajectory_rms: 0.021639
+    map_ghost_cells: 0.00264251
+    map_free_outside: 0.0156189
     map_coverage: 0.989872
     map_coverage_through_glass: 0.969027
-    nav_stopped_at_surface: 0.999936
-    nav_behind_specular: 0.000864959
+    nav_stopped_at_surface: 0.999925
+    nav_behind_specular: 0.000864951
     nav_short_off_surface: 33436
-    seconds: 10.7504
+    seconds: 11.2157
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.99917
     nav_behind_specular: 0.00272207
     nav_short_off_surface: 11228
-    seconds: 20.2147
+    seconds: 20.5685
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999892
     nav_behind_specular: 6.68777e-05
     nav_short_off_surface: 0
-    seconds: 10.0531
+    seconds: 10.2798

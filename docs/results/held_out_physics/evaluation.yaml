@@ -1,49 +1,49 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0430081
-  behind_glass_kept: 0.94371
-  valid_removed: 0.0039419
+  phantoms_kept: 0.030958
+  behind_glass_kept: 0.943576
+  valid_removed: 0.00405904
   surfaces_real: 168
-  surfaces_found: 145
-  surfaces_spurious: 18
-  prefilter_precision: 0.952859
-  prefilter_recall: 0.847728
-  mapped_phantoms_kept: 0.0448243
-  mapped_valid_removed: 0.00403272
-  mapped_surfaces_found: 135
-  mapped_surfaces_spurious: 11
-  trajectory_rms: 0.0494348
-  map_ghost_cells: 0.0483338
-  map_free_outside: 0.0694677
-  map_coverage: 0.868189
-  map_coverage_through_glass: 0.912069
-  nav_stopped_at_surface: 0.995904
-  nav_behind_specular: 0.0111466
-  nav_short_off_surface: 307832
+  surfaces_found: 147
+  surfaces_spurious: 17
+  prefilter_precision: 0.951782
+  prefilter_recall: 0.848027
+  mapped_phantoms_kept: 0.0314455
+  mapped_valid_removed: 0.0041495
+  mapped_surfaces_found: 137
+  mapped_surfaces_spurious: 18
+  trajectory_rms: 0.0479409
+  map_ghost_cells: 0.0527818
+  map_free_outside: 0.073761
+  map_coverage: 0.868926
+  map_coverage_through_glass: 0.913808
+  nav_stopped_at_surface: 0.995848
+  nav_behind_specular: 0.0111055
+  nav_short_off_surface: 307742
 worst:
-  phantoms_kept: {seed: 1009, value: 0.174331}
+  phantoms_kept: {seed: 1019, value: 0.128933}
   behind_glass_kept: {seed: 1001, value: 0.662041}
   valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1005, value: 4}
-  prefilter_precision: {seed: 1005, value: 0.8557}
-  prefilter_recall: {seed: 1013, value: 0.262216}
-  mapped_phantoms_kept: {seed: 1013, value: 0.370156}
+  prefilter_precision: {seed: 1013, value: 0.748213}
+  prefilter_recall: {seed: 1013, value: 0.262799}
+  mapped_phantoms_kept: {seed: 1019, value: 0.124328}
   mapped_valid_removed: {seed: 1016, value: 0.0174242}
-  mapped_surfaces_spurious: {seed: 1009, value: 3}
-  trajectory_rms: {seed: 1002, value: 0.139804}
+  mapped_surfaces_spurious: {seed: 1003, value: 4}
+  trajectory_rms: {seed: 1002, value: 0.136059}
   map_ghost_cells: {seed: 1019, value: 0.1973}
   map_free_outside: {seed: 1016, value: 0.513746}
-  map_coverage: {seed: 1013, value: 0.594658}
-  map_coverage_through_glass: {seed: 1013, value: 0.594281}
+  map_coverage: {seed: 1013, value: 0.624741}
+  map_coverage_through_glass: {seed: 1013, value: 0.636282}
   nav_stopped_at_surface: {seed: 1007, value: 0.979438}
-  nav_behind_specular: {seed: 1001, value: 0.0345541}
+  nav_behind_specular: {seed: 1001, value: 0.0345545}
   nav_short_off_surface: {seed: 1002, value: 107813}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 6, typed_right: 6}
   - {from: 0.5, to: 0.75, surfaces: 11, typed_right: 10}
-  - {from: 0.75, to: 1, surfaces: 139, typed_right: 132}
+  - {from: 0.75, to: 1, surfaces: 140, typed_right: 134}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -56,19 +56,19 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.933621
     prefilter_recall: 0.782023
-    mapped_phantoms_kept: 0.0135067
-    mapped_valid_removed: 0.00774498
+    mapped_phantoms_kept: 0.0152035
+    mapped_valid_removed: 0.00937219
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0126886
-    map_ghost_cells: 0.028345
-    map_free_outside: 0.00492842
-    map_coverage: 0.85847
-    map_coverage_through_glass: 0.908795
+    trajectory_rms: 0.0132718
+    map_ghost_cells: 0.0444243
+    map_free_outside: 0.0167932
+    map_coverage: 0.852895
+    map_coverage_through_glass: 0.911401
     nav_stopped_at_surface: 0.994283
-    nav_behind_specular: 0.0345541
+    nav_behind_specular: 0.0345545
     nav_short_off_surface: 310
-    seconds: 29.6965
+    seconds: 29.2138
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -78,21 +78,21 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 1
-    prefilter_precision: 0.962183
-    prefilter_recall: 0.916173
-    mapped_phantoms_kept: 0.000176668
-    mapped_valid_removed: 0.00031304
+    prefilter_precision: 0.962186
+    prefilter_recall: 0.916138
+    mapped_phantoms_kept: 0.000127201
+    mapped_valid_removed: 0.000456144
     mapped_surfaces_found: 0
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.139804
-    map_ghost_cells: 0.149922
-    map_free_outside: 0.0509509
-    map_coverage: 0.855438
-    map_coverage_through_glass: 0.874902
+    trajectory_rms: 0.136059
+    map_ghost_cells: 0.153221
+    map_free_outside: 0.0505097
+    map_coverage: 0.850133
+    map_coverage_through_glass: 0.862392
     nav_stopped_at_surface: 0.999772
-    nav_behind_specular: 0.000975512
+    nav_behind_specular: 0.000978315
     nav_short_off_surface: 107813
-    seconds: 13.0895
+    seconds: 13.8993
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -104,43 +104,43 @@ scenes:
     surfaces_spurious: 2
     prefilter_precision: 0.946943
     prefilter_recall: 0.892172
-    mapped_phantoms_kept: 0.0123154
-    mapped_valid_removed: 0.00473485
+    mapped_phantoms_kept: 0.00963948
+    mapped_valid_removed: 0.00469364
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0307103
-    map_ghost_cells: 0.00435949
-    map_free_outside: 0.0173698
-    map_coverage: 0.831683
-    map_coverage_through_glass: 0.8966
-    nav_stopped_at_surface: 0.995732
-    nav_behind_specular: 0.00660596
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.0312581
+    map_ghost_cells: 0.00867052
+    map_free_outside: 0.00860951
+    map_coverage: 0.842498
+    map_coverage_through_glass: 0.906633
+    nav_stopped_at_surface: 0.995718
+    nav_behind_specular: 0.00660615
     nav_short_off_surface: 11494
-    seconds: 33.0067
+    seconds: 34.6269
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
-    phantoms_kept: 0.000616971
-    behind_glass_kept: 0.947926
-    valid_removed: 0.00214141
+    phantoms_kept: 8.76171e-05
+    behind_glass_kept: 0.948103
+    valid_removed: 0.002561
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.971934
-    prefilter_recall: 0.795133
-    mapped_phantoms_kept: 0.000208091
-    mapped_valid_removed: 0.00187413
+    prefilter_precision: 0.968748
+    prefilter_recall: 0.795148
+    mapped_phantoms_kept: 0.000211741
+    mapped_valid_removed: 0.00172085
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0180759
+    trajectory_rms: 0.0179521
     map_ghost_cells: 0
-    map_free_outside: 0.0104605
-    map_coverage: 0.856739
-    map_coverage_through_glass: 0.760684
-    nav_stopped_at_surface: 0.99412
-    nav_behind_specular: 0.0103928
+    map_free_outside: 0.00932272
+    map_coverage: 0.855796
+    map_coverage_through_glass: 0.755245
+    nav_stopped_at_surface: 0.994313
+    nav_behind_specular: 0.0103916
     nav_short_off_surface: 2335
-    seconds: 17.7542
+    seconds: 19.0382
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -152,43 +152,43 @@ scenes:
     surfaces_spurious: 4
     prefilter_precision: 0.8557
     prefilter_recall: 0.830928
-    mapped_phantoms_kept: 0.111683
-    mapped_valid_removed: 0.00344172
+    mapped_phantoms_kept: 0.111345
+    mapped_valid_removed: 0.00293733
     mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0238896
-    map_ghost_cells: 0.0299472
-    map_free_outside: 0.00597421
-    map_coverage: 0.909161
-    map_coverage_through_glass: 0.967517
+    mapped_surfaces_spurious: 3
+    trajectory_rms: 0.0238892
+    map_ghost_cells: 0.0376423
+    map_free_outside: 0.00785158
+    map_coverage: 0.906366
+    map_coverage_through_glass: 0.967904
     nav_stopped_at_surface: 0.997178
-    nav_behind_specular: 0.00231936
+    nav_behind_specular: 0.00231948
     nav_short_off_surface: 0
-    seconds: 25.6959
+    seconds: 26.8935
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
     phantoms_kept: 0.0051775
     behind_glass_kept: 0.999995
-    valid_removed: 0.00689788
+    valid_removed: 0.00689298
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.976328
-    prefilter_recall: 0.975076
-    mapped_phantoms_kept: 0.00243249
-    mapped_valid_removed: 0.00596425
+    prefilter_precision: 0.976105
+    prefilter_recall: 0.975063
+    mapped_phantoms_kept: 0.00347928
+    mapped_valid_removed: 0.00485342
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0308535
-    map_ghost_cells: 0.0208614
-    map_free_outside: 0.0328697
-    map_coverage: 0.940727
-    map_coverage_through_glass: 0.975019
-    nav_stopped_at_surface: 0.996765
-    nav_behind_specular: 0.00333622
+    trajectory_rms: 0.0307121
+    map_ghost_cells: 0.0218121
+    map_free_outside: 0.0336958
+    map_coverage: 0.93951
+    map_coverage_through_glass: 0.973505
+    nav_stopped_at_surface: 0.996797
+    nav_behind_specular: 0.00333618
     nav_short_off_surface: 0
-    seconds: 18.0608
+    seconds: 17.3452
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -210,9 +210,9 @@ scenes:
     map_coverage: 0.90072
     map_coverage_through_glass: 0.785103
     nav_stopped_at_surface: 0.979438
-    nav_behind_specular: 0.00725152
+    nav_behind_specular: 0.00725082
     nav_short_off_surface: 105541
-    seconds: 33.7865
+    seconds: 33.9965
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,31 +236,31 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.000618755
     nav_short_off_surface: 12635
-    seconds: 6.83666
+    seconds: 7.43306
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.174331
-    behind_glass_kept: 0.931352
-    valid_removed: 0.00312833
+    phantoms_kept: 0.00156484
+    behind_glass_kept: 0.930943
+    valid_removed: 0.00381461
     surfaces_real: 11
-    surfaces_found: 10
+    surfaces_found: 11
     surfaces_spurious: 3
     prefilter_precision: 0.916758
     prefilter_recall: 0.806796
-    mapped_phantoms_kept: 0.174317
-    mapped_valid_removed: 0.00328472
-    mapped_surfaces_found: 10
+    mapped_phantoms_kept: 0.00111436
+    mapped_valid_removed: 0.00418431
+    mapped_surfaces_found: 11
     mapped_surfaces_spurious: 3
     trajectory_rms: 0.00676722
-    map_ghost_cells: 0.00648984
-    map_free_outside: 0.000896306
+    map_ghost_cells: 0.00368168
+    map_free_outside: 2.05441e-05
     map_coverage: 0.988764
     map_coverage_through_glass: 0.988284
     nav_stopped_at_surface: 0.99253
-    nav_behind_specular: 0.0219113
+    nav_behind_specular: 0.0218805
     nav_short_off_surface: 692
-    seconds: 35.7708
+    seconds: 37.1239
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -270,8 +270,8 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.990106
-    prefilter_recall: 0.94502
+    prefilter_precision: 0.990097
+    prefilter_recall: 0.94514
     mapped_phantoms_kept: 0.00020079
     mapped_valid_removed: 0.000956495
     mapped_surfaces_found: 5
@@ -282,9 +282,9 @@ scenes:
     map_coverage: 0.913173
     map_coverage_through_glass: 0.907776
     nav_stopped_at_surface: 0.999805
-    nav_behind_specular: 0.0133379
+    nav_behind_specular: 0.0133112
     nav_short_off_surface: 0
-    seconds: 8.5949
+    seconds: 8.98605
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997893
     nav_behind_specular: 0.00697922
     nav_short_off_surface: 9653
-    seconds: 12.8072
+    seconds: 13.2038
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,31 +332,31 @@ scenes:
     nav_stopped_at_surface: 0.995052
     nav_behind_specular: 0.0023825
     nav_short_off_surface: 3385
-    seconds: 14.6648
+    seconds: 15.6093
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.0675126
-    behind_glass_kept: 0.989853
-    valid_removed: 0.00177723
+    phantoms_kept: 0.00564315
+    behind_glass_kept: 0.983668
+    valid_removed: 0.00304275
     surfaces_real: 11
-    surfaces_found: 4
+    surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.860893
-    prefilter_recall: 0.262216
-    mapped_phantoms_kept: 0.370156
-    mapped_valid_removed: 0.00176223
-    mapped_surfaces_found: 3
+    prefilter_precision: 0.748213
+    prefilter_recall: 0.262799
+    mapped_phantoms_kept: 0.0713431
+    mapped_valid_removed: 0.00181525
+    mapped_surfaces_found: 4
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.124904
-    map_ghost_cells: 0.163258
-    map_free_outside: 0.0486474
-    map_coverage: 0.594658
-    map_coverage_through_glass: 0.594281
-    nav_stopped_at_surface: 0.999035
-    nav_behind_specular: 0.00493933
-    nav_short_off_surface: 50301
-    seconds: 17.8388
+    trajectory_rms: 0.118351
+    map_ghost_cells: 0.138889
+    map_free_outside: 0.0315207
+    map_coverage: 0.624741
+    map_coverage_through_glass: 0.636282
+    nav_stopped_at_surface: 0.997343
+    nav_behind_specular: 0.00493075
+    nav_short_off_surface: 50086
+    seconds: 17.9482
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 9.8144
+    seconds: 10.4795
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999397
     nav_behind_specular: 0.0200901
     nav_short_off_surface: 0
-    seconds: 27.0906
+    seconds: 28.518
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,66 +428,66 @@ scenes:
     nav_stopped_at_surface: 0.997659
     nav_behind_specular: 0.0114855
     nav_short_off_surface: 0
-    seconds: 16.7105
+    seconds: 18.4503
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
-    phantoms_kept: 0.0116496
-    behind_glass_kept: 0.992843
-    valid_removed: 0.00509902
+    phantoms_kept: 0.0164545
+    behind_glass_kept: 0.99651
+    valid_removed: 0.00525339
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 1
-    prefilter_precision: 0.934644
-    prefilter_recall: 0.861201
-    mapped_phantoms_kept: 0.0271039
-    mapped_valid_removed: 0.00507603
+    surfaces_spurious: 0
+    prefilter_precision: 0.939376
+    prefilter_recall: 0.866019
+    mapped_phantoms_kept: 0.0111004
+    mapped_valid_removed: 0.00536835
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00923344
-    map_ghost_cells: 0.00210843
-    map_free_outside: 5.84465e-05
-    map_coverage: 0.8424
-    map_coverage_through_glass: 0.910297
-    nav_stopped_at_surface: 0.996836
-    nav_behind_specular: 0.00303248
-    nav_short_off_surface: 3645
-    seconds: 23.422
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0102808
+    map_ghost_cells: 0.00120773
+    map_free_outside: 0.00177672
+    map_coverage: 0.842695
+    map_coverage_through_glass: 0.905243
+    nav_stopped_at_surface: 0.99657
+    nav_behind_specular: 0.00301659
+    nav_short_off_surface: 3775
+    seconds: 24.5566
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
-    phantoms_kept: 0.00453044
+    phantoms_kept: 0.00322249
     behind_glass_kept: 0.999996
-    valid_removed: 0.00678373
+    valid_removed: 0.00640679
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.970195
-    prefilter_recall: 0.925273
-    mapped_phantoms_kept: 0.00379496
-    mapped_valid_removed: 0.00545179
+    prefilter_precision: 0.972097
+    prefilter_recall: 0.924801
+    mapped_phantoms_kept: 0.0107252
+    mapped_valid_removed: 0.00651189
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0161656
-    map_ghost_cells: 0.0412011
-    map_free_outside: 0.0646508
-    map_coverage: 0.940424
-    map_coverage_through_glass: 0.939623
-    nav_stopped_at_surface: 0.995379
-    nav_behind_specular: 0.0166418
-    nav_short_off_surface: 28
-    seconds: 14.5486
+    trajectory_rms: 0.018563
+    map_ghost_cells: 0.118883
+    map_free_outside: 0.226285
+    map_coverage: 0.935268
+    map_coverage_through_glass: 0.942453
+    nav_stopped_at_surface: 0.995253
+    nav_behind_specular: 0.0166384
+    nav_short_off_surface: 23
+    seconds: 15.0792
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.127716
-    behind_glass_kept: 0.844714
-    valid_removed: 0.00270065
+    phantoms_kept: 0.128933
+    behind_glass_kept: 0.844776
+    valid_removed: 0.00270725
     surfaces_real: 11
     surfaces_found: 8
     surfaces_spurious: 0
-    prefilter_precision: 0.97195
-    prefilter_recall: 0.774226
+    prefilter_precision: 0.972037
+    prefilter_recall: 0.777212
     mapped_phantoms_kept: 0.124328
     mapped_valid_removed: 0.00303899
     mapped_surfaces_found: 7
@@ -497,10 +497,10 @@ scenes:
     map_free_outside: 0.315578
     map_coverage: 0.76161
     map_coverage_through_glass: 0.939786
-    nav_stopped_at_surface: 0.998979
-    nav_behind_specular: 0.0171759
+    nav_stopped_at_surface: 0.998963
+    nav_behind_specular: 0.0166823
     nav_short_off_surface: 0
-    seconds: 24.3096
+    seconds: 27.2589
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 9.86448
+    seconds: 10.577

@@ -1,26 +1,26 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00136878
-  behind_glass_kept: 0.984851
-  valid_removed: 0.000789812
+  phantoms_kept: 0.00136991
+  behind_glass_kept: 0.984853
+  valid_removed: 0.000790166
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 6
-  prefilter_precision: 0.955695
-  prefilter_recall: 0.920648
-  mapped_phantoms_kept: 0.00127673
-  mapped_valid_removed: 0.000808857
+  prefilter_precision: 0.955692
+  prefilter_recall: 0.920923
+  mapped_phantoms_kept: 0.00131043
+  mapped_valid_removed: 0.000816025
   mapped_surfaces_found: 166
-  mapped_surfaces_spurious: 5
-  trajectory_rms: 0.0211323
-  map_ghost_cells: 0.002269
-  map_free_outside: 0.00353425
-  map_coverage: 0.983579
-  map_coverage_through_glass: 0.986553
-  nav_stopped_at_surface: 0.999216
-  nav_behind_specular: 0.00198179
-  nav_short_off_surface: 160451
+  mapped_surfaces_spurious: 6
+  trajectory_rms: 0.0211461
+  map_ghost_cells: 0.00226809
+  map_free_outside: 0.00353828
+  map_coverage: 0.983606
+  map_coverage_through_glass: 0.986622
+  nav_stopped_at_surface: 0.999217
+  nav_behind_specular: 0.00198168
+  nav_short_off_surface: 160461
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
@@ -31,9 +31,9 @@ worst:
   mapped_phantoms_kept: {seed: 9, value: 0.0105182}
   mapped_valid_removed: {seed: 3, value: 0.00187091}
   mapped_surfaces_spurious: {seed: 19, value: 3}
-  trajectory_rms: {seed: 10, value: 0.06557}
+  trajectory_rms: {seed: 10, value: 0.0655701}
   map_ghost_cells: {seed: 3, value: 0.0163934}
-  map_free_outside: {seed: 10, value: 0.0190733}
+  map_free_outside: {seed: 10, value: 0.0190647}
   map_coverage: {seed: 10, value: 0.873916}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
   nav_stopped_at_surface: {seed: 11, value: 0.996986}
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999362
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1935
-    seconds: 29.481
+    seconds: 29.9273
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999765
     nav_behind_specular: 0.000729289
     nav_short_off_surface: 0
-    seconds: 11.0663
+    seconds: 11.8421
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.998959
     nav_behind_specular: 0.00667984
     nav_short_off_surface: 0
-    seconds: 19.3738
+    seconds: 20.1806
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -140,31 +140,31 @@ scenes:
     nav_stopped_at_surface: 0.999812
     nav_behind_specular: 0.000202163
     nav_short_off_surface: 0
-    seconds: 11.0144
+    seconds: 11.665
   - name: scene_5_hall
     seed: 5
     scans: 2906
-    phantoms_kept: 0.00718541
-    behind_glass_kept: 0.997754
-    valid_removed: 0.00162494
+    phantoms_kept: 0.00723505
+    behind_glass_kept: 0.997812
+    valid_removed: 0.00163325
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 1
-    prefilter_precision: 0.895686
-    prefilter_recall: 0.825312
-    mapped_phantoms_kept: 0.00430628
-    mapped_valid_removed: 0.00157757
+    prefilter_precision: 0.896148
+    prefilter_recall: 0.83343
+    mapped_phantoms_kept: 0.00577066
+    mapped_valid_removed: 0.00174607
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.032769
-    map_ghost_cells: 0.00731636
-    map_free_outside: 0.00344622
-    map_coverage: 0.955611
-    map_coverage_through_glass: 0.988242
-    nav_stopped_at_surface: 0.999519
-    nav_behind_specular: 0.00370672
-    nav_short_off_surface: 13840
-    seconds: 21.1256
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0329571
+    map_ghost_cells: 0.00726322
+    map_free_outside: 0.0035003
+    map_coverage: 0.956026
+    map_coverage_through_glass: 0.989362
+    nav_stopped_at_surface: 0.99953
+    nav_behind_specular: 0.00370348
+    nav_short_off_surface: 13850
+    seconds: 21.828
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.999891
     nav_behind_specular: 0.000248968
     nav_short_off_surface: 0
-    seconds: 8.5508
+    seconds: 9.02122
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.999154
     nav_behind_specular: 0.00229646
     nav_short_off_surface: 31026
-    seconds: 26.8435
+    seconds: 27.3411
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999712
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 15.7506
+    seconds: 16.5216
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.99809
     nav_behind_specular: 0.00217712
     nav_short_off_surface: 7248
-    seconds: 29.3278
+    seconds: 30.7378
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -270,21 +270,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.985596
+    prefilter_precision: 0.985617
     prefilter_recall: 0.977607
-    mapped_phantoms_kept: 9.0268e-05
-    mapped_valid_removed: 0.000104465
+    mapped_phantoms_kept: 9.55779e-05
+    mapped_valid_removed: 0.000104009
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.06557
+    trajectory_rms: 0.0655701
     map_ghost_cells: 0
-    map_free_outside: 0.0190733
+    map_free_outside: 0.0190647
     map_coverage: 0.873916
     map_coverage_through_glass: 0.973753
     nav_stopped_at_surface: 0.999948
-    nav_behind_specular: 0.000492368
+    nav_behind_specular: 0.000492376
     nav_short_off_surface: 0
-    seconds: 10.8366
+    seconds: 11.3995
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.996986
     nav_behind_specular: 0.00849246
     nav_short_off_surface: 46530
-    seconds: 23.3641
+    seconds: 24.4099
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999958
     nav_behind_specular: 0.000493644
     nav_short_off_surface: 0
-    seconds: 12.4585
+    seconds: 13.4765
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.999399
     nav_behind_specular: 0.00272802
     nav_short_off_surface: 6147
-    seconds: 24.673
+    seconds: 25.5934
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.99986
     nav_behind_specular: 0.000937936
     nav_short_off_surface: 0
-    seconds: 12.2574
+    seconds: 13.0927
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -404,7 +404,7 @@ scenes:
     nav_stopped_at_surface: 0.999278
     nav_behind_specular: 0.00150075
     nav_short_off_surface: 1781
-    seconds: 24.6377
+    seconds: 25.5113
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344113
     nav_short_off_surface: 0
-    seconds: 12.5044
+    seconds: 12.9481
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.998071
     nav_behind_specular: 0.00282465
     nav_short_off_surface: 7206
-    seconds: 20.2936
+    seconds: 21.0996
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000313701
     nav_short_off_surface: 0
-    seconds: 15.2332
+    seconds: 16.3915
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -500,7 +500,7 @@ scenes:
     nav_stopped_at_surface: 0.998317
     nav_behind_specular: 0.00199834
     nav_short_off_surface: 5583
-    seconds: 18.5199
+    seconds: 17.5622
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -510,7 +510,7 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.976419
+    prefilter_precision: 0.976415
     prefilter_recall: 0.984078
     mapped_phantoms_kept: 3.89388e-05
     mapped_valid_removed: 7.10203e-05
@@ -522,6 +522,6 @@ scenes:
     map_coverage: 0.98842
     map_coverage_through_glass: 0.959044
     nav_stopped_at_surface: 0.999665
-    nav_behind_specular: 7.25672e-05
+    nav_behind_specular: 7.25673e-05
     nav_short_off_surface: 39155
-    seconds: 11.0372
+    seconds: 11.5662
