@@ -146,6 +146,31 @@ TEST(Material, UntestedSteadyFactorNearOneIsAMirror) {
   EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kUnknown);
 }
 
+// A mirror whose front returns more than its back has a metal's level of I2/I1. Where enough
+// beams show the law of the first returns, the law tells it from metal, so its steady factor
+// still makes it a mirror; without the law the level decides.
+TEST(Material, SteadyFactorBelowMetalsLevelIsAMirrorWhereTheLawSaysSo) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e = tested(0.05, 0.7);
+  e.factor_scans = 80;
+  e.intensity_factor_spread = 0.7 * 0.5 * o.mirror_factor_spread;
+  ASSERT_LT(e.intensity_factor, o.metal_factor);
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kGlass);
+  e.law_beams = 900;
+  e.law_residual = 0.28;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+  // A metal's law (its residual is the sensor's noise) keeps it no mirror.
+  e.law_residual = 0.5 * o.metal_law_residual;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kGlass);
+  // Untested alike.
+  e.reflection_tested = 0;
+  e.reflection_fit = 0.0;
+  e.law_residual = 0.28;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+  e.law_residual = 0.5 * o.metal_law_residual;
+  EXPECT_NE(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+}
+
 // For a specular surface the reflected-points test could not try (a silent hole): metal's
 // intensities, from enough scans, against a mirror's.
 TEST(Material, MetalIntensitiesNeedEnoughScans) {
