@@ -34,9 +34,11 @@ std::vector<PooledCrossing> poolHoleCrossings(
 // Of the crossings on a far mirror, at least this share are silent (silentMirror).
 constexpr double kSilentMirrorShare = 0.9;
 
-// A silent crossing seen within 45 degrees of the wall's normal: what a far mirror gives and a
-// wall at grazing incidence does not. Hole surfaces are fitted through these.
-bool silentFromNearNormal(const HoleCrossing& crossing);
+// A crossing seen within 45 degrees of the wall's normal: what a mirror's hole gives from every
+// pose, and a wall, which loses returns only at grazing incidence, does not. Hole surfaces are
+// fitted through these, silent or not: a mirror whose image lies within reach brings its phantom
+// room back through every beam, and the reflected-points test tells it from a doorway.
+bool nearNormal(const HoleCrossing& crossing);
 
 // Grows a hole surface along its line over the crossings (on no found surface) seen within 45
 // degrees of its normal, silent or not, that continue it with no gap wider than `gap`: a
@@ -51,6 +53,17 @@ void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>
 // with each scan's flank fit, and a far mirror's image turns by twice the tilt (2 degrees left a
 // corridor's far mirror fitting none of its reflections). Unchanged with fewer than 10 flanks.
 void alignToFlanks(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled, double band);
+
+// Whether the wall goes on past both ends of a hole surface: of the beams of `sampled` that
+// cross its line within 0.1 to 0.4 m past either end (within 45 degrees of the normal) and bring
+// something back, at least kWalledShare stop on it, and at least kWalledBeams do. A hole that
+// brings the room back has no silence to show it is a mirror's; a few objects that line up from
+// some poses (a door jamb and an exhibit seen through a pane) frame such a hole too, with open
+// space past their ends. Beams that bring nothing back say nothing: a far wall drops returns.
+constexpr double kWalledShare = 0.8;
+constexpr int kWalledBeams = 50;
+bool walledAtBothEnds(const GlobalSurface& surface,
+                      const std::vector<std::shared_ptr<const StoredScan>>& sampled, double band);
 
 struct HoleSurface {
   GlobalSurface surface;

@@ -18,10 +18,11 @@ namespace reflection_classifier {
 // Beams that cross a line segment within 45 degrees of its normal, by the side of the line
 // their sensor was on (0: the side normal() points to). `stopped`: the first return lies on the
 // line; `passed`: none, or the first lies well behind it. Beams with a return in front of the
-// line say nothing.
+// line say nothing. `silent`: those of `passed` with no return at all.
 struct SidedCrossings {
   int stopped[2] = {0, 0};
   int passed[2] = {0, 0};
+  int silent[2] = {0, 0};
 };
 
 // How many stored scans a mirror-back search looks at.

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reflection_classifier/mirror_backs.h"
 #include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -36,9 +37,7 @@ bool blocked(const PooledCrossing& c, const PointDensity& real_returns) {
 
 }  // namespace
 
-bool silentFromNearNormal(const HoleCrossing& crossing) {
-  return crossing.silent && crossing.facing >= kNearNormalFacing;
-}
+bool nearNormal(const HoleCrossing& crossing) { return crossing.facing >= kNearNormalFacing; }
 
 std::vector<PooledCrossing> poolHoleCrossings(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
@@ -131,6 +130,24 @@ void alignToFlanks(GlobalSurface& surface, const std::vector<PooledCrossing>& po
   };
   surface.start = onWall(surface.start);
   surface.end = onWall(surface.end);
+}
+
+bool walledAtBothEnds(const GlobalSurface& surface,
+                      const std::vector<std::shared_ptr<const StoredScan>>& sampled, double band) {
+  // sidedCrossings leaves the last 0.1 m of a line out at either end.
+  constexpr double kPastEnd = 0.5;
+  const Eigen::Vector2d d = surface.direction();
+  for (const auto& [end, outwards] : {std::pair{surface.start, Eigen::Vector2d(-d)},
+                                      std::pair{surface.end, Eigen::Vector2d(d)}}) {
+    GlobalSurface past;
+    past.start = end;
+    past.end = end + kPastEnd * outwards;
+    const SidedCrossings c = sidedCrossings(past, sampled, band);
+    const int stopped = c.stopped[0] + c.stopped[1];
+    const int passed = c.passed[0] + c.passed[1] - c.silent[0] - c.silent[1];
+    if (stopped < kWalledBeams || stopped < kWalledShare * (stopped + passed)) return false;
+  }
+  return true;
 }
 
 bool trimToOpen(GlobalSurface& surface, const std::vector<std::shared_ptr<const StoredScan>>& scans,

@@ -217,10 +217,12 @@ SidedCrossings sidedCrossings(const GlobalSurface& line,
                       if (u < kEndMargin || u > length - kEndMargin) return;
                       const double range = firstRange(*scan, first, next - first);
                       if (std::isnan(range) || range < crossing - band) return;
-                      if (range <= crossing + band)
+                      if (range <= crossing + band) {
                         ++crossings.stopped[side];
-                      else if (range > crossing + kBehindDepth)
+                      } else if (range > crossing + kBehindDepth) {
                         ++crossings.passed[side];
+                        crossings.silent[side] += std::isinf(range);
+                      }
                     });
   }
   return crossings;

@@ -170,14 +170,15 @@ std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const 
   return findSurfaces(thinnedInFrontOf(first), o);
 }
 
-// Surfaces from holes in walls (hole_surfaces.h), fitted through the silent crossings apart
+// Surfaces from holes in walls (hole_surfaces.h), fitted through the near-normal crossings apart
 // from the found surfaces and the known ones that are no specular (a known mirror may grow by
-// its hole), grown over the near-normal crossings of the rest of the hole, and laid on the line
-// of the wall either side (its crossings' flanks). A hole on the line of a found surface is kept
-// only when mostly silent: the echoes found part of a far mirror, its silence shows the rest. Other
-// holes on found lines add only their own mistakes (a phantom wall behind a mirror has gaps too).
-// Then the backs of free-standing mirrors (mirror_backs.h) that no found surface or hole explains.
-// Both are holes to classify: the reflected-points test must bear them out.
+// its hole), silent or not (a mirror without a front return shows the room in it through every
+// beam within reach), grown over the near-normal crossings of the rest of the hole, and laid on the
+// line of the wall either side (its crossings' flanks). A hole on the line of a found surface is
+// kept only when mostly silent: the echoes found part of a far mirror, its silence shows the rest.
+// Other holes on found lines add only their own mistakes (a phantom wall behind a mirror has gaps
+// too). Then the backs of free-standing mirrors (mirror_backs.h) that no found surface or hole
+// explains. Both are holes to classify: the reflected-points test must bear them out.
 std::vector<HoleSurface> findHoleSurfaces(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
@@ -186,13 +187,18 @@ std::vector<HoleSurface> findHoleSurfaces(
       poolHoleCrossings(scans, found, previous, o.angle_threshold, o.surface_band);
   std::vector<Eigen::Vector2d> points;
   for (const PooledCrossing& c : pooled)
-    if (silentFromNearNormal(c.crossing)) points.push_back(c.crossing.point);
+    if (nearNormal(c.crossing)) points.push_back(c.crossing.point);
+  const auto sampled = sampleScans(scans, kMirrorBackScans);
   std::vector<HoleSurface> holes;
   for (GlobalSurface s : findSurfaces(thin(points, o.cell_size), o)) {
     growOverCrossings(s, pooled, o.surface_band, o.segment_gap);
     alignToFlanks(s, pooled, o.surface_band);
     if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band)) continue;
     HoleSurface hole = describeHole(s, pooled, o.surface_band);
+    // Mostly silent, the hole shows a mirror by itself; one that brings a room back needs the
+    // wall it is a hole in.
+    if (hole.silent_share < kSilentMirrorShare && !walledAtBothEnds(s, sampled, o.surface_band))
+      continue;
     hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {
       GlobalSurface joined = f;
       return absorbSurface(joined, s, o);
@@ -207,7 +213,6 @@ std::vector<HoleSurface> findHoleSurfaces(
                        [&](const HoleSurface& h) { return holds(h.surface); });
   };
   // Passings on a found surface are its own (a pane's); what is left is fitted.
-  const auto sampled = sampleScans(scans, kMirrorBackScans);
   std::vector<Eigen::Vector2d> passings;
   for (const Eigen::Vector2d& p : wallPassings(sampled))
     if (!onASurface(p, found, o.surface_band)) passings.push_back(p);

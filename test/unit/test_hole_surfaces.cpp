@@ -42,7 +42,40 @@ std::vector<std::shared_ptr<const rc::StoredScan>> drive(double half_gap) {
   return scans;
 }
 
+// The same drive past a gap that brings back a room behind (a wall along x = 6), framed by the
+// wall along x = 4 out to |wall y| = half_wall, and open to the room beyond that.
+std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, double half_wall) {
+  std::vector<std::shared_ptr<const rc::StoredScan>> scans;
+  for (int i = 0; i < 20; ++i) {
+    const double x = 0.05 * i, y = -0.5 + 0.05 * i;
+    rc::EchoScan scan;
+    scan.angle_min = -0.6;
+    scan.angle_increment = kStep;
+    scan.offsets.push_back(0);
+    for (double a = -0.6; a <= 0.6 + 1e-9; a += kStep) {
+      const double wall_y = std::abs(y + (4.0 - x) * std::tan(a));
+      const double wall_x = wall_y >= half_gap && wall_y < half_wall ? 4.0 : 6.0;
+      scan.ranges.push_back(static_cast<float>((wall_x - x) / std::cos(a)));
+      scan.intensities.push_back(1000.0f);
+      scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+    }
+    scans.push_back(rc::StoredScan::fromScan(scan, std::vector<uint8_t>(scan.returns(), rc::kValid),
+                                             rc::Pose2D{x, y, 0.0}, 0));
+  }
+  return scans;
+}
+
 }  // namespace
+
+// A hole that brings a room back is a hole in a wall only where the wall goes on past its ends;
+// two posts that frame a gap from these poses have open space past theirs.
+TEST(HoleSurfaces, AHoleThatBringsTheRoomBackNeedsTheWallPastItsEnds) {
+  const rc::GlobalSurface hole = along({4, -0.4}, {4, 0.4});
+  EXPECT_TRUE(rc::walledAtBothEnds(hole, roomDrive(0.4, 10.0), 0.05));
+  EXPECT_FALSE(rc::walledAtBothEnds(hole, roomDrive(0.4, 0.6), 0.05));
+  // Open past one end is enough to fail.
+  EXPECT_FALSE(rc::walledAtBothEnds(along({4, -0.4}, {4, 0.9}), roomDrive(0.4, 1.0), 0.05));
+}
 
 TEST(HoleSurfaces, TheSensorCannotPassThroughASurface) {
   const auto scans = drive(0.4);  // the sensor moves from (0, -0.5) to (0.95, 0.45)
@@ -68,7 +101,8 @@ TEST(HoleSurfaces, PooledCrossingsDescribeTheHole) {
   ASSERT_GT(pooled.size(), 500u);
   for (const rc::PooledCrossing& c : pooled) {
     EXPECT_NEAR(c.crossing.point.x(), 4.0, 0.01);
-    EXPECT_TRUE(rc::silentFromNearNormal(c.crossing));
+    EXPECT_TRUE(c.crossing.silent);
+    EXPECT_TRUE(rc::nearNormal(c.crossing));
   }
   const rc::HoleSurface hole = rc::describeHole(along({4, -0.4}, {4, 0.4}), pooled, 0.05);
   EXPECT_DOUBLE_EQ(hole.silent_share, 1.0);

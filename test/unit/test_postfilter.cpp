@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 
 #include "emulated_history.h"
 #include "reflection_classifier/emulator/scene_generator.h"
@@ -193,32 +194,62 @@ TEST(PostFilter, MirrorAndGlassOnTheSameWall) {
   expectWorldClassified(recordHistory(world, 1100), "mirror and glass on one wall");
 }
 
-// A mirror at the end of a corridor, seen only from 11 m or more: near its normal it answers
-// like a wall, a few degrees off it sends the beam back down the corridor, too far to return.
-// No echo difference marks it; its silent hole in the end wall does. The doorway into the room
-// beside the corridor is a hole too, with a real room behind it: no surface.
-TEST(PostFilter, MirrorSeenOnlyFromAfarIsFoundByItsHole) {
-  const rc::emulator::World world = rc::emulator::parseWorld(
-      "segments:\n"
-      "  - {from: [0, 0], to: [20, 0], material: wall}\n"
-      "  - {from: [0, 3], to: [4, 3], material: wall}\n"
-      "  - {from: [5, 3], to: [20, 3], material: wall}\n"
-      "  - {from: [4, 3], to: [4, 6], material: wall}\n"
-      "  - {from: [4, 6], to: [7, 6], material: wall}\n"
-      "  - {from: [7, 6], to: [7, 3], material: wall}\n"
-      "  - {from: [0, 0], to: [0, 3], material: wall}\n"
-      "  - {from: [20, 0], to: [20, 1], material: wall}\n"
-      "  - {from: [20, 1], to: [20, 2], material: mirror}\n"
-      "  - {from: [20, 2], to: [20, 3], material: wall}\n"
-      "trajectory: {speed: 0.4, waypoints: [[1, 1.3], [9, 1.7]]}\n",
-      "far_mirror.yaml");
-  const EmulatedHistory h = recordHistory(world, 800);
-  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+// A corridor `length` m long with a 1 m mirror in its end wall and a doorway into a 4 m deep room
+// beside it (`physics`: world keys before the segments).
+rc::emulator::World corridorWithMirror(double length, const std::string& physics,
+                                       const std::string& waypoints) {
+  const std::string l = std::to_string(length);
+  return rc::emulator::parseWorld(
+      physics + "segments:\n  - {from: [0, 0], to: [" + l + ", 0], material: wall}\n" +
+          "  - {from: [0, 3], to: [4, 3], material: wall}\n" + "  - {from: [5, 3], to: [" + l +
+          ", 3], material: wall}\n" + "  - {from: [4, 3], to: [4, 7], material: wall}\n" +
+          "  - {from: [4, 7], to: [7, 7], material: wall}\n" +
+          "  - {from: [7, 7], to: [7, 3], material: wall}\n" +
+          "  - {from: [0, 0], to: [0, 3], material: wall}\n" +  //
+          "  - {from: [" + l + ", 0], to: [" + l + ", 1], material: wall}\n" + "  - {from: [" + l +
+          ", 1], to: [" + l + ", 2], material: mirror}\n" + "  - {from: [" + l + ", 2], to: [" + l +
+          ", 3], material: wall}\n" + "trajectory: {speed: 0.4, waypoints: " + waypoints + "}\n",
+      "corridor_with_mirror.yaml");
+}
+
+// The corridor's one surface: the mirror in its end wall (segment 8), MIRROR and whole.
+void expectTheMirrorAlone(const rc::emulator::World& world, const rc::ClassificationRun& run) {
   ASSERT_EQ(run.surfaces.size(), 1u);
   const rc::GlobalSurface& mirror = run.surfaces.front();
   EXPECT_EQ(mirror.material, rc::Material::kMirror);
   EXPECT_LE(rc::evaluation::endError(mirror, world.segments[8]), 0.15)
       << "found from (" << mirror.start.transpose() << ") to (" << mirror.end.transpose() << ")";
+}
+
+// A mirror at the end of a corridor, seen only from 11 m or more: near its normal it answers
+// like a wall, a few degrees off it sends the beam back down the corridor, too far to return.
+// No echo difference marks it; its silent hole in the end wall does. The doorway into the room
+// beside the corridor is a hole too, with a real room behind it: no surface.
+TEST(PostFilter, MirrorSeenOnlyFromAfarIsFoundByItsHole) {
+  const rc::emulator::World world = corridorWithMirror(20, "", "[[1, 1.3], [9, 1.7]]");
+  const EmulatedHistory h = recordHistory(world, 800);
+  expectTheMirrorAlone(world, rc::classify(h.scans, {}, rc::PostFilterOptions()));
+}
+
+// A shorter corridor of bright walls, its mirror without a front return, seen off its normal,
+// with the real sensor's grazing returns: every beam into the mirror brings the corridor back
+// from within reach, so no crossing of its hole is silent, and no echo difference marks it.
+// The hole alone shows it; the reflected-points test tells it from the doorway, whose room
+// behind is real.
+TEST(PostFilter, MirrorWithoutAFrontReturnIsFoundByItsHoleWithinReach) {
+  const rc::emulator::World world = corridorWithMirror(
+      14,
+      "scanner: {grazing_returns: true}\nmaterials:\n  mirror: {surface_return_probability: "
+      "0}\n  wall: {reflectance: 3}\n",
+      "[[1, 2.1], [9, 2.3], [2, 2.2]]");
+  const EmulatedHistory h = recordHistory(world, 1500);
+  const rc::ClassificationRun run = rc::classify(h.scans, {}, rc::PostFilterOptions());
+  expectTheMirrorAlone(world, run);
+  const Shares shares = evaluate(h, run);
+  std::printf("phantoms kept %.4f, VALID removed %.4f\n", shares.phantoms_kept,
+              shares.valid_removed);
+  EXPECT_LE(shares.phantoms_kept, 0.02);
+  EXPECT_LE(shares.valid_removed, 0.005);
 }
 
 // Polished metal leaves the same silent hole as a mirror where its specular beams go out of

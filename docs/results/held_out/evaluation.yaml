@@ -3,41 +3,41 @@ aggregate:
   scans: 61516
   phantoms_kept: 0.00152297
   behind_glass_kept: 0.989309
-  valid_removed: 0.000762448
+  valid_removed: 0.000762704
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 2
-  prefilter_precision: 0.951075
-  prefilter_recall: 0.919919
-  mapped_phantoms_kept: 0.00230197
-  mapped_valid_removed: 0.000929539
+  prefilter_precision: 0.951425
+  prefilter_recall: 0.919686
+  mapped_phantoms_kept: 0.0022348
+  mapped_valid_removed: 0.000833876
   mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 7
-  trajectory_rms: 0.023019
-  map_ghost_cells: 0.00347415
-  map_free_outside: 0.00338838
-  map_coverage: 0.982229
+  mapped_surfaces_spurious: 6
+  trajectory_rms: 0.0230146
+  map_ghost_cells: 0.00283506
+  map_free_outside: 0.00320617
+  map_coverage: 0.982086
   map_coverage_through_glass: 0.984587
-  nav_stopped_at_surface: 0.99877
-  nav_behind_specular: 0.00237579
-  nav_short_off_surface: 218370
+  nav_stopped_at_surface: 0.999302
+  nav_behind_specular: 0.00237738
+  nav_short_off_surface: 205132
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
-  valid_removed: {seed: 1005, value: 0.00191839}
+  valid_removed: {seed: 1005, value: 0.0019189}
   surfaces_spurious: {seed: 1009, value: 1}
-  prefilter_precision: {seed: 1005, value: 0.773621}
+  prefilter_precision: {seed: 1005, value: 0.784963}
   prefilter_recall: {seed: 1017, value: 0.765635}
   mapped_phantoms_kept: {seed: 1009, value: 0.0169283}
-  mapped_valid_removed: {seed: 1008, value: 0.00234139}
-  mapped_surfaces_spurious: {seed: 1015, value: 2}
+  mapped_valid_removed: {seed: 1005, value: 0.00181546}
+  mapped_surfaces_spurious: {seed: 1005, value: 1}
   trajectory_rms: {seed: 1006, value: 0.0479425}
   map_ghost_cells: {seed: 1002, value: 0.021826}
   map_free_outside: {seed: 1002, value: 0.0356923}
   map_coverage: {seed: 1017, value: 0.941532}
-  map_coverage_through_glass: {seed: 1010, value: 0.964974}
-  nav_stopped_at_surface: {seed: 1001, value: 0.988083}
-  nav_behind_specular: {seed: 1009, value: 0.00654341}
+  map_coverage_through_glass: {seed: 1016, value: 0.962697}
+  nav_stopped_at_surface: {seed: 1011, value: 0.997425}
+  nav_behind_specular: {seed: 1009, value: 0.00654429}
   nav_short_off_surface: {seed: 1012, value: 38336}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
@@ -50,25 +50,25 @@ scenes:
     scans: 2751
     phantoms_kept: 0.0039113
     behind_glass_kept: 0.926746
-    valid_removed: 0.00126353
+    valid_removed: 0.00126972
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.887717
+    prefilter_precision: 0.888989
     prefilter_recall: 0.855415
-    mapped_phantoms_kept: 0.00359309
-    mapped_valid_removed: 0.00139355
+    mapped_phantoms_kept: 0.00365939
+    mapped_valid_removed: 0.00139164
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00709894
-    map_ghost_cells: 0.00294724
-    map_free_outside: 7.30895e-06
-    map_coverage: 0.985121
-    map_coverage_through_glass: 0.983627
-    nav_stopped_at_surface: 0.988083
-    nav_behind_specular: 0.00326522
-    nav_short_off_surface: 7055
-    seconds: 22.0138
+    trajectory_rms: 0.00767552
+    map_ghost_cells: 0.00294811
+    map_free_outside: 3.65492e-06
+    map_coverage: 0.983768
+    map_coverage_through_glass: 0.983207
+    nav_stopped_at_surface: 0.997911
+    nav_behind_specular: 0.00326525
+    nav_short_off_surface: 0
+    seconds: 28.7557
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000257327
     nav_short_off_surface: 25026
-    seconds: 14.9304
+    seconds: 14.9018
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -102,7 +102,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.938492
+    prefilter_precision: 0.938601
     prefilter_recall: 0.843352
     mapped_phantoms_kept: 0.004624
     mapped_valid_removed: 0.00153374
@@ -113,10 +113,10 @@ scenes:
     map_free_outside: 1.60606e-05
     map_coverage: 0.995542
     map_coverage_through_glass: 0.993742
-    nav_stopped_at_surface: 0.999143
-    nav_behind_specular: 0.00358186
+    nav_stopped_at_surface: 0.999145
+    nav_behind_specular: 0.00358198
     nav_short_off_surface: 10020
-    seconds: 25.9897
+    seconds: 26.0186
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -140,17 +140,17 @@ scenes:
     nav_stopped_at_surface: 0.999902
     nav_behind_specular: 0.000224257
     nav_short_off_surface: 0
-    seconds: 17.4739
+    seconds: 21.6944
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
     phantoms_kept: 0.00586112
     behind_glass_kept: 0.96887
-    valid_removed: 0.00191839
+    valid_removed: 0.0019189
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.773621
+    prefilter_precision: 0.784963
     prefilter_recall: 0.861479
     mapped_phantoms_kept: 0.000949259
     mapped_valid_removed: 0.00181546
@@ -162,9 +162,9 @@ scenes:
     map_coverage: 0.974947
     map_coverage_through_glass: 0.988024
     nav_stopped_at_surface: 0.99952
-    nav_behind_specular: 0.00365773
-    nav_short_off_surface: 8831
-    seconds: 18.8736
+    nav_behind_specular: 0.00365778
+    nav_short_off_surface: 8804
+    seconds: 19.1811
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.9996
     nav_behind_specular: 0.000328015
     nav_short_off_surface: 0
-    seconds: 12.3995
+    seconds: 12.0718
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -198,21 +198,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.956638
-    prefilter_recall: 0.841035
-    mapped_phantoms_kept: 0.00128442
-    mapped_valid_removed: 0.00158732
+    prefilter_precision: 0.956901
+    prefilter_recall: 0.840213
+    mapped_phantoms_kept: 0.00160806
+    mapped_valid_removed: 0.00131989
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0106149
-    map_ghost_cells: 0.000619195
-    map_free_outside: 1.2458e-05
-    map_coverage: 0.99372
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0104798
+    map_ghost_cells: 0.000309693
+    map_free_outside: 1.24574e-05
+    map_coverage: 0.990999
     map_coverage_through_glass: 0.987667
-    nav_stopped_at_surface: 0.999234
-    nav_behind_specular: 0.00589971
-    nav_short_off_surface: 13525
-    seconds: 34.78
+    nav_stopped_at_surface: 0.999239
+    nav_behind_specular: 0.00591643
+    nav_short_off_surface: 13577
+    seconds: 35.0538
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -224,43 +224,43 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.958735
     prefilter_recall: 0.982248
-    mapped_phantoms_kept: 0.0011121
-    mapped_valid_removed: 0.00234139
+    mapped_phantoms_kept: 0.00021767
+    mapped_valid_removed: 9.8091e-05
     mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0236599
-    map_ghost_cells: 0.00923077
-    map_free_outside: 0.008119
-    map_coverage: 0.990995
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0245419
+    map_ghost_cells: 0
+    map_free_outside: 0.0141301
+    map_coverage: 0.991445
     map_coverage_through_glass: 0.978428
     nav_stopped_at_surface: 0.999866
     nav_behind_specular: 0.000361833
     nav_short_off_surface: 0
-    seconds: 8.74955
+    seconds: 8.47434
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
     phantoms_kept: 0.00335491
     behind_glass_kept: 0.998195
-    valid_removed: 0.000925285
+    valid_removed: 0.00092466
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.925622
-    prefilter_recall: 0.871572
+    prefilter_precision: 0.924528
+    prefilter_recall: 0.868286
     mapped_phantoms_kept: 0.0169283
     mapped_valid_removed: 0.00102028
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00666413
+    trajectory_rms: 0.00666412
     map_ghost_cells: 0
     map_free_outside: 0.00152006
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
-    nav_stopped_at_surface: 0.998669
-    nav_behind_specular: 0.00654341
-    nav_short_off_surface: 23183
-    seconds: 28.7761
+    nav_stopped_at_surface: 0.998671
+    nav_behind_specular: 0.00654429
+    nav_short_off_surface: 23599
+    seconds: 28.279
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999864
     nav_behind_specular: 0.000418755
     nav_short_off_surface: 0
-    seconds: 9.13755
+    seconds: 9.23016
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -294,7 +294,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.884563
+    prefilter_precision: 0.884562
     prefilter_recall: 0.905846
     mapped_phantoms_kept: 0.0155118
     mapped_valid_removed: 0.00154442
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997425
     nav_behind_specular: 0.00190705
     nav_short_off_surface: 1683
-    seconds: 17.6434
+    seconds: 17.3317
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999881
     nav_behind_specular: 0.000245074
     nav_short_off_surface: 38336
-    seconds: 14.2361
+    seconds: 14.3623
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -342,8 +342,8 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.839295
-    prefilter_recall: 0.778776
+    prefilter_precision: 0.839334
+    prefilter_recall: 0.778775
     mapped_phantoms_kept: 0.00445537
     mapped_valid_removed: 0.00124689
     mapped_surfaces_found: 11
@@ -353,10 +353,10 @@ scenes:
     map_free_outside: 1.49458e-05
     map_coverage: 0.987694
     map_coverage_through_glass: 0.978709
-    nav_stopped_at_surface: 0.998601
+    nav_stopped_at_surface: 0.9986
     nav_behind_specular: 0.00495271
     nav_short_off_surface: 14365
-    seconds: 28.0027
+    seconds: 27.9856
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -380,7 +380,7 @@ scenes:
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886802
     nav_short_off_surface: 0
-    seconds: 8.62165
+    seconds: 8.60985
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -390,21 +390,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.93145
-    prefilter_recall: 0.855302
-    mapped_phantoms_kept: 0.00098565
-    mapped_valid_removed: 0.000893394
+    prefilter_precision: 0.92886
+    prefilter_recall: 0.855201
+    mapped_phantoms_kept: 0.000724743
+    mapped_valid_removed: 0.000937958
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.005361
-    map_ghost_cells: 0.00243977
-    map_free_outside: 0.00284876
-    map_coverage: 0.987419
-    map_coverage_through_glass: 0.988652
-    nav_stopped_at_surface: 0.9986
-    nav_behind_specular: 0.00174252
-    nav_short_off_surface: 6658
-    seconds: 23.0346
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.00538742
+    map_ghost_cells: 0.000304878
+    map_free_outside: 0.000293064
+    map_coverage: 0.988257
+    map_coverage_through_glass: 0.990468
+    nav_stopped_at_surface: 0.998595
+    nav_behind_specular: 0.00174324
+    nav_short_off_surface: 8237
+    seconds: 23.2634
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -414,21 +414,21 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.974561
+    prefilter_precision: 0.973121
     prefilter_recall: 0.972053
-    mapped_phantoms_kept: 5.92109e-05
-    mapped_valid_removed: 0.000221779
+    mapped_phantoms_kept: 1.59414e-05
+    mapped_valid_removed: 0.000213928
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00592406
-    map_ghost_cells: 0.00497963
-    map_free_outside: 0.00746822
-    map_coverage: 0.990327
-    map_coverage_through_glass: 0.965567
+    trajectory_rms: 0.00687235
+    map_ghost_cells: 0.00136426
+    map_free_outside: 0.00334326
+    map_coverage: 0.989955
+    map_coverage_through_glass: 0.962697
     nav_stopped_at_surface: 0.999961
-    nav_behind_specular: 0.00144481
-    nav_short_off_surface: 13576
-    seconds: 13.4086
+    nav_behind_specular: 0.00144447
+    nav_short_off_surface: 15771
+    seconds: 13.6319
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -452,7 +452,7 @@ scenes:
     nav_stopped_at_surface: 0.999353
     nav_behind_specular: 0.0030675
     nav_short_off_surface: 11448
-    seconds: 25.2855
+    seconds: 25.8829
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -476,7 +476,7 @@ scenes:
     nav_stopped_at_surface: 0.999925
     nav_behind_specular: 0.000864951
     nav_short_off_surface: 33436
-    seconds: 11.2157
+    seconds: 10.9576
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -486,21 +486,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.976998
-    prefilter_recall: 0.832302
-    mapped_phantoms_kept: 0.0147268
-    mapped_valid_removed: 0.0018117
+    prefilter_precision: 0.977248
+    prefilter_recall: 0.831056
+    mapped_phantoms_kept: 0.0142854
+    mapped_valid_removed: 0.00179875
     mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0195937
-    map_ghost_cells: 0.00354417
-    map_free_outside: 0.000724981
-    map_coverage: 0.985309
-    map_coverage_through_glass: 0.995095
-    nav_stopped_at_surface: 0.99917
-    nav_behind_specular: 0.00272207
-    nav_short_off_surface: 11228
-    seconds: 20.5685
+    trajectory_rms: 0.0186688
+    map_ghost_cells: 0.00246171
+    map_free_outside: 0.000552873
+    map_coverage: 0.986329
+    map_coverage_through_glass: 0.994482
+    nav_stopped_at_surface: 0.999219
+    nav_behind_specular: 0.00273468
+    nav_short_off_surface: 830
+    seconds: 22.1826
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999892
     nav_behind_specular: 6.68777e-05
     nav_short_off_surface: 0
-    seconds: 10.2798
+    seconds: 10.2755

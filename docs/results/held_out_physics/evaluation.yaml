@@ -1,98 +1,98 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.030958
-  behind_glass_kept: 0.943576
-  valid_removed: 0.00405904
+  phantoms_kept: 0.0206819
+  behind_glass_kept: 0.943686
+  valid_removed: 0.00400967
   surfaces_real: 168
-  surfaces_found: 147
-  surfaces_spurious: 17
-  prefilter_precision: 0.951782
-  prefilter_recall: 0.848027
-  mapped_phantoms_kept: 0.0314455
-  mapped_valid_removed: 0.0041495
-  mapped_surfaces_found: 137
+  surfaces_found: 151
+  surfaces_spurious: 16
+  prefilter_precision: 0.9512
+  prefilter_recall: 0.851772
+  mapped_phantoms_kept: 0.0367817
+  mapped_valid_removed: 0.00401687
+  mapped_surfaces_found: 138
   mapped_surfaces_spurious: 18
-  trajectory_rms: 0.0479409
-  map_ghost_cells: 0.0527818
-  map_free_outside: 0.073761
-  map_coverage: 0.868926
-  map_coverage_through_glass: 0.913808
-  nav_stopped_at_surface: 0.995848
-  nav_behind_specular: 0.0111055
-  nav_short_off_surface: 307742
+  trajectory_rms: 0.0463342
+  map_ghost_cells: 0.0433638
+  map_free_outside: 0.0772126
+  map_coverage: 0.866552
+  map_coverage_through_glass: 0.909909
+  nav_stopped_at_surface: 0.996258
+  nav_behind_specular: 0.00990686
+  nav_short_off_surface: 307155
 worst:
-  phantoms_kept: {seed: 1019, value: 0.128933}
-  behind_glass_kept: {seed: 1001, value: 0.662041}
-  valid_removed: {seed: 1016, value: 0.0126767}
-  surfaces_spurious: {seed: 1005, value: 4}
-  prefilter_precision: {seed: 1013, value: 0.748213}
-  prefilter_recall: {seed: 1013, value: 0.262799}
-  mapped_phantoms_kept: {seed: 1019, value: 0.124328}
-  mapped_valid_removed: {seed: 1016, value: 0.0174242}
-  mapped_surfaces_spurious: {seed: 1003, value: 4}
-  trajectory_rms: {seed: 1002, value: 0.136059}
-  map_ghost_cells: {seed: 1019, value: 0.1973}
-  map_free_outside: {seed: 1016, value: 0.513746}
-  map_coverage: {seed: 1013, value: 0.624741}
-  map_coverage_through_glass: {seed: 1013, value: 0.636282}
-  nav_stopped_at_surface: {seed: 1007, value: 0.979438}
-  nav_behind_specular: {seed: 1001, value: 0.0345545}
-  nav_short_off_surface: {seed: 1002, value: 107813}
+  phantoms_kept: {seed: 1007, value: 0.088727}
+  behind_glass_kept: {seed: 1001, value: 0.66147}
+  valid_removed: {seed: 1016, value: 0.0119371}
+  surfaces_spurious: {seed: 1009, value: 3}
+  prefilter_precision: {seed: 1013, value: 0.649843}
+  prefilter_recall: {seed: 1013, value: 0.228746}
+  mapped_phantoms_kept: {seed: 1009, value: 0.198484}
+  mapped_valid_removed: {seed: 1016, value: 0.0147055}
+  mapped_surfaces_spurious: {seed: 1005, value: 4}
+  trajectory_rms: {seed: 1002, value: 0.124281}
+  map_ghost_cells: {seed: 1016, value: 0.166606}
+  map_free_outside: {seed: 1016, value: 0.519162}
+  map_coverage: {seed: 1013, value: 0.625778}
+  map_coverage_through_glass: {seed: 1013, value: 0.6479}
+  nav_stopped_at_surface: {seed: 1007, value: 0.979437}
+  nav_behind_specular: {seed: 1001, value: 0.0239467}
+  nav_short_off_surface: {seed: 1002, value: 107814}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 6, typed_right: 6}
-  - {from: 0.5, to: 0.75, surfaces: 11, typed_right: 10}
-  - {from: 0.75, to: 1, surfaces: 140, typed_right: 134}
+  - {from: 0.25, to: 0.5, surfaces: 7, typed_right: 7}
+  - {from: 0.5, to: 0.75, surfaces: 10, typed_right: 10}
+  - {from: 0.75, to: 1, surfaces: 141, typed_right: 136}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.0145862
-    behind_glass_kept: 0.662041
-    valid_removed: 0.00801648
+    phantoms_kept: 0.0133952
+    behind_glass_kept: 0.66147
+    valid_removed: 0.00831482
     surfaces_real: 11
-    surfaces_found: 7
-    surfaces_spurious: 0
-    prefilter_precision: 0.933621
-    prefilter_recall: 0.782023
-    mapped_phantoms_kept: 0.0152035
-    mapped_valid_removed: 0.00937219
+    surfaces_found: 8
+    surfaces_spurious: 2
+    prefilter_precision: 0.939455
+    prefilter_recall: 0.822668
+    mapped_phantoms_kept: 0.0134577
+    mapped_valid_removed: 0.00921302
     mapped_surfaces_found: 7
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0132718
-    map_ghost_cells: 0.0444243
-    map_free_outside: 0.0167932
-    map_coverage: 0.852895
-    map_coverage_through_glass: 0.911401
-    nav_stopped_at_surface: 0.994283
-    nav_behind_specular: 0.0345545
-    nav_short_off_surface: 310
-    seconds: 29.2138
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0136755
+    map_ghost_cells: 0.0395651
+    map_free_outside: 0.0149123
+    map_coverage: 0.853038
+    map_coverage_through_glass: 0.903909
+    nav_stopped_at_surface: 0.994104
+    nav_behind_specular: 0.0239467
+    nav_short_off_surface: 0
+    seconds: 30.0243
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
     phantoms_kept: 0
     behind_glass_kept: 0.959862
-    valid_removed: 0.000142163
+    valid_removed: 0.000141221
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 1
-    prefilter_precision: 0.962186
+    prefilter_precision: 0.962224
     prefilter_recall: 0.916138
-    mapped_phantoms_kept: 0.000127201
-    mapped_valid_removed: 0.000456144
+    mapped_phantoms_kept: 0.000212002
+    mapped_valid_removed: 0.000139809
     mapped_surfaces_found: 0
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.136059
-    map_ghost_cells: 0.153221
-    map_free_outside: 0.0505097
-    map_coverage: 0.850133
-    map_coverage_through_glass: 0.862392
+    trajectory_rms: 0.124281
+    map_ghost_cells: 0.150766
+    map_free_outside: 0.051791
+    map_coverage: 0.841645
+    map_coverage_through_glass: 0.860829
     nav_stopped_at_surface: 0.999772
-    nav_behind_specular: 0.000978315
-    nav_short_off_surface: 107813
-    seconds: 13.8993
+    nav_behind_specular: 0.000978326
+    nav_short_off_surface: 107814
+    seconds: 17.3182
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -102,31 +102,31 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 2
-    prefilter_precision: 0.946943
-    prefilter_recall: 0.892172
-    mapped_phantoms_kept: 0.00963948
-    mapped_valid_removed: 0.00469364
-    mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 4
-    trajectory_rms: 0.0312581
-    map_ghost_cells: 0.00867052
-    map_free_outside: 0.00860951
-    map_coverage: 0.842498
-    map_coverage_through_glass: 0.906633
-    nav_stopped_at_surface: 0.995718
-    nav_behind_specular: 0.00660615
+    prefilter_precision: 0.94633
+    prefilter_recall: 0.892188
+    mapped_phantoms_kept: 0.0117802
+    mapped_valid_removed: 0.00425175
+    mapped_surfaces_found: 9
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.0325569
+    map_ghost_cells: 0.00269451
+    map_free_outside: 0.00419202
+    map_coverage: 0.823458
+    map_coverage_through_glass: 0.88155
+    nav_stopped_at_surface: 0.995843
+    nav_behind_specular: 0.00660345
     nav_short_off_surface: 11494
-    seconds: 34.6269
+    seconds: 37.7047
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
     phantoms_kept: 8.76171e-05
     behind_glass_kept: 0.948103
-    valid_removed: 0.002561
+    valid_removed: 0.00256132
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.968748
+    prefilter_precision: 0.969214
     prefilter_recall: 0.795148
     mapped_phantoms_kept: 0.000211741
     mapped_valid_removed: 0.00172085
@@ -137,34 +137,34 @@ scenes:
     map_free_outside: 0.00932272
     map_coverage: 0.855796
     map_coverage_through_glass: 0.755245
-    nav_stopped_at_surface: 0.994313
-    nav_behind_specular: 0.0103916
-    nav_short_off_surface: 2335
-    seconds: 19.0382
+    nav_stopped_at_surface: 0.997736
+    nav_behind_specular: 0.0103915
+    nav_short_off_surface: 0
+    seconds: 18.1293
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
-    phantoms_kept: 0.112547
-    behind_glass_kept: 0.992757
-    valid_removed: 0.00300423
+    phantoms_kept: 0.0134162
+    behind_glass_kept: 0.995502
+    valid_removed: 0.00321455
     surfaces_real: 11
-    surfaces_found: 10
-    surfaces_spurious: 4
-    prefilter_precision: 0.8557
-    prefilter_recall: 0.830928
-    mapped_phantoms_kept: 0.111345
-    mapped_valid_removed: 0.00293733
-    mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.0238892
-    map_ghost_cells: 0.0376423
-    map_free_outside: 0.00785158
-    map_coverage: 0.906366
-    map_coverage_through_glass: 0.967904
-    nav_stopped_at_surface: 0.997178
-    nav_behind_specular: 0.00231948
+    surfaces_found: 11
+    surfaces_spurious: 2
+    prefilter_precision: 0.854128
+    prefilter_recall: 0.827681
+    mapped_phantoms_kept: 0.0132976
+    mapped_valid_removed: 0.00335605
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.0270713
+    map_ghost_cells: 0.0285205
+    map_free_outside: 0.0038512
+    map_coverage: 0.897981
+    map_coverage_through_glass: 0.958237
+    nav_stopped_at_surface: 0.997374
+    nav_behind_specular: 0.00255678
     nav_short_off_surface: 0
-    seconds: 26.8935
+    seconds: 28.1413
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -174,21 +174,21 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.976105
+    prefilter_precision: 0.976106
     prefilter_recall: 0.975063
-    mapped_phantoms_kept: 0.00347928
-    mapped_valid_removed: 0.00485342
+    mapped_phantoms_kept: 0.00196557
+    mapped_valid_removed: 0.00686952
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0307121
-    map_ghost_cells: 0.0218121
-    map_free_outside: 0.0336958
-    map_coverage: 0.93951
-    map_coverage_through_glass: 0.973505
-    nav_stopped_at_surface: 0.996797
-    nav_behind_specular: 0.00333618
+    trajectory_rms: 0.0320942
+    map_ghost_cells: 0.0229885
+    map_free_outside: 0.017161
+    map_coverage: 0.933426
+    map_coverage_through_glass: 0.967449
+    nav_stopped_at_surface: 0.996767
+    nav_behind_specular: 0.00333624
     nav_short_off_surface: 0
-    seconds: 17.3452
+    seconds: 21.7595
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -198,21 +198,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 8
     surfaces_spurious: 2
-    prefilter_precision: 0.855983
-    prefilter_recall: 0.664531
-    mapped_phantoms_kept: 0.0916069
-    mapped_valid_removed: 0.00405432
+    prefilter_precision: 0.855898
+    prefilter_recall: 0.663452
+    mapped_phantoms_kept: 0.0912042
+    mapped_valid_removed: 0.00393572
     mapped_surfaces_found: 8
     mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0235033
-    map_ghost_cells: 0.0235832
-    map_free_outside: 0.00318289
-    map_coverage: 0.90072
-    map_coverage_through_glass: 0.785103
-    nav_stopped_at_surface: 0.979438
-    nav_behind_specular: 0.00725082
-    nav_short_off_surface: 105541
-    seconds: 33.9965
+    trajectory_rms: 0.0235607
+    map_ghost_cells: 0.0195382
+    map_free_outside: 0.00319536
+    map_coverage: 0.897214
+    map_coverage_through_glass: 0.775541
+    nav_stopped_at_surface: 0.979437
+    nav_behind_specular: 0.00706732
+    nav_short_off_surface: 104244
+    seconds: 45.1169
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,31 +236,31 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.000618755
     nav_short_off_surface: 12635
-    seconds: 7.43306
+    seconds: 7.52168
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
     phantoms_kept: 0.00156484
     behind_glass_kept: 0.930943
-    valid_removed: 0.00381461
+    valid_removed: 0.00381403
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 3
-    prefilter_precision: 0.916758
-    prefilter_recall: 0.806796
-    mapped_phantoms_kept: 0.00111436
-    mapped_valid_removed: 0.00418431
-    mapped_surfaces_found: 11
+    prefilter_precision: 0.916785
+    prefilter_recall: 0.808232
+    mapped_phantoms_kept: 0.198484
+    mapped_valid_removed: 0.00274602
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 3
-    trajectory_rms: 0.00676722
-    map_ghost_cells: 0.00368168
-    map_free_outside: 2.05441e-05
-    map_coverage: 0.988764
-    map_coverage_through_glass: 0.988284
-    nav_stopped_at_surface: 0.99253
-    nav_behind_specular: 0.0218805
+    trajectory_rms: 0.00652768
+    map_ghost_cells: 0.0720936
+    map_free_outside: 0.335328
+    map_coverage: 0.987961
+    map_coverage_through_glass: 0.987503
+    nav_stopped_at_surface: 0.992498
+    nav_behind_specular: 0.0215253
     nav_short_off_surface: 692
-    seconds: 37.1239
+    seconds: 41.8979
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,79 +284,79 @@ scenes:
     nav_stopped_at_surface: 0.999805
     nav_behind_specular: 0.0133112
     nav_short_off_surface: 0
-    seconds: 8.98605
+    seconds: 9.157
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.0154715
+    phantoms_kept: 0.0157604
     behind_glass_kept: 0.976441
     valid_removed: 0.00647797
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.900703
-    prefilter_recall: 0.821625
-    mapped_phantoms_kept: 0.0171728
-    mapped_valid_removed: 0.00690706
+    prefilter_precision: 0.899552
+    prefilter_recall: 0.806601
+    mapped_phantoms_kept: 0.0164666
+    mapped_valid_removed: 0.00601832
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0264976
-    map_ghost_cells: 0.00914513
-    map_free_outside: 0.00258179
-    map_coverage: 0.978599
+    trajectory_rms: 0.0270926
+    map_ghost_cells: 0.0126934
+    map_free_outside: 0.00271253
+    map_coverage: 0.978923
     map_coverage_through_glass: 0.947191
-    nav_stopped_at_surface: 0.997893
-    nav_behind_specular: 0.00697922
+    nav_stopped_at_surface: 0.997845
+    nav_behind_specular: 0.00698184
     nav_short_off_surface: 9653
-    seconds: 13.2038
+    seconds: 13.2617
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
     phantoms_kept: 0.020127
     behind_glass_kept: 0.955808
-    valid_removed: 0.00126192
+    valid_removed: 0.000721462
     surfaces_real: 7
-    surfaces_found: 6
-    surfaces_spurious: 1
-    prefilter_precision: 0.992793
+    surfaces_found: 7
+    surfaces_spurious: 0
+    prefilter_precision: 0.993376
     prefilter_recall: 0.972626
-    mapped_phantoms_kept: 0.0200156
-    mapped_valid_removed: 0.0012585
-    mapped_surfaces_found: 6
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0360847
-    map_ghost_cells: 0.0271612
-    map_free_outside: 0.0136549
-    map_coverage: 0.891138
-    map_coverage_through_glass: 0.950104
-    nav_stopped_at_surface: 0.995052
-    nav_behind_specular: 0.0023825
-    nav_short_off_surface: 3385
-    seconds: 15.6093
+    mapped_phantoms_kept: 0.0195631
+    mapped_valid_removed: 0.000717193
+    mapped_surfaces_found: 7
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0360023
+    map_ghost_cells: 0.0257461
+    map_free_outside: 0.020513
+    map_coverage: 0.890218
+    map_coverage_through_glass: 0.951143
+    nav_stopped_at_surface: 0.999844
+    nav_behind_specular: 0.00238249
+    nav_short_off_surface: 0
+    seconds: 15.4182
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.00564315
-    behind_glass_kept: 0.983668
-    valid_removed: 0.00304275
+    phantoms_kept: 0.00554055
+    behind_glass_kept: 0.983576
+    valid_removed: 0.00295672
     surfaces_real: 11
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.748213
-    prefilter_recall: 0.262799
-    mapped_phantoms_kept: 0.0713431
-    mapped_valid_removed: 0.00181525
-    mapped_surfaces_found: 4
+    prefilter_precision: 0.649843
+    prefilter_recall: 0.228746
+    mapped_phantoms_kept: 0.00855022
+    mapped_valid_removed: 0.00330536
+    mapped_surfaces_found: 5
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.118351
-    map_ghost_cells: 0.138889
-    map_free_outside: 0.0315207
-    map_coverage: 0.624741
-    map_coverage_through_glass: 0.636282
-    nav_stopped_at_surface: 0.997343
-    nav_behind_specular: 0.00493075
-    nav_short_off_surface: 50086
-    seconds: 17.9482
+    trajectory_rms: 0.117434
+    map_ghost_cells: 0.129301
+    map_free_outside: 0.0301573
+    map_coverage: 0.625778
+    map_coverage_through_glass: 0.6479
+    nav_stopped_at_surface: 0.996116
+    nav_behind_specular: 0.00420163
+    nav_short_off_surface: 56825
+    seconds: 17.1549
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -369,7 +369,7 @@ scenes:
     prefilter_precision: 0.969658
     prefilter_recall: 0.671212
     mapped_phantoms_kept: 5.6348e-05
-    mapped_valid_removed: 0.00556366
+    mapped_valid_removed: 0.00557521
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.0187349
@@ -380,55 +380,55 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 10.4795
+    seconds: 11.5267
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.0081548
-    behind_glass_kept: 0.899845
-    valid_removed: 0.00170268
+    phantoms_kept: 0.00756855
+    behind_glass_kept: 0.900551
+    valid_removed: 0.00148721
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.953852
-    prefilter_recall: 0.809693
-    mapped_phantoms_kept: 0.00807904
-    mapped_valid_removed: 0.0016568
+    prefilter_precision: 0.954145
+    prefilter_recall: 0.854073
+    mapped_phantoms_kept: 0.00895183
+    mapped_valid_removed: 0.00201253
     mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.010968
-    map_ghost_cells: 0.000307598
-    map_free_outside: 0.00454309
-    map_coverage: 0.772551
-    map_coverage_through_glass: 0.949058
-    nav_stopped_at_surface: 0.999397
-    nav_behind_specular: 0.0200901
+    trajectory_rms: 0.0114042
+    map_ghost_cells: 0.000306091
+    map_free_outside: 0.00369715
+    map_coverage: 0.770533
+    map_coverage_through_glass: 0.946702
+    nav_stopped_at_surface: 0.999328
+    nav_behind_specular: 0.0115315
     nav_short_off_surface: 0
-    seconds: 28.518
+    seconds: 27.8869
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
-    phantoms_kept: 0.0790143
+    phantoms_kept: 0.079237
     behind_glass_kept: 0.999997
-    valid_removed: 0.0126767
+    valid_removed: 0.0119371
     surfaces_real: 7
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.95705
-    prefilter_recall: 0.931307
-    mapped_phantoms_kept: 0.0804425
-    mapped_valid_removed: 0.0174242
+    prefilter_precision: 0.958349
+    prefilter_recall: 0.931306
+    mapped_phantoms_kept: 0.0837392
+    mapped_valid_removed: 0.0147055
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0357931
-    map_ghost_cells: 0.163596
-    map_free_outside: 0.513746
-    map_coverage: 0.89213
-    map_coverage_through_glass: 0.939114
-    nav_stopped_at_surface: 0.997659
-    nav_behind_specular: 0.0114855
+    trajectory_rms: 0.0362833
+    map_ghost_cells: 0.166606
+    map_free_outside: 0.519162
+    map_coverage: 0.895296
+    map_coverage_through_glass: 0.940959
+    nav_stopped_at_surface: 0.997645
+    nav_behind_specular: 0.0114862
     nav_short_off_surface: 0
-    seconds: 18.4503
+    seconds: 18.2964
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -449,23 +449,23 @@ scenes:
     map_free_outside: 0.00177672
     map_coverage: 0.842695
     map_coverage_through_glass: 0.905243
-    nav_stopped_at_surface: 0.99657
-    nav_behind_specular: 0.00301659
+    nav_stopped_at_surface: 0.996578
+    nav_behind_specular: 0.00301501
     nav_short_off_surface: 3775
-    seconds: 24.5566
+    seconds: 24.5277
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
     phantoms_kept: 0.00322249
     behind_glass_kept: 0.999996
-    valid_removed: 0.00640679
+    valid_removed: 0.00640165
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
     prefilter_precision: 0.972097
     prefilter_recall: 0.924801
     mapped_phantoms_kept: 0.0107252
-    mapped_valid_removed: 0.00651189
+    mapped_valid_removed: 0.00651307
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
     trajectory_rms: 0.018563
@@ -473,34 +473,34 @@ scenes:
     map_free_outside: 0.226285
     map_coverage: 0.935268
     map_coverage_through_glass: 0.942453
-    nav_stopped_at_surface: 0.995253
-    nav_behind_specular: 0.0166384
+    nav_stopped_at_surface: 0.995193
+    nav_behind_specular: 0.0166386
     nav_short_off_surface: 23
-    seconds: 15.0792
+    seconds: 14.3205
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.128933
-    behind_glass_kept: 0.844776
-    valid_removed: 0.00270725
+    phantoms_kept: 0.0372654
+    behind_glass_kept: 0.845115
+    valid_removed: 0.00275427
     surfaces_real: 11
-    surfaces_found: 8
+    surfaces_found: 9
     surfaces_spurious: 0
-    prefilter_precision: 0.972037
-    prefilter_recall: 0.777212
-    mapped_phantoms_kept: 0.124328
-    mapped_valid_removed: 0.00303899
-    mapped_surfaces_found: 7
+    prefilter_precision: 0.970548
+    prefilter_recall: 0.789971
+    mapped_phantoms_kept: 0.0603667
+    mapped_valid_removed: 0.00278834
+    mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0135871
-    map_ghost_cells: 0.1973
-    map_free_outside: 0.315578
-    map_coverage: 0.76161
-    map_coverage_through_glass: 0.939786
-    nav_stopped_at_surface: 0.998963
-    nav_behind_specular: 0.0166823
+    trajectory_rms: 0.0126893
+    map_ghost_cells: 0.0241821
+    map_free_outside: 0.0656308
+    map_coverage: 0.765689
+    map_coverage_through_glass: 0.946258
+    nav_stopped_at_surface: 0.998643
+    nav_behind_specular: 0.0144166
     nav_short_off_surface: 0
-    seconds: 27.2589
+    seconds: 27.5846
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 10.577
+    seconds: 10.3342

@@ -1,34 +1,34 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00136991
-  behind_glass_kept: 0.984853
-  valid_removed: 0.000790166
+  phantoms_kept: 0.00136085
+  behind_glass_kept: 0.985321
+  valid_removed: 0.000778226
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 6
-  prefilter_precision: 0.955692
-  prefilter_recall: 0.920923
-  mapped_phantoms_kept: 0.00131043
-  mapped_valid_removed: 0.000816025
-  mapped_surfaces_found: 166
-  mapped_surfaces_spurious: 6
-  trajectory_rms: 0.0211461
-  map_ghost_cells: 0.00226809
-  map_free_outside: 0.00353828
-  map_coverage: 0.983606
-  map_coverage_through_glass: 0.986622
-  nav_stopped_at_surface: 0.999217
-  nav_behind_specular: 0.00198168
-  nav_short_off_surface: 160461
+  surfaces_spurious: 4
+  prefilter_precision: 0.956344
+  prefilter_recall: 0.920625
+  mapped_phantoms_kept: 0.00140248
+  mapped_valid_removed: 0.00081467
+  mapped_surfaces_found: 167
+  mapped_surfaces_spurious: 4
+  trajectory_rms: 0.020949
+  map_ghost_cells: 0.00218253
+  map_free_outside: 0.00306772
+  map_coverage: 0.983728
+  map_coverage_through_glass: 0.986449
+  nav_stopped_at_surface: 0.999238
+  nav_behind_specular: 0.00201007
+  nav_short_off_surface: 130261
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
   valid_removed: {seed: 3, value: 0.00202862}
-  surfaces_spurious: {seed: 19, value: 5}
+  surfaces_spurious: {seed: 5, value: 2}
   prefilter_precision: {seed: 1, value: 0.857234}
-  prefilter_recall: {seed: 7, value: 0.776967}
-  mapped_phantoms_kept: {seed: 9, value: 0.0105182}
+  prefilter_recall: {seed: 7, value: 0.76896}
+  mapped_phantoms_kept: {seed: 9, value: 0.0121562}
   mapped_valid_removed: {seed: 3, value: 0.00187091}
   mapped_surfaces_spurious: {seed: 19, value: 3}
   trajectory_rms: {seed: 10, value: 0.0655701}
@@ -36,9 +36,9 @@ worst:
   map_free_outside: {seed: 10, value: 0.0190647}
   map_coverage: {seed: 10, value: 0.873916}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
-  nav_stopped_at_surface: {seed: 11, value: 0.996986}
-  nav_behind_specular: {seed: 11, value: 0.00849246}
-  nav_short_off_surface: {seed: 11, value: 46530}
+  nav_stopped_at_surface: {seed: 11, value: 0.997017}
+  nav_behind_specular: {seed: 11, value: 0.00849566}
+  nav_short_off_surface: {seed: 11, value: 46526}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
@@ -68,7 +68,7 @@ scenes:
     nav_stopped_at_surface: 0.999362
     nav_behind_specular: 0.00206152
     nav_short_off_surface: 1935
-    seconds: 29.9273
+    seconds: 30.173
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -81,18 +81,18 @@ scenes:
     prefilter_precision: 0.974649
     prefilter_recall: 0.971542
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.000508343
-    mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0163746
-    map_ghost_cells: 0.000482625
-    map_free_outside: 0.00331151
-    map_coverage: 0.978972
+    mapped_valid_removed: 0.000597475
+    mapped_surfaces_found: 6
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.016208
+    map_ghost_cells: 0.000477783
+    map_free_outside: 0.00278242
+    map_coverage: 0.989097
     map_coverage_through_glass: 0.955357
     nav_stopped_at_surface: 0.999765
     nav_behind_specular: 0.000729289
     nav_short_off_surface: 0
-    seconds: 11.8421
+    seconds: 12.9842
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -116,7 +116,7 @@ scenes:
     nav_stopped_at_surface: 0.998959
     nav_behind_specular: 0.00667984
     nav_short_off_surface: 0
-    seconds: 20.1806
+    seconds: 20.0093
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -126,7 +126,7 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.97105
+    prefilter_precision: 0.971049
     prefilter_recall: 0.981252
     mapped_phantoms_kept: 2.93276e-05
     mapped_valid_removed: 0.000297729
@@ -140,31 +140,31 @@ scenes:
     nav_stopped_at_surface: 0.999812
     nav_behind_specular: 0.000202163
     nav_short_off_surface: 0
-    seconds: 11.665
+    seconds: 11.7146
   - name: scene_5_hall
     seed: 5
     scans: 2906
-    phantoms_kept: 0.00723505
-    behind_glass_kept: 0.997812
-    valid_removed: 0.00163325
+    phantoms_kept: 0.00575825
+    behind_glass_kept: 0.997863
+    valid_removed: 0.00162983
     surfaces_real: 11
     surfaces_found: 10
-    surfaces_spurious: 1
-    prefilter_precision: 0.896148
-    prefilter_recall: 0.83343
-    mapped_phantoms_kept: 0.00577066
-    mapped_valid_removed: 0.00174607
+    surfaces_spurious: 2
+    prefilter_precision: 0.897702
+    prefilter_recall: 0.829934
+    mapped_phantoms_kept: 0.00596922
+    mapped_valid_removed: 0.00169967
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0329571
-    map_ghost_cells: 0.00726322
-    map_free_outside: 0.0035003
-    map_coverage: 0.956026
-    map_coverage_through_glass: 0.989362
-    nav_stopped_at_surface: 0.99953
-    nav_behind_specular: 0.00370348
-    nav_short_off_surface: 13850
-    seconds: 21.828
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0319218
+    map_ghost_cells: 0.00703606
+    map_free_outside: 0.0033219
+    map_coverage: 0.956855
+    map_coverage_through_glass: 0.988242
+    nav_stopped_at_surface: 0.999597
+    nav_behind_specular: 0.00435809
+    nav_short_off_surface: 3739
+    seconds: 21.9023
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -188,31 +188,31 @@ scenes:
     nav_stopped_at_surface: 0.999891
     nav_behind_specular: 0.000248968
     nav_short_off_surface: 0
-    seconds: 9.02122
+    seconds: 9.02293
   - name: scene_7_hall
     seed: 7
     scans: 3318
     phantoms_kept: 0.00490023
-    behind_glass_kept: 0.998603
-    valid_removed: 0.000686193
+    behind_glass_kept: 0.99858
+    valid_removed: 0.00068775
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.865186
-    prefilter_recall: 0.776967
-    mapped_phantoms_kept: 0.00509793
-    mapped_valid_removed: 0.000700594
+    prefilter_precision: 0.883051
+    prefilter_recall: 0.76896
+    mapped_phantoms_kept: 0.00523915
+    mapped_valid_removed: 0.000687361
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00881451
+    trajectory_rms: 0.00840783
     map_ghost_cells: 0
-    map_free_outside: 0.0040144
-    map_coverage: 0.989366
-    map_coverage_through_glass: 0.98194
-    nav_stopped_at_surface: 0.999154
-    nav_behind_specular: 0.00229646
-    nav_short_off_surface: 31026
-    seconds: 27.3411
+    map_free_outside: 0.00402273
+    map_coverage: 0.988645
+    map_coverage_through_glass: 0.980762
+    nav_stopped_at_surface: 0.999192
+    nav_behind_specular: 0.00230183
+    nav_short_off_surface: 10739
+    seconds: 27.5405
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.999712
     nav_behind_specular: 0.00020408
     nav_short_off_surface: 0
-    seconds: 16.5216
+    seconds: 16.2505
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -246,21 +246,21 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.917982
-    prefilter_recall: 0.841013
-    mapped_phantoms_kept: 0.0105182
-    mapped_valid_removed: 0.00128775
+    prefilter_precision: 0.918021
+    prefilter_recall: 0.841012
+    mapped_phantoms_kept: 0.0121562
+    mapped_valid_removed: 0.00125516
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00565083
-    map_ghost_cells: 0.00231481
-    map_free_outside: 0.0116313
-    map_coverage: 0.987973
+    trajectory_rms: 0.00553802
+    map_ghost_cells: 0.00146714
+    map_free_outside: 0.00371729
+    map_coverage: 0.988187
     map_coverage_through_glass: 0.990935
-    nav_stopped_at_surface: 0.99809
-    nav_behind_specular: 0.00217712
+    nav_stopped_at_surface: 0.998098
+    nav_behind_specular: 0.00217864
     nav_short_off_surface: 7248
-    seconds: 30.7378
+    seconds: 30.424
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -284,31 +284,31 @@ scenes:
     nav_stopped_at_surface: 0.999948
     nav_behind_specular: 0.000492376
     nav_short_off_surface: 0
-    seconds: 11.3995
+    seconds: 11.4638
   - name: scene_11_hall
     seed: 11
     scans: 3672
-    phantoms_kept: 0.00129787
-    behind_glass_kept: 0.99511
-    valid_removed: 0.000877321
+    phantoms_kept: 0.0015711
+    behind_glass_kept: 0.995071
+    valid_removed: 0.000842834
     surfaces_real: 11
     surfaces_found: 10
-    surfaces_spurious: 0
-    prefilter_precision: 0.878678
-    prefilter_recall: 0.853604
-    mapped_phantoms_kept: 0.000683088
-    mapped_valid_removed: 0.000860267
+    surfaces_spurious: 1
+    prefilter_precision: 0.878154
+    prefilter_recall: 0.849913
+    mapped_phantoms_kept: 0.000806044
+    mapped_valid_removed: 0.000846624
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00826228
-    map_ghost_cells: 0.00246002
-    map_free_outside: 0.000585127
-    map_coverage: 0.997878
+    trajectory_rms: 0.0083725
+    map_ghost_cells: 0.0030553
+    map_free_outside: 0.00318559
+    map_coverage: 0.991777
     map_coverage_through_glass: 0.996906
-    nav_stopped_at_surface: 0.996986
-    nav_behind_specular: 0.00849246
-    nav_short_off_surface: 46530
-    seconds: 24.4099
+    nav_stopped_at_surface: 0.997017
+    nav_behind_specular: 0.00849566
+    nav_short_off_surface: 46526
+    seconds: 24.2978
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999958
     nav_behind_specular: 0.000493644
     nav_short_off_surface: 0
-    seconds: 13.4765
+    seconds: 13.4581
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -342,7 +342,7 @@ scenes:
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.916492
+    prefilter_precision: 0.916488
     prefilter_recall: 0.813518
     mapped_phantoms_kept: 0.00701732
     mapped_valid_removed: 0.000854003
@@ -353,10 +353,10 @@ scenes:
     map_free_outside: 0.00131518
     map_coverage: 0.999329
     map_coverage_through_glass: 0.998302
-    nav_stopped_at_surface: 0.999399
+    nav_stopped_at_surface: 0.999402
     nav_behind_specular: 0.00272802
     nav_short_off_surface: 6147
-    seconds: 25.5934
+    seconds: 25.7447
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -368,43 +368,43 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.987667
     prefilter_recall: 0.977737
-    mapped_phantoms_kept: 8.73104e-05
-    mapped_valid_removed: 0.000320856
+    mapped_phantoms_kept: 0.000341304
+    mapped_valid_removed: 0.000340302
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0210175
-    map_ghost_cells: 0.00131234
-    map_free_outside: 0.0158264
+    trajectory_rms: 0.0185142
+    map_ghost_cells: 0
+    map_free_outside: 0.0141824
     map_coverage: 0.992997
     map_coverage_through_glass: 0.984635
     nav_stopped_at_surface: 0.99986
     nav_behind_specular: 0.000937936
     nav_short_off_surface: 0
-    seconds: 13.0927
+    seconds: 13.0443
   - name: scene_15_hall
     seed: 15
     scans: 3561
     phantoms_kept: 0.00166385
-    behind_glass_kept: 0.984404
+    behind_glass_kept: 0.984406
     valid_removed: 0.00123828
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.976053
+    prefilter_precision: 0.976036
     prefilter_recall: 0.883185
-    mapped_phantoms_kept: 0.00183716
-    mapped_valid_removed: 0.00149021
+    mapped_phantoms_kept: 0.00181637
+    mapped_valid_removed: 0.00148321
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00691142
+    trajectory_rms: 0.00690463
     map_ghost_cells: 0.00617665
-    map_free_outside: 1.66346e-05
-    map_coverage: 0.966023
+    map_free_outside: 1.66347e-05
+    map_coverage: 0.966795
     map_coverage_through_glass: 0.969494
     nav_stopped_at_surface: 0.999278
-    nav_behind_specular: 0.00150075
+    nav_behind_specular: 0.00150074
     nav_short_off_surface: 1781
-    seconds: 25.5113
+    seconds: 25.3072
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -428,31 +428,31 @@ scenes:
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344113
     nav_short_off_surface: 0
-    seconds: 12.9481
+    seconds: 13.2461
   - name: scene_17_hall
     seed: 17
     scans: 3083
     phantoms_kept: 0.0033064
     behind_glass_kept: 0.962183
-    valid_removed: 0.00126211
+    valid_removed: 0.00124832
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.955778
-    prefilter_recall: 0.879242
+    prefilter_precision: 0.954524
+    prefilter_recall: 0.880282
     mapped_phantoms_kept: 0.000498939
-    mapped_valid_removed: 0.00127297
+    mapped_valid_removed: 0.00127129
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0100686
+    trajectory_rms: 0.0100661
     map_ghost_cells: 0.000316056
     map_free_outside: 0
-    map_coverage: 0.997643
+    map_coverage: 0.997878
     map_coverage_through_glass: 0.996979
-    nav_stopped_at_surface: 0.998071
-    nav_behind_specular: 0.00282465
-    nav_short_off_surface: 7206
-    seconds: 21.0996
+    nav_stopped_at_surface: 0.998072
+    nav_behind_specular: 0.00284189
+    nav_short_off_surface: 7408
+    seconds: 21.1856
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -476,18 +476,18 @@ scenes:
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000313701
     nav_short_off_surface: 0
-    seconds: 16.3915
+    seconds: 16.1023
   - name: scene_19_hall
     seed: 19
     scans: 2752
-    phantoms_kept: 0.00389843
-    behind_glass_kept: 0.984503
-    valid_removed: 0.00170307
+    phantoms_kept: 0.0047991
+    behind_glass_kept: 0.996087
+    valid_removed: 0.00149672
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 5
-    prefilter_precision: 0.961887
-    prefilter_recall: 0.841082
+    surfaces_spurious: 1
+    prefilter_precision: 0.961834
+    prefilter_recall: 0.84766
     mapped_phantoms_kept: 0.00410007
     mapped_valid_removed: 0.00182892
     mapped_surfaces_found: 11
@@ -497,10 +497,10 @@ scenes:
     map_free_outside: 0.000416782
     map_coverage: 0.995879
     map_coverage_through_glass: 0.992366
-    nav_stopped_at_surface: 0.998317
-    nav_behind_specular: 0.00199834
+    nav_stopped_at_surface: 0.998652
+    nav_behind_specular: 0.00199613
     nav_short_off_surface: 5583
-    seconds: 17.5622
+    seconds: 18.4932
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999665
     nav_behind_specular: 7.25673e-05
     nav_short_off_surface: 39155
-    seconds: 11.5662
+    seconds: 11.6135
