@@ -35,6 +35,10 @@ class PassByTrigger {
   // Feeds one scan (its pose and pre-filter labels); true when a run is due.
   bool update(const StoredScan& scan);
   void reset();
+  // Why the last due run was due, for the log: "pass-by" (the robot moved on from the evidence),
+  // "refresh" (evidence kept coming for refresh_interval) or "survey" (survey_travel driven);
+  // "" before the first.
+  const char* reason() const { return reason_; }
 
  private:
   PassByOptions options_;
@@ -46,6 +50,7 @@ class PassByTrigger {
   double since_run_ = 0.0;                                   // m driven since the last run
   Eigen::Vector2d surveyed_from_ = Eigen::Vector2d::Zero();  // end of the last counted step
   std::optional<int64_t> last_run_ns_;  // stamp of the last run, or of the first scan
+  const char* reason_ = "";
 };
 
 }  // namespace reflection_classifier

@@ -34,6 +34,7 @@ class PostFilter {
     std::vector<uint8_t> labels;  // against the current surfaces
     bool stored = false;          // kept in the history (a keyframe)
     bool run_due = false;         // the pass-by trigger fired
+    const char* run_reason = "";  // why (PassByTrigger::reason) when it did
     std::string rejected;         // why the scan was not taken, when it was not
   };
   // A pre-filtered scan with its sensor pose in the fixed frame. False (nothing changed) for a

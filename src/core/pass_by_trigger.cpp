@@ -50,8 +50,10 @@ bool PassByTrigger::update(const StoredScan& scan) {
                         travelled_ >= options_.min_travel;
   const bool refresh = options_.refresh_interval > 0.0 &&
                        (scan.stamp_ns - *last_run_ns_) * 1e-9 >= options_.refresh_interval;
-  const bool due = survey || (evidence && (quiet_ >= options_.quiet_scans || refresh));
+  const bool passed_by = evidence && quiet_ >= options_.quiet_scans;
+  const bool due = survey || passed_by || (evidence && refresh);
   if (due) {
+    reason_ = passed_by ? "pass-by" : evidence && refresh ? "refresh" : "survey";
     reset();
     last_run_ns_ = scan.stamp_ns;
   }

@@ -23,6 +23,7 @@ bool PostFilter::addScan(const EchoScan& scan, const std::vector<uint8_t>& prefi
                              PrefilterVerdicts::kKept, added.labels);
   stored->setLabels(added.labels);
   added.run_due = options_.pass_by_trigger && pass_by_.update(*stored);
+  if (added.run_due) added.run_reason = pass_by_.reason();
   added.stored = history_.add(std::move(stored));
   return true;
 }

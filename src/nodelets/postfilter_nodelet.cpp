@@ -224,7 +224,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
     // The sensor height stays as tf gives it.
     out->sensor_pose = transform ? toPoseMsg(*transform) : msg->sensor_pose;
     classified_pub_.publish(boost::shared_ptr<const ClassifiedScan>(out));
-    if (added.run_due) requestRun("pass-by");
+    if (added.run_due) requestRun(added.run_reason);
   }
 
   // The scan's nearest real obstacles with the known glass and specular surfaces as obstacles

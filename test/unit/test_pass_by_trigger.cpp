@@ -23,6 +23,7 @@ TEST(PassByTrigger, FiresAfterDrivingPastTheSample) {
     if (trigger.update(*h.scans[i]) && fired_at < 0) fired_at = static_cast<int>(i);
   }
   ASSERT_GE(fired_at, 0) << "the pass-by trigger never fired";
+  EXPECT_STREQ(trigger.reason(), "pass-by");
   const double x = h.scans[fired_at]->sensor_pose.x;
   std::printf("pass-by trigger fired at x = %.2f m (sample at 5.0 .. 6.2 m)\n", x);
   EXPECT_GT(x, 6.2);  // only once the sample is behind the robot
@@ -67,8 +68,10 @@ TEST(PassByTrigger, RefreshesWhileReflectiveReturnsKeepComing) {
       pose.x += speed * i * 0.025;
       pose.yaw += 0.004 * i;
       const int64_t stamp = seen.stamp_ns + int64_t{25000000} * i;
-      if (trigger.update(*rc::StoredScan::fromScan(echoes, labels, pose, stamp)))
+      if (trigger.update(*rc::StoredScan::fromScan(echoes, labels, pose, stamp))) {
         at.push_back(i * 0.025);
+        EXPECT_STREQ(trigger.reason(), "refresh");
+      }
     }
     return at;
   };
@@ -99,8 +102,10 @@ TEST(PassByTrigger, SurveysWhereNoReflectiveReturnIsSeen) {
       pose.x += speed * i * 0.025 + jitter;
       pose.y += i % 3 == 0 ? jitter : 0.0;
       const int64_t stamp = seen.stamp_ns + int64_t{25000000} * i;
-      if (trigger.update(*rc::StoredScan::fromScan(echoes, valid, pose, stamp)))
+      if (trigger.update(*rc::StoredScan::fromScan(echoes, valid, pose, stamp))) {
         at.push_back(speed * i * 0.025);
+        EXPECT_STREQ(trigger.reason(), "survey");
+      }
     }
     return at;
   };
