@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <memory>
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -69,6 +70,16 @@ class ReflectionTest {
                       double min_facing, GlobalSurface& surface) const;
 
  private:
+  class ThinnedBehind;
+  // The tested scans' behind points mirrored across `surface`, each registered on its own.
+  ReflectionFit fitAcross(const GlobalSurface& surface, ThinnedBehind& thinned,
+                          const PostFilterOptions& options) const;
+  // Whether one scan's thinned behind points, mirrored across `surface`, fit the real returns;
+  // nullopt when too few to test.
+  std::optional<bool> scanFits(const GlobalSurface& surface,
+                               const std::vector<Eigen::Vector2d>& behind,
+                               const PostFilterOptions& options) const;
+
   struct Target;
   std::unique_ptr<Target> target_;
 };

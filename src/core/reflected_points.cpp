@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/nearest_points.h"
@@ -181,118 +182,134 @@ GlobalSurface ReflectionTest::reflectingLine(const GlobalSurface& fitted,
   return best;
 }
 
+// Each tested scan's behind points (its steep ones, with steep_only) thinned to 5 cm, once, when
+// first asked for: both lines and the line search use them.
+class ReflectionTest::ThinnedBehind {
+ public:
+  ThinnedBehind(std::vector<const BehindPoints*> scans, bool steep_only)
+      : scans_(std::move(scans)), steep_only_(steep_only), thinned_(scans_.size()) {}
+  size_t size() const { return scans_.size(); }
+  const std::vector<Eigen::Vector2d>& operator[](size_t j) {
+    if (!thinned_[j]) {
+      const std::vector<Eigen::Vector2d>& all = scans_[j]->points;
+      const size_t used = steep_only_ ? scans_[j]->steep : all.size();
+      thinned_[j] = thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used), 0.05);
+    }
+    return *thinned_[j];
+  }
+
+ private:
+  std::vector<const BehindPoints*> scans_;
+  bool steep_only_;
+  std::vector<std::optional<std::vector<Eigen::Vector2d>>> thinned_;
+};
+
 ReflectionFit ReflectionTest::test(const GlobalSurface& fitted,
                                    const std::vector<BehindPoints>& behind,
                                    const PostFilterOptions& o, bool steep_only) const {
   if (empty() || behind.empty() || o.max_icp_scans <= 0) return ReflectionFit();
-  const auto used = [&](const BehindPoints& b) { return steep_only ? b.steep : b.points.size(); };
   std::vector<const BehindPoints*> scans;
   for (const BehindPoints& b : behind)
-    if (static_cast<int>(used(b)) >= o.min_reflected_points) scans.push_back(&b);
-  // Each scan's behind points thinned once, when first asked for: both lines and the line
-  // search use them.
-  std::vector<std::vector<Eigen::Vector2d>> thinned(scans.size());
-  std::vector<bool> is_thinned(scans.size(), false);
-  const auto thinnedBehind = [&](size_t j) -> const std::vector<Eigen::Vector2d>& {
-    if (!is_thinned[j]) {
-      const std::vector<Eigen::Vector2d>& all = scans[j]->points;
-      thinned[j] =
-          thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used(*scans[j])), 0.05);
-      is_thinned[j] = true;
-    }
-    return thinned[j];
-  };
+    if (static_cast<int>(steep_only ? b.steep : b.points.size()) >= o.min_reflected_points)
+      scans.push_back(&b);
+  ThinnedBehind thinned(std::move(scans), steep_only);
   // The surface is tested along its fitted line and along the one it reflects along best
   // (reflectingLine, judged on a few scans spread over those tested); the better fit counts.
   constexpr size_t kLineScans = 10;
   std::vector<Eigen::Vector2d> sample;
-  for (size_t j = 0; j < scans.size(); j += std::max<size_t>(1, scans.size() / kLineScans)) {
-    const std::vector<Eigen::Vector2d>& points = thinnedBehind(j);
+  for (size_t j = 0; j < thinned.size(); j += std::max<size_t>(1, thinned.size() / kLineScans)) {
+    const std::vector<Eigen::Vector2d>& points = thinned[j];
     sample.insert(sample.end(), points.begin(), points.end());
   }
   const GlobalSurface refined = reflectingLine(fitted, sample, o.ransac_threshold);
-  const Cloud::Ptr& target = target_->fit_cloud;
-  const PointDensity& real_density = *target_->density;
-  const size_t step = std::max<size_t>(1, scans.size() / o.max_icp_scans);
-  const auto fitAcross = [&](const GlobalSurface& surface) {
-    ReflectionFit fit;
-    int& tested = fit.tested;
-    int& good = fit.good;
-    for (size_t j = 0; j < scans.size() && tested < o.max_icp_scans; j += step) {
-      Cloud::Ptr source(new Cloud);
-      // Behind points that lie on real returns as they are were seen through the surface:
-      // a wall at right angles to a pane mirrors onto itself, so its mirror image fits too
-      // and made glass look specular. A scan is evidence of a reflection only where the
-      // mirrored points land on real returns clearly more often than the points as they are
-      // land on solidly real ones: returns seen again and again (kSolidReturns within 7.5 cm),
-      // not the few phantoms that a pose error let escape the labels.
-      constexpr int kSolidReturns = 10;
-      int on_real = 0;
-      for (const auto& p : thinnedBehind(j)) {
-        on_real += real_density.around(p) >= kSolidReturns;
-        const Eigen::Vector2d q = surface.reflect(p);
-        source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
-      }
-      if (static_cast<int>(source->size()) < o.min_reflected_points / 2) continue;
-      ++tested;
-      Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
-      for (const auto& p : *source) centroid += planar(p);
-      centroid /= static_cast<float>(source->size());
-      FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
-                      static_cast<float>(o.surface_band)};
-      if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
-      const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
-        return nearestInFront(target_->fit_points, *target, front, p, distance);
-      };
-      // Mirrored points far from every target point in front cannot fit: no ICP needed.
-      int near = 0;
-      for (const auto& p : *source) near += hitInFront(p, 0.3f).index >= 0;
-      if (near < 0.6 * source->size()) continue;
-      pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-      icp.setInputSource(source);
-      icp.setInputTarget(target);
-      icp.setCorrespondenceEstimation(
-          pcl::make_shared<CellCorrespondences>(target_->fit_points, *target, front));
-      // Unbuilt and never searched: without a tree of its own ICP would build one per align.
-      icp.setSearchMethodTarget(target_->unused_tree, true);
-      icp.setMaxCorrespondenceDistance(0.3);
-      icp.setMaximumIterations(15);
-      icp.setTransformationEpsilon(1e-8);
-      Cloud aligned;
-      icp.align(aligned);
-      if (!icp.hasConverged()) continue;
-      const Eigen::Matrix4f t = icp.getFinalTransformation();
-      // The correction is judged where the points are, at their centroid: taken at the map
-      // origin, a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
-      const double translation =
-          (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
-      const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
-      // A good fit: most mirrored points land on real returns, after a small correction.
-      int inliers = 0;
-      double sq = 0.0;
-      for (const auto& p : aligned) {
-        const NearestPoints::Hit hit = hitInFront(p, 0.1f);
-        if (hit.index >= 0) {
-          ++inliers;
-          sq += hit.squared_distance;
-        }
-      }
-      const bool fits = inliers >= 0.6 * aligned.size() &&
-                        inliers >= on_real + 0.2 * aligned.size() &&
-                        std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
-      good += fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
-    }
-    return fit;
-  };
   // The refined line is one more hypothesis, not a verdict: where the landing count is flat
   // (an aluminium panel's, within 4 cm) it may lie further off than the fitted one.
-  const ReflectionFit as_fitted = fitAcross(fitted);
+  const ReflectionFit as_fitted = fitAcross(fitted, thinned, o);
   if (refined.start == fitted.start && refined.end == fitted.end) return as_fitted;
-  const ReflectionFit along_refined = fitAcross(refined);
+  const ReflectionFit along_refined = fitAcross(refined, thinned, o);
   return along_refined.good * std::max(1, as_fitted.tested) >
                  as_fitted.good * std::max(1, along_refined.tested)
              ? along_refined
              : as_fitted;
+}
+
+ReflectionFit ReflectionTest::fitAcross(const GlobalSurface& surface, ThinnedBehind& thinned,
+                                        const PostFilterOptions& o) const {
+  ReflectionFit fit;
+  const size_t step = std::max<size_t>(1, thinned.size() / o.max_icp_scans);
+  for (size_t j = 0; j < thinned.size() && fit.tested < o.max_icp_scans; j += step) {
+    const std::optional<bool> fits = scanFits(surface, thinned[j], o);
+    fit.tested += fits.has_value();
+    fit.good += fits.value_or(false);
+  }
+  return fit;
+}
+
+std::optional<bool> ReflectionTest::scanFits(const GlobalSurface& surface,
+                                             const std::vector<Eigen::Vector2d>& behind,
+                                             const PostFilterOptions& o) const {
+  const Cloud::Ptr& target = target_->fit_cloud;
+  const PointDensity& real_density = *target_->density;
+  Cloud::Ptr source(new Cloud);
+  // Behind points that lie on real returns as they are were seen through the surface: a wall
+  // at right angles to a pane mirrors onto itself, so its mirror image fits too and made glass
+  // look specular. A scan is evidence of a reflection only where the mirrored points land on
+  // real returns clearly more often than the points as they are land on solidly real ones:
+  // returns seen again and again (kSolidReturns within 7.5 cm), not the few phantoms that a
+  // pose error let escape the labels.
+  constexpr int kSolidReturns = 10;
+  int on_real = 0;
+  for (const auto& p : behind) {
+    on_real += real_density.around(p) >= kSolidReturns;
+    const Eigen::Vector2d q = surface.reflect(p);
+    source->push_back(pcl::PointXYZ(q.x(), q.y(), 0.0f));
+  }
+  if (static_cast<int>(source->size()) < o.min_reflected_points / 2) return std::nullopt;
+  Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
+  for (const auto& p : *source) centroid += planar(p);
+  centroid /= static_cast<float>(source->size());
+  FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
+                  static_cast<float>(o.surface_band)};
+  if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
+  const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
+    return nearestInFront(target_->fit_points, *target, front, p, distance);
+  };
+  // Mirrored points far from every target point in front cannot fit: no ICP needed.
+  int near = 0;
+  for (const auto& p : *source) near += hitInFront(p, 0.3f).index >= 0;
+  if (near < 0.6 * source->size()) return false;
+  pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+  icp.setInputSource(source);
+  icp.setInputTarget(target);
+  icp.setCorrespondenceEstimation(
+      pcl::make_shared<CellCorrespondences>(target_->fit_points, *target, front));
+  // Unbuilt and never searched: without a tree of its own ICP would build one per align.
+  icp.setSearchMethodTarget(target_->unused_tree, true);
+  icp.setMaxCorrespondenceDistance(0.3);
+  icp.setMaximumIterations(15);
+  icp.setTransformationEpsilon(1e-8);
+  Cloud aligned;
+  icp.align(aligned);
+  if (!icp.hasConverged()) return false;
+  const Eigen::Matrix4f t = icp.getFinalTransformation();
+  // The correction is judged where the points are, at their centroid: taken at the map origin,
+  // a rotation of 0.3 degrees 25 m away looked like a jump of 13 cm.
+  const double translation =
+      (t.topLeftCorner<2, 2>() * centroid + t.topRightCorner<2, 1>() - centroid).norm();
+  const double rotation = std::abs(std::atan2(t(1, 0), t(0, 0)));
+  // A good fit: most mirrored points land on real returns, after a small correction.
+  int inliers = 0;
+  double sq = 0.0;
+  for (const auto& p : aligned) {
+    const NearestPoints::Hit hit = hitInFront(p, 0.1f);
+    if (hit.index >= 0) {
+      ++inliers;
+      sq += hit.squared_distance;
+    }
+  }
+  const bool fits = inliers >= 0.6 * aligned.size() && inliers >= on_real + 0.2 * aligned.size() &&
+                    std::sqrt(sq / std::max(1, inliers)) <= o.icp_max_rms;
+  return fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
 }
 
 void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,
