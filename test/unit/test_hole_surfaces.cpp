@@ -43,8 +43,10 @@ std::vector<std::shared_ptr<const rc::StoredScan>> drive(double half_gap) {
 }
 
 // The same drive past a gap that brings back a room behind (a wall along x = 6), framed by the
-// wall along x = 4 out to |wall y| = half_wall, and open to the room beyond that.
-std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, double half_wall) {
+// wall along x = 4 out to |wall y| = half_wall, and open to the room beyond that (`silent_beyond`:
+// no return there, a far wall dropping its returns).
+std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, double half_wall,
+                                                             bool silent_beyond = false) {
   std::vector<std::shared_ptr<const rc::StoredScan>> scans;
   for (int i = 0; i < 20; ++i) {
     const double x = 0.05 * i, y = -0.5 + 0.05 * i;
@@ -55,7 +57,9 @@ std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, do
     for (double a = -0.6; a <= 0.6 + 1e-9; a += kStep) {
       const double wall_y = std::abs(y + (4.0 - x) * std::tan(a));
       const double wall_x = wall_y >= half_gap && wall_y < half_wall ? 4.0 : 6.0;
-      scan.ranges.push_back(static_cast<float>((wall_x - x) / std::cos(a)));
+      scan.ranges.push_back(silent_beyond && wall_y >= half_wall
+                                ? std::numeric_limits<float>::infinity()
+                                : static_cast<float>((wall_x - x) / std::cos(a)));
       scan.intensities.push_back(1000.0f);
       scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
     }
@@ -75,6 +79,9 @@ TEST(HoleSurfaces, AHoleThatBringsTheRoomBackNeedsTheWallPastItsEnds) {
   EXPECT_FALSE(rc::walledAtBothEnds(hole, roomDrive(0.4, 0.6), 0.05));
   // Open past one end is enough to fail.
   EXPECT_FALSE(rc::walledAtBothEnds(along({4, -0.4}, {4, 0.9}), roomDrive(0.4, 1.0), 0.05));
+  // Beams that bring nothing back past an end say nothing: a wall that stops those that do come
+  // back is a wall, however many drop out (counted as open, the same posts would be no wall).
+  EXPECT_TRUE(rc::walledAtBothEnds(hole, roomDrive(0.4, 0.6, true), 0.05));
 }
 
 TEST(HoleSurfaces, TheSensorCannotPassThroughASurface) {
