@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "reflection_classifier/hole_surfaces.h"
@@ -17,36 +18,11 @@ constexpr double kStep = 0.25 * M_PI / 180.0;
 
 using rc::testing::along;
 
-// A scan from (x, y) facing +x over +-0.6 rad of the wall along x = 4: no return where
-// |wall y| < half_gap (a mirror whose image lies out of reach), the wall everywhere else.
-std::shared_ptr<const rc::StoredScan> wallScan(double x, double y, double half_gap) {
-  rc::EchoScan scan;
-  scan.angle_min = -0.6;
-  scan.angle_increment = kStep;
-  scan.offsets.push_back(0);
-  for (double a = -0.6; a <= 0.6 + 1e-9; a += kStep) {
-    const double wall_y = y + (4.0 - x) * std::tan(a);
-    scan.ranges.push_back(std::abs(wall_y) < half_gap
-                              ? std::numeric_limits<float>::infinity()
-                              : static_cast<float>((4.0 - x) / std::cos(a)));
-    scan.intensities.push_back(1000.0f);
-    scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
-  }
-  return rc::StoredScan::fromScan(scan, std::vector<uint8_t>(scan.returns(), rc::kValid),
-                                  rc::Pose2D{x, y, 0.0}, 0);
-}
+// What a beam at angle `a` from (x, y) returns, given where it meets the line x = 4.
+using BeamRange = std::function<float(double x, double a, double wall_y)>;
 
-std::vector<std::shared_ptr<const rc::StoredScan>> drive(double half_gap) {
-  std::vector<std::shared_ptr<const rc::StoredScan>> scans;
-  for (int i = 0; i < 20; ++i) scans.push_back(wallScan(0.05 * i, -0.5 + 0.05 * i, half_gap));
-  return scans;
-}
-
-// The same drive past a gap that brings back a room behind (a wall along x = 6), framed by the
-// wall along x = 4 out to |wall y| = half_wall, and open to the room beyond that (`silent_beyond`:
-// no return there, a far wall dropping its returns).
-std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, double half_wall,
-                                                             bool silent_beyond = false) {
+// 20 scans from (0, -0.5) to (0.95, 0.45), facing +x over +-0.6 rad, every return VALID.
+std::vector<std::shared_ptr<const rc::StoredScan>> driveBy(const BeamRange& range) {
   std::vector<std::shared_ptr<const rc::StoredScan>> scans;
   for (int i = 0; i < 20; ++i) {
     const double x = 0.05 * i, y = -0.5 + 0.05 * i;
@@ -55,11 +31,7 @@ std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, do
     scan.angle_increment = kStep;
     scan.offsets.push_back(0);
     for (double a = -0.6; a <= 0.6 + 1e-9; a += kStep) {
-      const double wall_y = std::abs(y + (4.0 - x) * std::tan(a));
-      const double wall_x = wall_y >= half_gap && wall_y < half_wall ? 4.0 : 6.0;
-      scan.ranges.push_back(silent_beyond && wall_y >= half_wall
-                                ? std::numeric_limits<float>::infinity()
-                                : static_cast<float>((wall_x - x) / std::cos(a)));
+      scan.ranges.push_back(range(x, a, y + (4.0 - x) * std::tan(a)));
       scan.intensities.push_back(1000.0f);
       scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
     }
@@ -67,6 +39,33 @@ std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, do
                                              rc::Pose2D{x, y, 0.0}, 0));
   }
   return scans;
+}
+
+// The range from x along a beam at angle `a` to the wall along x = wall_x.
+float rangeTo(double wall_x, double x, double a) {
+  return static_cast<float>((wall_x - x) / std::cos(a));
+}
+
+constexpr float kNothing = std::numeric_limits<float>::infinity();
+
+// The drive past the wall along x = 4: no return where |wall y| < half_gap (a mirror whose
+// image lies out of reach), the wall everywhere else.
+std::vector<std::shared_ptr<const rc::StoredScan>> drive(double half_gap) {
+  return driveBy([&](double x, double a, double wall_y) {
+    return std::abs(wall_y) < half_gap ? kNothing : rangeTo(4.0, x, a);
+  });
+}
+
+// The same drive past a gap that brings back a room behind (a wall along x = 6), framed by the
+// wall along x = 4 out to |wall y| = half_wall, and open to the room beyond that (`silent_beyond`:
+// no return there, a far wall dropping its returns).
+std::vector<std::shared_ptr<const rc::StoredScan>> roomDrive(double half_gap, double half_wall,
+                                                             bool silent_beyond = false) {
+  return driveBy([&](double x, double a, double wall_y) {
+    wall_y = std::abs(wall_y);
+    if (wall_y >= half_wall) return silent_beyond ? kNothing : rangeTo(6.0, x, a);
+    return rangeTo(wall_y >= half_gap ? 4.0 : 6.0, x, a);
+  });
 }
 
 }  // namespace
