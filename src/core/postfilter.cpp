@@ -177,8 +177,10 @@ std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const 
 // line of the wall either side (its crossings' flanks). A hole on the line of a found surface is
 // kept only when mostly silent: the echoes found part of a far mirror, its silence shows the rest.
 // Other holes on found lines add only their own mistakes (a phantom wall behind a mirror has gaps
-// too). Then the backs of free-standing mirrors (mirror_backs.h) that no found surface or hole
-// explains. Both are holes to classify: the reflected-points test must bear them out.
+// too). Any other hole less than mostly silent needs the wall going on past both its ends
+// (walledAtBothEnds). Then the backs of free-standing mirrors (mirror_backs.h) that no found
+// surface or hole explains. Both are holes to classify: the reflected-points test must bear them
+// out.
 std::vector<HoleSurface> findHoleSurfaces(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
@@ -195,16 +197,16 @@ std::vector<HoleSurface> findHoleSurfaces(
     alignToFlanks(s, pooled, o.surface_band);
     if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band)) continue;
     HoleSurface hole = describeHole(s, pooled, o.surface_band);
-    // Mostly silent, the hole shows a mirror by itself; one that brings a room back needs the
-    // wall it is a hole in.
-    if (hole.silent_share < kSilentMirrorShare && !walledAtBothEnds(s, sampled, o.surface_band))
-      continue;
+    const bool mostly_silent = hole.silent_share >= kSilentMirrorShare;
     hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {
       GlobalSurface joined = f;
       return absorbSurface(joined, s, o);
     });
-    if (!hole.extends_found || hole.silent_share >= kSilentMirrorShare)
-      holes.push_back(std::move(hole));
+    if (hole.extends_found && !mostly_silent) continue;
+    // Mostly silent, the hole shows a mirror by itself; one that brings a room back needs the
+    // wall it is a hole in (the costlier check, last).
+    if (!mostly_silent && !walledAtBothEnds(s, sampled, o.surface_band)) continue;
+    holes.push_back(std::move(hole));
   }
   const auto explained = [&](const GlobalSurface& back) {
     const auto holds = [&](GlobalSurface surface) { return absorbSurface(surface, back, o); };
