@@ -78,9 +78,10 @@ add_library(reflection_classifier_core
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/chain.cpp src/core/surface_sharing.cpp
   src/core/mapper_scan_gate.cpp src/core/mapper_tracking.cpp
-  src/core/navigation_scan.cpp)
+  src/core/navigation_scan.cpp src/core/scan_blocks.cpp
+  src/core/planar_line_model.cpp)
 target_include_directories(reflection_classifier_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES})
+target_link_libraries(reflection_classifier_core ${PCL_LIBRARIES} Threads::Threads)
 
 # Formats into and out of the core's types (ROS-free): map_server files (OpenCV, yaml-cpp),
 # surface and parameter YAML, the laser mount from a URDF (urdfdom), a SCIP echo record as an
@@ -279,11 +280,15 @@ if(CATKIN_ENABLE_TESTING)
   rc_unit_test(test_tsd_grid ${RC_EMULATED})
   rc_unit_test(test_surface_geometry reflection_classifier_core)
   rc_unit_test(test_ransac_lines reflection_classifier_core)
+  rc_unit_test(test_planar_line_model reflection_classifier_core)
+  target_include_directories(test_planar_line_model SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+  target_link_libraries(test_planar_line_model ${PCL_LIBRARIES})
   rc_unit_test(test_point_cells reflection_classifier_core)
   rc_unit_test(test_nearest_points reflection_classifier_core)
   rc_unit_test(test_material reflection_classifier_core)
   rc_unit_test(test_intensity_noise reflection_classifier_core)
   rc_unit_test(test_law_fit reflection_classifier_core)
+  rc_unit_test(test_scan_blocks reflection_classifier_core)
   rc_unit_test(test_global_surface reflection_classifier_core)
   rc_unit_test(test_hole_crossings reflection_classifier_core)
   rc_unit_test(test_hole_surfaces reflection_classifier_core)

@@ -1,6 +1,7 @@
 // One classification run over 10 000 stored scans of the museum world (keyframing off, so
-// every scan of 2.7 laps is kept), with the memory the run takes on top of the history, and the
-// relabelling of one new scan with known surfaces.
+// every scan of 2.7 laps is kept) on the default run_threads, its wall time and the CPU time of
+// all its threads, with the memory the run takes on top of the history; and the relabelling of
+// one new scan with known surfaces.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -50,6 +51,7 @@ void BM_ClassificationRun10000Scans(benchmark::State& state) {
   size_t bytes = 0;
   for (const auto& scan : h.scans) bytes += scan->bytes();
   state.counters["scans"] = h.scans.size();
+  state.counters["run_threads"] = rc::PostFilterOptions().run_threads;
   state.counters["surfaces"] = run.surfaces.size();
   state.counters["bytes_per_scan"] = static_cast<double>(bytes) / h.scans.size();
   state.counters["history_MB"] = bytes / 1e6;
@@ -74,6 +76,10 @@ void BM_LabelNewScanWithKnownSurfaces(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_ClassificationRun10000Scans)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_ClassificationRun10000Scans)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(3)
+    ->UseRealTime()
+    ->MeasureProcessCPUTime();
 BENCHMARK(BM_LabelNewScanWithKnownSurfaces)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

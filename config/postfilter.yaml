@@ -74,3 +74,6 @@ metal_law_residual: 0.1
 glass_factor: 1.2
 # Phong exponent above which a surface without reflections is metal. [1, 100000].
 metal_phong_exponent: 500.0
+# Threads a classification run spreads its passes over the stored scans on: the worker's and
+# run_threads - 1 more, for the length of the run. [1, 64].
+run_threads: 2

@@ -370,6 +370,17 @@ def counter(entry, key):
     return value if value is not None and math.isfinite(value) else None
 
 
+def run_text(run):
+    """A classification run's wall time, with its CPU time and threads when the file has them."""
+    text = fmt_measured([run_seconds(run)], "s")
+    cpu = counter(run, "cpu_time")
+    scale = SECONDS_PER_UNIT.get((run or {}).get("time_unit", "ns"))
+    threads = counter(run, "run_threads")
+    if text != MISSING and cpu is not None and scale and threads:
+        text += "; %s s of CPU on %d threads" % (fmt_significant(cpu * scale), int(threads))
+    return text
+
+
 def run_seconds(run):
     """A benchmark run's wall time per iteration in seconds, None when it has none."""
     value = counter(run, "real_time")
@@ -923,8 +934,8 @@ def readme_rows():
          fmt_measured([counter(mapper, "median_ms"), counter(mapper, "p95_ms")], "ms"), "",
          run_context(tsd)],
         hector_row(),
-        ["one classification run over 10 000 stored scans",
-         fmt_measured([run_seconds(run)], "s"), fmt_goal(AT_MOST + " 0.4 s", run_seconds(run), 0.4),
+        ["one classification run over 10 000 stored scans (wall time; CPU time of its threads)",
+         run_text(run), fmt_goal(AT_MOST + " 0.4 s", run_seconds(run), 0.4),
          run_context(postfilter)],
         ["its memory peak on top of the history",
          peak_text,

@@ -25,11 +25,12 @@ struct PooledCrossing {
 // The hole crossings of every stored scan (beams seen at least `min_facing` rad off grazing),
 // apart from those on `previous` surfaces that are no specular (a known mirror may grow by its
 // hole), and those whose beam or flank the scan saw through a found or previous surface. Those
-// on a `found` surface are marked: they place a hole's line, and the rest tell what it is.
+// on a `found` surface are marked: they place a hole's line, and the rest tell what it is. In
+// scan order, the scans spread over `threads` threads (scan_blocks.h).
 std::vector<PooledCrossing> poolHoleCrossings(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
-    double min_facing, double band);
+    double min_facing, double band, int threads = 1);
 
 // Of the crossings on a far mirror, at least this share are silent (silentMirror).
 constexpr double kSilentMirrorShare = 0.9;

@@ -10,6 +10,9 @@ namespace reflection_classifier {
 class LawFit {
  public:
   void add(double x1, double x2, double y);
+  // Adds the samples of another fit (kept as sums: the same fit as one that was given all of
+  // them, to rounding).
+  void merge(const LawFit& other);
   size_t samples() const { return samples_; }
   // (a, b, c); the least-norm solution when the samples do not span x1 or x2 (x2 always 0
   // fits y = a + b x1).

@@ -35,8 +35,9 @@ std::vector<std::shared_ptr<const StoredScan>> sampleScans(
 // Where beams of `scans` cross a thin solid wall (cells where the pre-filter's VALID single
 // returns of those scans were seen again and again) well before their own first return. Walls
 // run alongside at grazing incidence make no crossing: the beam stays within the wall's cells.
+// In scan order, the scans spread over `threads` threads (scan_blocks.h).
 std::vector<Eigen::Vector2d> wallPassings(
-    const std::vector<std::shared_ptr<const StoredScan>>& scans);
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, int threads = 1);
 
 // How the beams of `scans` cross `line` (its last 0.1 m at either end left out); a return
 // within `band` of the crossing lies on the line.

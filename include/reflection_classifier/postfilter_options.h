@@ -51,6 +51,9 @@ struct PostFilterOptions {
   // beams on. Training seeds: metals 0.03..0.05, mirrors from 0.11.
   double metal_law_residual = 0.1;
   double metal_phong_exponent = 500.0;  // n above which a surface without reflections is metal
+  // Threads a classification run spreads its passes over the stored scans on: the worker's and
+  // run_threads - 1 more, for the run only (scan_blocks.h).
+  int run_threads = 2;
 };
 
 }  // namespace reflection_classifier

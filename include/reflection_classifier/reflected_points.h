@@ -35,9 +35,9 @@ class ReflectionTest {
  public:
   // The target, from at most 1000 evenly spread scans: real returns (VALID under `labels`,
   // beams with one return) and returns seen behind a surface (AFFECTED); mirrored points fit
-  // only to those on their side of the tested surface.
+  // only to those on their side of the tested surface. Built on up to `threads` threads.
   ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                 const std::vector<std::vector<uint8_t>>& labels);
+                 const std::vector<std::vector<uint8_t>>& labels, int threads = 1);
   ~ReflectionTest();
   bool empty() const;
   // The target's real returns counted in 5 cm cells, and as the second set the returns seen

@@ -27,6 +27,8 @@ struct SurfaceEvidence {
   LawFit first_returns;              // ln I1 against ln cos theta and ln s, on the factors' beams
   std::vector<BehindPoints> behind;  // scans with min_reflected_points or more
   int observations = 0;
+  // Adds the evidence of scans labelled after these (a run labels blocks of scans apart).
+  void join(SurfaceEvidence&& later);
 };
 
 // A segment [start, end] of the fixed frame as one scan sees it: its line in the sensor frame

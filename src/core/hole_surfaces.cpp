@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "reflection_classifier/mirror_backs.h"
+#include "reflection_classifier/scan_blocks.h"
 #include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -42,26 +43,29 @@ bool nearNormal(const HoleCrossing& crossing) { return crossing.facing >= kNearN
 std::vector<PooledCrossing> poolHoleCrossings(
     const std::vector<std::shared_ptr<const StoredScan>>& scans,
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
-    double min_facing, double band) {
+    double min_facing, double band, int threads) {
   std::vector<GlobalSurface> surfaces = found, excluded;
   for (const GlobalSurface& s : previous) {
     surfaces.push_back(s);
     if (s.material != Material::kMirror && s.material != Material::kMetal) excluded.push_back(s);
   }
-  std::vector<PooledCrossing> pooled;
-  for (const auto& scan : scans) {
-    const Eigen::Vector2d sensor = scan->sensor_pose.translation();
-    for (const HoleCrossing& c : holeCrossings(*scan, min_facing)) {
-      // Behind a pane a beam may be silent because the pane reflected it away, and walls seen
-      // through panes make no flank: the rooms behind two panes of a corridor line up across it.
-      if (onASurface(c.point, excluded, band) || behindASurface(c.point, sensor, surfaces, band) ||
-          behindASurface(c.left_flank, sensor, surfaces, band) ||
-          behindASurface(c.right_flank, sensor, surfaces, band))
-        continue;
-      pooled.push_back({c, sensor, onASurface(c.point, found, band)});
-    }
-  }
-  return pooled;
+  return gatherInBlocks<PooledCrossing>(
+      scans.size(), threads, [&](size_t begin, size_t end, std::vector<PooledCrossing>& out) {
+        for (size_t i = begin; i < end; ++i) {
+          const Eigen::Vector2d sensor = scans[i]->sensor_pose.translation();
+          for (const HoleCrossing& c : holeCrossings(*scans[i], min_facing)) {
+            // Behind a pane a beam may be silent because the pane reflected it away, and walls
+            // seen through panes make no flank: the rooms behind two panes of a corridor line
+            // up across it.
+            if (onASurface(c.point, excluded, band) ||
+                behindASurface(c.point, sensor, surfaces, band) ||
+                behindASurface(c.left_flank, sensor, surfaces, band) ||
+                behindASurface(c.right_flank, sensor, surfaces, band))
+              continue;
+            out.push_back({c, sensor, onASurface(c.point, found, band)});
+          }
+        }
+      });
 }
 
 bool sensorPassedThrough(const GlobalSurface& surface,

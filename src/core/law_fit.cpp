@@ -14,6 +14,13 @@ void LawFit::add(double x1, double x2, double y) {
   ++samples_;
 }
 
+void LawFit::merge(const LawFit& other) {
+  normal_ += other.normal_;
+  moments_ += other.moments_;
+  squares_ += other.squares_;
+  samples_ += other.samples_;
+}
+
 Eigen::Vector3d LawFit::coefficients() const {
   if (samples_ == 0) return Eigen::Vector3d::Zero();
   return normal_.completeOrthogonalDecomposition().solve(moments_);

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "reflection_classifier/labels.h"
+#include "reflection_classifier/scan_blocks.h"
 #include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -164,41 +165,47 @@ std::vector<std::shared_ptr<const StoredScan>> sampleScans(
 }
 
 std::vector<Eigen::Vector2d> wallPassings(
-    const std::vector<std::shared_ptr<const StoredScan>>& scans) {
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, int threads) {
   // Solid: the pre-filter's VALID single returns, and those it puts on a known mirror (a found
   // mirror's back is labelled on the mirror once the mirror is known). Not those on panes: a
   // pane is no wall, and every beam through it would cross one.
-  std::vector<Eigen::Vector2d> returns;
-  for (const auto& scan : scans) {
-    const ScanPoints points(*scan);
-    uint32_t k = 0;
-    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
-      if (scan->echoes[b] != 1 || !scan->measured(k) || !solidLabel(scan->prefilterLabel(k)))
-        continue;
-      returns.push_back(points(b, k));
-    }
-  }
+  const std::vector<Eigen::Vector2d> returns = gatherInBlocks<Eigen::Vector2d>(
+      scans.size(), threads, [&](size_t begin, size_t end, std::vector<Eigen::Vector2d>& out) {
+        for (size_t i = begin; i < end; ++i) {
+          const StoredScan& scan = *scans[i];
+          const ScanPoints points(scan);
+          uint32_t k = 0;
+          for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
+            if (scan.echoes[b] != 1 || !scan.measured(k) || !solidLabel(scan.prefilterLabel(k)))
+              continue;
+            out.push_back(points(b, k));
+          }
+        }
+      });
   const SolidCells solid(returns);
-  std::vector<Eigen::Vector2d> passings;
-  for (const auto& scan : scans) {
-    const BeamDirections& directions = scan->directions();
-    const Eigen::Vector2d origin = scan->sensor_pose.translation();
-    const PoseTransform to_fixed(scan->sensor_pose);
-    uint32_t k = 0;
-    for (size_t b = 0; b < scan->beams(); k += scan->echoes[b++]) {
-      const double range = firstRange(*scan, k, scan->echoes[b]);
-      // Beams that bring nothing back are the holes' (hole_crossings.h).
-      if (!std::isfinite(range) || range < kNearSkip + kBehindDepth) continue;
-      const Eigen::Vector2d d = to_fixed.rotate(directions[b]);
-      const double t = solid.firstSolid(origin, d, kNearSkip, range - kBehindDepth);
-      if (t >= range - kBehindDepth) continue;
-      double end = t;
-      while (end + kCell < range && solid.solid(origin + (end + kCell) * d)) end += kCell;
-      if (end - t <= kMaxCrossingDepth && end < range - kBehindDepth)
-        passings.push_back(origin + 0.5 * (t + end) * d);
-    }
-  }
-  return passings;
+  return gatherInBlocks<Eigen::Vector2d>(
+      scans.size(), threads, [&](size_t begin, size_t end, std::vector<Eigen::Vector2d>& out) {
+        for (size_t i = begin; i < end; ++i) {
+          const StoredScan& scan = *scans[i];
+          const BeamDirections& directions = scan.directions();
+          const Eigen::Vector2d origin = scan.sensor_pose.translation();
+          const PoseTransform to_fixed(scan.sensor_pose);
+          uint32_t k = 0;
+          for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
+            const double range = firstRange(scan, k, scan.echoes[b]);
+            // Beams that bring nothing back are the holes' (hole_crossings.h).
+            if (!std::isfinite(range) || range < kNearSkip + kBehindDepth) continue;
+            const Eigen::Vector2d d = to_fixed.rotate(directions[b]);
+            const double t = solid.firstSolid(origin, d, kNearSkip, range - kBehindDepth);
+            if (t >= range - kBehindDepth) continue;
+            double end_of_wall = t;
+            while (end_of_wall + kCell < range && solid.solid(origin + (end_of_wall + kCell) * d))
+              end_of_wall += kCell;
+            if (end_of_wall - t <= kMaxCrossingDepth && end_of_wall < range - kBehindDepth)
+              out.push_back(origin + 0.5 * (t + end_of_wall) * d);
+          }
+        }
+      });
 }
 
 SidedCrossings sidedCrossings(const GlobalSurface& line,

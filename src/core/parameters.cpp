@@ -73,6 +73,7 @@ const std::vector<Field<PostFilterOptions>>& fields(const PostFilterOptions&) {
       real<O>("mirror_factor_spread", 0.0, 10.0, &O::mirror_factor_spread),
       real<O>("metal_law_residual", 0.0, 10.0, &O::metal_law_residual),
       real<O>("metal_phong_exponent", 1.0, 100000.0, &O::metal_phong_exponent),
+      whole<O>("run_threads", 1, 64, &O::run_threads),
   };
   return table;
 }

@@ -12,6 +12,7 @@
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/ransac_lines.h"
 #include "reflection_classifier/reflected_points.h"
+#include "reflection_classifier/scan_blocks.h"
 #include "reflection_classifier/surface_geometry.h"
 
 namespace reflection_classifier {
@@ -124,28 +125,30 @@ struct Candidate {
 // the pre-filter put on a surface: those include a known surface's line running on along the
 // wall, so each run's over-extension became the next run's evidence (glass partitions grew by
 // 0.4 to 1.2 m).
-std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                                      const PostFilterOptions& o) {
-  std::vector<Candidate> candidates;
-  for (size_t s = 0; s < scans.size(); ++s) {
-    const StoredScan& scan = *scans[s];
-    const ScanPoints points(scan);
-    uint32_t next = 0;
-    for (size_t i = 0; i < scan.beams(); ++i) {
-      const uint32_t begin = next;
-      next += scan.echoes[i];
-      if (next - begin < 2) continue;
-      int first = -1, last = -1;
-      for (uint32_t k = begin; k < next; ++k) {
-        if (!scan.measured(k) || scan.prefilterLabel(k) == kNoise) continue;
-        if (first < 0) first = static_cast<int>(k);
-        last = static_cast<int>(k);
+std::vector<std::vector<Candidate>> poolCandidates(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, const PostFilterOptions& o) {
+  std::vector<std::vector<Candidate>> blocks(blockCount(scans.size(), o.run_threads));
+  forEachBlock(scans.size(), o.run_threads, [&](size_t block, size_t begin, size_t end) {
+    for (size_t s = begin; s < end; ++s) {
+      const StoredScan& scan = *scans[s];
+      const ScanPoints points(scan);
+      uint32_t next = 0;
+      for (size_t i = 0; i < scan.beams(); ++i) {
+        const uint32_t first_return = next;
+        next += scan.echoes[i];
+        if (next - first_return < 2) continue;
+        int first = -1, last = -1;
+        for (uint32_t k = first_return; k < next; ++k) {
+          if (!scan.measured(k) || scan.prefilterLabel(k) == kNoise) continue;
+          if (first < 0) first = static_cast<int>(k);
+          last = static_cast<int>(k);
+        }
+        if (first >= 0 && scan.range(last) - scan.range(first) > o.echo_difference)
+          blocks[block].push_back({points(i, first), static_cast<uint32_t>(s)});
       }
-      if (first >= 0 && scan.range(last) - scan.range(first) > o.echo_difference)
-        candidates.push_back({points(i, first), static_cast<uint32_t>(s)});
     }
-  }
-  return candidates;
+  });
+  return blocks;
 }
 
 // 1. of classify: global surfaces from the pooled candidates of every stored scan, found twice:
@@ -156,14 +159,27 @@ std::vector<Candidate> poolCandidates(const std::vector<std::shared_ptr<const St
 // candidates and their points are the run's largest allocation: they go before the rest.
 std::vector<GlobalSurface> echoSurfaces(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                         const PostFilterOptions& o) {
-  const std::vector<Candidate> candidates = poolCandidates(scans, o);
+  // Per block of scans, not joined: half a million candidates are 12 MB to copy.
+  const std::vector<std::vector<Candidate>> candidates = poolCandidates(scans, o);
+  size_t pooled = 0;
+  for (const std::vector<Candidate>& block : candidates) pooled += block.size();
   // The candidates not behind `surfaces` as seen from their scan, thinned.
   const auto thinnedInFrontOf = [&](const std::vector<GlobalSurface>& surfaces) {
-    CellCentroids cells(o.cell_size, candidates.size());
-    for (const Candidate& c : candidates)
-      if (!behindASurface(c.point, scans[c.scan]->sensor_pose.translation(), surfaces,
-                          o.surface_band))
-        cells.add(c.point);
+    std::vector<std::vector<uint8_t>> behind(candidates.size());
+    forEachBlock(candidates.size(), o.run_threads, [&](size_t, size_t begin, size_t end) {
+      for (size_t b = begin; b < end; ++b) {
+        behind[b].assign(candidates[b].size(), 0);
+        for (size_t i = 0; i < candidates[b].size() && !surfaces.empty(); ++i)
+          behind[b][i] = behindASurface(candidates[b][i].point,
+                                        scans[candidates[b][i].scan]->sensor_pose.translation(),
+                                        surfaces, o.surface_band);
+      }
+    });
+    // Added in scan order: a cell's centroid is a sum.
+    CellCentroids cells(o.cell_size, pooled);
+    for (size_t b = 0; b < candidates.size(); ++b)
+      for (size_t i = 0; i < candidates[b].size(); ++i)
+        if (!behind[b][i]) cells.add(candidates[b][i].point);
     return cells.centroids();
   };
   const std::vector<GlobalSurface> first = findSurfaces(thinnedInFrontOf({}), o);
@@ -186,7 +202,7 @@ std::vector<HoleSurface> findHoleSurfaces(
     const std::vector<GlobalSurface>& found, const std::vector<GlobalSurface>& previous,
     const PostFilterOptions& o) {
   const std::vector<PooledCrossing> pooled =
-      poolHoleCrossings(scans, found, previous, o.angle_threshold, o.surface_band);
+      poolHoleCrossings(scans, found, previous, o.angle_threshold, o.surface_band, o.run_threads);
   std::vector<Eigen::Vector2d> points;
   for (const PooledCrossing& c : pooled)
     if (nearNormal(c.crossing)) points.push_back(c.crossing.point);
@@ -216,7 +232,7 @@ std::vector<HoleSurface> findHoleSurfaces(
   };
   // Passings on a found surface are its own (a pane's); what is left is fitted.
   std::vector<Eigen::Vector2d> passings;
-  for (const Eigen::Vector2d& p : wallPassings(sampled))
+  for (const Eigen::Vector2d& p : wallPassings(sampled, o.run_threads))
     if (!onASurface(p, found, o.surface_band)) passings.push_back(p);
   for (const GlobalSurface& back : findSurfaces(thin(passings, o.cell_size), o)) {
     if (!solidFromOneSide(sidedCrossings(back, sampled, o.surface_band)) || explained(back) ||
@@ -313,25 +329,40 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   //    real returns the reflected-points test aims at (with them, pose errors made a museum
   //    pane look specular). Those it took from known surfaces do not (see PrefilterVerdicts).
   //    The final labels (4.) drop those no surface bears out.
-  std::vector<SurfaceEvidence> evidence(run.surfaces.size());
+  //    Each block of scans collects its own evidence; the blocks' are joined in scan order.
   run.labels.resize(scans.size());
-  for (size_t i = 0; i < scans.size(); ++i)
-    labelScan(*scans[i], i, run.surfaces, o, nullptr, PrefilterVerdicts::kScanOwn, run.labels[i],
-              &evidence);
+  std::vector<std::vector<SurfaceEvidence>> block_evidence(
+      blockCount(scans.size(), o.run_threads), std::vector<SurfaceEvidence>(run.surfaces.size()));
+  forEachBlock(scans.size(), o.run_threads, [&](size_t block, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      labelScan(*scans[i], i, run.surfaces, o, nullptr, PrefilterVerdicts::kScanOwn, run.labels[i],
+                &block_evidence[block]);
+  });
+  std::vector<SurfaceEvidence> evidence = std::move(block_evidence.front());
+  for (size_t b = 1; b < block_evidence.size(); ++b)
+    for (size_t s = 0; s < evidence.size(); ++s) evidence[s].join(std::move(block_evidence[b][s]));
+  block_evidence.clear();
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered
   //    with ICP against the real returns of the history.
-  const ReflectionTest reflections(scans, run.labels);
+  const ReflectionTest reflections(scans, run.labels, o.run_threads);
   run.real_returns = reflections.realReturns();
   // The sensor's intensity noise, against which the law of a surface's first returns is read.
   const double intensity_noise = intensityNoise(scans, run.labels);
+  // At steep incidence only a specular surface reflects; a surface seen from too few steep
+  // views (a door along a corridor) is tested on every view that does not graze it. Each
+  // surface is tested on its own: the loop below changes a surface only after its test.
+  std::vector<ReflectionFit> fits(run.surfaces.size());
+  forEachIndex(run.surfaces.size(), o.run_threads, [&](size_t s) {
+    fits[s] = reflections.test(run.surfaces[s], evidence[s].behind, o, true);
+    if (fits[s].tested < kMinTestedScans)
+      fits[s] = reflections.test(run.surfaces[s], evidence[s].behind, o, false);
+  });
   std::vector<bool> unsupported(run.surfaces.size(), false);
+  std::vector<size_t> specular_surfaces;
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     GlobalSurface& surface = run.surfaces[s];
-    // At steep incidence only a specular surface reflects; a surface seen from too few steep
-    // views (a door along a corridor) is tested on every view that does not graze it.
-    ReflectionFit fit = reflections.test(surface, evidence[s].behind, o, true);
-    if (fit.tested < kMinTestedScans) fit = reflections.test(surface, evidence[s].behind, o, false);
+    const ReflectionFit& fit = fits[s];
     surface.evidence = summarise(
         evidence[s], fit.tested > 0 ? static_cast<double>(fit.good) / fit.tested : 0.0, fit.tested);
     surface.evidence.intensity_noise = intensity_noise;
@@ -368,11 +399,14 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
         withHoles(o, surface.evidence, hole_evidence, {surface.material, surface.confidence});
     surface.material = verdict.material;
     surface.confidence = verdict.confidence;
-    const bool specular =
-        surface.material == Material::kMirror || surface.material == Material::kMetal;
-    if (specular)
-      reflections.extendSpecular(scans, o.surface_band, std::sin(o.angle_threshold), surface);
+    if (surface.material == Material::kMirror || surface.material == Material::kMetal)
+      specular_surfaces.push_back(s);
   }
+  // Specular surfaces grow along their lines, each by itself.
+  forEachIndex(specular_surfaces.size(), o.run_threads, [&](size_t i) {
+    reflections.extendSpecular(scans, o.surface_band, std::sin(o.angle_threshold),
+                               run.surfaces[specular_surfaces[i]]);
+  });
 
   for (size_t s = run.surfaces.size(); s-- > 0;) {
     if (!unsupported[s]) continue;
@@ -382,10 +416,11 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
 
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.
   std::vector<Eigen::Vector2d> recovered;
-  for (size_t i = 0; i < scans.size(); ++i) {
-    labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), PrefilterVerdicts::kDropped,
-              run.labels[i], nullptr);
-  }
+  forEachBlock(scans.size(), o.run_threads, [&](size_t, size_t begin, size_t end) {
+    for (size_t i = begin; i < end; ++i)
+      labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), PrefilterVerdicts::kDropped,
+                run.labels[i], nullptr);
+  });
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     const GlobalSurface& surface = run.surfaces[s];
     if (surface.material != Material::kMirror && surface.material != Material::kMetal) continue;

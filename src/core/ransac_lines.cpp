@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "reflection_classifier/planar_line_model.h"
+
 namespace reflection_classifier {
 
 struct RansacLines::Cloud {
@@ -35,8 +37,7 @@ bool RansacLines::next(LineGroup& group) {
   for (size_t i = 0; stride > 1 && i < remaining_.size(); i += stride)
     scored.push_back(remaining_[i]);
   pcl::SampleConsensusModelLine<pcl::PointXYZ>::Ptr model(
-      new pcl::SampleConsensusModelLine<pcl::PointXYZ>(cloud_->points,
-                                                       stride > 1 ? scored : remaining_));
+      new PlanarLineModel(cloud_->points, stride > 1 ? scored : remaining_));
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options_.threshold);
   ransac.setMaxIterations(options_.iterations);
   std::vector<int> inliers;

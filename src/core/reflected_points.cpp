@@ -12,6 +12,7 @@
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/nearest_points.h"
 #include "reflection_classifier/point_cells.h"
+#include "reflection_classifier/scan_blocks.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
@@ -90,10 +91,12 @@ class CellCorrespondences
 struct ReflectionTest::Target {
   // `counted`: the real returns in 5 cm cells, the returns seen behind a surface as its second
   // set; `fitted`: the thinned points mirrored points are fitted to.
-  Target(std::shared_ptr<const PointDensity> counted, const std::vector<Eigen::Vector2d>& real,
+  // `real_thinned`: the real returns thinned to 5 cm cells.
+  Target(std::shared_ptr<const PointDensity> counted,
+         const std::vector<Eigen::Vector2d>& real_thinned,
          const std::vector<Eigen::Vector2d>& fitted)
       : density(std::move(counted)),
-        real_points(planarPoints(thin(real, 0.05)), kTargetCell),
+        real_points(planarPoints(real_thinned), kTargetCell),
         fit_points(planarPoints(fitted), kTargetCell) {
     for (const auto& p : fitted) fit_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
   }
@@ -110,35 +113,66 @@ struct ReflectionTest::Target {
 };
 
 ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                               const std::vector<std::vector<uint8_t>>& labels) {
+                               const std::vector<std::vector<uint8_t>>& labels, int threads) {
   // The target needs coverage, not every scan: at most kTargetScans, evenly spread.
   constexpr size_t kTargetScans = 1000;
-  std::vector<Eigen::Vector2d> real, seen_behind;
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
-  for (size_t i = 0; i < scans.size() && i < labels.size(); i += stride) {
-    const StoredScan& scan = *scans[i];
-    const ScanPoints points(scan);
-    uint32_t k = 0;
-    for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
-      for (uint32_t e = k; e < k + scan.echoes[b]; ++e) {
-        if (!scan.measured(e)) continue;
-        const Eigen::Vector2d point = points(b, e);
-        // Real: VALID returns of beams with one return. A phantom beyond the end of a found
-        // surface (or moved there by a pose error) keeps its VALID label but comes after the
-        // surface's own return.
-        if (scan.echoes[b] == 1 && labels[i][e] == kValid) real.push_back(point);
-        // A surface's reflection also shows what is seen only through another one: a panel
-        // facing a glass case reflects what stands inside, whose returns lie behind the case's
-        // panes (fitted to the real returns alone, development seed 41's aluminium panel fitted
-        // 1 scan in 21 and was taken for glass). The phantoms among them lie behind their own
-        // surface, where no mirror image of that surface falls. Not the returns on surfaces: a
-        // pane's own behind points mirror onto them (seed 12's glass partition fitted 1 in 5).
-        if (labels[i][e] == kAffected) seen_behind.push_back(point);
-      }
+  const size_t sampled = (std::min(scans.size(), labels.size()) + stride - 1) / stride;
+  // Real: VALID returns of beams with one return. A phantom beyond the end of a found surface
+  // (or moved there by a pose error) keeps its VALID label but comes after the surface's own
+  // return. A surface's reflection also shows what is seen only through another one: a panel
+  // facing a glass case reflects what stands inside, whose returns lie behind the case's panes
+  // (fitted to the real returns alone, development seed 41's aluminium panel fitted 1 scan in
+  // 21 and was taken for glass). The phantoms among them lie behind their own surface, where no
+  // mirror image of that surface falls. Not the returns on surfaces: a pane's own behind points
+  // mirror onto them (seed 12's glass partition fitted 1 in 5).
+  // visit(scan, beam, return, real, seen behind) for each measured return of the sampled scans
+  // [begin, end).
+  const auto forEachReturn = [&](size_t begin, size_t end, const auto& visit) {
+    for (size_t i = begin * stride; i < end * stride; i += stride) {
+      const StoredScan& scan = *scans[i];
+      uint32_t k = 0;
+      for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++])
+        for (uint32_t e = k; e < k + scan.echoes[b]; ++e)
+          if (scan.measured(e))
+            visit(i, b, e, scan.echoes[b] == 1 && labels[i][e] == kValid,
+                  labels[i][e] == kAffected);
     }
+  };
+  // Counted first, then written in place by each block: the real returns of 1000 scans are
+  // 14 MB, which a join would hold twice.
+  const size_t blocks = blockCount(sampled, threads);
+  std::vector<size_t> real_start(blocks + 1, 0), behind_start(blocks + 1, 0);
+  forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
+    forEachReturn(begin, end, [&](size_t, size_t, uint32_t, bool real, bool seen_behind) {
+      real_start[block + 1] += real;
+      behind_start[block + 1] += seen_behind;
+    });
+  });
+  for (size_t b = 0; b < blocks; ++b) {
+    real_start[b + 1] += real_start[b];
+    behind_start[b + 1] += behind_start[b];
   }
-  auto density = std::make_shared<const PointDensity>(real, 0.05, seen_behind);
-  target_ = std::make_unique<Target>(std::move(density), real, thin(seen_behind, real, 0.05));
+  std::vector<Eigen::Vector2d> real(real_start.back()), seen_behind(behind_start.back());
+  forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
+    Eigen::Vector2d* next_real = real.data() + real_start[block];
+    Eigen::Vector2d* next_behind = seen_behind.data() + behind_start[block];
+    std::optional<ScanPoints> points;
+    size_t points_of = scans.size();
+    forEachReturn(begin, end, [&](size_t i, size_t b, uint32_t e, bool is_real, bool behind) {
+      if (points_of != i) points.emplace(*scans[i]), points_of = i;
+      if (is_real) *next_real++ = (*points)(b, e);
+      if (behind) *next_behind++ = (*points)(b, e);
+    });
+  });
+  // Three tables of the same points, each built on its own.
+  std::shared_ptr<const PointDensity> density;
+  std::vector<Eigen::Vector2d> real_thinned, fitted;
+  runTasks(
+      {[&] { density = std::make_shared<const PointDensity>(real, 0.05, seen_behind); },
+       [&] { fitted = thin(seen_behind, real, 0.05); }, [&] { real_thinned = thin(real, 0.05); }},
+      threads);
+  target_ = std::make_unique<Target>(std::move(density), real_thinned, fitted);
 }
 
 ReflectionTest::~ReflectionTest() = default;

@@ -2,12 +2,23 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/prefilter.h"
 #include "reflection_classifier/surface_geometry.h"
 
 namespace reflection_classifier {
+
+void SurfaceEvidence::join(SurfaceEvidence&& later) {
+  phong.merge(later.phong);
+  first_returns.merge(later.first_returns);
+  factors.insert(factors.end(), later.factors.begin(), later.factors.end());
+  behind.insert(behind.end(), std::make_move_iterator(later.behind.begin()),
+                std::make_move_iterator(later.behind.end()));
+  observations += later.observations;
+  later = SurfaceEvidence();
+}
 
 bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eigen::Vector2d& end,
                  SegmentView& view) {

@@ -57,3 +57,23 @@ TEST(LawFit, EmptyAndConstant) {
   EXPECT_NEAR(fit.coefficients()[0], 4.0, 1e-9);
   EXPECT_NEAR(fit.residual(), 0.0, 1e-6);
 }
+
+// Two fits merged are the fit of all their samples: the blocks of a run's scans fit apart.
+TEST(LawFit, MergedFitsAreTheFitOfAllTheirSamples) {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> x(-2.0, 0.0), noise(-0.1, 0.1);
+  rc::LawFit all, first, second;
+  for (int i = 0; i < 5000; ++i) {
+    const double x1 = x(rng), x2 = x(rng), y = 3.0 + 2.0 * x1 - 0.5 * x2 + noise(rng);
+    all.add(x1, x2, y);
+    (i < 1700 ? first : second).add(x1, x2, y);
+  }
+  first.merge(second);
+  EXPECT_EQ(first.samples(), all.samples());
+  EXPECT_NEAR((first.coefficients() - all.coefficients()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(first.residual(), all.residual(), 1e-9);
+  EXPECT_NEAR(first.coefficients()[1], 2.0, 0.01);
+  rc::LawFit empty;
+  empty.merge(rc::LawFit());
+  EXPECT_EQ(empty.samples(), 0u);
+}
