@@ -307,6 +307,38 @@ TEST(PostFilter, MetalFacingAGlassCaseIsMetal) {
   }
 }
 
+// A run spread over threads joins what its blocks of scans gathered in scan order: the labels,
+// the surfaces' ends and materials are those of one thread, and the evidence sums the same to
+// rounding (a glass case facing an aluminium panel: holes, reflected points, the material rule).
+TEST(PostFilter, ARunIsTheSameOnOneThreadAndOnSeveral) {
+  const EmulatedHistory h = recordHistory(rc::emulator::generateScene(41).world, 3264);
+  rc::PostFilterOptions one_thread;
+  one_thread.run_threads = 1;
+  const rc::ClassificationRun alone = rc::classify(h.scans, {}, one_thread);
+  ASSERT_GE(alone.surfaces.size(), 3u);
+  for (const int threads : {2, 3}) {
+    rc::PostFilterOptions options;
+    options.run_threads = threads;
+    const rc::ClassificationRun run = rc::classify(h.scans, {}, options);
+    EXPECT_EQ(run.labels, alone.labels) << threads << " threads";
+    ASSERT_EQ(run.surfaces.size(), alone.surfaces.size()) << threads << " threads";
+    for (size_t s = 0; s < run.surfaces.size(); ++s) {
+      const rc::GlobalSurface &a = alone.surfaces[s], &b = run.surfaces[s];
+      EXPECT_EQ(b.start, a.start);
+      EXPECT_EQ(b.end, a.end);
+      EXPECT_EQ(b.material, a.material);
+      EXPECT_EQ(b.evidence.reflection_tested, a.evidence.reflection_tested);
+      EXPECT_EQ(b.evidence.factor_scans, a.evidence.factor_scans);
+      EXPECT_EQ(b.evidence.phong_samples, a.evidence.phong_samples);
+      EXPECT_EQ(b.evidence.observations, a.evidence.observations);
+      EXPECT_EQ(b.evidence.intensity_factor, a.evidence.intensity_factor);
+      EXPECT_NEAR(b.evidence.phong_exponent, a.evidence.phong_exponent, 1e-9);
+      EXPECT_NEAR(b.evidence.law_residual, a.evidence.law_residual, 1e-9);
+      EXPECT_NEAR(b.confidence, a.confidence, 1e-9);
+    }
+  }
+}
+
 TEST(PostFilter, LaterRunsKeepIdsAndLabelNewScans) {
   const EmulatedHistory h = recordHistory("experiment1.yaml", 2000);
   const rc::PostFilterOptions options;
