@@ -126,16 +126,17 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   // 21 and was taken for glass). The phantoms among them lie behind their own surface, where no
   // mirror image of that surface falls. Not the returns on surfaces: a pane's own behind points
   // mirror onto them (seed 12's glass partition fitted 1 in 5).
-  // visit(scan, beam, return, real, seen behind) for each measured return of the sampled scans
-  // [begin, end).
+  // visit(its scan's points, beam, return, real, seen behind) for each measured return of the
+  // sampled scans [begin, end).
   const auto forEachReturn = [&](size_t begin, size_t end, const auto& visit) {
     for (size_t i = begin * stride; i < end * stride; i += stride) {
       const StoredScan& scan = *scans[i];
+      const ScanPoints points(scan);
       uint32_t k = 0;
       for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++])
         for (uint32_t e = k; e < k + scan.echoes[b]; ++e)
           if (scan.measured(e))
-            visit(i, b, e, scan.echoes[b] == 1 && labels[i][e] == kValid,
+            visit(points, b, e, scan.echoes[b] == 1 && labels[i][e] == kValid,
                   labels[i][e] == kAffected);
     }
   };
@@ -144,10 +145,11 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   const size_t blocks = blockCount(sampled, threads);
   std::vector<size_t> real_start(blocks + 1, 0), behind_start(blocks + 1, 0);
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
-    forEachReturn(begin, end, [&](size_t, size_t, uint32_t, bool real, bool seen_behind) {
-      real_start[block + 1] += real;
-      behind_start[block + 1] += seen_behind;
-    });
+    forEachReturn(begin, end,
+                  [&](const ScanPoints&, size_t, uint32_t, bool real, bool seen_behind) {
+                    real_start[block + 1] += real;
+                    behind_start[block + 1] += seen_behind;
+                  });
   });
   for (size_t b = 0; b < blocks; ++b) {
     real_start[b + 1] += real_start[b];
@@ -157,13 +159,11 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
     Eigen::Vector2d* next_real = real.data() + real_start[block];
     Eigen::Vector2d* next_behind = seen_behind.data() + behind_start[block];
-    std::optional<ScanPoints> points;
-    size_t points_of = scans.size();
-    forEachReturn(begin, end, [&](size_t i, size_t b, uint32_t e, bool is_real, bool behind) {
-      if (points_of != i) points.emplace(*scans[i]), points_of = i;
-      if (is_real) *next_real++ = (*points)(b, e);
-      if (behind) *next_behind++ = (*points)(b, e);
-    });
+    forEachReturn(begin, end,
+                  [&](const ScanPoints& points, size_t b, uint32_t e, bool is_real, bool behind) {
+                    if (is_real) *next_real++ = points(b, e);
+                    if (behind) *next_behind++ = points(b, e);
+                  });
   });
   // Three tables of the same points, each built on its own.
   std::shared_ptr<const PointDensity> density;
