@@ -36,6 +36,12 @@ double rangeToLine(const LineFit& line, const Eigen::Vector2d& d) {
   return std::abs(facing) < 1e-3 ? 0.0 : line.offset / facing;
 }
 
+struct BeamFronts {
+  std::vector<Eigen::Vector2d> front;
+  std::vector<double> range;
+  std::vector<uint8_t> has, wall, silent;
+};
+
 }  // namespace
 
 std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facing) {
@@ -43,14 +49,20 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
   const size_t n = scan.beams();
   // The front return of each beam in the sensor frame, if any (range 0 without). Reused per
   // thread: a run asks this of every stored scan.
-  thread_local std::vector<Eigen::Vector2d> front;
-  thread_local std::vector<double> range;
-  thread_local std::vector<uint8_t> has, wall, silent;
-  front.assign(n, Eigen::Vector2d::Zero());
-  range.assign(n, 0.0);
-  has.assign(n, 0);
-  wall.assign(n, 0);
-  silent.assign(n, 1);
+  thread_local BeamFronts fronts;
+  fronts.front.assign(n, Eigen::Vector2d::Zero());
+  fronts.range.assign(n, 0.0);
+  fronts.has.assign(n, 0);
+  fronts.wall.assign(n, 0);
+  fronts.silent.assign(n, 1);
+  // Through plain pointers: in a shared library every use of a thread_local looks its address
+  // up, and a byte stored may alias a vector's own pointers, which the loops then reload (a
+  // third of this function's time).
+  Eigen::Vector2d* const front = fronts.front.data();
+  double* const range = fronts.range.data();
+  uint8_t* const has = fronts.has.data();
+  uint8_t* const wall = fronts.wall.data();
+  uint8_t* const silent = fronts.silent.data();
   const BeamDirections& direction = scan.directions();
   uint32_t next = 0;
   for (size_t b = 0; b < n; ++b) {
@@ -93,7 +105,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
     }
     left_indices.clear();
     for (size_t b = left; b <= p; ++b) left_indices.push_back(static_cast<int>(b));
-    const LineFit left_line = fitLine(front, left_indices);
+    const LineFit left_line = fitLine(fronts.front, left_indices);
     size_t q = p + 1;
     while (q < n && q - p <= kMaxGapBeams && deep(left_line, q) &&
            (front[p] - rangeToLine(left_line, direction[q]) * direction[q]).norm() <= kMaxGapLength)
@@ -105,7 +117,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
     // One line through both flanks; the gap must stay deep behind it.
     flanks = left_indices;
     for (size_t b = q; b < q + kFlankBeams; ++b) flanks.push_back(static_cast<int>(b));
-    const LineFit line = fitLine(front, flanks);
+    const LineFit line = fitLine(fronts.front, flanks);
     bool straight = true;
     for (int b : flanks)
       straight = straight && std::abs(line.normal.dot(front[b]) - line.offset) <= kFlankTolerance;

@@ -129,6 +129,13 @@ std::vector<std::vector<Candidate>> poolCandidates(
     const std::vector<std::shared_ptr<const StoredScan>>& scans, const PostFilterOptions& o) {
   std::vector<std::vector<Candidate>> blocks(blockCount(scans.size(), o.run_threads));
   forEachBlock(scans.size(), o.run_threads, [&](size_t block, size_t begin, size_t end) {
+    // Reserved for the returns past a beam's first, which bounds the beams with more than one
+    // unless some beam has none: grown by doubling, a block's 6 MB of candidates touched 15 MB
+    // of fresh pages and copied 7, where capacity never written costs no memory.
+    size_t bound = 0;
+    for (size_t s = begin; s < end; ++s)
+      bound += scans[s]->returns() - std::min(scans[s]->returns(), scans[s]->beams());
+    blocks[block].reserve(bound);
     for (size_t s = begin; s < end; ++s) {
       const StoredScan& scan = *scans[s];
       const ScanPoints points(scan);
@@ -421,11 +428,21 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), PrefilterVerdicts::kDropped,
                 run.labels[i], nullptr);
   });
+  const auto reflects = [&](size_t s) {
+    return run.surfaces[s].material == Material::kMirror ||
+           run.surfaces[s].material == Material::kMetal;
+  };
+  // Reserved: grown by doubling, the 3 MB of reflections touched twice that in fresh pages.
+  size_t behind_points = 0;
+  for (size_t s = 0; s < run.surfaces.size(); ++s)
+    if (reflects(s))
+      for (const BehindPoints& scan_points : evidence[s].behind)
+        behind_points += scan_points.points.size();
+  recovered.reserve(behind_points);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
-    const GlobalSurface& surface = run.surfaces[s];
-    if (surface.material != Material::kMirror && surface.material != Material::kMetal) continue;
+    if (!reflects(s)) continue;
     for (const BehindPoints& scan_points : evidence[s].behind) {
-      for (const auto& p : scan_points.points) recovered.push_back(surface.reflect(p));
+      for (const auto& p : scan_points.points) recovered.push_back(run.surfaces[s].reflect(p));
     }
   }
   run.recovered = thin(recovered, 0.03);
