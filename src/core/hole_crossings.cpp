@@ -36,6 +36,7 @@ double rangeToLine(const LineFit& line, const Eigen::Vector2d& d) {
   return std::abs(facing) < 1e-3 ? 0.0 : line.offset / facing;
 }
 
+// holeCrossings' per-beam arrays, one set per thread.
 struct BeamFronts {
   std::vector<Eigen::Vector2d> front;
   std::vector<double> range;
