@@ -94,4 +94,9 @@ struct MaterialLabels {
 };
 MaterialLabels labelsOf(Material material);
 
+// Mirror or metal: what lies behind the surface is a reflection, never an object.
+inline bool isSpecular(Material material) {
+  return material == Material::kMirror || material == Material::kMetal;
+}
+
 }  // namespace reflection_classifier

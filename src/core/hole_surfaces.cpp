@@ -47,7 +47,7 @@ std::vector<PooledCrossing> poolHoleCrossings(
   std::vector<GlobalSurface> surfaces = found, excluded;
   for (const GlobalSurface& s : previous) {
     surfaces.push_back(s);
-    if (s.material != Material::kMirror && s.material != Material::kMetal) excluded.push_back(s);
+    if (!isSpecular(s.material)) excluded.push_back(s);
   }
   return gatherInBlocks<PooledCrossing>(
       scans.size(), threads, [&](size_t begin, size_t end, std::vector<PooledCrossing>& out) {

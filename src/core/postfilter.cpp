@@ -406,8 +406,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
         withHoles(o, surface.evidence, hole_evidence, {surface.material, surface.confidence});
     surface.material = verdict.material;
     surface.confidence = verdict.confidence;
-    if (surface.material == Material::kMirror || surface.material == Material::kMetal)
-      specular_surfaces.push_back(s);
+    if (isSpecular(surface.material)) specular_surfaces.push_back(s);
   }
   // Specular surfaces grow along their lines, each by itself.
   forEachIndex(specular_surfaces.size(), o.run_threads, [&](size_t i) {
@@ -428,10 +427,7 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
       labelScan(*scans[i], i, run.surfaces, o, run.real_returns.get(), PrefilterVerdicts::kDropped,
                 run.labels[i], nullptr);
   });
-  const auto reflects = [&](size_t s) {
-    return run.surfaces[s].material == Material::kMirror ||
-           run.surfaces[s].material == Material::kMetal;
-  };
+  const auto reflects = [&](size_t s) { return isSpecular(run.surfaces[s].material); };
   // Reserved: grown by doubling, the 3 MB of reflections touched twice that in fresh pages.
   size_t behind_points = 0;
   for (size_t s = 0; s < run.surfaces.size(); ++s)

@@ -41,8 +41,7 @@ std::vector<GlobalSurface> worldSurfaces(const emulator::World& world, bool spec
   std::vector<GlobalSurface> surfaces;
   for (const emulator::Segment& segment : world.segments) {
     const Material m = truthMaterial(segment);
-    const bool is_specular = m == Material::kMirror || m == Material::kMetal;
-    if ((specular && is_specular) || (glass && m == Material::kGlass)) {
+    if ((specular && isSpecular(m)) || (glass && m == Material::kGlass)) {
       GlobalSurface s;
       s.start = segment.from;
       s.end = segment.to;
@@ -118,8 +117,7 @@ std::vector<SurfacePoint> surfacePoints(const emulator::World& world, bool specu
   std::vector<SurfacePoint> points;
   for (size_t k = 0; k < world.segments.size(); ++k) {
     const Material m = truthMaterial(world.segments[k]);
-    const bool is_specular = m == Material::kMirror || m == Material::kMetal;
-    if (!((specular && is_specular) || (glass && m == Material::kGlass))) continue;
+    if (!((specular && isSpecular(m)) || (glass && m == Material::kGlass))) continue;
     const Eigen::Vector2d from = world.segments[k].from, along = world.segments[k].to - from;
     const double length = along.norm();
     const Eigen::Vector2d direction = along / length;
