@@ -86,6 +86,11 @@ class TsdGrid {
   // Signed distance (m) at a point, bilinear; false where any of the 4 cells is unobserved.
   bool distanceAt(const Eigen::Vector2d& p, double& distance,
                   Eigen::Vector2d* gradient = nullptr) const;
+  // distanceAt() at every point, with its gradient; `valid[i]` is its result. The cells of a
+  // point a few ahead are fetched while one is interpolated: a map is larger than the caches,
+  // and a scan's points walk across it.
+  void distancesAt(const std::vector<Eigen::Vector2d>& points, std::vector<double>& distances,
+                   std::vector<Eigen::Vector2d>& gradients, std::vector<uint8_t>& valid) const;
   // Model ranges: zero crossing per beam, interpolated; +inf where none within max_range.
   RangeScan rayCast(const Pose2D& sensor_pose, const std::vector<float>& angles,
                     std::vector<Eigen::Vector2d>* normals = nullptr) const;
@@ -115,6 +120,8 @@ class TsdGrid {
     TsdCell cells[kPartitionSize * kPartitionSize];
   };
   TsdCell& touch(int64_t x, int64_t y);
+  // Starts loading the cells distanceAt(p) reads.
+  void prefetchCells(const Eigen::Vector2d& p) const;
   // Weighted running average with the weight cap.
   void updateCell(TsdCell& cell, float distance) const;
   static uint64_t key(int64_t px, int64_t py) {

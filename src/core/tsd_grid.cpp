@@ -301,6 +301,34 @@ bool TsdGrid::distanceAt(const Eigen::Vector2d& p, double& distance,
   return true;
 }
 
+void TsdGrid::prefetchCells(const Eigen::Vector2d& p) const {
+  if (!contains(p)) return;
+  const double size = options_.cell_size;
+  const int64_t x0 = floorIndex(p.x() / size - 0.5), y0 = floorIndex(p.y() / size - 0.5);
+  const Partition* partition = find(partitionOf(x0), partitionOf(y0));
+  if (!partition) return;
+  // Both rows of the four cells; the second, in the next partition, is left to the lookup.
+  __builtin_prefetch(&partition->cells[localIndex(x0, y0)]);
+  if ((y0 & kLocalMask) != kLocalMask)
+    __builtin_prefetch(&partition->cells[localIndex(x0, y0 + 1)]);
+}
+
+void TsdGrid::distancesAt(const std::vector<Eigen::Vector2d>& points,
+                          std::vector<double>& distances, std::vector<Eigen::Vector2d>& gradients,
+                          std::vector<uint8_t>& valid) const {
+  // Points ahead whose cells are on their way.
+  constexpr size_t kAhead = 8;
+  const size_t n = points.size();
+  distances.resize(n);
+  gradients.resize(n);
+  valid.resize(n);
+  for (size_t i = 0; i < std::min(n, kAhead); ++i) prefetchCells(points[i]);
+  for (size_t i = 0; i < n; ++i) {
+    if (i + kAhead < n) prefetchCells(points[i + kAhead]);
+    valid[i] = distanceAt(points[i], distances[i], &gradients[i]);
+  }
+}
+
 RangeScan TsdGrid::rayCast(const Pose2D& sensor_pose, const std::vector<float>& angles,
                            std::vector<Eigen::Vector2d>* normals) const {
   RangeScan out;

@@ -61,6 +61,11 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   bool gave_up = false;
   Eigen::Matrix3d scan_information = Eigen::Matrix3d::Zero();
   Eigen::Vector3d pulled = Eigen::Vector3d::Zero();  // the prior's share of the last gradient
+  // A level's points placed at the current pose, and the field there.
+  std::vector<Eigen::Vector2d> placed, gradients;
+  std::vector<double> distances;
+  std::vector<uint8_t> in_field;
+  placed.reserve(points.size());
   for (int stride : {4, 2, 1}) {
     for (int iteration = 0; iteration < o.iterations; ++iteration) {
       Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
@@ -68,12 +73,17 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
       const double c = std::cos(xi.z()), s = std::sin(xi.z());
       valid = 0;
       sq = 0.0;
+      placed.clear();
       for (size_t i = 0; i < points.size(); i += stride) {
         const Eigen::Vector2d& p = points[i];
-        const Eigen::Vector2d q(xi.x() + c * p.x() - s * p.y(), xi.y() + s * p.x() + c * p.y());
-        double d;
-        Eigen::Vector2d grad;
-        if (!grid.distanceAt(q, d, &grad) || std::abs(d) >= 0.95 * band) continue;
+        placed.emplace_back(xi.x() + c * p.x() - s * p.y(), xi.y() + s * p.x() + c * p.y());
+      }
+      grid.distancesAt(placed, distances, gradients, in_field);
+      for (size_t i = 0, k = 0; i < points.size(); i += stride, ++k) {
+        const Eigen::Vector2d& p = points[i];
+        const double d = distances[k];
+        const Eigen::Vector2d& grad = gradients[k];
+        if (!in_field[k] || std::abs(d) >= 0.95 * band) continue;
         ++valid;
         sq += d * d;
         const Eigen::Vector3d j(

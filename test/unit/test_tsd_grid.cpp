@@ -61,6 +61,36 @@ TEST(TsdGrid, ZeroCrossingsOnTheWallsWithinOneCell) {
   EXPECT_GT(grid.partitions(), 1u);
 }
 
+TEST(TsdGrid, DistancesAtManyPointsAreDistanceAtEach) {
+  const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
+  const rc::TsdGrid grid = roomGrid(model);
+  // A sweep over the room and past it (unobserved cells), across partition edges (every
+  // 1.6 m at 2.5 cm cells), with points outside the extent and NaN among them.
+  std::vector<Eigen::Vector2d> points;
+  for (double y = -1.0; y < 5.0; y += 0.0137)
+    for (double x = -1.0; x < 7.0; x += 0.219) points.emplace_back(x, y);
+  points.emplace_back(1e19, 0.0);
+  points.emplace_back(std::numeric_limits<double>::quiet_NaN(), 1.0);
+  std::vector<double> distances;
+  std::vector<Eigen::Vector2d> gradients;
+  std::vector<uint8_t> valid;
+  grid.distancesAt(points, distances, gradients, valid);
+  ASSERT_EQ(valid.size(), points.size());
+  size_t in_field = 0;
+  for (size_t i = 0; i < points.size(); ++i) {
+    double d = 0.0;
+    Eigen::Vector2d g;
+    const bool one = grid.distanceAt(points[i], d, &g);
+    ASSERT_EQ(bool(valid[i]), one) << "point " << points[i].transpose();
+    if (!one) continue;
+    ++in_field;
+    EXPECT_EQ(distances[i], d);
+    EXPECT_EQ(gradients[i], g);
+  }
+  EXPECT_GT(in_field, points.size() / 4);
+  EXPECT_LT(in_field, points.size());
+}
+
 TEST(TsdGrid, RayCastReturnsTheWalls) {
   const emulator::ScannerModel model(emulator::parseWorld(kRoom, "room.yaml"), 1);
   const rc::TsdGrid grid = roomGrid(model);
