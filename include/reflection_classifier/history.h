@@ -35,8 +35,9 @@ struct StoredScan {
   static constexpr uint16_t kError = 1;
   static constexpr size_t kBlock = 16;
 
-  // Why the scan cannot be stored ("" when it can): more than 65535 returns, more than 255 on
-  // one beam, a label count that is not the return count, or a label that is no Label.
+  // Why the scan cannot be stored ("" when it can): more than 65535 returns or beams (a run
+  // keeps returns as 16-bit beam and return numbers), more than 255 on one beam, a label count that
+  // is not the return count, or a label that is no Label.
   static std::string unstorable(const EchoScan& scan, const std::vector<uint8_t>& labels);
   // nullptr for an unstorable scan.
   static std::shared_ptr<StoredScan> fromScan(const EchoScan& scan,
@@ -53,10 +54,12 @@ struct StoredScan {
   bool measured(size_t k) const { return range_mm[k] > kError; }
   double range(size_t k) const { return range_mm[k] * 0.001; }
   // Range k in m as the core's scans carry it: +inf for "no object", NaN for an error code.
-  float rangeOrCode(size_t k) const {
-    return range_mm[k] == kNoObject ? std::numeric_limits<float>::infinity()
-           : range_mm[k] == kError  ? std::numeric_limits<float>::quiet_NaN()
-                                    : static_cast<float>(range(k));
+  float rangeOrCode(size_t k) const { return rangeOfCode(range_mm[k]); }
+  // A stored range (mm or a code) as the core's scans carry it.
+  static float rangeOfCode(uint16_t mm) {
+    return mm == kNoObject ? std::numeric_limits<float>::infinity()
+           : mm == kError  ? std::numeric_limits<float>::quiet_NaN()
+                           : static_cast<float>(mm * 0.001);
   }
   double angle(size_t beam) const {
     return angle_min + angle_increment * static_cast<double>(beam);

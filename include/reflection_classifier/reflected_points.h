@@ -19,11 +19,19 @@ namespace reflection_classifier {
 
 // One scan's returns behind a surface for the reflected-points test: the first returns behind
 // it of beams that met it first and not at grazing incidence, those of beams steeper than
-// reflection_test_angle first (`steep` of them).
+// reflection_test_angle first (`steep` of them). Kept as the returns' places in the stored scan,
+// 4 bytes each, not as points: a run over 10 000 scans gathers millions, and the test reads
+// at most max_icp_scans scans of a surface's.
 struct BehindPoints {
-  size_t scan = 0;
-  std::vector<Eigen::Vector2d> points;  // fixed frame
+  struct Return {
+    uint16_t beam, k;  // StoredScan: at most 65535 beams and returns
+  };
+  size_t scan = 0;  // index in the run's scans
+  std::vector<Return> returns;
   size_t steep = 0;
+
+  // The first `count` of them as points in the fixed frame (ScanPoints of `stored`, their scan).
+  std::vector<Eigen::Vector2d> points(const StoredScan& stored, size_t count) const;
 };
 
 struct ReflectionFit {
@@ -35,9 +43,12 @@ class ReflectionTest {
  public:
   // The target, from at most 1000 evenly spread scans: real returns (VALID under `labels`,
   // beams with one return) and returns seen behind a surface (AFFECTED); mirrored points fit
-  // only to those on their side of the tested surface. Built on up to `threads` threads.
+  // only to those on their side of the tested surface. Built on up to `threads` threads. The
+  // test reads behind points from `scans`, which must outlive it.
   ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                  const std::vector<std::vector<uint8_t>>& labels, int threads = 1);
+  ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>&&,
+                 const std::vector<std::vector<uint8_t>>&, int = 1) = delete;  // it would dangle
   ~ReflectionTest();
   bool empty() const;
   // The target's real returns counted in 5 cm cells, and as the second set the returns seen
@@ -82,6 +93,7 @@ class ReflectionTest {
 
   struct Target;
   std::unique_ptr<Target> target_;
+  const std::vector<std::shared_ptr<const StoredScan>>& scans_;
 };
 
 }  // namespace reflection_classifier

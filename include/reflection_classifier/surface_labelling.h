@@ -44,7 +44,7 @@ bool viewSegment(const StoredScan& scan, const Eigen::Vector2d& start, const Eig
                  SegmentView& view);
 
 // Where each beam of the view's sector that faces the line (facing >= min_facing, and never
-// parallel to it) crosses it: visit(first return, end of its returns, direction, facing,
+// parallel to it) crosses it: visit(beam, first return, end of its returns, direction, facing,
 // crossing range, u), u the distance along the segment from its start (outside [0, length] for
 // a beam that passes beside an end: the sector is half a beam wider on each side than the
 // segment).
@@ -62,7 +62,8 @@ void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min
     const double facing = view.normal.dot(d);
     if (facing < min_facing) continue;
     const double crossing = view.offset / facing;
-    visit(first, next, d, facing, crossing, view.along.dot(crossing * d - view.a));
+    visit(static_cast<size_t>(i), first, next, d, facing, crossing,
+          view.along.dot(crossing * d - view.a));
   }
 }
 

@@ -11,6 +11,8 @@ namespace reflection_classifier {
 std::string StoredScan::unstorable(const EchoScan& scan, const std::vector<uint8_t>& labels) {
   if (scan.returns() > 65535)
     return std::to_string(scan.returns()) + " returns (at most 65535 can be stored)";
+  if (scan.beams() > 65535)
+    return std::to_string(scan.beams()) + " beams (at most 65535 can be stored)";
   if (labels.size() != scan.returns())
     return std::to_string(labels.size()) + " labels for " + std::to_string(scan.returns()) +
            " returns";

@@ -219,7 +219,7 @@ SidedCrossings sidedCrossings(const GlobalSurface& line,
     if (!viewSegment(*scan, line.start, line.end, view)) continue;
     const int side = n.dot(scan->sensor_pose.translation() - line.start) > 0.0 ? 0 : 1;
     forEachCrossing(*scan, view, kNearNormalFacing,
-                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
+                    [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
                         double crossing, double u) {
                       if (u < kEndMargin || u > length - kEndMargin) return;
                       const double range = firstRange(*scan, first, next - first);

@@ -433,12 +433,14 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   for (size_t s = 0; s < run.surfaces.size(); ++s)
     if (reflects(s))
       for (const BehindPoints& scan_points : evidence[s].behind)
-        behind_points += scan_points.points.size();
+        behind_points += scan_points.returns.size();
   recovered.reserve(behind_points);
   for (size_t s = 0; s < run.surfaces.size(); ++s) {
     if (!reflects(s)) continue;
     for (const BehindPoints& scan_points : evidence[s].behind) {
-      for (const auto& p : scan_points.points) recovered.push_back(run.surfaces[s].reflect(p));
+      const ScanPoints points(*scans[scan_points.scan]);
+      for (const BehindPoints::Return& r : scan_points.returns)
+        recovered.push_back(run.surfaces[s].reflect(points(r.beam, r.k)));
     }
   }
   run.recovered = thin(recovered, 0.03);

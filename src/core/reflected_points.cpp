@@ -112,8 +112,18 @@ struct ReflectionTest::Target {
   pcl::search::KdTree<pcl::PointXYZ>::Ptr unused_tree{new pcl::search::KdTree<pcl::PointXYZ>};
 };
 
+std::vector<Eigen::Vector2d> BehindPoints::points(const StoredScan& stored, size_t count) const {
+  const ScanPoints placed(stored);
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(std::min(count, returns.size()));
+  for (size_t i = 0; i < returns.size() && i < count; ++i)
+    out.push_back(placed(returns[i].beam, returns[i].k));
+  return out;
+}
+
 ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                               const std::vector<std::vector<uint8_t>>& labels, int threads) {
+                               const std::vector<std::vector<uint8_t>>& labels, int threads)
+    : scans_(scans) {
   // The target needs coverage, not every scan: at most kTargetScans, evenly spread.
   constexpr size_t kTargetScans = 1000;
   const size_t stride = std::max<size_t>(1, scans.size() / kTargetScans);
@@ -220,19 +230,24 @@ GlobalSurface ReflectionTest::reflectingLine(const GlobalSurface& fitted,
 // first asked for: both lines and the line search use them.
 class ReflectionTest::ThinnedBehind {
  public:
-  ThinnedBehind(std::vector<const BehindPoints*> scans, bool steep_only)
-      : scans_(std::move(scans)), steep_only_(steep_only), thinned_(scans_.size()) {}
+  ThinnedBehind(const std::vector<std::shared_ptr<const StoredScan>>& stored,
+                std::vector<const BehindPoints*> scans, bool steep_only)
+      : stored_(stored),
+        scans_(std::move(scans)),
+        steep_only_(steep_only),
+        thinned_(scans_.size()) {}
   size_t size() const { return scans_.size(); }
   const std::vector<Eigen::Vector2d>& operator[](size_t j) {
     if (!thinned_[j]) {
-      const std::vector<Eigen::Vector2d>& all = scans_[j]->points;
-      const size_t used = steep_only_ ? scans_[j]->steep : all.size();
-      thinned_[j] = thin(std::vector<Eigen::Vector2d>(all.begin(), all.begin() + used), 0.05);
+      const BehindPoints& behind = *scans_[j];
+      const size_t used = steep_only_ ? behind.steep : behind.returns.size();
+      thinned_[j] = thin(behind.points(*stored_[behind.scan], used), 0.05);
     }
     return *thinned_[j];
   }
 
  private:
+  const std::vector<std::shared_ptr<const StoredScan>>& stored_;
   std::vector<const BehindPoints*> scans_;
   bool steep_only_;
   std::vector<std::optional<std::vector<Eigen::Vector2d>>> thinned_;
@@ -244,9 +259,9 @@ ReflectionFit ReflectionTest::test(const GlobalSurface& fitted,
   if (empty() || behind.empty() || o.max_icp_scans <= 0) return ReflectionFit();
   std::vector<const BehindPoints*> scans;
   for (const BehindPoints& b : behind)
-    if (static_cast<int>(steep_only ? b.steep : b.points.size()) >= o.min_reflected_points)
+    if (static_cast<int>(steep_only ? b.steep : b.returns.size()) >= o.min_reflected_points)
       scans.push_back(&b);
-  ThinnedBehind thinned(std::move(scans), steep_only);
+  ThinnedBehind thinned(scans_, std::move(scans), steep_only);
   // The surface is tested along its fitted line and along the one it reflects along best
   // (reflectingLine, judged on a few scans spread over those tested); the better fit counts.
   constexpr size_t kLineScans = 10;

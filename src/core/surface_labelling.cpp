@@ -152,11 +152,11 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     double sum_first = 0.0, sum_second = 0.0;
     int factor_beams = 0;
     bool observed = false;
-    std::vector<Eigen::Vector2d> steep_points, other_points;
+    std::vector<BehindPoints::Return> steep_points, other_points;
     forEachCrossing(
         scan, view, 0.0,
-        [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing, double crossing,
-            double u) {
+        [&](size_t beam, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double facing,
+            double crossing, double u) {
           // Within angle_threshold of the surface plane even glass reflects: what lies behind
           // is a reflection, whatever the surface is made of (untyped too).
           const bool grazing = facing < min_facing;
@@ -218,7 +218,7 @@ void labelScan(const StoredScan& scan, size_t scan_index,
               // display cases fitted in 3 scans of 10 and were typed metal.
               if (!grazing && takes_next_behind) {
                 (facing >= test_facing ? steep_points : other_points)
-                    .push_back(to_fixed.apply(r * d));
+                    .push_back({static_cast<uint16_t>(beam), static_cast<uint16_t>(k)});
                 takes_next_behind = false;
               }
             }
@@ -243,8 +243,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
       e.factors.push_back(sum_second / sum_first);
     if (static_cast<int>(steep_points.size() + other_points.size()) >= o.min_reflected_points) {
       BehindPoints behind{scan_index, std::move(steep_points), 0};
-      behind.steep = behind.points.size();
-      behind.points.insert(behind.points.end(), other_points.begin(), other_points.end());
+      behind.steep = behind.returns.size();
+      behind.returns.insert(behind.returns.end(), other_points.begin(), other_points.end());
       e.behind.push_back(std::move(behind));
     }
   }
@@ -266,7 +266,7 @@ void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans
     if (!viewSegment(*scan, a, b, view)) continue;
     const PoseTransform to_fixed(scan->sensor_pose);
     forEachCrossing(*scan, view, min_facing,
-                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
+                    [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
                         double crossing, double u) {
                       // Beams that cross the line beside the piece (on the surface next to a
                       // short piece) say nothing about the piece.
@@ -295,7 +295,7 @@ LineCrossings countCrossings(const std::vector<std::shared_ptr<const StoredScan>
     SegmentView view;
     if (!viewSegment(scan, a, b, view)) continue;
     forEachCrossing(scan, view, min_facing,
-                    [&](uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
+                    [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d&, double,
                         double crossing, double u) {
                       if (u < 0.0 || u >= length) return;
                       const size_t at = std::min(bins - 1, static_cast<size_t>(u / bin));

@@ -22,7 +22,7 @@ ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredSca
   msg.scan_beam_offset.reserve(scans.size() + 1);
   msg.scan_return_offset.reserve(scans.size() + 1);
   msg.echoes.reserve(beams);
-  msg.ranges.reserve(returns);
+  msg.range_mm.reserve(returns);
   msg.labels.reserve(returns);
   msg.scan_beam_offset.push_back(0);
   msg.scan_return_offset.push_back(0);
@@ -36,12 +36,12 @@ ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredSca
     msg.angle_min.push_back(scan.angle_min);
     msg.angle_increment.push_back(scan.angle_increment);
     msg.echoes.insert(msg.echoes.end(), scan.echoes.begin(), scan.echoes.end());
-    for (size_t k = 0; k < scan.returns(); ++k) msg.ranges.push_back(scan.rangeOrCode(k));
+    msg.range_mm.insert(msg.range_mm.end(), scan.range_mm.begin(), scan.range_mm.end());
     const bool own = i < labels.size() && labels[i].size() == scan.returns();
     for (size_t k = 0; k < scan.returns(); ++k)
       msg.labels.push_back(own ? labels[i][k] : scan.label(k));
     msg.scan_beam_offset.push_back(static_cast<uint32_t>(msg.echoes.size()));
-    msg.scan_return_offset.push_back(static_cast<uint32_t>(msg.ranges.size()));
+    msg.scan_return_offset.push_back(static_cast<uint32_t>(msg.range_mm.size()));
   }
   return msg;
 }
@@ -52,12 +52,12 @@ std::string historyMsgError(const ClassifiedHistory& msg) {
     return "per-scan arrays of different lengths";
   if (msg.scan_beam_offset.size() != n + 1 || msg.scan_return_offset.size() != n + 1)
     return "offsets are not scans + 1 entries";
-  if (msg.ranges.size() != msg.labels.size())
-    return std::to_string(msg.labels.size()) + " labels for " + std::to_string(msg.ranges.size()) +
-           " ranges";
+  if (msg.range_mm.size() != msg.labels.size())
+    return std::to_string(msg.labels.size()) + " labels for " +
+           std::to_string(msg.range_mm.size()) + " ranges";
   if (msg.scan_beam_offset.front() != 0 || msg.scan_return_offset.front() != 0 ||
       msg.scan_beam_offset.back() != msg.echoes.size() ||
-      msg.scan_return_offset.back() != msg.ranges.size())
+      msg.scan_return_offset.back() != msg.range_mm.size())
     return "offsets do not span the arrays";
   // Rising offsets from 0 to the sizes stay inside the arrays.
   for (size_t i = 0; i < n; ++i)
@@ -90,7 +90,8 @@ HistoryEntry historyEntry(const ClassifiedHistory& msg, size_t i) {
   const uint32_t r0 = msg.scan_return_offset[i], r1 = msg.scan_return_offset[i + 1];
   scan.offsets.assign(1, 0);
   for (uint32_t b = b0; b < b1; ++b) scan.offsets.push_back(scan.offsets.back() + msg.echoes[b]);
-  scan.ranges.assign(msg.ranges.begin() + r0, msg.ranges.begin() + r1);
+  scan.ranges.resize(r1 - r0);
+  for (uint32_t k = r0; k < r1; ++k) scan.ranges[k - r0] = StoredScan::rangeOfCode(msg.range_mm[k]);
   entry.labels.assign(msg.labels.begin() + r0, msg.labels.begin() + r1);
   return entry;
 }

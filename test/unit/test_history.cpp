@@ -92,6 +92,9 @@ TEST(StoredScan, UnstorableScansAreNamed) {
   huge.ranges.assign(70000, 1.0f);
   EXPECT_EQ(rc::StoredScan::unstorable(huge, std::vector<uint8_t>(70000, 0)),
             "70000 returns (at most 65535 can be stored)");
+  rc::EchoScan wide;  // beams without returns
+  wide.offsets.assign(70001, 0);
+  EXPECT_EQ(rc::StoredScan::unstorable(wide, {}), "70000 beams (at most 65535 can be stored)");
 }
 
 TEST(ScanHistory, StaysWithinItsMemoryBudget) {

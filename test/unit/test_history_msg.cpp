@@ -42,7 +42,8 @@ TEST(HistoryMsg, ScansAndLabelsComeBackAsStored) {
   EXPECT_EQ(msg.header.frame_id, "map");
   EXPECT_EQ(msg.sensor_frame, "laser");
   EXPECT_EQ(msg.echoes.size(), 8u);
-  EXPECT_EQ(msg.ranges.size(), 8u);
+  ASSERT_EQ(msg.range_mm.size(), 8u);
+  EXPECT_EQ(msg.range_mm[0], 2500);
 
   const rc::HistoryEntry first = rc::historyEntry(msg, 0);
   EXPECT_EQ(first.stamp_ns, 1000000000);
@@ -65,6 +66,11 @@ TEST(HistoryMsg, ScansAndLabelsComeBackAsStored) {
       rc::StoredScan::fromScan(second.scan, second.labels, second.sensor_pose, second.stamp_ns);
   ASSERT_TRUE(restored);
   EXPECT_EQ(restored->range_mm, storedScan(2.0, 0)->range_mm);
+  // The codes: 0 is no object, 1 an error code.
+  rc::ClassifiedHistory coded = msg;
+  coded.range_mm[0] = rc::StoredScan::kError;
+  EXPECT_TRUE(std::isnan(rc::historyEntry(coded, 0).scan.ranges[0]));
+  EXPECT_EQ(coded.range_mm[3], rc::StoredScan::kNoObject);
 }
 
 TEST(HistoryMsg, AnEmptyHistoryIsAValidMessage) {

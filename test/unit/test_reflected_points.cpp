@@ -39,8 +39,10 @@ rc::ReflectionFit fitOfTheSample(const char* world, bool steep_only = false, dou
   const rc::ReflectionFit fit = test.test(sample, evidence[0].behind, options, steep_only);
   if (reflecting) {
     std::vector<Eigen::Vector2d> behind;
-    for (const rc::BehindPoints& b : evidence[0].behind)
-      behind.insert(behind.end(), b.points.begin(), b.points.end());
+    for (const rc::BehindPoints& b : evidence[0].behind) {
+      const std::vector<Eigen::Vector2d> points = b.points(*h.scans[b.scan], b.returns.size());
+      behind.insert(behind.end(), points.begin(), points.end());
+    }
     *reflecting = test.reflectingLine(sample, behind, reach);
   }
   std::printf("%s%s: %d of %d tested scans fit\n", world, steep_only ? " (steep)" : "", fit.good,
@@ -93,9 +95,10 @@ TEST(ReflectedPoints, SteepViewsAloneTellMirrorFromGlass) {
 }
 
 TEST(ReflectedPoints, AnEmptyHistoryTestsNothing) {
-  const rc::ReflectionTest test({}, {});
+  const std::vector<std::shared_ptr<const rc::StoredScan>> none;
+  const rc::ReflectionTest test(none, {});
   EXPECT_TRUE(test.empty());
   rc::GlobalSurface s;
   s.end = {1, 0};
-  EXPECT_EQ(test.test(s, {{0, {{0.5, -1.0}}, 1}}, rc::PostFilterOptions(), false).tested, 0);
+  EXPECT_EQ(test.test(s, {{0, {{0, 0}}, 1}}, rc::PostFilterOptions(), false).tested, 0);
 }

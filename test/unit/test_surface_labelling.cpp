@@ -151,7 +151,8 @@ TEST(SurfaceLabelling, BeamsMeetingAnEndWithPartOfTheirCell) {
   EXPECT_EQ(labels[firstAt(0.34)], rc::kMirrorAffected);
   // The behind points of the beams whose centre meets the mirror only.
   ASSERT_EQ(evidence[0].behind.size(), 1u);
-  for (const Eigen::Vector2d& p : evidence[0].behind[0].points)
+  const rc::BehindPoints& behind = evidence[0].behind[0];
+  for (const Eigen::Vector2d& p : behind.points(*scan, behind.returns.size()))
     EXPECT_LE(p.x() / p.y(), 3.0 + 1e-6) << p.transpose();
 }
 
@@ -167,7 +168,7 @@ TEST(SurfaceLabelling, EvidenceOfAPass) {
   EXPECT_NEAR(evidence[0].factors[0], 2.0, 1e-6);  // I2 / I1 = 2000 / 1000
   ASSERT_EQ(evidence[0].behind.size(), 1u);
   EXPECT_EQ(evidence[0].behind[0].scan, 7u);
-  EXPECT_NEAR(evidence[0].behind[0].points.front().x(), 3.0, 0.01);
+  EXPECT_NEAR(evidence[0].behind[0].points(*scan, 1).front().x(), 3.0, 0.01);
   EXPECT_EQ(labels[scan->firstReturn(60)], rc::kReflective);
   EXPECT_EQ(labels[scan->firstReturn(60) + 1], rc::kAffected);
 }

@@ -15,7 +15,7 @@ namespace reflection_classifier {
 
 // The scans with `labels[i]` for scans[i] (a scan whose label count is not its return count
 // gets its stored labels). Ranges and labels, no intensities: what the map and an evaluation
-// need, at 5 bytes a return.
+// need, at 4 bytes a return.
 ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                const std::vector<std::vector<uint8_t>>& labels,
                                const std_msgs::Header& header, const std::string& sensor_frame);
