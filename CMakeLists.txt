@@ -7,6 +7,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE RelWithDebInfo)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# The libraries' own calls to their own functions (the registration's field lookups, the
+# run's passes over stored scans) may be inlined: nothing interposes them.
+add_compile_options(-fno-semantic-interposition)
 # Debian's PCL is built as C++14, where PCL_MAKE_ALIGNED_OPERATOR_NEW gives PointCloud its own
 # operator new/delete (Eigen's aligned malloc/free); in C++17 Eigen leaves them out. Without
 # this, a cloud made here with the global new is freed in the library with free(): an ODR

@@ -49,6 +49,9 @@ void BM_RegisterAndIntegratePerScan(benchmark::State& state) {
   size_t i = 0;
   // Per-scan times as well, for the median that hector_mapping's figure is.
   std::vector<double> per_scan_ms;
+  // Where the time goes: the scans that were also integrated into the grid against those only
+  // registered (hector_mapping, too, updates its map only after the pose has moved).
+  std::vector<double> integrated_ms, registered_only_ms;
   for (auto _ : state) {
     if (i == scans.size()) {
       state.PauseTiming();
@@ -57,14 +60,21 @@ void BM_RegisterAndIntegratePerScan(benchmark::State& state) {
       state.ResumeTiming();
     }
     const auto start = std::chrono::steady_clock::now();
-    benchmark::DoNotOptimize(mapper.addScan(scans[i++]));
-    per_scan_ms.push_back(
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-            .count());
+    const rc::MapperUpdate update = mapper.addScan(scans[i++]);
+    const double ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    per_scan_ms.push_back(ms);
+    (update.integrated ? integrated_ms : registered_only_ms).push_back(ms);
   }
-  std::sort(per_scan_ms.begin(), per_scan_ms.end());
-  state.counters["median_ms"] = per_scan_ms[per_scan_ms.size() / 2];
+  const auto median = [](std::vector<double>& v) {
+    std::sort(v.begin(), v.end());
+    return v.empty() ? 0.0 : v[v.size() / 2];
+  };
+  state.counters["median_ms"] = median(per_scan_ms);
   state.counters["p95_ms"] = per_scan_ms[per_scan_ms.size() * 95 / 100];
+  state.counters["integrated_scans"] = integrated_ms.size();
+  state.counters["integrated_median_ms"] = median(integrated_ms);
+  state.counters["registered_only_median_ms"] = median(registered_only_ms);
   // Memory per square metre of observed cells.
   size_t observed = 0;
   int64_t min_x, min_y, max_x, max_y;

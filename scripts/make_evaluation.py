@@ -923,6 +923,12 @@ def readme_rows():
         peak_text += " on a %s history: %s" % (fmt_measured([history], "MB"),
                                                fmt_ratio(peak_share))
     per_scan = counter(run, "bytes_per_scan")
+    mapper_text = fmt_measured([counter(mapper, "median_ms"), counter(mapper, "p95_ms")], "ms")
+    integrated = counter(mapper, "integrated_scans")
+    if integrated is not None:
+        mapper_text += "; registration alone %s, the %d scans also integrated %s" % (
+            fmt_measured([counter(mapper, "registered_only_median_ms")], "ms"), integrated,
+            fmt_measured([counter(mapper, "integrated_median_ms")], "ms"))
     return [
         ["pre-filter per scan (median / p99)",
          fmt_measured([counter(stage, "median_us"), counter(stage, "p99_us")], MICRO + "s"), "",
@@ -930,9 +936,8 @@ def readme_rows():
         ["whole chain, CPU per scan (median / p99)",
          chain_text,
          fmt_goal(AT_MOST + " 1 ms median", chain_ms[0], 1.0), run_context(chain)],
-        ["mapper per scan (median / p95)",
-         fmt_measured([counter(mapper, "median_ms"), counter(mapper, "p95_ms")], "ms"), "",
-         run_context(tsd)],
+        ["mapper per scan on the real recording (median / p95; medians of its parts)",
+         mapper_text, "", run_context(tsd)],
         hector_row(),
         ["one classification run over 10 000 stored scans (wall time; CPU time of its threads)",
          run_text(run), fmt_goal(AT_MOST + " 0.4 s", run_seconds(run), 0.4),

@@ -68,8 +68,11 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
   placed.reserve(points.size());
   for (int stride : {4, 2, 1}) {
     for (int iteration = 0; iteration < o.iterations; ++iteration) {
-      Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-      Eigen::Vector3d g = Eigen::Vector3d::Zero();
+      // The normal equations' sums in plain arrays, which the compiler keeps in registers: an
+      // Eigen matrix summed point by point stayed on the stack, stored and reloaded at every
+      // point (half of this function's profile). Each entry is summed as (w j_r) j_c, as the
+      // matrix form did, so the fit is the same bit for bit.
+      double hs[3][3] = {}, gs[3] = {};
       const double c = std::cos(xi.z()), s = std::sin(xi.z());
       valid = 0;
       sq = 0.0;
@@ -86,13 +89,19 @@ RegistrationResult registerScan(const TsdGrid& grid, const RangeScan& scan,
         if (!in_field[k] || std::abs(d) >= 0.95 * band) continue;
         ++valid;
         sq += d * d;
-        const Eigen::Vector3d j(
+        const double j[3] = {
             grad.x(), grad.y(),
-            grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y()));
+            grad.x() * (-s * p.x() - c * p.y()) + grad.y() * (c * p.x() - s * p.y())};
         const double w = std::abs(d) <= o.huber ? 1.0 : o.huber / std::abs(d);
-        h += w * j * j.transpose();
-        g += w * j * d;
+        for (int r = 0; r < 3; ++r) {
+          const double wj = w * j[r];
+          for (int col = 0; col < 3; ++col) hs[r][col] += wj * j[col];
+          gs[r] += wj * d;
+        }
       }
+      Eigen::Matrix3d h;
+      h << hs[0][0], hs[0][1], hs[0][2], hs[1][0], hs[1][1], hs[1][2], hs[2][0], hs[2][1], hs[2][2];
+      Eigen::Vector3d g(gs[0], gs[1], gs[2]);
       ++result.iterations;
       if (valid < 10) break;
       // The pull toward the prediction: the odometry's information against the scan's.
