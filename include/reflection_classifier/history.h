@@ -15,15 +15,19 @@
 
 namespace reflection_classifier {
 
-// One scan in 5 bytes per return and about 1 per beam: range in mm (0 = no object, 1 = error),
-// intensity saturated at 65535, and the pre-filter's label and the current one in one byte.
-// A history holds up to 10 000 of these, so every byte a return costs is 10 MB at the cap.
+// One scan in 5 bytes per return and about half a byte per beam: range in mm (0 = no object,
+// 1 = error), intensity saturated at 65535, and the pre-filter's label and the current one in
+// one byte; each beam's return count in 4 bits. A history holds up to 10 000 of these, so every
+// byte a return costs is 10 MB at the cap.
 struct StoredScan {
   int64_t stamp_ns = 0;
   Pose2D sensor_pose;  // in the fixed frame
   float angle_min = 0.0f;
   float angle_increment = 0.0f;
-  std::vector<uint8_t> echoes;  // returns per beam
+  // Returns per beam, two beams a byte (the even beam in the low nibble): a UTM-30LX-EW gives at
+  // most 3, and a whole byte a beam would be 8 % of a stored scan.
+  std::vector<uint8_t> echo_nibbles;
+  uint32_t beam_count = 0;
   // First return of every kBlock-th beam: the start of any beam is a few additions away, where
   // a full offset table would cost 2 bytes a beam.
   std::vector<uint16_t> block_first;
@@ -34,21 +38,24 @@ struct StoredScan {
   static constexpr uint16_t kNoObject = 0;
   static constexpr uint16_t kError = 1;
   static constexpr size_t kBlock = 16;
+  static constexpr size_t kMaxEchoes = 15;  // returns on one beam
 
   // Why the scan cannot be stored ("" when it can): more than 65535 returns or beams (a run
-  // keeps returns as 16-bit beam and return numbers), more than 255 on one beam, a label count that
-  // is not the return count, or a label that is no Label.
+  // keeps returns as 16-bit beam and return numbers), more than kMaxEchoes on one beam, a label
+  // count that is not the return count, or a label that is no Label.
   static std::string unstorable(const EchoScan& scan, const std::vector<uint8_t>& labels);
   // nullptr for an unstorable scan.
   static std::shared_ptr<StoredScan> fromScan(const EchoScan& scan,
                                               const std::vector<uint8_t>& labels,
                                               const Pose2D& pose, int64_t stamp_ns);
-  size_t beams() const { return echoes.size(); }
+  size_t beams() const { return beam_count; }
   size_t returns() const { return range_mm.size(); }
-  // Returns of beam b are [firstReturn(b), firstReturn(b) + echoes[b]).
+  // The number of returns of `beam`.
+  uint8_t echoes(size_t beam) const { return (echo_nibbles[beam / 2] >> (beam % 2 * 4)) & 0x0F; }
+  // Returns of beam b are [firstReturn(b), firstReturn(b) + echoes(b)).
   uint32_t firstReturn(size_t beam) const {
     uint32_t k = block_first[beam / kBlock];
-    for (size_t b = beam - beam % kBlock; b < beam; ++b) k += echoes[b];
+    for (size_t b = beam - beam % kBlock; b < beam; ++b) k += echoes(b);
     return k;
   }
   bool measured(size_t k) const { return range_mm[k] > kError; }

@@ -57,7 +57,7 @@ void forEachCrossing(const StoredScan& scan, const SegmentView& view, double min
   uint32_t next = scan.firstReturn(static_cast<size_t>(view.begin));
   for (int64_t i = view.begin; i <= view.end; ++i) {
     const uint32_t first = next;
-    next += scan.echoes[i];
+    next += scan.echoes(i);
     const Eigen::Vector2d& d = directions[i];
     const double facing = view.normal.dot(d);
     if (facing < min_facing) continue;

@@ -17,9 +17,10 @@ std::string StoredScan::unstorable(const EchoScan& scan, const std::vector<uint8
     return std::to_string(labels.size()) + " labels for " + std::to_string(scan.returns()) +
            " returns";
   for (size_t i = 0; i < scan.beams(); ++i)
-    if (scan.offsets[i + 1] - scan.offsets[i] > 255)
+    if (scan.offsets[i + 1] - scan.offsets[i] > kMaxEchoes)
       return "beam " + std::to_string(i) + " has " +
-             std::to_string(scan.offsets[i + 1] - scan.offsets[i]) + " returns (at most 255)";
+             std::to_string(scan.offsets[i + 1] - scan.offsets[i]) + " returns (at most " +
+             std::to_string(kMaxEchoes) + ")";
   for (uint8_t label : labels)
     if (label >= kLabelCount) return "label " + std::to_string(label) + " is no label";
   return "";
@@ -34,10 +35,12 @@ std::shared_ptr<StoredScan> StoredScan::fromScan(const EchoScan& scan,
   stored->sensor_pose = pose;
   stored->angle_min = static_cast<float>(scan.angle_min);
   stored->angle_increment = static_cast<float>(scan.angle_increment);
-  stored->echoes.resize(scan.beams());
+  stored->beam_count = static_cast<uint32_t>(scan.beams());
+  stored->echo_nibbles.assign((scan.beams() + 1) / 2, 0);
   stored->block_first.resize((scan.beams() + kBlock - 1) / kBlock);
   for (size_t i = 0; i < scan.beams(); ++i) {
-    stored->echoes[i] = static_cast<uint8_t>(scan.offsets[i + 1] - scan.offsets[i]);
+    stored->echo_nibbles[i / 2] |=
+        static_cast<uint8_t>((scan.offsets[i + 1] - scan.offsets[i]) << (i % 2 * 4));
     if (i % kBlock == 0) stored->block_first[i / kBlock] = static_cast<uint16_t>(scan.offsets[i]);
   }
   stored->range_mm.resize(scan.returns());
@@ -88,7 +91,7 @@ EchoScan StoredScan::toEchoScan() const {
   scan.angle_increment = angle_increment;
   scan.range_min = 0.002;
   scan.offsets.resize(beams() + 1);
-  for (size_t b = 0; b < beams(); ++b) scan.offsets[b + 1] = scan.offsets[b] + echoes[b];
+  for (size_t b = 0; b < beams(); ++b) scan.offsets[b + 1] = scan.offsets[b] + echoes(b);
   scan.ranges.resize(returns());
   scan.intensities.assign(intensity.begin(), intensity.end());
   for (size_t k = 0; k < returns(); ++k) scan.ranges[k] = rangeOrCode(k);
@@ -96,7 +99,7 @@ EchoScan StoredScan::toEchoScan() const {
 }
 
 size_t StoredScan::bytes() const {
-  return sizeof(StoredScan) + echoes.capacity() + block_first.capacity() * sizeof(uint16_t) +
+  return sizeof(StoredScan) + echo_nibbles.capacity() + block_first.capacity() * sizeof(uint16_t) +
          range_mm.capacity() * sizeof(uint16_t) + intensity.capacity() * sizeof(uint16_t) +
          label_pair.capacity();
 }

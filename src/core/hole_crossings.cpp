@@ -68,7 +68,7 @@ std::vector<HoleCrossing> holeCrossings(const StoredScan& scan, double min_facin
   uint32_t next = 0;
   for (size_t b = 0; b < n; ++b) {
     const uint32_t begin = next;
-    next += scan.echoes[b];
+    next += scan.echoes(b);
     for (uint32_t k = begin; k < next; ++k) {
       if (!scan.measured(k)) continue;
       silent[b] = 0;

@@ -25,7 +25,7 @@ double intensityNoise(const std::vector<std::shared_ptr<const StoredScan>>& scan
     if (labels[i].size() != scan.returns()) continue;
     // The single VALID return of a beam, or -1.
     const auto single = [&](size_t beam, uint32_t first) {
-      return scan.echoes[beam] == 1 && scan.measured(first) && labels[i][first] == kValid &&
+      return scan.echoes(beam) == 1 && scan.measured(first) && labels[i][first] == kValid &&
                      scan.intensity[first] > 0
                  ? static_cast<int64_t>(first)
                  : int64_t{-1};
@@ -40,7 +40,7 @@ double intensityNoise(const std::vector<std::shared_ptr<const StoredScan>>& scan
         differences.push_back(std::abs(std::log(static_cast<double>(scan.intensity[k])) -
                                        std::log(static_cast<double>(scan.intensity[previous]))));
       previous = k;
-      first += scan.echoes[b];
+      first += scan.echoes(b);
     }
   }
   if (differences.size() < kMinPairs) return 0.0;

@@ -175,8 +175,8 @@ std::vector<Eigen::Vector2d> wallPassings(
           const StoredScan& scan = *scans[i];
           const ScanPoints points(scan);
           uint32_t k = 0;
-          for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
-            if (scan.echoes[b] != 1 || !scan.measured(k) || !solidLabel(scan.prefilterLabel(k)))
+          for (size_t b = 0; b < scan.beams(); k += scan.echoes(b++)) {
+            if (scan.echoes(b) != 1 || !scan.measured(k) || !solidLabel(scan.prefilterLabel(k)))
               continue;
             out.push_back(points(b, k));
           }
@@ -191,8 +191,8 @@ std::vector<Eigen::Vector2d> wallPassings(
           const Eigen::Vector2d origin = scan.sensor_pose.translation();
           const PoseTransform to_fixed(scan.sensor_pose);
           uint32_t k = 0;
-          for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++]) {
-            const double range = firstRange(scan, k, scan.echoes[b]);
+          for (size_t b = 0; b < scan.beams(); k += scan.echoes(b++)) {
+            const double range = firstRange(scan, k, scan.echoes(b));
             // Beams that bring nothing back are the holes' (hole_crossings.h).
             if (!std::isfinite(range) || range < kNearSkip + kBehindDepth) continue;
             const Eigen::Vector2d d = to_fixed.rotate(directions[b]);

@@ -25,7 +25,7 @@ bool PassByTrigger::update(const StoredScan& scan) {
   uint32_t next = 0;
   for (size_t i = 0; i < scan.beams(); ++i) {
     const uint32_t begin = next;
-    next += scan.echoes[i];
+    next += scan.echoes(i);
     for (uint32_t k = begin; k < next; ++k) {
       if (!scan.measured(k) || !isSurfaceLabel(scan.prefilterLabel(k))) continue;
       const Eigen::Vector2d view = points(i, k) - position;

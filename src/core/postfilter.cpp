@@ -142,7 +142,7 @@ std::vector<std::vector<Candidate>> poolCandidates(
       uint32_t next = 0;
       for (size_t i = 0; i < scan.beams(); ++i) {
         const uint32_t first_return = next;
-        next += scan.echoes[i];
+        next += scan.echoes(i);
         if (next - first_return < 2) continue;
         int first = -1, last = -1;
         for (uint32_t k = first_return; k < next; ++k) {
@@ -458,7 +458,7 @@ std::vector<Eigen::Vector2d> layerPoints(
     uint32_t next = 0;
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
       const uint32_t begin = next;
-      next += scans[i]->echoes[b];
+      next += scans[i]->echoes(b);
       for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
         if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())

@@ -143,10 +143,10 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
       const StoredScan& scan = *scans[i];
       const ScanPoints points(scan);
       uint32_t k = 0;
-      for (size_t b = 0; b < scan.beams(); k += scan.echoes[b++])
-        for (uint32_t e = k; e < k + scan.echoes[b]; ++e)
+      for (size_t b = 0; b < scan.beams(); k += scan.echoes(b++))
+        for (uint32_t e = k; e < k + scan.echoes(b); ++e)
           if (scan.measured(e))
-            visit(points, b, e, scan.echoes[b] == 1 && labels[i][e] == kValid,
+            visit(points, b, e, scan.echoes(b) == 1 && labels[i][e] == kValid,
                   labels[i][e] == kAffected);
     }
   };

@@ -65,7 +65,7 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   const auto firstReturn = [&](long b, Eigen::Vector2d& p) {
     if (b < 0 || b >= beams) return false;
     const uint32_t k = scan.firstReturn(static_cast<size_t>(b));
-    if (scan.echoes[b] == 0 || !scan.measured(k)) return false;
+    if (scan.echoes(b) == 0 || !scan.measured(k)) return false;
     p = scan.range(k) * directions[b];
     return true;
   };
@@ -100,7 +100,7 @@ bool mirrorImageSeen(const StoredScan& scan, const Eigen::Vector2d& point,
   for (long b = past_beam - 1; b <= past_beam + 2; ++b) {
     if (b < 0 || b >= beams) continue;
     const uint32_t first = scan.firstReturn(static_cast<size_t>(b));
-    for (uint32_t k = first; k < first + scan.echoes[b]; ++k)
+    for (uint32_t k = first; k < first + scan.echoes(b); ++k)
       if (scan.measured(k) && std::abs(scan.range(k) - past.norm()) < 3.0 * tolerance) return false;
   }
   return true;

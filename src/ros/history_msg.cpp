@@ -35,7 +35,7 @@ ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredSca
     pose.theta = scan.sensor_pose.yaw;
     msg.angle_min.push_back(scan.angle_min);
     msg.angle_increment.push_back(scan.angle_increment);
-    msg.echoes.insert(msg.echoes.end(), scan.echoes.begin(), scan.echoes.end());
+    for (size_t b = 0; b < scan.beams(); ++b) msg.echoes.push_back(scan.echoes(b));
     msg.range_mm.insert(msg.range_mm.end(), scan.range_mm.begin(), scan.range_mm.end());
     const bool own = i < labels.size() && labels[i].size() == scan.returns();
     for (size_t k = 0; k < scan.returns(); ++k)

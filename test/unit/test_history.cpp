@@ -59,6 +59,28 @@ TEST(StoredScan, ComesBackAsItWentIn) {
   EXPECT_EQ(stored->labels(), labels);
 }
 
+TEST(StoredScan, EchoCountsUpToFifteenOnAnOddNumberOfBeams) {
+  // Two beams share a byte: the last beam of an odd count has a byte of its own.
+  const std::vector<uint32_t> counts = {15, 0, 7, 1, 15};
+  rc::EchoScan scan;
+  scan.angle_increment = 0.01;
+  scan.offsets.push_back(0);
+  for (uint32_t count : counts) {
+    scan.ranges.insert(scan.ranges.end(), count, 2.0f);
+    scan.offsets.push_back(static_cast<uint32_t>(scan.ranges.size()));
+  }
+  const auto stored =
+      rc::StoredScan::fromScan(scan, std::vector<uint8_t>(scan.returns(), rc::kValid), {}, 0);
+  ASSERT_TRUE(stored);
+  ASSERT_EQ(stored->beams(), counts.size());
+  EXPECT_EQ(stored->echo_nibbles.size(), 3u);
+  for (size_t b = 0; b < counts.size(); ++b) {
+    EXPECT_EQ(stored->echoes(b), counts[b]) << "beam " << b;
+    EXPECT_EQ(stored->firstReturn(b), scan.offsets[b]) << "beam " << b;
+  }
+  EXPECT_EQ(stored->toEchoScan().offsets, scan.offsets);
+}
+
 TEST(StoredScan, CurrentLabelsChangeWithoutThePrefiltersOnes) {
   const rc::EchoScan scan = scanOfVaryingEchoes();
   const std::vector<uint8_t> prefilter(scan.returns(), rc::kReflective);
@@ -82,10 +104,10 @@ TEST(StoredScan, UnstorableScansAreNamed) {
   EXPECT_EQ(rc::StoredScan::fromScan(scan, bad, {}, 0), nullptr);
 
   rc::EchoScan crowded;
-  crowded.offsets = {0, 300};
-  crowded.ranges.assign(300, 1.0f);
-  EXPECT_EQ(rc::StoredScan::unstorable(crowded, std::vector<uint8_t>(300, 0)),
-            "beam 0 has 300 returns (at most 255)");
+  crowded.offsets = {0, 16};
+  crowded.ranges.assign(16, 1.0f);
+  EXPECT_EQ(rc::StoredScan::unstorable(crowded, std::vector<uint8_t>(16, 0)),
+            "beam 0 has 16 returns (at most 15)");
   rc::EchoScan huge;
   huge.offsets = {0};
   for (int b = 0; b < 70000; ++b) huge.offsets.push_back(b + 1);

@@ -55,7 +55,7 @@ std::pair<size_t, size_t> behindPaneAtY1(const rc::StoredScan& scan,
                                  rc::PrefilterVerdicts::kKept, labels);
   size_t reflections = 0, seen_through = 0;
   for (size_t b = 0; b < scan.beams(); ++b) {
-    if (scan.echoes[b] != 2) continue;
+    if (scan.echoes(b) != 2) continue;
     reflections += labels[scan.firstReturn(b) + 1] == rc::kMirrorAffected;
     seen_through += labels[scan.firstReturn(b) + 1] == rc::kTransparentAffected;
   }
