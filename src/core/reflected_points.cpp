@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
+#include <unordered_map>
 
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/nearest_points.h"
@@ -23,6 +24,10 @@ namespace {
 
 // Cells of the target's nearest-point grid: a tenth of the ICP's correspondence distance.
 constexpr float kTargetCell = 0.1f;
+// A fitted line ends a few centimetres short of its surface (corner_margin trims the labels, the
+// fit its ends): a beam into a display case at its corner crossed the pane's line 4 cm past the
+// fitted end.
+constexpr float kSightLineMargin = 0.1f;
 
 Eigen::Vector2f planar(const pcl::PointXYZ& p) { return {p.x, p.y}; }
 
@@ -33,21 +38,44 @@ std::vector<Eigen::Vector2f> planarPoints(const std::vector<Eigen::Vector2d>& po
   return out;
 }
 
+// Whether segments p0-p1 and q0-q1 cross.
+bool segmentsCross(const Eigen::Vector2f& p0, const Eigen::Vector2f& p1, const Eigen::Vector2f& q0,
+                   const Eigen::Vector2f& q1) {
+  const auto side = [](const Eigen::Vector2f& a, const Eigen::Vector2f& b,
+                       const Eigen::Vector2f& c) {
+    const Eigen::Vector2f ab = b - a, ac = c - a;
+    return ab.x() * ac.y() - ab.y() * ac.x();
+  };
+  return side(p0, p1, q0) * side(p0, p1, q1) < 0.0f && side(q0, q1, p0) * side(q0, q1, p1) < 0.0f;
+}
+
 // The side of a surface's line that a scan's mirrored points lie on, beyond `band`: a
 // reflection shows what is in front of the surface, so only target points there may take
 // the mirrored points. Behind it lie what the surface's own scans saw through it, and its
 // own returns seen from elsewhere through something else.
+// Nor may a target point seen through the surface itself from its far side: glass reflects
+// inside a display case as well, at grazing incidence, and the phantoms of the exhibit that it
+// shows there lie in front of the pane, where the exhibit seen steeply through the pane lands
+// when mirrored (held-out physics seed 1001: three panes of a case were typed MIRROR). A mirror
+// or metal lets no beam through, so their test is the same either way.
 struct FrontSide {
   Eigen::Vector2f origin, normal;  // normal points to the mirrored points' side
   float band;
+  Eigen::Vector2f start, end;  // the surface, lengthened by kSightLineMargin at each end
+  const std::vector<Eigen::Vector2f>* seen_from;  // per target point (Target::fit_seen_from)
   bool contains(const pcl::PointXYZ& p) const { return normal.dot(planar(p) - origin) > band; }
+  bool admits(const pcl::PointXYZ& p, int index) const {
+    if (!contains(p)) return false;
+    const Eigen::Vector2f& from = (*seen_from)[index];
+    return std::isnan(from.x()) || !segmentsCross(from, planar(p), start, end);
+  }
 };
 
-// The nearest of `points` (whose cloud is `cloud`) within `distance` of p, if it lies in `front`.
+// The nearest of `points` (whose cloud is `cloud`) within `distance` of p, if `front` admits it.
 NearestPoints::Hit nearestInFront(const NearestPoints& points, const Cloud& cloud,
                                   const FrontSide& front, const pcl::PointXYZ& p, float distance) {
   const NearestPoints::Hit hit = points.nearest(planar(p), distance);
-  return hit.index >= 0 && front.contains(cloud[hit.index]) ? hit : NearestPoints::Hit();
+  return hit.index >= 0 && front.admits(cloud[hit.index], hit.index) ? hit : NearestPoints::Hit();
 }
 
 // PCL's ICP with correspondences from the target's cells instead of its k-d tree: the same
@@ -92,12 +120,15 @@ struct ReflectionTest::Target {
   // `counted`: the real returns in 5 cm cells, the returns seen behind a surface as its second
   // set; `fitted`: the thinned points mirrored points are fitted to.
   // `real_thinned`: the real returns thinned to 5 cm cells.
+  // `seen_from`: per fitted point, where its cell's returns seen behind a surface were seen
+  // from (their sensors' centroid), NaN where real returns lie around it.
   Target(std::shared_ptr<const PointDensity> counted,
          const std::vector<Eigen::Vector2d>& real_thinned,
-         const std::vector<Eigen::Vector2d>& fitted)
+         const std::vector<Eigen::Vector2d>& fitted, std::vector<Eigen::Vector2f> seen_from)
       : density(std::move(counted)),
         real_points(planarPoints(real_thinned), kTargetCell),
-        fit_points(planarPoints(fitted), kTargetCell) {
+        fit_points(planarPoints(fitted), kTargetCell),
+        fit_seen_from(std::move(seen_from)) {
     for (const auto& p : fitted) fit_cloud->push_back(pcl::PointXYZ(p.x(), p.y(), 0.0f));
   }
   // Whether a real return lies within `distance` of p.
@@ -108,6 +139,7 @@ struct ReflectionTest::Target {
   NearestPoints real_points;
   // What mirrored points are fitted to: the real returns and those behind a surface.
   NearestPoints fit_points;
+  std::vector<Eigen::Vector2f> fit_seen_from;
   Cloud::Ptr fit_cloud{new Cloud};
   pcl::search::KdTree<pcl::PointXYZ>::Ptr unused_tree{new pcl::search::KdTree<pcl::PointXYZ>};
 };
@@ -136,17 +168,18 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   // 21 and was taken for glass). The phantoms among them lie behind their own surface, where no
   // mirror image of that surface falls. Not the returns on surfaces: a pane's own behind points
   // mirror onto them (seed 12's glass partition fitted 1 in 5).
-  // visit(its scan's points, beam, return, real, seen behind) for each measured return of the
-  // sampled scans [begin, end).
+  // visit(its scan's points, its sensor's place, beam, return, real, seen behind) for each
+  // measured return of the sampled scans [begin, end).
   const auto forEachReturn = [&](size_t begin, size_t end, const auto& visit) {
     for (size_t i = begin * stride; i < end * stride; i += stride) {
       const StoredScan& scan = *scans[i];
       const ScanPoints points(scan);
+      const Eigen::Vector2d sensor = scan.sensor_pose.translation();
       uint32_t k = 0;
       for (size_t b = 0; b < scan.beams(); k += scan.echoes(b++))
         for (uint32_t e = k; e < k + scan.echoes(b); ++e)
           if (scan.measured(e))
-            visit(points, b, e, scan.echoes(b) == 1 && labels[i][e] == kValid,
+            visit(points, sensor, b, e, scan.echoes(b) == 1 && labels[i][e] == kValid,
                   labels[i][e] == kAffected);
     }
   };
@@ -156,7 +189,8 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   std::vector<size_t> real_start(blocks + 1, 0), behind_start(blocks + 1, 0);
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
     forEachReturn(begin, end,
-                  [&](const ScanPoints&, size_t, uint32_t, bool real, bool seen_behind) {
+                  [&](const ScanPoints&, const Eigen::Vector2d&, size_t, uint32_t, bool real,
+                      bool seen_behind) {
                     real_start[block + 1] += real;
                     behind_start[block + 1] += seen_behind;
                   });
@@ -165,24 +199,46 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
     real_start[b + 1] += real_start[b];
     behind_start[b + 1] += behind_start[b];
   }
-  std::vector<Eigen::Vector2d> real(real_start.back()), seen_behind(behind_start.back());
+  std::vector<Eigen::Vector2d> real(real_start.back()), seen_behind(behind_start.back()),
+      behind_from(behind_start.back());
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
     Eigen::Vector2d* next_real = real.data() + real_start[block];
     Eigen::Vector2d* next_behind = seen_behind.data() + behind_start[block];
+    Eigen::Vector2d* next_from = behind_from.data() + behind_start[block];
     forEachReturn(begin, end,
-                  [&](const ScanPoints& points, size_t b, uint32_t e, bool is_real, bool behind) {
+                  [&](const ScanPoints& points, const Eigen::Vector2d& sensor, size_t b, uint32_t e,
+                      bool is_real, bool behind) {
                     if (is_real) *next_real++ = points(b, e);
-                    if (behind) *next_behind++ = points(b, e);
+                    if (behind) *next_behind++ = points(b, e), *next_from++ = sensor;
                   });
   });
-  // Three tables of the same points, each built on its own.
+  // Four tables of the same points, each built on its own.
   std::shared_ptr<const PointDensity> density;
   std::vector<Eigen::Vector2d> real_thinned, fitted;
+  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> sensors_by_cell;
   runTasks(
       {[&] { density = std::make_shared<const PointDensity>(real, 0.05, seen_behind); },
-       [&] { fitted = thin(seen_behind, real, 0.05); }, [&] { real_thinned = thin(real, 0.05); }},
+       [&] { fitted = thin(seen_behind, real, 0.05); }, [&] { real_thinned = thin(real, 0.05); },
+       [&] {
+         sensors_by_cell.reserve(seen_behind.size() / 2 + 1);
+         for (size_t j = 0; j < seen_behind.size(); ++j) {
+           auto& cell = sensors_by_cell
+                            .try_emplace(cellKey(seen_behind[j], 0.05), Eigen::Vector2d::Zero(), 0)
+                            .first->second;
+           cell.first += behind_from[j];
+           ++cell.second;
+         }
+       }},
       threads);
-  target_ = std::make_unique<Target>(std::move(density), real_thinned, fitted);
+  // A cell's centroid lies in the cell, so its key finds the cell's sensors.
+  std::vector<Eigen::Vector2f> seen_from(fitted.size(), Eigen::Vector2f::Constant(std::nanf("")));
+  for (size_t j = 0; j < fitted.size(); ++j) {
+    const auto cell = sensors_by_cell.find(cellKey(fitted[j], 0.05));
+    if (cell != sensors_by_cell.end() && density->around(fitted[j]) == 0)
+      seen_from[j] = (cell->second.first / cell->second.second).cast<float>();
+  }
+  target_ =
+      std::make_unique<Target>(std::move(density), real_thinned, fitted, std::move(seen_from));
 }
 
 ReflectionTest::~ReflectionTest() = default;
@@ -317,8 +373,10 @@ std::optional<bool> ReflectionTest::scanFits(const GlobalSurface& surface,
   Eigen::Vector2f centroid = Eigen::Vector2f::Zero();
   for (const auto& p : *source) centroid += planar(p);
   centroid /= static_cast<float>(source->size());
-  FrontSide front{surface.start.cast<float>(), surface.normal().cast<float>(),
-                  static_cast<float>(o.surface_band)};
+  const Eigen::Vector2f along = surface.direction().cast<float>() * kSightLineMargin;
+  FrontSide front{surface.start.cast<float>(),        surface.normal().cast<float>(),
+                  static_cast<float>(o.surface_band), surface.start.cast<float>() - along,
+                  surface.end.cast<float>() + along,  &target_->fit_seen_from};
   if (front.normal.dot(centroid - front.origin) < 0) front.normal = -front.normal;
   const auto hitInFront = [&](const pcl::PointXYZ& p, float distance) {
     return nearestInFront(target_->fit_points, *target, front, p, distance);

@@ -4,8 +4,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <string>
 
 #include "emulated_history.h"
+#include "reflection_classifier/emulator/world.h"
 #include "reflection_classifier/reflected_points.h"
 #include "reflection_classifier/surface_labelling.h"
 
@@ -92,6 +94,61 @@ TEST(ReflectedPoints, SteepViewsAloneTellMirrorFromGlass) {
   const rc::ReflectionFit glass = fitOfTheSample("drive_by.yaml", true);
   ASSERT_GE(glass.tested, 10);
   EXPECT_LE(glass.good, 0.2 * glass.tested);
+}
+
+// A glass case with an exhibit 0.2 m inside its panes, driven round. Glass reflects from 58 deg of
+// incidence: a beam into the case near a corner grazes the next pane from inside, and the
+// exhibit's image in that pane lies 0.2 m outside it, seen behind the first pane. The exhibit
+// seen steeply through the pane, mirrored across it, lands right there; those returns were seen
+// through the pane itself and do not count, so the pane is not taken for a mirror.
+TEST(ReflectedPoints, AGlassCaseReflectingInsideIsNoMirror) {
+  const std::string world = R"(
+name: glass_case
+materials:
+  glass: {kind: transparent, reflectance: 0.026, pass_on: 0.725, surface_return_probability: 0.92,
+          surface_return_factor: 0.143, grazing_angle_deg: 57.4}
+segments:
+  - {from: [0, -1], to: [9, -1], material: wall}
+  - {from: [9, -1], to: [9, 6], material: wall}
+  - {from: [9, 6], to: [0, 6], material: wall}
+  - {from: [0, 6], to: [0, -1], material: wall}
+  - {from: [4, 2], to: [5.2, 2], material: glass}
+  - {from: [5.2, 2], to: [5.2, 3], material: glass}
+  - {from: [5.2, 3], to: [4, 3], material: glass}
+  - {from: [4, 3], to: [4, 2], material: glass}
+  - {from: [4.2, 2.2], to: [5, 2.2], material: paper}
+  - {from: [5, 2.2], to: [5, 2.8], material: paper}
+  - {from: [5, 2.8], to: [4.2, 2.8], material: paper}
+  - {from: [4.2, 2.8], to: [4.2, 2.2], material: paper}
+sensor: {x: 0.1, y: 0, yaw: 0}
+trajectory:
+  speed: 0.5
+  loop: true
+  waypoints: [[2, 0.5], [7, 0.5], [7, 4.5], [2, 4.5]]
+seed: 7
+)";
+  const EmulatedHistory h = recordHistory(rc::emulator::parseWorld(world, "glass_case"), 1440, 2);
+  const Eigen::Vector2d corners[] = {{4, 2}, {5.2, 2}, {5.2, 3}, {4, 3}};
+  std::vector<rc::GlobalSurface> panes(4);
+  for (size_t i = 0; i < 4; ++i) {
+    panes[i].id = static_cast<uint32_t>(i);
+    panes[i].start = corners[i];
+    panes[i].end = corners[(i + 1) % 4];
+  }
+  std::vector<rc::SurfaceEvidence> evidence(panes.size());
+  std::vector<std::vector<uint8_t>> labels(h.scans.size());
+  for (size_t i = 0; i < h.scans.size(); ++i)
+    rc::labelScan(*h.scans[i], i, panes, rc::PostFilterOptions(), nullptr,
+                  rc::PrefilterVerdicts::kDropped, labels[i], &evidence);
+  const rc::ReflectionTest test(h.scans, labels);
+  for (size_t i = 0; i < panes.size(); ++i) {
+    const rc::ReflectionFit fit =
+        test.test(panes[i], evidence[i].behind, rc::PostFilterOptions(), true);
+    std::printf("pane %zu (steep): %d of %d tested scans fit\n", i, fit.good, fit.tested);
+    ASSERT_GE(fit.tested, 10);
+    EXPECT_LT(fit.good, rc::PostFilterOptions().reflection_fit_specular * fit.tested)
+        << "pane " << i;
+  }
 }
 
 TEST(ReflectedPoints, AnEmptyHistoryTestsNothing) {

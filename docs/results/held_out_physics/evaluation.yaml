@@ -1,29 +1,29 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0206819
-  behind_glass_kept: 0.943686
-  valid_removed: 0.00400967
+  phantoms_kept: 0.0226983
+  behind_glass_kept: 0.973251
+  valid_removed: 0.00382549
   surfaces_real: 168
-  surfaces_found: 151
+  surfaces_found: 156
   surfaces_spurious: 16
   prefilter_precision: 0.9512
   prefilter_recall: 0.851772
-  mapped_phantoms_kept: 0.0367817
-  mapped_valid_removed: 0.00401687
-  mapped_surfaces_found: 138
-  mapped_surfaces_spurious: 18
-  trajectory_rms: 0.0463342
-  map_ghost_cells: 0.0433638
-  map_free_outside: 0.0772126
-  map_coverage: 0.866552
-  map_coverage_through_glass: 0.909909
-  nav_stopped_at_surface: 0.996258
-  nav_behind_specular: 0.00990686
+  mapped_phantoms_kept: 0.0378872
+  mapped_valid_removed: 0.00377295
+  mapped_surfaces_found: 145
+  mapped_surfaces_spurious: 16
+  trajectory_rms: 0.0463253
+  map_ghost_cells: 0.0437986
+  map_free_outside: 0.0768326
+  map_coverage: 0.868654
+  map_coverage_through_glass: 0.915771
+  nav_stopped_at_surface: 0.99626
+  nav_behind_specular: 0.00990678
   nav_short_off_surface: 307155
 worst:
   phantoms_kept: {seed: 1007, value: 0.088727}
-  behind_glass_kept: {seed: 1001, value: 0.66147}
+  behind_glass_kept: {seed: 1008, value: 0.907271}
   valid_removed: {seed: 1016, value: 0.0119371}
   surfaces_spurious: {seed: 1009, value: 3}
   prefilter_precision: {seed: 1013, value: 0.649843}
@@ -37,38 +37,38 @@ worst:
   map_coverage: {seed: 1013, value: 0.625778}
   map_coverage_through_glass: {seed: 1013, value: 0.6479}
   nav_stopped_at_surface: {seed: 1007, value: 0.979437}
-  nav_behind_specular: {seed: 1001, value: 0.0239467}
+  nav_behind_specular: {seed: 1001, value: 0.0239393}
   nav_short_off_surface: {seed: 1002, value: 107814}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 7, typed_right: 7}
-  - {from: 0.5, to: 0.75, surfaces: 10, typed_right: 10}
-  - {from: 0.75, to: 1, surfaces: 141, typed_right: 136}
+  - {from: 0.5, to: 0.75, surfaces: 8, typed_right: 8}
+  - {from: 0.75, to: 1, surfaces: 143, typed_right: 143}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.0133952
-    behind_glass_kept: 0.66147
-    valid_removed: 0.00831482
+    phantoms_kept: 0.0265021
+    behind_glass_kept: 0.985266
+    valid_removed: 0.00533962
     surfaces_real: 11
-    surfaces_found: 8
+    surfaces_found: 11
     surfaces_spurious: 2
     prefilter_precision: 0.939455
     prefilter_recall: 0.822668
-    mapped_phantoms_kept: 0.0134577
-    mapped_valid_removed: 0.00921302
-    mapped_surfaces_found: 7
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0136755
-    map_ghost_cells: 0.0395651
-    map_free_outside: 0.0149123
-    map_coverage: 0.853038
-    map_coverage_through_glass: 0.903909
-    nav_stopped_at_surface: 0.994104
-    nav_behind_specular: 0.0239467
+    mapped_phantoms_kept: 0.0378415
+    mapped_valid_removed: 0.00527186
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0128743
+    map_ghost_cells: 0.0485934
+    map_free_outside: 0.0175676
+    map_coverage: 0.878199
+    map_coverage_through_glass: 0.962866
+    nav_stopped_at_surface: 0.994106
+    nav_behind_specular: 0.0239393
     nav_short_off_surface: 0
-    seconds: 30.0243
+    seconds: 38.2646
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -92,7 +92,7 @@ scenes:
     nav_stopped_at_surface: 0.999772
     nav_behind_specular: 0.000978326
     nav_short_off_surface: 107814
-    seconds: 17.3182
+    seconds: 21.9738
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -113,10 +113,10 @@ scenes:
     map_free_outside: 0.00419202
     map_coverage: 0.823458
     map_coverage_through_glass: 0.88155
-    nav_stopped_at_surface: 0.995843
-    nav_behind_specular: 0.00660345
+    nav_stopped_at_surface: 0.995857
+    nav_behind_specular: 0.00660325
     nav_short_off_surface: 11494
-    seconds: 37.7047
+    seconds: 35.4048
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -140,7 +140,7 @@ scenes:
     nav_stopped_at_surface: 0.997736
     nav_behind_specular: 0.0103915
     nav_short_off_surface: 0
-    seconds: 18.1293
+    seconds: 22.0492
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -164,7 +164,7 @@ scenes:
     nav_stopped_at_surface: 0.997374
     nav_behind_specular: 0.00255678
     nav_short_off_surface: 0
-    seconds: 28.1413
+    seconds: 27.7502
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -188,7 +188,7 @@ scenes:
     nav_stopped_at_surface: 0.996767
     nav_behind_specular: 0.00333624
     nav_short_off_surface: 0
-    seconds: 21.7595
+    seconds: 20.9283
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -212,7 +212,7 @@ scenes:
     nav_stopped_at_surface: 0.979437
     nav_behind_specular: 0.00706732
     nav_short_off_surface: 104244
-    seconds: 45.1169
+    seconds: 42.0031
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -236,7 +236,7 @@ scenes:
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.000618755
     nav_short_off_surface: 12635
-    seconds: 7.52168
+    seconds: 9.15926
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -260,7 +260,7 @@ scenes:
     nav_stopped_at_surface: 0.992498
     nav_behind_specular: 0.0215253
     nav_short_off_surface: 692
-    seconds: 41.8979
+    seconds: 36.7393
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -284,7 +284,7 @@ scenes:
     nav_stopped_at_surface: 0.999805
     nav_behind_specular: 0.0133112
     nav_short_off_surface: 0
-    seconds: 9.157
+    seconds: 10.2918
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -308,7 +308,7 @@ scenes:
     nav_stopped_at_surface: 0.997845
     nav_behind_specular: 0.00698184
     nav_short_off_surface: 9653
-    seconds: 13.2617
+    seconds: 14.1044
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -332,7 +332,7 @@ scenes:
     nav_stopped_at_surface: 0.999844
     nav_behind_specular: 0.00238249
     nav_short_off_surface: 0
-    seconds: 15.4182
+    seconds: 16.5786
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -356,7 +356,7 @@ scenes:
     nav_stopped_at_surface: 0.996116
     nav_behind_specular: 0.00420163
     nav_short_off_surface: 56825
-    seconds: 17.1549
+    seconds: 21.7007
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -380,31 +380,31 @@ scenes:
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
     nav_short_off_surface: 0
-    seconds: 11.5267
+    seconds: 11.6246
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.00756855
-    behind_glass_kept: 0.900551
-    valid_removed: 0.00148721
+    phantoms_kept: 0.0116328
+    behind_glass_kept: 0.993998
+    valid_removed: 0.0014011
     surfaces_real: 11
-    surfaces_found: 10
+    surfaces_found: 11
     surfaces_spurious: 0
     prefilter_precision: 0.954145
     prefilter_recall: 0.854073
-    mapped_phantoms_kept: 0.00895183
-    mapped_valid_removed: 0.00201253
-    mapped_surfaces_found: 9
+    mapped_phantoms_kept: 0.014676
+    mapped_valid_removed: 0.00161168
+    mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0114042
-    map_ghost_cells: 0.000306091
-    map_free_outside: 0.00369715
-    map_coverage: 0.770533
-    map_coverage_through_glass: 0.946702
+    trajectory_rms: 0.0114249
+    map_ghost_cells: 0.000305344
+    map_free_outside: 0.00290284
+    map_coverage: 0.770998
+    map_coverage_through_glass: 0.947585
     nav_stopped_at_surface: 0.999328
-    nav_behind_specular: 0.0115315
+    nav_behind_specular: 0.0115311
     nav_short_off_surface: 0
-    seconds: 27.8869
+    seconds: 37.2603
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -428,7 +428,7 @@ scenes:
     nav_stopped_at_surface: 0.997645
     nav_behind_specular: 0.0114862
     nav_short_off_surface: 0
-    seconds: 18.2964
+    seconds: 21.6988
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -441,18 +441,18 @@ scenes:
     prefilter_precision: 0.939376
     prefilter_recall: 0.866019
     mapped_phantoms_kept: 0.0111004
-    mapped_valid_removed: 0.00536835
+    mapped_valid_removed: 0.00536694
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0102808
-    map_ghost_cells: 0.00120773
+    trajectory_rms: 0.0102811
+    map_ghost_cells: 0.00120736
     map_free_outside: 0.00177672
-    map_coverage: 0.842695
+    map_coverage: 0.84299
     map_coverage_through_glass: 0.905243
     nav_stopped_at_surface: 0.996578
     nav_behind_specular: 0.00301501
     nav_short_off_surface: 3775
-    seconds: 24.5277
+    seconds: 34.7469
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -476,31 +476,31 @@ scenes:
     nav_stopped_at_surface: 0.995193
     nav_behind_specular: 0.0166386
     nav_short_off_surface: 23
-    seconds: 14.3205
+    seconds: 21.4309
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.0372654
-    behind_glass_kept: 0.845115
-    valid_removed: 0.00275427
+    phantoms_kept: 0.0449827
+    behind_glass_kept: 0.99415
+    valid_removed: 0.00222972
     surfaces_real: 11
-    surfaces_found: 9
+    surfaces_found: 10
     surfaces_spurious: 0
     prefilter_precision: 0.970548
     prefilter_recall: 0.789971
-    mapped_phantoms_kept: 0.0603667
-    mapped_valid_removed: 0.00278834
-    mapped_surfaces_found: 9
+    mapped_phantoms_kept: 0.0438862
+    mapped_valid_removed: 0.00229654
+    mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0126893
-    map_ghost_cells: 0.0241821
-    map_free_outside: 0.0656308
-    map_coverage: 0.765689
-    map_coverage_through_glass: 0.946258
+    trajectory_rms: 0.0127496
+    map_ghost_cells: 0.023152
+    map_free_outside: 0.0599077
+    map_coverage: 0.769241
+    map_coverage_through_glass: 0.953292
     nav_stopped_at_surface: 0.998643
-    nav_behind_specular: 0.0144166
+    nav_behind_specular: 0.0144157
     nav_short_off_surface: 0
-    seconds: 27.5846
+    seconds: 37.6347
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -524,4 +524,4 @@ scenes:
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
     nav_short_off_surface: 0
-    seconds: 10.3342
+    seconds: 13.8301
