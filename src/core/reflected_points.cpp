@@ -168,49 +168,51 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   // 21 and was taken for glass). The phantoms among them lie behind their own surface, where no
   // mirror image of that surface falls. Not the returns on surfaces: a pane's own behind points
   // mirror onto them (seed 12's glass partition fitted 1 in 5).
-  // visit(its scan's points, its sensor's place, beam, return, real, seen behind) for each
-  // measured return of the sampled scans [begin, end).
+  // visit(its scan's points, the scan's place among those sampled, beam, return, real, seen
+  // behind) for each measured return of the sampled scans [begin, end).
   const auto forEachReturn = [&](size_t begin, size_t end, const auto& visit) {
-    for (size_t i = begin * stride; i < end * stride; i += stride) {
+    for (size_t j = begin; j < end; ++j) {
+      const size_t i = j * stride;
       const StoredScan& scan = *scans[i];
       const ScanPoints points(scan);
-      const Eigen::Vector2d sensor = scan.sensor_pose.translation();
       uint32_t k = 0;
       for (size_t b = 0; b < scan.beams(); k += scan.echoes(b++))
         for (uint32_t e = k; e < k + scan.echoes(b); ++e)
           if (scan.measured(e))
-            visit(points, sensor, b, e, scan.echoes(b) == 1 && labels[i][e] == kValid,
+            visit(points, j, b, e, scan.echoes(b) == 1 && labels[i][e] == kValid,
                   labels[i][e] == kAffected);
     }
   };
   // Counted first, then written in place by each block: the real returns of 1000 scans are
-  // 14 MB, which a join would hold twice.
+  // 14 MB, which a join would hold twice. The returns seen behind a surface are counted per
+  // sampled scan as well: they follow in scan order, so each one's sensor is known from its place
+  // without a table of them.
   const size_t blocks = blockCount(sampled, threads);
   std::vector<size_t> real_start(blocks + 1, 0), behind_start(blocks + 1, 0);
+  std::vector<size_t> behind_of_scan(sampled + 1, 0);
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
     forEachReturn(begin, end,
-                  [&](const ScanPoints&, const Eigen::Vector2d&, size_t, uint32_t, bool real,
-                      bool seen_behind) {
+                  [&](const ScanPoints&, size_t j, size_t, uint32_t, bool real, bool seen_behind) {
                     real_start[block + 1] += real;
                     behind_start[block + 1] += seen_behind;
+                    behind_of_scan[j + 1] += seen_behind;
                   });
   });
   for (size_t b = 0; b < blocks; ++b) {
     real_start[b + 1] += real_start[b];
     behind_start[b + 1] += behind_start[b];
   }
-  std::vector<Eigen::Vector2d> real(real_start.back()), seen_behind(behind_start.back()),
-      behind_from(behind_start.back());
+  for (size_t j = 0; j < sampled; ++j) behind_of_scan[j + 1] += behind_of_scan[j];
+  std::vector<Eigen::Vector2d> real(real_start.back()), seen_behind(behind_start.back());
   forEachBlock(sampled, threads, [&](size_t block, size_t begin, size_t end) {
     Eigen::Vector2d* next_real = real.data() + real_start[block];
     Eigen::Vector2d* next_behind = seen_behind.data() + behind_start[block];
-    Eigen::Vector2d* next_from = behind_from.data() + behind_start[block];
-    forEachReturn(begin, end,
-                  [&](const ScanPoints& points, const Eigen::Vector2d& sensor, size_t b, uint32_t e,
-                      bool is_real, bool behind) {
-                    if (is_real) *next_real++ = points(b, e);
-                    if (behind) *next_behind++ = points(b, e), *next_from++ = sensor;
-                  });
+    forEachReturn(
+        begin, end,
+        [&](const ScanPoints& points, size_t, size_t b, uint32_t e, bool is_real, bool behind) {
+          if (is_real) *next_real++ = points(b, e);
+          if (behind) *next_behind++ = points(b, e);
+        });
   });
   // Four tables of the same points, each built on its own.
   std::shared_ptr<const PointDensity> density;
@@ -220,13 +222,17 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
       {[&] { density = std::make_shared<const PointDensity>(real, 0.05, seen_behind); },
        [&] { fitted = thin(seen_behind, real, 0.05); }, [&] { real_thinned = thin(real, 0.05); },
        [&] {
-         sensors_by_cell.reserve(seen_behind.size() / 2 + 1);
-         for (size_t j = 0; j < seen_behind.size(); ++j) {
-           auto& cell = sensors_by_cell
-                            .try_emplace(cellKey(seen_behind[j], 0.05), Eigen::Vector2d::Zero(), 0)
-                            .first->second;
-           cell.first += behind_from[j];
-           ++cell.second;
+         sensors_by_cell.reserve(seen_behind.size() / 4 + 1);
+         for (size_t j = 0; j < sampled; ++j) {
+           const Eigen::Vector2d sensor = scans[j * stride]->sensor_pose.translation();
+           for (size_t n = behind_of_scan[j]; n < behind_of_scan[j + 1]; ++n) {
+             auto& cell =
+                 sensors_by_cell
+                     .try_emplace(cellKey(seen_behind[n], 0.05), Eigen::Vector2d::Zero(), 0)
+                     .first->second;
+             cell.first += sensor;
+             ++cell.second;
+           }
          }
        }},
       threads);
