@@ -1,22 +1,22 @@
-date: 2026-12-24T23:59:14+00:00
+date: 2026-12-25T03:40:44+00:00
 duration_s: 1620
 nominal_rate_hz: 39.90
 scans:
-  served: 64352
-  echoes: 64235
-  prefilter: 64237
-  postfilter: 64227
-  mapper: 64237
+  served: 64341
+  echoes: 64226
+  prefilter: 64226
+  postfilter: 64220
+  mapper: 64223
 lost_between_stages:
-  served_to_echoes: 117
-  echoes_to_prefilter: -2
-  prefilter_to_postfilter: 10
-  prefilter_to_mapper: 0
+  served_to_echoes: 115
+  echoes_to_prefilter: 0
+  prefilter_to_postfilter: 6
+  prefilter_to_mapper: 3
 diagnostics_at_end:
   reconnects: 8
   driver_dropped: 115
   history_scans: 10000
-  history_mb: 70.9441
+  history_mb: 65.6218
   runs: 304
   post_rejected: 0
   post_without_pose: 0
@@ -24,11 +24,11 @@ diagnostics_at_end:
   mapper_queue_drops: 0
   mapper_late: 0
 connection_drops: 8
-recovery_s: [10.00051999092102, 10.000634670257568, 10.000478029251099, 10.000524044036865, 10.000560998916626, 10.000537872314453, 10.00049614906311, 10.000414848327637]
-manager_cpu_s_per_scan_ms: 25.87
+recovery_s: [10.0006263256073, 10.000505447387695, 10.00053095817566, 10.000602006912231, 10.000571489334106, 10.000619649887085, 10.00056004524231, 10.0006582736969]
+manager_cpu_s_per_scan_ms: 29.49
 manager_rss_mb:
-  first_third_max: 162.5
-  middle_third_max: 254.8
-  last_third_max: 302.7
-  end: 256.0
-  peak: 340.6
+  first_third_max: 177.9
+  middle_third_max: 248.2
+  last_third_max: 310.6
+  end: 242.5
+  peak: 326.5
