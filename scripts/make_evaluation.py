@@ -133,9 +133,16 @@ FIGURE_MEANING = {
                               "run, each scan on the surfaces known when it came",
     "nav_behind_specular": "share of postfilter/scan's finite ranges that end behind a mirror "
                            "or metal segment (phantoms); first pass by each surface included",
+    "nav_behind_known_specular": "of the same ranges, the share whose beam crossed the mirror or "
+                                 "metal where a typed surface the post-filter knew then lay on "
+                                 "it: the phantoms postfilter/scan lets through itself",
     "nav_short_off_surface": "beams postfilter/scan cut short of their first real return "
                              "farther than {navigation_tolerance} m from every glass or "
                              "specular segment",
+    "nav_short_into_open": "of those, the beams ending more than {navigation_tolerance} m short "
+                           "of the first segment that stops the beam (all but glass): an "
+                           "obstacle in open space, not a drop-out given the range of the "
+                           "wall it missed or of a line beyond it",
     "seconds": "processor time of the scene's two runs (per scene only)",
 }
 
@@ -244,13 +251,13 @@ def fmt_figure(name, value):
         return "n/a"
     if name == "trajectory_rms":
         return "%.1f cm" % (100.0 * value)
-    if "surfaces" in name or name in ("scans", "nav_short_off_surface"):
+    if "surfaces" in name or name == "scans" or name.startswith("nav_short"):
         return "%.0f" % value
     if name == "seconds":
         return "%.1f s" % value
     if "precision" in name or "recall" in name:
         return "%.3f" % value
-    if name == "nav_behind_specular":
+    if name.startswith("nav_behind"):
         return "%.3f %%" % (100.0 * value)
     return "%.2f %%" % (100.0 * value)
 

@@ -26,13 +26,18 @@ class CellCentroids {
  public:
   // `expected_points`: how many will be added, if known (sizes the table once).
   explicit CellCentroids(double cell, size_t expected_points = 0);
-  void add(const Eigen::Vector2d& p) {
-    auto& c = cells_.try_emplace(cellKey(p, cell_), Eigen::Vector2d::Zero(), 0).first->second;
-    c.first += p;
+  void add(const Eigen::Vector2d& p) { add(p, p); }
+  // Adds `value` to the cell of `at`: the centroid of what belongs to a place, such as the
+  // sensors that saw it.
+  void add(const Eigen::Vector2d& at, const Eigen::Vector2d& value) {
+    auto& c = cells_.try_emplace(cellKey(at, cell_), Eigen::Vector2d::Zero(), 0).first->second;
+    c.first += value;
     ++c.second;
   }
   // One per occupied cell, sorted as thin()'s.
   std::vector<Eigen::Vector2d> centroids() const;
+  // The centroid of the cell of `p`; false when nothing was added there.
+  bool centroidAt(const Eigen::Vector2d& p, Eigen::Vector2d& centroid) const;
 
  private:
   double cell_;

@@ -53,6 +53,13 @@ std::vector<Eigen::Vector2d> CellCentroids::centroids() const {
   return out;
 }
 
+bool CellCentroids::centroidAt(const Eigen::Vector2d& p, Eigen::Vector2d& centroid) const {
+  const auto c = cells_.find(cellKey(p, cell_));
+  if (c == cells_.end()) return false;
+  centroid = c->second.first / c->second.second;
+  return true;
+}
+
 PointDensity::PointDensity(const std::vector<Eigen::Vector2d>& points, double cell,
                            const std::vector<Eigen::Vector2d>& second)
     : cell_(cell) {

@@ -22,6 +22,8 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 
+// Cells of the thinned points, the real returns' density and the sensors' centroids (5 cm).
+constexpr double kCell = 0.05;
 // Cells of the target's nearest-point grid: a tenth of the ICP's correspondence distance.
 constexpr float kTargetCell = 0.1f;
 // A fitted line ends a few centimetres short of its surface (corner_margin trims the labels, the
@@ -217,31 +219,24 @@ ReflectionTest::ReflectionTest(const std::vector<std::shared_ptr<const StoredSca
   // Four tables of the same points, each built on its own.
   std::shared_ptr<const PointDensity> density;
   std::vector<Eigen::Vector2d> real_thinned, fitted;
-  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> sensors_by_cell;
+  CellCentroids sensors_by_cell(kCell, seen_behind.size() / 2);
   runTasks(
-      {[&] { density = std::make_shared<const PointDensity>(real, 0.05, seen_behind); },
-       [&] { fitted = thin(seen_behind, real, 0.05); }, [&] { real_thinned = thin(real, 0.05); },
+      {[&] { density = std::make_shared<const PointDensity>(real, kCell, seen_behind); },
+       [&] { fitted = thin(seen_behind, real, kCell); }, [&] { real_thinned = thin(real, kCell); },
        [&] {
-         sensors_by_cell.reserve(seen_behind.size() / 4 + 1);
          for (size_t j = 0; j < sampled; ++j) {
            const Eigen::Vector2d sensor = scans[j * stride]->sensor_pose.translation();
-           for (size_t n = behind_of_scan[j]; n < behind_of_scan[j + 1]; ++n) {
-             auto& cell =
-                 sensors_by_cell
-                     .try_emplace(cellKey(seen_behind[n], 0.05), Eigen::Vector2d::Zero(), 0)
-                     .first->second;
-             cell.first += sensor;
-             ++cell.second;
-           }
+           for (size_t n = behind_of_scan[j]; n < behind_of_scan[j + 1]; ++n)
+             sensors_by_cell.add(seen_behind[n], sensor);
          }
        }},
       threads);
   // A cell's centroid lies in the cell, so its key finds the cell's sensors.
   std::vector<Eigen::Vector2f> seen_from(fitted.size(), Eigen::Vector2f::Constant(std::nanf("")));
   for (size_t j = 0; j < fitted.size(); ++j) {
-    const auto cell = sensors_by_cell.find(cellKey(fitted[j], 0.05));
-    if (cell != sensors_by_cell.end() && density->around(fitted[j]) == 0)
-      seen_from[j] = (cell->second.first / cell->second.second).cast<float>();
+    Eigen::Vector2d sensor;
+    if (density->around(fitted[j]) == 0 && sensors_by_cell.centroidAt(fitted[j], sensor))
+      seen_from[j] = sensor.cast<float>();
   }
   target_ =
       std::make_unique<Target>(std::move(density), real_thinned, fitted, std::move(seen_from));
@@ -303,7 +298,7 @@ class ReflectionTest::ThinnedBehind {
     if (!thinned_[j]) {
       const BehindPoints& behind = *scans_[j];
       const size_t used = steep_only_ ? behind.steep : behind.returns.size();
-      thinned_[j] = thin(behind.points(*stored_[behind.scan], used), 0.05);
+      thinned_[j] = thin(behind.points(*stored_[behind.scan], used), kCell);
     }
     return *thinned_[j];
   }

@@ -19,13 +19,14 @@ double distanceToSegment(const Eigen::Vector2d& p, const GlobalSurface& s) {
   return (s.start + t * v - p).norm();
 }
 
-}  // namespace
-
-WorldHit firstWorldHit(const emulator::World& world, const Eigen::Vector2d& origin,
-                       const Eigen::Vector2d& direction) {
+// The nearest segment the ray meets among those `counts` accepts.
+template <typename Counts>
+WorldHit firstHitOf(const emulator::World& world, const Eigen::Vector2d& origin,
+                    const Eigen::Vector2d& direction, Counts counts) {
   WorldHit hit{-1, std::numeric_limits<double>::infinity()};
   for (size_t k = 0; k < world.segments.size(); ++k) {
     const emulator::Segment& s = world.segments[k];
+    if (!counts(s)) continue;
     const Eigen::Vector2d along = s.to - s.from, w = s.from - origin;
     const double denominator = cross(direction, along);
     if (std::abs(denominator) < 1e-12) continue;
@@ -35,6 +36,42 @@ WorldHit firstWorldHit(const emulator::World& world, const Eigen::Vector2d& orig
       hit = {static_cast<int>(k), range};
   }
   return hit;
+}
+
+// Where the straight beam from `sensor` to `point` first crosses one of `surfaces` more than
+// `band` short of the point (behindASurface's test); false when it crosses none.
+bool firstCrossingBefore(const Eigen::Vector2d& point, const Eigen::Vector2d& sensor,
+                         const std::vector<GlobalSurface>& surfaces, double band,
+                         Eigen::Vector2d& crossing, Eigen::Vector2d& along) {
+  const Eigen::Vector2d beam = point - sensor;
+  const double length = beam.norm();
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const GlobalSurface& s : surfaces) {
+    const Eigen::Vector2d e = s.end - s.start, w = s.start - sensor;
+    const double denominator = cross(beam, e);
+    if (std::abs(denominator) < 1e-12) continue;
+    const double t = cross(w, e) / denominator, u = cross(w, beam) / denominator;
+    if (u >= 0.0 && u <= 1.0 && t > 0.0 && t * length < length - band && t < nearest) {
+      nearest = t;
+      crossing = sensor + t * beam;
+      along = s.direction();
+    }
+  }
+  return std::isfinite(nearest);
+}
+
+}  // namespace
+
+WorldHit firstWorldHit(const emulator::World& world, const Eigen::Vector2d& origin,
+                       const Eigen::Vector2d& direction) {
+  return firstHitOf(world, origin, direction, [](const emulator::Segment&) { return true; });
+}
+
+WorldHit firstOpaqueHit(const emulator::World& world, const Eigen::Vector2d& origin,
+                        const Eigen::Vector2d& direction) {
+  return firstHitOf(world, origin, direction, [](const emulator::Segment& s) {
+    return truthMaterial(s) != Material::kGlass;
+  });
 }
 
 std::vector<GlobalSurface> worldSurfaces(const emulator::World& world, bool specular, bool glass) {
@@ -90,14 +127,25 @@ void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, dou
     }
     if (!std::isfinite(r)) continue;
     const Eigen::Vector2d end = origin + static_cast<double>(r) * direction;
-    score.behind_specular.add(behindASurface(end, origin, specular, tolerance));
+    const bool behind = behindASurface(end, origin, specular, tolerance);
+    score.behind_specular.add(behind);
+    Eigen::Vector2d crossing, along;
+    if (behind && firstCrossingBefore(end, origin, specular, tolerance, crossing, along))
+      score.behind_known_specular +=
+          std::any_of(typed.begin(), typed.end(), [&](const GlobalSurface& s) {
+            return onSurface(crossing, s, tolerance) && std::abs(cross(s.direction(), along)) < 0.1;
+          });
     // NaN or +inf without the surfaces count as longer: a surface gave this beam its range.
     if (r >= unshortened[i] - 1e-3f) continue;
     ++score.shortened;
     double nearest = std::numeric_limits<double>::infinity();
     for (const GlobalSurface& s : reflective)
       nearest = std::min(nearest, distanceToSegment(end, s));
-    score.shortened_off_surface += nearest > tolerance;
+    if (!(nearest > tolerance)) continue;
+    ++score.shortened_off_surface;
+    // Where the beam would have run on: a drop-out on a wall given the wall's range, or one
+    // given a range beyond it, is no obstacle in open space.
+    score.shortened_into_open += r < firstOpaqueHit(world, origin, direction).range - tolerance;
   }
 }
 

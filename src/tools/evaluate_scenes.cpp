@@ -106,7 +106,7 @@ struct Aggregate {
   size_t occupied = 0, ghosts = 0, free_cells = 0, free_outside = 0;
   rc::evaluation::TruthShare coverage, coverage_through_glass;
   rc::evaluation::TruthShare nav_stopped, nav_behind_specular;
-  size_t nav_shortened_off_surface = 0;
+  size_t nav_behind_known_specular = 0, nav_shortened_off_surface = 0, nav_shortened_into_open = 0;
   double squared_rms = 0.0;
   size_t scans = 0;
 
@@ -135,32 +135,37 @@ struct Aggregate {
     pool(coverage_through_glass, e.coverage_through_glass);
     pool(nav_stopped, e.navigation.stopped_at_surface);
     pool(nav_behind_specular, e.navigation.behind_specular);
+    nav_behind_known_specular += e.navigation.behind_known_specular;
     nav_shortened_off_surface += e.navigation.shortened_off_surface;
+    nav_shortened_into_open += e.navigation.shortened_into_open;
     squared_rms += e.mapped.trajectory_rms * e.mapped.trajectory_rms * e.scans;
     scans += e.scans;
   }
   std::vector<std::pair<std::string, double>> figures() const {
-    return {{"scans", static_cast<double>(scans)},
-            {"phantoms_kept", 1.0 - phantoms_removed.value()},
-            {"behind_glass_kept", behind_glass_kept.value()},
-            {"valid_removed", 1.0 - valid_kept.value()},
-            {"surfaces_real", static_cast<double>(real)},
-            {"surfaces_found", static_cast<double>(found)},
-            {"surfaces_spurious", static_cast<double>(spurious)},
-            {"prefilter_precision", precision.value()},
-            {"prefilter_recall", recall.value()},
-            {"mapped_phantoms_kept", 1.0 - mapped_phantoms_removed.value()},
-            {"mapped_valid_removed", 1.0 - mapped_valid_kept.value()},
-            {"mapped_surfaces_found", static_cast<double>(mapped_found)},
-            {"mapped_surfaces_spurious", static_cast<double>(mapped_spurious)},
-            {"trajectory_rms", scans ? std::sqrt(squared_rms / scans) : 0.0},
-            {"map_ghost_cells", share(ghosts, occupied)},
-            {"map_free_outside", share(free_outside, free_cells)},
-            {"map_coverage", coverage.value()},
-            {"map_coverage_through_glass", coverage_through_glass.value()},
-            {"nav_stopped_at_surface", nav_stopped.value()},
-            {"nav_behind_specular", share(nav_behind_specular.hits, nav_behind_specular.total)},
-            {"nav_short_off_surface", static_cast<double>(nav_shortened_off_surface)}};
+    return {
+        {"scans", static_cast<double>(scans)},
+        {"phantoms_kept", 1.0 - phantoms_removed.value()},
+        {"behind_glass_kept", behind_glass_kept.value()},
+        {"valid_removed", 1.0 - valid_kept.value()},
+        {"surfaces_real", static_cast<double>(real)},
+        {"surfaces_found", static_cast<double>(found)},
+        {"surfaces_spurious", static_cast<double>(spurious)},
+        {"prefilter_precision", precision.value()},
+        {"prefilter_recall", recall.value()},
+        {"mapped_phantoms_kept", 1.0 - mapped_phantoms_removed.value()},
+        {"mapped_valid_removed", 1.0 - mapped_valid_kept.value()},
+        {"mapped_surfaces_found", static_cast<double>(mapped_found)},
+        {"mapped_surfaces_spurious", static_cast<double>(mapped_spurious)},
+        {"trajectory_rms", scans ? std::sqrt(squared_rms / scans) : 0.0},
+        {"map_ghost_cells", share(ghosts, occupied)},
+        {"map_free_outside", share(free_outside, free_cells)},
+        {"map_coverage", coverage.value()},
+        {"map_coverage_through_glass", coverage_through_glass.value()},
+        {"nav_stopped_at_surface", nav_stopped.value()},
+        {"nav_behind_specular", share(nav_behind_specular.hits, nav_behind_specular.total)},
+        {"nav_behind_known_specular", share(nav_behind_known_specular, nav_behind_specular.total)},
+        {"nav_short_off_surface", static_cast<double>(nav_shortened_off_surface)},
+        {"nav_short_into_open", static_cast<double>(nav_shortened_into_open)}};
   }
 };
 
@@ -190,14 +195,14 @@ std::string format(const std::string& figure, double value) {
   if (figure == "trajectory_rms") {
     std::snprintf(text, sizeof(text), "%.1f cm", 100.0 * value);
   } else if (figure.find("surfaces") != std::string::npos || figure == "scans" ||
-             figure == "nav_short_off_surface") {
+             figure.rfind("nav_short", 0) == 0) {
     std::snprintf(text, sizeof(text), "%.0f", value);
   } else if (figure == "seconds") {
     std::snprintf(text, sizeof(text), "%.1f s", value);
   } else if (figure.find("precision") != std::string::npos ||
              figure.find("recall") != std::string::npos) {
     std::snprintf(text, sizeof(text), "%.3f", value);
-  } else if (figure == "nav_behind_specular") {
+  } else if (figure.rfind("nav_behind", 0) == 0) {
     std::snprintf(text, sizeof(text), "%.3f %%", 100.0 * value);
   } else {
     std::snprintf(text, sizeof(text), "%.2f %%", 100.0 * value);

@@ -52,6 +52,21 @@ TEST(PointCells, CentroidsAddedOneByOneAreThinnedPoints) {
   expectSamePoints(added, thinned);
 }
 
+TEST(PointCells, ACellKeepsTheCentroidOfWhatWasAddedToIt) {
+  // Two sensors saw the same 5 cm cell, a third another one.
+  rc::CellCentroids sensors(0.05);
+  sensors.add({1.01, 2.01}, {0.0, 0.0});
+  sensors.add({1.04, 2.03}, {4.0, 2.0});
+  sensors.add({1.31, 2.01}, {-3.0, 1.0});
+  Eigen::Vector2d centroid;
+  ASSERT_TRUE(sensors.centroidAt({1.02, 2.02}, centroid));
+  EXPECT_NEAR(centroid.x(), 2.0, 1e-12);
+  EXPECT_NEAR(centroid.y(), 1.0, 1e-12);
+  ASSERT_TRUE(sensors.centroidAt({1.33, 2.04}, centroid));
+  EXPECT_NEAR(centroid.x(), -3.0, 1e-12);
+  EXPECT_FALSE(sensors.centroidAt({1.11, 2.01}, centroid));
+}
+
 TEST(PointCells, DensityCountsTheNeighbouringCells) {
   std::vector<Eigen::Vector2d> points(12, Eigen::Vector2d(1.02, 1.02));
   points.emplace_back(5.0, 5.0);

@@ -20,7 +20,9 @@ aggregate:
   map_coverage_through_glass: 0.984587
   nav_stopped_at_surface: 0.999302
   nav_behind_specular: 0.00237738
+  nav_behind_known_specular: 2.36983e-06
   nav_short_off_surface: 205132
+  nav_short_into_open: 96140
 worst:
   phantoms_kept: {seed: 1019, value: 0.0137236}
   behind_glass_kept: {seed: 1001, value: 0.926746}
@@ -38,7 +40,9 @@ worst:
   map_coverage_through_glass: {seed: 1016, value: 0.962697}
   nav_stopped_at_surface: {seed: 1011, value: 0.997425}
   nav_behind_specular: {seed: 1009, value: 0.00654429}
+  nav_behind_known_specular: {seed: 1001, value: 3.48821e-05}
   nav_short_off_surface: {seed: 1012, value: 38336}
+  nav_short_into_open: {seed: 1012, value: 37775}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
@@ -67,8 +71,10 @@ scenes:
     map_coverage_through_glass: 0.983207
     nav_stopped_at_surface: 0.997911
     nav_behind_specular: 0.00326525
+    nav_behind_known_specular: 3.48821e-05
     nav_short_off_surface: 0
-    seconds: 28.7557
+    nav_short_into_open: 0
+    seconds: 29.1944
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -91,8 +97,10 @@ scenes:
     map_coverage_through_glass: 0.976763
     nav_stopped_at_surface: 0.999964
     nav_behind_specular: 0.000257327
+    nav_behind_known_specular: 0
     nav_short_off_surface: 25026
-    seconds: 14.9018
+    nav_short_into_open: 25000
+    seconds: 19.0745
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -115,8 +123,10 @@ scenes:
     map_coverage_through_glass: 0.993742
     nav_stopped_at_surface: 0.999145
     nav_behind_specular: 0.00358198
+    nav_behind_known_specular: 0
     nav_short_off_surface: 10020
-    seconds: 26.0186
+    nav_short_into_open: 0
+    seconds: 35.2025
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -139,8 +149,10 @@ scenes:
     map_coverage_through_glass: 0.976809
     nav_stopped_at_surface: 0.999902
     nav_behind_specular: 0.000224257
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 21.6944
+    nav_short_into_open: 0
+    seconds: 26.3234
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -163,8 +175,10 @@ scenes:
     map_coverage_through_glass: 0.988024
     nav_stopped_at_surface: 0.99952
     nav_behind_specular: 0.00365778
+    nav_behind_known_specular: 0
     nav_short_off_surface: 8804
-    seconds: 19.1811
+    nav_short_into_open: 0
+    seconds: 24.1271
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -187,8 +201,10 @@ scenes:
     map_coverage_through_glass: 0.989899
     nav_stopped_at_surface: 0.9996
     nav_behind_specular: 0.000328015
+    nav_behind_known_specular: 2.61627e-06
     nav_short_off_surface: 0
-    seconds: 12.0718
+    nav_short_into_open: 0
+    seconds: 14.3763
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -211,8 +227,10 @@ scenes:
     map_coverage_through_glass: 0.987667
     nav_stopped_at_surface: 0.999239
     nav_behind_specular: 0.00591643
+    nav_behind_known_specular: 9.70822e-07
     nav_short_off_surface: 13577
-    seconds: 35.0538
+    nav_short_into_open: 0
+    seconds: 46.2825
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -235,8 +253,10 @@ scenes:
     map_coverage_through_glass: 0.978428
     nav_stopped_at_surface: 0.999866
     nav_behind_specular: 0.000361833
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 8.47434
+    nav_short_into_open: 0
+    seconds: 11.5508
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -259,8 +279,10 @@ scenes:
     map_coverage_through_glass: 0.996206
     nav_stopped_at_surface: 0.998671
     nav_behind_specular: 0.00654429
+    nav_behind_known_specular: 0
     nav_short_off_surface: 23599
-    seconds: 28.279
+    nav_short_into_open: 0
+    seconds: 36.3126
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -283,8 +305,10 @@ scenes:
     map_coverage_through_glass: 0.964974
     nav_stopped_at_surface: 0.999864
     nav_behind_specular: 0.000418755
+    nav_behind_known_specular: 9.89184e-06
     nav_short_off_surface: 0
-    seconds: 9.23016
+    nav_short_into_open: 0
+    seconds: 10.5009
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -307,8 +331,10 @@ scenes:
     map_coverage_through_glass: 0.995446
     nav_stopped_at_surface: 0.997425
     nav_behind_specular: 0.00190705
+    nav_behind_known_specular: 3.92479e-07
     nav_short_off_surface: 1683
-    seconds: 17.3317
+    nav_short_into_open: 207
+    seconds: 27.6819
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -331,8 +357,10 @@ scenes:
     map_coverage_through_glass: 0.976384
     nav_stopped_at_surface: 0.999881
     nav_behind_specular: 0.000245074
+    nav_behind_known_specular: 3.47622e-07
     nav_short_off_surface: 38336
-    seconds: 14.3623
+    nav_short_into_open: 37775
+    seconds: 23.834
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -355,8 +383,10 @@ scenes:
     map_coverage_through_glass: 0.978709
     nav_stopped_at_surface: 0.9986
     nav_behind_specular: 0.00495271
+    nav_behind_known_specular: 0
     nav_short_off_surface: 14365
-    seconds: 27.9856
+    nav_short_into_open: 0
+    seconds: 37.8957
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -379,8 +409,10 @@ scenes:
     map_coverage_through_glass: 0.98786
     nav_stopped_at_surface: 0.999982
     nav_behind_specular: 0.000886802
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 8.60985
+    nav_short_into_open: 0
+    seconds: 11.4646
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -403,8 +435,10 @@ scenes:
     map_coverage_through_glass: 0.990468
     nav_stopped_at_surface: 0.998595
     nav_behind_specular: 0.00174324
+    nav_behind_known_specular: 0
     nav_short_off_surface: 8237
-    seconds: 23.2634
+    nav_short_into_open: 0
+    seconds: 33.115
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -427,8 +461,10 @@ scenes:
     map_coverage_through_glass: 0.962697
     nav_stopped_at_surface: 0.999961
     nav_behind_specular: 0.00144447
+    nav_behind_known_specular: 3.41886e-07
     nav_short_off_surface: 15771
-    seconds: 13.6319
+    nav_short_into_open: 8194
+    seconds: 18.0317
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -451,8 +487,10 @@ scenes:
     map_coverage_through_glass: 0.968645
     nav_stopped_at_surface: 0.999353
     nav_behind_specular: 0.0030675
+    nav_behind_known_specular: 3.15659e-06
     nav_short_off_surface: 11448
-    seconds: 25.8829
+    nav_short_into_open: 0
+    seconds: 34.1873
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -475,8 +513,10 @@ scenes:
     map_coverage_through_glass: 0.969027
     nav_stopped_at_surface: 0.999925
     nav_behind_specular: 0.000864951
+    nav_behind_known_specular: 0
     nav_short_off_surface: 33436
-    seconds: 10.9576
+    nav_short_into_open: 24964
+    seconds: 17.0333
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -499,8 +539,10 @@ scenes:
     map_coverage_through_glass: 0.994482
     nav_stopped_at_surface: 0.999219
     nav_behind_specular: 0.00273468
+    nav_behind_known_specular: 0
     nav_short_off_surface: 830
-    seconds: 22.1826
+    nav_short_into_open: 0
+    seconds: 30.2218
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -523,5 +565,7 @@ scenes:
     map_coverage_through_glass: 0.979616
     nav_stopped_at_surface: 0.999892
     nav_behind_specular: 6.68777e-05
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 10.2755
+    nav_short_into_open: 0
+    seconds: 14.4916

@@ -20,7 +20,9 @@ aggregate:
   map_coverage_through_glass: 0.915771
   nav_stopped_at_surface: 0.99626
   nav_behind_specular: 0.00990678
+  nav_behind_known_specular: 4.41764e-05
   nav_short_off_surface: 307155
+  nav_short_into_open: 251457
 worst:
   phantoms_kept: {seed: 1007, value: 0.088727}
   behind_glass_kept: {seed: 1008, value: 0.907271}
@@ -38,7 +40,9 @@ worst:
   map_coverage_through_glass: {seed: 1013, value: 0.6479}
   nav_stopped_at_surface: {seed: 1007, value: 0.979437}
   nav_behind_specular: {seed: 1001, value: 0.0239393}
+  nav_behind_known_specular: {seed: 1005, value: 0.000369077}
   nav_short_off_surface: {seed: 1002, value: 107814}
+  nav_short_into_open: {seed: 1002, value: 105688}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 7, typed_right: 7}
@@ -67,8 +71,10 @@ scenes:
     map_coverage_through_glass: 0.962866
     nav_stopped_at_surface: 0.994106
     nav_behind_specular: 0.0239393
+    nav_behind_known_specular: 0.000182592
     nav_short_off_surface: 0
-    seconds: 38.2646
+    nav_short_into_open: 0
+    seconds: 38.6772
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -91,8 +97,10 @@ scenes:
     map_coverage_through_glass: 0.860829
     nav_stopped_at_surface: 0.999772
     nav_behind_specular: 0.000978326
+    nav_behind_known_specular: 0
     nav_short_off_surface: 107814
-    seconds: 21.9738
+    nav_short_into_open: 105688
+    seconds: 22.924
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -115,8 +123,10 @@ scenes:
     map_coverage_through_glass: 0.88155
     nav_stopped_at_surface: 0.995857
     nav_behind_specular: 0.00660325
+    nav_behind_known_specular: 6.72199e-05
     nav_short_off_surface: 11494
-    seconds: 35.4048
+    nav_short_into_open: 248
+    seconds: 41.4438
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -139,8 +149,10 @@ scenes:
     map_coverage_through_glass: 0.755245
     nav_stopped_at_surface: 0.997736
     nav_behind_specular: 0.0103915
+    nav_behind_known_specular: 1.95633e-05
     nav_short_off_surface: 0
-    seconds: 22.0492
+    nav_short_into_open: 0
+    seconds: 29.3286
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -163,8 +175,10 @@ scenes:
     map_coverage_through_glass: 0.958237
     nav_stopped_at_surface: 0.997374
     nav_behind_specular: 0.00255678
+    nav_behind_known_specular: 0.000369077
     nav_short_off_surface: 0
-    seconds: 27.7502
+    nav_short_into_open: 0
+    seconds: 37.6174
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -187,8 +201,10 @@ scenes:
     map_coverage_through_glass: 0.967449
     nav_stopped_at_surface: 0.996767
     nav_behind_specular: 0.00333624
+    nav_behind_known_specular: 4.23585e-05
     nav_short_off_surface: 0
-    seconds: 20.9283
+    nav_short_into_open: 0
+    seconds: 25.7675
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
@@ -211,8 +227,10 @@ scenes:
     map_coverage_through_glass: 0.775541
     nav_stopped_at_surface: 0.979437
     nav_behind_specular: 0.00706732
+    nav_behind_known_specular: 1.49373e-05
     nav_short_off_surface: 104244
-    seconds: 42.0031
+    nav_short_into_open: 76793
+    seconds: 57.3354
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -235,8 +253,10 @@ scenes:
     map_coverage_through_glass: 0.823333
     nav_stopped_at_surface: 0.998908
     nav_behind_specular: 0.000618755
+    nav_behind_known_specular: 1.54431e-06
     nav_short_off_surface: 12635
-    seconds: 9.15926
+    nav_short_into_open: 12629
+    seconds: 10.3925
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -259,8 +279,10 @@ scenes:
     map_coverage_through_glass: 0.987503
     nav_stopped_at_surface: 0.992498
     nav_behind_specular: 0.0215253
+    nav_behind_known_specular: 3.54864e-05
     nav_short_off_surface: 692
-    seconds: 36.7393
+    nav_short_into_open: 692
+    seconds: 62.3706
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -283,8 +305,10 @@ scenes:
     map_coverage_through_glass: 0.907776
     nav_stopped_at_surface: 0.999805
     nav_behind_specular: 0.0133112
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 10.2918
+    nav_short_into_open: 0
+    seconds: 16.6351
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -307,8 +331,10 @@ scenes:
     map_coverage_through_glass: 0.947191
     nav_stopped_at_surface: 0.997845
     nav_behind_specular: 0.00698184
+    nav_behind_known_specular: 0
     nav_short_off_surface: 9653
-    seconds: 14.1044
+    nav_short_into_open: 9530
+    seconds: 21.2761
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -331,8 +357,10 @@ scenes:
     map_coverage_through_glass: 0.951143
     nav_stopped_at_surface: 0.999844
     nav_behind_specular: 0.00238249
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 16.5786
+    nav_short_into_open: 0
+    seconds: 26.4007
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -355,8 +383,10 @@ scenes:
     map_coverage_through_glass: 0.6479
     nav_stopped_at_surface: 0.996116
     nav_behind_specular: 0.00420163
+    nav_behind_known_specular: 8.04503e-05
     nav_short_off_surface: 56825
-    seconds: 21.7007
+    nav_short_into_open: 45716
+    seconds: 32.4172
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -379,8 +409,10 @@ scenes:
     map_coverage_through_glass: 0.963028
     nav_stopped_at_surface: 0.998062
     nav_behind_specular: 0.0145346
+    nav_behind_known_specular: 8.97696e-06
     nav_short_off_surface: 0
-    seconds: 11.6246
+    nav_short_into_open: 0
+    seconds: 15.7571
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -403,8 +435,10 @@ scenes:
     map_coverage_through_glass: 0.947585
     nav_stopped_at_surface: 0.999328
     nav_behind_specular: 0.0115311
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 37.2603
+    nav_short_into_open: 0
+    seconds: 57.0023
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
@@ -427,8 +461,10 @@ scenes:
     map_coverage_through_glass: 0.940959
     nav_stopped_at_surface: 0.997645
     nav_behind_specular: 0.0114862
+    nav_behind_known_specular: 8.75798e-05
     nav_short_off_surface: 0
-    seconds: 21.6988
+    nav_short_into_open: 0
+    seconds: 26.965
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -451,8 +487,10 @@ scenes:
     map_coverage_through_glass: 0.905243
     nav_stopped_at_surface: 0.996578
     nav_behind_specular: 0.00301501
+    nav_behind_known_specular: 6.66874e-06
     nav_short_off_surface: 3775
-    seconds: 34.7469
+    nav_short_into_open: 161
+    seconds: 44.9756
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -475,8 +513,10 @@ scenes:
     map_coverage_through_glass: 0.942453
     nav_stopped_at_surface: 0.995193
     nav_behind_specular: 0.0166386
+    nav_behind_known_specular: 4.98759e-06
     nav_short_off_surface: 23
-    seconds: 21.4309
+    nav_short_into_open: 0
+    seconds: 27.7583
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -499,8 +539,10 @@ scenes:
     map_coverage_through_glass: 0.953292
     nav_stopped_at_surface: 0.998643
     nav_behind_specular: 0.0144157
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 37.6347
+    nav_short_into_open: 0
+    seconds: 49.6595
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -523,5 +565,7 @@ scenes:
     map_coverage_through_glass: 0.97358
     nav_stopped_at_surface: 0.999886
     nav_behind_specular: 0.0139707
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 13.8301
+    nav_short_into_open: 0
+    seconds: 18.768

@@ -20,7 +20,9 @@ aggregate:
   map_coverage_through_glass: 0.986449
   nav_stopped_at_surface: 0.999238
   nav_behind_specular: 0.00201007
+  nav_behind_known_specular: 3.28027e-07
   nav_short_off_surface: 130261
+  nav_short_into_open: 38046
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
@@ -38,7 +40,9 @@ worst:
   map_coverage_through_glass: {seed: 2, value: 0.955357}
   nav_stopped_at_surface: {seed: 11, value: 0.997017}
   nav_behind_specular: {seed: 11, value: 0.00849566}
+  nav_behind_known_specular: {seed: 9, value: 1.76164e-06}
   nav_short_off_surface: {seed: 11, value: 46526}
+  nav_short_into_open: {seed: 20, value: 38046}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
@@ -67,8 +71,10 @@ scenes:
     map_coverage_through_glass: 0.988994
     nav_stopped_at_surface: 0.999362
     nav_behind_specular: 0.00206152
+    nav_behind_known_specular: 0
     nav_short_off_surface: 1935
-    seconds: 30.173
+    nav_short_into_open: 0
+    seconds: 34.7566
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -91,8 +97,10 @@ scenes:
     map_coverage_through_glass: 0.955357
     nav_stopped_at_surface: 0.999765
     nav_behind_specular: 0.000729289
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 12.9842
+    nav_short_into_open: 0
+    seconds: 14.8504
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -115,8 +123,10 @@ scenes:
     map_coverage_through_glass: 0.998661
     nav_stopped_at_surface: 0.998959
     nav_behind_specular: 0.00667984
+    nav_behind_known_specular: 3.74011e-07
     nav_short_off_surface: 0
-    seconds: 20.0093
+    nav_short_into_open: 0
+    seconds: 24.1934
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -139,8 +149,10 @@ scenes:
     map_coverage_through_glass: 0.981627
     nav_stopped_at_surface: 0.999812
     nav_behind_specular: 0.000202163
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 11.7146
+    nav_short_into_open: 0
+    seconds: 15.899
   - name: scene_5_hall
     seed: 5
     scans: 2906
@@ -163,8 +175,10 @@ scenes:
     map_coverage_through_glass: 0.988242
     nav_stopped_at_surface: 0.999597
     nav_behind_specular: 0.00435809
+    nav_behind_known_specular: 0
     nav_short_off_surface: 3739
-    seconds: 21.9023
+    nav_short_into_open: 0
+    seconds: 29.9057
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -187,8 +201,10 @@ scenes:
     map_coverage_through_glass: 0.980092
     nav_stopped_at_surface: 0.999891
     nav_behind_specular: 0.000248968
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 9.02293
+    nav_short_into_open: 0
+    seconds: 11.5445
   - name: scene_7_hall
     seed: 7
     scans: 3318
@@ -211,8 +227,10 @@ scenes:
     map_coverage_through_glass: 0.980762
     nav_stopped_at_surface: 0.999192
     nav_behind_specular: 0.00230183
+    nav_behind_known_specular: 9.40035e-07
     nav_short_off_surface: 10739
-    seconds: 27.5405
+    nav_short_into_open: 0
+    seconds: 35.2405
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -235,8 +253,10 @@ scenes:
     map_coverage_through_glass: 0.979911
     nav_stopped_at_surface: 0.999712
     nav_behind_specular: 0.00020408
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 16.2505
+    nav_short_into_open: 0
+    seconds: 21.575
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -259,8 +279,10 @@ scenes:
     map_coverage_through_glass: 0.990935
     nav_stopped_at_surface: 0.998098
     nav_behind_specular: 0.00217864
+    nav_behind_known_specular: 1.76164e-06
     nav_short_off_surface: 7248
-    seconds: 30.424
+    nav_short_into_open: 0
+    seconds: 40.8203
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -283,8 +305,10 @@ scenes:
     map_coverage_through_glass: 0.973753
     nav_stopped_at_surface: 0.999948
     nav_behind_specular: 0.000492376
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 11.4638
+    nav_short_into_open: 0
+    seconds: 14.7665
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -307,8 +331,10 @@ scenes:
     map_coverage_through_glass: 0.996906
     nav_stopped_at_surface: 0.997017
     nav_behind_specular: 0.00849566
+    nav_behind_known_specular: 0
     nav_short_off_surface: 46526
-    seconds: 24.2978
+    nav_short_into_open: 0
+    seconds: 37.0151
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -331,8 +357,10 @@ scenes:
     map_coverage_through_glass: 0.983471
     nav_stopped_at_surface: 0.999958
     nav_behind_specular: 0.000493644
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 13.4581
+    nav_short_into_open: 0
+    seconds: 19.1434
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -355,8 +383,10 @@ scenes:
     map_coverage_through_glass: 0.998302
     nav_stopped_at_surface: 0.999402
     nav_behind_specular: 0.00272802
+    nav_behind_known_specular: 2.99092e-07
     nav_short_off_surface: 6147
-    seconds: 25.7447
+    nav_short_into_open: 0
+    seconds: 39.1781
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -379,8 +409,10 @@ scenes:
     map_coverage_through_glass: 0.984635
     nav_stopped_at_surface: 0.99986
     nav_behind_specular: 0.000937936
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 13.0443
+    nav_short_into_open: 0
+    seconds: 18.5629
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -403,8 +435,10 @@ scenes:
     map_coverage_through_glass: 0.969494
     nav_stopped_at_surface: 0.999278
     nav_behind_specular: 0.00150074
+    nav_behind_known_specular: 1.62682e-06
     nav_short_off_surface: 1781
-    seconds: 25.3072
+    nav_short_into_open: 0
+    seconds: 32.6204
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -427,8 +461,10 @@ scenes:
     map_coverage_through_glass: 0.978916
     nav_stopped_at_surface: 0.999978
     nav_behind_specular: 0.000344113
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 13.2461
+    nav_short_into_open: 0
+    seconds: 17.3879
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -451,8 +487,10 @@ scenes:
     map_coverage_through_glass: 0.996979
     nav_stopped_at_surface: 0.998072
     nav_behind_specular: 0.00284189
+    nav_behind_known_specular: 6.53007e-07
     nav_short_off_surface: 7408
-    seconds: 21.1856
+    nav_short_into_open: 0
+    seconds: 27.4494
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -475,8 +513,10 @@ scenes:
     map_coverage_through_glass: 0.981576
     nav_stopped_at_surface: 0.999971
     nav_behind_specular: 0.000313701
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
-    seconds: 16.1023
+    nav_short_into_open: 0
+    seconds: 23.4016
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -499,8 +539,10 @@ scenes:
     map_coverage_through_glass: 0.992366
     nav_stopped_at_surface: 0.998652
     nav_behind_specular: 0.00199613
+    nav_behind_known_specular: 0
     nav_short_off_surface: 5583
-    seconds: 18.4932
+    nav_short_into_open: 0
+    seconds: 30.2991
   - name: scene_20_corridor
     seed: 20
     scans: 2933
@@ -523,5 +565,7 @@ scenes:
     map_coverage_through_glass: 0.959044
     nav_stopped_at_surface: 0.999665
     nav_behind_specular: 7.25673e-05
+    nav_behind_known_specular: 0
     nav_short_off_surface: 39155
-    seconds: 11.6135
+    nav_short_into_open: 38046
+    seconds: 19.8997

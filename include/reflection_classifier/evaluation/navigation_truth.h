@@ -25,6 +25,9 @@ struct WorldHit {
 };
 WorldHit firstWorldHit(const emulator::World& world, const Eigen::Vector2d& origin,
                        const Eigen::Vector2d& direction);
+// The same among the segments that stop the straight beam: all but glass.
+WorldHit firstOpaqueHit(const emulator::World& world, const Eigen::Vector2d& origin,
+                        const Eigen::Vector2d& direction);
 
 // The world's segments of one material class (truthMaterial) as surfaces, for behindASurface.
 std::vector<GlobalSurface> worldSurfaces(const emulator::World& world, bool specular, bool glass);
@@ -35,9 +38,15 @@ struct NavigationScore {
   TruthShare stopped_at_surface;
   // Finite ranges: hit when the point lies behind a specular segment (a phantom).
   TruthShare behind_specular;
-  // Beams the surfaces shortened (the range is less than the scan's first real return), and
-  // those of them ending farther than the tolerance from every glass or specular segment.
-  size_t shortened = 0, shortened_off_surface = 0;
+  // Of those hits, the ranges whose beam crossed the segment where a known typed surface lay on
+  // it: the phantoms postfilter/scan let through itself, not the ones of a surface the
+  // post-filter did not know yet.
+  size_t behind_known_specular = 0;
+  // Beams the surfaces shortened (the range is less than the scan's first real return), those
+  // of them ending farther than the tolerance from every glass or specular segment, and of
+  // these the ones ending short of the first segment that stops the beam (an obstacle in open
+  // space, not a drop-out given the range of a wall or one behind it).
+  size_t shortened = 0, shortened_off_surface = 0, shortened_into_open = 0;
 };
 
 // Scores one scan. `sensor`: the true sensor pose in the world; `ranges`: the navigation scan;
