@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <memory>
 #include <vector>
 
@@ -82,6 +83,19 @@ struct HoleSurface {
 // behind, and a corridor's far mirror makes the beams between them silent).
 bool sensorPassedThrough(const GlobalSurface& surface,
                          const std::vector<std::shared_ptr<const StoredScan>>& scans);
+
+// Whether beams that met the surface head-on (within kHeadOnAngle of its normal, from at most
+// kHeadOnRange) went through it more often than they came back from its line, and at least
+// kHeadOnBeams did. A mirror or a metal panel sends such a beam straight back along its lobe:
+// within a few metres every one drawn answers it, the narrowest lobe (n = 10 000) and the
+// weakest (k = 1.2) included. A doorway lets it through, and so does the line across a corridor
+// whose walls go on beyond it, silent at grazing incidence: that corridor looks like the mirror
+// image of itself.
+constexpr double kHeadOnAngle = 0.25 * M_PI / 180.0;  // rad: the UTM-30LX-EW's beam spacing
+constexpr double kHeadOnRange = 4.0;                  // m
+constexpr int kHeadOnBeams = 10;
+bool passedHeadOn(const GlobalSurface& surface,
+                  const std::vector<std::shared_ptr<const StoredScan>>& scans, double band);
 
 // Trims a hole surface to where beams from within 45 degrees of its normal pass it open at
 // least as often as they meet a return on it: a weak far wall drops returns at random, and

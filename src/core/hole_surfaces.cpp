@@ -84,6 +84,50 @@ bool sensorPassedThrough(const GlobalSurface& surface,
   return false;
 }
 
+bool passedHeadOn(const GlobalSurface& surface,
+                  const std::vector<std::shared_ptr<const StoredScan>>& scans, double band) {
+  const Eigen::Vector2d normal = surface.normal(), direction = surface.direction();
+  const double length = surface.length();
+  int passed = 0, answered = 0;
+  for (const auto& scan : scans) {
+    const Eigen::Vector2d sensor = scan->sensor_pose.translation();
+    const double distance = normal.dot(surface.start - sensor);  // along +normal to the line
+    const double along = direction.dot(sensor - surface.start);
+    if (!(std::abs(distance) > band && std::abs(distance) <= kHeadOnRange && along >= 0.0 &&
+          along <= length))
+      continue;
+    // The beams within kHeadOnAngle of the normal towards the line.
+    const Eigen::Vector2d towards = distance > 0.0 ? normal : Eigen::Vector2d(-normal);
+    const double heading =
+        normalizeAngle(std::atan2(towards.y(), towards.x()) - scan->sensor_pose.yaw);
+    const double increment = scan->angle_increment;
+    if (!(std::abs(increment) > 0.0)) continue;
+    const double centre = (heading - scan->angle_min) / increment;
+    const double spread = kHeadOnAngle / std::abs(increment);
+    const int64_t first = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(centre - spread)));
+    const int64_t last = std::min<int64_t>(static_cast<int64_t>(scan->beams()) - 1,
+                                           static_cast<int64_t>(std::floor(centre + spread)));
+    for (int64_t b = first; b <= last; ++b) {
+      const double crossing = std::abs(distance) / std::cos(scan->angle(b) - heading);
+      const uint32_t k0 = scan->firstReturn(b), k1 = k0 + scan->echoes(b);
+      bool on = false, in_front = false;
+      for (uint32_t k = k0; k < k1; ++k) {
+        if (!scan->measured(k)) continue;
+        const double r = scan->range(k);
+        on = on || std::abs(r - crossing) <= band;
+        in_front = in_front || r < crossing - band;
+      }
+      // Something in front of the line hides it: that beam says nothing about the surface.
+      if (on) {
+        ++answered;
+      } else if (!in_front) {
+        ++passed;
+      }
+    }
+  }
+  return passed >= kHeadOnBeams && passed > answered;
+}
+
 void growOverCrossings(GlobalSurface& surface, const std::vector<PooledCrossing>& pooled,
                        double band, double gap) {
   const Eigen::Vector2d origin = surface.start, direction = surface.direction();

@@ -218,7 +218,9 @@ std::vector<HoleSurface> findHoleSurfaces(
   for (GlobalSurface s : findSurfaces(thin(points, o.cell_size), o)) {
     growOverCrossings(s, pooled, o.surface_band, o.segment_gap);
     alignToFlanks(s, pooled, o.surface_band);
-    if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band)) continue;
+    if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band) ||
+        passedHeadOn(s, scans, o.surface_band))
+      continue;
     HoleSurface hole = describeHole(s, pooled, o.surface_band);
     const bool mostly_silent = hole.silent_share >= kSilentMirrorShare;
     hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {

@@ -211,3 +211,25 @@ TEST(HoleSurfaces, AHoleLiesOnTheWallOfItsFlanks) {
   rc::alignToFlanks(few, pooled, 0.05);
   EXPECT_NEAR(few.start.x(), 4.0 - 0.014, 1e-12);
 }
+
+TEST(HoleSurfaces, AMirrorAnswersTheBeamsThatMeetItHeadOn) {
+  // The drive passes 3 to 4 m in front of the line x = 4, facing it: a few beams of each scan
+  // meet it within the beam spacing of its normal.
+  const rc::GlobalSurface line = along({4.0, -1.0}, {4.0, 1.0});
+  const double band = 0.05;
+  // A mirror: silent but for the beams its lobe sends straight back.
+  EXPECT_FALSE(rc::passedHeadOn(line, driveBy([](double x, double a, double) {
+                                  return std::abs(a) < kStep ? rangeTo(4.0, x, a) : kNothing;
+                                }),
+                                band));
+  // Silent head-on as well: a corridor going on, its walls silent at grazing incidence.
+  EXPECT_TRUE(rc::passedHeadOn(line, drive(2.0), band));
+  // A doorway with a room behind.
+  EXPECT_TRUE(rc::passedHeadOn(
+      line, driveBy([](double x, double a, double) { return rangeTo(6.0, x, a); }), band));
+  // Something in front hides the line: no evidence either way.
+  EXPECT_FALSE(rc::passedHeadOn(
+      line, driveBy([](double x, double a, double) { return rangeTo(2.0, x, a); }), band));
+  // Farther than kHeadOnRange even a mirror may not answer.
+  EXPECT_FALSE(rc::passedHeadOn(along({9.0, -1.0}, {9.0, 1.0}), drive(2.0), band));
+}

@@ -74,7 +74,7 @@ scenes:
     nav_behind_known_specular: 3.48821e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 29.1944
+    seconds: 21.6503
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
@@ -100,7 +100,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 25026
     nav_short_into_open: 25000
-    seconds: 19.0745
+    seconds: 15.4454
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
@@ -126,7 +126,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 10020
     nav_short_into_open: 0
-    seconds: 35.2025
+    seconds: 33.2832
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
@@ -152,7 +152,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 26.3234
+    seconds: 24.1295
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
@@ -178,7 +178,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 8804
     nav_short_into_open: 0
-    seconds: 24.1271
+    seconds: 27.808
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
@@ -204,7 +204,7 @@ scenes:
     nav_behind_known_specular: 2.61627e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.3763
+    seconds: 18.1827
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
@@ -230,7 +230,7 @@ scenes:
     nav_behind_known_specular: 9.70822e-07
     nav_short_off_surface: 13577
     nav_short_into_open: 0
-    seconds: 46.2825
+    seconds: 49.4463
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
@@ -256,7 +256,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 11.5508
+    seconds: 11.0192
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
@@ -282,7 +282,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 23599
     nav_short_into_open: 0
-    seconds: 36.3126
+    seconds: 44.3842
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -308,7 +308,7 @@ scenes:
     nav_behind_known_specular: 9.89184e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 10.5009
+    seconds: 15.3379
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
@@ -334,7 +334,7 @@ scenes:
     nav_behind_known_specular: 3.92479e-07
     nav_short_off_surface: 1683
     nav_short_into_open: 207
-    seconds: 27.6819
+    seconds: 29.0747
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -360,7 +360,7 @@ scenes:
     nav_behind_known_specular: 3.47622e-07
     nav_short_off_surface: 38336
     nav_short_into_open: 37775
-    seconds: 23.834
+    seconds: 23.6232
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
@@ -386,7 +386,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 14365
     nav_short_into_open: 0
-    seconds: 37.8957
+    seconds: 40.9094
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
@@ -412,7 +412,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 11.4646
+    seconds: 13.2187
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
@@ -438,7 +438,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 8237
     nav_short_into_open: 0
-    seconds: 33.115
+    seconds: 36.1675
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -464,7 +464,7 @@ scenes:
     nav_behind_known_specular: 3.41886e-07
     nav_short_off_surface: 15771
     nav_short_into_open: 8194
-    seconds: 18.0317
+    seconds: 22.8771
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
@@ -490,7 +490,7 @@ scenes:
     nav_behind_known_specular: 3.15659e-06
     nav_short_off_surface: 11448
     nav_short_into_open: 0
-    seconds: 34.1873
+    seconds: 47.385
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
@@ -516,7 +516,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 33436
     nav_short_into_open: 24964
-    seconds: 17.0333
+    seconds: 15.5286
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
@@ -542,7 +542,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 830
     nav_short_into_open: 0
-    seconds: 30.2218
+    seconds: 39.3423
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
@@ -568,4 +568,4 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.4916
+    seconds: 15.034

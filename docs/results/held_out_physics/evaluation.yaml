@@ -1,44 +1,44 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0226983
-  behind_glass_kept: 0.973251
-  valid_removed: 0.00382549
+  phantoms_kept: 0.0222346
+  behind_glass_kept: 0.973248
+  valid_removed: 0.0038587
   surfaces_real: 168
-  surfaces_found: 156
-  surfaces_spurious: 16
-  prefilter_precision: 0.9512
-  prefilter_recall: 0.851772
-  mapped_phantoms_kept: 0.0378872
-  mapped_valid_removed: 0.00377295
-  mapped_surfaces_found: 145
-  mapped_surfaces_spurious: 16
-  trajectory_rms: 0.0463253
-  map_ghost_cells: 0.0437986
-  map_free_outside: 0.0768326
-  map_coverage: 0.868654
-  map_coverage_through_glass: 0.915771
-  nav_stopped_at_surface: 0.99626
-  nav_behind_specular: 0.00990678
-  nav_behind_known_specular: 4.41764e-05
-  nav_short_off_surface: 307155
-  nav_short_into_open: 251457
+  surfaces_found: 157
+  surfaces_spurious: 15
+  prefilter_precision: 0.950997
+  prefilter_recall: 0.851284
+  mapped_phantoms_kept: 0.0374839
+  mapped_valid_removed: 0.00360107
+  mapped_surfaces_found: 144
+  mapped_surfaces_spurious: 14
+  trajectory_rms: 0.046323
+  map_ghost_cells: 0.0443409
+  map_free_outside: 0.0755756
+  map_coverage: 0.868502
+  map_coverage_through_glass: 0.916501
+  nav_stopped_at_surface: 0.996243
+  nav_behind_specular: 0.00990885
+  nav_behind_known_specular: 4.63002e-05
+  nav_short_off_surface: 307567
+  nav_short_into_open: 251608
 worst:
-  phantoms_kept: {seed: 1007, value: 0.088727}
+  phantoms_kept: {seed: 1016, value: 0.0790143}
   behind_glass_kept: {seed: 1008, value: 0.907271}
-  valid_removed: {seed: 1016, value: 0.0119371}
+  valid_removed: {seed: 1016, value: 0.0126767}
   surfaces_spurious: {seed: 1009, value: 3}
   prefilter_precision: {seed: 1013, value: 0.649843}
   prefilter_recall: {seed: 1013, value: 0.228746}
   mapped_phantoms_kept: {seed: 1009, value: 0.198484}
-  mapped_valid_removed: {seed: 1016, value: 0.0147055}
+  mapped_valid_removed: {seed: 1016, value: 0.0130077}
   mapped_surfaces_spurious: {seed: 1005, value: 4}
   trajectory_rms: {seed: 1002, value: 0.124281}
-  map_ghost_cells: {seed: 1016, value: 0.166606}
-  map_free_outside: {seed: 1016, value: 0.519162}
-  map_coverage: {seed: 1013, value: 0.625778}
-  map_coverage_through_glass: {seed: 1013, value: 0.6479}
-  nav_stopped_at_surface: {seed: 1007, value: 0.979437}
+  map_ghost_cells: {seed: 1016, value: 0.173755}
+  map_free_outside: {seed: 1016, value: 0.500064}
+  map_coverage: {seed: 1013, value: 0.629149}
+  map_coverage_through_glass: {seed: 1013, value: 0.658624}
+  nav_stopped_at_surface: {seed: 1007, value: 0.978894}
   nav_behind_specular: {seed: 1001, value: 0.0239393}
   nav_behind_known_specular: {seed: 1005, value: 0.000369077}
   nav_short_off_surface: {seed: 1002, value: 107814}
@@ -47,7 +47,7 @@ confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 7, typed_right: 7}
   - {from: 0.5, to: 0.75, surfaces: 8, typed_right: 8}
-  - {from: 0.75, to: 1, surfaces: 143, typed_right: 143}
+  - {from: 0.75, to: 1, surfaces: 144, typed_right: 144}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
@@ -74,7 +74,7 @@ scenes:
     nav_behind_known_specular: 0.000182592
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 38.6772
+    seconds: 43.3381
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
@@ -100,7 +100,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 107814
     nav_short_into_open: 105688
-    seconds: 22.924
+    seconds: 23.1678
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
@@ -126,7 +126,7 @@ scenes:
     nav_behind_known_specular: 6.72199e-05
     nav_short_off_surface: 11494
     nav_short_into_open: 248
-    seconds: 41.4438
+    seconds: 38.6753
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
@@ -152,7 +152,7 @@ scenes:
     nav_behind_known_specular: 1.95633e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 29.3286
+    seconds: 23.4146
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
@@ -178,7 +178,7 @@ scenes:
     nav_behind_known_specular: 0.000369077
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 37.6174
+    seconds: 24.5454
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
@@ -204,33 +204,33 @@ scenes:
     nav_behind_known_specular: 4.23585e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 25.7675
+    seconds: 19.1698
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
-    phantoms_kept: 0.088727
-    behind_glass_kept: 0.972706
-    valid_removed: 0.00457651
+    phantoms_kept: 0.0771282
+    behind_glass_kept: 0.972635
+    valid_removed: 0.00457261
     surfaces_real: 11
-    surfaces_found: 8
-    surfaces_spurious: 2
-    prefilter_precision: 0.855898
-    prefilter_recall: 0.663452
-    mapped_phantoms_kept: 0.0912042
-    mapped_valid_removed: 0.00393572
+    surfaces_found: 9
+    surfaces_spurious: 1
+    prefilter_precision: 0.852556
+    prefilter_recall: 0.651417
+    mapped_phantoms_kept: 0.0908259
+    mapped_valid_removed: 0.00267006
     mapped_surfaces_found: 8
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0235607
-    map_ghost_cells: 0.0195382
-    map_free_outside: 0.00319536
-    map_coverage: 0.897214
-    map_coverage_through_glass: 0.775541
-    nav_stopped_at_surface: 0.979437
-    nav_behind_specular: 0.00706732
-    nav_behind_known_specular: 1.49373e-05
-    nav_short_off_surface: 104244
-    nav_short_into_open: 76793
-    seconds: 57.3354
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0235621
+    map_ghost_cells: 0.0222694
+    map_free_outside: 0.00577769
+    map_coverage: 0.899243
+    map_coverage_through_glass: 0.782587
+    nav_stopped_at_surface: 0.978894
+    nav_behind_specular: 0.00709926
+    nav_behind_known_specular: 4.75458e-05
+    nav_short_off_surface: 104656
+    nav_short_into_open: 76944
+    seconds: 37.5673
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
@@ -256,7 +256,7 @@ scenes:
     nav_behind_known_specular: 1.54431e-06
     nav_short_off_surface: 12635
     nav_short_into_open: 12629
-    seconds: 10.3925
+    seconds: 8.14509
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
@@ -282,7 +282,7 @@ scenes:
     nav_behind_known_specular: 3.54864e-05
     nav_short_off_surface: 692
     nav_short_into_open: 692
-    seconds: 62.3706
+    seconds: 34.7265
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
@@ -308,7 +308,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 16.6351
+    seconds: 9.46933
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
@@ -320,21 +320,21 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.899552
     prefilter_recall: 0.806601
-    mapped_phantoms_kept: 0.0164666
-    mapped_valid_removed: 0.00601832
+    mapped_phantoms_kept: 0.0170765
+    mapped_valid_removed: 0.00561849
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0270926
-    map_ghost_cells: 0.0126934
-    map_free_outside: 0.00271253
-    map_coverage: 0.978923
+    trajectory_rms: 0.0270652
+    map_ghost_cells: 0.01071
+    map_free_outside: 0.00356275
+    map_coverage: 0.978275
     map_coverage_through_glass: 0.947191
     nav_stopped_at_surface: 0.997845
     nav_behind_specular: 0.00698184
     nav_behind_known_specular: 0
     nav_short_off_surface: 9653
     nav_short_into_open: 9530
-    seconds: 21.2761
+    seconds: 13.4112
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
@@ -360,7 +360,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 26.4007
+    seconds: 16.4158
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
@@ -372,21 +372,21 @@ scenes:
     surfaces_spurious: 0
     prefilter_precision: 0.649843
     prefilter_recall: 0.228746
-    mapped_phantoms_kept: 0.00855022
-    mapped_valid_removed: 0.00330536
-    mapped_surfaces_found: 5
+    mapped_phantoms_kept: 0.00848182
+    mapped_valid_removed: 0.00330036
+    mapped_surfaces_found: 4
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.117434
-    map_ghost_cells: 0.129301
-    map_free_outside: 0.0301573
-    map_coverage: 0.625778
-    map_coverage_through_glass: 0.6479
+    trajectory_rms: 0.117432
+    map_ghost_cells: 0.131549
+    map_free_outside: 0.0300277
+    map_coverage: 0.629149
+    map_coverage_through_glass: 0.658624
     nav_stopped_at_surface: 0.996116
     nav_behind_specular: 0.00420163
     nav_behind_known_specular: 8.04503e-05
     nav_short_off_surface: 56825
     nav_short_into_open: 45716
-    seconds: 32.4172
+    seconds: 19.3562
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
@@ -412,7 +412,7 @@ scenes:
     nav_behind_known_specular: 8.97696e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 15.7571
+    seconds: 10.7318
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
@@ -438,33 +438,33 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 57.0023
+    seconds: 28.7483
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
-    phantoms_kept: 0.079237
+    phantoms_kept: 0.0790143
     behind_glass_kept: 0.999997
-    valid_removed: 0.0119371
+    valid_removed: 0.0126767
     surfaces_real: 7
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.958349
-    prefilter_recall: 0.931306
-    mapped_phantoms_kept: 0.0837392
-    mapped_valid_removed: 0.0147055
+    prefilter_precision: 0.95705
+    prefilter_recall: 0.931307
+    mapped_phantoms_kept: 0.0806563
+    mapped_valid_removed: 0.0130077
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0362833
-    map_ghost_cells: 0.166606
-    map_free_outside: 0.519162
-    map_coverage: 0.895296
+    trajectory_rms: 0.0362461
+    map_ghost_cells: 0.173755
+    map_free_outside: 0.500064
+    map_coverage: 0.886929
     map_coverage_through_glass: 0.940959
-    nav_stopped_at_surface: 0.997645
-    nav_behind_specular: 0.0114862
-    nav_behind_known_specular: 8.75798e-05
+    nav_stopped_at_surface: 0.997659
+    nav_behind_specular: 0.0114855
+    nav_behind_known_specular: 8.69187e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 26.965
+    seconds: 17.9441
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
@@ -490,7 +490,7 @@ scenes:
     nav_behind_known_specular: 6.66874e-06
     nav_short_off_surface: 3775
     nav_short_into_open: 161
-    seconds: 44.9756
+    seconds: 23.1865
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
@@ -516,7 +516,7 @@ scenes:
     nav_behind_known_specular: 4.98759e-06
     nav_short_off_surface: 23
     nav_short_into_open: 0
-    seconds: 27.7583
+    seconds: 14.8515
   - name: scene_1019_hall_outer_physics
     seed: 1019
     scans: 4219
@@ -542,7 +542,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 49.6595
+    seconds: 27.1529
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
@@ -568,4 +568,4 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 18.768
+    seconds: 11.8648

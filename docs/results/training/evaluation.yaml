@@ -1,14 +1,14 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00136085
-  behind_glass_kept: 0.985321
-  valid_removed: 0.000778226
+  phantoms_kept: 0.00136141
+  behind_glass_kept: 0.985322
+  valid_removed: 0.000779706
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 4
-  prefilter_precision: 0.956344
-  prefilter_recall: 0.920625
+  prefilter_precision: 0.957015
+  prefilter_recall: 0.920626
   mapped_phantoms_kept: 0.00140248
   mapped_valid_removed: 0.00081467
   mapped_surfaces_found: 167
@@ -19,10 +19,10 @@ aggregate:
   map_coverage: 0.983728
   map_coverage_through_glass: 0.986449
   nav_stopped_at_surface: 0.999238
-  nav_behind_specular: 0.00201007
-  nav_behind_known_specular: 3.28027e-07
-  nav_short_off_surface: 130261
-  nav_short_into_open: 38046
+  nav_behind_specular: 0.00201093
+  nav_behind_known_specular: 3.28167e-07
+  nav_short_off_surface: 91106
+  nav_short_into_open: 0
 worst:
   phantoms_kept: {seed: 9, value: 0.0106678}
   behind_glass_kept: {seed: 4, value: 0.941647}
@@ -42,7 +42,7 @@ worst:
   nav_behind_specular: {seed: 11, value: 0.00849566}
   nav_behind_known_specular: {seed: 9, value: 1.76164e-06}
   nav_short_off_surface: {seed: 11, value: 46526}
-  nav_short_into_open: {seed: 20, value: 38046}
+  nav_short_into_open: {seed: 1, value: 0}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
   - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
@@ -74,7 +74,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 1935
     nav_short_into_open: 0
-    seconds: 34.7566
+    seconds: 53.9953
   - name: scene_2_corridor
     seed: 2
     scans: 2425
@@ -100,7 +100,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.8504
+    seconds: 23.0688
   - name: scene_3_hall
     seed: 3
     scans: 2631
@@ -126,7 +126,7 @@ scenes:
     nav_behind_known_specular: 3.74011e-07
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 24.1934
+    seconds: 38.7919
   - name: scene_4_corridor
     seed: 4
     scans: 2896
@@ -152,7 +152,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 15.899
+    seconds: 21.901
   - name: scene_5_hall
     seed: 5
     scans: 2906
@@ -178,7 +178,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 3739
     nav_short_into_open: 0
-    seconds: 29.9057
+    seconds: 41.2897
   - name: scene_6_corridor
     seed: 6
     scans: 2129
@@ -204,12 +204,12 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 11.5445
+    seconds: 14.8928
   - name: scene_7_hall
     seed: 7
     scans: 3318
-    phantoms_kept: 0.00490023
-    behind_glass_kept: 0.99858
+    phantoms_kept: 0.00492847
+    behind_glass_kept: 0.9986
     valid_removed: 0.00068775
     surfaces_real: 11
     surfaces_found: 11
@@ -230,7 +230,7 @@ scenes:
     nav_behind_known_specular: 9.40035e-07
     nav_short_off_surface: 10739
     nav_short_into_open: 0
-    seconds: 35.2405
+    seconds: 58.8249
   - name: scene_8_corridor
     seed: 8
     scans: 3369
@@ -256,7 +256,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 21.575
+    seconds: 31.7917
   - name: scene_9_hall
     seed: 9
     scans: 4078
@@ -282,7 +282,7 @@ scenes:
     nav_behind_known_specular: 1.76164e-06
     nav_short_off_surface: 7248
     nav_short_into_open: 0
-    seconds: 40.8203
+    seconds: 62.9118
   - name: scene_10_corridor
     seed: 10
     scans: 2697
@@ -308,7 +308,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.7665
+    seconds: 21.4278
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -334,7 +334,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 46526
     nav_short_into_open: 0
-    seconds: 37.0151
+    seconds: 39.643
   - name: scene_12_corridor
     seed: 12
     scans: 3007
@@ -360,7 +360,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 19.1434
+    seconds: 18.6924
   - name: scene_13_hall
     seed: 13
     scans: 3573
@@ -386,7 +386,7 @@ scenes:
     nav_behind_known_specular: 2.99092e-07
     nav_short_off_surface: 6147
     nav_short_into_open: 0
-    seconds: 39.1781
+    seconds: 38.0468
   - name: scene_14_corridor
     seed: 14
     scans: 2842
@@ -412,7 +412,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 18.5629
+    seconds: 16.8287
   - name: scene_15_hall
     seed: 15
     scans: 3561
@@ -438,7 +438,7 @@ scenes:
     nav_behind_known_specular: 1.62682e-06
     nav_short_off_surface: 1781
     nav_short_into_open: 0
-    seconds: 32.6204
+    seconds: 29.0693
   - name: scene_16_corridor
     seed: 16
     scans: 2778
@@ -464,7 +464,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 17.3879
+    seconds: 14.5772
   - name: scene_17_hall
     seed: 17
     scans: 3083
@@ -490,7 +490,7 @@ scenes:
     nav_behind_known_specular: 6.53007e-07
     nav_short_off_surface: 7408
     nav_short_into_open: 0
-    seconds: 27.4494
+    seconds: 23.3822
   - name: scene_18_corridor
     seed: 18
     scans: 3208
@@ -516,7 +516,7 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 23.4016
+    seconds: 19.0778
   - name: scene_19_hall
     seed: 19
     scans: 2752
@@ -542,18 +542,18 @@ scenes:
     nav_behind_known_specular: 0
     nav_short_off_surface: 5583
     nav_short_into_open: 0
-    seconds: 30.2991
+    seconds: 20.6268
   - name: scene_20_corridor
     seed: 20
     scans: 2933
     phantoms_kept: 0
     behind_glass_kept: 0.973353
-    valid_removed: 2.70553e-05
+    valid_removed: 5.70699e-05
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.976415
-    prefilter_recall: 0.984078
+    prefilter_precision: 0.988664
+    prefilter_recall: 0.984079
     mapped_phantoms_kept: 3.89388e-05
     mapped_valid_removed: 7.10203e-05
     mapped_surfaces_found: 5
@@ -563,9 +563,9 @@ scenes:
     map_free_outside: 0.0114542
     map_coverage: 0.98842
     map_coverage_through_glass: 0.959044
-    nav_stopped_at_surface: 0.999665
-    nav_behind_specular: 7.25673e-05
+    nav_stopped_at_surface: 0.999661
+    nav_behind_specular: 7.32167e-05
     nav_behind_known_specular: 0
-    nav_short_off_surface: 39155
-    nav_short_into_open: 38046
-    seconds: 19.8997
+    nav_short_off_surface: 0
+    nav_short_into_open: 0
+    seconds: 13.7412
