@@ -257,7 +257,9 @@ def fmt_figure(name, value):
         return "%.1f s" % value
     if "precision" in name or "recall" in name:
         return "%.3f" % value
-    if name.startswith("nav_behind"):
+    if name == "nav_behind_known_specular":
+        return "%.4f %%" % (100.0 * value)
+    if name == "nav_behind_specular":
         return "%.3f %%" % (100.0 * value)
     return "%.2f %%" % (100.0 * value)
 

@@ -202,7 +202,10 @@ std::string format(const std::string& figure, double value) {
   } else if (figure.find("precision") != std::string::npos ||
              figure.find("recall") != std::string::npos) {
     std::snprintf(text, sizeof(text), "%.3f", value);
-  } else if (figure.rfind("nav_behind", 0) == 0) {
+  } else if (figure == "nav_behind_known_specular") {
+    // A few ranges in ten million: the next figure's three places would show none.
+    std::snprintf(text, sizeof(text), "%.4f %%", 100.0 * value);
+  } else if (figure == "nav_behind_specular") {
     std::snprintf(text, sizeof(text), "%.3f %%", 100.0 * value);
   } else {
     std::snprintf(text, sizeof(text), "%.2f %%", 100.0 * value);
