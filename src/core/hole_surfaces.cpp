@@ -110,17 +110,19 @@ bool passedHeadOn(const GlobalSurface& surface,
     for (int64_t b = first; b <= last; ++b) {
       const double crossing = std::abs(distance) / std::cos(scan->angle(b) - heading);
       const uint32_t k0 = scan->firstReturn(b), k1 = k0 + scan->echoes(b);
-      bool on = false, in_front = false;
+      bool on = false, in_front = false, error = false;
       for (uint32_t k = k0; k < k1; ++k) {
+        error = error || scan->range_mm[k] == StoredScan::kError;
         if (!scan->measured(k)) continue;
         const double r = scan->range(k);
         on = on || std::abs(r - crossing) <= band;
         in_front = in_front || r < crossing - band;
       }
-      // Something in front of the line hides it: that beam says nothing about the surface.
+      // Something in front of the line hides it, and an error code may be a receiver that a
+      // mirror's lobe saturated: such a beam says nothing about the surface.
       if (on) {
         ++answered;
-      } else if (!in_front) {
+      } else if (!in_front && !error) {
         ++passed;
       }
     }

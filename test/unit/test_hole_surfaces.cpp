@@ -222,6 +222,11 @@ TEST(HoleSurfaces, AMirrorAnswersTheBeamsThatMeetItHeadOn) {
                                   return std::abs(a) < kStep ? rangeTo(4.0, x, a) : kNothing;
                                 }),
                                 band));
+  // An error code head-on may be a receiver the mirror saturated: no evidence either way.
+  EXPECT_FALSE(rc::passedHeadOn(line, driveBy([](double, double a, double) {
+                                  return std::abs(a) < kStep ? std::nanf("") : kNothing;
+                                }),
+                                band));
   // Silent head-on as well: a corridor going on, its walls silent at grazing incidence.
   EXPECT_TRUE(rc::passedHeadOn(line, drive(2.0), band));
   // A doorway with a room behind.
