@@ -39,7 +39,7 @@ WorldHit firstHitOf(const emulator::World& world, const Eigen::Vector2d& origin,
 }
 
 // Where the straight beam from `sensor` to `point` first crosses one of `surfaces` more than
-// `band` short of the point (behindASurface's test); false when it crosses none.
+// `band` short of the point: behindASurface's test, and where; false when it crosses none.
 bool firstCrossingBefore(const Eigen::Vector2d& point, const Eigen::Vector2d& sensor,
                          const std::vector<GlobalSurface>& surfaces, double band,
                          Eigen::Vector2d& crossing, Eigen::Vector2d& along) {
@@ -58,6 +58,14 @@ bool firstCrossingBefore(const Eigen::Vector2d& point, const Eigen::Vector2d& se
     }
   }
   return std::isfinite(nearest);
+}
+
+// Whether a typed known surface lies on `point`, along the segment of direction `along`.
+bool knownOn(const std::vector<GlobalSurface>& typed, const Eigen::Vector2d& point,
+             const Eigen::Vector2d& along, double tolerance) {
+  return std::any_of(typed.begin(), typed.end(), [&](const GlobalSurface& s) {
+    return onSurface(point, s, tolerance) && std::abs(cross(s.direction(), along)) < 0.1;
+  });
 }
 
 }  // namespace
@@ -111,9 +119,7 @@ void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, dou
       const Eigen::Vector2d along = (segment.to - segment.from).normalized();
       // A known surface on this segment: at a corner the next pane's surface is near the
       // point too, but a beam crossing this pane never crosses it.
-      const bool is_known = std::any_of(typed.begin(), typed.end(), [&](const GlobalSurface& s) {
-        return onSurface(on, s, tolerance) && std::abs(cross(s.direction(), along)) < 0.1;
-      });
+      const bool is_known = knownOn(typed, on, along, tolerance);
       // Stopped where the surface is: the end within the tolerance of it. Along a beam near
       // grazing incidence a centimetre of placement error moves the crossing ten.
       if (is_known) {
@@ -127,14 +133,10 @@ void scoreNavigationScan(const emulator::World& world, const Pose2D& sensor, dou
     }
     if (!std::isfinite(r)) continue;
     const Eigen::Vector2d end = origin + static_cast<double>(r) * direction;
-    const bool behind = behindASurface(end, origin, specular, tolerance);
+    Eigen::Vector2d crossing, crossed;
+    const bool behind = firstCrossingBefore(end, origin, specular, tolerance, crossing, crossed);
     score.behind_specular.add(behind);
-    Eigen::Vector2d crossing, along;
-    if (behind && firstCrossingBefore(end, origin, specular, tolerance, crossing, along))
-      score.behind_known_specular +=
-          std::any_of(typed.begin(), typed.end(), [&](const GlobalSurface& s) {
-            return onSurface(crossing, s, tolerance) && std::abs(cross(s.direction(), along)) < 0.1;
-          });
+    score.behind_known_specular += behind && knownOn(typed, crossing, crossed, tolerance);
     // NaN or +inf without the surfaces count as longer: a surface gave this beam its range.
     if (r >= unshortened[i] - 1e-3f) continue;
     ++score.shortened;
