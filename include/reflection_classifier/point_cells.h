@@ -4,8 +4,10 @@
 
 #include <Eigen/Core>
 #include <cstdint>
-#include <unordered_map>
+#include <utility>
 #include <vector>
+
+#include "reflection_classifier/cell_table.h"
 
 namespace reflection_classifier {
 
@@ -30,9 +32,9 @@ class CellCentroids {
   // Adds `value` to the cell of `at`: the centroid of what belongs to a place, such as the
   // sensors that saw it.
   void add(const Eigen::Vector2d& at, const Eigen::Vector2d& value) {
-    auto& c = cells_.try_emplace(cellKey(at, cell_), Eigen::Vector2d::Zero(), 0).first->second;
-    c.first += value;
-    ++c.second;
+    Cell& c = cells_[cellKey(at, cell_)];
+    c.sum += value;
+    ++c.count;
   }
   // One per occupied cell, sorted as thin()'s.
   std::vector<Eigen::Vector2d> centroids() const;
@@ -40,8 +42,12 @@ class CellCentroids {
   bool centroidAt(const Eigen::Vector2d& p, Eigen::Vector2d& centroid) const;
 
  private:
+  struct Cell {
+    Eigen::Vector2d sum = Eigen::Vector2d::Zero();
+    int count = 0;
+  };
   double cell_;
-  std::unordered_map<uint64_t, std::pair<Eigen::Vector2d, int>> cells_;
+  CellTable<Cell> cells_;
 };
 
 // How many points fell into the 3 x 3 cells around a position: tells a surface seen again and
@@ -56,9 +62,9 @@ class PointDensity {
   int aroundWithSecond(const Eigen::Vector2d& p) const;
 
  private:
-  int sumAround(const std::unordered_map<uint64_t, int>& counts, const Eigen::Vector2d& p) const;
+  int sumAround(const CellTable<int>& counts, const Eigen::Vector2d& p) const;
   double cell_;
-  std::unordered_map<uint64_t, int> counts_, second_counts_;
+  CellTable<int> counts_, second_counts_;
 };
 
 }  // namespace reflection_classifier

@@ -38,14 +38,15 @@ std::vector<Eigen::Vector2d> thin(const std::vector<Eigen::Vector2d>& first,
   return cells.centroids();
 }
 
-CellCentroids::CellCentroids(double cell, size_t expected_points) : cell_(cell) {
-  cells_.reserve(expected_points / 2 + 1);
-}
+// Sized for far fewer cells than points: thinned points fall many to a cell, and the table
+// grows when they do not.
+CellCentroids::CellCentroids(double cell, size_t expected_points)
+    : cell_(cell), cells_(expected_points / 64) {}
 
 std::vector<Eigen::Vector2d> CellCentroids::centroids() const {
   std::vector<Eigen::Vector2d> out;
   out.reserve(cells_.size());
-  for (const auto& c : cells_) out.push_back(c.second.first / c.second.second);
+  cells_.forEach([&](uint64_t, const Cell& c) { out.push_back(c.sum / c.count); });
   // Cells come out in hash order; sort so that runs are deterministic across platforms.
   std::sort(out.begin(), out.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
     return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
@@ -54,18 +55,16 @@ std::vector<Eigen::Vector2d> CellCentroids::centroids() const {
 }
 
 bool CellCentroids::centroidAt(const Eigen::Vector2d& p, Eigen::Vector2d& centroid) const {
-  const auto c = cells_.find(cellKey(p, cell_));
-  if (c == cells_.end()) return false;
-  centroid = c->second.first / c->second.second;
+  const Cell* c = cells_.find(cellKey(p, cell_));
+  if (!c) return false;
+  centroid = c->sum / c->count;
   return true;
 }
 
 PointDensity::PointDensity(const std::vector<Eigen::Vector2d>& points, double cell,
                            const std::vector<Eigen::Vector2d>& second)
-    : cell_(cell) {
-  counts_.reserve(points.size() / 4 + 1);
+    : cell_(cell), counts_(points.size() / 64), second_counts_(second.size() / 64) {
   for (const Eigen::Vector2d& p : points) ++counts_[cellKey(p, cell_)];
-  second_counts_.reserve(second.size() / 4 + 1);
   for (const Eigen::Vector2d& p : second) ++second_counts_[cellKey(p, cell_)];
 }
 
@@ -75,16 +74,14 @@ int PointDensity::aroundWithSecond(const Eigen::Vector2d& p) const {
   return sumAround(counts_, p) + sumAround(second_counts_, p);
 }
 
-int PointDensity::sumAround(const std::unordered_map<uint64_t, int>& counts,
-                            const Eigen::Vector2d& p) const {
+int PointDensity::sumAround(const CellTable<int>& counts, const Eigen::Vector2d& p) const {
   if (counts.empty()) return 0;
   // By cell index: probing at p +- one cell counted a cell twice where p lies on a border.
   const int64_t x = cellIndex(p.x(), cell_), y = cellIndex(p.y(), cell_);
   int sum = 0;
   for (int64_t dx = -1; dx <= 1; ++dx)
     for (int64_t dy = -1; dy <= 1; ++dy) {
-      const auto it = counts.find(keyOf(x + dx, y + dy));
-      if (it != counts.end()) sum += it->second;
+      if (const int* count = counts.find(keyOf(x + dx, y + dy))) sum += *count;
     }
   return sum;
 }
