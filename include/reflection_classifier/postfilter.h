@@ -39,11 +39,10 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
                            const std::vector<GlobalSurface>& previous,
                            const PostFilterOptions& options);
 
-// Points of the history whose label is one of `labels`, thinned to one per `cell`, for the
-// layer clouds.
+// Points of the history whose current label (StoredScan::label, a run's once it has covered
+// the scan) is one of `wanted`, thinned to one per `cell`, for the layer clouds.
 std::vector<Eigen::Vector2d> layerPoints(
-    const std::vector<std::shared_ptr<const StoredScan>>& scans,
-    const std::vector<std::vector<uint8_t>>& labels, const std::vector<uint8_t>& wanted,
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, const std::vector<uint8_t>& wanted,
     double cell);
 
 }  // namespace reflection_classifier

@@ -451,11 +451,10 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
 }
 
 std::vector<Eigen::Vector2d> layerPoints(
-    const std::vector<std::shared_ptr<const StoredScan>>& scans,
-    const std::vector<std::vector<uint8_t>>& labels, const std::vector<uint8_t>& wanted,
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, const std::vector<uint8_t>& wanted,
     double cell) {
   CellCentroids centroids(cell);
-  for (size_t i = 0; i < scans.size() && i < labels.size(); ++i) {
+  for (size_t i = 0; i < scans.size(); ++i) {
     const ScanPoints points(*scans[i]);
     uint32_t next = 0;
     for (size_t b = 0; b < scans[i]->beams(); ++b) {
@@ -463,7 +462,7 @@ std::vector<Eigen::Vector2d> layerPoints(
       next += scans[i]->echoes(b);
       for (uint32_t k = begin; k < next; ++k) {
         if (!scans[i]->measured(k)) continue;
-        if (std::find(wanted.begin(), wanted.end(), labels[i][k]) != wanted.end())
+        if (std::find(wanted.begin(), wanted.end(), scans[i]->label(k)) != wanted.end())
           centroids.add(points(b, k));
       }
     }

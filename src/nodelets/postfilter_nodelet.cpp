@@ -332,7 +332,11 @@ class PostFilterNodelet : public nodelet::Nodelet {
   void runWorker() {
     while (std::optional<PostFilter::Snapshot> snapshot = runs_.take()) {
       {
-        const ClassificationRun run = classifier_->run(*snapshot);
+        ClassificationRun run = classifier_->run(*snapshot);
+        // The snapshot's scans hold the run's labels now: the layers and the history message
+        // read them there, and the run's own copy (a byte a return, 11 MB at the history cap)
+        // goes before they are built.
+        std::vector<std::vector<uint8_t>>().swap(run.labels);
         publishRun(snapshot->scans, run);
       }
       snapshot.reset();
@@ -364,7 +368,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
                                                       {kTransparentAffected}};
     for (size_t l = 0; l < layers.size(); ++l) {
       layer_pubs_[l].publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(
-          pointCloud(layerPoints(snapshot, run.labels, layers[l], 0.02), header)));
+          pointCloud(layerPoints(snapshot, layers[l], 0.02), header)));
     }
     if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, run, header, frame_id);
   }
@@ -391,8 +395,8 @@ class PostFilterNodelet : public nodelet::Nodelet {
       ++histories_held_back_;
       return;
     }
-    const auto history = boost::make_shared<const ClassifiedHistory>(
-        toHistoryMsg(snapshot, run.labels, header, frame_id));
+    const auto history =
+        boost::make_shared<const ClassifiedHistory>(toHistoryMsg(snapshot, {}, header, frame_id));
     last_history_ = history;
     history_pub_.publish(history);
   }

@@ -12,6 +12,7 @@
 #include "reflection_classifier/evaluation/label_scores.h"
 #include "reflection_classifier/evaluation/surface_scores.h"
 #include "reflection_classifier/evaluation/world_truth.h"
+#include "reflection_classifier/labels.h"
 #include "reflection_classifier/postfilter.h"
 #include "reflection_classifier/tsd_grid.h"
 
@@ -438,4 +439,27 @@ TEST(RefinedMap, PhantomCellsBehindTheMirrorOnlyInTheRawMap) {
               refined_phantoms);
   EXPECT_GT(raw_phantoms, 50u);
   EXPECT_EQ(refined_phantoms, 0u);
+}
+
+TEST(LayerPoints, TakeTheScansCurrentLabelsThinnedToACell) {
+  // One beam straight ahead per scan, 2.0 and 2.01 m: one cell of 2 cm holds both.
+  rc::EchoScan scan;
+  scan.angle_min = 0.0f;
+  scan.angle_increment = 0.01f;
+  scan.offsets = {0, 2};
+  scan.ranges = {2.0f, 3.0f};
+  scan.intensities = {500, 400};
+  std::vector<std::shared_ptr<const rc::StoredScan>> scans;
+  for (double x : {0.0, 0.01}) {
+    auto stored =
+        rc::StoredScan::fromScan(scan, {rc::kReflective, rc::kAffected}, {x, 0.0, 0.0}, 0);
+    // The run's labels: the pane and what it sees through it; the pre-filter's stay beside them.
+    stored->setLabels({rc::kTransparent, rc::kTransparentAffected});
+    scans.push_back(std::move(stored));
+  }
+  const std::vector<Eigen::Vector2d> panes = rc::layerPoints(scans, {rc::kTransparent}, 0.02);
+  ASSERT_EQ(panes.size(), 1u);
+  EXPECT_NEAR(panes[0].x(), 2.005, 1e-3);
+  EXPECT_EQ(rc::layerPoints(scans, {rc::kTransparentAffected}, 0.02).size(), 1u);
+  EXPECT_TRUE(rc::layerPoints(scans, {rc::kReflective, rc::kAffected}, 0.02).empty());
 }
