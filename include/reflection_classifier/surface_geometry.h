@@ -27,6 +27,11 @@ LineFit fitLine(const std::vector<Eigen::Vector2d>& points, const std::vector<in
 void segmentEnds(const LineFit& line, const std::vector<Eigen::Vector2d>& points,
                  const std::vector<int>& indices, Eigen::Vector2d& start, Eigen::Vector2d& end);
 
+// Whether a scan's angles can be turned into beam numbers: finite, angle_min within a few turns
+// and an increment large enough that no beam number overflows. Angles beyond that come from no
+// scanner, and the casts to a beam number would be undefined.
+bool beamAnglesUsable(double angle_min, double angle_increment);
+
 // Beams [begin, end] of a scan (angle_min, angle_increment, beams) whose footprint, half a
 // beam either side of its direction, reaches between the sensor-frame end points a and b.
 // False when none does, the segment spans more than half a turn, or the scan geometry is

@@ -100,8 +100,8 @@ bool passedHeadOn(const GlobalSurface& surface,
     const Eigen::Vector2d towards = distance > 0.0 ? normal : Eigen::Vector2d(-normal);
     const double heading =
         normalizeAngle(std::atan2(towards.y(), towards.x()) - scan->sensor_pose.yaw);
+    if (!beamAnglesUsable(scan->angle_min, scan->angle_increment)) continue;
     const double increment = scan->angle_increment;
-    if (!(std::abs(increment) > 0.0)) continue;
     const double centre = (heading - scan->angle_min) / increment;
     const double spread = kHeadOnAngle / std::abs(increment);
     const int64_t first = std::max<int64_t>(0, static_cast<int64_t>(std::ceil(centre - spread)));

@@ -36,16 +36,17 @@ void segmentEnds(const LineFit& line, const std::vector<Eigen::Vector2d>& points
   end = line.centroid + hi * line.direction;
 }
 
-bool beamSector(double angle_min, double angle_increment, size_t beams, const Eigen::Vector2d& a,
-                const Eigen::Vector2d& b, int64_t& begin, int64_t& end) {
-  // Angles beyond a few turns, or increments so small that the beam index overflows, come from
-  // no scanner; they would make the casts below undefined.
+bool beamAnglesUsable(double angle_min, double angle_increment) {
   constexpr double kMaxAngle = 8.0 * M_PI;
   constexpr double kMinIncrement = 1e-7;
+  return std::isfinite(angle_min) && std::isfinite(angle_increment) &&
+         std::abs(angle_min) <= kMaxAngle && std::abs(angle_increment) >= kMinIncrement;
+}
+
+bool beamSector(double angle_min, double angle_increment, size_t beams, const Eigen::Vector2d& a,
+                const Eigen::Vector2d& b, int64_t& begin, int64_t& end) {
+  if (beams == 0 || !beamAnglesUsable(angle_min, angle_increment)) return false;
   const double step = std::abs(angle_increment);
-  if (beams == 0 || !std::isfinite(angle_min) || !std::isfinite(angle_increment) ||
-      std::abs(angle_min) > kMaxAngle || step < kMinIncrement)
-    return false;
   double lo = std::atan2(a.y(), a.x()), hi = std::atan2(b.y(), b.x());
   if (!std::isfinite(lo) || !std::isfinite(hi)) return false;
   if (lo > hi) std::swap(lo, hi);

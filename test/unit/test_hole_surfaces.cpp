@@ -237,4 +237,15 @@ TEST(HoleSurfaces, AMirrorAnswersTheBeamsThatMeetItHeadOn) {
       line, driveBy([](double x, double a, double) { return rangeTo(2.0, x, a); }), band));
   // Farther than kHeadOnRange even a mirror may not answer.
   EXPECT_FALSE(rc::passedHeadOn(along({9.0, -1.0}, {9.0, 1.0}), drive(2.0), band));
+  // Scans whose angles give no beam numbers (a corrupt bag) say nothing; the sanitizer build
+  // checks that no cast overflows on the way.
+  for (const float angle_min : {1e20f, std::numeric_limits<float>::infinity()}) {
+    std::vector<std::shared_ptr<const rc::StoredScan>> corrupt;
+    for (const auto& scan : drive(2.0)) {
+      auto copy = std::make_shared<rc::StoredScan>(*scan);
+      copy->angle_min = angle_min;
+      corrupt.push_back(std::move(copy));
+    }
+    EXPECT_FALSE(rc::passedHeadOn(line, corrupt, band)) << angle_min;
+  }
 }
