@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "reflection_classifier/hole_surfaces.h"
 #include "reflection_classifier/intensity_noise.h"
@@ -214,25 +215,32 @@ std::vector<HoleSurface> findHoleSurfaces(
   for (const PooledCrossing& c : pooled)
     if (nearNormal(c.crossing)) points.push_back(c.crossing.point);
   const auto sampled = sampleScans(scans, kMirrorBackScans);
-  std::vector<HoleSurface> holes;
-  for (GlobalSurface s : findSurfaces(thin(points, o.cell_size), o)) {
+  // Each fitted line is tested by itself, each over the whole history: on the run's threads,
+  // kept in the order they were fitted.
+  const std::vector<GlobalSurface> lines = findSurfaces(thin(points, o.cell_size), o);
+  std::vector<std::optional<HoleSurface>> tested(lines.size());
+  forEachIndex(lines.size(), o.run_threads, [&](size_t i) {
+    GlobalSurface s = lines[i];
     growOverCrossings(s, pooled, o.surface_band, o.segment_gap);
     alignToFlanks(s, pooled, o.surface_band);
     if (sensorPassedThrough(s, scans) || !trimToOpen(s, scans, o.surface_band) ||
         passedHeadOn(s, scans, o.surface_band))
-      continue;
+      return;
     HoleSurface hole = describeHole(s, pooled, o.surface_band);
     const bool mostly_silent = hole.silent_share >= kSilentMirrorShare;
     hole.extends_found = std::any_of(found.begin(), found.end(), [&](const GlobalSurface& f) {
       GlobalSurface joined = f;
       return absorbSurface(joined, s, o);
     });
-    if (hole.extends_found && !mostly_silent) continue;
+    if (hole.extends_found && !mostly_silent) return;
     // Mostly silent, the hole shows a mirror by itself; one that brings a room back needs the
     // wall it is a hole in (the costlier check, last).
-    if (!mostly_silent && !walledAtBothEnds(s, sampled, o.surface_band)) continue;
-    holes.push_back(std::move(hole));
-  }
+    if (!mostly_silent && !walledAtBothEnds(s, sampled, o.surface_band)) return;
+    tested[i] = std::move(hole);
+  });
+  std::vector<HoleSurface> holes;
+  for (std::optional<HoleSurface>& hole : tested)
+    if (hole) holes.push_back(std::move(*hole));
   const auto explained = [&](const GlobalSurface& back) {
     const auto holds = [&](GlobalSurface surface) { return absorbSurface(surface, back, o); };
     return std::any_of(found.begin(), found.end(), holds) ||
