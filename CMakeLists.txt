@@ -77,7 +77,7 @@ add_library(reflection_classifier_core
   src/core/global_surface.cpp src/core/hole_crossings.cpp src/core/hole_surfaces.cpp
   src/core/mirror_backs.cpp
   src/core/postfilter.cpp src/core/postfilter_stage.cpp src/core/tsd_grid.cpp
-  src/core/tsd_registration.cpp src/core/occupancy_map.cpp src/core/tsd_mapper.cpp
+  src/core/tsd_registration.cpp src/core/occupancy_map.cpp src/core/tsd_mapper.cpp src/core/scan_gap.cpp
   src/core/odometry_calibration.cpp src/core/unexplained_turn.cpp
   src/core/parameters.cpp src/core/chain.cpp src/core/surface_sharing.cpp
   src/core/mapper_scan_gate.cpp src/core/mapper_tracking.cpp
@@ -288,6 +288,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_planar_line_model ${PCL_LIBRARIES})
   rc_unit_test(test_point_cells reflection_classifier_core)
   rc_unit_test(test_cell_table reflection_classifier_core)
+  rc_unit_test(test_scan_gap reflection_classifier_core)
   rc_unit_test(test_nearest_points reflection_classifier_core)
   rc_unit_test(test_material reflection_classifier_core)
   rc_unit_test(test_intensity_noise reflection_classifier_core)

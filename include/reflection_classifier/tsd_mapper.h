@@ -13,6 +13,7 @@
 #include "reflection_classifier/history.h"
 #include "reflection_classifier/odometry_calibration.h"
 #include "reflection_classifier/scan.h"
+#include "reflection_classifier/scan_gap.h"
 #include "reflection_classifier/tsd_grid.h"
 #include "reflection_classifier/tsd_registration.h"
 #include "reflection_classifier/unexplained_turn.h"
@@ -90,11 +91,17 @@ class TsdMapperCore {
       : options_(options), grid_(options.grid) {}
 
   // One scan (sensor frame). `odometry_delta`: sensor motion since the previous scan, if known.
+  // `stamp_ns`: the scan's time, if known. Without odometry the prediction carries the last
+  // motion on over as many scan periods as passed (ScanGap): after a sensor reconnected 1.6 s
+  // later, one period's step left the prediction 0.8 m behind a robot at walking speed, where
+  // no fit reaches, and the mapper lost its place.
   MapperUpdate addScan(const RangeScan& scan,
-                       const std::optional<Pose2D>& odometry_delta = std::nullopt);
-  // Where the next scan is expected: the last pose moved by the (calibrated) odometry, else by
-  // the last motion (constant velocity).
-  Pose2D predict(const std::optional<Pose2D>& odometry_delta = std::nullopt) const;
+                       const std::optional<Pose2D>& odometry_delta = std::nullopt,
+                       std::optional<int64_t> stamp_ns = std::nullopt);
+  // Where the next scan (at `stamp_ns`, if known) is expected: the last pose moved by the
+  // (calibrated) odometry, else by the last motion (constant velocity).
+  Pose2D predict(const std::optional<Pose2D>& odometry_delta = std::nullopt,
+                 std::optional<int64_t> stamp_ns = std::nullopt) const;
   void reset(const Pose2D& pose = Pose2D());
   // Localization: `map` is the map from now on, every scan (the first too) registers against it
   // starting at `pose`, and nothing is integrated.
@@ -111,7 +118,8 @@ class TsdMapperCore {
   TsdMapperOptions options_;
   TsdGrid grid_;
   Pose2D pose_;
-  Pose2D velocity_;  // last motion, in the previous sensor frame
+  Pose2D velocity_;  // last motion over one scan period, in the previous sensor frame
+  ScanGap gap_;
   Pose2D last_integrated_;
   bool started_ = false;
   bool localizing_ = false;

@@ -41,12 +41,14 @@ ReflectionChain::Step ReflectionChain::process(const EchoScan& scan, int64_t sta
   // mapper's prediction (on the robot: tf at the stamp, else the latest pose over odometry).
   prefilter(
       scan,
-      pose ? pose : (mapping_ ? std::optional<Pose2D>(mapper_.predict(odometry)) : std::nullopt),
+      pose ? pose
+           : (mapping_ ? std::optional<Pose2D>(mapper_.predict(odometry, stamp_ns)) : std::nullopt),
       step);
   if (pose) {
     step.pose = *pose;
   } else if (mapping_) {
-    const MapperUpdate update = mapper_.addScan(mappingScan(scan, result_.labels), odometry);
+    const MapperUpdate update =
+        mapper_.addScan(mappingScan(scan, result_.labels), odometry, stamp_ns);
     step.pose = update.pose;
     step.registered = update.registered;
   } else {

@@ -38,6 +38,21 @@ constexpr double kStillTurnNoise = 1e-5;
 // mrad/m, keeps its hold (the same to 1 mm on those seeds).
 constexpr double kMissedTurnWidening = 2.0;
 
+// `step` (one scan period's motion) a fraction `share` of the way.
+Pose2D partOf(const Pose2D& step, double share) {
+  return {step.x * share, step.y * share, step.yaw * share};
+}
+
+// The motion over `periods` scan periods at one period's `step`: the arc a constant velocity
+// drives, one step after the other.
+Pose2D stepsOver(const Pose2D& step, double periods) {
+  if (periods == 1.0) return step;
+  Pose2D total;
+  const int whole = static_cast<int>(periods);
+  for (int i = 0; i < whole; ++i) total = total.compose(step);
+  return total.compose(partOf(step, periods - whole));
+}
+
 }  // namespace
 
 void setPredictionWeights(const TsdMapperOptions& options, const Pose2D& step,
@@ -79,6 +94,7 @@ void TsdMapperCore::reset(const Pose2D& pose) {
   started_ = false;
   localizing_ = false;
   rejected_in_a_row_ = 0;
+  gap_.reset();
   calibration_.reset();
   last_scan_pose_.reset();
   unexplained_turn_.reset();
@@ -97,13 +113,17 @@ Pose2D TsdMapperCore::correctedOdometry(const Pose2D& odometry_delta) const {
   return options_.calibrate_odometry ? calibration_.correct(odometry_delta) : odometry_delta;
 }
 
-Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta) const {
-  return pose_.compose(odometry_delta ? correctedOdometry(*odometry_delta) : velocity_);
+Pose2D TsdMapperCore::predict(const std::optional<Pose2D>& odometry_delta,
+                              std::optional<int64_t> stamp_ns) const {
+  if (odometry_delta) return pose_.compose(correctedOdometry(*odometry_delta));
+  return pose_.compose(stepsOver(velocity_, stamp_ns ? gap_.periodsAt(*stamp_ns) : 1.0));
 }
 
 MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
-                                    const std::optional<Pose2D>& odometry_delta) {
+                                    const std::optional<Pose2D>& odometry_delta,
+                                    std::optional<int64_t> stamp_ns) {
   MapperUpdate update;
+  const double periods = stamp_ns ? gap_.advance(*stamp_ns) : 1.0;
   if (!started_) {
     started_ = true;
     update.integrated = grid_.integrate(scan, pose_);
@@ -113,7 +133,8 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   }
   const std::optional<Pose2D> odometry =
       odometry_delta ? std::optional<Pose2D>(correctedOdometry(*odometry_delta)) : std::nullopt;
-  const Pose2D prediction = pose_.compose(odometry ? *odometry : velocity_);
+  const Pose2D step = stepsOver(velocity_, periods);
+  const Pose2D prediction = pose_.compose(odometry ? *odometry : step);
   // Only odometry is a prediction worth holding the fit to; constant velocity is not (without
   // odometry, a fit held to constant velocity puts the museum loop at 16.7 mm RMS, not 9.5).
   RegistrationOptions registration = options_.registration;
@@ -131,8 +152,8 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
     const double give_up = update.registration.accepted
                                ? kClearlyBetterRms * update.registration.rms
                                : std::numeric_limits<double>::infinity();
-    const RegistrationResult straight = registerScan(
-        grid_, scan, pose_.compose({velocity_.x, velocity_.y, 0.0}), registration, give_up);
+    const RegistrationResult straight =
+        registerScan(grid_, scan, pose_.compose({step.x, step.y, 0.0}), registration, give_up);
     if ((straight.accepted && !update.registration.accepted) ||
         (straight.accepted == update.registration.accepted &&
          straight.rms < kClearlyBetterRms * update.registration.rms))
@@ -169,7 +190,9 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   update.lost = rejected_in_a_row_ >= kLostAfter ||
                 (localizing_ && (update.recent_correction > options_.registration.max_jump ||
                                  update.recent_inlier_share < options_.lost_inlier_share));
-  velocity_ = pose_.inverse().compose(pose);
+  // Across a gap, the mean step of its periods (on an arc, to within its curvature).
+  const Pose2D motion = pose_.inverse().compose(pose);
+  velocity_ = periods == 1.0 ? motion : partOf(motion, 1.0 / periods);
   pose_ = pose;
   update.pose = pose;
   if (localizing_) return update;

@@ -219,7 +219,8 @@ class TsdMapperNodelet : public nodelet::Nodelet {
     bool starts_loss;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      update = mapper_->addScan(scan, decision.odometry_delta);
+      update = mapper_->addScan(scan, decision.odometry_delta,
+                                static_cast<int64_t>(msg->header.stamp.toNSec()));
       correction = gate_.placeInMap(decision, update.pose);
       starts_loss = tracking_.add(update, ros::WallTime::now().toSec());
     }

@@ -33,9 +33,12 @@ struct Drive {
 // `scans` scans of the museum (scanner noise `seed`) through `mapper`, against the truth.
 // With `odometry` the mapper predicts from the true motion between scans, its translation
 // `odometry_scale_error` too long and turning `odometry_turn_per_metre` rad less per metre.
+// With `stamped` the mapper is given each scan's stamp; the scans [gap_begin, gap_end) never
+// reach it (a sensor reconnecting).
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
             bool odometry = false, double odometry_scale_error = 0.0,
-            double odometry_turn_per_metre = 0.0) {
+            double odometry_turn_per_metre = 0.0, bool stamped = false, uint64_t gap_begin = 0,
+            uint64_t gap_end = 0) {
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
@@ -44,6 +47,7 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
   Drive out;
   rc::evaluation::TrajectoryError trajectory;
   rc::evaluation::emulateDrive(model, scans, 1, [&](rc::evaluation::EmulatedScan& s) {
+    if (s.index >= gap_begin && s.index < gap_end) return;
     prefilter.process(s.scan, labels);
     if (s.index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
     std::optional<rc::Pose2D> delta;
@@ -54,7 +58,9 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
       delta->yaw -= odometry_turn_per_metre * delta->translation().norm();
     }
     previous_truth = s.sensor_pose;
-    const rc::MapperUpdate update = mapper.addScan(rc::mappingScan(s.scan, labels.labels), delta);
+    const rc::MapperUpdate update =
+        mapper.addScan(rc::mappingScan(s.scan, labels.labels), delta,
+                       stamped ? std::optional<int64_t>(s.stamp_ns) : std::nullopt);
     out.last_error = trajectory.add(update.pose, s.sensor_pose);
     out.registered += update.registered;
     out.lost += update.lost;
@@ -186,4 +192,20 @@ TEST(UnexplainedTurn, TheMapperMeasuresAnOdometryTurningTooLittle) {
               mapper.unexplainedTurn().perMetre(), biased.rms);
   EXPECT_NEAR(mapper.unexplainedTurn().perMetre(), 0.01, 0.003);
   EXPECT_LE(biased.rms, 0.03);
+}
+
+TEST(Mapping, TheLastMotionCarriesTheMapperAcrossASensorGap) {
+  // 1.6 s without scans while the robot walks on (the emulator dropping the connection): the
+  // stamps show the gap, and constant velocity over it puts the next scan within reach of a fit.
+  constexpr uint64_t kGapBegin = 900, kGapEnd = 964;
+  rc::TsdMapperCore stamped;
+  const Drive bridged = drive(stamped, 1, 1400, true, false, 0.0, 0.0, true, kGapBegin, kGapEnd);
+  EXPECT_EQ(bridged.lost, 0);
+  EXPECT_LT(bridged.last_error, 0.05);
+  EXPECT_LT(bridged.rms, 0.03);
+  // Without stamps the mapper cannot know the gap: from one period's step the fits settle a
+  // quarter of a metre behind, and stay there.
+  rc::TsdMapperCore unstamped;
+  const Drive behind = drive(unstamped, 1, 1400, true, false, 0.0, 0.0, false, kGapBegin, kGapEnd);
+  EXPECT_GT(behind.last_error, 0.15);
 }
