@@ -159,6 +159,20 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
          straight.rms < kClearlyBetterRms * update.registration.rms))
       update.registration = straight;
   }
+  // A stamp late by a delivery held back (stamps taken on receipt) looks like a gap too, while
+  // the scan is one period on: the one-period prediction is also fitted, and the better fit says
+  // which it was.
+  double periods_taken = periods;
+  if (!odometry_delta && periods != 1.0) {
+    const RegistrationResult one_period =
+        registerScan(grid_, scan, pose_.compose(velocity_), registration);
+    if ((one_period.accepted && !update.registration.accepted) ||
+        (one_period.accepted == update.registration.accepted &&
+         one_period.rms < update.registration.rms)) {
+      update.registration = one_period;
+      periods_taken = 1.0;
+    }
+  }
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
@@ -192,7 +206,7 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
                                  update.recent_inlier_share < options_.lost_inlier_share));
   // Across a gap, the mean step of its periods (on an arc, to within its curvature).
   const Pose2D motion = pose_.inverse().compose(pose);
-  velocity_ = periods == 1.0 ? motion : partOf(motion, 1.0 / periods);
+  velocity_ = periods_taken == 1.0 ? motion : partOf(motion, 1.0 / periods_taken);
   pose_ = pose;
   update.pose = pose;
   if (localizing_) return update;

@@ -34,11 +34,12 @@ struct Drive {
 // With `odometry` the mapper predicts from the true motion between scans, its translation
 // `odometry_scale_error` too long and turning `odometry_turn_per_metre` rad less per metre.
 // With `stamped` the mapper is given each scan's stamp; the scans [gap_begin, gap_end) never
-// reach it (a sensor reconnecting).
+// reach it (a sensor reconnecting), and every `late_every`-th scan's stamp is 0.6 s late (a
+// delivery held back, stamped on receipt).
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
             bool odometry = false, double odometry_scale_error = 0.0,
             double odometry_turn_per_metre = 0.0, bool stamped = false, uint64_t gap_begin = 0,
-            uint64_t gap_end = 0) {
+            uint64_t gap_end = 0, uint64_t late_every = 0) {
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
@@ -58,9 +59,12 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
       delta->yaw -= odometry_turn_per_metre * delta->translation().norm();
     }
     previous_truth = s.sensor_pose;
-    const rc::MapperUpdate update =
-        mapper.addScan(rc::mappingScan(s.scan, labels.labels), delta,
-                       stamped ? std::optional<int64_t>(s.stamp_ns) : std::nullopt);
+    const rc::MapperUpdate update = mapper.addScan(
+        rc::mappingScan(s.scan, labels.labels), delta,
+        stamped ? std::optional<int64_t>(s.stamp_ns + (late_every > 0 && s.index % late_every == 0
+                                                           ? int64_t{600000000}
+                                                           : int64_t{0}))
+                : std::nullopt);
     out.last_error = trajectory.add(update.pose, s.sensor_pose);
     out.registered += update.registered;
     out.lost += update.lost;
@@ -208,4 +212,15 @@ TEST(Mapping, TheLastMotionCarriesTheMapperAcrossASensorGap) {
   rc::TsdMapperCore unstamped;
   const Drive behind = drive(unstamped, 1, 1400, true, false, 0.0, 0.0, false, kGapBegin, kGapEnd);
   EXPECT_GT(behind.last_error, 0.15);
+}
+
+TEST(Mapping, AScanStampedLateIsNoGap) {
+  // Every 100th scan stamped 0.6 s late, a delivery held back and stamped on receipt (the
+  // driver's default): it is one period on, and the one-period fit says so. Taken for a gap,
+  // the museum drive ends 1.2 m off.
+  rc::TsdMapperCore mapper;
+  const Drive late = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0, 100);
+  EXPECT_EQ(late.lost, 0);
+  EXPECT_LT(late.rms, 0.03);
+  EXPECT_LT(late.last_error, 0.05);
 }
