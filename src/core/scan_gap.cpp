@@ -21,14 +21,15 @@ double ScanGap::periodsAt(int64_t stamp_ns) const {
 
 double ScanGap::advance(int64_t stamp_ns) {
   const double periods = periodsAt(stamp_ns);
-  if (last_ns_ && stamp_ns > *last_ns_) {
+  if (last_ns_ && stamp_ns <= *last_ns_) return periods;
+  if (last_ns_) {
     const double interval = static_cast<double>(stamp_ns - *last_ns_) * 1e-9;
     if (!(period_s_ > 0.0))
       period_s_ = interval;
     else if (periods == 1.0)
       period_s_ += kPeriodWeight * (interval - period_s_);
   }
-  if (!last_ns_ || stamp_ns > *last_ns_) last_ns_ = stamp_ns;
+  last_ns_ = stamp_ns;
   return periods;
 }
 

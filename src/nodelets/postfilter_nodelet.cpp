@@ -370,7 +370,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
       layer_pubs_[l].publish(boost::shared_ptr<const sensor_msgs::PointCloud2>(
           pointCloud(layerPoints(snapshot, layers[l], 0.02), header)));
     }
-    if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, run, header, frame_id);
+    if (history_pub_.getNumSubscribers() > 0) publishHistory(snapshot, header, frame_id);
   }
 
   // `share`: also to the fleet (the surfaces of a run or a file, not the echo of a merge).
@@ -387,8 +387,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
   }
 
   void publishHistory(const std::vector<std::shared_ptr<const StoredScan>>& snapshot,
-                      const ClassificationRun& run, const std_msgs::Header& header,
-                      const std::string& frame_id) {
+                      const std_msgs::Header& header, const std::string& frame_id) {
     // While a subscriber in this process (the mapper's rebuild) still holds the last history, it
     // would drop a new one; building it anyway held two at once, 6 bytes a return each.
     if (!last_history_.expired()) {
@@ -396,7 +395,7 @@ class PostFilterNodelet : public nodelet::Nodelet {
       return;
     }
     const auto history =
-        boost::make_shared<const ClassifiedHistory>(toHistoryMsg(snapshot, {}, header, frame_id));
+        boost::make_shared<const ClassifiedHistory>(toHistoryMsg(snapshot, header, frame_id));
     last_history_ = history;
     history_pub_.publish(history);
   }

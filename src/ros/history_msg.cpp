@@ -5,7 +5,6 @@
 namespace reflection_classifier {
 
 ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                               const std::vector<std::vector<uint8_t>>& labels,
                                const std_msgs::Header& header, const std::string& sensor_frame) {
   ClassifiedHistory msg;
   msg.header = header;
@@ -37,9 +36,7 @@ ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredSca
     msg.angle_increment.push_back(scan.angle_increment);
     for (size_t b = 0; b < scan.beams(); ++b) msg.echoes.push_back(scan.echoes(b));
     msg.range_mm.insert(msg.range_mm.end(), scan.range_mm.begin(), scan.range_mm.end());
-    const bool own = i < labels.size() && labels[i].size() == scan.returns();
-    for (size_t k = 0; k < scan.returns(); ++k)
-      msg.labels.push_back(own ? labels[i][k] : scan.label(k));
+    for (size_t k = 0; k < scan.returns(); ++k) msg.labels.push_back(scan.label(k));
     msg.scan_beam_offset.push_back(static_cast<uint32_t>(msg.echoes.size()));
     msg.scan_return_offset.push_back(static_cast<uint32_t>(msg.range_mm.size()));
   }

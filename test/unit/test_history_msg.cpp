@@ -14,7 +14,7 @@ namespace {
 
 // Beams of 1, 0, 2 and 1 returns: a wall, nothing at all, a pane and what lies behind it, and
 // "no object".
-std::shared_ptr<const rc::StoredScan> storedScan(double x, int64_t stamp_ns) {
+std::shared_ptr<rc::StoredScan> storedScan(double x, int64_t stamp_ns) {
   rc::EchoScan scan;
   scan.angle_min = -0.5;
   scan.angle_increment = 0.25;
@@ -28,9 +28,10 @@ std::shared_ptr<const rc::StoredScan> storedScan(double x, int64_t stamp_ns) {
 rc::ClassifiedHistory message() {
   std_msgs::Header header;
   header.frame_id = "map";
-  return rc::toHistoryMsg({storedScan(0.0, 1000000000), storedScan(2.0, 1025000000)},
-                          {{rc::kValid, rc::kTransparent, rc::kTransparentAffected, rc::kValid}},
-                          header, "laser");
+  // A run covered the first scan; the second keeps the labels it was stored with.
+  const auto covered = storedScan(0.0, 1000000000);
+  covered->setLabels({rc::kValid, rc::kTransparent, rc::kTransparentAffected, rc::kValid});
+  return rc::toHistoryMsg({covered, storedScan(2.0, 1025000000)}, header, "laser");
 }
 
 }  // namespace
@@ -53,7 +54,7 @@ TEST(HistoryMsg, ScansAndLabelsComeBackAsStored) {
   EXPECT_EQ(first.scan.offsets, (std::vector<uint32_t>{0, 1, 1, 3, 4}));
   EXPECT_FLOAT_EQ(first.scan.ranges[2], 3.75f);
   EXPECT_TRUE(std::isinf(first.scan.ranges[3]));
-  // The run's labels where it gave them; the stored ones for the scan it gave none.
+  // The run's labels where it covered the scan; the stored ones for the scan it did not.
   EXPECT_EQ(first.labels, (std::vector<uint8_t>{rc::kValid, rc::kTransparent,
                                                 rc::kTransparentAffected, rc::kValid}));
   const rc::HistoryEntry second = rc::historyEntry(msg, 1);
@@ -74,7 +75,7 @@ TEST(HistoryMsg, ScansAndLabelsComeBackAsStored) {
 }
 
 TEST(HistoryMsg, AnEmptyHistoryIsAValidMessage) {
-  const rc::ClassifiedHistory msg = rc::toHistoryMsg({}, {}, std_msgs::Header(), "laser");
+  const rc::ClassifiedHistory msg = rc::toHistoryMsg({}, std_msgs::Header(), "laser");
   EXPECT_EQ(rc::historyMsgError(msg), "");
   EXPECT_EQ(rc::historyScans(msg), 0u);
 }

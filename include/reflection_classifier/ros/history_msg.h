@@ -13,11 +13,10 @@
 
 namespace reflection_classifier {
 
-// The scans with `labels[i]` for scans[i] (a scan whose label count is not its return count
-// gets its stored labels). Ranges and labels, no intensities: what the map and an evaluation
-// need, at 4 bytes a return.
+// The scans with their current labels (StoredScan::label, a run's once it has covered the
+// scan). Ranges and labels, no intensities: what the map and an evaluation need, at 4 bytes a
+// return.
 ClassifiedHistory toHistoryMsg(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                               const std::vector<std::vector<uint8_t>>& labels,
                                const std_msgs::Header& header, const std::string& sensor_frame);
 
 // One scan of a history message, unpacked.
