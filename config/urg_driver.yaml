@@ -22,8 +22,10 @@ time_offset: 0.0
 # Estimate the sensor clock offset with TM (best of 10 round trips) and stamp from the sensor
 # clock ...
 calibrate_time: false
-# ... and keep filtering the sensor clock onto ROS time (minimum-offset window of 200 scans).
-synchronize_time: false
+# Stamp from the sensor clock filtered onto ROS time (minimum-offset window of 200 scans). A scan
+# the network delivers late keeps the time it was taken; stamped on receipt it would meet the
+# odometry of a later pose, and the mapper would fit it there.
+synchronize_time: true
 # Seconds to wait for the TCP connection and for each reply.
 connect_timeout: 1.0
 read_timeout: 1.0

@@ -23,7 +23,9 @@ struct UrgDriverOptions {
   bool publish_multiecho = true;
   double time_offset = 0.0;  // s added to every stamp
   bool calibrate_time = false;
-  bool synchronize_time = false;
+  // Stamps from the sensor's clock: a scan delivered late (the network held it back) keeps the
+  // time it was taken, where a stamp on receipt puts it beside the odometry of a later pose.
+  bool synchronize_time = true;
   double connect_timeout = 1.0;  // s
   double read_timeout = 1.0;     // s
   int max_consecutive_errors = 10;

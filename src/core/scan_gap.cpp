@@ -4,14 +4,6 @@
 
 namespace reflection_classifier {
 
-namespace {
-
-// How much one interval within the rate moves the learnt period: smooths the jitter of the
-// stamps without losing a rate that changes.
-constexpr double kPeriodWeight = 0.1;
-
-}  // namespace
-
 double ScanGap::periodsAt(int64_t stamp_ns) const {
   if (!last_ns_ || !(period_s_ > 0.0) || stamp_ns <= *last_ns_) return 1.0;
   const double interval = static_cast<double>(stamp_ns - *last_ns_) * 1e-9;
@@ -23,11 +15,12 @@ double ScanGap::advance(int64_t stamp_ns) {
   const double periods = periodsAt(stamp_ns);
   if (last_ns_ && stamp_ns <= *last_ns_) return periods;
   if (last_ns_) {
-    const double interval = static_cast<double>(stamp_ns - *last_ns_) * 1e-9;
-    if (!(period_s_ > 0.0))
-      period_s_ = interval;
-    else if (periods == 1.0)
-      period_s_ += kPeriodWeight * (interval - period_s_);
+    intervals_[interval_count_ % kIntervals] = static_cast<double>(stamp_ns - *last_ns_) * 1e-9;
+    ++interval_count_;
+    std::array<double, kIntervals> sorted = intervals_;
+    const size_t n = std::min(interval_count_, kIntervals);
+    std::nth_element(sorted.begin(), sorted.begin() + n / 2, sorted.begin() + n);
+    period_s_ = sorted[n / 2];
   }
   last_ns_ = stamp_ns;
   return periods;
@@ -35,6 +28,7 @@ double ScanGap::advance(int64_t stamp_ns) {
 
 void ScanGap::reset() {
   last_ns_.reset();
+  interval_count_ = 0;
   period_s_ = 0.0;
 }
 

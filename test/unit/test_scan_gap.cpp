@@ -43,3 +43,30 @@ TEST(ScanGap, ABagOfEveryEighthScanHasAPeriodOfEight) {
   EXPECT_EQ(gap.period(), 0.0);
   EXPECT_EQ(gap.advance(5 * kPeriodNs), 1.0);
 }
+
+TEST(ScanGap, TheBurstAfterADeliveryHeldBackLeavesThePeriodAlone) {
+  // The scanner's scans stamped on receipt: one held back 0.3 s, the 12 it delayed arriving
+  // right behind it a microsecond apart, then the rate again.
+  rc::ScanGap gap;
+  int64_t t = 0;
+  for (int i = 0; i < 100; ++i) gap.advance(t += kPeriodNs);
+  EXPECT_NEAR(gap.advance(t += 13 * kPeriodNs), 13.0, 1e-6);
+  for (int i = 0; i < 12; ++i) EXPECT_EQ(gap.advance(t += 1000), 1.0);
+  t += kPeriodNs - 12 * 1000;
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(gap.advance(t), 1.0) << "scan " << i << " after the burst";
+    t += kPeriodNs;
+  }
+  EXPECT_NEAR(gap.period(), 0.025, 1e-9);
+}
+
+TEST(ScanGap, ANewRateTakesOverAfterHalfTheIntervals) {
+  rc::ScanGap gap;
+  int64_t t = 0;
+  for (int i = 0; i < 100; ++i) gap.advance(t += kPeriodNs);
+  // The scanner now at 10 Hz: gaps of 4 periods until the 10 Hz intervals are the majority.
+  int gaps = 0;
+  for (int i = 0; i < 100; ++i) gaps += gap.advance(t += 4 * kPeriodNs) > 1.0;
+  EXPECT_EQ(gaps, static_cast<int>(rc::ScanGap::kIntervals / 2) + 1);
+  EXPECT_NEAR(gap.period(), 0.1, 1e-9);
+}

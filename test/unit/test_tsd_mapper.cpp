@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
 
@@ -34,12 +36,13 @@ struct Drive {
 // With `odometry` the mapper predicts from the true motion between scans, its translation
 // `odometry_scale_error` too long and turning `odometry_turn_per_metre` rad less per metre.
 // With `stamped` the mapper is given each scan's stamp; the scans [gap_begin, gap_end) never
-// reach it (a sensor reconnecting), and every `late_every`-th scan's stamp is 0.6 s late (a
-// delivery held back, stamped on receipt).
+// reach it (a sensor reconnecting), and `receipt` (when given) turns scan `index`'s stamp into
+// the one it is given (a driver stamping on receipt).
+using Receipt = std::function<int64_t(uint64_t index, int64_t stamp_ns)>;
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
             bool odometry = false, double odometry_scale_error = 0.0,
             double odometry_turn_per_metre = 0.0, bool stamped = false, uint64_t gap_begin = 0,
-            uint64_t gap_end = 0, uint64_t late_every = 0) {
+            uint64_t gap_end = 0, const Receipt& receipt = nullptr) {
   rc::Pose2D previous_truth;
   const rc::emulator::ScannerModel model(
       rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/museum.yaml"), seed);
@@ -61,9 +64,7 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
     previous_truth = s.sensor_pose;
     const rc::MapperUpdate update = mapper.addScan(
         rc::mappingScan(s.scan, labels.labels), delta,
-        stamped ? std::optional<int64_t>(s.stamp_ns + (late_every > 0 && s.index % late_every == 0
-                                                           ? int64_t{600000000}
-                                                           : int64_t{0}))
+        stamped ? std::optional<int64_t>(receipt ? receipt(s.index, s.stamp_ns) : s.stamp_ns)
                 : std::nullopt);
     out.last_error = trajectory.add(update.pose, s.sensor_pose);
     out.registered += update.registered;
@@ -219,8 +220,29 @@ TEST(Mapping, AScanStampedLateIsNoGap) {
   // driver's default): it is one period on, and the one-period fit says so. Taken for a gap,
   // the museum drive ends 1.2 m off.
   rc::TsdMapperCore mapper;
-  const Drive late = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0, 100);
+  const Drive late = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0,
+                           [](uint64_t index, int64_t stamp_ns) {
+                             return stamp_ns + (index % 100 == 0 ? int64_t{600000000} : 0);
+                           });
   EXPECT_EQ(late.lost, 0);
   EXPECT_LT(late.rms, 0.03);
   EXPECT_LT(late.last_error, 0.05);
+}
+
+TEST(Mapping, TheBurstAfterADeliveryHeldBackIsTheRate) {
+  // Every 200th scan held back 0.3 s, and the 12 scans behind it delivered in a burst right
+  // after, all stamped on receipt: the burst's intervals are no period, and the scans after it
+  // are one period apart again. Learnt from every interval, the period shrank to a fraction of
+  // a scan's, every later scan looked like a gap, and the museum drive was lost.
+  rc::TsdMapperCore mapper;
+  int64_t received = 0;
+  const Drive held = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0,
+                           [&received](uint64_t index, int64_t stamp_ns) {
+                             const int64_t delay = index > 0 && index % 200 == 0 ? 300000000 : 0;
+                             received = std::max(stamp_ns + delay, received + 1000);
+                             return received;
+                           });
+  EXPECT_EQ(held.lost, 0);
+  EXPECT_LT(held.rms, 0.03);
+  EXPECT_LT(held.last_error, 0.05);
 }
