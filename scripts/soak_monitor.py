@@ -28,7 +28,10 @@ DIAGNOSTICS = {"reconnects": ("Connection", "Reconnects"),
                "post_without_pose": ("History", "Dropped without pose"),
                "post_queue_drops": ("History", "Dropped before arrival (input queue full)"),
                "mapper_queue_drops": ("Mapper", "Scans dropped: input queue full"),
-               "mapper_late": ("Mapper", "Scans late (processed > 0.25 s after their stamp)")}
+               "mapper_late": ("Mapper", "Scans late (processed > 0.25 s after their stamp)"),
+               "mapper_times_lost": ("Mapper", "Times lost"),
+               "mapper_rejected": ("Mapper", "Registrations rejected (pose from the prediction)"),
+               "surfaces": ("History", "Surfaces")}
 TICKS = os.sysconf("SC_CLK_TCK")
 
 

@@ -27,6 +27,9 @@ class ScanGap {
   // The periods from the previous scan to one at `stamp_ns`, without taking that scan in: 1 for
   // the first scan, before the period is known, and for a stamp not after the previous one.
   double periodsAt(int64_t stamp_ns) const;
+  // Whether a scan at `stamp_ns` is off the rate: a gap, or an interval under 1 / kGapFactor
+  // periods (a scan of a burst). False while the period is unknown.
+  bool offRate(int64_t stamp_ns) const;
   // periodsAt, and the scan at `stamp_ns` becomes the previous one, its interval one of the
   // recent intervals.
   double advance(int64_t stamp_ns);

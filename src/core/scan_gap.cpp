@@ -11,6 +11,12 @@ double ScanGap::periodsAt(int64_t stamp_ns) const {
   return std::min(interval / period_s_, kMaxPeriods);
 }
 
+bool ScanGap::offRate(int64_t stamp_ns) const {
+  if (!last_ns_ || !(period_s_ > 0.0)) return false;
+  const double interval = static_cast<double>(stamp_ns - *last_ns_) * 1e-9;
+  return interval > kGapFactor * period_s_ || interval < period_s_ / kGapFactor;
+}
+
 double ScanGap::advance(int64_t stamp_ns) {
   const double periods = periodsAt(stamp_ns);
   if (last_ns_ && stamp_ns <= *last_ns_) return periods;

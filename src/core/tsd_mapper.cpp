@@ -123,6 +123,7 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
                                     const std::optional<Pose2D>& odometry_delta,
                                     std::optional<int64_t> stamp_ns) {
   MapperUpdate update;
+  const bool off_rate = stamp_ns && gap_.offRate(*stamp_ns);
   const double periods = stamp_ns ? gap_.advance(*stamp_ns) : 1.0;
   if (!started_) {
     started_ = true;
@@ -173,25 +174,42 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
       periods_taken = 1.0;
     }
   }
+  // Odometry is read at the stamp. A scan delivered late and stamped on receipt meets the
+  // odometry of a later pose, and the scans queued behind it arrive together with the odometry of
+  // one pose, while each is one period on: off the rate, the last motion is fitted too, without
+  // the odometry's pull, and the better fit decides. After a true gap the odometry's wins.
+  bool odometry_taken = odometry_delta.has_value();
+  if (odometry_delta && off_rate) {
+    const RegistrationResult one_period =
+        registerScan(grid_, scan, pose_.compose(velocity_), options_.registration);
+    if ((one_period.accepted && !update.registration.accepted) ||
+        (one_period.accepted == update.registration.accepted &&
+         one_period.rms < update.registration.rms)) {
+      update.registration = one_period;
+      odometry_taken = false;
+    }
+  }
   update.registered = update.registration.accepted;
   rejected_in_a_row_ = update.registered ? 0 : rejected_in_a_row_ + 1;
   const Pose2D pose = update.registered ? update.registration.pose : prediction;
   // Only a step between two poses the scans fixed alone, without the odometry's pull, measures
   // the odometry's error: a pose held by the odometry would measure it against itself.
+  // A scan whose odometry was not its motion measures nothing of the odometry, nor does the
+  // next, whose odometry starts from that stamp.
   const bool constrained = update.registered && update.registration.constrained;
-  if (odometry_delta && constrained && last_scan_pose_)
+  if (odometry_taken && constrained && last_scan_pose_)
     calibration_.observe(*odometry_delta,
                          last_scan_pose_->inverse().compose(update.registration.scan_pose));
   last_scan_pose_.reset();
-  if (constrained) last_scan_pose_ = update.registration.scan_pose;
+  if (constrained && odometry_taken) last_scan_pose_ = update.registration.scan_pose;
   // Every accepted step measures the turn the odometry misses: walls fix the yaw in corridors
   // too, where nothing calibrates the odometry.
-  if (odometry && update.registered && last_scan_yaw_)
+  if (odometry_taken && update.registered && last_scan_yaw_)
     unexplained_turn_.observe(
         odometry->translation().norm(),
         normalizeAngle(update.registration.scan_yaw - *last_scan_yaw_ - odometry->yaw));
   last_scan_yaw_.reset();
-  if (update.registered) last_scan_yaw_ = update.registration.scan_yaw;
+  if (update.registered && odometry_taken) last_scan_yaw_ = update.registration.scan_yaw;
   recent_fits_.push_back(
       {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
   if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();

@@ -24,6 +24,8 @@ namespace rc = reflection_classifier;
 namespace {
 
 constexpr uint64_t kLoop = 3700;  // scans of one museum loop (92 s)
+// Scans that never reach the mapper: 1.6 s of a sensor reconnecting while the robot walks on.
+constexpr uint64_t kGapBegin = 900, kGapEnd = 964;
 
 struct Drive {
   double rms = 0.0;
@@ -37,7 +39,8 @@ struct Drive {
 // `odometry_scale_error` too long and turning `odometry_turn_per_metre` rad less per metre.
 // With `stamped` the mapper is given each scan's stamp; the scans [gap_begin, gap_end) never
 // reach it (a sensor reconnecting), and `receipt` (when given) turns scan `index`'s stamp into
-// the one it is given (a driver stamping on receipt).
+// the one it is given (a driver stamping on receipt); the odometry is then the truth at that
+// stamp, as tf would give it.
 using Receipt = std::function<int64_t(uint64_t index, int64_t stamp_ns)>;
 Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_truth,
             bool odometry = false, double odometry_scale_error = 0.0,
@@ -54,18 +57,23 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
     if (s.index >= gap_begin && s.index < gap_end) return;
     prefilter.process(s.scan, labels);
     if (s.index == 0 && start_at_truth) mapper.reset(s.sensor_pose);
+    const int64_t stamp_ns = receipt ? receipt(s.index, s.stamp_ns) : s.stamp_ns;
+    // The odometry tf holds at the scan's stamp: the truth then, which is the scan's own pose
+    // unless the stamp was taken on receipt of a scan delivered late.
+    const rc::Pose2D odometry_truth =
+        receipt ? model.sensorPoseOf(model.basePoseAt(static_cast<double>(stamp_ns) * 1e-9))
+                : s.sensor_pose;
     std::optional<rc::Pose2D> delta;
     if (odometry && s.index > 0) {
-      delta = previous_truth.inverse().compose(s.sensor_pose);
+      delta = previous_truth.inverse().compose(odometry_truth);
       delta->x *= 1.0 + odometry_scale_error;
       delta->y *= 1.0 + odometry_scale_error;
       delta->yaw -= odometry_turn_per_metre * delta->translation().norm();
     }
-    previous_truth = s.sensor_pose;
-    const rc::MapperUpdate update = mapper.addScan(
-        rc::mappingScan(s.scan, labels.labels), delta,
-        stamped ? std::optional<int64_t>(receipt ? receipt(s.index, s.stamp_ns) : s.stamp_ns)
-                : std::nullopt);
+    previous_truth = odometry_truth;
+    const rc::MapperUpdate update =
+        mapper.addScan(rc::mappingScan(s.scan, labels.labels), delta,
+                       stamped ? std::optional<int64_t>(stamp_ns) : std::nullopt);
     out.last_error = trajectory.add(update.pose, s.sensor_pose);
     out.registered += update.registered;
     out.lost += update.lost;
@@ -74,6 +82,23 @@ Drive drive(rc::TsdMapperCore& mapper, int seed, uint64_t scans, bool start_at_t
   out.scans = static_cast<int>(trajectory.poses());
   out.rms = trajectory.rms();
   return out;
+}
+
+// Tracked the whole way: never lost, within 3 cm RMS and 5 cm at the end.
+void expectTracked(const Drive& d) {
+  EXPECT_EQ(d.lost, 0);
+  EXPECT_LT(d.rms, 0.03);
+  EXPECT_LT(d.last_error, 0.05);
+}
+
+// Stamps on receipt of a stream whose every `every`-th scan is held back 0.3 s: the scans queued
+// behind it arrive right after it, a microsecond apart.
+Receipt heldBackEvery(uint64_t every) {
+  return [every, received = int64_t{0}](uint64_t index, int64_t stamp_ns) mutable {
+    const int64_t delay = index > 0 && index % every == 0 ? 300000000 : 0;
+    received = std::max(stamp_ns + delay, received + 1000);
+    return received;
+  };
 }
 
 std::string bytesOf(const std::string& path) {
@@ -202,7 +227,6 @@ TEST(UnexplainedTurn, TheMapperMeasuresAnOdometryTurningTooLittle) {
 TEST(Mapping, TheLastMotionCarriesTheMapperAcrossASensorGap) {
   // 1.6 s without scans while the robot walks on (the emulator dropping the connection): the
   // stamps show the gap, and constant velocity over it puts the next scan within reach of a fit.
-  constexpr uint64_t kGapBegin = 900, kGapEnd = 964;
   rc::TsdMapperCore stamped;
   const Drive bridged = drive(stamped, 1, 1400, true, false, 0.0, 0.0, true, kGapBegin, kGapEnd);
   EXPECT_EQ(bridged.lost, 0);
@@ -224,9 +248,7 @@ TEST(Mapping, AScanStampedLateIsNoGap) {
                            [](uint64_t index, int64_t stamp_ns) {
                              return stamp_ns + (index % 100 == 0 ? int64_t{600000000} : 0);
                            });
-  EXPECT_EQ(late.lost, 0);
-  EXPECT_LT(late.rms, 0.03);
-  EXPECT_LT(late.last_error, 0.05);
+  expectTracked(late);
 }
 
 TEST(Mapping, TheBurstAfterADeliveryHeldBackIsTheRate) {
@@ -235,14 +257,23 @@ TEST(Mapping, TheBurstAfterADeliveryHeldBackIsTheRate) {
   // are one period apart again. Learnt from every interval, the period shrank to a fraction of
   // a scan's, every later scan looked like a gap, and the museum drive was lost.
   rc::TsdMapperCore mapper;
-  int64_t received = 0;
-  const Drive held = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0,
-                           [&received](uint64_t index, int64_t stamp_ns) {
-                             const int64_t delay = index > 0 && index % 200 == 0 ? 300000000 : 0;
-                             received = std::max(stamp_ns + delay, received + 1000);
-                             return received;
-                           });
-  EXPECT_EQ(held.lost, 0);
-  EXPECT_LT(held.rms, 0.03);
-  EXPECT_LT(held.last_error, 0.05);
+  const Drive held = drive(mapper, 1, 1400, true, false, 0.0, 0.0, true, 0, 0, heldBackEvery(200));
+  expectTracked(held);
+}
+
+TEST(Mapping, OdometryAtTheReceiptOfAScanHeldBackIsNotItsMotion) {
+  // The same deliveries with odometry, which tf gives at the stamps taken on receipt: the scan
+  // held back meets the odometry of 13 periods on, the burst behind it the odometry of nearly
+  // one pose, while each of these scans is one period after the one before.
+  rc::TsdMapperCore mapper;
+  const Drive held = drive(mapper, 1, 1400, true, true, 0.0, 0.0, true, 0, 0, heldBackEvery(200));
+  std::printf("odometry at the receipt of scans held back: RMS %.4f m, last %.4f m, %d lost\n",
+              held.rms, held.last_error, held.lost);
+  expectTracked(held);
+  // Across a true gap the odometry is the scan's motion, and its fit is the one taken.
+  rc::TsdMapperCore across;
+  const Drive gap = drive(across, 1, 1400, true, true, 0.0, 0.0, true, kGapBegin, kGapEnd);
+  std::printf("odometry across a 1.6 s gap: RMS %.4f m, last %.4f m, %d lost\n", gap.rms,
+              gap.last_error, gap.lost);
+  expectTracked(gap);
 }
