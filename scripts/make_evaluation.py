@@ -903,6 +903,11 @@ def soak_row():
         measured += " (sampled every 10 s: up to %s)" % fmt_measured([rss["last_third_max"]], "MB")
     if scans is not None and data.get("duration_s") is not None:
         measured += ", %d scans stored after %d min" % (scans, round(data["duration_s"] / 60.0))
+    # Whether the chain kept its place meanwhile (older summaries do not say).
+    end = data.get("diagnostics_at_end") or {}
+    if end.get("mapper_times_lost") is not None and end.get("surfaces") is not None:
+        measured += "; mapper lost %d times, %d surfaces at the end" % (
+            end["mapper_times_lost"], end["surfaces"])
     # The soak loads the machine itself (the emulator and the chain): no load to state.
     date = data.get("date")
     return [figure, measured, fmt_goal(goal, peak, 300.0), MISSING if date is None else fmt_date(date)]

@@ -179,14 +179,17 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
   // one pose, while each is one period on: off the rate, the last motion is fitted too, without
   // the odometry's pull, and the better fit decides. After a true gap the odometry's wins.
   bool odometry_taken = odometry_delta.has_value();
+  Pose2D fitted_from = prediction;
   if (odometry_delta && off_rate) {
+    const Pose2D last_motion = pose_.compose(velocity_);
     const RegistrationResult one_period =
-        registerScan(grid_, scan, pose_.compose(velocity_), options_.registration);
+        registerScan(grid_, scan, last_motion, options_.registration);
     if ((one_period.accepted && !update.registration.accepted) ||
         (one_period.accepted == update.registration.accepted &&
          one_period.rms < update.registration.rms)) {
       update.registration = one_period;
       odometry_taken = false;
+      if (one_period.accepted) fitted_from = last_motion;
     }
   }
   update.registered = update.registration.accepted;
@@ -210,8 +213,10 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
         normalizeAngle(update.registration.scan_yaw - *last_scan_yaw_ - odometry->yaw));
   last_scan_yaw_.reset();
   if (update.registered && odometry_taken) last_scan_yaw_ = update.registration.scan_yaw;
-  recent_fits_.push_back(
-      {std::hypot(pose.x - prediction.x, pose.y - prediction.y), update.registration.inlier_share});
+  // The correction is the fit's from where it started: localizing, a burst's odometry would
+  // otherwise add 1.25 cm a scan.
+  recent_fits_.push_back({std::hypot(pose.x - fitted_from.x, pose.y - fitted_from.y),
+                          update.registration.inlier_share});
   if (recent_fits_.size() > static_cast<size_t>(kLostAfter)) recent_fits_.pop_front();
   double shares = 0.0;
   for (const Fit& fit : recent_fits_) {

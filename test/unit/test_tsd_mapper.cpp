@@ -91,11 +91,11 @@ void expectTracked(const Drive& d) {
   EXPECT_LT(d.last_error, 0.05);
 }
 
-// Stamps on receipt of a stream whose every `every`-th scan is held back 0.3 s: the scans queued
-// behind it arrive right after it, a microsecond apart.
-Receipt heldBackEvery(uint64_t every) {
-  return [every, received = int64_t{0}](uint64_t index, int64_t stamp_ns) mutable {
-    const int64_t delay = index > 0 && index % every == 0 ? 300000000 : 0;
+// Stamps on receipt of a stream whose every `every`-th scan is held back `delay_ns`: the scans
+// queued behind it arrive right after it, a microsecond apart.
+Receipt heldBackEvery(uint64_t every, int64_t delay_ns = 300000000) {
+  return [every, delay_ns, received = int64_t{0}](uint64_t index, int64_t stamp_ns) mutable {
+    const int64_t delay = index > 0 && index % every == 0 ? delay_ns : 0;
     received = std::max(stamp_ns + delay, received + 1000);
     return received;
   };
@@ -189,6 +189,20 @@ TEST_F(Localization, TrackedWithOdometryIsNotLost) {
   std::printf("second drive with odometry: RMS %.4f m, %d lost\n", second.rms, second.lost);
   EXPECT_LE(second.rms, 0.03);
   EXPECT_EQ(second.lost, 0);
+}
+
+// Odometry read at receipt stamps, every 200th scan held back 0.4 s: each fit's correction is
+// counted from where it started, the last motion for the scans whose odometry was not their
+// motion. Counted from the odometry's prediction, one such delivery adds more than max_jump
+// (0.3 m) over the last 10 scans, and this drive is reported lost 9 times.
+TEST_F(Localization, ScansHeldBackWithTheOdometryOfTheirReceiptAreNotLost) {
+  rc::TsdMapperCore mapper;
+  mapper.localizeIn(loadMap(), firstTruthPose());
+  const Drive held =
+      drive(mapper, 5, 1400, false, true, 0.0, 0.0, true, 0, 0, heldBackEvery(200, 400000000));
+  std::printf("localizing, scans held back: RMS %.4f m, %d lost\n", held.rms, held.lost);
+  EXPECT_LE(held.rms, 0.03);
+  EXPECT_EQ(held.lost, 0);
 }
 
 // Mapping the museum with an odometry 3 % long: the mapper measures the error where the scan
