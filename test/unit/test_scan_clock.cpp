@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace rc = reflection_classifier;
@@ -70,15 +71,43 @@ TEST(ScanClock, WithoutCalibrationTheStampIsTheReceiveTimeLessOnePeriod) {
   EXPECT_DOUBLE_EQ(failed.stamp(123, 5.0, 5.1), 5.0 - 0.025);
 }
 
-TEST(ScanClock, SynchronizedStampsTakeTheLeastLatency) {
+namespace {
+
+// A 40 Hz sensor's clock, 300 ms short of its wrap at host time 0, mapped by synchronize_time.
+scip::ScanClock synchronizedClock() {
   scip::StampOptions options;
   options.synchronize_time = true;
-  scip::ScanClock clock(options, 0.025, std::nullopt);
+  return scip::ScanClock(options, 0.025, std::nullopt);
+}
+
+// The stamp of the scan taken at host time `taken_s` and received at `received_s`.
+double stampOf(scip::ScanClock& clock, double taken_s, double received_s) {
+  return clock.stamp(sensorStamp(taken_s * 1000.0, kWrap - 300.0), received_s, 0.0);
+}
+
+}  // namespace
+
+TEST(ScanClock, SynchronizedStampsTakeTheLeastLatency) {
+  scip::ScanClock clock = synchronizedClock();
   double stamp = 0.0;
   for (int i = 0; i < 40; ++i) {
     const double host_s = 0.025 * i;
-    const double latency = i % 3 == 0 ? 0.002 : 0.012;
-    stamp = clock.stamp(sensorStamp(host_s * 1000.0, kWrap - 300.0), host_s + latency, 0.0);
+    stamp = stampOf(clock, host_s, host_s + (i % 3 == 0 ? 0.002 : 0.012));
   }
   EXPECT_NEAR(stamp, 0.025 * 39 + 0.002, 1e-3);
+}
+
+TEST(ScanClock, ADeliveryHeldBackKeepsTheTimeItWasTaken) {
+  // Scan 100 held back 0.3 s by the network and the 12 behind it delivered right after it:
+  // stamped on receipt they would be 0.3 s late and a microsecond apart; from the sensor's
+  // clock each keeps its own time, one period after the one before.
+  scip::ScanClock clock = synchronizedClock();
+  double received = 0.0;
+  for (int i = 0; i < 140; ++i) {
+    const double taken_s = 0.025 * i;
+    received = std::max(taken_s + 0.002 + (i == 100 ? 0.3 : 0.0), received + 1e-6);
+    EXPECT_NEAR(stampOf(clock, taken_s, received), taken_s + 0.002, 1e-3) << "scan " << i;
+  }
+  scip::ScanClock on_receipt(scip::StampOptions(), 0.025, std::nullopt);
+  EXPECT_NEAR(on_receipt.stamp(0, 0.025 * 100 + 0.302, 0.0), 0.025 * 100 + 0.277, 1e-9);
 }
