@@ -906,8 +906,9 @@ def soak_row():
     # Whether the chain kept its place meanwhile (older summaries do not say).
     end = data.get("diagnostics_at_end") or {}
     if end.get("mapper_times_lost") is not None and end.get("surfaces") is not None:
-        measured += "; mapper lost %d times, %d surfaces at the end" % (
-            end["mapper_times_lost"], end["surfaces"])
+        lost = int(end["mapper_times_lost"])
+        measured += "; mapper lost %d time%s, %d surfaces at the end" % (
+            lost, "" if lost == 1 else "s", end["surfaces"])
     # The soak loads the machine itself (the emulator and the chain): no load to state.
     date = data.get("date")
     return [figure, measured, fmt_goal(goal, peak, 300.0), MISSING if date is None else fmt_date(date)]
