@@ -19,8 +19,10 @@ ScanClock::ScanClock(const StampOptions& options, double scan_period_s,
 
 double ScanClock::stamp(uint32_t sensor_ms, double received_s, double now_s) {
   double stamp;
+  // The sensor sends a scan once it has measured it: its least-latency receipt, which the
+  // filter maps the sensor clock onto, is one period after the scan's start.
   if (synchronize_)
-    stamp = filter_.update(sensor_ms, received_s);
+    stamp = filter_.update(sensor_ms, received_s) - scan_period_s_;
   else if (clock_offset_ms_)
     stamp = unwrapSensorClock(sensor_ms, now_s * 1000.0, *clock_offset_ms_) / 1000.0;
   else

@@ -80,7 +80,8 @@ scip::ScanClock synchronizedClock() {
   return scip::ScanClock(options, 0.025, std::nullopt);
 }
 
-// The stamp of the scan taken at host time `taken_s` and received at `received_s`.
+// The stamp of the scan started at host time `taken_s` and received at `received_s`: at the
+// earliest one period later, once the sensor has measured it.
 double stampOf(scip::ScanClock& clock, double taken_s, double received_s) {
   return clock.stamp(sensorStamp(taken_s * 1000.0, kWrap - 300.0), received_s, 0.0);
 }
@@ -92,7 +93,7 @@ TEST(ScanClock, SynchronizedStampsTakeTheLeastLatency) {
   double stamp = 0.0;
   for (int i = 0; i < 40; ++i) {
     const double host_s = 0.025 * i;
-    stamp = stampOf(clock, host_s, host_s + (i % 3 == 0 ? 0.002 : 0.012));
+    stamp = stampOf(clock, host_s, host_s + 0.025 + (i % 3 == 0 ? 0.002 : 0.012));
   }
   EXPECT_NEAR(stamp, 0.025 * 39 + 0.002, 1e-3);
 }
@@ -105,9 +106,9 @@ TEST(ScanClock, ADeliveryHeldBackKeepsTheTimeItWasTaken) {
   double received = 0.0;
   for (int i = 0; i < 140; ++i) {
     const double taken_s = 0.025 * i;
-    received = std::max(taken_s + 0.002 + (i == 100 ? 0.3 : 0.0), received + 1e-6);
+    received = std::max(taken_s + 0.027 + (i == 100 ? 0.3 : 0.0), received + 1e-6);
     EXPECT_NEAR(stampOf(clock, taken_s, received), taken_s + 0.002, 1e-3) << "scan " << i;
   }
   scip::ScanClock on_receipt(scip::StampOptions(), 0.025, std::nullopt);
-  EXPECT_NEAR(on_receipt.stamp(0, 0.025 * 100 + 0.302, 0.0), 0.025 * 100 + 0.277, 1e-9);
+  EXPECT_NEAR(on_receipt.stamp(0, 0.025 * 100 + 0.327, 0.0), 0.025 * 100 + 0.302, 1e-9);
 }

@@ -1,5 +1,6 @@
 // The stamp of each scan of a stream on the host's clock, as the driver's time options choose:
-// synchronize_time maps the sensor's clock with SensorClockFilter (the least latency);
+// synchronize_time maps the sensor's clock with SensorClockFilter (the least latency) less one
+// scan period;
 // calibrate_time shifts it by the offset TM measured, its 24-bit wrap resolved against the host
 // clock; otherwise the receive time less one scan period (REP-117 stamps the first beam).
 // Seconds since the stream's epoch (the host clock when it started), time_offset added.
