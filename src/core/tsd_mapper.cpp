@@ -160,27 +160,16 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
          straight.rms < kClearlyBetterRms * update.registration.rms))
       update.registration = straight;
   }
-  // A stamp late by a delivery held back (stamps taken on receipt) looks like a gap too, while
-  // the scan is one period on: the one-period prediction is also fitted, and the better fit says
-  // which it was.
+  // A scan off the rate is also fitted from the one-period prediction (the last motion, no pull),
+  // and the better fit says which it was. Without odometry: a stamp late by a delivery held back
+  // (stamps taken on receipt) looks like a gap, while the scan is one period on. With odometry,
+  // which is read at the stamp: such a scan meets the odometry of a later pose, and the scans
+  // queued behind it arrive together with the odometry of one pose, while each is one period on
+  // (after a true gap the odometry's fit wins).
   double periods_taken = periods;
-  if (!odometry_delta && periods != 1.0) {
-    const RegistrationResult one_period =
-        registerScan(grid_, scan, pose_.compose(velocity_), registration);
-    if ((one_period.accepted && !update.registration.accepted) ||
-        (one_period.accepted == update.registration.accepted &&
-         one_period.rms < update.registration.rms)) {
-      update.registration = one_period;
-      periods_taken = 1.0;
-    }
-  }
-  // Odometry is read at the stamp. A scan delivered late and stamped on receipt meets the
-  // odometry of a later pose, and the scans queued behind it arrive together with the odometry of
-  // one pose, while each is one period on: off the rate, the last motion is fitted too, without
-  // the odometry's pull, and the better fit decides. After a true gap the odometry's wins.
   bool odometry_taken = odometry_delta.has_value();
   Pose2D fitted_from = prediction;
-  if (odometry_delta && off_rate) {
+  if (odometry_delta ? off_rate : periods != 1.0) {
     const Pose2D last_motion = pose_.compose(velocity_);
     const RegistrationResult one_period =
         registerScan(grid_, scan, last_motion, options_.registration);
@@ -188,8 +177,12 @@ MapperUpdate TsdMapperCore::addScan(const RangeScan& scan,
         (one_period.accepted == update.registration.accepted &&
          one_period.rms < update.registration.rms)) {
       update.registration = one_period;
-      odometry_taken = false;
-      if (one_period.accepted) fitted_from = last_motion;
+      if (!odometry_delta) {
+        periods_taken = 1.0;
+      } else {
+        odometry_taken = false;
+        if (one_period.accepted) fitted_from = last_motion;
+      }
     }
   }
   update.registered = update.registration.accepted;
