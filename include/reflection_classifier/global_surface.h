@@ -17,6 +17,9 @@ struct GlobalSurface {
   Material material = Material::kUnknown;
   double confidence = 0.0;
   MaterialEvidence evidence;
+  // Glass: the angle to its plane (rad) within which it reflects, as a run measured it
+  // (reflectionAngleOf); 0 where no run did, and glass_reflection_angle stands.
+  double reflection_angle = 0.0;
 
   Eigen::Vector2d direction() const { return (end - start).normalized(); }
   Eigen::Vector2d normal() const { return {-direction().y(), direction().x()}; }

@@ -30,11 +30,22 @@ struct MaterialEvidence {
   double intensity_noise = 0.0;
   double reflection_fit = 0.0;  // share of tested scans whose reflected points fit
   int reflection_tested = 0;
+  // Where fewer than kMinTestedScans scans could be tested (a short mirror seen only from far
+  // away gives a few returns behind it per scan): the returns behind it of every scan's beams
+  // steeper than reflection_test_angle, and the share of them that are reflections
+  // (ReflectionTest::landings). Glass reflects at grazing incidence only.
+  int landing_returns = 0;
+  double landing_share = 0.0;
   int observations = 0;  // scans with returns on the surface
 };
 
 // Scans whose reflected points were tested before the test decides.
 constexpr int kMinTestedScans = 3;
+// Steep returns behind an untested surface before their landing share says anything, and the
+// share of reflections from which it is specular: behind glass a mirror image lands on a real
+// return by chance (3 % of the objects seen through it on the training scenes).
+constexpr int kMinLandingReturns = 30;
+constexpr double kSpecularLanding = 0.5;
 // Beams with an I1 and an I2 before the residual of I1's law says anything.
 constexpr int kMinLawBeams = 50;
 // A metal's law residual is its sensor's intensity noise; a mirror's front adds what it reflects.
@@ -71,7 +82,8 @@ MaterialVerdict withHoles(const PostFilterOptions& options, const MaterialEviden
                           const HoleEvidence& holes, const MaterialVerdict& verdict);
 
 // Whether the holes bear the surface out: one from holes alone stays only as a silent mirror or
-// where the reflected-points test found it specular (a doorway leaves a hole too).
+// where the reflected-points test or its landing share found it specular (a doorway leaves a
+// hole too).
 bool holesBearOut(const PostFilterOptions& options, const MaterialEvidence& evidence,
                   const HoleEvidence& holes);
 

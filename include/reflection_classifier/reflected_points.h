@@ -39,6 +39,17 @@ struct ReflectionFit {
   int good = 0;    // of them, scans whose mirrored points fit the real returns
 };
 
+// A surface's line through the first returns on it (within `band`) of beams at least
+// asin(min_facing) off its plane, from 1 m before its start to 1 m after its end: its own, a
+// mirror's specular peak, the wall it is flush with; twice, from at most 1000 evenly spread
+// scans. The ends move onto the new line when both move less than `band`. A short piece's
+// fitted line is degrees off under centimetres of range noise, and a far reflection mirrored
+// across it lands metres from what it shows: a far-wall mirror's piece 0.38 m long, 2.5 deg
+// off, had 7 % of the reflections behind it land and was never grown; a far-wall mirror
+// 1.36 m long and 0.8 deg off fitted in 8 to 52 % of its tested scans, run by run.
+void refitLine(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
+               double min_facing, GlobalSurface& surface);
+
 class ReflectionTest {
  public:
   // The target, from at most 1000 evenly spread scans: real returns (VALID under `labels`,
@@ -73,10 +84,24 @@ class ReflectionTest {
   GlobalSurface reflectingLine(const GlobalSurface& fitted,
                                const std::vector<Eigen::Vector2d>& behind, double reach) const;
 
+  // Returns behind a piece of a surface line, of every scan, and of them the reflections: those
+  // whose mirror image across the line lies within 0.1 m of a real return.
+  struct Landing {
+    size_t behind = 0;
+    size_t reflections = 0;
+  };
+  // Per `bin` m along [a, b]: the returns that beams crossing it at least asin(min_facing) off
+  // its plane give more than kBehindMargin (0.3 m) behind it (range noise puts wall returns just
+  // behind the line, and those mirror onto the wall itself).
+  std::vector<Landing> landings(const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                                const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
+                                double min_facing, double bin) const;
+
   // A specular surface goes on where no candidate showed it (metal far from what it reflects
   // gives no weak first echo): grows it along its line while the returns behind the next piece,
-  // mirrored across the line, land on real returns, i.e. are reflections too.
-  // Beams closer than asin(min_facing) to the plane do not count.
+  // mirrored across the line, land on real returns, i.e. are reflections too (70 % of 10 or
+  // more in each 5 cm), along its line refitted first (refitLine). Beams closer than
+  // asin(min_facing) to the plane do not count.
   void extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
                       double min_facing, GlobalSurface& surface) const;
 

@@ -88,19 +88,22 @@ void labelScan(const StoredScan& scan, size_t scan_index,
                const PointDensity* real_returns, PrefilterVerdicts verdicts,
                std::vector<uint8_t>& labels, std::vector<SurfaceEvidence>* evidence);
 
+// The angle to its plane (rad) within which a glass surface reflects, as the first returns behind
+// it show: from glass_reflection_angle on, in steps of 1 degree, while at least half of a step's
+// returns (kMinStepReturns or more) have their mirror image on `real` or on a return of their own
+// scan. Glass turns from window to mirror at an incidence its coating and the wavelength decide,
+// 55 to 85 degrees in the physics drawn; a fixed angle left the reflections of the steepest
+// mirroring panes as objects seen through them. Never below glass_reflection_angle, which
+// stands where the returns do not tell.
+double reflectionAngleOf(const GlobalSurface& surface, const std::vector<BehindPoints>& behind,
+                         const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                         const PointDensity& real, const PostFilterOptions& options);
+
 // Labels of one scan against known surfaces (typed ones give their final labels) and the real
 // returns of the run that typed them (may be null).
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
                                 const PostFilterOptions& options, const PointDensity* real_returns,
                                 PrefilterVerdicts verdicts, std::vector<uint8_t>& labels);
-
-// The returns of all scans whose beams cross the piece [a, b] of a surface line, not closer
-// than asin(min_facing) to its plane, and that lie more than `band` behind it, in the fixed
-// frame. Where a beam crosses the line moves along it by a pose error over the tangent of its
-// incidence: at grazing incidence phantoms of the surface itself land beside its end.
-void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                     const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
-                     double min_facing, std::vector<Eigen::Vector2d>& behind);
 
 // Per bin of `bin` m along [a, b]: the beams that cross it at least asin(min_facing) off its
 // plane, those whose first return lies on the line (within `band`) and those that pass it open

@@ -47,6 +47,12 @@ bool metalIntensitiesFrom(const PostFilterOptions& o, const MaterialEvidence& e,
 // Whether enough scans had their reflected points tested for the test to decide.
 bool reflectionTested(const MaterialEvidence& e) { return e.reflection_tested >= kMinTestedScans; }
 
+// Untested, yet the steep returns behind it are reflections.
+bool landingSpecular(const MaterialEvidence& e) {
+  return !reflectionTested(e) && e.landing_returns >= kMinLandingReturns &&
+         e.landing_share >= kSpecularLanding;
+}
+
 // A silent hole went into it and the reflected-points test could not try it.
 bool untestedSilentMirror(const MaterialEvidence& e, const HoleEvidence& holes) {
   return holes.from_holes && holes.silent_hole && !reflectionTested(e);
@@ -113,6 +119,11 @@ MaterialVerdict decideMaterial(const PostFilterOptions& o, const MaterialEvidenc
       s.confidence = 0.5 + 0.25 * fit_margin +
                      0.25 * (has_factor ? clamp01((e.intensity_factor - 1.0) / 0.5) : 0.0);
     }
+  } else if (landingSpecular(e)) {
+    // Untested, but the returns behind it are the room in front, seen in it.
+    s.material = metalIntensitiesFrom(o, e, 1) ? Material::kMetal : Material::kMirror;
+    s.confidence =
+        0.25 + 0.25 * clamp01((e.landing_share - kSpecularLanding) / (1.0 - kSpecularLanding));
   } else if (has_factor && e.intensity_factor > o.glass_factor) {
     s.material = Material::kGlass;
     s.confidence = 0.25 + 0.25 * clamp01((e.intensity_factor - o.glass_factor) / 0.5);
@@ -143,7 +154,8 @@ MaterialVerdict withHoles(const PostFilterOptions& o, const MaterialEvidence& e,
 bool holesBearOut(const PostFilterOptions& o, const MaterialEvidence& e,
                   const HoleEvidence& holes) {
   return !holes.from_holes || holes.echo_backed || untestedSilentMirror(e, holes) ||
-         (reflectionTested(e) && e.reflection_fit >= o.reflection_fit_specular);
+         (reflectionTested(e) && e.reflection_fit >= o.reflection_fit_specular) ||
+         landingSpecular(e);
 }
 
 bool earlierVerdictStands(Material earlier, const MaterialEvidence& earlier_evidence,

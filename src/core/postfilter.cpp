@@ -361,7 +361,12 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   block_evidence.clear();
 
   // 3. Reflected points: behind-surface returns mirrored across the surface and registered
-  //    with ICP against the real returns of the history.
+  //    with ICP against the real returns of the history, across each surface's line refitted
+  //    through the returns on it (a specular surface takes it as it grows, extendSpecular).
+  std::vector<GlobalSurface> refitted(run.surfaces);
+  forEachIndex(refitted.size(), o.run_threads, [&](size_t s) {
+    refitLine(scans, o.surface_band, std::sin(o.angle_threshold), refitted[s]);
+  });
   const ReflectionTest reflections(scans, run.labels, o.run_threads);
   run.real_returns = reflections.realReturns();
   // The sensor's intensity noise, against which the law of a surface's first returns is read.
@@ -371,9 +376,9 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
   // surface is tested on its own: the loop below changes a surface only after its test.
   std::vector<ReflectionFit> fits(run.surfaces.size());
   forEachIndex(run.surfaces.size(), o.run_threads, [&](size_t s) {
-    fits[s] = reflections.test(run.surfaces[s], evidence[s].behind, o, true);
+    fits[s] = reflections.test(refitted[s], evidence[s].behind, o, true);
     if (fits[s].tested < kMinTestedScans)
-      fits[s] = reflections.test(run.surfaces[s], evidence[s].behind, o, false);
+      fits[s] = reflections.test(refitted[s], evidence[s].behind, o, false);
   });
   std::vector<bool> unsupported(run.surfaces.size(), false);
   std::vector<size_t> specular_surfaces;
@@ -383,6 +388,18 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     surface.evidence = summarise(
         evidence[s], fit.tested > 0 ? static_cast<double>(fit.good) / fit.tested : 0.0, fit.tested);
     surface.evidence.intensity_noise = intensity_noise;
+    if (fit.tested < kMinTestedScans) {
+      const std::vector<ReflectionTest::Landing> landing =
+          reflections.landings(scans, refitted[s].start, refitted[s].end, o.surface_band,
+                               std::sin(o.reflection_test_angle), refitted[s].length());
+      if (!landing.empty()) {
+        surface.evidence.landing_returns = static_cast<int>(landing.front().behind);
+        surface.evidence.landing_share =
+            landing.front().behind > 0
+                ? static_cast<double>(landing.front().reflections) / landing.front().behind
+                : 0.0;
+      }
+    }
     // A surface this history has seen less often than the runs before it (or the surfaces file)
     // did keeps its verdict and its ends, grown by what this run found.
     const auto before = std::find_if(previous.begin(), previous.end(),
@@ -429,6 +446,15 @@ ClassificationRun classify(const std::vector<std::shared_ptr<const StoredScan>>&
     run.surfaces.erase(run.surfaces.begin() + static_cast<std::ptrdiff_t>(s));
     evidence.erase(evidence.begin() + static_cast<std::ptrdiff_t>(s));
   }
+
+  // Each pane reflects up to the angle its own returns behind tell.
+  forEachIndex(run.surfaces.size(), o.run_threads, [&](size_t s) {
+    GlobalSurface& surface = run.surfaces[s];
+    surface.reflection_angle =
+        surface.material == Material::kGlass && run.real_returns
+            ? reflectionAngleOf(surface, evidence[s].behind, scans, *run.real_returns, o)
+            : 0.0;
+  });
 
   // 4. Final labels with the typed surfaces; reflections mapped back to the real object.
   std::vector<Eigen::Vector2d> recovered;

@@ -14,6 +14,7 @@
 #include "reflection_classifier/nearest_points.h"
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/scan_blocks.h"
+#include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
@@ -420,38 +421,99 @@ std::optional<bool> ReflectionTest::scanFits(const GlobalSurface& surface,
   return fits && translation <= o.icp_max_translation && rotation <= o.icp_max_rotation;
 }
 
+std::vector<ReflectionTest::Landing> ReflectionTest::landings(
+    const std::vector<std::shared_ptr<const StoredScan>>& scans, const Eigen::Vector2d& a,
+    const Eigen::Vector2d& b, double band, double min_facing, double bin) const {
+  constexpr double kBehindMargin = 0.3;
+  const double length = (b - a).norm();
+  if (empty() || !(bin > 0.0) || !(length > 0.0)) return {};
+  std::vector<Landing> out(static_cast<size_t>(std::ceil(length / bin)));
+  GlobalSurface line;
+  line.start = a;
+  line.end = b;
+  const Eigen::Vector2d normal = line.normal();
+  for (const auto& scan : scans) {
+    SegmentView view;
+    if (!viewSegment(*scan, a, b, view)) continue;
+    const PoseTransform to_fixed(scan->sensor_pose);
+    forEachCrossing(*scan, view, min_facing,
+                    [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
+                        double crossing, double u) {
+                      // A beam that crosses the line beside the piece says nothing about it.
+                      if (u < 0.0 || u >= length) return;
+                      Landing& at = out[std::min(out.size() - 1, static_cast<size_t>(u / bin))];
+                      for (uint32_t k = first; k < next; ++k) {
+                        if (!scan->measured(k) || scan->range(k) <= crossing + band) continue;
+                        const Eigen::Vector2d p = to_fixed.apply(scan->range(k) * d);
+                        if (std::abs(normal.dot(p - a)) < kBehindMargin) continue;
+                        ++at.behind;
+                        // Real returns only: with those seen behind surfaces as well, training
+                        // seed 19's free-standing mirror grew by 1 m.
+                        at.reflections += target_->nearReal(line.reflect(p).cast<float>(), 0.1f);
+                      }
+                    });
+  }
+  return out;
+}
+
+void refitLine(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
+               double min_facing, GlobalSurface& surface) {
+  constexpr double kReach = 1.0;
+  constexpr size_t kMinPoints = 20;
+  constexpr size_t kMaxScans = 1000;
+  const size_t stride = std::max<size_t>(1, scans.size() / kMaxScans);
+  for (int pass = 0; pass < 2; ++pass) {  // the second takes what the first line brought in
+    const Eigen::Vector2d a = surface.start - kReach * surface.direction();
+    const Eigen::Vector2d b = surface.end + kReach * surface.direction();
+    std::vector<Eigen::Vector2d> on;
+    for (size_t i = 0; i < scans.size(); i += stride) {
+      const auto& scan = scans[i];
+      SegmentView view;
+      if (!viewSegment(*scan, a, b, view)) continue;
+      const PoseTransform to_fixed(scan->sensor_pose);
+      forEachCrossing(*scan, view, min_facing,
+                      [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
+                          double crossing, double) {
+                        for (uint32_t k = first; k < next; ++k) {
+                          if (!scan->measured(k)) continue;
+                          const double r = scan->range(k);
+                          if (sideOf(r, crossing, band) == Side::kOn)
+                            on.push_back(to_fixed.apply(r * d));
+                          return;  // the first return only: one in front hides the line
+                        }
+                      });
+    }
+    if (on.size() < kMinPoints) return;
+    std::vector<int> all(on.size());
+    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
+    const LineFit line = fitLine(on, all);
+    const auto project = [&](const Eigen::Vector2d& p) {
+      return Eigen::Vector2d(p - (line.normal.dot(p) - line.offset) * line.normal);
+    };
+    const Eigen::Vector2d start = project(surface.start), end = project(surface.end);
+    if ((start - surface.start).norm() >= band || (end - surface.end).norm() >= band) return;
+    surface.start = start;
+    surface.end = end;
+  }
+}
+
 void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,
                                     double band, double min_facing, GlobalSurface& surface) const {
   if (empty()) return;
+  refitLine(scans, band, min_facing, surface);
   constexpr double kStep = 0.05;
   constexpr double kMaxExtension = 2.0;
-  constexpr double kBehindMargin = 0.3;
-  std::vector<Eigen::Vector2d> behind;
+  constexpr size_t kMinBehind = 10;
   for (int side = 0; side < 2; ++side) {
-    for (double grown = 0.0; grown < kMaxExtension; grown += kStep) {
-      const Eigen::Vector2d outward = side == 0 ? -surface.direction() : surface.direction();
-      Eigen::Vector2d& end = side == 0 ? surface.start : surface.end;
-      crossingReturns(scans, end, end + kStep * outward, band, min_facing, behind);
-      // Only returns well behind the line: range noise puts wall returns just behind it, and
-      // those mirror onto the wall itself. Returns on the line say nothing here: metal's weak
-      // diffuse ones lie there as well.
-      const Eigen::Vector2d normal = surface.normal();
-      behind.erase(std::remove_if(behind.begin(), behind.end(),
-                                  [&](const Eigen::Vector2d& p) {
-                                    return std::abs(normal.dot(p - surface.start)) < kBehindMargin;
-                                  }),
-                   behind.end());
-      if (behind.size() < 10) break;
-      size_t reflections = 0;
-      for (const Eigen::Vector2d& p : behind) {
-        const Eigen::Vector2d q = surface.reflect(p);
-        // Real returns only: with those seen behind surfaces as well, training seed 19's
-        // free-standing mirror grew by 1 m.
-        reflections += target_->nearReal(q.cast<float>(), 0.1f);
-      }
-      if (reflections < 0.7 * behind.size()) break;
-      end += kStep * outward;
-    }
+    const Eigen::Vector2d outward = side == 0 ? -surface.direction() : surface.direction();
+    Eigen::Vector2d& end = side == 0 ? surface.start : surface.end;
+    const std::vector<Landing> pieces =
+        landings(scans, end, end + kMaxExtension * outward, band, min_facing, kStep);
+    size_t grown = 0;
+    while (grown < pieces.size() && pieces[grown].behind >= kMinBehind &&
+           pieces[grown].reflections >= 0.7 * pieces[grown].behind)
+      ++grown;
+    end += static_cast<double>(grown) * kStep * outward;
   }
 }
 

@@ -136,7 +136,6 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     labels[k] = kept ? untyped(prefilter) : uint8_t{kValid};
   }
   const double min_facing = std::sin(o.angle_threshold);
-  const double check_facing = std::sin(o.glass_reflection_angle);
   const double test_facing = std::sin(o.reflection_test_angle);
   const PoseTransform to_fixed(scan.sensor_pose);
   for (size_t s = 0; s < surfaces.size(); ++s) {
@@ -144,6 +143,8 @@ void labelScan(const StoredScan& scan, size_t scan_index,
     const double length = surface.length();
     SegmentView view;
     if (!viewSegment(scan, surface.start, surface.end, view)) continue;
+    const double check_facing =
+        std::sin(std::max(o.glass_reflection_angle, surface.reflection_angle));
     const Eigen::Vector2d& normal = view.normal;
     const double offset = view.offset;
     // Named fields, not a structured binding: the crossing lambda below captures them.
@@ -250,34 +251,45 @@ void labelScan(const StoredScan& scan, size_t scan_index,
   }
 }
 
+double reflectionAngleOf(const GlobalSurface& surface, const std::vector<BehindPoints>& behind,
+                         const std::vector<std::shared_ptr<const StoredScan>>& scans,
+                         const PointDensity& real, const PostFilterOptions& o) {
+  constexpr double kStep = M_PI / 180.0;
+  constexpr int kMinStepReturns = 20;
+  const double from = o.glass_reflection_angle;
+  std::vector<int> returns, images;
+  for (const BehindPoints& points : behind) {
+    const StoredScan& scan = *scans[points.scan];
+    SegmentView view;
+    if (!viewSegment(scan, surface.start, surface.end, view)) continue;
+    const PoseTransform to_fixed(scan.sensor_pose);
+    const BeamDirections& directions = scan.directions();
+    for (const BehindPoints::Return& r : points.returns) {
+      const Eigen::Vector2d& d = directions[r.beam];
+      const double angle = std::asin(std::clamp(std::abs(view.normal.dot(d)), 0.0, 1.0));
+      if (angle < from) continue;
+      const size_t step = static_cast<size_t>((angle - from) / kStep);
+      if (step >= returns.size()) {
+        returns.resize(step + 1, 0);
+        images.resize(step + 1, 0);
+      }
+      const Eigen::Vector2d point = scan.range(r.k) * d;
+      ++returns[step];
+      images[step] += imageOnRealReturns(to_fixed, point, view.normal, view.offset, real) ||
+                      mirrorImageSeen(scan, point, view.normal, view.offset, o.surface_band);
+    }
+  }
+  size_t reflecting = 0;
+  while (reflecting < returns.size() && returns[reflecting] >= kMinStepReturns &&
+         2 * images[reflecting] >= returns[reflecting])
+    ++reflecting;
+  return from + static_cast<double>(reflecting) * kStep;
+}
+
 void labelAgainstGlobalSurfaces(const StoredScan& scan, const std::vector<GlobalSurface>& surfaces,
                                 const PostFilterOptions& options, const PointDensity* real_returns,
                                 PrefilterVerdicts verdicts, std::vector<uint8_t>& labels) {
   labelScan(scan, 0, surfaces, options, real_returns, verdicts, labels, nullptr);
-}
-
-void crossingReturns(const std::vector<std::shared_ptr<const StoredScan>>& scans,
-                     const Eigen::Vector2d& a, const Eigen::Vector2d& b, double band,
-                     double min_facing, std::vector<Eigen::Vector2d>& behind) {
-  behind.clear();
-  const double length = (b - a).norm();
-  for (const auto& scan : scans) {
-    SegmentView view;
-    if (!viewSegment(*scan, a, b, view)) continue;
-    const PoseTransform to_fixed(scan->sensor_pose);
-    forEachCrossing(*scan, view, min_facing,
-                    [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
-                        double crossing, double u) {
-                      // Beams that cross the line beside the piece (on the surface next to a
-                      // short piece) say nothing about the piece.
-                      if (u < 0.0 || u > length) return;
-                      for (uint32_t k = first; k < next; ++k) {
-                        if (!scan->measured(k)) continue;
-                        const double r = scan->range(k);
-                        if (r > crossing + band) behind.push_back(to_fixed.apply(r * d));
-                      }
-                    });
-  }
 }
 
 LineCrossings countCrossings(const std::vector<std::shared_ptr<const StoredScan>>& scans,

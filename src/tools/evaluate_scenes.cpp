@@ -256,9 +256,11 @@ void writeSeedFiles(const rc::emulator::GeneratedScene& scene, const ev::SceneEv
   if (!rc::saveMapFiles(e.map, dir + "/map", error))
     std::fprintf(stderr, "evaluate_scenes: %s\n", error.c_str());
   std::ofstream surfaces(dir + "/surfaces.csv");
-  surfaces << "run,segment,element,truth,reported,material,end_error_m,found,intensity_factor,"
-              "factor_spread,factor_scans,reflection_fit,reflection_tested,phong_exponent,"
-              "phong_samples,observations,law_residual,law_beams,intensity_noise\n";
+  surfaces
+      << "run,segment,element,truth,reported,material,end_error_m,found,intensity_factor,"
+         "factor_spread,factor_scans,reflection_fit,reflection_tested,phong_exponent,"
+         "phong_samples,observations,law_residual,law_beams,intensity_noise,start_x,start_y,end_x,"
+         "end_y\n";
   for (const auto* run : {&e.truth_poses, &e.mapped})
     for (const ev::SurfaceOutcome& o : run->surfaces.real) {
       surfaces << (run == &e.mapped ? "mapped" : "truth_poses") << "," << o.segment << ","
@@ -270,6 +272,9 @@ void writeSeedFiles(const rc::emulator::GeneratedScene& scene, const ev::SceneEv
                  << m.factor_scans << "," << m.reflection_fit << "," << m.reflection_tested << ","
                  << m.phong_exponent << "," << m.phong_samples << "," << m.observations << ","
                  << m.law_residual << "," << m.law_beams << "," << m.intensity_noise;
+        const rc::GlobalSurface& r = run->reported[o.report];
+        surfaces << "," << r.start.x() << "," << r.start.y() << "," << r.end.x() << ","
+                 << r.end.y();
       }
       surfaces << "\n";
     }

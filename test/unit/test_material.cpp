@@ -255,3 +255,35 @@ TEST(Material, VerdictOfMoreEvidenceStands) {
   now.observations = 50;
   EXPECT_FALSE(rc::earlierVerdictStands(rc::Material::kGlass, earlier, now));
 }
+
+// Untested (too few returns behind it per scan), a surface whose steep returns behind it mirror
+// onto real returns is specular: a mirror, or metal where its intensities say so. A few such
+// returns, or a share below kSpecularLanding, leave the other rules to decide; a tested surface
+// is the test's. A surface from holes alone stays when its returns land so.
+TEST(Material, ReturnsBehindThatLandOnTheRoomMakeAnUntestedSurfaceSpecular) {
+  const rc::PostFilterOptions o;
+  rc::MaterialEvidence e;
+  e.landing_returns = rc::kMinLandingReturns;
+  e.landing_share = rc::kSpecularLanding;
+  EXPECT_EQ(rc::decideMaterial(o, e).material, rc::Material::kMirror);
+  EXPECT_TRUE(rc::holesBearOut(o, e, {true, false, false}));
+  rc::MaterialEvidence metal = e;
+  metal.factor_scans = 3;
+  metal.intensity_factor = 0.3;
+  EXPECT_EQ(rc::decideMaterial(o, metal).material, rc::Material::kMetal);
+  rc::MaterialEvidence few = e;
+  few.landing_returns = rc::kMinLandingReturns - 1;
+  EXPECT_EQ(rc::decideMaterial(o, few).material, rc::Material::kUnknown);
+  EXPECT_FALSE(rc::holesBearOut(o, few, {true, false, false}));
+  rc::MaterialEvidence chance = e;
+  chance.landing_share = 0.1;
+  chance.factor_scans = 3;
+  chance.intensity_factor = 2.0;
+  EXPECT_EQ(rc::decideMaterial(o, chance).material, rc::Material::kGlass);
+  rc::MaterialEvidence test_says_glass = tested(0.0, 1.8);
+  test_says_glass.landing_returns = 100;
+  test_says_glass.landing_share = 1.0;
+  EXPECT_EQ(rc::decideMaterial(o, test_says_glass).material, rc::Material::kGlass);
+  EXPECT_GT(rc::decideMaterial(o, e).confidence, 0.0);
+  EXPECT_LE(rc::decideMaterial(o, e).confidence, 0.5);
+}

@@ -2,6 +2,7 @@
 // corridor once mirrored; what lies behind the glass does not.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -158,4 +159,86 @@ TEST(ReflectedPoints, AnEmptyHistoryTestsNothing) {
   rc::GlobalSurface s;
   s.end = {1, 0};
   EXPECT_EQ(test.test(s, {{0, {{0, 0}}, 1}}, rc::PostFilterOptions(), false).tested, 0);
+}
+
+namespace {
+
+// A corridor 18.4 m long with a mirror on its far wall (0.4 .. 1.75 m across), driven towards it
+// and back: seen head-on from 5 to 17 m away, its middle returns the beams' specular peak.
+rc::testing::EmulatedHistory farWallMirror() {
+  const std::string world = R"(
+name: far_wall_mirror
+materials:
+  mirror: {kind: mirror, reflectance: 3.9, phong_exponent: 1500, pass_on: 0.8,
+           surface_return_probability: 0.7, surface_return_factor: 0.67}
+  wall: {kind: diffuse, reflectance: 1.6, phong_exponent: 1.0}
+segments:
+  - {from: [0, 0], to: [18.4, 0], material: wall}
+  - {from: [18.4, 0], to: [18.4, 0.4], material: wall}
+  - {from: [18.4, 0.4], to: [18.4, 1.75], material: mirror}
+  - {from: [18.4, 1.75], to: [18.4, 2.6], material: wall}
+  - {from: [18.4, 2.6], to: [0, 2.6], material: wall}
+  - {from: [0, 2.6], to: [0, 0], material: wall}
+sensor: {x: 0.1, y: 0, yaw: 0}
+scanner: {grazing_returns: true}
+trajectory:
+  speed: 0.4
+  waypoints: [[1.0, 1.2], [13.4, 1.3], [1.0, 1.2]]
+seed: 16
+)";
+  return recordHistory(rc::emulator::parseWorld(world, "far_wall_mirror"), 2600, 2);
+}
+
+}  // namespace
+
+// Of that mirror a run finds the lower 0.38 m, fitted 2.5 deg off (as held-out physics seed
+// 1016's run did), and too short for the test: a few returns behind it per scan. Across the
+// line refitted through the returns on it, the steep returns behind it of all scans are
+// reflections, where across the fitted line they land metres off; those behind a glass pane
+// are none. Refitted and grown, the piece covers the mirror.
+TEST(ReflectedPoints, AFarWallMirrorsPieceShowsItsReflectionsAcrossItsRefittedLine) {
+  const rc::testing::EmulatedHistory h = farWallMirror();
+  std::vector<std::vector<uint8_t>> labels(h.scans.size());
+  for (size_t i = 0; i < h.scans.size(); ++i) labels[i] = h.scans[i]->prefilterLabels();
+  const rc::ReflectionTest test(h.scans, labels);
+  const rc::PostFilterOptions o;
+  rc::GlobalSurface piece;
+  piece.start = {18.386, 0.77};
+  piece.end = {18.369, 0.39};
+  const auto landingAcross = [&](const rc::ReflectionTest& t,
+                                 const std::vector<std::shared_ptr<const rc::StoredScan>>& scans,
+                                 const rc::GlobalSurface& line, const char* what) {
+    const std::vector<rc::ReflectionTest::Landing> landing =
+        t.landings(scans, line.start, line.end, o.surface_band, std::sin(o.reflection_test_angle),
+                   line.length());
+    EXPECT_EQ(landing.size(), 1u);
+    std::printf("%s: %zu of %zu steep returns behind are reflections\n", what,
+                landing[0].reflections, landing[0].behind);
+    EXPECT_GE(landing[0].behind, static_cast<size_t>(rc::kMinLandingReturns)) << what;
+    return static_cast<double>(landing[0].reflections) / std::max<size_t>(1, landing[0].behind);
+  };
+  EXPECT_LT(landingAcross(test, h.scans, piece, "the piece as fitted"), 0.2);
+  rc::GlobalSurface refitted = piece;
+  rc::refitLine(h.scans, o.surface_band, std::sin(o.angle_threshold), refitted);
+  const double turn = std::abs(std::atan2(refitted.direction().x(), -refitted.direction().y()));
+  std::printf("refitted %.2f deg off the mirror's line (fitted 2.56)\n", turn * 180.0 / M_PI);
+  EXPECT_LT(turn, 0.3 * M_PI / 180.0);
+  EXPECT_GE(landingAcross(test, h.scans, refitted, "refitted"), rc::kSpecularLanding);
+
+  rc::GlobalSurface grown = refitted;
+  test.extendSpecular(h.scans, o.surface_band, std::sin(o.angle_threshold), grown);
+  std::printf("grown to %.2f .. %.2f (the mirror: 0.40 .. 1.75)\n",
+              std::min(grown.start.y(), grown.end.y()), std::max(grown.start.y(), grown.end.y()));
+  EXPECT_NEAR(std::min(grown.start.y(), grown.end.y()), 0.4, 0.15);
+  EXPECT_NEAR(std::max(grown.start.y(), grown.end.y()), 1.75, 0.15);
+
+  const EmulatedHistory glass = recordHistory("drive_by.yaml", 1400);
+  std::vector<std::vector<uint8_t>> glass_labels(glass.scans.size());
+  for (size_t i = 0; i < glass.scans.size(); ++i)
+    glass_labels[i] = glass.scans[i]->prefilterLabels();
+  const rc::ReflectionTest glass_test(glass.scans, glass_labels);
+  rc::GlobalSurface pane;
+  pane.start = {5.0, 0.0};
+  pane.end = {6.2, 0.0};
+  EXPECT_LT(landingAcross(glass_test, glass.scans, pane, "the glass pane"), 0.1);
 }

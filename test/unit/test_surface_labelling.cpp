@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <string>
 #include <utility>
 
+#include "emulated_history.h"
+#include "reflection_classifier/emulator/world.h"
 #include "reflection_classifier/labels.h"
 #include "reflection_classifier/surface_labelling.h"
 #include "surface_along.h"
@@ -306,4 +310,108 @@ TEST(CountCrossings, BeamsThatMeetTheLineAndBeamsThatPassItOpen) {
       EXPECT_GT(counts.on[i], 4) << "bin at y " << y;
     }
   }
+}
+
+namespace {
+
+// The drive-by along a 1.2 m pane (5 .. 6.2 m along y = 0) with an aisle behind it, the pane's
+// glass turning into a mirror from `grazing_deg` of incidence on.
+rc::testing::EmulatedHistory paneDriveBy(double grazing_deg) {
+  const std::string world = R"(
+name: pane_drive_by
+materials:
+  glass: {kind: transparent, reflectance: 0.08, pass_on: 0.92, surface_return_probability: 0.5,
+          surface_return_factor: 0.08, grazing_angle_deg: )" +
+                            std::to_string(grazing_deg) + R"(}
+segments:
+  - {from: [0, 0], to: [5, 0], material: wall}
+  - {from: [5, 0], to: [6.2, 0], material: glass}
+  - {from: [6.2, 0], to: [12, 0], material: wall}
+  - {from: [5, 0], to: [5, -1.1], material: wall}
+  - {from: [5, -1.1], to: [6.2, -1.1], material: paper}
+  - {from: [6.2, -1.1], to: [6.2, 0], material: wall}
+  - {from: [0, 0], to: [0, 3], material: wall}
+  - {from: [12, 0], to: [12, 3], material: wall}
+  - {from: [0, 3], to: [12, 3], material: wall}
+sensor: {x: 0.1, y: 0.0, yaw: 0.0}
+trajectory:
+  speed: 0.4
+  waypoints: [[1.0, 1.0], [11.0, 1.0]]
+seed: 1
+)";
+  return rc::testing::recordHistory(rc::emulator::parseWorld(world, "pane_drive_by"), 1000);
+}
+
+struct PaneVerdicts {
+  double reflection_angle = 0.0;
+  size_t phantoms = 0, phantoms_kept = 0, seen_through = 0, seen_through_kept = 0;
+  size_t kept_at_fixed_angle = 0;  // phantoms kept with glass_reflection_angle alone
+};
+
+// A run's view of the pane: the evidence pass, the real returns, the measured angle, and the
+// final labels with it against the truth.
+PaneVerdicts paneVerdicts(double grazing_deg) {
+  const rc::testing::EmulatedHistory h = paneDriveBy(grazing_deg);
+  rc::GlobalSurface pane;
+  pane.start = {5.0, 0.0};
+  pane.end = {6.2, 0.0};
+  const rc::PostFilterOptions options;
+  std::vector<rc::SurfaceEvidence> evidence(1);
+  std::vector<std::vector<uint8_t>> labels(h.scans.size());
+  for (size_t i = 0; i < h.scans.size(); ++i)
+    rc::labelScan(*h.scans[i], i, {pane}, options, nullptr, rc::PrefilterVerdicts::kScanOwn,
+                  labels[i], &evidence);
+  const rc::ReflectionTest reflections(h.scans, labels);
+  PaneVerdicts out;
+  out.reflection_angle =
+      rc::reflectionAngleOf(pane, evidence[0].behind, h.scans, *reflections.realReturns(), options);
+  pane.material = rc::Material::kGlass;
+  rc::GlobalSurface fixed_angle = pane;
+  pane.reflection_angle = out.reflection_angle;
+  std::vector<uint8_t> at_fixed_angle;
+  for (size_t i = 0; i < h.scans.size(); ++i) {
+    rc::labelScan(*h.scans[i], i, {pane}, options, reflections.realReturns().get(),
+                  rc::PrefilterVerdicts::kDropped, labels[i], nullptr);
+    rc::labelScan(*h.scans[i], i, {fixed_angle}, options, reflections.realReturns().get(),
+                  rc::PrefilterVerdicts::kDropped, at_fixed_angle, nullptr);
+    for (size_t k = 0; k < labels[i].size(); ++k) {
+      const bool kept = rc::keptAsReal(labels[i][k]);
+      if (h.truth[i][k] == rc::kMirrorAffected)
+        out.kept_at_fixed_angle += rc::keptAsReal(at_fixed_angle[k]);
+      if (h.truth[i][k] == rc::kMirrorAffected) {
+        ++out.phantoms;
+        out.phantoms_kept += kept;
+      } else if (h.truth[i][k] == rc::kTransparentAffected) {
+        ++out.seen_through;
+        out.seen_through_kept += kept;
+      }
+    }
+  }
+  std::printf(
+      "glass mirroring from %.0f deg: reflects within %.1f deg of its plane, %zu of %zu "
+      "phantoms kept (%zu at glass_reflection_angle), %zu of %zu returns seen through it "
+      "kept\n",
+      grazing_deg, out.reflection_angle * 180.0 / M_PI, out.phantoms_kept, out.phantoms,
+      out.kept_at_fixed_angle, out.seen_through_kept, out.seen_through);
+  return out;
+}
+
+}  // namespace
+
+// Glass mirrors from an incidence its coating decides. A pane mirroring from 55 deg (35 deg to
+// its plane) shows it in its own returns behind: the run measures the angle, and the phantoms
+// between 30 and 35 deg go, which glass_reflection_angle (30 deg) kept as objects. A pane
+// mirroring from 70 deg keeps glass_reflection_angle. The objects seen through either stay.
+TEST(SurfaceLabelling, APaneReflectsUpToTheAngleItsReturnsShow) {
+  const double deg = M_PI / 180.0;
+  const PaneVerdicts wide = paneVerdicts(55.0);
+  EXPECT_GT(wide.reflection_angle, 33.0 * deg);
+  EXPECT_LT(wide.reflection_angle, 37.0 * deg);
+  ASSERT_GT(wide.phantoms, 200u);
+  EXPECT_GT(wide.kept_at_fixed_angle, 0.1 * wide.phantoms);
+  EXPECT_LT(wide.phantoms_kept, 0.02 * wide.phantoms);
+  EXPECT_GT(wide.seen_through_kept, 0.95 * wide.seen_through);
+  const PaneVerdicts narrow = paneVerdicts(70.0);
+  EXPECT_DOUBLE_EQ(narrow.reflection_angle, rc::PostFilterOptions().glass_reflection_angle);
+  EXPECT_GT(narrow.seen_through_kept, 0.95 * narrow.seen_through);
 }
