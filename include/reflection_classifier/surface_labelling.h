@@ -90,11 +90,11 @@ void labelScan(const StoredScan& scan, size_t scan_index,
 
 // The angle to its plane (rad) within which a glass surface reflects, as the first returns behind
 // it show: from glass_reflection_angle on, in steps of 1 degree, while at least half of a step's
-// returns (kMinStepReturns or more) have their mirror image on `real` or on a return of their own
-// scan. Glass turns from window to mirror at an incidence its coating and the wavelength decide,
-// 55 to 85 degrees in the physics drawn; a fixed angle left the reflections of the steepest
-// mirroring panes as objects seen through them. Never below glass_reflection_angle, which
-// stands where the returns do not tell.
+// returns (20 or more) have their mirror image on `real` or on a return of their own scan, over
+// the behind points of at most 300 evenly spread scans. Glass turns from window to mirror at an
+// incidence its coating and the wavelength decide, 55 to 85 degrees in the physics drawn; a fixed
+// angle left the reflections of the steepest mirroring panes as objects seen through them. Never
+// below glass_reflection_angle, which stands where the returns do not tell.
 double reflectionAngleOf(const GlobalSurface& surface, const std::vector<BehindPoints>& behind,
                          const std::vector<std::shared_ptr<const StoredScan>>& scans,
                          const PointDensity& real, const PostFilterOptions& options);

@@ -256,9 +256,12 @@ double reflectionAngleOf(const GlobalSurface& surface, const std::vector<BehindP
                          const PointDensity& real, const PostFilterOptions& o) {
   constexpr double kStep = M_PI / 180.0;
   constexpr int kMinStepReturns = 20;
+  constexpr size_t kMaxScans = 300;  // evenly spread: thousands of returns behind a pane
   const double from = o.glass_reflection_angle;
   std::vector<int> returns, images;
-  for (const BehindPoints& points : behind) {
+  const size_t stride = std::max<size_t>(1, behind.size() / kMaxScans);
+  for (size_t i = 0; i < behind.size(); i += stride) {
+    const BehindPoints& points = behind[i];
     const StoredScan& scan = *scans[points.scan];
     SegmentView view;
     if (!viewSegment(scan, surface.start, surface.end, view)) continue;
