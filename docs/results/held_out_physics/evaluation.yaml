@@ -1,571 +1,571 @@
 physics: held-out
 aggregate:
   scans: 61516
-  phantoms_kept: 0.0222346
-  behind_glass_kept: 0.973248
-  valid_removed: 0.0038587
+  phantoms_kept: 0.0103539
+  behind_glass_kept: 0.971386
+  valid_removed: 0.00277058
   surfaces_real: 168
-  surfaces_found: 157
-  surfaces_spurious: 15
-  prefilter_precision: 0.950997
-  prefilter_recall: 0.851284
-  mapped_phantoms_kept: 0.0374839
-  mapped_valid_removed: 0.00360107
-  mapped_surfaces_found: 144
-  mapped_surfaces_spurious: 14
-  trajectory_rms: 0.046323
-  map_ghost_cells: 0.0443409
-  map_free_outside: 0.0755756
-  map_coverage: 0.868502
-  map_coverage_through_glass: 0.916501
-  nav_stopped_at_surface: 0.996243
-  nav_behind_specular: 0.00990885
-  nav_behind_known_specular: 4.63002e-05
-  nav_short_off_surface: 307567
-  nav_short_into_open: 251608
+  surfaces_found: 156
+  surfaces_spurious: 12
+  prefilter_precision: 0.952085
+  prefilter_recall: 0.852102
+  mapped_phantoms_kept: 0.0133196
+  mapped_valid_removed: 0.0027042
+  mapped_surfaces_found: 153
+  mapped_surfaces_spurious: 11
+  trajectory_rms: 0.0392083
+  map_ghost_cells: 0.0199321
+  map_free_outside: 0.0167341
+  map_coverage: 0.874372
+  map_coverage_through_glass: 0.923401
+  nav_stopped_at_surface: 0.996999
+  nav_behind_specular: 0.00973972
+  nav_behind_known_specular: 1.23421e-05
+  nav_short_off_surface: 310044
+  nav_short_into_open: 254678
 worst:
-  phantoms_kept: {seed: 1016, value: 0.0790143}
+  phantoms_kept: {seed: 1007, value: 0.0887148}
   behind_glass_kept: {seed: 1008, value: 0.907271}
-  valid_removed: {seed: 1016, value: 0.0126767}
-  surfaces_spurious: {seed: 1009, value: 3}
-  prefilter_precision: {seed: 1013, value: 0.649843}
-  prefilter_recall: {seed: 1013, value: 0.228746}
-  mapped_phantoms_kept: {seed: 1009, value: 0.198484}
-  mapped_valid_removed: {seed: 1016, value: 0.0130077}
+  valid_removed: {seed: 1011, value: 0.00629203}
+  surfaces_spurious: {seed: 1007, value: 3}
+  prefilter_precision: {seed: 1013, value: 0.664314}
+  prefilter_recall: {seed: 1013, value: 0.233871}
+  mapped_phantoms_kept: {seed: 1007, value: 0.090893}
+  mapped_valid_removed: {seed: 1011, value: 0.00609309}
   mapped_surfaces_spurious: {seed: 1005, value: 4}
-  trajectory_rms: {seed: 1002, value: 0.124281}
-  map_ghost_cells: {seed: 1016, value: 0.173755}
-  map_free_outside: {seed: 1016, value: 0.500064}
-  map_coverage: {seed: 1013, value: 0.629149}
-  map_coverage_through_glass: {seed: 1013, value: 0.658624}
-  nav_stopped_at_surface: {seed: 1007, value: 0.978894}
-  nav_behind_specular: {seed: 1001, value: 0.0239393}
-  nav_behind_known_specular: {seed: 1005, value: 0.000369077}
-  nav_short_off_surface: {seed: 1002, value: 107814}
-  nav_short_into_open: {seed: 1002, value: 105688}
+  trajectory_rms: {seed: 1013, value: 0.114999}
+  map_ghost_cells: {seed: 1013, value: 0.137016}
+  map_free_outside: {seed: 1016, value: 0.200121}
+  map_coverage: {seed: 1013, value: 0.645747}
+  map_coverage_through_glass: {seed: 1013, value: 0.709562}
+  nav_stopped_at_surface: {seed: 1007, value: 0.979916}
+  nav_behind_specular: {seed: 1001, value: 0.02279}
+  nav_behind_known_specular: {seed: 1003, value: 0.000135027}
+  nav_short_off_surface: {seed: 1002, value: 107802}
+  nav_short_into_open: {seed: 1002, value: 105264}
 confidence:
-  - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 7, typed_right: 7}
-  - {from: 0.5, to: 0.75, surfaces: 8, typed_right: 8}
+  - {from: 0, to: 0.25, surfaces: 0, typed_right: 0}
+  - {from: 0.25, to: 0.5, surfaces: 8, typed_right: 8}
+  - {from: 0.5, to: 0.75, surfaces: 7, typed_right: 6}
   - {from: 0.75, to: 1, surfaces: 144, typed_right: 144}
 scenes:
   - name: scene_1001_hall_outer_physics
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.0265021
-    behind_glass_kept: 0.985266
-    valid_removed: 0.00533962
+    phantoms_kept: 0.0226244
+    behind_glass_kept: 0.97236
+    valid_removed: 0.00448235
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 2
-    prefilter_precision: 0.939455
-    prefilter_recall: 0.822668
-    mapped_phantoms_kept: 0.0378415
-    mapped_valid_removed: 0.00527186
+    surfaces_spurious: 1
+    prefilter_precision: 0.925107
+    prefilter_recall: 0.83176
+    mapped_phantoms_kept: 0.0162722
+    mapped_valid_removed: 0.00409624
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0128743
-    map_ghost_cells: 0.0485934
-    map_free_outside: 0.0175676
-    map_coverage: 0.878199
-    map_coverage_through_glass: 0.962866
-    nav_stopped_at_surface: 0.994106
-    nav_behind_specular: 0.0239393
-    nav_behind_known_specular: 0.000182592
+    trajectory_rms: 0.0141757
+    map_ghost_cells: 0.016568
+    map_free_outside: 0.00369912
+    map_coverage: 0.879199
+    map_coverage_through_glass: 0.958958
+    nav_stopped_at_surface: 0.996014
+    nav_behind_specular: 0.02279
+    nav_behind_known_specular: 7.67651e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 43.3381
+    seconds: 37.9066
   - name: scene_1002_corridor_outer_physics
     seed: 1002
     scans: 3152
     phantoms_kept: 0
-    behind_glass_kept: 0.959862
-    valid_removed: 0.000141221
+    behind_glass_kept: 0.95986
+    valid_removed: 0.000133219
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 1
-    prefilter_precision: 0.962224
-    prefilter_recall: 0.916138
-    mapped_phantoms_kept: 0.000212002
-    mapped_valid_removed: 0.000139809
-    mapped_surfaces_found: 0
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.124281
-    map_ghost_cells: 0.150766
-    map_free_outside: 0.051791
-    map_coverage: 0.841645
-    map_coverage_through_glass: 0.860829
-    nav_stopped_at_surface: 0.999772
-    nav_behind_specular: 0.000978326
+    prefilter_precision: 0.961383
+    prefilter_recall: 0.923846
+    mapped_phantoms_kept: 0.000431071
+    mapped_valid_removed: 0.00014687
+    mapped_surfaces_found: 6
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0706997
+    map_ghost_cells: 0.00580205
+    map_free_outside: 0.0467056
+    map_coverage: 0.89496
+    map_coverage_through_glass: 0.935887
+    nav_stopped_at_surface: 0.999831
+    nav_behind_specular: 0.00097253
     nav_behind_known_specular: 0
-    nav_short_off_surface: 107814
-    nav_short_into_open: 105688
-    seconds: 23.1678
+    nav_short_off_surface: 107802
+    nav_short_into_open: 105264
+    seconds: 19.1058
   - name: scene_1003_hall_outer_physics
     seed: 1003
     scans: 3813
-    phantoms_kept: 0.0138831
-    behind_glass_kept: 0.953805
-    valid_removed: 0.00485391
+    phantoms_kept: 0.0113898
+    behind_glass_kept: 0.962522
+    valid_removed: 0.00395525
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 2
-    prefilter_precision: 0.94633
-    prefilter_recall: 0.892188
-    mapped_phantoms_kept: 0.0117802
-    mapped_valid_removed: 0.00425175
-    mapped_surfaces_found: 9
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0325569
-    map_ghost_cells: 0.00269451
-    map_free_outside: 0.00419202
-    map_coverage: 0.823458
-    map_coverage_through_glass: 0.88155
-    nav_stopped_at_surface: 0.995857
-    nav_behind_specular: 0.00660325
-    nav_behind_known_specular: 6.72199e-05
-    nav_short_off_surface: 11494
-    nav_short_into_open: 248
-    seconds: 38.6753
+    surfaces_spurious: 0
+    prefilter_precision: 0.946671
+    prefilter_recall: 0.891568
+    mapped_phantoms_kept: 0.0102124
+    mapped_valid_removed: 0.00452536
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 1
+    trajectory_rms: 0.0303061
+    map_ghost_cells: 0.00236726
+    map_free_outside: 0.00402211
+    map_coverage: 0.831074
+    map_coverage_through_glass: 0.896878
+    nav_stopped_at_surface: 0.995691
+    nav_behind_specular: 0.00667776
+    nav_behind_known_specular: 0.000135027
+    nav_short_off_surface: 11443
+    nav_short_into_open: 347
+    seconds: 39.1492
   - name: scene_1004_corridor_outer_physics
     seed: 1004
     scans: 3621
-    phantoms_kept: 8.76171e-05
+    phantoms_kept: 0
     behind_glass_kept: 0.948103
-    valid_removed: 0.00256132
+    valid_removed: 0.00171447
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.969214
-    prefilter_recall: 0.795148
-    mapped_phantoms_kept: 0.000211741
-    mapped_valid_removed: 0.00172085
+    prefilter_precision: 0.975888
+    prefilter_recall: 0.795117
+    mapped_phantoms_kept: 0.000164282
+    mapped_valid_removed: 0.00181378
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0179521
+    trajectory_rms: 0.0172506
     map_ghost_cells: 0
-    map_free_outside: 0.00932272
-    map_coverage: 0.855796
-    map_coverage_through_glass: 0.755245
-    nav_stopped_at_surface: 0.997736
-    nav_behind_specular: 0.0103915
-    nav_behind_known_specular: 1.95633e-05
+    map_free_outside: 0.00845689
+    map_coverage: 0.86032
+    map_coverage_through_glass: 0.775447
+    nav_stopped_at_surface: 0.999145
+    nav_behind_specular: 0.0103677
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 23.4146
+    seconds: 28.0448
   - name: scene_1005_hall_outer_physics
     seed: 1005
     scans: 2799
-    phantoms_kept: 0.0134162
-    behind_glass_kept: 0.995502
-    valid_removed: 0.00321455
+    phantoms_kept: 0.0111124
+    behind_glass_kept: 0.991508
+    valid_removed: 0.00252631
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 2
-    prefilter_precision: 0.854128
-    prefilter_recall: 0.827681
-    mapped_phantoms_kept: 0.0132976
-    mapped_valid_removed: 0.00335605
+    prefilter_precision: 0.855712
+    prefilter_recall: 0.825966
+    mapped_phantoms_kept: 0.0174563
+    mapped_valid_removed: 0.0019449
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 4
-    trajectory_rms: 0.0270713
-    map_ghost_cells: 0.0285205
-    map_free_outside: 0.0038512
-    map_coverage: 0.897981
-    map_coverage_through_glass: 0.958237
-    nav_stopped_at_surface: 0.997374
-    nav_behind_specular: 0.00255678
-    nav_behind_known_specular: 0.000369077
+    trajectory_rms: 0.0262915
+    map_ghost_cells: 0.0152512
+    map_free_outside: 0.00456351
+    map_coverage: 0.903882
+    map_coverage_through_glass: 0.964811
+    nav_stopped_at_surface: 0.998342
+    nav_behind_specular: 0.00220391
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 24.5454
+    seconds: 29.8502
   - name: scene_1006_corridor_outer_physics
     seed: 1006
     scans: 3259
-    phantoms_kept: 0.0051775
-    behind_glass_kept: 0.999995
-    valid_removed: 0.00689298
+    phantoms_kept: 0.000610004
+    behind_glass_kept: 0.999997
+    valid_removed: 0.00292802
     surfaces_real: 5
     surfaces_found: 5
-    surfaces_spurious: 2
-    prefilter_precision: 0.976106
-    prefilter_recall: 0.975063
-    mapped_phantoms_kept: 0.00196557
-    mapped_valid_removed: 0.00686952
+    surfaces_spurious: 0
+    prefilter_precision: 0.983084
+    prefilter_recall: 0.972283
+    mapped_phantoms_kept: 0.00313286
+    mapped_valid_removed: 0.00316441
     mapped_surfaces_found: 5
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0320942
-    map_ghost_cells: 0.0229885
-    map_free_outside: 0.017161
-    map_coverage: 0.933426
-    map_coverage_through_glass: 0.967449
-    nav_stopped_at_surface: 0.996767
-    nav_behind_specular: 0.00333624
-    nav_behind_known_specular: 4.23585e-05
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0298048
+    map_ghost_cells: 0.0299342
+    map_free_outside: 0.0293116
+    map_coverage: 0.941943
+    map_coverage_through_glass: 0.973505
+    nav_stopped_at_surface: 0.997748
+    nav_behind_specular: 0.0036945
+    nav_behind_known_specular: 7.20344e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 19.1698
+    seconds: 22.2084
   - name: scene_1007_hall_outer_physics
     seed: 1007
     scans: 4215
-    phantoms_kept: 0.0771282
-    behind_glass_kept: 0.972635
-    valid_removed: 0.00457261
+    phantoms_kept: 0.0887148
+    behind_glass_kept: 0.972607
+    valid_removed: 0.00442671
     surfaces_real: 11
-    surfaces_found: 9
-    surfaces_spurious: 1
-    prefilter_precision: 0.852556
-    prefilter_recall: 0.651417
-    mapped_phantoms_kept: 0.0908259
-    mapped_valid_removed: 0.00267006
+    surfaces_found: 8
+    surfaces_spurious: 3
+    prefilter_precision: 0.852372
+    prefilter_recall: 0.641368
+    mapped_phantoms_kept: 0.090893
+    mapped_valid_removed: 0.00191554
     mapped_surfaces_found: 8
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0235621
-    map_ghost_cells: 0.0222694
-    map_free_outside: 0.00577769
-    map_coverage: 0.899243
-    map_coverage_through_glass: 0.782587
-    nav_stopped_at_surface: 0.978894
-    nav_behind_specular: 0.00709926
-    nav_behind_known_specular: 4.75458e-05
-    nav_short_off_surface: 104656
-    nav_short_into_open: 76944
-    seconds: 37.5673
+    trajectory_rms: 0.0221846
+    map_ghost_cells: 0.0213735
+    map_free_outside: 0.00314924
+    map_coverage: 0.906071
+    map_coverage_through_glass: 0.786613
+    nav_stopped_at_surface: 0.979916
+    nav_behind_specular: 0.00707192
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 103870
+    nav_short_into_open: 77151
+    seconds: 46.7347
   - name: scene_1008_corridor_outer_physics
     seed: 1008
     scans: 2114
     phantoms_kept: 0
     behind_glass_kept: 0.907271
-    valid_removed: 0.000576306
+    valid_removed: 0.000545264
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 2
-    prefilter_precision: 0.978528
-    prefilter_recall: 0.921395
-    mapped_phantoms_kept: 1.54893e-05
-    mapped_valid_removed: 0.000557411
+    prefilter_precision: 0.981707
+    prefilter_recall: 0.921554
+    mapped_phantoms_kept: 5.1631e-05
+    mapped_valid_removed: 0.000555386
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0329749
-    map_ghost_cells: 0.00124456
-    map_free_outside: 0.0611356
-    map_coverage: 0.922917
-    map_coverage_through_glass: 0.823333
-    nav_stopped_at_surface: 0.998908
-    nav_behind_specular: 0.000618755
-    nav_behind_known_specular: 1.54431e-06
-    nav_short_off_surface: 12635
-    nav_short_into_open: 12629
-    seconds: 8.14509
+    trajectory_rms: 0.030427
+    map_ghost_cells: 0
+    map_free_outside: 0.0601853
+    map_coverage: 0.9375
+    map_coverage_through_glass: 0.821667
+    nav_stopped_at_surface: 0.999396
+    nav_behind_specular: 0.000616672
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 12751
+    nav_short_into_open: 12654
+    seconds: 10.035
   - name: scene_1009_hall_outer_physics
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.00156484
-    behind_glass_kept: 0.930943
-    valid_removed: 0.00381403
+    phantoms_kept: 0.000880645
+    behind_glass_kept: 0.930762
+    valid_removed: 0.00353118
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 3
-    prefilter_precision: 0.916785
-    prefilter_recall: 0.808232
-    mapped_phantoms_kept: 0.198484
-    mapped_valid_removed: 0.00274602
-    mapped_surfaces_found: 9
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.00652768
-    map_ghost_cells: 0.0720936
-    map_free_outside: 0.335328
-    map_coverage: 0.987961
-    map_coverage_through_glass: 0.987503
-    nav_stopped_at_surface: 0.992498
-    nav_behind_specular: 0.0215253
-    nav_behind_known_specular: 3.54864e-05
-    nav_short_off_surface: 692
-    nav_short_into_open: 692
-    seconds: 34.7265
+    prefilter_precision: 0.917811
+    prefilter_recall: 0.810211
+    mapped_phantoms_kept: 0.00103645
+    mapped_valid_removed: 0.00389237
+    mapped_surfaces_found: 11
+    mapped_surfaces_spurious: 4
+    trajectory_rms: 0.00688545
+    map_ghost_cells: 0.00571102
+    map_free_outside: 4.80416e-05
+    map_coverage: 0.989246
+    map_coverage_through_glass: 0.989065
+    nav_stopped_at_surface: 0.993265
+    nav_behind_specular: 0.0214677
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 1017
+    nav_short_into_open: 1017
+    seconds: 46.5843
   - name: scene_1010_corridor_outer_physics
     seed: 1010
     scans: 2143
-    phantoms_kept: 0.0005613
+    phantoms_kept: 0.000552174
     behind_glass_kept: 0.949092
-    valid_removed: 0.000966195
+    valid_removed: 0.000967273
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.990097
-    prefilter_recall: 0.94514
-    mapped_phantoms_kept: 0.00020079
-    mapped_valid_removed: 0.000956495
+    prefilter_precision: 0.98972
+    prefilter_recall: 0.953195
+    mapped_phantoms_kept: 0.000205354
+    mapped_valid_removed: 0.000936557
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0241167
-    map_ghost_cells: 0.000425713
-    map_free_outside: 0.00698962
-    map_coverage: 0.913173
+    trajectory_rms: 0.0242327
+    map_ghost_cells: 0.000425532
+    map_free_outside: 0.00615958
+    map_coverage: 0.913915
     map_coverage_through_glass: 0.907776
-    nav_stopped_at_surface: 0.999805
-    nav_behind_specular: 0.0133112
+    nav_stopped_at_surface: 0.999871
+    nav_behind_specular: 0.0108907
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 9.46933
+    seconds: 11.1303
   - name: scene_1011_hall_outer_physics
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.0157604
-    behind_glass_kept: 0.976441
-    valid_removed: 0.00647797
+    phantoms_kept: 0.0865699
+    behind_glass_kept: 0.977529
+    valid_removed: 0.00629203
     surfaces_real: 11
-    surfaces_found: 11
+    surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.899552
-    prefilter_recall: 0.806601
-    mapped_phantoms_kept: 0.0170765
-    mapped_valid_removed: 0.00561849
+    prefilter_precision: 0.894993
+    prefilter_recall: 0.806599
+    mapped_phantoms_kept: 0.0102074
+    mapped_valid_removed: 0.00609309
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0270652
-    map_ghost_cells: 0.01071
-    map_free_outside: 0.00356275
-    map_coverage: 0.978275
-    map_coverage_through_glass: 0.947191
-    nav_stopped_at_surface: 0.997845
-    nav_behind_specular: 0.00698184
+    trajectory_rms: 0.0270717
+    map_ghost_cells: 0.0126482
+    map_free_outside: 0.00237274
+    map_coverage: 0.974384
+    map_coverage_through_glass: 0.934831
+    nav_stopped_at_surface: 0.997764
+    nav_behind_specular: 0.00697935
     nav_behind_known_specular: 0
-    nav_short_off_surface: 9653
+    nav_short_off_surface: 9661
     nav_short_into_open: 9530
-    seconds: 13.4112
+    seconds: 17.1894
   - name: scene_1012_corridor_outer_physics
     seed: 1012
     scans: 2886
-    phantoms_kept: 0.020127
+    phantoms_kept: 0.0022139
     behind_glass_kept: 0.955808
-    valid_removed: 0.000721462
+    valid_removed: 0.000724451
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.993376
-    prefilter_recall: 0.972626
-    mapped_phantoms_kept: 0.0195631
-    mapped_valid_removed: 0.000717193
+    prefilter_precision: 0.993402
+    prefilter_recall: 0.97263
+    mapped_phantoms_kept: 0.00193542
+    mapped_valid_removed: 0.000715059
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0360023
-    map_ghost_cells: 0.0257461
-    map_free_outside: 0.020513
+    trajectory_rms: 0.035702
+    map_ghost_cells: 0.00060024
+    map_free_outside: 0.0119302
     map_coverage: 0.890218
-    map_coverage_through_glass: 0.951143
-    nav_stopped_at_surface: 0.999844
-    nav_behind_specular: 0.00238249
+    map_coverage_through_glass: 0.950104
+    nav_stopped_at_surface: 0.999884
+    nav_behind_specular: 0.00238117
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 16.4158
+    seconds: 24.4006
   - name: scene_1013_hall_outer_physics
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.00554055
-    behind_glass_kept: 0.983576
-    valid_removed: 0.00295672
+    phantoms_kept: 0.00793461
+    behind_glass_kept: 0.984407
+    valid_removed: 0.00307076
     surfaces_real: 11
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.649843
-    prefilter_recall: 0.228746
-    mapped_phantoms_kept: 0.00848182
-    mapped_valid_removed: 0.00330036
-    mapped_surfaces_found: 4
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.117432
-    map_ghost_cells: 0.131549
-    map_free_outside: 0.0300277
-    map_coverage: 0.629149
-    map_coverage_through_glass: 0.658624
-    nav_stopped_at_surface: 0.996116
-    nav_behind_specular: 0.00420163
-    nav_behind_known_specular: 8.04503e-05
-    nav_short_off_surface: 56825
-    nav_short_into_open: 45716
-    seconds: 19.3562
+    prefilter_precision: 0.664314
+    prefilter_recall: 0.233871
+    mapped_phantoms_kept: 0.0123465
+    mapped_valid_removed: 0.00311178
+    mapped_surfaces_found: 3
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.114999
+    map_ghost_cells: 0.137016
+    map_free_outside: 0.0302618
+    map_coverage: 0.645747
+    map_coverage_through_glass: 0.709562
+    nav_stopped_at_surface: 0.997211
+    nav_behind_specular: 0.00411401
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 59706
+    nav_short_into_open: 48547
+    seconds: 28.3499
   - name: scene_1014_corridor_outer_physics
     seed: 1014
     scans: 1973
-    phantoms_kept: 0.000266714
-    behind_glass_kept: 0.980501
-    valid_removed: 0.00556687
+    phantoms_kept: 0
+    behind_glass_kept: 0.980547
+    valid_removed: 0.0017263
     surfaces_real: 6
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.969658
-    prefilter_recall: 0.671212
-    mapped_phantoms_kept: 5.6348e-05
-    mapped_valid_removed: 0.00557521
+    prefilter_precision: 0.979845
+    prefilter_recall: 0.670408
+    mapped_phantoms_kept: 0
+    mapped_valid_removed: 0.00183532
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0187349
-    map_ghost_cells: 0.015659
-    map_free_outside: 0.00172742
-    map_coverage: 0.921699
+    trajectory_rms: 0.0193475
+    map_ghost_cells: 0.0143291
+    map_free_outside: 0.000972132
+    map_coverage: 0.923417
     map_coverage_through_glass: 0.963028
-    nav_stopped_at_surface: 0.998062
-    nav_behind_specular: 0.0145346
-    nav_behind_known_specular: 8.97696e-06
+    nav_stopped_at_surface: 0.999967
+    nav_behind_specular: 0.0145154
+    nav_behind_known_specular: 4.24979e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 10.7318
+    seconds: 16.2987
   - name: scene_1015_hall_outer_physics
     seed: 1015
     scans: 3061
-    phantoms_kept: 0.0116328
-    behind_glass_kept: 0.993998
-    valid_removed: 0.0014011
+    phantoms_kept: 0.0119094
+    behind_glass_kept: 0.994375
+    valid_removed: 0.00173238
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.954145
-    prefilter_recall: 0.854073
-    mapped_phantoms_kept: 0.014676
-    mapped_valid_removed: 0.00161168
+    prefilter_precision: 0.953753
+    prefilter_recall: 0.85407
+    mapped_phantoms_kept: 0.0146365
+    mapped_valid_removed: 0.0017854
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0114249
-    map_ghost_cells: 0.000305344
-    map_free_outside: 0.00290284
-    map_coverage: 0.770998
-    map_coverage_through_glass: 0.947585
-    nav_stopped_at_surface: 0.999328
-    nav_behind_specular: 0.0115311
+    trajectory_rms: 0.0108657
+    map_ghost_cells: 0
+    map_free_outside: 0.000600823
+    map_coverage: 0.770222
+    map_coverage_through_glass: 0.946996
+    nav_stopped_at_surface: 0.999419
+    nav_behind_specular: 0.0115322
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 28.7483
+    seconds: 37.5126
   - name: scene_1016_corridor_outer_physics
     seed: 1016
     scans: 2869
-    phantoms_kept: 0.0790143
+    phantoms_kept: 0.00241457
     behind_glass_kept: 0.999997
-    valid_removed: 0.0126767
+    valid_removed: 0.00389813
     surfaces_real: 7
-    surfaces_found: 6
+    surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.95705
-    prefilter_recall: 0.931307
-    mapped_phantoms_kept: 0.0806563
-    mapped_valid_removed: 0.0130077
+    prefilter_precision: 0.961048
+    prefilter_recall: 0.932145
+    mapped_phantoms_kept: 0.013264
+    mapped_valid_removed: 0.00512964
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0362461
-    map_ghost_cells: 0.173755
-    map_free_outside: 0.500064
-    map_coverage: 0.886929
-    map_coverage_through_glass: 0.940959
-    nav_stopped_at_surface: 0.997659
-    nav_behind_specular: 0.0114855
-    nav_behind_known_specular: 8.69187e-05
+    trajectory_rms: 0.0345968
+    map_ghost_cells: 0.0302385
+    map_free_outside: 0.200121
+    map_coverage: 0.897784
+    map_coverage_through_glass: 0.943727
+    nav_stopped_at_surface: 0.999547
+    nav_behind_specular: 0.0111248
+    nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 17.9441
+    seconds: 22.6586
   - name: scene_1017_hall_outer_physics
     seed: 1017
     scans: 3049
     phantoms_kept: 0.0164545
-    behind_glass_kept: 0.99651
-    valid_removed: 0.00525339
+    behind_glass_kept: 0.996506
+    valid_removed: 0.00526137
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.939376
-    prefilter_recall: 0.866019
-    mapped_phantoms_kept: 0.0111004
-    mapped_valid_removed: 0.00536694
+    prefilter_precision: 0.937992
+    prefilter_recall: 0.865937
+    mapped_phantoms_kept: 0.0183765
+    mapped_valid_removed: 0.0050277
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 2
-    trajectory_rms: 0.0102811
-    map_ghost_cells: 0.00120736
-    map_free_outside: 0.00177672
-    map_coverage: 0.84299
-    map_coverage_through_glass: 0.905243
-    nav_stopped_at_surface: 0.996578
-    nav_behind_specular: 0.00301501
-    nav_behind_known_specular: 6.66874e-06
-    nav_short_off_surface: 3775
-    nav_short_into_open: 161
-    seconds: 23.1865
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.00947985
+    map_ghost_cells: 0.00210526
+    map_free_outside: 7.79198e-05
+    map_coverage: 0.841958
+    map_coverage_through_glass: 0.909033
+    nav_stopped_at_surface: 0.997277
+    nav_behind_specular: 0.0030119
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 3794
+    nav_short_into_open: 168
+    seconds: 29.0548
   - name: scene_1018_corridor_outer_physics
     seed: 1018
     scans: 2832
-    phantoms_kept: 0.00322249
+    phantoms_kept: 0.00238464
     behind_glass_kept: 0.999996
-    valid_removed: 0.00640165
+    valid_removed: 0.00378718
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.972097
-    prefilter_recall: 0.924801
-    mapped_phantoms_kept: 0.0107252
-    mapped_valid_removed: 0.00651307
+    prefilter_precision: 0.975919
+    prefilter_recall: 0.923885
+    mapped_phantoms_kept: 0.0068658
+    mapped_valid_removed: 0.00395826
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.018563
-    map_ghost_cells: 0.118883
-    map_free_outside: 0.226285
-    map_coverage: 0.935268
-    map_coverage_through_glass: 0.942453
-    nav_stopped_at_surface: 0.995193
-    nav_behind_specular: 0.0166386
-    nav_behind_known_specular: 4.98759e-06
-    nav_short_off_surface: 23
-    nav_short_into_open: 0
-    seconds: 14.8515
-  - name: scene_1019_hall_outer_physics
-    seed: 1019
-    scans: 4219
-    phantoms_kept: 0.0449827
-    behind_glass_kept: 0.99415
-    valid_removed: 0.00222972
-    surfaces_real: 11
-    surfaces_found: 10
-    surfaces_spurious: 0
-    prefilter_precision: 0.970548
-    prefilter_recall: 0.789971
-    mapped_phantoms_kept: 0.0438862
-    mapped_valid_removed: 0.00229654
-    mapped_surfaces_found: 10
-    mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0127496
-    map_ghost_cells: 0.023152
-    map_free_outside: 0.0599077
-    map_coverage: 0.769241
-    map_coverage_through_glass: 0.953292
-    nav_stopped_at_surface: 0.998643
-    nav_behind_specular: 0.0144157
+    trajectory_rms: 0.0163145
+    map_ghost_cells: 0.0816462
+    map_free_outside: 0.041309
+    map_coverage: 0.94157
+    map_coverage_through_glass: 0.932075
+    nav_stopped_at_surface: 0.996882
+    nav_behind_specular: 0.0166369
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 27.1529
+    seconds: 17.075
+  - name: scene_1019_hall_outer_physics
+    seed: 1019
+    scans: 4219
+    phantoms_kept: 0.0250474
+    behind_glass_kept: 0.960873
+    valid_removed: 0.002235
+    surfaces_real: 11
+    surfaces_found: 10
+    surfaces_spurious: 0
+    prefilter_precision: 0.970023
+    prefilter_recall: 0.789978
+    mapped_phantoms_kept: 0.0464773
+    mapped_valid_removed: 0.0023145
+    mapped_surfaces_found: 10
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0128566
+    map_ghost_cells: 0.0201286
+    map_free_outside: 0.0330714
+    map_coverage: 0.769504
+    map_coverage_through_glass: 0.953855
+    nav_stopped_at_surface: 0.999006
+    nav_behind_specular: 0.0144145
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 0
+    nav_short_into_open: 0
+    seconds: 32.913
   - name: scene_1020_corridor_outer_physics
     seed: 1020
     scans: 2437
     phantoms_kept: 0.000524097
     behind_glass_kept: 0.999993
-    valid_removed: 0.000753378
+    valid_removed: 0.000756356
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.990079
+    prefilter_precision: 0.989946
     prefilter_recall: 0.912601
-    mapped_phantoms_kept: 0.00121495
-    mapped_valid_removed: 0.000758341
+    mapped_phantoms_kept: 0.00120304
+    mapped_valid_removed: 0.000746926
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0182875
+    trajectory_rms: 0.0182884
     map_ghost_cells: 0.000408497
-    map_free_outside: 0.00123595
+    map_free_outside: 0.00123593
     map_coverage: 0.903555
     map_coverage_through_glass: 0.97358
-    nav_stopped_at_surface: 0.999886
-    nav_behind_specular: 0.0139707
+    nav_stopped_at_surface: 0.999908
+    nav_behind_specular: 0.0139706
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 11.8648
+    seconds: 13.6921
