@@ -1,288 +1,288 @@
 physics: training
 aggregate:
   scans: 61516
-  phantoms_kept: 0.00152297
-  behind_glass_kept: 0.989309
-  valid_removed: 0.000762704
+  phantoms_kept: 0.00154017
+  behind_glass_kept: 0.989322
+  valid_removed: 0.000747997
   surfaces_real: 168
   surfaces_found: 166
   surfaces_spurious: 2
-  prefilter_precision: 0.951425
-  prefilter_recall: 0.919686
-  mapped_phantoms_kept: 0.0022348
-  mapped_valid_removed: 0.000833876
+  prefilter_precision: 0.951199
+  prefilter_recall: 0.919577
+  mapped_phantoms_kept: 0.00158123
+  mapped_valid_removed: 0.000796468
   mapped_surfaces_found: 165
-  mapped_surfaces_spurious: 6
-  trajectory_rms: 0.0230146
-  map_ghost_cells: 0.00283506
-  map_free_outside: 0.00320617
-  map_coverage: 0.982086
-  map_coverage_through_glass: 0.984587
-  nav_stopped_at_surface: 0.999302
-  nav_behind_specular: 0.00237738
-  nav_behind_known_specular: 2.36983e-06
-  nav_short_off_surface: 205132
-  nav_short_into_open: 96140
+  mapped_surfaces_spurious: 7
+  trajectory_rms: 0.0231671
+  map_ghost_cells: 0.00175899
+  map_free_outside: 0.00265952
+  map_coverage: 0.982099
+  map_coverage_through_glass: 0.984322
+  nav_stopped_at_surface: 0.99939
+  nav_behind_specular: 0.00238873
+  nav_behind_known_specular: 1.25998e-05
+  nav_short_off_surface: 205250
+  nav_short_into_open: 96239
 worst:
-  phantoms_kept: {seed: 1019, value: 0.0137236}
-  behind_glass_kept: {seed: 1001, value: 0.926746}
-  valid_removed: {seed: 1005, value: 0.0019189}
+  phantoms_kept: {seed: 1019, value: 0.014165}
+  behind_glass_kept: {seed: 1001, value: 0.926647}
+  valid_removed: {seed: 1005, value: 0.00196633}
   surfaces_spurious: {seed: 1009, value: 1}
-  prefilter_precision: {seed: 1005, value: 0.784963}
-  prefilter_recall: {seed: 1017, value: 0.765635}
-  mapped_phantoms_kept: {seed: 1009, value: 0.0169283}
-  mapped_valid_removed: {seed: 1005, value: 0.00181546}
-  mapped_surfaces_spurious: {seed: 1005, value: 1}
-  trajectory_rms: {seed: 1006, value: 0.0479425}
-  map_ghost_cells: {seed: 1002, value: 0.021826}
-  map_free_outside: {seed: 1002, value: 0.0356923}
-  map_coverage: {seed: 1017, value: 0.941532}
+  prefilter_precision: {seed: 1005, value: 0.784693}
+  prefilter_recall: {seed: 1017, value: 0.765685}
+  mapped_phantoms_kept: {seed: 1019, value: 0.0172348}
+  mapped_valid_removed: {seed: 1005, value: 0.00194514}
+  mapped_surfaces_spurious: {seed: 1005, value: 2}
+  trajectory_rms: {seed: 1006, value: 0.0474135}
+  map_ghost_cells: {seed: 1011, value: 0.00750804}
+  map_free_outside: {seed: 1002, value: 0.0208633}
+  map_coverage: {seed: 1017, value: 0.937864}
   map_coverage_through_glass: {seed: 1016, value: 0.962697}
-  nav_stopped_at_surface: {seed: 1011, value: 0.997425}
-  nav_behind_specular: {seed: 1009, value: 0.00654429}
-  nav_behind_known_specular: {seed: 1001, value: 3.48821e-05}
-  nav_short_off_surface: {seed: 1012, value: 38336}
-  nav_short_into_open: {seed: 1012, value: 37775}
+  nav_stopped_at_surface: {seed: 1011, value: 0.997285}
+  nav_behind_specular: {seed: 1009, value: 0.00654558}
+  nav_behind_known_specular: {seed: 1003, value: 0.000104781}
+  nav_short_off_surface: {seed: 1012, value: 38368}
+  nav_short_into_open: {seed: 1012, value: 37799}
 confidence:
   - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
-  - {from: 0.5, to: 0.75, surfaces: 1, typed_right: 1}
+  - {from: 0.25, to: 0.5, surfaces: 14, typed_right: 14}
+  - {from: 0.5, to: 0.75, surfaces: 3, typed_right: 3}
   - {from: 0.75, to: 1, surfaces: 150, typed_right: 149}
 scenes:
   - name: scene_1001_hall
     seed: 1001
     scans: 2751
-    phantoms_kept: 0.0039113
-    behind_glass_kept: 0.926746
-    valid_removed: 0.00126972
+    phantoms_kept: 0.00405714
+    behind_glass_kept: 0.926647
+    valid_removed: 0.00114113
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.888989
-    prefilter_recall: 0.855415
-    mapped_phantoms_kept: 0.00365939
-    mapped_valid_removed: 0.00139164
+    prefilter_precision: 0.887594
+    prefilter_recall: 0.855251
+    mapped_phantoms_kept: 0.00477974
+    mapped_valid_removed: 0.00122352
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00767552
-    map_ghost_cells: 0.00294811
-    map_free_outside: 3.65492e-06
-    map_coverage: 0.983768
-    map_coverage_through_glass: 0.983207
-    nav_stopped_at_surface: 0.997911
-    nav_behind_specular: 0.00326525
-    nav_behind_known_specular: 3.48821e-05
+    trajectory_rms: 0.00763949
+    map_ghost_cells: 0.00293255
+    map_free_outside: 3.65553e-06
+    map_coverage: 0.983382
+    map_coverage_through_glass: 0.982788
+    nav_stopped_at_surface: 0.998843
+    nav_behind_specular: 0.00331902
+    nav_behind_known_specular: 9.99554e-05
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 21.6503
+    seconds: 23.6548
   - name: scene_1002_corridor
     seed: 1002
     scans: 3152
     phantoms_kept: 0
     behind_glass_kept: 0.994171
-    valid_removed: 0.000171204
+    valid_removed: 0.000168692
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.984625
-    prefilter_recall: 0.978731
-    mapped_phantoms_kept: 0.00217321
-    mapped_valid_removed: 0.000205947
+    prefilter_precision: 0.984619
+    prefilter_recall: 0.978737
+    mapped_phantoms_kept: 0.000571637
+    mapped_valid_removed: 0.000217667
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0446959
-    map_ghost_cells: 0.021826
-    map_free_outside: 0.0356923
-    map_coverage: 0.947587
+    trajectory_rms: 0.0438882
+    map_ghost_cells: 0.0025181
+    map_free_outside: 0.0208633
+    map_coverage: 0.956668
     map_coverage_through_glass: 0.976763
-    nav_stopped_at_surface: 0.999964
-    nav_behind_specular: 0.000257327
+    nav_stopped_at_surface: 0.999992
+    nav_behind_specular: 0.00025731
     nav_behind_known_specular: 0
-    nav_short_off_surface: 25026
-    nav_short_into_open: 25000
-    seconds: 15.4454
+    nav_short_off_surface: 25202
+    nav_short_into_open: 25058
+    seconds: 17.556
   - name: scene_1003_hall
     seed: 1003
     scans: 3813
-    phantoms_kept: 0.00416044
-    behind_glass_kept: 0.982977
-    valid_removed: 0.00117062
+    phantoms_kept: 0.00413147
+    behind_glass_kept: 0.983176
+    valid_removed: 0.0010619
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.938601
-    prefilter_recall: 0.843352
-    mapped_phantoms_kept: 0.004624
-    mapped_valid_removed: 0.00153374
+    prefilter_precision: 0.936241
+    prefilter_recall: 0.843002
+    mapped_phantoms_kept: 0.00386492
+    mapped_valid_removed: 0.00142818
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00678251
-    map_ghost_cells: 0.00219298
-    map_free_outside: 1.60606e-05
+    trajectory_rms: 0.00695991
+    map_ghost_cells: 0.00251099
+    map_free_outside: 2.00832e-05
     map_coverage: 0.995542
-    map_coverage_through_glass: 0.993742
-    nav_stopped_at_surface: 0.999145
-    nav_behind_specular: 0.00358198
-    nav_behind_known_specular: 0
-    nav_short_off_surface: 10020
+    map_coverage_through_glass: 0.993325
+    nav_stopped_at_surface: 0.999019
+    nav_behind_specular: 0.00368593
+    nav_behind_known_specular: 0.000104781
+    nav_short_off_surface: 10025
     nav_short_into_open: 0
-    seconds: 33.2832
+    seconds: 28.6655
   - name: scene_1004_corridor
     seed: 1004
     scans: 3621
     phantoms_kept: 0
     behind_glass_kept: 0.991937
-    valid_removed: 0.000538213
+    valid_removed: 0.000536853
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.987256
-    prefilter_recall: 0.977311
-    mapped_phantoms_kept: 4.46052e-05
-    mapped_valid_removed: 0.000537873
+    prefilter_precision: 0.987262
+    prefilter_recall: 0.977312
+    mapped_phantoms_kept: 4.86602e-05
+    mapped_valid_removed: 0.000538213
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00959921
+    trajectory_rms: 0.0100563
     map_ghost_cells: 0
-    map_free_outside: 0.00084674
+    map_free_outside: 0.000863149
     map_coverage: 0.992791
     map_coverage_through_glass: 0.976809
-    nav_stopped_at_surface: 0.999902
-    nav_behind_specular: 0.000224257
+    nav_stopped_at_surface: 0.999907
+    nav_behind_specular: 0.000224255
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 24.1295
+    seconds: 19.7575
   - name: scene_1005_hall
     seed: 1005
     scans: 2799
     phantoms_kept: 0.00586112
     behind_glass_kept: 0.96887
-    valid_removed: 0.0019189
+    valid_removed: 0.00196633
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.784963
-    prefilter_recall: 0.861479
-    mapped_phantoms_kept: 0.000949259
-    mapped_valid_removed: 0.00181546
+    prefilter_precision: 0.784693
+    prefilter_recall: 0.861502
+    mapped_phantoms_kept: 0.00126936
+    mapped_valid_removed: 0.00194514
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0287096
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.028903
     map_ghost_cells: 0
-    map_free_outside: 0.00266662
+    map_free_outside: 0.00318329
     map_coverage: 0.974947
     map_coverage_through_glass: 0.988024
-    nav_stopped_at_surface: 0.99952
-    nav_behind_specular: 0.00365778
+    nav_stopped_at_surface: 0.999612
+    nav_behind_specular: 0.00365762
     nav_behind_known_specular: 0
-    nav_short_off_surface: 8804
+    nav_short_off_surface: 8815
     nav_short_into_open: 0
-    seconds: 27.808
+    seconds: 20.1957
   - name: scene_1006_corridor
     seed: 1006
     scans: 3259
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000101816
+    valid_removed: 8.97905e-05
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.9925
+    prefilter_precision: 0.992572
     prefilter_recall: 0.984534
-    mapped_phantoms_kept: 6.57117e-06
-    mapped_valid_removed: 0.000163146
+    mapped_phantoms_kept: 0
+    mapped_valid_removed: 9.33981e-05
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0479425
+    trajectory_rms: 0.0474135
     map_ghost_cells: 0
-    map_free_outside: 0.0101096
-    map_coverage: 0.962998
+    map_free_outside: 0.0111958
+    map_coverage: 0.964566
     map_coverage_through_glass: 0.989899
-    nav_stopped_at_surface: 0.9996
-    nav_behind_specular: 0.000328015
-    nav_behind_known_specular: 2.61627e-06
+    nav_stopped_at_surface: 0.999609
+    nav_behind_specular: 0.00032802
+    nav_behind_known_specular: 2.61631e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 18.1827
+    seconds: 13.5746
   - name: scene_1007_hall
     seed: 1007
     scans: 4215
     phantoms_kept: 0.00142601
-    behind_glass_kept: 0.996342
-    valid_removed: 0.00145047
+    behind_glass_kept: 0.996348
+    valid_removed: 0.0014489
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.956901
-    prefilter_recall: 0.840213
-    mapped_phantoms_kept: 0.00160806
-    mapped_valid_removed: 0.00131989
+    prefilter_precision: 0.95669
+    prefilter_recall: 0.840282
+    mapped_phantoms_kept: 0.00162829
+    mapped_valid_removed: 0.00131016
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0104798
-    map_ghost_cells: 0.000309693
-    map_free_outside: 1.24574e-05
-    map_coverage: 0.990999
+    trajectory_rms: 0.010306
+    map_ghost_cells: 0.000310174
+    map_free_outside: 1.24571e-05
+    map_coverage: 0.989324
     map_coverage_through_glass: 0.987667
-    nav_stopped_at_surface: 0.999239
-    nav_behind_specular: 0.00591643
-    nav_behind_known_specular: 9.70822e-07
-    nav_short_off_surface: 13577
+    nav_stopped_at_surface: 0.999363
+    nav_behind_specular: 0.00592905
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 13667
     nav_short_into_open: 0
-    seconds: 49.4463
+    seconds: 40.4129
   - name: scene_1008_corridor
     seed: 1008
     scans: 2114
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000110276
+    valid_removed: 0.000104184
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.958735
-    prefilter_recall: 0.982248
-    mapped_phantoms_kept: 0.00021767
-    mapped_valid_removed: 9.8091e-05
+    prefilter_precision: 0.958982
+    prefilter_recall: 0.982283
+    mapped_phantoms_kept: 0.000221628
+    mapped_valid_removed: 0.000101747
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0245419
-    map_ghost_cells: 0
-    map_free_outside: 0.0141301
-    map_coverage: 0.991445
-    map_coverage_through_glass: 0.978428
-    nav_stopped_at_surface: 0.999866
-    nav_behind_specular: 0.000361833
+    trajectory_rms: 0.024724
+    map_ghost_cells: 0.00155521
+    map_free_outside: 0.0173582
+    map_coverage: 0.990095
+    map_coverage_through_glass: 0.973806
+    nav_stopped_at_surface: 0.999931
+    nav_behind_specular: 0.000361821
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 11.0192
+    seconds: 10.1296
   - name: scene_1009_hall
     seed: 1009
     scans: 3941
-    phantoms_kept: 0.00335491
-    behind_glass_kept: 0.998195
-    valid_removed: 0.00092466
+    phantoms_kept: 0.00301942
+    behind_glass_kept: 0.998176
+    valid_removed: 0.000964972
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.924528
-    prefilter_recall: 0.868286
-    mapped_phantoms_kept: 0.0169283
-    mapped_valid_removed: 0.00102028
+    prefilter_precision: 0.926046
+    prefilter_recall: 0.868337
+    mapped_phantoms_kept: 0.00338286
+    mapped_valid_removed: 0.000951847
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00666412
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.00657216
     map_ghost_cells: 0
-    map_free_outside: 0.00152006
+    map_free_outside: 0.00151991
     map_coverage: 0.997889
     map_coverage_through_glass: 0.996206
-    nav_stopped_at_surface: 0.998671
-    nav_behind_specular: 0.00654429
+    nav_stopped_at_surface: 0.998977
+    nav_behind_specular: 0.00654558
     nav_behind_known_specular: 0
-    nav_short_off_surface: 23599
+    nav_short_off_surface: 23468
     nav_short_into_open: 0
-    seconds: 44.3842
+    seconds: 33.5401
   - name: scene_1010_corridor
     seed: 1010
     scans: 2143
@@ -292,49 +292,49 @@ scenes:
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.989467
+    prefilter_precision: 0.989412
     prefilter_recall: 0.983932
-    mapped_phantoms_kept: 0.000346801
-    mapped_valid_removed: 0.000235636
+    mapped_phantoms_kept: 0.000300116
+    mapped_valid_removed: 0.000235056
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0414812
-    map_ghost_cells: 0.00527704
-    map_free_outside: 0.016104
+    trajectory_rms: 0.0415112
+    map_ghost_cells: 0.00439947
+    map_free_outside: 0.0159509
     map_coverage: 0.947737
     map_coverage_through_glass: 0.964974
-    nav_stopped_at_surface: 0.999864
-    nav_behind_specular: 0.000418755
-    nav_behind_known_specular: 9.89184e-06
+    nav_stopped_at_surface: 0.999919
+    nav_behind_specular: 0.000418745
+    nav_behind_known_specular: 9.89162e-06
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 15.3379
+    seconds: 9.95126
   - name: scene_1011_hall
     seed: 1011
     scans: 2544
-    phantoms_kept: 0.00821569
-    behind_glass_kept: 0.996529
-    valid_removed: 0.000884753
+    phantoms_kept: 0.00853979
+    behind_glass_kept: 0.996863
+    valid_removed: 0.000796127
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.884562
-    prefilter_recall: 0.905846
-    mapped_phantoms_kept: 0.0155118
-    mapped_valid_removed: 0.00154442
+    prefilter_precision: 0.882075
+    prefilter_recall: 0.904999
+    mapped_phantoms_kept: 0.00850211
+    mapped_valid_removed: 0.00152629
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0117702
-    map_ghost_cells: 0.00610194
+    trajectory_rms: 0.0115583
+    map_ghost_cells: 0.00750804
     map_free_outside: 0
-    map_coverage: 0.989496
+    map_coverage: 0.988971
     map_coverage_through_glass: 0.995446
-    nav_stopped_at_surface: 0.997425
-    nav_behind_specular: 0.00190705
-    nav_behind_known_specular: 3.92479e-07
+    nav_stopped_at_surface: 0.997285
+    nav_behind_specular: 0.00193031
+    nav_behind_known_specular: 1.57e-06
     nav_short_off_surface: 1683
     nav_short_into_open: 207
-    seconds: 29.0747
+    seconds: 17.7868
   - name: scene_1012_corridor
     seed: 1012
     scans: 2886
@@ -344,101 +344,101 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.985074
-    prefilter_recall: 0.982526
+    prefilter_precision: 0.98505
+    prefilter_recall: 0.982524
     mapped_phantoms_kept: 9.66258e-06
-    mapped_valid_removed: 0.000180603
+    mapped_valid_removed: 0.000182418
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0209401
+    trajectory_rms: 0.0230834
     map_ghost_cells: 0
-    map_free_outside: 0.00147013
+    map_free_outside: 0.00155425
     map_coverage: 0.990044
-    map_coverage_through_glass: 0.976384
-    nav_stopped_at_surface: 0.999881
-    nav_behind_specular: 0.000245074
-    nav_behind_known_specular: 3.47622e-07
-    nav_short_off_surface: 38336
-    nav_short_into_open: 37775
-    seconds: 23.6232
+    map_coverage_through_glass: 0.977122
+    nav_stopped_at_surface: 0.999899
+    nav_behind_specular: 0.000245071
+    nav_behind_known_specular: 3.47619e-07
+    nav_short_off_surface: 38368
+    nav_short_into_open: 37799
+    seconds: 15.1885
   - name: scene_1013_hall
     seed: 1013
     scans: 3838
-    phantoms_kept: 0.00439516
-    behind_glass_kept: 0.99717
-    valid_removed: 0.00116697
+    phantoms_kept: 0.00437509
+    behind_glass_kept: 0.997322
+    valid_removed: 0.00111991
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.839334
-    prefilter_recall: 0.778775
-    mapped_phantoms_kept: 0.00445537
-    mapped_valid_removed: 0.00124689
+    prefilter_precision: 0.83712
+    prefilter_recall: 0.777682
+    mapped_phantoms_kept: 0.00439516
+    mapped_valid_removed: 0.00123858
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 1
-    trajectory_rms: 0.013649
-    map_ghost_cells: 0.00671925
-    map_free_outside: 1.49458e-05
-    map_coverage: 0.987694
-    map_coverage_through_glass: 0.978709
-    nav_stopped_at_surface: 0.9986
-    nav_behind_specular: 0.00495271
-    nav_behind_known_specular: 0
-    nav_short_off_surface: 14365
+    mapped_surfaces_spurious: 0
+    trajectory_rms: 0.0132798
+    map_ghost_cells: 0.00673302
+    map_free_outside: 1.86822e-05
+    map_coverage: 0.988091
+    map_coverage_through_glass: 0.979396
+    nav_stopped_at_surface: 0.998347
+    nav_behind_specular: 0.00496415
+    nav_behind_known_specular: 1.1306e-05
+    nav_short_off_surface: 14337
     nav_short_into_open: 0
-    seconds: 40.9094
+    seconds: 28.128
   - name: scene_1014_corridor
     seed: 1014
     scans: 1973
     phantoms_kept: 0
     behind_glass_kept: 0.99226
-    valid_removed: 0.000305398
+    valid_removed: 0.000302708
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.989401
+    prefilter_precision: 0.989373
     prefilter_recall: 0.974542
     mapped_phantoms_kept: 1.38915e-05
-    mapped_valid_removed: 0.00032087
+    mapped_valid_removed: 0.000316834
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00770019
-    map_ghost_cells: 0.000428082
+    trajectory_rms: 0.00771607
+    map_ghost_cells: 0.000428449
     map_free_outside: 0
-    map_coverage: 0.996716
-    map_coverage_through_glass: 0.98786
-    nav_stopped_at_surface: 0.999982
-    nav_behind_specular: 0.000886802
+    map_coverage: 0.996305
+    map_coverage_through_glass: 0.986343
+    nav_stopped_at_surface: 0.999992
+    nav_behind_specular: 0.000886803
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 13.2187
+    seconds: 9.13788
   - name: scene_1015_hall
     seed: 1015
     scans: 3061
     phantoms_kept: 0.000362371
-    behind_glass_kept: 0.991071
-    valid_removed: 0.000842889
+    behind_glass_kept: 0.991054
+    valid_removed: 0.000841191
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 1
-    prefilter_precision: 0.92886
-    prefilter_recall: 0.855201
-    mapped_phantoms_kept: 0.000724743
-    mapped_valid_removed: 0.000937958
+    prefilter_precision: 0.928949
+    prefilter_recall: 0.855245
+    mapped_phantoms_kept: 0.000275402
+    mapped_valid_removed: 0.000819546
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.00538742
-    map_ghost_cells: 0.000304878
-    map_free_outside: 0.000293064
-    map_coverage: 0.988257
-    map_coverage_through_glass: 0.990468
-    nav_stopped_at_surface: 0.998595
+    trajectory_rms: 0.00574803
+    map_ghost_cells: 0
+    map_free_outside: 7.062e-06
+    map_coverage: 0.987419
+    map_coverage_through_glass: 0.988198
+    nav_stopped_at_surface: 0.998872
     nav_behind_specular: 0.00174324
     nav_behind_known_specular: 0
-    nav_short_off_surface: 8237
+    nav_short_off_surface: 8235
     nav_short_into_open: 0
-    seconds: 36.1675
+    seconds: 24.0737
   - name: scene_1016_corridor
     seed: 1016
     scans: 2869
@@ -448,124 +448,124 @@ scenes:
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.973121
-    prefilter_recall: 0.972053
-    mapped_phantoms_kept: 1.59414e-05
-    mapped_valid_removed: 0.000213928
+    prefilter_precision: 0.973967
+    prefilter_recall: 0.972064
+    mapped_phantoms_kept: 6.37656e-05
+    mapped_valid_removed: 0.000216872
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00687235
-    map_ghost_cells: 0.00136426
-    map_free_outside: 0.00334326
-    map_coverage: 0.989955
+    trajectory_rms: 0.00799554
+    map_ghost_cells: 0.00408348
+    map_free_outside: 0.00446533
+    map_coverage: 0.989211
     map_coverage_through_glass: 0.962697
-    nav_stopped_at_surface: 0.999961
-    nav_behind_specular: 0.00144447
-    nav_behind_known_specular: 3.41886e-07
-    nav_short_off_surface: 15771
-    nav_short_into_open: 8194
-    seconds: 22.8771
+    nav_stopped_at_surface: 0.999974
+    nav_behind_specular: 0.00144448
+    nav_behind_known_specular: 3.4189e-07
+    nav_short_off_surface: 15548
+    nav_short_into_open: 8144
+    seconds: 16.2823
   - name: scene_1017_hall
     seed: 1017
     scans: 3049
-    phantoms_kept: 0.00270585
-    behind_glass_kept: 0.998085
-    valid_removed: 0.000625484
+    phantoms_kept: 0.00267675
+    behind_glass_kept: 0.998079
+    valid_removed: 0.000660855
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.968528
-    prefilter_recall: 0.765635
-    mapped_phantoms_kept: 0.00253128
-    mapped_valid_removed: 0.000716374
+    prefilter_precision: 0.970794
+    prefilter_recall: 0.765685
+    mapped_phantoms_kept: 0.00282223
+    mapped_valid_removed: 0.000751745
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0390699
-    map_ghost_cells: 0.00185644
-    map_free_outside: 0.00334614
-    map_coverage: 0.941532
-    map_coverage_through_glass: 0.968645
-    nav_stopped_at_surface: 0.999353
-    nav_behind_specular: 0.0030675
-    nav_behind_known_specular: 3.15659e-06
-    nav_short_off_surface: 11448
+    trajectory_rms: 0.0395323
+    map_ghost_cells: 0.000309693
+    map_free_outside: 0.00280405
+    map_coverage: 0.937864
+    map_coverage_through_glass: 0.966405
+    nav_stopped_at_surface: 0.999453
+    nav_behind_specular: 0.00306309
+    nav_behind_known_specular: 0
+    nav_short_off_surface: 11443
     nav_short_into_open: 0
-    seconds: 47.385
+    seconds: 28.9494
   - name: scene_1018_corridor
     seed: 1018
     scans: 2832
     phantoms_kept: 0
     behind_glass_kept: 0.988406
-    valid_removed: 0.000120842
+    valid_removed: 0.000121272
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.988815
+    prefilter_precision: 0.988675
     prefilter_recall: 0.989287
-    mapped_phantoms_kept: 0.000248597
-    mapped_valid_removed: 0.000124712
+    mapped_phantoms_kept: 0
+    mapped_valid_removed: 0.000126432
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.021639
-    map_ghost_cells: 0.00264251
-    map_free_outside: 0.0156189
-    map_coverage: 0.989872
+    trajectory_rms: 0.0239373
+    map_ghost_cells: 0
+    map_free_outside: 0.00740121
+    map_coverage: 0.987846
     map_coverage_through_glass: 0.969027
-    nav_stopped_at_surface: 0.999925
-    nav_behind_specular: 0.000864951
+    nav_stopped_at_surface: 0.999989
+    nav_behind_specular: 0.000863462
     nav_behind_known_specular: 0
-    nav_short_off_surface: 33436
-    nav_short_into_open: 24964
-    seconds: 15.5286
+    nav_short_off_surface: 33598
+    nav_short_into_open: 25031
+    seconds: 12.3778
   - name: scene_1019_hall
     seed: 1019
     scans: 4219
-    phantoms_kept: 0.0137236
-    behind_glass_kept: 0.998442
-    valid_removed: 0.0017519
+    phantoms_kept: 0.014165
+    behind_glass_kept: 0.997969
+    valid_removed: 0.00173795
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 0
-    prefilter_precision: 0.977248
-    prefilter_recall: 0.831056
-    mapped_phantoms_kept: 0.0142854
-    mapped_valid_removed: 0.00179875
+    prefilter_precision: 0.978439
+    prefilter_recall: 0.8311
+    mapped_phantoms_kept: 0.0172348
+    mapped_valid_removed: 0.00155953
     mapped_surfaces_found: 9
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0186688
-    map_ghost_cells: 0.00246171
-    map_free_outside: 0.000552873
+    trajectory_rms: 0.018698
+    map_ghost_cells: 0.00247525
+    map_free_outside: 0.000558896
     map_coverage: 0.986329
     map_coverage_through_glass: 0.994482
-    nav_stopped_at_surface: 0.999219
-    nav_behind_specular: 0.00273468
+    nav_stopped_at_surface: 0.999401
+    nav_behind_specular: 0.0027324
     nav_behind_known_specular: 0
-    nav_short_off_surface: 830
+    nav_short_off_surface: 861
     nav_short_into_open: 0
-    seconds: 39.3423
+    seconds: 25.3008
   - name: scene_1020_corridor
     seed: 1020
     scans: 2437
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000117158
+    valid_removed: 0.000118749
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.988792
+    prefilter_precision: 0.988801
     prefilter_recall: 0.985383
-    mapped_phantoms_kept: 2.93689e-05
-    mapped_valid_removed: 0.000120869
+    mapped_phantoms_kept: 9.78962e-06
+    mapped_valid_removed: 0.000122459
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00621048
+    trajectory_rms: 0.00776692
     map_ghost_cells: 0
-    map_free_outside: 0.00161556
-    map_coverage: 0.993563
-    map_coverage_through_glass: 0.979616
-    nav_stopped_at_surface: 0.999892
-    nav_behind_specular: 6.68777e-05
+    map_free_outside: 0.00160431
+    map_coverage: 0.995078
+    map_coverage_through_glass: 0.984412
+    nav_stopped_at_surface: 0.999929
+    nav_behind_specular: 6.68782e-05
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 15.034
+    seconds: 12.0144

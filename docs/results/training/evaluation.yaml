@@ -1,314 +1,314 @@
 physics: training
 aggregate:
   scans: 61701
-  phantoms_kept: 0.00136141
-  behind_glass_kept: 0.985322
-  valid_removed: 0.000779706
+  phantoms_kept: 0.0013161
+  behind_glass_kept: 0.984919
+  valid_removed: 0.000749283
   surfaces_real: 168
   surfaces_found: 166
-  surfaces_spurious: 4
-  prefilter_precision: 0.957015
-  prefilter_recall: 0.920626
-  mapped_phantoms_kept: 0.00140248
-  mapped_valid_removed: 0.00081467
+  surfaces_spurious: 6
+  prefilter_precision: 0.956907
+  prefilter_recall: 0.921444
+  mapped_phantoms_kept: 0.0013008
+  mapped_valid_removed: 0.000952487
   mapped_surfaces_found: 167
-  mapped_surfaces_spurious: 4
-  trajectory_rms: 0.020949
-  map_ghost_cells: 0.00218253
-  map_free_outside: 0.00306772
-  map_coverage: 0.983728
-  map_coverage_through_glass: 0.986449
-  nav_stopped_at_surface: 0.999238
-  nav_behind_specular: 0.00201093
-  nav_behind_known_specular: 3.28167e-07
-  nav_short_off_surface: 91106
+  mapped_surfaces_spurious: 3
+  trajectory_rms: 0.020906
+  map_ghost_cells: 0.00278877
+  map_free_outside: 0.00291896
+  map_coverage: 0.983335
+  map_coverage_through_glass: 0.98607
+  nav_stopped_at_surface: 0.999232
+  nav_behind_specular: 0.00202497
+  nav_behind_known_specular: 1.81048e-05
+  nav_short_off_surface: 100960
   nav_short_into_open: 0
 worst:
-  phantoms_kept: {seed: 9, value: 0.0106678}
+  phantoms_kept: {seed: 9, value: 0.00981974}
   behind_glass_kept: {seed: 4, value: 0.941647}
-  valid_removed: {seed: 3, value: 0.00202862}
+  valid_removed: {seed: 3, value: 0.00178394}
   surfaces_spurious: {seed: 5, value: 2}
-  prefilter_precision: {seed: 1, value: 0.857234}
-  prefilter_recall: {seed: 7, value: 0.76896}
-  mapped_phantoms_kept: {seed: 9, value: 0.0121562}
-  mapped_valid_removed: {seed: 3, value: 0.00187091}
-  mapped_surfaces_spurious: {seed: 19, value: 3}
-  trajectory_rms: {seed: 10, value: 0.0655701}
-  map_ghost_cells: {seed: 3, value: 0.0163934}
-  map_free_outside: {seed: 10, value: 0.0190647}
-  map_coverage: {seed: 10, value: 0.873916}
+  prefilter_precision: {seed: 1, value: 0.856923}
+  prefilter_recall: {seed: 7, value: 0.767152}
+  mapped_phantoms_kept: {seed: 9, value: 0.0106429}
+  mapped_valid_removed: {seed: 5, value: 0.00666486}
+  mapped_surfaces_spurious: {seed: 19, value: 2}
+  trajectory_rms: {seed: 10, value: 0.0655048}
+  map_ghost_cells: {seed: 3, value: 0.0164099}
+  map_free_outside: {seed: 10, value: 0.0189667}
+  map_coverage: {seed: 10, value: 0.871749}
   map_coverage_through_glass: {seed: 2, value: 0.955357}
-  nav_stopped_at_surface: {seed: 11, value: 0.997017}
-  nav_behind_specular: {seed: 11, value: 0.00849566}
-  nav_behind_known_specular: {seed: 9, value: 1.76164e-06}
-  nav_short_off_surface: {seed: 11, value: 46526}
+  nav_stopped_at_surface: {seed: 11, value: 0.997339}
+  nav_behind_specular: {seed: 11, value: 0.00849062}
+  nav_behind_known_specular: {seed: 9, value: 9.5381e-05}
+  nav_short_off_surface: {seed: 11, value: 46461}
   nav_short_into_open: {seed: 1, value: 0}
 confidence:
-  - {from: 0, to: 0.25, surfaces: 1, typed_right: 0}
-  - {from: 0.25, to: 0.5, surfaces: 19, typed_right: 19}
-  - {from: 0.5, to: 0.75, surfaces: 0, typed_right: 0}
+  - {from: 0, to: 0.25, surfaces: 0, typed_right: 0}
+  - {from: 0.25, to: 0.5, surfaces: 16, typed_right: 16}
+  - {from: 0.5, to: 0.75, surfaces: 4, typed_right: 4}
   - {from: 0.75, to: 1, surfaces: 148, typed_right: 148}
 scenes:
   - name: scene_1_hall
     seed: 1
     scans: 3843
-    phantoms_kept: 0.00818119
-    behind_glass_kept: 0.997847
-    valid_removed: 0.00107935
+    phantoms_kept: 0.00525838
+    behind_glass_kept: 0.997596
+    valid_removed: 0.000997378
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.857234
-    prefilter_recall: 0.872482
-    mapped_phantoms_kept: 0.00775411
-    mapped_valid_removed: 0.000914751
+    prefilter_precision: 0.856923
+    prefilter_recall: 0.871375
+    mapped_phantoms_kept: 0.00615257
+    mapped_valid_removed: 0.000880269
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0205322
-    map_ghost_cells: 0.000871333
-    map_free_outside: 0.000527292
-    map_coverage: 0.991293
-    map_coverage_through_glass: 0.988994
-    nav_stopped_at_surface: 0.999362
-    nav_behind_specular: 0.00206152
-    nav_behind_known_specular: 0
-    nav_short_off_surface: 1935
+    trajectory_rms: 0.0204802
+    map_ghost_cells: 0.000580383
+    map_free_outside: 0.000622751
+    map_coverage: 0.991069
+    map_coverage_through_glass: 0.989518
+    nav_stopped_at_surface: 0.998966
+    nav_behind_specular: 0.0021204
+    nav_behind_known_specular: 5.83398e-05
+    nav_short_off_surface: 1930
     nav_short_into_open: 0
-    seconds: 53.9953
+    seconds: 47.5809
   - name: scene_2_corridor
     seed: 2
     scans: 2425
     phantoms_kept: 0
     behind_glass_kept: 0.948668
-    valid_removed: 0.00051324
+    valid_removed: 0.000417742
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.974649
-    prefilter_recall: 0.971542
+    prefilter_precision: 0.974425
+    prefilter_recall: 0.971547
     mapped_phantoms_kept: 0
-    mapped_valid_removed: 0.000597475
+    mapped_valid_removed: 0.000415294
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.016208
-    map_ghost_cells: 0.000477783
-    map_free_outside: 0.00278242
+    trajectory_rms: 0.0160782
+    map_ghost_cells: 0.000478011
+    map_free_outside: 0.00278698
     map_coverage: 0.989097
     map_coverage_through_glass: 0.955357
-    nav_stopped_at_surface: 0.999765
-    nav_behind_specular: 0.000729289
+    nav_stopped_at_surface: 0.999995
+    nav_behind_specular: 0.000729274
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 23.0688
+    seconds: 16.2103
   - name: scene_3_hall
     seed: 3
     scans: 2631
-    phantoms_kept: 0.0051489
-    behind_glass_kept: 0.987393
-    valid_removed: 0.00202862
+    phantoms_kept: 0.00405524
+    behind_glass_kept: 0.987452
+    valid_removed: 0.00178394
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.935887
-    prefilter_recall: 0.84648
-    mapped_phantoms_kept: 0.00583607
-    mapped_valid_removed: 0.00187091
+    prefilter_precision: 0.93646
+    prefilter_recall: 0.8465
+    mapped_phantoms_kept: 0.00546829
+    mapped_valid_removed: 0.00162673
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0153624
-    map_ghost_cells: 0.0163934
-    map_free_outside: 0.000416226
+    trajectory_rms: 0.0153451
+    map_ghost_cells: 0.0164099
+    map_free_outside: 0.000747315
     map_coverage: 0.999241
     map_coverage_through_glass: 0.998661
-    nav_stopped_at_surface: 0.998959
-    nav_behind_specular: 0.00667984
-    nav_behind_known_specular: 3.74011e-07
+    nav_stopped_at_surface: 0.999146
+    nav_behind_specular: 0.0066803
+    nav_behind_known_specular: 7.4799e-07
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 38.7919
+    seconds: 32.9779
   - name: scene_4_corridor
     seed: 4
     scans: 2896
     phantoms_kept: 0
     behind_glass_kept: 0.941647
-    valid_removed: 0.000309686
+    valid_removed: 0.000304106
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.971049
-    prefilter_recall: 0.981252
-    mapped_phantoms_kept: 2.93276e-05
-    mapped_valid_removed: 0.000297729
+    prefilter_precision: 0.972514
+    prefilter_recall: 0.981295
+    mapped_phantoms_kept: 3.35173e-05
+    mapped_valid_removed: 0.000296931
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00496095
+    trajectory_rms: 0.00534841
     map_ghost_cells: 0
-    map_free_outside: 0.000563069
+    map_free_outside: 0.000564041
     map_coverage: 0.991593
     map_coverage_through_glass: 0.981627
-    nav_stopped_at_surface: 0.999812
+    nav_stopped_at_surface: 0.999991
     nav_behind_specular: 0.000202163
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 21.901
+    seconds: 16.3237
   - name: scene_5_hall
     seed: 5
     scans: 2906
-    phantoms_kept: 0.00575825
-    behind_glass_kept: 0.997863
-    valid_removed: 0.00162983
+    phantoms_kept: 0.00755771
+    behind_glass_kept: 0.997607
+    valid_removed: 0.00169821
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 2
-    prefilter_precision: 0.897702
-    prefilter_recall: 0.829934
-    mapped_phantoms_kept: 0.00596922
-    mapped_valid_removed: 0.00169967
+    prefilter_precision: 0.897229
+    prefilter_recall: 0.82903
+    mapped_phantoms_kept: 0.00388434
+    mapped_valid_removed: 0.00666486
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 1
-    trajectory_rms: 0.0319218
-    map_ghost_cells: 0.00703606
-    map_free_outside: 0.0033219
-    map_coverage: 0.956855
-    map_coverage_through_glass: 0.988242
-    nav_stopped_at_surface: 0.999597
-    nav_behind_specular: 0.00435809
+    trajectory_rms: 0.0318928
+    map_ghost_cells: 0.00962099
+    map_free_outside: 0.00359034
+    map_coverage: 0.956233
+    map_coverage_through_glass: 0.988802
+    nav_stopped_at_surface: 0.999513
+    nav_behind_specular: 0.00432213
     nav_behind_known_specular: 0
-    nav_short_off_surface: 3739
+    nav_short_off_surface: 3762
     nav_short_into_open: 0
-    seconds: 41.2897
+    seconds: 34.0389
   - name: scene_6_corridor
     seed: 6
     scans: 2129
     phantoms_kept: 0
     behind_glass_kept: 0.969553
-    valid_removed: 0.000518195
+    valid_removed: 0.00026211
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.982974
-    prefilter_recall: 0.981476
-    mapped_phantoms_kept: 0.000279999
-    mapped_valid_removed: 0.000818869
+    prefilter_precision: 0.983045
+    prefilter_recall: 0.981462
+    mapped_phantoms_kept: 0.00030258
+    mapped_valid_removed: 0.000297661
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0119619
-    map_ghost_cells: 0.00165769
-    map_free_outside: 0.00273648
+    trajectory_rms: 0.0118932
+    map_ghost_cells: 0.00165563
+    map_free_outside: 0.00273694
     map_coverage: 0.991477
     map_coverage_through_glass: 0.980092
-    nav_stopped_at_surface: 0.999891
-    nav_behind_specular: 0.000248968
+    nav_stopped_at_surface: 0.999906
+    nav_behind_specular: 0.000248967
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.8928
+    seconds: 11.9309
   - name: scene_7_hall
     seed: 7
     scans: 3318
-    phantoms_kept: 0.00492847
-    behind_glass_kept: 0.9986
-    valid_removed: 0.00068775
+    phantoms_kept: 0.00607233
+    behind_glass_kept: 0.995833
+    valid_removed: 0.00080257
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 0
-    prefilter_precision: 0.883051
-    prefilter_recall: 0.76896
-    mapped_phantoms_kept: 0.00523915
-    mapped_valid_removed: 0.000687361
+    surfaces_spurious: 1
+    prefilter_precision: 0.880362
+    prefilter_recall: 0.767152
+    mapped_phantoms_kept: 0.00562044
+    mapped_valid_removed: 0.000696702
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00840783
-    map_ghost_cells: 0
-    map_free_outside: 0.00402273
-    map_coverage: 0.988645
-    map_coverage_through_glass: 0.980762
-    nav_stopped_at_surface: 0.999192
-    nav_behind_specular: 0.00230183
-    nav_behind_known_specular: 9.40035e-07
-    nav_short_off_surface: 10739
+    trajectory_rms: 0.00851704
+    map_ghost_cells: 0.000563698
+    map_free_outside: 0.00272623
+    map_coverage: 0.988104
+    map_coverage_through_glass: 0.979584
+    nav_stopped_at_surface: 0.99899
+    nav_behind_specular: 0.00237998
+    nav_behind_known_specular: 7.5197e-05
+    nav_short_off_surface: 10719
     nav_short_into_open: 0
-    seconds: 58.8249
+    seconds: 42.7409
   - name: scene_8_corridor
     seed: 8
     scans: 3369
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000546956
+    valid_removed: 0.000527515
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.982948
-    prefilter_recall: 0.972348
-    mapped_phantoms_kept: 0.000435288
-    mapped_valid_removed: 0.000526768
+    prefilter_precision: 0.983108
+    prefilter_recall: 0.972369
+    mapped_phantoms_kept: 0.000404562
+    mapped_valid_removed: 0.000536114
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0159032
+    trajectory_rms: 0.0145953
     map_ghost_cells: 0
-    map_free_outside: 0.00261545
+    map_free_outside: 0.00179239
     map_coverage: 0.991775
     map_coverage_through_glass: 0.979911
-    nav_stopped_at_surface: 0.999712
-    nav_behind_specular: 0.00020408
+    nav_stopped_at_surface: 0.999955
+    nav_behind_specular: 0.000204073
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 31.7917
+    seconds: 20.2036
   - name: scene_9_hall
     seed: 9
     scans: 4078
-    phantoms_kept: 0.0106678
-    behind_glass_kept: 0.996398
-    valid_removed: 0.0013865
+    phantoms_kept: 0.00981974
+    behind_glass_kept: 0.996541
+    valid_removed: 0.00131302
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.918021
-    prefilter_recall: 0.841012
-    mapped_phantoms_kept: 0.0121562
-    mapped_valid_removed: 0.00125516
+    prefilter_precision: 0.918384
+    prefilter_recall: 0.84059
+    mapped_phantoms_kept: 0.0106429
+    mapped_valid_removed: 0.00122724
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00553802
-    map_ghost_cells: 0.00146714
-    map_free_outside: 0.00371729
-    map_coverage: 0.988187
-    map_coverage_through_glass: 0.990935
-    nav_stopped_at_surface: 0.998098
-    nav_behind_specular: 0.00217864
-    nav_behind_known_specular: 1.76164e-06
-    nav_short_off_surface: 7248
+    trajectory_rms: 0.0059152
+    map_ghost_cells: 0.00233372
+    map_free_outside: 0.00422681
+    map_coverage: 0.987973
+    map_coverage_through_glass: 0.990523
+    nav_stopped_at_surface: 0.997591
+    nav_behind_specular: 0.00223931
+    nav_behind_known_specular: 9.5381e-05
+    nav_short_off_surface: 7273
     nav_short_into_open: 0
-    seconds: 62.9118
+    seconds: 41.3727
   - name: scene_10_corridor
     seed: 10
     scans: 2697
     phantoms_kept: 0
     behind_glass_kept: 0.960943
-    valid_removed: 0.000101272
+    valid_removed: 0.000101728
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.985617
-    prefilter_recall: 0.977607
-    mapped_phantoms_kept: 9.55779e-05
-    mapped_valid_removed: 0.000104009
+    prefilter_precision: 0.985691
+    prefilter_recall: 0.977612
+    mapped_phantoms_kept: 8.49582e-05
+    mapped_valid_removed: 0.000106746
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0655701
+    trajectory_rms: 0.0655048
     map_ghost_cells: 0
-    map_free_outside: 0.0190647
-    map_coverage: 0.873916
+    map_free_outside: 0.0189667
+    map_coverage: 0.871749
     map_coverage_through_glass: 0.973753
-    nav_stopped_at_surface: 0.999948
-    nav_behind_specular: 0.000492376
+    nav_stopped_at_surface: 0.999997
+    nav_behind_specular: 0.000492383
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 21.4278
+    seconds: 13.1788
   - name: scene_11_hall
     seed: 11
     scans: 3672
@@ -318,254 +318,254 @@ scenes:
     surfaces_real: 11
     surfaces_found: 10
     surfaces_spurious: 1
-    prefilter_precision: 0.878154
-    prefilter_recall: 0.849913
-    mapped_phantoms_kept: 0.000806044
-    mapped_valid_removed: 0.000846624
+    prefilter_precision: 0.877913
+    prefilter_recall: 0.849914
+    mapped_phantoms_kept: 0.00102463
+    mapped_valid_removed: 0.000881111
     mapped_surfaces_found: 10
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0083725
-    map_ghost_cells: 0.0030553
-    map_free_outside: 0.00318559
-    map_coverage: 0.991777
+    trajectory_rms: 0.00866283
+    map_ghost_cells: 0.00243309
+    map_free_outside: 5.96656e-05
+    map_coverage: 0.997878
     map_coverage_through_glass: 0.996906
-    nav_stopped_at_surface: 0.997017
-    nav_behind_specular: 0.00849566
+    nav_stopped_at_surface: 0.997339
+    nav_behind_specular: 0.00849062
     nav_behind_known_specular: 0
-    nav_short_off_surface: 46526
+    nav_short_off_surface: 46461
     nav_short_into_open: 0
-    seconds: 39.643
+    seconds: 28.0473
   - name: scene_12_corridor
     seed: 12
     scans: 3007
     phantoms_kept: 0
     behind_glass_kept: 0.973326
-    valid_removed: 0.000105865
+    valid_removed: 0.000106292
     surfaces_real: 6
     surfaces_found: 6
     surfaces_spurious: 0
-    prefilter_precision: 0.987376
-    prefilter_recall: 0.980632
-    mapped_phantoms_kept: 1.87579e-05
-    mapped_valid_removed: 0.000118244
+    prefilter_precision: 0.987405
+    prefilter_recall: 0.980633
+    mapped_phantoms_kept: 3.37643e-05
+    mapped_valid_removed: 0.000112695
     mapped_surfaces_found: 6
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0319024
-    map_ghost_cells: 0
-    map_free_outside: 0.0110907
-    map_coverage: 0.975594
+    trajectory_rms: 0.0325026
+    map_ghost_cells: 0.000406174
+    map_free_outside: 0.0151484
+    map_coverage: 0.970646
     map_coverage_through_glass: 0.983471
-    nav_stopped_at_surface: 0.999958
-    nav_behind_specular: 0.000493644
+    nav_stopped_at_surface: 0.999988
+    nav_behind_specular: 0.000493645
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 18.6924
+    seconds: 14.4124
   - name: scene_13_hall
     seed: 13
     scans: 3573
-    phantoms_kept: 0.00646415
-    behind_glass_kept: 0.99907
-    valid_removed: 0.000714629
+    phantoms_kept: 0.00632191
+    behind_glass_kept: 0.999355
+    valid_removed: 0.000680268
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.916488
-    prefilter_recall: 0.813518
-    mapped_phantoms_kept: 0.00701732
-    mapped_valid_removed: 0.000854003
+    prefilter_precision: 0.914955
+    prefilter_recall: 0.812873
+    mapped_phantoms_kept: 0.00689088
+    mapped_valid_removed: 0.000640116
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0164103
-    map_ghost_cells: 0.00216785
-    map_free_outside: 0.00131518
-    map_coverage: 0.999329
-    map_coverage_through_glass: 0.998302
-    nav_stopped_at_surface: 0.999402
-    nav_behind_specular: 0.00272802
-    nav_behind_known_specular: 2.99092e-07
-    nav_short_off_surface: 6147
+    trajectory_rms: 0.0167638
+    map_ghost_cells: 0.00216183
+    map_free_outside: 0.000154723
+    map_coverage: 0.999105
+    map_coverage_through_glass: 0.997736
+    nav_stopped_at_surface: 0.999097
+    nav_behind_specular: 0.00280806
+    nav_behind_known_specular: 7.8359e-05
+    nav_short_off_surface: 6146
     nav_short_into_open: 0
-    seconds: 38.0468
+    seconds: 27.7112
   - name: scene_14_corridor
     seed: 14
     scans: 2842
     phantoms_kept: 2.64577e-06
     behind_glass_kept: 1
-    valid_removed: 0.000382111
+    valid_removed: 0.000327176
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.987667
-    prefilter_recall: 0.977737
-    mapped_phantoms_kept: 0.000341304
-    mapped_valid_removed: 0.000340302
+    prefilter_precision: 0.987594
+    prefilter_recall: 0.97774
+    mapped_phantoms_kept: 0.000298972
+    mapped_valid_removed: 0.000321829
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0185142
+    trajectory_rms: 0.0185412
     map_ghost_cells: 0
-    map_free_outside: 0.0141824
-    map_coverage: 0.992997
+    map_free_outside: 0.0140629
+    map_coverage: 0.991947
     map_coverage_through_glass: 0.984635
-    nav_stopped_at_surface: 0.99986
-    nav_behind_specular: 0.000937936
+    nav_stopped_at_surface: 0.999908
+    nav_behind_specular: 0.000937907
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 16.8287
+    seconds: 15.3141
   - name: scene_15_hall
     seed: 15
     scans: 3561
     phantoms_kept: 0.00166385
-    behind_glass_kept: 0.984406
-    valid_removed: 0.00123828
+    behind_glass_kept: 0.984451
+    valid_removed: 0.00123863
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.976036
-    prefilter_recall: 0.883185
-    mapped_phantoms_kept: 0.00181637
-    mapped_valid_removed: 0.00148321
+    prefilter_precision: 0.977995
+    prefilter_recall: 0.883223
+    mapped_phantoms_kept: 0.00193422
+    mapped_valid_removed: 0.00149126
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00690463
-    map_ghost_cells: 0.00617665
-    map_free_outside: 1.66347e-05
-    map_coverage: 0.966795
-    map_coverage_through_glass: 0.969494
-    nav_stopped_at_surface: 0.999278
-    nav_behind_specular: 0.00150074
-    nav_behind_known_specular: 1.62682e-06
+    trajectory_rms: 0.00702983
+    map_ghost_cells: 0.00618238
+    map_free_outside: 2.4949e-05
+    map_coverage: 0.965637
+    map_coverage_through_glass: 0.967663
+    nav_stopped_at_surface: 0.999228
+    nav_behind_specular: 0.00149993
+    nav_behind_known_specular: 8.13414e-07
     nav_short_off_surface: 1781
     nav_short_into_open: 0
-    seconds: 29.0693
+    seconds: 25.4456
   - name: scene_16_corridor
     seed: 16
     scans: 2778
     phantoms_kept: 0
     behind_glass_kept: 1
-    valid_removed: 0.000221106
+    valid_removed: 0.000220701
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.986713
-    prefilter_recall: 0.982037
+    prefilter_precision: 0.985077
+    prefilter_recall: 0.982049
     mapped_phantoms_kept: 0
     mapped_valid_removed: 0.000222321
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.00819922
+    trajectory_rms: 0.00810526
     map_ghost_cells: 0
-    map_free_outside: 8.92284e-06
-    map_coverage: 0.99736
+    map_free_outside: 8.92435e-06
+    map_coverage: 0.996983
     map_coverage_through_glass: 0.978916
-    nav_stopped_at_surface: 0.999978
-    nav_behind_specular: 0.000344113
+    nav_stopped_at_surface: 0.999994
+    nav_behind_specular: 0.000344112
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 14.5772
+    seconds: 14.0155
   - name: scene_17_hall
     seed: 17
     scans: 3083
     phantoms_kept: 0.0033064
-    behind_glass_kept: 0.962183
-    valid_removed: 0.00124832
+    behind_glass_kept: 0.962174
+    valid_removed: 0.00126879
     surfaces_real: 11
     surfaces_found: 11
     surfaces_spurious: 0
-    prefilter_precision: 0.954524
-    prefilter_recall: 0.880282
-    mapped_phantoms_kept: 0.000498939
-    mapped_valid_removed: 0.00127129
+    prefilter_precision: 0.952536
+    prefilter_recall: 0.903555
+    mapped_phantoms_kept: 0.00197341
+    mapped_valid_removed: 0.001217
     mapped_surfaces_found: 11
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0100661
-    map_ghost_cells: 0.000316056
-    map_free_outside: 0
+    trajectory_rms: 0.0098608
+    map_ghost_cells: 0.000315756
+    map_free_outside: 2.48119e-05
     map_coverage: 0.997878
     map_coverage_through_glass: 0.996979
-    nav_stopped_at_surface: 0.998072
-    nav_behind_specular: 0.00284189
-    nav_behind_known_specular: 6.53007e-07
-    nav_short_off_surface: 7408
+    nav_stopped_at_surface: 0.99822
+    nav_behind_specular: 0.00282375
+    nav_behind_known_specular: 3.24234e-07
+    nav_short_off_surface: 17297
     nav_short_into_open: 0
-    seconds: 23.3822
+    seconds: 22.6256
   - name: scene_18_corridor
     seed: 18
     scans: 3208
     phantoms_kept: 0
     behind_glass_kept: 0.972686
-    valid_removed: 0.00033654
+    valid_removed: 0.000337409
     surfaces_real: 7
     surfaces_found: 7
     surfaces_spurious: 0
-    prefilter_precision: 0.987068
-    prefilter_recall: 0.975029
+    prefilter_precision: 0.986992
+    prefilter_recall: 0.975035
     mapped_phantoms_kept: 6.5216e-06
-    mapped_valid_removed: 0.000485052
+    mapped_valid_removed: 0.000341317
     mapped_surfaces_found: 7
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0144508
+    trajectory_rms: 0.0144973
     map_ghost_cells: 0
-    map_free_outside: 0.00204905
-    map_coverage: 0.994033
+    map_free_outside: 0.00213891
+    map_coverage: 0.994332
     map_coverage_through_glass: 0.981576
-    nav_stopped_at_surface: 0.999971
-    nav_behind_specular: 0.000313701
+    nav_stopped_at_surface: 1
+    nav_behind_specular: 0.000313691
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 19.0778
+    seconds: 18.9704
   - name: scene_19_hall
     seed: 19
     scans: 2752
-    phantoms_kept: 0.0047991
-    behind_glass_kept: 0.996087
-    valid_removed: 0.00149672
+    phantoms_kept: 0.00264824
+    behind_glass_kept: 0.98932
+    valid_removed: 0.00145693
     surfaces_real: 11
     surfaces_found: 11
-    surfaces_spurious: 1
-    prefilter_precision: 0.961834
-    prefilter_recall: 0.84766
-    mapped_phantoms_kept: 0.00410007
-    mapped_valid_removed: 0.00182892
+    surfaces_spurious: 2
+    prefilter_precision: 0.961872
+    prefilter_recall: 0.846567
+    mapped_phantoms_kept: 0.00239283
+    mapped_valid_removed: 0.00150366
     mapped_surfaces_found: 11
-    mapped_surfaces_spurious: 3
-    trajectory_rms: 0.015305
-    map_ghost_cells: 0.000324675
-    map_free_outside: 0.000416782
-    map_coverage: 0.995879
-    map_coverage_through_glass: 0.992366
-    nav_stopped_at_surface: 0.998652
-    nav_behind_specular: 0.00199613
+    mapped_surfaces_spurious: 2
+    trajectory_rms: 0.01546
+    map_ghost_cells: 0.000977836
+    map_free_outside: 0.000416763
+    map_coverage: 0.995394
+    map_coverage_through_glass: 0.991349
+    nav_stopped_at_surface: 0.998682
+    nav_behind_specular: 0.00199607
     nav_behind_known_specular: 0
-    nav_short_off_surface: 5583
+    nav_short_off_surface: 5591
     nav_short_into_open: 0
-    seconds: 20.6268
+    seconds: 21.6942
   - name: scene_20_corridor
     seed: 20
     scans: 2933
-    phantoms_kept: 0
+    phantoms_kept: 0.000938857
     behind_glass_kept: 0.973353
-    valid_removed: 5.70699e-05
+    valid_removed: 5.58016e-05
     surfaces_real: 5
     surfaces_found: 5
     surfaces_spurious: 0
-    prefilter_precision: 0.988664
-    prefilter_recall: 0.984079
-    mapped_phantoms_kept: 3.89388e-05
-    mapped_valid_removed: 7.10203e-05
+    prefilter_precision: 0.988708
+    prefilter_recall: 0.984082
+    mapped_phantoms_kept: 0.000212
+    mapped_valid_removed: 6.0029e-05
     mapped_surfaces_found: 5
     mapped_surfaces_spurious: 0
-    trajectory_rms: 0.0167016
-    map_ghost_cells: 0
-    map_free_outside: 0.0114542
-    map_coverage: 0.98842
+    trajectory_rms: 0.0151353
+    map_ghost_cells: 0.009375
+    map_free_outside: 0.0164472
+    map_coverage: 0.983871
     map_coverage_through_glass: 0.959044
-    nav_stopped_at_surface: 0.999661
-    nav_behind_specular: 7.32167e-05
+    nav_stopped_at_surface: 0.999842
+    nav_behind_specular: 7.21858e-05
     nav_behind_known_specular: 0
     nav_short_off_surface: 0
     nav_short_into_open: 0
-    seconds: 13.7412
+    seconds: 13.8896
