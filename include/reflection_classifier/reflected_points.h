@@ -39,17 +39,6 @@ struct ReflectionFit {
   int good = 0;    // of them, scans whose mirrored points fit the real returns
 };
 
-// A surface's line through the first returns on it (within `band`) of beams at least
-// asin(min_facing) off its plane, from 1 m before its start to 1 m after its end: its own, a
-// mirror's specular peak, the wall it is flush with; twice, from at most 1000 evenly spread
-// scans. The ends move onto the new line when both move less than `band`. A short piece's
-// fitted line is degrees off under centimetres of range noise, and a far reflection mirrored
-// across it lands metres from what it shows: a far-wall mirror's piece 0.38 m long, 2.5 deg
-// off, had 7 % of the reflections behind it land and was never grown; a far-wall mirror
-// 1.36 m long and 0.8 deg off fitted in 8 to 52 % of its tested scans, run by run.
-void refitLine(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
-               double min_facing, GlobalSurface& surface);
-
 class ReflectionTest {
  public:
   // The target, from at most 1000 evenly spread scans: real returns (VALID under `labels`,

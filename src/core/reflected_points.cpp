@@ -14,7 +14,6 @@
 #include "reflection_classifier/nearest_points.h"
 #include "reflection_classifier/point_cells.h"
 #include "reflection_classifier/scan_blocks.h"
-#include "reflection_classifier/surface_geometry.h"
 #include "reflection_classifier/surface_labelling.h"
 
 namespace reflection_classifier {
@@ -454,47 +453,6 @@ std::vector<ReflectionTest::Landing> ReflectionTest::landings(
                     });
   }
   return out;
-}
-
-void refitLine(const std::vector<std::shared_ptr<const StoredScan>>& scans, double band,
-               double min_facing, GlobalSurface& surface) {
-  constexpr double kReach = 1.0;
-  constexpr size_t kMinPoints = 20;
-  constexpr size_t kMaxScans = 1000;
-  const size_t stride = std::max<size_t>(1, scans.size() / kMaxScans);
-  for (int pass = 0; pass < 2; ++pass) {  // the second takes what the first line brought in
-    const Eigen::Vector2d a = surface.start - kReach * surface.direction();
-    const Eigen::Vector2d b = surface.end + kReach * surface.direction();
-    std::vector<Eigen::Vector2d> on;
-    for (size_t i = 0; i < scans.size(); i += stride) {
-      const auto& scan = scans[i];
-      SegmentView view;
-      if (!viewSegment(*scan, a, b, view)) continue;
-      const PoseTransform to_fixed(scan->sensor_pose);
-      forEachCrossing(*scan, view, min_facing,
-                      [&](size_t, uint32_t first, uint32_t next, const Eigen::Vector2d& d, double,
-                          double crossing, double) {
-                        for (uint32_t k = first; k < next; ++k) {
-                          if (!scan->measured(k)) continue;
-                          const double r = scan->range(k);
-                          if (sideOf(r, crossing, band) == Side::kOn)
-                            on.push_back(to_fixed.apply(r * d));
-                          return;  // the first return only: one in front hides the line
-                        }
-                      });
-    }
-    if (on.size() < kMinPoints) return;
-    std::vector<int> all(on.size());
-    for (size_t i = 0; i < all.size(); ++i) all[i] = static_cast<int>(i);
-    const LineFit line = fitLine(on, all);
-    const auto project = [&](const Eigen::Vector2d& p) {
-      return Eigen::Vector2d(p - (line.normal.dot(p) - line.offset) * line.normal);
-    };
-    const Eigen::Vector2d start = project(surface.start), end = project(surface.end);
-    if ((start - surface.start).norm() >= band || (end - surface.end).norm() >= band) return;
-    surface.start = start;
-    surface.end = end;
-  }
 }
 
 void ReflectionTest::extendSpecular(const std::vector<std::shared_ptr<const StoredScan>>& scans,

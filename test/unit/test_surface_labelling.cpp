@@ -314,32 +314,14 @@ TEST(CountCrossings, BeamsThatMeetTheLineAndBeamsThatPassItOpen) {
 
 namespace {
 
-// The drive-by along a 1.2 m pane (5 .. 6.2 m along y = 0) with an aisle behind it, the pane's
-// glass turning into a mirror from `grazing_deg` of incidence on.
+// The drive-by along a 1.2 m pane (5 .. 6.2 m along y = 0) with an aisle behind it
+// (worlds/drive_by.yaml), the pane's glass turning into a mirror from `grazing_deg` of incidence
+// on.
 rc::testing::EmulatedHistory paneDriveBy(double grazing_deg) {
-  const std::string world = R"(
-name: pane_drive_by
-materials:
-  glass: {kind: transparent, reflectance: 0.08, pass_on: 0.92, surface_return_probability: 0.5,
-          surface_return_factor: 0.08, grazing_angle_deg: )" +
-                            std::to_string(grazing_deg) + R"(}
-segments:
-  - {from: [0, 0], to: [5, 0], material: wall}
-  - {from: [5, 0], to: [6.2, 0], material: glass}
-  - {from: [6.2, 0], to: [12, 0], material: wall}
-  - {from: [5, 0], to: [5, -1.1], material: wall}
-  - {from: [5, -1.1], to: [6.2, -1.1], material: paper}
-  - {from: [6.2, -1.1], to: [6.2, 0], material: wall}
-  - {from: [0, 0], to: [0, 3], material: wall}
-  - {from: [12, 0], to: [12, 3], material: wall}
-  - {from: [0, 3], to: [12, 3], material: wall}
-sensor: {x: 0.1, y: 0.0, yaw: 0.0}
-trajectory:
-  speed: 0.4
-  waypoints: [[1.0, 1.0], [11.0, 1.0]]
-seed: 1
-)";
-  return rc::testing::recordHistory(rc::emulator::parseWorld(world, "pane_drive_by"), 1000);
+  rc::emulator::World world = rc::emulator::loadWorld(std::string(WORLDS_DIR) + "/drive_by.yaml");
+  for (rc::emulator::Segment& segment : world.segments)
+    if (segment.material_name == "glass") segment.material.grazing_angle_deg = grazing_deg;
+  return rc::testing::recordHistory(world, 1000);
 }
 
 struct PaneVerdicts {
